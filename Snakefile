@@ -1,0 +1,47 @@
+# wrinkle: rebuild the paper's figures and tables. Default target = everything built so far.
+#   snakemake -c2                                        # paper scene (config/config.yaml)
+#   snakemake -c2 --configfile config/scenes/quick.yaml  # quick scene
+#   snakemake -c2 fig5                                   # one figure
+import json
+import sys
+
+from wrinkle.config import ConfigError, validate_config
+
+
+configfile: "config/config.yaml"
+
+
+try:
+    validate_config(config, workflow.source_path("workflow/schemas/config.schema.yaml"))
+except ConfigError as exc:
+    sys.stderr.write(f"config error: {exc}\n")
+    sys.exit(1)
+
+R = f"results/{config['scene']}"
+
+
+def num(x):
+    """Wildcard spelling of a parameter value (2.5 -> '2.5', 10.0 -> '10')."""
+    return f"{float(x):g}"
+
+
+def cfg_json(*keys):
+    """The resolved config sections a rule depends on, as JSON for provenance."""
+    sub = {"scene": config["scene"], "nu": config["nu"]}
+    for k in keys:
+        sub[k] = config[k]
+    return json.dumps(sub, sort_keys=True)
+
+
+include: "workflow/rules/analytic.smk"
+include: "workflow/rules/verify.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.fig3.output,
+        rules.fig4.output,
+        rules.fig5.output,
+        rules.accuracy_critical.output,
+        rules.verify.output,

@@ -1,0 +1,18 @@
+# The paper scene: every figure and table built so far, at the paper's parameters.
+scene: paper
+nu: 0.49                      # Poisson ratio of film and substrate (Table 1)
+paper_values: reference/paper_values.yaml
+fig3:                         # eps_cr and L_crw/h_f vs mu_f/mu_s, uniform growth
+  growth_ratio: 1.0
+  mu_ratio: {min: 1.01, max: 50.0, num: 80}
+fig4:                         # critical states vs g_s/g_f (Biot thresholds 2.063, 6.059, 20.75)
+  panels:
+    - {mu_ratio: 2.5, growth_ratio_max: 3.0, num: 61}
+    - {mu_ratio: 10.0, growth_ratio_max: 8.0, num: 81}
+    - {mu_ratio: 50.0, growth_ratio_max: 25.0, num: 101}
+fig5:                         # g_f(kh_f) at mu_f/mu_s = 2.5
+  mu_ratio: 2.5
+  growth_ratios: [2.0, 2.065, 2.2, 3.0]
+  kh: {min: 0.01, max: 3.0, num: 200}
+accuracy:                     # asymptotic vs exact over mu_f/mu_s
+  mu_ratio: {min: 1.5, max: 1000.0, num: 24}

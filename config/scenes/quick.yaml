@@ -1,0 +1,15 @@
+# Quick scene (CI): the same figures on coarse grids; merged over config/config.yaml.
+scene: quick
+fig3:
+  growth_ratio: 1.0
+  mu_ratio: {min: 1.01, max: 50.0, num: 16}
+fig4:
+  panels:
+    - {mu_ratio: 2.5, growth_ratio_max: 3.0, num: 13}
+    - {mu_ratio: 10.0, growth_ratio_max: 8.0, num: 17}
+fig5:
+  mu_ratio: 2.5
+  growth_ratios: [2.0, 2.2, 3.0]
+  kh: {min: 0.01, max: 3.0, num: 60}
+accuracy:
+  mu_ratio: {min: 1.5, max: 1000.0, num: 10}

@@ -1,0 +1,1 @@
+"""Analytic (Stroh) linear bifurcation analysis, critical states and asymptotics."""

@@ -1,0 +1,321 @@
+"""The ``wrinkle`` command line: thin argument parsing -> library call -> JSON / netCDF.
+
+JSON goes to stdout, logs to stderr; lengths are in units of h_f. Bad arguments give one line
+naming the option and the allowed range, and exit status 2; no output file is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+import time
+
+import numpy as np
+
+log = logging.getLogger("wrinkle")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, no usage dump
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _ranged(name, lo=None, hi=None, lo_open=False, hi_open=False):
+    def conv(text):
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        bad = not math.isfinite(x)
+        if lo is not None:
+            bad |= x <= lo if lo_open else x < lo
+        if hi is not None:
+            bad |= x >= hi if hi_open else x > hi
+        if bad:
+            lb = "(" if lo_open else "["
+            rb = ")" if hi_open else "]"
+            rng = f"{lb}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{rb}"
+            raise argparse.ArgumentTypeError(f"{name} must lie in {rng}, got {text}")
+        return x
+
+    return conv
+
+
+MU = _ranged("--mu-ratio", lo=0.0, lo_open=True)
+RG = _ranged("--growth-ratio", lo=0.0)
+NU = _ranged("--nu", lo=-1.0, hi=0.5, lo_open=True, hi_open=True)
+
+
+def _range_spec(text):
+    """``start:stop:num`` (linear) -> array."""
+    try:
+        a, b, n = text.split(":")
+        a, b, n = float(a), float(b), int(n)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--kh must be start:stop:num (e.g. 0.01:3:200), got {text!r}"
+        ) from None
+    if not (0 <= a < b and n >= 2):
+        raise argparse.ArgumentTypeError(f"--kh needs 0 <= start < stop and num >= 2, got {text}")
+    return np.linspace(a, b, n)
+
+
+def _floats(name, lo=None, lo_open=False):
+    conv = _ranged(name, lo=lo, lo_open=lo_open)
+
+    def parse(text):
+        return [conv(t) for t in text.split(",") if t.strip()]
+
+    return parse
+
+
+def _emit(obj, as_json):
+    if as_json:
+        print(json.dumps(obj, default=_jsonable))
+    else:
+        for k, v in obj.items():
+            print(f"{k:>16s}: {v}")
+
+
+def _jsonable(x):
+    if isinstance(x, np.generic):
+        return x.item()
+    raise TypeError(type(x))
+
+
+def _clean(d):
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
+
+
+def _config_arg(args):
+    return json.loads(args.config) if getattr(args, "config", None) else vars_config(args)
+
+
+def vars_config(args):
+    return {
+        k: v
+        for k, v in vars(args).items()
+        if k not in ("func", "json", "verbose") and not callable(v)
+    }
+
+
+# --- verbs ----------------------------------------------------------------------------------
+def cmd_critical(args):
+    from wrinkle.analytic.critical import critical_state
+
+    return _clean(critical_state(args.mu_ratio, args.growth_ratio, args.nu).to_dict())
+
+
+def cmd_biot_threshold(args):
+    from wrinkle.analytic.critical import biot_threshold
+
+    t = time.perf_counter()
+    r = biot_threshold(args.mu_ratio, args.nu)
+    return {
+        "mu_ratio": args.mu_ratio,
+        "nu": args.nu,
+        "growth_ratio": r,
+        "runtime_s": time.perf_counter() - t,
+    }
+
+
+def cmd_asymptotic(args):
+    from wrinkle.analytic.asymptotic import critical_asymptotic
+
+    out = critical_asymptotic(args.mu_ratio, args.growth_ratio, args.nu, args.order)
+    return {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu, **out}
+
+
+def cmd_curve(args):
+    from wrinkle import io, sweeps
+
+    ds = sweeps.kh_curve(args.mu_ratio, args.growth_ratio, args.kh, args.nu)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    return {"out": args.out, "points": int(ds.sizes["kh"]), "runtime_s": ds.attrs["runtime_s"]}
+
+
+def cmd_sweep_mu(args):
+    from wrinkle import io, sweeps
+
+    mus = np.geomspace(args.mu_min, args.mu_max, args.num)
+    ds = sweeps.critical_vs_mu_ratio(mus, args.growth_ratio, args.nu)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
+
+
+def cmd_sweep_growth(args):
+    from wrinkle import io, sweeps
+
+    rgs = np.linspace(args.rg_min, args.rg_max, args.num)
+    ds = sweeps.critical_vs_growth_ratio(args.mu_ratio, rgs, args.nu)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    return {
+        "out": args.out,
+        "biot_threshold": float(ds.biot_threshold),
+        "runtime_s": ds.attrs["runtime_s"],
+    }
+
+
+def cmd_accuracy_critical(args):
+    from wrinkle import io, sweeps
+
+    t = time.perf_counter()
+    ds = sweeps.critical_accuracy(np.geomspace(args.mu_min, args.mu_max, args.num), args.nu)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
+    return {"out": args.out, **{k: v for k, v in ds.attrs.items() if k.startswith("order")}}
+
+
+def cmd_landscape(args):
+    from wrinkle import io, sweeps
+
+    ds = sweeps.landscape(
+        np.geomspace(args.mu_min, args.mu_max, args.num),
+        np.linspace(args.rg_min, args.rg_max, args.num),
+        args.nu,
+        workers=args.workers,
+    )
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    return {"out": args.out, "points": args.num**2, "runtime_s": ds.attrs["runtime_s"]}
+
+
+def cmd_plot(args):
+    from wrinkle.plots import accuracy, fig3, fig4, fig5
+
+    fn = {
+        "fig3": fig3.plot,
+        "fig4": fig4.plot,
+        "fig5": fig5.plot,
+        "accuracy-critical": accuracy.plot,
+    }[args.figure]
+    if args.figure in ("fig3", "accuracy-critical"):
+        if len(args.inputs) != 1:
+            raise SystemExit(f"wrinkle plot: error: {args.figure} takes exactly one input file")
+        out = fn(args.inputs[0], args.stem)
+    else:
+        out = fn(args.inputs, args.stem)
+    return {"figures": [str(p) for p in out]}
+
+
+def cmd_verify(args):
+    from wrinkle import verify
+
+    cfg = json.loads(args.config) if args.config else {}
+    rows = verify.build(args.paper_values, args.inputs, cfg)
+    verify.write(rows, args.out_md, args.out_nc, cfg)
+    failed = [r["quantity"] for r in rows if r["status"] == "fail"]
+    return {"rows": len(rows), "failed": failed, "out": args.out_md}
+
+
+def build_parser():
+    p = _Parser(prog="wrinkle", description=__doc__.splitlines()[0])
+    p.add_argument("-v", "--verbose", action="store_true", help="debug logging on stderr")
+    sub = p.add_subparsers(dest="verb", required=True, parser_class=_Parser)
+
+    def verb(name, func, help_):
+        s = sub.add_parser(name, help=help_, description=help_)
+        s.set_defaults(func=func)
+        s.add_argument("--json", action="store_true", help="JSON on stdout")
+        return s
+
+    def phys(s, growth=True):
+        s.add_argument("--mu-ratio", type=MU, required=True, help="mu_f/mu_s (> 0)")
+        if growth:
+            s.add_argument("--growth-ratio", type=RG, required=True, help="g_s/g_f (>= 0)")
+        s.add_argument("--nu", type=NU, default=0.49, help="Poisson ratio in (-1, 0.5)")
+
+    s = verb("critical", cmd_critical, "exact critical state of the infinite bilayer")
+    phys(s)
+    s = verb(
+        "biot-threshold",
+        cmd_biot_threshold,
+        "growth ratio at which the Biot mode becomes critical (null if none in [0, 50])",
+    )
+    phys(s, growth=False)
+    s = verb("asymptotic", cmd_asymptotic, "asymptotic critical state (paper Sec. 2.2)")
+    phys(s)
+    s.add_argument("--order", choices=("first", "higher"), default="higher")
+    s = verb("curve", cmd_curve, "g_f(kh_f) on a kh grid -> netCDF (Fig 5 data)")
+    phys(s)
+    s.add_argument(
+        "--kh", type=_range_spec, default=np.linspace(0.01, 3, 200), help="start:stop:num"
+    )
+    s.add_argument("--out", required=True)
+    s.add_argument("--config", help="resolved config (JSON) stored as provenance")
+
+    pos = _ranged("value", lo=0.0, lo_open=True)
+    s = verb("sweep-mu", cmd_sweep_mu, "critical states vs mu_f/mu_s -> netCDF (Fig 3 data)")
+    s.add_argument("--growth-ratio", type=RG, default=1.0)
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--mu-min", type=_ranged("--mu-min", lo=0, lo_open=True), required=True)
+    s.add_argument("--mu-max", type=_ranged("--mu-max", lo=0, lo_open=True), required=True)
+    s.add_argument("--num", type=int, required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("sweep-growth", cmd_sweep_growth, "critical states vs g_s/g_f -> netCDF (Fig 4)")
+    phys(s, growth=False)
+    s.add_argument("--rg-min", type=RG, default=0.0)
+    s.add_argument("--rg-max", type=RG, required=True)
+    s.add_argument("--num", type=int, required=True)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb(
+        "accuracy-critical",
+        cmd_accuracy_critical,
+        "error against run time of the analytic stage -> netCDF",
+    )
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--mu-min", type=pos, default=1.5)
+    s.add_argument("--mu-max", type=pos, default=1000.0)
+    s.add_argument("--num", type=int, default=24)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("landscape", cmd_landscape, "critical states on a (mu_f/mu_s, r_g) grid -> netCDF")
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--mu-min", type=pos, default=1.01)
+    s.add_argument("--mu-max", type=pos, default=100.0)
+    s.add_argument("--rg-min", type=RG, default=0.0)
+    s.add_argument("--rg-max", type=RG, default=10.0)
+    s.add_argument("--num", type=int, default=200)
+    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")
+    s.add_argument("figure", choices=("fig3", "fig4", "fig5", "accuracy-critical"))
+    s.add_argument("inputs", nargs="+")
+    s.add_argument("--stem", required=True, help="output path without extension")
+    s = verb("verify", cmd_verify, "verification report (markdown + netCDF)")
+    s.add_argument("--paper-values", required=True)
+    s.add_argument("--inputs", nargs="+", required=True, help="netCDF results, key=path")
+    s.add_argument("--out-md", required=True)
+    s.add_argument("--out-nc", required=True)
+    s.add_argument("--config")
+    return p
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.DEBUG if args.verbose else logging.INFO,
+        format="%(levelname)s %(name)s: %(message)s",
+        stream=sys.stderr,
+    )
+    for name in ("num", "workers"):
+        if getattr(args, name, 1) < 1:
+            parser.error(f"--{name} must be a positive integer, got {getattr(args, name)}")
+    from wrinkle.analytic.critical import CriticalStateError
+
+    try:
+        out = args.func(args)
+    except (CriticalStateError, ValueError) as exc:
+        print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
+        return 1
+    _emit(out, getattr(args, "json", False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,111 @@
+"""netCDF output with units, long names and provenance; atomic writes.
+
+Every dataset written by :func:`write_dataset` carries the attributes ``wrinkle_version``,
+``git_commit``, ``config`` (the resolved configuration as JSON), ``runtime_s`` and
+``created``. Files are written to a temporary name in the target directory and moved into
+place with :func:`os.replace`, so an interrupted run never leaves a half-written file under
+the final name.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import xarray as xr
+
+from wrinkle import __version__
+
+
+def git_commit() -> str:
+    """Commit of the source tree (``unknown`` outside a git checkout); ``+dirty`` if modified."""
+    here = Path(__file__).resolve().parent
+    try:
+        sha = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
+        ).stdout.strip()
+        if not sha:
+            return "unknown"
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        ).stdout.strip()
+        return sha + ("+dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def provenance(config: dict | None = None, runtime_s: float | None = None) -> dict:
+    """Provenance attributes for a dataset."""
+    attrs = {
+        "wrinkle_version": __version__,
+        "git_commit": git_commit(),
+        "config": json.dumps(config or {}, sort_keys=True, default=str),
+        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        "conventions": "lengths in units of the reference film thickness h_f; moduli in mu_f",
+    }
+    if runtime_s is not None:
+        attrs["runtime_s"] = float(runtime_s)
+    return attrs
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike, suffix: str | None = None):
+    """Yield a temporary path next to ``path``; move it onto ``path`` only on success."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{path.name}.", suffix=suffix or path.suffix or ".tmp", dir=path.parent
+    )
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_dataset(ds: xr.Dataset, path, config=None, runtime_s=None) -> Path:
+    """Write ``ds`` to netCDF atomically with provenance attributes."""
+    ds = ds.copy()
+    ds.attrs.update(provenance(config, runtime_s))
+    for name, var in ds.variables.items():
+        if "units" not in var.attrs:
+            raise ValueError(f"variable {name!r} lacks a 'units' attribute")
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4")
+    return Path(path)
+
+
+def write_text(text: str, path) -> Path:
+    """Write a text file atomically."""
+    with atomic_path(path) as tmp:
+        Path(tmp).write_text(text)
+    return Path(path)
+
+
+def save_figure(fig, stem) -> list[Path]:
+    """Save a matplotlib figure as ``stem.pdf`` and ``stem.png`` (atomically)."""
+    out = []
+    for ext in ("pdf", "png"):
+        target = Path(f"{stem}.{ext}")
+        with atomic_path(target, suffix=f".{ext}") as tmp:
+            fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight")
+        out.append(target)
+    return out
+
+
+def open_dataset(path) -> xr.Dataset:
+    """Open a netCDF file written by :func:`write_dataset` (loaded into memory)."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()

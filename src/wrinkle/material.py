@@ -1,0 +1,127 @@
+"""Compressible log-J neo-Hookean material with isotropic in-plane growth (plane strain).
+
+Energy per unit grown area (2-D invariants), with the paper's typo ``-2 ln J`` corrected to
+``-mu ln J`` so that the grown state is stress free::
+
+    W(Fe) = mu/2 (I1 - 2) - mu ln J + lambda/2 (ln J)^2,   lambda = 2 mu nu / (1 - 2 nu)
+
+Growth ``F = Fe Fg`` with ``Fg = (1 + g) I``; augmented energy ``Wbar(F) = (1+g)^2 W(F/(1+g))``
+so that ``dWbar/dF = (1 + g) P(Fe)`` and ``d2Wbar/dF2 = A(Fe)``::
+
+    P_iA   = mu Fe_iA + (lambda ln J - mu) Finv_Ai
+    A_iAjB = mu d_ij d_AB + lambda Finv_Ai Finv_Bj + (mu - lambda ln J) Finv_Aj Finv_Bi
+
+This module is the single source of the material law: the analytic (Stroh) code and the FE
+kernels both call these numba functions. Index layout: ``F[i, A]`` (spatial i, material A);
+``A[i, A, j, B]``.
+
+Example
+-------
+>>> import numpy as np
+>>> from wrinkle.material import lame_lambda, piola_grown
+>>> P = piola_grown(np.eye(2) * 1.1, 0.1, 1.0, lame_lambda(1.0, 0.3))   # pure growth
+>>> bool(np.allclose(P, 0.0))
+True
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+def lame_lambda(mu: float, nu: float) -> float:
+    """Plane-strain Lame constant ``lambda = 2 mu nu / (1 - 2 nu)``; ``nu`` in (-1, 0.5)."""
+    if not (-1.0 < nu < 0.5):
+        raise ValueError(f"nu must lie in (-1, 0.5), got {nu}")
+    if not mu > 0.0:
+        raise ValueError(f"mu must be positive, got {mu}")
+    return 2.0 * mu * nu / (1.0 - 2.0 * nu)
+
+
+@njit(cache=True)
+def energy(Fe, mu, lam):
+    """``W(Fe)`` per unit grown area; ``Fe`` is 2x2. Returns +inf if ``det Fe <= 0``."""
+    J = Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0]
+    if J <= 0.0:
+        return np.inf
+    I1 = Fe[0, 0] ** 2 + Fe[0, 1] ** 2 + Fe[1, 0] ** 2 + Fe[1, 1] ** 2
+    lnJ = np.log(J)
+    return 0.5 * mu * (I1 - 2.0) - mu * lnJ + 0.5 * lam * lnJ * lnJ
+
+
+@njit(cache=True)
+def inverse2(F):
+    """Inverse of a 2x2 matrix (no checks)."""
+    J = F[0, 0] * F[1, 1] - F[0, 1] * F[1, 0]
+    out = np.empty((2, 2))
+    out[0, 0] = F[1, 1] / J
+    out[1, 1] = F[0, 0] / J
+    out[0, 1] = -F[0, 1] / J
+    out[1, 0] = -F[1, 0] / J
+    return out
+
+
+@njit(cache=True)
+def piola(Fe, mu, lam):
+    """First Piola stress ``P = dW/dFe`` (2x2, indices ``[i, A]``)."""
+    J = Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0]
+    Finv = inverse2(Fe)
+    coef = lam * np.log(J) - mu
+    P = np.empty((2, 2))
+    for i in range(2):
+        for a in range(2):
+            P[i, a] = mu * Fe[i, a] + coef * Finv[a, i]
+    return P
+
+
+@njit(cache=True)
+def moduli(Fe, mu, lam):
+    """Incremental moduli ``A_iAjB = d2W/dFe_iA dFe_jB`` (2x2x2x2)."""
+    J = Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0]
+    Finv = inverse2(Fe)
+    d = mu - lam * np.log(J)
+    A = np.empty((2, 2, 2, 2))
+    for i in range(2):
+        for a in range(2):
+            for j in range(2):
+                for b in range(2):
+                    A[i, a, j, b] = (
+                        (mu if (i == j and a == b) else 0.0)
+                        + lam * Finv[a, i] * Finv[b, j]
+                        + d * Finv[a, j] * Finv[b, i]
+                    )
+    return A
+
+
+@njit(cache=True)
+def energy_grown(F, g, mu, lam):
+    """Augmented energy ``Wbar(F) = (1+g)^2 W(F/(1+g))`` per unit reference (ungrown) area."""
+    s = 1.0 + g
+    return s * s * energy(F / s, mu, lam)
+
+
+@njit(cache=True)
+def piola_grown(F, g, mu, lam):
+    """``dWbar/dF = (1+g) P(F/(1+g))``."""
+    s = 1.0 + g
+    return s * piola(F / s, mu, lam)
+
+
+@njit(cache=True)
+def moduli_grown(F, g, mu, lam):
+    """``d2Wbar/dF2 = A(F/(1+g))``."""
+    return moduli(F / (1.0 + g), mu, lam)
+
+
+@njit(cache=True)
+def moduli_diagonal(a, b, mu, lam):
+    """Non-zero moduli of :func:`moduli` at ``Fe = diag(a, b)``, as
+    ``(A1111, A2121, A1212, A2222, A1122, A2112)`` (= ``Q11, Q22, T11, T22, R12, R21`` of the
+    Stroh form). Same law as :func:`moduli`, written out for the hot analytic loop."""
+    lnJ = math.log(a * b)
+    d = mu - lam * lnJ
+    c = lam + d
+    return (mu + c / (a * a), mu, mu, mu + c / (b * b), lam / (a * b), d / (a * b))

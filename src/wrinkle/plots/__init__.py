@@ -1,0 +1,22 @@
+"""Figures: one module per figure; each reads netCDF files and never recomputes science."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def new_figure(ncols=1, nrows=1, width=4.2, height=3.2, **kw):
+    """A figure with a consistent style (constrained layout)."""
+    plt.rcParams.update({"font.size": 9, "axes.grid": True, "grid.alpha": 0.3})
+    return plt.subplots(
+        nrows,
+        ncols,
+        figsize=(width * ncols, height * nrows),
+        layout="constrained",
+        squeeze=False,
+        **kw,
+    )

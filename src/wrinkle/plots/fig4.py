@@ -1,0 +1,30 @@
+"""Fig 4: eps_f^cr, eps_s^cr and 1/Lbar vs r_g for several mu_f/mu_s (exact)."""
+
+from __future__ import annotations
+
+from wrinkle.io import open_dataset, save_figure
+from wrinkle.plots import new_figure
+
+
+def plot(growth_ncs, stem):
+    dss = [open_dataset(p) for p in growth_ncs]
+    fig, ax = new_figure(ncols=3, nrows=len(dss), width=3.0, height=2.4)
+    for row, ds in zip(ax, dss, strict=True):
+        r = ds.growth_ratio
+        thr = float(ds.biot_threshold)
+        for a, name, lab in zip(
+            row,
+            ("eps_f_cr", "eps_s_cr", "inv_Lbar"),
+            (r"$\varepsilon_f^{cr}$", r"$\varepsilon_s^{cr}$", r"$1/\bar L_{cr}$"),
+            strict=True,
+        ):
+            a.plot(r, ds[name], "k.-", ms=3)
+            if thr == thr:
+                a.axvline(thr, color="r", ls=":", lw=0.8)
+            a.set(xlabel=r"$g_s/g_f$", ylabel=lab)
+        row[0].set_title(
+            rf"$\mu_f/\mu_s = {ds.attrs['mu_ratio']:g}$, Biot at $r_g$ = {thr:.4g}",
+            fontsize=8,
+            loc="left",
+        )
+    return save_figure(fig, stem)

@@ -1,0 +1,5 @@
+# Local profile: snakemake --profile workflow/profiles/default
+cores: 2
+printshellcmds: true
+rerun-incomplete: true
+keep-going: false

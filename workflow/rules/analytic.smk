@@ -1,0 +1,141 @@
+# Stage 1: exact and asymptotic critical states (Figs 3, 4, 5) and their accuracy study.
+
+FIG4_MU = [num(p["mu_ratio"]) for p in config["fig4"]["panels"]]
+FIG5_RG = [num(r) for r in config["fig5"]["growth_ratios"]]
+
+
+def fig4_panel(wc):
+    for p in config["fig4"]["panels"]:
+        if num(p["mu_ratio"]) == wc.mu:
+            return p
+    raise ValueError(f"mu_ratio~{wc.mu} is not a fig4 panel of scene {config['scene']}")
+
+
+rule critical_uniform:
+    output:
+        f"{R}/critical/uniform.nc",
+    params:
+        rg=config["fig3"]["growth_ratio"],
+        r=config["fig3"]["mu_ratio"],
+        nu=config["nu"],
+        cfg=cfg_json("fig3"),
+    log:
+        f"{R}/logs/critical_uniform.log",
+    benchmark:
+        f"{R}/benchmarks/critical_uniform.tsv"
+    shell:
+        "wrinkle sweep-mu --growth-ratio {params.rg} --nu {params.nu} "
+        "--mu-min {params.r[min]} --mu-max {params.r[max]} --num {params.r[num]} "
+        "--out {output} --config {params.cfg:q} --json > {log} 2>&1"
+
+
+rule critical_growth:
+    output:
+        f"{R}/critical/growth/mu_ratio~{{mu}}.nc",
+    params:
+        panel=fig4_panel,
+        nu=config["nu"],
+        cfg=cfg_json("fig4"),
+    log:
+        f"{R}/logs/critical_growth/mu_ratio~{{mu}}.log",
+    benchmark:
+        f"{R}/benchmarks/critical_growth/mu_ratio~{{mu}}.tsv"
+    shell:
+        "wrinkle sweep-growth --mu-ratio {wildcards.mu} --nu {params.nu} "
+        "--rg-max {params.panel[growth_ratio_max]} --num {params.panel[num]} "
+        "--out {output} --config {params.cfg:q} --json > {log} 2>&1"
+
+
+rule kh_curve:
+    output:
+        f"{R}/critical/curve/mu_ratio~{{mu}}/growth_ratio~{{rg}}.nc",
+    params:
+        kh=config["fig5"]["kh"],
+        nu=config["nu"],
+        cfg=cfg_json("fig5"),
+    log:
+        f"{R}/logs/kh_curve/mu_ratio~{{mu}}/growth_ratio~{{rg}}.log",
+    benchmark:
+        f"{R}/benchmarks/kh_curve/mu_ratio~{{mu}}/growth_ratio~{{rg}}.tsv"
+    shell:
+        "wrinkle curve --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} --nu {params.nu} "
+        "--kh {params.kh[min]}:{params.kh[max]}:{params.kh[num]} "
+        "--out {output} --config {params.cfg:q} --json > {log} 2>&1"
+
+
+rule accuracy_critical_data:
+    output:
+        f"{R}/accuracy/critical_error_vs_runtime.nc",
+    params:
+        r=config["accuracy"]["mu_ratio"],
+        nu=config["nu"],
+        cfg=cfg_json("accuracy"),
+    log:
+        f"{R}/logs/accuracy_critical.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_critical.tsv"
+    shell:
+        "wrinkle accuracy-critical --nu {params.nu} --mu-min {params.r[min]} "
+        "--mu-max {params.r[max]} --num {params.r[num]} --out {output} "
+        "--config {params.cfg:q} --json > {log} 2>&1"
+
+
+rule accuracy_critical:
+    input:
+        rules.accuracy_critical_data.output,
+    output:
+        multiext(f"{R}/accuracy/critical_error_vs_runtime", ".pdf", ".png"),
+    params:
+        stem=f"{R}/accuracy/critical_error_vs_runtime",
+    log:
+        f"{R}/logs/accuracy_critical_plot.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_critical_plot.tsv"
+    shell:
+        "wrinkle plot accuracy-critical {input} --stem {params.stem} > {log} 2>&1"
+
+
+rule fig3:
+    input:
+        rules.critical_uniform.output,
+    output:
+        multiext(f"{R}/figures/fig3", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig3",
+    log:
+        f"{R}/logs/fig3.log",
+    benchmark:
+        f"{R}/benchmarks/fig3.tsv"
+    shell:
+        "wrinkle plot fig3 {input} --stem {params.stem} > {log} 2>&1"
+
+
+rule fig4:
+    input:
+        expand(f"{R}/critical/growth/mu_ratio~{{mu}}.nc", mu=FIG4_MU),
+    output:
+        multiext(f"{R}/figures/fig4", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig4",
+    log:
+        f"{R}/logs/fig4.log",
+    benchmark:
+        f"{R}/benchmarks/fig4.tsv"
+    shell:
+        "wrinkle plot fig4 {input} --stem {params.stem} > {log} 2>&1"
+
+
+rule fig5:
+    input:
+        expand(f"{R}/critical/curve/mu_ratio~{num(config['fig5']['mu_ratio'])}"
+               f"/growth_ratio~{{rg}}.nc", rg=FIG5_RG),
+    output:
+        multiext(f"{R}/figures/fig5", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig5",
+    log:
+        f"{R}/logs/fig5.log",
+    benchmark:
+        f"{R}/benchmarks/fig5.tsv"
+    shell:
+        "wrinkle plot fig5 {input} --stem {params.stem} > {log} 2>&1"

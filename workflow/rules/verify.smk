@@ -1,0 +1,20 @@
+# Verification report: paper value beside ours, one row per checked quantity.
+
+
+rule verify:
+    input:
+        accuracy_critical=rules.accuracy_critical_data.output[0],
+        paper_values=config["paper_values"],
+    output:
+        md=f"{R}/verification.md",
+        nc=f"{R}/verification.nc",
+    params:
+        cfg=cfg_json(),
+    log:
+        f"{R}/logs/verify.log",
+    benchmark:
+        f"{R}/benchmarks/verify.tsv"
+    shell:
+        "wrinkle verify --paper-values {input.paper_values} "
+        "--inputs accuracy_critical={input.accuracy_critical} "
+        "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"

@@ -1,0 +1,75 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: configuration of one scene of the wrinkle workflow
+type: object
+additionalProperties: false
+required: [scene, nu, paper_values, fig3, fig4, fig5, accuracy]
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  logrange:
+    type: object
+    additionalProperties: false
+    required: [min, max, num]
+    properties:
+      min: {$ref: "#/$defs/positive"}
+      max: {$ref: "#/$defs/positive"}
+      num: {type: integer, minimum: 2, maximum: 2000}
+properties:
+  scene:
+    type: string
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: name of the scene; outputs go to results/<scene>/
+  nu:
+    type: number
+    exclusiveMinimum: -1
+    exclusiveMaximum: 0.5
+    description: Poisson ratio of film and substrate
+  paper_values:
+    type: string
+    description: path of the paper's numbers (YAML) used by the verification report
+  fig3:
+    type: object
+    additionalProperties: false
+    required: [growth_ratio, mu_ratio]
+    properties:
+      growth_ratio: {type: number, minimum: 0}
+      mu_ratio: {$ref: "#/$defs/logrange"}
+  fig4:
+    type: object
+    additionalProperties: false
+    required: [panels]
+    properties:
+      panels:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [mu_ratio, growth_ratio_max, num]
+          properties:
+            mu_ratio: {$ref: "#/$defs/positive"}
+            growth_ratio_max: {$ref: "#/$defs/positive"}
+            num: {type: integer, minimum: 2, maximum: 2000}
+  fig5:
+    type: object
+    additionalProperties: false
+    required: [mu_ratio, growth_ratios, kh]
+    properties:
+      mu_ratio: {$ref: "#/$defs/positive"}
+      growth_ratios:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+      kh:
+        type: object
+        additionalProperties: false
+        required: [min, max, num]
+        properties:
+          min: {type: number, minimum: 0}
+          max: {$ref: "#/$defs/positive"}
+          num: {type: integer, minimum: 2, maximum: 100000}
+  accuracy:
+    type: object
+    additionalProperties: false
+    required: [mu_ratio]
+    properties:
+      mu_ratio: {$ref: "#/$defs/logrange"}
