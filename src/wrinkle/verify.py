@@ -69,8 +69,8 @@ def critical_state_rows(pv, nu):
         elif "argmin_mu_ratio_of_L_crw" in e:
             from scipy.optimize import minimize_scalar
 
-            def L(m):
-                return crit.local_minimum(m, e["growth_ratio"], nu).kh * -1.0  # max kh = min L
+            def L(m, rg=e["growth_ratio"]):
+                return -crit.local_minimum(m, rg, nu).kh  # max kh = min L_crw
 
             res, t = _timed(
                 minimize_scalar, L, bounds=(1.2, 10.0), method="bounded", options={"xatol": 1e-4}

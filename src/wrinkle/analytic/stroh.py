@@ -187,7 +187,7 @@ def det_inplace(M):
 
 @njit(cache=True)
 def bifurcation_det(gf, kh, r_m, r_g, lam_f, lam_s):
-    """``f(g_f, r_m, r_g, kh_f)``: determinant of :func:`bifurcation_matrix` (NaN if not elliptic)."""
+    """``f(g_f, r_m, r_g, kh_f)``: det of :func:`bifurcation_matrix` (NaN if not elliptic)."""
     M = bifurcation_matrix(gf, kh, r_m, r_g, lam_f, lam_s)
     if np.isnan(M[0, 0]):
         return np.nan
