@@ -86,12 +86,42 @@ def _brent(kh, r_m, r_g, lf, ls, a, b, fa, fb, xtol):
 
 
 @njit(cache=True)
+def _dip(kh, r_m, r_g, lf, ls, s0, a, b):
+    """Golden-section minimum of ``s0 * det`` on ``[a, b]``; returns ``(g, value)``, stopping
+    early once the value is <= 0 (a pair of close roots hidden between two scan points)."""
+    cg = 0.3819660112501051
+    x1 = a + cg * (b - a)
+    x2 = b - cg * (b - a)
+    f1 = s0 * bifurcation_det(x1, kh, r_m, r_g, lf, ls)
+    f2 = s0 * bifurcation_det(x2, kh, r_m, r_g, lf, ls)
+    for _ in range(60):
+        if f1 <= 0.0:
+            return x1, f1
+        if f2 <= 0.0:
+            return x2, f2
+        if b - a <= 1e-12 * b:
+            break
+        if f1 < f2:
+            b, x2, f2 = x2, x1, f1
+            x1 = a + cg * (b - a)
+            f1 = s0 * bifurcation_det(x1, kh, r_m, r_g, lf, ls)
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = b - cg * (b - a)
+            f2 = s0 * bifurcation_det(x2, kh, r_m, r_g, lf, ls)
+    return (x1, f1) if f1 < f2 else (x2, f2)
+
+
+@njit(cache=True)
 def _lowest_root(kh, r_m, r_g, lf, ls, g_lo, g_hi, ratio, xtol):
-    """Lowest root of ``bifurcation_det`` in ``(0, g_hi]``; NaN if none, -1 if not elliptic."""
+    """Lowest root of ``bifurcation_det`` in ``(0, g_hi]``; NaN if none, -1 if not elliptic.
+
+    Geometric scan from the stable state at ``g = 0``; every local minimum of ``|det|`` on the
+    scan is searched for a hidden pair of roots (see :func:`_dip`)."""
     f0 = bifurcation_det(0.0, kh, r_m, r_g, lf, ls)
     s0 = 1.0 if f0 > 0 else -1.0
-    a = 0.0
-    fa = f0
+    a, fa = 0.0, f0
+    ap, fap = 0.0, f0  # the point before a
     g = g_lo
     while g <= g_hi * ratio:
         fg = bifurcation_det(g, kh, r_m, r_g, lf, ls)
@@ -101,6 +131,11 @@ def _lowest_root(kh, r_m, r_g, lf, ls, g_lo, g_hi, ratio, xtol):
             if fg == 0.0:
                 return g
             return _brent(kh, r_m, r_g, lf, ls, a, g, fa, fg, xtol)
+        if a > 0.0 and fa * s0 < fap * s0 and fa * s0 < fg * s0:
+            x, fx = _dip(kh, r_m, r_g, lf, ls, s0, ap, g)
+            if fx <= 0.0:
+                return _brent(kh, r_m, r_g, lf, ls, ap, x, fap, s0 * fx, xtol)
+        ap, fap = a, fa
         a, fa = g, fg
         g *= ratio
     return np.nan
@@ -137,9 +172,14 @@ def _tracked_root(kh, r_m, r_g, lf, ls, g_guess, g_lo, g_hi, ratio, xtol):
             break
     if not np.isfinite(root):
         return _lowest_root(kh, r_m, r_g, lf, ls, g_lo, g_hi, ratio, xtol)
-    for q in (0.8, 0.6, 0.4, 0.2):
-        if bifurcation_det(q * root, kh, r_m, r_g, lf, ls) * s0 <= 0.0:
+    # below the root s0*det must stay positive and (here) decrease towards it; anything else
+    # (a sign change, or a dip that could hide a pair of roots) sends us to the full scan
+    prev = s0 * f0
+    for q in (0.25, 0.5, 0.75, 0.9):
+        fq = s0 * bifurcation_det(q * root, kh, r_m, r_g, lf, ls)
+        if fq <= 0.0 or fq > prev:
             return _lowest_root(kh, r_m, r_g, lf, ls, g_lo, g_hi, ratio, xtol)
+        prev = fq
     return root
 
 

@@ -1,0 +1,208 @@
+"""Command line, configuration validation, netCDF provenance and atomic writes."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from wrinkle import io
+from wrinkle.cli import main
+from wrinkle.config import ConfigError, validate_config
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def run_cli(capsys, *args):
+    rc = main(list(args))
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_critical_json_keys(capsys):
+    rc, out, _ = run_cli(capsys, "critical", "--mu-ratio", "10", "--growth-ratio", "1", "--json")
+    assert rc == 0
+    d = json.loads(out)
+    assert set(d) == {
+        "mu_ratio",
+        "growth_ratio",
+        "nu",
+        "g_f_cr",
+        "kh_cr",
+        "eps_f_cr",
+        "eps_s_cr",
+        "mode",
+        "g_f_local",
+        "kh_local",
+        "L_crw_over_hf",
+        "g_f_biot",
+        "runtime_s",
+    }
+    assert d["mode"] == "sinusoidal" and d["nu"] == 0.49
+    assert d["L_crw_over_hf"] == pytest.approx(2 * np.pi / d["kh_cr"])
+
+
+def test_critical_nulls(capsys):
+    _, out, _ = run_cli(capsys, "critical", "--mu-ratio", "10", "--growth-ratio", "0", "--json")
+    assert json.loads(out)["g_f_biot"] is None
+    _, out, _ = run_cli(capsys, "critical", "--mu-ratio", "2.5", "--growth-ratio", "3", "--json")
+    d = json.loads(out)
+    assert d["mode"] == "biot" and d["kh_local"] is None and d["L_crw_over_hf"] is None
+
+
+def test_biot_threshold_and_asymptotic(capsys):
+    _, out, _ = run_cli(capsys, "biot-threshold", "--mu-ratio", "2.5", "--json")
+    assert json.loads(out)["growth_ratio"] == pytest.approx(2.063, abs=2e-3)
+    _, out, _ = run_cli(capsys, "biot-threshold", "--mu-ratio", "1", "--json")
+    # mu_f = mu_s: the Biot mode takes over exactly when the substrate outgrows the film
+    assert json.loads(out)["growth_ratio"] == pytest.approx(1.0, abs=1e-6)
+    _, out, _ = run_cli(
+        capsys,
+        "asymptotic",
+        "--mu-ratio",
+        "50",
+        "--growth-ratio",
+        "1",
+        "--order",
+        "first",
+        "--json",
+    )
+    d = json.loads(out)
+    assert set(d) >= {"eps_f_cr", "kh_cr"}
+
+
+def test_curve_writes_netcdf_with_provenance(tmp_path, capsys):
+    out = tmp_path / "c.nc"
+    rc, _, _ = run_cli(
+        capsys,
+        "curve",
+        "--mu-ratio",
+        "2.5",
+        "--growth-ratio",
+        "2",
+        "--kh",
+        "0.01:3:20",
+        "--out",
+        str(out),
+    )
+    assert rc == 0
+    ds = io.open_dataset(out)
+    assert ds.sizes["kh"] == 20
+    for k in ("wrinkle_version", "git_commit", "config", "runtime_s", "created"):
+        assert k in ds.attrs
+    assert ds.g_f.attrs["units"] == "1" and "long_name" in ds.g_f.attrs
+    assert json.loads(ds.attrs["config"])["mu_ratio"] == 2.5
+
+
+@pytest.mark.parametrize(
+    "args,field",
+    [
+        (["critical", "--mu-ratio", "-1", "--growth-ratio", "1"], "--mu-ratio"),
+        (["critical", "--mu-ratio", "0", "--growth-ratio", "1"], "--mu-ratio"),
+        (["critical", "--mu-ratio", "2", "--growth-ratio", "-0.5"], "--growth-ratio"),
+        (["critical", "--mu-ratio", "2", "--growth-ratio", "1", "--nu", "0.5"], "--nu"),
+        (["critical", "--mu-ratio", "2", "--growth-ratio", "1", "--nu", "-1"], "--nu"),
+        (["critical", "--mu-ratio", "abc", "--growth-ratio", "1"], "--mu-ratio"),
+        (
+            ["curve", "--mu-ratio", "2", "--growth-ratio", "1", "--kh", "3:1:5", "--out", "X"],
+            "--kh",
+        ),
+    ],
+)
+def test_bad_cli_input_one_line(args, field, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    p = subprocess.run([sys.executable, "-m", "wrinkle.cli", *args], capture_output=True, text=True)
+    assert p.returncode != 0
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and field in lines[0]
+    assert not any(tmp_path.iterdir())  # no output left behind
+
+
+def test_atomic_write_leaves_nothing_on_failure(tmp_path, monkeypatch):
+    ds = xr.Dataset({"x": (("i",), np.arange(3.0), {"units": "1"})})
+    target = tmp_path / "out.nc"
+
+    def boom(self, path, **kw):
+        Path(path).write_bytes(b"partial")
+        raise RuntimeError("killed mid-write")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
+    with pytest.raises(RuntimeError):
+        io.write_dataset(ds, target)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_dataset_without_units_is_refused(tmp_path):
+    ds = xr.Dataset({"x": (("i",), np.arange(3.0))})
+    with pytest.raises(ValueError, match="units"):
+        io.write_dataset(ds, tmp_path / "o.nc")
+    assert list(tmp_path.iterdir()) == []
+
+
+def _paper_config():
+    return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def test_shipped_configs_validate():
+    cfg = _paper_config()
+    validate_config(cfg, SCHEMA)
+    quick = yaml.safe_load((ROOT / "config" / "scenes" / "quick.yaml").read_text())
+    validate_config({**cfg, **quick}, SCHEMA)
+
+
+@pytest.mark.parametrize(
+    "mutate,field",
+    [
+        (lambda c: c.update(nu=0.5), "nu"),
+        (lambda c: c.update(nu=-1.5), "nu"),
+        (lambda c: c["fig5"].update(mu_ratio=0), "fig5.mu_ratio"),
+        (lambda c: c["fig4"]["panels"][0].update(mu_ratio=-2), "fig4.panels.0.mu_ratio"),
+        (lambda c: c["fig5"].update(growth_ratios=[-1.0]), "fig5.growth_ratios.0"),
+        (lambda c: c.update(colour="red"), "colour"),
+        (lambda c: c["fig3"].update(extra=1), "extra"),
+        (lambda c: c["fig3"]["mu_ratio"].update(min=60.0), "fig3.mu_ratio"),
+    ],
+)
+def test_bad_config_names_field(mutate, field):
+    cfg = _paper_config()
+    mutate(cfg)
+    with pytest.raises(ConfigError) as exc:
+        validate_config(cfg, SCHEMA)
+    msg = str(exc.value)
+    assert field in msg and "\n" not in msg
+
+
+@pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+def test_snakemake_rejects_bad_config_before_running(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("scene: bad\nnu: 0.7\n")
+    p = subprocess.run(
+        ["snakemake", "-n", "-c1", "--configfile", str(bad)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode != 0
+    assert "config error: nu: must be < 0.5, got 0.7" in p.stderr
+    assert not (ROOT / "results" / "bad").exists()
+
+
+@pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+def test_fig5_target_needs_only_its_curves(tmp_path):
+    p = subprocess.run(
+        ["snakemake", "-n", "-c1", "-F", "fig5", "--configfile", "config/scenes/quick.yaml"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode == 0, p.stderr
+    text = p.stdout + p.stderr
+    assert "kh_curve" in text and "fig5" in text
+    for other in ("critical_uniform", "critical_growth", "accuracy_critical", "verify"):
+        assert other not in text
