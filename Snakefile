@@ -43,5 +43,7 @@ rule all:
         rules.fig3.output,
         rules.fig4.output,
         rules.fig5.output,
+        rules.fig6.output,
         rules.accuracy_critical.output,
+        rules.accuracy_c1.output,
         rules.verify.output,

@@ -14,5 +14,7 @@ fig5:                         # g_f(kh_f) at mu_f/mu_s = 2.5
   mu_ratio: 2.5
   growth_ratios: [2.0, 2.065, 2.2, 3.0]
   kh: {min: 0.01, max: 3.0, num: 200}
+fig6:                         # c1 = 0 curve and Biot threshold over mu_f/mu_s (log axis)
+  mu_ratio: {min: 1.5, max: 50.0, num: 40}
 accuracy:                     # asymptotic vs exact over mu_f/mu_s
   mu_ratio: {min: 1.5, max: 1000.0, num: 24}

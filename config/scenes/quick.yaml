@@ -11,5 +11,7 @@ fig5:
   mu_ratio: 2.5
   growth_ratios: [2.0, 2.2, 3.0]
   kh: {min: 0.01, max: 3.0, num: 60}
+fig6:
+  mu_ratio: {min: 1.5, max: 50.0, num: 8}
 accuracy:
   mu_ratio: {min: 1.5, max: 1000.0, num: 10}

@@ -181,21 +181,87 @@ def cmd_landscape(args):
     return {"out": args.out, "points": args.num**2, "runtime_s": ds.attrs["runtime_s"]}
 
 
-def cmd_plot(args):
-    from wrinkle.plots import accuracy, fig3, fig4, fig5
+def cmd_c1(args):
+    from wrinkle.analytic.weakly_nonlinear import c1_coefficient
 
-    fn = {
+    r = c1_coefficient(args.mu_ratio, args.growth_ratio, args.nu)
+    keys = (
+        "mu_ratio",
+        "growth_ratio",
+        "nu",
+        "c1",
+        "g_f_cr",
+        "kh_cr",
+        "supercritical",
+        "normalisation",
+        "g_f_cr_discrete",
+        "C4",
+        "dE2_dg",
+        "resolution",
+        "runtime_s",
+    )
+    return {k: getattr(r, k) for k in keys}
+
+
+def cmd_c1_boundary(args):
+    from wrinkle.analytic.weakly_nonlinear import c1_boundary
+
+    t = time.perf_counter()
+    r = c1_boundary(args.mu_ratio, args.nu)
+    return {
+        "mu_ratio": args.mu_ratio,
+        "nu": args.nu,
+        "growth_ratio": r,
+        "runtime_s": time.perf_counter() - t,
+    }
+
+
+def cmd_transition_point(args):
+    from wrinkle.analytic.weakly_nonlinear import transition_point
+
+    t = time.perf_counter()
+    m, r = transition_point(args.nu, bracket=(args.lo, args.hi))
+    return {"nu": args.nu, "mu_ratio": m, "growth_ratio": r, "runtime_s": time.perf_counter() - t}
+
+
+def cmd_c1_curve(args):
+    from wrinkle import io, sweeps
+
+    ds = sweeps.c1_boundary_curve(
+        np.geomspace(args.mu_min, args.mu_max, args.num), args.nu, workers=args.workers
+    )
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    out = {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
+    if "transition_mu_ratio" in ds:
+        out["transition_mu_ratio"] = float(ds.transition_mu_ratio)
+    return out
+
+
+def cmd_accuracy_c1(args):
+    from wrinkle import io, sweeps
+
+    t = time.perf_counter()
+    ds = sweeps.c1_accuracy(nu=args.nu)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
+    return {"out": args.out, "runtime_s": time.perf_counter() - t}
+
+
+def cmd_plot(args):
+    from wrinkle.plots import accuracy, accuracy_c1, fig3, fig4, fig5, fig6
+
+    single = {
         "fig3": fig3.plot,
-        "fig4": fig4.plot,
-        "fig5": fig5.plot,
+        "fig6": fig6.plot,
         "accuracy-critical": accuracy.plot,
-    }[args.figure]
-    if args.figure in ("fig3", "accuracy-critical"):
+        "accuracy-c1": accuracy_c1.plot,
+    }
+    multi = {"fig4": fig4.plot, "fig5": fig5.plot}
+    if args.figure in single:
         if len(args.inputs) != 1:
             raise SystemExit(f"wrinkle plot: error: {args.figure} takes exactly one input file")
-        out = fn(args.inputs[0], args.stem)
+        out = single[args.figure](args.inputs[0], args.stem)
     else:
-        out = fn(args.inputs, args.stem)
+        out = multi[args.figure](args.inputs, args.stem)
     return {"figures": [str(p) for p in out]}
 
 
@@ -282,8 +348,34 @@ def build_parser():
     s.add_argument("--workers", type=int, default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
+    s = verb("c1", cmd_c1, "weakly nonlinear coefficient c1 at the local minimum kh_f > 0")
+    phys(s)
+    s = verb("c1-boundary", cmd_c1_boundary, "growth ratio where c1 = 0 (null if none)")
+    phys(s, growth=False)
+    s = verb(
+        "transition-point",
+        cmd_transition_point,
+        "mu_f/mu_s where the c1 = 0 curve meets the Biot threshold",
+    )
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--lo", type=pos, default=2.0, help="bracket in mu_f/mu_s")
+    s.add_argument("--hi", type=pos, default=30.0, help="bracket in mu_f/mu_s")
+    s = verb("c1-curve", cmd_c1_curve, "Fig 6 data: c1 = 0 and Biot curves -> netCDF")
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--mu-min", type=pos, default=1.5)
+    s.add_argument("--mu-max", type=pos, default=50.0)
+    s.add_argument("--num", type=int, default=40)
+    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("accuracy-c1", cmd_accuracy_c1, "c1 error against resolution -> netCDF")
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
     s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")
-    s.add_argument("figure", choices=("fig3", "fig4", "fig5", "accuracy-critical"))
+    s.add_argument(
+        "figure", choices=("fig3", "fig4", "fig5", "fig6", "accuracy-critical", "accuracy-c1")
+    )
     s.add_argument("inputs", nargs="+")
     s.add_argument("--stem", required=True, help="output path without extension")
     s = verb("verify", cmd_verify, "verification report (markdown + netCDF)")

@@ -39,7 +39,7 @@ def validate_config(config: dict, schema_path) -> dict:
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError(_message(errors[0]))
-    for key in ("fig3", "accuracy"):
+    for key in ("fig3", "fig6", "accuracy"):
         r = config[key]["mu_ratio"]
         if r["min"] >= r["max"]:
             raise ConfigError(f"{key}.mu_ratio: min ({r['min']}) must be < max ({r['max']})")

@@ -125,3 +125,135 @@ def moduli_diagonal(a, b, mu, lam):
     d = mu - lam * lnJ
     c = lam + d
     return (mu + c / (a * a), mu, mu, mu + c / (b * b), lam / (a * b), d / (a * b))
+
+
+# --- higher derivatives (weakly nonlinear analysis) -----------------------------------------
+# Flattened index alpha = 2 i + A for F[i, A]. With H_alpha = Finv[A, i] = d ln J / dF_alpha and
+# dH_(i,A)/dF_(k,C) = -H_(k,A) H_(i,C), the derivatives of
+# W = mu/2 F:F - mu G + lam/2 G^2 (G = ln J) are sums of products of H (see the docstrings).
+
+
+@njit(cache=True)
+def _hflat(Fe):
+    Finv = inverse2(Fe)
+    H = np.empty((2, 2))
+    for i in range(2):
+        for a in range(2):
+            H[i, a] = Finv[a, i]
+    return H
+
+
+@njit(cache=True)
+def moduli3(Fe, mu, lam):
+    """Third derivatives ``B_abc = d3W/dFe_a dFe_b dFe_c`` (flattened, 4x4x4)::
+
+    B = lam (D_ac H_b + H_a D_bc + H_c D_ab) + (lam G - mu) D2_abc,
+    D_ab = -H_(j,A) H_(i,B),  D2_abc = H_(k,A) H_(j,C) H_(i,B) + H_(j,A) H_(k,B) H_(i,C)
+    for a = (i,A), b = (j,B), c = (k,C).
+    """
+    H = _hflat(Fe)
+    G = math.log(Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0])
+    B = np.empty((4, 4, 4))
+    for i in range(2):
+        for A in range(2):
+            for j in range(2):
+                for Bb in range(2):
+                    for k in range(2):
+                        for C in range(2):
+                            Dac = -H[k, A] * H[i, C]
+                            Dbc = -H[k, Bb] * H[j, C]
+                            Dab = -H[j, A] * H[i, Bb]
+                            D2 = H[k, A] * H[j, C] * H[i, Bb] + H[j, A] * H[k, Bb] * H[i, C]
+                            B[2 * i + A, 2 * j + Bb, 2 * k + C] = (
+                                lam * (Dac * H[j, Bb] + H[i, A] * Dbc + H[k, C] * Dab)
+                                + (lam * G - mu) * D2
+                            )
+    return B
+
+
+@njit(cache=True)
+def moduli4(Fe, mu, lam):
+    """Fourth derivatives ``C_abcd`` (flattened, 4x4x4x4): the derivative of :func:`moduli3`
+    with ``dD_ab/dF_c = D2_abc``, ``dD2_abc/dF_d = D3_abcd`` (six products of four H)."""
+    H = _hflat(Fe)
+    G = math.log(Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0])
+    C4 = np.empty((4, 4, 4, 4))
+    for i in range(2):
+        for A in range(2):
+            for j in range(2):
+                for Bb in range(2):
+                    for k in range(2):
+                        for C in range(2):
+                            for l in range(2):
+                                for D in range(2):
+                                    Ha, Hb, Hc, Hd = H[i, A], H[j, Bb], H[k, C], H[l, D]
+                                    Dab = -H[j, A] * H[i, Bb]
+                                    Dac = -H[k, A] * H[i, C]
+                                    Dad = -H[l, A] * H[i, D]
+                                    Dbc = -H[k, Bb] * H[j, C]
+                                    Dbd = -H[l, Bb] * H[j, D]
+                                    Dcd = -H[l, C] * H[k, D]
+                                    D2abc = (
+                                        H[k, A] * H[j, C] * H[i, Bb] + H[j, A] * H[k, Bb] * H[i, C]
+                                    )
+                                    D2abd = (
+                                        H[l, A] * H[j, D] * H[i, Bb] + H[j, A] * H[l, Bb] * H[i, D]
+                                    )
+                                    D2acd = (
+                                        H[l, A] * H[k, D] * H[i, C] + H[k, A] * H[l, C] * H[i, D]
+                                    )
+                                    D2bcd = (
+                                        H[l, Bb] * H[k, D] * H[j, C] + H[k, Bb] * H[l, C] * H[j, D]
+                                    )
+                                    D3 = -(
+                                        H[l, A] * H[k, D] * H[j, C] * H[i, Bb]
+                                        + H[k, A] * H[l, C] * H[j, D] * H[i, Bb]
+                                        + H[k, A] * H[j, C] * H[l, Bb] * H[i, D]
+                                        + H[l, A] * H[j, D] * H[k, Bb] * H[i, C]
+                                        + H[j, A] * H[l, Bb] * H[k, D] * H[i, C]
+                                        + H[j, A] * H[k, Bb] * H[l, C] * H[i, D]
+                                    )
+                                    C4[2 * i + A, 2 * j + Bb, 2 * k + C, 2 * l + D] = (
+                                        lam * (D2acd * Hb + Dac * Dbd + Dad * Dbc + Ha * D2bcd)
+                                        + lam * (Dcd * Dab + Hc * D2abd)
+                                        + lam * Hd * D2abc
+                                        + (lam * G - mu) * D3
+                                    )
+    return C4
+
+
+@njit(cache=True)
+def moduli3_grown(F, g, mu, lam):
+    """``d3Wbar/dF3 = W'''(F/(1+g)) / (1+g)`` (flattened)."""
+    return moduli3(F / (1.0 + g), mu, lam) / (1.0 + g)
+
+
+@njit(cache=True)
+def moduli4_grown(F, g, mu, lam):
+    """``d4Wbar/dF4 = W''''(F/(1+g)) / (1+g)^2`` (flattened)."""
+    return moduli4(F / (1.0 + g), mu, lam) / (1.0 + g) ** 2
+
+
+@njit(cache=True)
+def grown_batch(F, g, mu, lam):
+    """``Wbar``, ``dWbar/dF`` (flattened 4) and ``d2Wbar/dF2`` (4x4) at many points.
+
+    ``F`` is ``(N, 2, 2)``; ``g, mu, lam`` are ``(N,)``. Returns ``(W (N,), P (N, 4),
+    A (N, 4, 4))``; ``W = inf`` where ``det F <= 0``. The pointwise kernel of the nonlinear
+    strip and FE models.
+    """
+    n = F.shape[0]
+    W = np.empty(n)
+    P = np.empty((n, 4))
+    A = np.empty((n, 4, 4))
+    for m in range(n):
+        W[m] = energy_grown(F[m], g[m], mu[m], lam[m])
+        Pm = piola_grown(F[m], g[m], mu[m], lam[m])
+        Am = moduli_grown(F[m], g[m], mu[m], lam[m])
+        for i in range(2):
+            for a in range(2):
+                P[m, 2 * i + a] = Pm[i, a]
+                for j in range(2):
+                    for b in range(2):
+                        A[m, 2 * i + a, 2 * j + b] = Am[i, a, j, b]
+    return W, P, A

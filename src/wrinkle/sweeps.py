@@ -319,3 +319,161 @@ def landscape(mu_ratios, growth_ratios, nu=0.49, workers=2) -> xr.Dataset:
     )
     ds.attrs["runtime_s"] = time.perf_counter() - t0
     return ds
+
+
+# --- weakly nonlinear stage ------------------------------------------------------------------
+def _boundary_point(args):
+    from wrinkle.analytic import weakly_nonlinear as wn
+
+    m, nu = args
+    t = time.perf_counter()
+    rb = crit.biot_threshold(m, nu)
+    rc = wn.c1_boundary(m, nu)
+    return rc, rb, time.perf_counter() - t
+
+
+def c1_boundary_curve(mu_ratios, nu=0.49, workers=2, with_transition=True) -> xr.Dataset:
+    """Fig 6 data: growth ratio of ``c1 = 0`` and the Biot threshold over ``mu_f/mu_s``, the
+    critical mode on the ``c1 = 0`` boundary, and where the two curves meet."""
+    from wrinkle.analytic import weakly_nonlinear as wn
+
+    t0 = time.perf_counter()
+    mu_ratios = np.asarray(mu_ratios, float)
+    jobs = [(float(m), nu) for m in mu_ratios]
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as ex:
+            out = list(ex.map(_boundary_point, jobs))
+    else:
+        out = [_boundary_point(j) for j in jobs]
+    rc = np.array([_opt(o[0]) for o in out])
+    rb = np.array([_opt(o[1]) for o in out])
+    mode = np.where(rc < rb, 0, 1)
+    ds = xr.Dataset(
+        {
+            "growth_ratio_c1": _var(
+                ("mu_ratio",), rc, "1", "growth ratio g_s/g_f at which c1 = 0 (local minimum)"
+            ),
+            "growth_ratio_biot": _var(
+                ("mu_ratio",), rb, "1", "Biot threshold growth ratio (Biot mode critical above)"
+            ),
+            "mode_on_boundary": _var(
+                ("mu_ratio",),
+                mode,
+                "1",
+                "critical mode on the c1 = 0 boundary",
+                flag_values="0 1",
+                flag_meanings="sinusoidal biot",
+            ),
+            "runtime": _var(("mu_ratio",), [o[2] for o in out], "s", "run time per ratio"),
+        },
+        coords={
+            "mu_ratio": (
+                "mu_ratio",
+                mu_ratios,
+                {"units": "1", "long_name": "stiffness ratio mu_f/mu_s"},
+            )
+        },
+    )
+    if with_transition:
+        t1 = time.perf_counter()
+        lo_i = np.flatnonzero(mode == 0)
+        hi_i = np.flatnonzero(mode == 1)
+        if lo_i.size and hi_i.size and lo_i.max() < hi_i.min():
+            m, r = wn.transition_point(nu, bracket=(mu_ratios[lo_i.max()], mu_ratios[hi_i.min()]))
+            ds["transition_mu_ratio"] = (
+                (),
+                m,
+                {"units": "1", "long_name": "mu_f/mu_s where c1 = 0 meets the Biot threshold"},
+            )
+            ds["transition_growth_ratio"] = (
+                (),
+                r,
+                {"units": "1", "long_name": "growth ratio there"},
+            )
+            ds["transition_runtime"] = (
+                (),
+                time.perf_counter() - t1,
+                {"units": "s", "long_name": "run time"},
+            )
+    ds.attrs.update(
+        nu=float(nu), title="super/subcritical boundary (Fig 6)", normalisation=wn.NORMALISATION
+    )
+    ds.attrs["runtime_s"] = time.perf_counter() - t0
+    return ds
+
+
+C1_LEVELS = [  # (p, n_film, n_sub, depth): the convergence study of c1
+    (3, 2, 8, 30.0),
+    (4, 2, 8, 30.0),
+    (5, 2, 10, 35.0),
+    (6, 2, 12, 40.0),
+    (7, 2, 12, 40.0),
+    (8, 2, 14, 45.0),
+    (10, 3, 16, 50.0),
+    (12, 3, 20, 50.0),
+]
+
+
+def c1_accuracy(
+    points=((10.0, 1.0), (1.75, 1.0), (2.5, 2.0), (50.0, 0.5)), nu=0.49, levels=C1_LEVELS
+) -> xr.Dataset:
+    """c1 against resolution and run time; the finest level is the reference."""
+    from wrinkle.analytic import weakly_nonlinear as wn
+
+    c1 = np.zeros((len(levels), len(points)))
+    g = np.zeros_like(c1)
+    rt = np.zeros_like(c1)
+    gex = np.zeros(len(points))
+    for j, (m, r) in enumerate(points):
+        loc = crit.local_minimum(m, r, nu)
+        gex[j] = loc.g_f
+        for i, (p, nf, ns, depth) in enumerate(levels):
+            res = wn.Resolution(p=p, n_film=nf, n_sub=ns, depth=depth)
+            out, t = _timed(wn.c1_coefficient, m, r, nu, res, kh=loc.kh, check_tol=0.05)
+            c1[i, j], g[i, j], rt[i, j] = out.c1, out.g_f_cr_discrete, t
+    ref = c1[-1]
+    dofs = [2 * ((nf + ns) * p + 1) for (p, nf, ns, _) in levels]
+    ds = xr.Dataset(
+        {
+            "c1": _var(("level", "point"), c1, "1", "c1 (normalisation: V2(h_f) = 1)"),
+            "c1_rel_err": _var(
+                ("level", "point"),
+                np.abs(c1 - ref) / np.abs(ref),
+                "1",
+                "relative difference to the finest level",
+            ),
+            "g_c_discrete": _var(("level", "point"), g, "1", "critical g_f of the discretisation"),
+            "g_c_rel_err": _var(
+                ("level", "point"),
+                np.abs(g - gex) / gex,
+                "1",
+                "relative error of the discrete critical g_f vs exact Stroh",
+            ),
+            "runtime": _var(("level", "point"), rt, "s", "run time of one c1"),
+            "p": _var(("level",), [lv[0] for lv in levels], "1", "polynomial degree in X2"),
+            "n_elements": _var(("level",), [lv[1] + lv[2] for lv in levels], "1", "elements"),
+            "depth": _var(
+                ("level",), [lv[3] for lv in levels], "1", "truncation depth k H of the substrate"
+            ),
+            "dofs": _var(("level",), dofs, "1", "degrees of freedom per harmonic"),
+            "point_mu_ratio": _var(("point",), [pt[0] for pt in points], "1", "mu_f/mu_s"),
+            "point_growth_ratio": _var(("point",), [pt[1] for pt in points], "1", "g_s/g_f"),
+        },
+        coords={
+            "level": (
+                "level",
+                np.arange(len(levels)),
+                {"units": "1", "long_name": "resolution level"},
+            )
+        },
+    )
+    ds.attrs.update(
+        nu=float(nu),
+        title="c1: error against resolution and run time",
+        default_level=int(
+            [lv[:3] for lv in levels].index(
+                (wn.DEFAULT_RES.p, wn.DEFAULT_RES.n_film, wn.DEFAULT_RES.n_sub)
+            )
+        ),
+    )
+    return ds

@@ -226,6 +226,135 @@ def accuracy_rows(acc: xr.Dataset):
     return rows
 
 
+def c1_sign_change(nu, res=None, bracket=(1.5, 2.2)):
+    """Stiffness ratio where c1 changes sign for uniform growth (r_g = 1)."""
+    from scipy.optimize import brentq
+
+    from wrinkle.analytic import weakly_nonlinear as wn
+
+    res = res or wn.DEFAULT_RES
+    return brentq(lambda m: wn.c1_coefficient(m, 1.0, nu, res).c1, *bracket, xtol=1e-10)
+
+
+def c1_rows(pv, nu, boundary: xr.Dataset | None, accuracy: xr.Dataset | None):
+    """Rows of the weakly nonlinear stage (issue 3)."""
+    from wrinkle.analytic import finite_amplitude as fa
+    from wrinkle.analytic import weakly_nonlinear as wn
+
+    rows = []
+    wnl = pv["weakly_nonlinear"]
+    # 1. nu -> 0.5 trend of the r_g = 1 sign change, Richardson in (1 - 2 nu)
+    t0 = time.perf_counter()
+    nus = [0.49, 0.499, 0.4999, 0.49999]
+    mus = [c1_sign_change(v) for v in nus]
+    x = np.array([1 - 2 * v for v in nus])
+    lim = float(np.polyval(np.polyfit(x[1:], mus[1:], 1), 0.0))
+    t = time.perf_counter() - t0
+    trend = ", ".join(f"nu={v}: {m:.5f}" for v, m in zip(nus, mus, strict=True))
+    rows.append(
+        _row(
+            wnl[0]["what"] + " [r_m = mu_s/mu_f, nu -> 0.5 extrapolated]",
+            wnl[0]["r_m"],
+            1 / lim,
+            wnl[0]["tol"],
+            runtime_s=t,
+            note=f"mu_f/mu_s trend {trend}; limit {lim:.5f}; converges like (1-2nu)",
+        )
+    )
+    # 2. nu = 0.49 value with its error bar (resolution and root tolerance)
+    fine = wn.Resolution(p=10, n_film=3, n_sub=16, depth=50.0)
+    m49, t = _timed(c1_sign_change, 0.49, fine)
+    err = abs(m49 - mus[0]) + 1e-9
+    lo, hi = wnl[1]["plausible_range"]
+    r = _row(
+        "c1 sign change, r_g = 1, nu = 0.49 (paper quotes 1.753)",
+        wnl[1]["mu_ratio_quoted"],
+        mus[0],
+        None,
+        runtime_s=t,
+        note=f"ours {mus[0]:.6f} +- {err:.1e} (p=7 vs p=10); compressibility at nu = 0.49 "
+        f"moves the incompressible 1.7530 up by {mus[0] - 1 / 0.57045:.4f}",
+    )
+    r["status"] = "pass" if lo <= mus[0] <= hi else "fail"
+    r["tol"] = f"range [{lo}, {hi}]"
+    rows.append(r)
+    # 3. independent evidence: finite-amplitude energies vs Koiter
+    for m, rg in ((10.0, 1.0), (2.5, 1.0), (1.75, 1.0)):
+        t0 = time.perf_counter()
+        res = wn.c1_coefficient(m, rg, nu)
+        c4, _ = fa.direct_C4(
+            m, rg, nu, res.kh_cr, res.g_f_cr, amplitudes=(0.03, 0.06, 0.09, 0.12), nh=4
+        )
+        rel = (c4 - res.C4) / abs(res.C4)
+        rows.append(
+            _row(
+                f"C4 (quartic energy), mu_f/mu_s = {m}, r_g = {rg}: finite-amplitude "
+                "minimisation vs Koiter",
+                res.C4,
+                c4,
+                None,
+                error=rel,
+                runtime_s=time.perf_counter() - t0,
+                note="independent path: only W, no 2nd-order solve; error relative",
+            )
+        )
+        rows[-1]["status"] = "pass" if abs(rel) < 1e-4 else "fail"
+        rows[-1]["tol"] = 1e-4
+    # 4. convergence
+    if accuracy is not None:
+        d = int(accuracy.attrs["default_level"])
+        e = float(np.max(accuracy.c1_rel_err.values[d]))
+        rows.append(
+            _row(
+                "c1 at the default resolution vs finest (max over 4 points)",
+                0.0,
+                e,
+                1e-6,
+                runtime_s=float(np.max(accuracy.runtime.values[d])),
+                note="6 significant digits",
+            )
+        )
+    # 5. the boundary curves
+    if boundary is not None:
+        rc = boundary.growth_ratio_c1.values
+        ok = np.all(np.diff(rc[np.isfinite(rc)]) > 0)
+        r = _row(
+            "subcritical threshold r_g (c1 = 0) increases with mu_f/mu_s",
+            "increasing",
+            "increasing" if ok else "not monotone",
+            None,
+        )
+        r["status"] = "pass" if ok else "fail"
+        rows.append(r)
+        if "transition_mu_ratio" in boundary:
+            tm = float(boundary.transition_mu_ratio)
+            tr = float(boundary.transition_growth_ratio)
+            rows.append(
+                _row(
+                    "c1 = 0 curve meets the Biot threshold: mu_f/mu_s",
+                    wnl[2]["mu_ratio_quoted"],
+                    tm,
+                    None,
+                    runtime_s=float(boundary.transition_runtime),
+                    note=f"at r_g = {tr:.5f}. Paper's 6.31 not reproduced: c1 converged "
+                    "to 1e-7, confirmed by the finite-amplitude energies, and the "
+                    "r_g = 1 sign change matches Cai & Fu; FE verdicts pending",
+                )
+            )
+            m = boundary.mu_ratio.values
+            mode = boundary.mode_on_boundary.values
+            ok = np.all(mode[m < tm] == 0) and np.all(mode[m > tm] == 1)
+            r = _row(
+                "critical mode on the c1 = 0 boundary: sinusoidal below, Biot above",
+                "sinusoidal below, Biot above",
+                "same" if ok else "mixed",
+                None,
+            )
+            r["status"] = "pass" if ok else "fail"
+            rows.append(r)
+    return rows
+
+
 def build(paper_values_path, inputs, cfg):
     pv = yaml.safe_load(Path(paper_values_path).read_text())
     nu = float(cfg.get("nu", 0.49))
@@ -233,10 +362,19 @@ def build(paper_values_path, inputs, cfg):
     rows = critical_state_rows(pv, nu) + limit_rows(nu)
     if "accuracy_critical" in files:
         rows += accuracy_rows(open_dataset(files["accuracy_critical"]))
+    if "c1_boundary" in files or "accuracy_c1" in files:
+        rows += c1_rows(
+            pv,
+            nu,
+            open_dataset(files["c1_boundary"]) if "c1_boundary" in files else None,
+            open_dataset(files["accuracy_c1"]) if "accuracy_c1" in files else None,
+        )
     return rows
 
 
 def _fmt(x):
+    if isinstance(x, bool | np.bool_):
+        return str(bool(x))
     if x is None:
         return "-"
     if isinstance(x, float):

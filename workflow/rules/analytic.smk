@@ -139,3 +139,69 @@ rule fig5:
         f"{R}/benchmarks/fig5.tsv"
     shell:
         "wrinkle plot fig5 {input} --stem {params.stem} > {log} 2>&1"
+
+
+# Stage 2: weakly nonlinear coefficient c1 and the super/subcritical boundary (Fig 6).
+
+
+rule c1:
+    output:
+        f"{R}/c1/boundary.nc",
+    params:
+        r=config["fig6"]["mu_ratio"],
+        nu=config["nu"],
+        cfg=cfg_json("fig6"),
+    threads: 2
+    log:
+        f"{R}/logs/c1.log",
+    benchmark:
+        f"{R}/benchmarks/c1.tsv"
+    shell:
+        "wrinkle c1-curve --nu {params.nu} --mu-min {params.r[min]} --mu-max {params.r[max]} "
+        "--num {params.r[num]} --workers {threads} --out {output} --config {params.cfg:q} "
+        "--json > {log} 2>&1"
+
+
+rule accuracy_c1_data:
+    output:
+        f"{R}/accuracy/c1_error_vs_runtime.nc",
+    params:
+        nu=config["nu"],
+        cfg=cfg_json(),
+    log:
+        f"{R}/logs/accuracy_c1.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_c1.tsv"
+    shell:
+        "wrinkle accuracy-c1 --nu {params.nu} --out {output} --config {params.cfg:q} "
+        "--json > {log} 2>&1"
+
+
+rule accuracy_c1:
+    input:
+        rules.accuracy_c1_data.output,
+    output:
+        multiext(f"{R}/accuracy/c1_error_vs_runtime", ".pdf", ".png"),
+    params:
+        stem=f"{R}/accuracy/c1_error_vs_runtime",
+    log:
+        f"{R}/logs/accuracy_c1_plot.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_c1_plot.tsv"
+    shell:
+        "wrinkle plot accuracy-c1 {input} --stem {params.stem} > {log} 2>&1"
+
+
+rule fig6:
+    input:
+        rules.c1.output,
+    output:
+        multiext(f"{R}/figures/fig6", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig6",
+    log:
+        f"{R}/logs/fig6.log",
+    benchmark:
+        f"{R}/benchmarks/fig6.tsv"
+    shell:
+        "wrinkle plot fig6 {input} --stem {params.stem} > {log} 2>&1"

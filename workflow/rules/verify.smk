@@ -4,6 +4,8 @@
 rule verify:
     input:
         accuracy_critical=rules.accuracy_critical_data.output[0],
+        c1_boundary=rules.c1.output[0],
+        accuracy_c1=rules.accuracy_c1_data.output[0],
         paper_values=config["paper_values"],
     output:
         md=f"{R}/verification.md",
@@ -16,5 +18,6 @@ rule verify:
         f"{R}/benchmarks/verify.tsv"
     shell:
         "wrinkle verify --paper-values {input.paper_values} "
-        "--inputs accuracy_critical={input.accuracy_critical} "
+        "--inputs accuracy_critical={input.accuracy_critical} c1_boundary={input.c1_boundary} "
+        "accuracy_c1={input.accuracy_c1} "
         "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"

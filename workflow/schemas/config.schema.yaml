@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: configuration of one scene of the wrinkle workflow
 type: object
 additionalProperties: false
-required: [scene, nu, paper_values, fig3, fig4, fig5, accuracy]
+required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy]
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   logrange:
@@ -67,6 +67,12 @@ properties:
           min: {type: number, minimum: 0}
           max: {$ref: "#/$defs/positive"}
           num: {type: integer, minimum: 2, maximum: 100000}
+  fig6:
+    type: object
+    additionalProperties: false
+    required: [mu_ratio]
+    properties:
+      mu_ratio: {$ref: "#/$defs/logrange"}
   accuracy:
     type: object
     additionalProperties: false

@@ -1,0 +1,397 @@
+r"""Weakly nonlinear (Koiter) analysis of the first sinusoidal bifurcation: ``c1``.
+
+For one period of the infinite bilayer (wavenumber ``k`` of the local minimum ``kh_f > 0``)
+the potential energy per unit width, measured from the flat state at the same ``g_f``, is
+expanded in the perturbation ``u``::
+
+    E[u] = 1/2 E2(g)[u,u] + 1/6 E3[u,u,u] + 1/24 E4[u,u,u,u] + ...,
+    E2[u,u] = <int A_ab u_a u_b>,  E3 = <int B_abc ...>,  E4 = <int C_abcd ...>
+
+(``<.>`` the average over ``X1``, ``A, B, C`` the 2nd-4th derivatives of ``Wbar`` at the
+homogeneous pre-state, constant in each layer). With ``u = A_s v + A_s^2 w``, where ``v`` is the
+critical mode and ``w`` the second-order field solving ``E2[w, .] = -1/2 E3[v, v, .]``
+(harmonics 0 and 2; ``E3[v,v,v] = 0`` by symmetry), the reduced energy is
+``1/2 (g - g_c) E2'[v,v] A_s^2 + C4 A_s^4`` with ``C4 = E4[v^4]/24 - E2[w,w]/2``, hence
+
+    (g_f - g_f,cr) A_s - c1 A_s^3 = 0,   c1 = -4 C4 / E2'[v,v],   E2' = dE2/dg_f at fixed v.
+
+Normalisation: ``v = (V1(X2) sin kX1, V2(X2) cos kX1)`` with ``V2(h_f) = 1``, so ``A_s`` is the
+amplitude of the top-surface deflection in units of ``h_f``, ``u2(X1, h_f) = A_s cos kX1``, and
+``A_s^2 = (g_f - g_f,cr)/c1`` is a prediction the FE model can check. In the paper's notation
+``u = A v e^{ikX1} + c.c.`` this is ``A = A_s/2``. ``c1 > 0``: supercritical (stable wrinkles).
+
+Discretisation: Lagrange elements of degree ``p`` in ``X2`` (film uniform, substrate graded in
+``k X2`` down to the truncation depth ``k H = depth``), exact trigonometric averages in ``X1``
+by an 8-point rule. The discrete critical growth is found on the discrete operator (Newton on
+its smallest eigenvalue) and converges to the exact Stroh value; ``c1`` converges with ``p``
+(see :func:`convergence_table`). The material derivatives come from :mod:`wrinkle.material`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from wrinkle.analytic import critical as crit
+from wrinkle.material import lame_lambda, moduli, moduli3_grown, moduli4_grown
+from wrinkle.prestate import vertical_elastic_stretch
+
+NTHETA = 8  # exact for trigonometric polynomials of degree < 8 (E4 of a harmonic-1 field: 4)
+NORMALISATION = (
+    "v = (V1 sin kX1, V2 cos kX1) with V2(h_f) = 1: A_s is the top-surface deflection "
+    "amplitude in units of h_f, u2(X1, h_f) = A_s cos kX1; A_s^2 = (g_f - g_f,cr)/c1 "
+    "(paper's A = A_s/2)"
+)
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Discretisation in X2: degree, film and substrate elements, truncation depth (in 1/k)."""
+
+    p: int = 7
+    n_film: int = 2
+    n_sub: int = 12
+    depth: float = 40.0
+    grading: float = 2.5
+
+    def __post_init__(self):
+        if self.p < 2 or self.n_film < 1 or self.n_sub < 2 or self.depth <= 0:
+            raise ValueError(f"invalid resolution {self}")
+
+
+DEFAULT_RES = Resolution()
+
+
+def _gll(p):
+    """Gauss-Lobatto-Legendre nodes on [-1, 1]."""
+    if p == 1:
+        return np.array([-1.0, 1.0])
+    x = np.polynomial.legendre.Legendre.basis(p).deriv().roots()
+    return np.concatenate([[-1.0], np.sort(x.real), [1.0]])
+
+
+def _lagrange(nodes, x):
+    """Values and derivatives of the Lagrange basis on ``nodes`` at points ``x``."""
+    n = len(nodes)
+    V = np.vander(nodes, n, increasing=True)
+    coef = np.linalg.inv(V)  # column j: coefficients of basis j
+    P = np.vander(x, n, increasing=True)
+    dP = np.zeros_like(P)
+    dP[:, 1:] = P[:, :-1] * np.arange(1, n)
+    return P @ coef, dP @ coef
+
+
+def _mesh(kh, res: Resolution):
+    """Element end points in X2 (units h_f, bottom first) and a film flag per element."""
+    ys = (
+        res.depth * np.expm1(res.grading * np.linspace(1, 0, res.n_sub + 1)) / np.expm1(res.grading)
+    )
+    sub = -ys / kh
+    film = np.linspace(0.0, 1.0, res.n_film + 1)
+    ends = np.concatenate([sub, film[1:]])
+    is_film = np.array([False] * res.n_sub + [True] * res.n_film)
+    return ends, is_film
+
+
+class BilayerStrip:
+    """One period of the bilayer discretised in X2; forms of harmonic ``n`` fields."""
+
+    def __init__(self, mu_ratio, growth_ratio, nu, kh, res: Resolution = DEFAULT_RES):
+        self.r_m, self.r_g, self.nu, self.kh, self.res = 1.0 / mu_ratio, growth_ratio, nu, kh, res
+        self.lam_f, self.lam_s = lame_lambda(1.0, nu), lame_lambda(self.r_m, nu)
+        ends, self.is_film = _mesh(kh, res)
+        p = res.p
+        nq = 2 * p + 2
+        xg, wg = np.polynomial.legendre.leggauss(nq)
+        N, dN = _lagrange(_gll(p), xg)
+        h = np.diff(ends)
+        self.n_el = len(h)
+        self.n_nodes = self.n_el * p + 1
+        self.X2q = ends[:-1, None] + 0.5 * (xg[None, :] + 1) * h[:, None]  # (e, q)
+        self.wq = 0.5 * h[:, None] * wg[None, :]  # (e, q)
+        self.N = np.broadcast_to(N, (self.n_el, nq, p + 1))  # (e, q, a)
+        self.dN = dN[None, :, :] * (2.0 / h)[:, None, None]
+        self.nodes = np.arange(self.n_el)[:, None] * p + np.arange(p + 1)[None, :]
+        th = 2 * np.pi * np.arange(NTHETA) / NTHETA
+        self.theta = th
+        self.top = self.n_nodes - 1
+        self._grad_cache = {}
+
+    # --- material at the pre-state -------------------------------------------------------
+    def _layer_F(self, g, mu, lam):
+        b = vertical_elastic_stretch(g, mu, lam)
+        return np.diag([1.0, (1.0 + g) * b])
+
+    def tensors(self, g_f, order):
+        """Per-element flattened derivative tensor of ``Wbar`` (order 2, 3 or 4)."""
+        out = []
+        for film in (False, True):
+            g, mu, lam = (g_f, 1.0, self.lam_f) if film else (self.r_g * g_f, self.r_m, self.lam_s)
+            F = self._layer_F(g, mu, lam)
+            if order == 2:
+                T = moduli(F / (1.0 + g), mu, lam).reshape(4, 4)
+            elif order == 3:
+                T = moduli3_grown(F, g, mu, lam)
+            else:
+                T = moduli4_grown(F, g, mu, lam)
+            out.append(T)
+        return np.where(self.is_film.reshape((-1,) + (1,) * out[0].ndim), out[1], out[0])
+
+    # --- gradients -----------------------------------------------------------------------
+    def basis_gradients(self, n):
+        """``G[e, a, c, q, t, x]``: gradient component ``x`` (flattened F index) of local basis
+        function ``a``, displacement component ``c`` (0: U1 sin, 1: U2 cos), harmonic ``n``."""
+        k = self.kh
+        c = np.cos(n * self.theta)
+        s = np.sin(n * self.theta)
+        e, q, a = self.N.shape
+        G = np.zeros((e, a, 2, q, NTHETA, 4))
+        N = self.N.transpose(0, 2, 1)[..., None]  # (e, a, q, 1)
+        dN = self.dN.transpose(0, 2, 1)[..., None]
+        G[:, :, 0, :, :, 0] = n * k * N * c  # u1,1
+        G[:, :, 0, :, :, 1] = dN * s  # u1,2
+        G[:, :, 1, :, :, 2] = -n * k * N * s  # u2,1
+        G[:, :, 1, :, :, 3] = dN * c  # u2,2
+        return G
+
+    def dof_map(self):
+        """Global dof of (element, local node, component): 2 per node, node-major."""
+        return 2 * self.nodes[:, :, None] + np.arange(2)[None, None, :]
+
+    def field_gradient(self, G, U):
+        """Gradient ``(e, q, t, 4)`` of the global field ``U`` in the harmonic of ``G``."""
+        Ue = U[self.dof_map()]  # (e, a, c)
+        return np.einsum("eacqtx,eac->eqtx", G, Ue)
+
+    def stiffness(self, g_f, n):
+        """E2 matrix of harmonic ``n`` (dense, all dofs)."""
+        G = self._grad_cache.get(n)
+        if G is None:
+            G = self._grad_cache[n] = self.basis_gradients(n)
+        A = self.tensors(g_f, 2)
+        e, a, c, q, t, x = G.shape
+        Gm = G.reshape(e, a * c, q, t, x)
+        GA = np.matmul(Gm, A[:, None, None, :, :])  # (e, ac, q, t, 4)
+        GA *= (self.wq / NTHETA)[:, None, :, None, None]
+        Ke = np.matmul(GA.reshape(e, a * c, -1), Gm.reshape(e, a * c, -1).transpose(0, 2, 1))
+        ndof = 2 * self.n_nodes
+        K = np.zeros((ndof, ndof))
+        dm = self.dof_map().reshape(self.n_el, -1)
+        for e in range(self.n_el):  # 1-D assembly of ~20 small blocks, not a hot path
+            K[np.ix_(dm[e], dm[e])] += Ke[e]
+        return K
+
+    def free_dofs(self, n):
+        """Bottom clamped (truncated half-space); for n = 0 only U2 carries energy."""
+        ndof = 2 * self.n_nodes
+        free = np.ones(ndof, bool)
+        free[[0, 1]] = False
+        if n == 0:
+            free[0::2] = False
+        return np.flatnonzero(free)
+
+
+@dataclass
+class C1Result:
+    mu_ratio: float
+    growth_ratio: float
+    nu: float
+    c1: float
+    g_f_cr: float  # exact (Stroh) critical growth at kh_cr
+    g_f_cr_discrete: float  # of the X2 discretisation
+    kh_cr: float
+    supercritical: bool
+    C4: float
+    dE2_dg: float
+    normalisation: str
+    resolution: dict
+    runtime_s: float
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def _critical_mode(strip: BilayerStrip, g0):
+    """Discrete critical growth and mode by a bordered solve: ``K V + sigma e_top = 0`` with
+    ``V_top = 1`` (top U2 dof); ``sigma(g)`` vanishes where ``K`` is singular and the bordered
+    matrix stays regular there. Secant iteration from the exact Stroh value. (An
+    eigen-solver would be polluted by the tiny, mass-free eigenvalues of deep elements.)"""
+    free = strip.free_dofs(1)
+    itop = int(np.flatnonzero(free == 2 * strip.top + 1)[0])
+
+    def solve(g):
+        # bordered system [[K, e], [e^T, 0]] [V; sigma] = [0; 1]: regular at the critical point
+        K = strip.stiffness(g, 1)[np.ix_(free, free)]
+        n = len(free)
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n] = K
+        M[itop, n] = M[n, itop] = 1.0
+        rhs = np.zeros(n + 1)
+        rhs[n] = 1.0
+        x = np.linalg.solve(M, rhs)
+        return x[n], x[:n]
+
+    g_a, g_b = g0, g0 * (1.0 + 1e-7)
+    s_a, _ = solve(g_a)
+    s_b, u = solve(g_b)
+    for _ in range(16):
+        if s_b == s_a or s_b == 0.0:
+            break
+        step = s_b * (g_b - g_a) / (s_b - s_a)
+        if abs(step) <= 1e-12 * abs(g_b):  # sigma is linear here: converged to round-off
+            break
+        g_a, s_a = g_b, s_b
+        g_b = g_b - step
+        s_b, u = solve(g_b)
+    U = np.zeros(2 * strip.n_nodes)
+    U[free] = u
+    return g_b, U
+
+
+def _dA_dg(strip: BilayerStrip, g):
+    h = 1e-5 * (1.0 + g)
+    return (strip.tensors(g + h, 2) - strip.tensors(g - h, 2)) / (2 * h)
+
+
+def koiter(strip: BilayerStrip, g_c, V):
+    """``(C4, E2'[v,v])`` for the critical mode ``V`` (normalised) at ``g_c``."""
+    G1 = strip.basis_gradients(1)
+    strip._grad_cache[1] = G1
+    Hv = strip.field_gradient(G1, V)  # (e, q, t, 4)
+    B = strip.tensors(g_c, 3)
+    Cc = strip.tensors(g_c, 4)
+    wq = strip.wq
+    vv = np.einsum("eqtx,eqty->eqtxy", Hv, Hv)
+    e4 = np.einsum("exyzw,eqtxy,eqtzw,eq->", Cc, vv, vv, wq, optimize=True) / NTHETA
+    T = np.einsum("exyz,eqtxy->eqtz", B, vv, optimize=True)  # B : v v, (e, q, t, 4)
+    half_wFw = 0.0
+    for n in (0, 2):
+        Gn = strip._grad_cache.get(n)
+        if Gn is None:
+            Gn = strip._grad_cache[n] = strip.basis_gradients(n)
+        Fe = 0.5 * np.einsum("eacqtz,eqtz,eq->eac", Gn, T, wq, optimize=True) / NTHETA
+        F = np.zeros(2 * strip.n_nodes)
+        np.add.at(F, strip.dof_map(), Fe)
+        K = strip.stiffness(g_c, n)
+        free = strip.free_dofs(n)
+        W = np.linalg.solve(K[np.ix_(free, free)], -F[free])
+        half_wFw += 0.5 * W @ F[free]  # -1/2 E2[w,w] = +1/2 W.F
+    C4 = e4 / 24.0 + half_wFw
+    dE2 = np.einsum("exy,eqtxy,eq->", _dA_dg(strip, g_c), vv, wq) / NTHETA
+    return C4, dE2
+
+
+def c1_coefficient(
+    mu_ratio, growth_ratio, nu=0.49, res: Resolution = DEFAULT_RES, kh=None, check_tol=1e-3
+) -> C1Result:
+    """``c1`` at the local minimum ``kh_f > 0`` of ``g_f(kh_f)`` (also when Biot is global)."""
+    t0 = time.perf_counter()
+    crit._check_params(mu_ratio, growth_ratio, nu)
+    if kh is None:
+        loc = crit.local_minimum(mu_ratio, growth_ratio, nu)
+        if loc is None:
+            raise crit.CriticalStateError(
+                f"no local minimum of g_f(kh) at kh_f > 0 for mu_ratio={mu_ratio}, "
+                f"growth_ratio={growth_ratio}: c1 of the sinusoidal mode is undefined"
+            )
+        kh, g_exact = loc.kh, loc.g_f
+    else:
+        g_exact = crit.lowest_root(kh, mu_ratio, growth_ratio, nu)
+    strip = BilayerStrip(mu_ratio, growth_ratio, nu, kh, res)
+    g_h, V = _critical_mode(strip, g_exact)
+    if abs(g_h - g_exact) > check_tol * g_exact:
+        raise crit.CriticalStateError(
+            f"X2 discretisation {res} misses the critical growth ({g_h:.6g} vs exact "
+            f"{g_exact:.6g}); refine the resolution"
+        )
+    C4, dE2 = koiter(strip, g_h, V)
+    if not dE2 < 0:
+        raise crit.CriticalStateError(f"E2'[v,v] = {dE2:g} >= 0: the mode is not load-softening")
+    c1 = -4.0 * C4 / dE2
+    return C1Result(
+        mu_ratio=float(mu_ratio),
+        growth_ratio=float(growth_ratio),
+        nu=float(nu),
+        c1=float(c1),
+        g_f_cr=float(g_exact),
+        g_f_cr_discrete=float(g_h),
+        kh_cr=float(kh),
+        supercritical=bool(c1 > 0),
+        C4=float(C4),
+        dE2_dg=float(dE2),
+        normalisation=NORMALISATION,
+        resolution=asdict(res),
+        runtime_s=time.perf_counter() - t0,
+    )
+
+
+def local_minimum_limit(mu_ratio, nu=0.49, r_max=50.0, tol=1e-6):
+    """Growth ratio at which the local minimum of ``g_f(kh)`` (followed up from ``r_g = 0``)
+    first disappears, or ``r_max``. ``None`` if there is none even at ``r_g = 0``."""
+    if crit.local_minimum(mu_ratio, 0.0, nu) is None:
+        return None
+    lo, r = 0.0, 0.5
+    while r < r_max and crit.local_minimum(mu_ratio, r, nu) is not None:
+        lo, r = r, r * 1.5
+    hi = min(r, r_max)
+    if hi == r_max and crit.local_minimum(mu_ratio, r_max, nu) is not None:
+        return r_max
+    while hi - lo > tol * max(1.0, hi):
+        mid = 0.5 * (lo + hi)
+        if crit.local_minimum(mu_ratio, mid, nu) is not None:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def c1_boundary(mu_ratio, nu=0.49, res: Resolution = DEFAULT_RES, r_max=50.0, xtol=1e-9):
+    """Growth ratio where ``c1 = 0`` for this stiffness ratio (``None`` if ``c1`` keeps its
+    sign over every ``r_g`` with a local minimum). ``c1`` decreases with ``r_g``."""
+    from scipy.optimize import brentq
+
+    r_top = local_minimum_limit(mu_ratio, nu, r_max)
+    if r_top is None:
+        return None
+
+    def f(r):
+        return c1_coefficient(mu_ratio, r, nu, res).c1
+
+    f0 = f(0.0)
+    if f0 <= 0:
+        return 0.0 if f0 == 0 else None
+    grid = np.unique(
+        np.concatenate(
+            [
+                np.linspace(0.0, min(r_top, 4.0), 9)[1:],
+                np.geomspace(4.0, r_top, 8) if r_top > 4 else [],
+            ]
+        )
+    )
+    # c1 falls steeply as the local minimum flattens out near r_top: probe close to it too
+    grid = np.unique(
+        np.concatenate(
+            [grid[grid < 0.9 * r_top], r_top * np.array([0.9, 0.95, 0.98, 0.99, 0.995, 0.999])]
+        )
+    )
+    a = 0.0
+    for r in grid:
+        if f(r) <= 0:
+            return brentq(f, a, r, xtol=xtol, rtol=1e-12)
+        a = r
+    return None
+
+
+def transition_point(nu=0.49, res: Resolution = DEFAULT_RES, bracket=(2.0, 30.0), xtol=1e-7):
+    """Stiffness ratio where the ``c1 = 0`` curve meets the Biot threshold curve, and the
+    growth ratio there. Below it the critical mode on the c1 = 0 boundary is sinusoidal."""
+    from scipy.optimize import brentq
+
+    def h(m):
+        return math.log(c1_boundary(m, nu, res) / crit.biot_threshold(m, nu))
+
+    m = brentq(h, *bracket, xtol=xtol, rtol=1e-10)
+    return m, c1_boundary(m, nu, res)

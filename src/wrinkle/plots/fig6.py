@@ -1,0 +1,45 @@
+"""Fig 6 (analytic): the c1 = 0 curve (solid) and the Biot threshold (dashed)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wrinkle.io import open_dataset, save_figure
+from wrinkle.plots import new_figure
+
+
+def plot(boundary_nc, stem):
+    ds = open_dataset(boundary_nc)
+    fig, ax = new_figure(width=4.8, height=3.6)
+    a = ax[0, 0]
+    m = ds.mu_ratio.values
+    rc, rb = ds.growth_ratio_c1.values, ds.growth_ratio_biot.values
+    a.plot(m, rc, "k-", label=r"$c_1 = 0$ (sinusoidal mode, local minimum)")
+    a.plot(m, rb, "k--", label="Biot threshold")
+    top = np.nanmax(np.concatenate([rc, rb])) * 1.1
+    a.fill_between(m, 0, np.fmin(rc, rb), color="tab:green", alpha=0.15, lw=0)
+    a.fill_between(m, np.fmin(rc, rb), rb, where=rc < rb, color="tab:orange", alpha=0.2, lw=0)
+    a.fill_between(m, rb, top, color="tab:red", alpha=0.12, lw=0)
+    a.text(0.62, 0.12, "stable wrinkling\n($c_1 > 0$)", transform=a.transAxes, fontsize=8)
+    a.text(0.05, 0.85, "Biot mode critical", transform=a.transAxes, fontsize=8)
+    a.text(0.06, 0.42, "unstable\nwrinkling", transform=a.transAxes, fontsize=7)
+    if "transition_mu_ratio" in ds:
+        tm, tr = float(ds.transition_mu_ratio), float(ds.transition_growth_ratio)
+        a.plot(
+            tm,
+            tr,
+            "ko",
+            mfc="w",
+            ms=5,
+            label=rf"curves meet: $\mu_f/\mu_s$ = {tm:.3f} (paper: 6.31)",
+        )
+    a.set(
+        xscale="log",
+        xlabel=r"$\mu_f/\mu_s$",
+        ylabel=r"$g_s/g_f$",
+        ylim=(0, top),
+        xlim=(m.min(), m.max()),
+    )
+    a.set_title(rf"super/subcritical boundary, $\nu = {ds.attrs['nu']}$", fontsize=9)
+    a.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, 0.78))
+    return save_figure(fig, stem)
