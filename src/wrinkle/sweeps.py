@@ -277,6 +277,17 @@ def critical_accuracy(mu_ratios, nu=0.49) -> xr.Dataset:
     return ds
 
 
+def _single_threaded_pool(workers):
+    """Process pool whose workers run one BLAS thread each: the c1 solves call LAPACK, and
+    two processes with two spinning BLAS threads each on two cores run ~8x slower."""
+    import multiprocessing as mp
+    import os
+
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = "1"  # read by the freshly spawned interpreters
+    return ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+
+
 def _landscape_row(args):
     mu_ratio, growth_ratios, nu = args
     out = np.full((len(growth_ratios), 3), np.nan)
@@ -341,7 +352,7 @@ def c1_boundary_curve(mu_ratios, nu=0.49, workers=2, with_transition=True) -> xr
     mu_ratios = np.asarray(mu_ratios, float)
     jobs = [(float(m), nu) for m in mu_ratios]
     if workers > 1:
-        with ProcessPoolExecutor(workers) as ex:
+        with _single_threaded_pool(workers) as ex:
             out = list(ex.map(_boundary_point, jobs))
     else:
         out = [_boundary_point(j) for j in jobs]

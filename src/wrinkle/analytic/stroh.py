@@ -211,3 +211,94 @@ def biot_det(gs, mu, lam):
     nv = max(abs(v[2]), abs(v[3]))
     nw = max(abs(w[2]), abs(w[3]))
     return (v[2] * w[3] - v[3] * w[2]) / (nv * nw)
+
+
+@njit(cache=True)
+def finite_depth_matrix(gf, kh, kd, r_m, r_g, lam_f, lam_s):
+    """8x8 condition for a substrate of finite depth ``d`` (``kd = k d``) whose bottom has
+    ``u2 = 0`` and ``t1 = 0`` (the FE model's sliding bottom); film as in
+    :func:`bifurcation_matrix`. Substrate modes decaying downwards are referenced at the
+    interface, those decaying upwards at the bottom, so all entries stay bounded.
+
+    rows 0-3: interface continuity; 4-5: traction-free top; 6: u2 = 0, 7: s1 = 0 at the bottom.
+    columns 0-1: substrate exp(p y); 2-3: substrate exp(-p (y + kd)); 4-7: film as before.
+    """
+    M = np.zeros((8, 8))
+    Qf11, Qf22, Tf11, Tf22, Rf12, Rf21, pf1sq, pf2sq = layer_coefficients(gf, 1.0, lam_f)
+    Qs11, Qs22, Ts11, Ts22, Rs12, Rs21, ps1sq, ps2sq = layer_coefficients(r_g * gf, r_m, lam_s)
+    if pf1sq <= 0.0 or pf2sq <= 0.0 or ps1sq <= 0.0 or ps2sq <= 0.0:
+        M[:, :] = np.nan
+        return M
+    pf1, pf2 = math.sqrt(pf1sq), math.sqrt(pf2sq)
+    ps1, ps2 = math.sqrt(ps1sq), math.sqrt(ps2sq)
+    Cf = _phi_coeffs(Qf11, Tf11, Tf22, Rf12, Rf21)
+    Cs = _phi_coeffs(Qs11, Ts11, Ts22, Rs12, Rs21)
+    v = np.empty(4)
+    w = np.empty(4)
+    # substrate, downward-decaying modes exp(p y): value 1 at the interface
+    es1, es2 = math.exp(-ps1 * kd), math.exp(-ps2 * kd)
+    ddes = -kd * es1 * _phi_exp(-(ps2 - ps1) * kd)
+    _phi(Cs, ps1, v)
+    _phi_dd(Cs, ps1, ps2, 1.0, w)
+    for m in range(4):
+        M[m, 0] = -v[m]
+        M[m, 1] = -w[m]
+    # at the bottom y = -kd these are exp(-p kd) Phi(p)
+    M[6, 0] = es1 * v[1]
+    M[7, 0] = es1 * v[2]
+    M[6, 1] = es2 * w[1] + ddes * v[1]
+    M[7, 1] = es2 * w[2] + ddes * v[2]
+    # substrate, upward-decaying modes exp(-p (y + kd)): value 1 at the bottom
+    _phi(Cs, -ps1, v)
+    _phi_dd(Cs, ps1, ps2, -1.0, w)
+    for m in range(4):
+        M[m, 2] = -es1 * v[m]
+        M[m, 3] = -(es2 * w[m] + ddes * v[m])
+    M[6, 2] = v[1]
+    M[7, 2] = v[2]
+    M[6, 3] = w[1]
+    M[7, 3] = w[2]
+    # film (as in bifurcation_matrix, shifted by 2 columns)
+    h = kh
+    e1, e2 = math.exp(-pf1 * h), math.exp(-pf2 * h)
+    dde = -h * e1 * _phi_exp(-(pf2 - pf1) * h)
+    _phi(Cf, pf1, v)
+    _phi_dd(Cf, pf1, pf2, 1.0, w)
+    for m in range(4):
+        M[m, 4] = e1 * v[m]
+        M[m, 5] = e2 * w[m] + dde * v[m]
+    for m in range(2):
+        M[4 + m, 4] = v[2 + m]
+        M[4 + m, 5] = w[2 + m]
+    _phi(Cf, -pf1, v)
+    _phi_dd(Cf, pf1, pf2, -1.0, w)
+    for m in range(4):
+        M[m, 6] = v[m]
+        M[m, 7] = w[m]
+    for m in range(2):
+        M[4 + m, 6] = e1 * v[2 + m]
+        M[4 + m, 7] = e2 * w[2 + m] + dde * v[2 + m]
+    for i in range(8):
+        s = 0.0
+        for j in range(8):
+            s = max(s, abs(M[i, j]))
+        if s > 0.0:
+            for j in range(8):
+                M[i, j] /= s
+    for j in range(8):
+        s = 0.0
+        for i in range(8):
+            s = max(s, abs(M[i, j]))
+        if s > 0.0:
+            for i in range(8):
+                M[i, j] /= s
+    return M
+
+
+@njit(cache=True)
+def finite_depth_det(gf, kh, kd, r_m, r_g, lam_f, lam_s):
+    """Determinant of :func:`finite_depth_matrix` (NaN if a layer is not elliptic)."""
+    M = finite_depth_matrix(gf, kh, kd, r_m, r_g, lam_f, lam_s)
+    if np.isnan(M[0, 0]):
+        return np.nan
+    return det_inplace(M)

@@ -241,7 +241,7 @@ def _critical_mode(strip: BilayerStrip, g0):
         if s_b == s_a or s_b == 0.0:
             break
         step = s_b * (g_b - g_a) / (s_b - s_a)
-        if abs(step) <= 1e-12 * abs(g_b):  # sigma is linear here: converged to round-off
+        if abs(step) <= 1e-9 * abs(g_b):  # sigma is linear here; its noise floor is ~1e-10
             break
         g_a, s_a = g_b, s_b
         g_b = g_b - step

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import matplotlib.ticker
 import numpy as np
 
 from wrinkle.io import open_dataset, save_figure
@@ -17,12 +18,19 @@ def plot(boundary_nc, stem):
     a.plot(m, rc, "k-", label=r"$c_1 = 0$ (sinusoidal mode, local minimum)")
     a.plot(m, rb, "k--", label="Biot threshold")
     top = np.nanmax(np.concatenate([rc, rb])) * 1.1
-    a.fill_between(m, 0, np.fmin(rc, rb), color="tab:green", alpha=0.15, lw=0)
-    a.fill_between(m, np.fmin(rc, rb), rb, where=rc < rb, color="tab:orange", alpha=0.2, lw=0)
-    a.fill_between(m, rb, top, color="tab:red", alpha=0.12, lw=0)
-    a.text(0.62, 0.12, "stable wrinkling\n($c_1 > 0$)", transform=a.transAxes, fontsize=8)
-    a.text(0.05, 0.85, "Biot mode critical", transform=a.transAxes, fontsize=8)
-    a.text(0.06, 0.42, "unstable\nwrinkling", transform=a.transAxes, fontsize=7)
+    low = np.fmin(rc, rb)
+    a.fill_between(m, 0, low, color="tab:green", alpha=0.18, lw=0, label="stable wrinkling")
+    a.fill_between(
+        m,
+        rc,
+        rb,
+        where=rc < rb,
+        color="tab:orange",
+        alpha=0.45,
+        lw=0,
+        label="unstable (subcritical) wrinkling",
+    )
+    a.fill_between(m, rb, top, color="tab:red", alpha=0.12, lw=0, label="Biot mode critical")
     if "transition_mu_ratio" in ds:
         tm, tr = float(ds.transition_mu_ratio), float(ds.transition_growth_ratio)
         a.plot(
@@ -40,6 +48,9 @@ def plot(boundary_nc, stem):
         ylim=(0, top),
         xlim=(m.min(), m.max()),
     )
+    ticks = [t for t in (1.5, 2, 3, 5, 10, 20, 50, 100) if m.min() <= t <= m.max()]
+    a.set_xticks(ticks, [f"{t:g}" for t in ticks])
+    a.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     a.set_title(rf"super/subcritical boundary, $\nu = {ds.attrs['nu']}$", fontsize=9)
-    a.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, 0.78))
+    a.legend(fontsize=7, loc="upper left")
     return save_figure(fig, stem)

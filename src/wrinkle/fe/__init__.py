@@ -1,0 +1,1 @@
+"""Finite-element bilayer model: 16-node plane-strain quadrilaterals with growth."""

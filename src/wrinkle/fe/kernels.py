@@ -1,0 +1,106 @@
+"""numba kernels: element energy, residual and tangent of the grown bilayer (total Lagrangian).
+
+At each of the 16 Gauss points of a rectangular element ``F = I + grad u`` and the material
+law of :mod:`wrinkle.material` (``Wbar``, ``dWbar/dF``, ``d2Wbar/dF2`` with the growth of the
+element's layer) give::
+
+    E_e = sum_q w_q |J| Wbar(F),   r_ai = sum_q w_q |J| P_iA dN_a/dX_A,
+    K_aibj = sum_q w_q |J| dN_a/dX_A A_iAjB dN_b/dX_B
+
+Element dof ``2 a + i`` (node ``a``, component ``i``). Elements run in parallel (prange); the
+result blocks are scattered into the CSR data by :func:`scatter_add`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from wrinkle.material import energy_grown, moduli_grown, piola_grown
+
+
+@njit(cache=True)
+def _gradients(dNr, hx, hy):
+    g = np.empty(dNr.shape)
+    for q in range(dNr.shape[0]):
+        for a in range(16):
+            g[q, a, 0] = dNr[q, a, 0] * 2.0 / hx
+            g[q, a, 1] = dNr[q, a, 1] * 2.0 / hy
+    return g
+
+
+@njit(cache=True)
+def _deformation(dN, ue, q):
+    F = np.eye(2)
+    for a in range(16):
+        for i in range(2):
+            F[i, 0] += ue[a, i] * dN[q, a, 0]
+            F[i, 1] += ue[a, i] * dN[q, a, 1]
+    return F
+
+
+@njit(cache=True, parallel=True)
+def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
+    """Energy ``(n_el,)``, residual ``(n_el, 32)``, tangent ``(n_el, 32, 32)`` (if want_k),
+    and the minimum ``det F`` over the Gauss points (for inversion checks)."""
+    n_el = u_el.shape[0]
+    E = np.zeros(n_el)
+    R = np.zeros((n_el, 32))
+    K = np.zeros((n_el, 32, 32)) if want_k else np.zeros((1, 1, 1))
+    jmin = np.full(n_el, np.inf)
+    for e in prange(n_el):
+        dN = _gradients(dNr, hx[e], hy[e])
+        detj = 0.25 * hx[e] * hy[e]
+        g, mu, lam = g_el[e], mu_el[e], lam_el[e]
+        for q in range(wq.size):
+            F = _deformation(dN, u_el[e], q)
+            J = F[0, 0] * F[1, 1] - F[0, 1] * F[1, 0]
+            jmin[e] = min(jmin[e], J)
+            wt = wq[q] * detj
+            if J <= 0.0:
+                E[e] = np.inf
+                continue
+            E[e] += wt * energy_grown(F, g, mu, lam)
+            P = piola_grown(F, g, mu, lam)
+            for a in range(16):
+                for i in range(2):
+                    R[e, 2 * a + i] += wt * (P[i, 0] * dN[q, a, 0] + P[i, 1] * dN[q, a, 1])
+            if want_k:
+                A = moduli_grown(F, g, mu, lam)
+                # contract with the material index of the test function first
+                for a in range(16):
+                    for i in range(2):
+                        c0 = np.zeros((2, 2))
+                        for j in range(2):
+                            for B in range(2):
+                                c0[j, B] = wt * (
+                                    A[i, 0, j, B] * dN[q, a, 0] + A[i, 1, j, B] * dN[q, a, 1]
+                                )
+                        for b in range(16):
+                            for j in range(2):
+                                K[e, 2 * a + i, 2 * b + j] += (
+                                    c0[j, 0] * dN[q, b, 0] + c0[j, 1] * dN[q, b, 1]
+                                )
+    return E, R, K, jmin
+
+
+@njit(cache=True)
+def scatter_add(blocks, pos, data):
+    """``data[pos[e, a, b]] += blocks[e, a, b]`` for ``pos >= 0`` (precomputed CSR positions)."""
+    data[:] = 0.0
+    for e in range(blocks.shape[0]):
+        for a in range(blocks.shape[1]):
+            for b in range(blocks.shape[2]):
+                p = pos[e, a, b]
+                if p >= 0:
+                    data[p] += blocks[e, a, b]
+
+
+@njit(cache=True)
+def scatter_vec(blocks, dofs, out):
+    out[:] = 0.0
+    for e in range(blocks.shape[0]):
+        for a in range(blocks.shape[1]):
+            d = dofs[e, a]
+            if d >= 0:
+                out[d] += blocks[e, a]

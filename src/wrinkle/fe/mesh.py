@@ -1,0 +1,113 @@
+"""Structured, graded mesh of 16-node quadrilaterals for the bilayer (lengths in h_f).
+
+Width ``L`` (X1 in [0, L]), film ``0 < X2 < 1``, substrate ``-D < X2 < 0``. Element columns
+are uniform in X1; the film has ``n_film`` uniform rows; the substrate rows grow geometrically
+from the interface (first row ``h0``, ratio ``q``) down to the bottom, so the mesh is densest
+at the interface and the free surface and coarsens with depth.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class MeshLevel:
+    """Density knob: elements per wavelength in X1, film rows, first substrate row as a
+    fraction of the wavelength, substrate grading ratio."""
+
+    per_wave: float
+    n_film: int
+    h0_per_wave: float
+    grading: float
+
+
+#: mesh levels of the convergence study (the default is chosen from it, see README)
+LEVELS = {
+    0: MeshLevel(per_wave=3, n_film=1, h0_per_wave=0.25, grading=1.6),
+    1: MeshLevel(per_wave=4, n_film=1, h0_per_wave=0.16, grading=1.45),
+    2: MeshLevel(per_wave=6, n_film=1, h0_per_wave=0.10, grading=1.32),
+    3: MeshLevel(per_wave=8, n_film=2, h0_per_wave=0.07, grading=1.25),
+    4: MeshLevel(per_wave=11, n_film=2, h0_per_wave=0.05, grading=1.18),
+}
+DEFAULT_LEVEL = 2
+
+
+@dataclass
+class Mesh:
+    x: np.ndarray  # node columns (3 nx + 1)
+    y: np.ndarray  # node rows (3 ny + 1), bottom first
+    conn: np.ndarray  # (n_el, 16) node numbers
+    film: np.ndarray  # (n_el,) bool
+    hx: np.ndarray  # (n_el,) element widths
+    hy: np.ndarray  # (n_el,) element heights
+    origin: np.ndarray  # (n_el, 2) lower-left corner
+
+    @property
+    def n_nodes(self):
+        return self.x.size * self.y.size
+
+    def coords(self):
+        X, Y = np.meshgrid(self.x, self.y)
+        return np.column_stack([X.ravel(), Y.ravel()])
+
+    def node(self, ix, iy):
+        return iy * self.x.size + ix
+
+
+def _cubic_nodes(edges):
+    """Element edges -> node coordinates with two equispaced interior nodes per element."""
+    pts = [edges[0]]
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        pts += [a + (b - a) / 3, a + 2 * (b - a) / 3, b]
+    return np.array(pts)
+
+
+def substrate_rows(depth, h0, q):
+    """Row edges from the interface down to ``-depth``: sizes h0, h0 q, ... (last one
+    stretched so the rows end exactly at the bottom)."""
+    edges = [0.0]
+    h = h0
+    while -edges[-1] + h < depth:
+        edges.append(edges[-1] - h)
+        h *= q
+    if depth + edges[-1] < 0.3 * h / q and len(edges) > 1:
+        edges[-1] = -depth  # merge a sliver into the last row
+    else:
+        edges.append(-depth)
+    return np.array(edges[::-1])
+
+
+def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL) -> Mesh:
+    """Mesh for a model of width ``length`` and substrate depth ``depth``, resolving waves of
+    length ``wavelength`` (all in h_f) at density ``level`` (see :data:`LEVELS`)."""
+    if not (length > 0 and depth > 0 and wavelength > 0):
+        raise ValueError("length, depth and wavelength must be positive")
+    lv = LEVELS[level] if isinstance(level, int) else level
+    nx = max(2, math.ceil(lv.per_wave * length / wavelength))
+    xe = np.linspace(0.0, length, nx + 1)
+    h0 = min(lv.h0_per_wave * wavelength, 1.0 / lv.n_film)
+    ye = np.concatenate(
+        [substrate_rows(depth, h0, lv.grading), np.linspace(0.0, 1.0, lv.n_film + 1)[1:]]
+    )
+    x, y = _cubic_nodes(xe), _cubic_nodes(ye)
+    ny = ye.size - 1
+    ex, ey = np.meshgrid(np.arange(nx), np.arange(ny))
+    ex, ey = ex.ravel(), ey.ravel()
+    i = np.arange(4)
+    ix = 3 * ex[:, None, None] + i[None, None, :]
+    iy = 3 * ey[:, None, None] + i[None, :, None]
+    conn = (iy * x.size + ix).reshape(-1, 16)  # local a = i + 4 j
+    film = ye[ey] >= 0.0
+    return Mesh(
+        x=x,
+        y=y,
+        conn=conn,
+        film=film,
+        hx=np.diff(xe)[ex],
+        hy=np.diff(ye)[ey],
+        origin=np.column_stack([xe[ex], ye[ey]]),
+    )
