@@ -33,6 +33,7 @@ def cfg_json(*keys):
     return json.dumps(sub, sort_keys=True)
 
 
+include: "workflow/rules/fe.smk"
 include: "workflow/rules/analytic.smk"
 include: "workflow/rules/verify.smk"
 
@@ -46,4 +47,6 @@ rule all:
         rules.fig6.output,
         rules.accuracy_critical.output,
         rules.accuracy_c1.output,
+        rules.accuracy_fe.output,
+        rules.table2.output,
         rules.verify.output,

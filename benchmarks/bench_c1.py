@@ -25,15 +25,22 @@ def bench_point():
             t = time.perf_counter()
             W.c1_coefficient(m, r)
             ts.append(time.perf_counter() - t)
-    return {"points": len(ts), "median_ms": 1e3 * float(np.median(ts)),
-            "max_ms": 1e3 * float(np.max(ts))}
+    return {
+        "points": len(ts),
+        "median_ms": 1e3 * float(np.median(ts)),
+        "max_ms": 1e3 * float(np.max(ts)),
+    }
 
 
 def bench_boundary(n=40, workers=2):
     t = time.perf_counter()
     ds = c1_boundary_curve(np.geomspace(1.5, 50, n), workers=workers, with_transition=False)
-    return {"ratios": n, "workers": workers, "wall_s": time.perf_counter() - t,
-            "missing": int(np.isnan(ds.growth_ratio_c1.values).sum())}
+    return {
+        "ratios": n,
+        "workers": workers,
+        "wall_s": time.perf_counter() - t,
+        "missing": int(np.isnan(ds.growth_ratio_c1.values).sum()),
+    }
 
 
 if __name__ == "__main__":

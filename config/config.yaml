@@ -18,3 +18,11 @@ fig6:                         # c1 = 0 curve and Biot threshold over mu_f/mu_s (
   mu_ratio: {min: 1.5, max: 50.0, num: 40}
 accuracy:                     # asymptotic vs exact over mu_f/mu_s
   mu_ratio: {min: 1.5, max: 1000.0, num: 24}
+fe:                           # 16-node FE model (Table 2, FE points of Figs 3 and 4)
+  level: 3                    # mesh level (convergence study: results/<scene>/accuracy)
+  accuracy_levels: [0, 1, 2, 3, 4]
+  fig3_mu_ratios: [1.5, 2.0, 2.5, 3.0, 5.0, 10.0, 20.0, 50.0]
+  fig4:                       # up to the Biot threshold of each panel
+    - {mu_ratio: 2.5, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0]}
+    - {mu_ratio: 10.0, growth_ratios: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
+    - {mu_ratio: 50.0, growth_ratios: [0.0, 5.0, 10.0, 15.0, 20.0]}

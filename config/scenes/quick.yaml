@@ -15,3 +15,9 @@ fig6:
   mu_ratio: {min: 1.5, max: 50.0, num: 8}
 accuracy:
   mu_ratio: {min: 1.5, max: 1000.0, num: 10}
+fe:
+  level: 3
+  accuracy_levels: [0, 1, 2, 3]
+  fig3_mu_ratios: [2.5, 10.0]
+  fig4:
+    - {mu_ratio: 10.0, growth_ratios: [0.0, 3.0]}

@@ -246,22 +246,110 @@ def cmd_accuracy_c1(args):
     return {"out": args.out, "runtime_s": time.perf_counter() - t}
 
 
+def cmd_fe_eigen(args):
+    from wrinkle.fe.eigen import fe_eigen
+
+    return fe_eigen(
+        args.mu_ratio, args.growth_ratio, args.length, args.depth, args.nu, args.modes, args.mesh
+    )
+
+
+def cmd_fe_width(args):
+    from wrinkle import io, sweeps
+
+    ds = sweeps.fe_width_point(args.mu_ratio, args.growth_ratio, args.nu, args.mesh)
+    if args.out:
+        io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    out = {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu}
+    out.update({k: float(ds[k]) for k in ("L_crw_over_hf", "g_f_cr", "eps_f_cr", "eps_s_cr")})
+    out["runtime_s"] = ds.attrs["runtime_s"]
+    return out
+
+
+def cmd_table2(args):
+    import yaml
+
+    from wrinkle import io, sweeps
+
+    pv = yaml.safe_load(open(args.paper_values).read())
+    rows = [
+        {
+            "mu_ratio": 2.5,
+            "growth_ratio": r["growth_ratio"],
+            "L_over_hf": r["L_over_hf"],
+            "depth_over_L": args.depth_over_lcrw / 4.0,
+        }
+        for r in pv["table2"]
+    ]
+    t = time.perf_counter()
+    ds = sweeps.table2(rows, args.nu, args.mesh)
+    io.write_dataset(ds, args.out_nc, config=_config_arg(args), runtime_s=time.perf_counter() - t)
+    io.write_text(table2_markdown(ds, pv["table2"]), args.out_md)
+    return {"out": args.out_md, "runtime_s": time.perf_counter() - t}
+
+
+def table2_markdown(ds, paper_rows):
+    lines = [
+        "# Table 2: first five flat-path bifurcation points (mu_f/mu_s = 2.5)",
+        "",
+        "FE (16-node, default mesh) beside the paper; `exact` is the finite-depth Stroh "
+        "value of the same finite model (L = the paper's, depth 30 L_crw).",
+        "",
+        "| g_s/g_f | L/h_f | | g_f,cr | eps_f,cr | eps_s,cr | waves (1st..5th) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for i, p in enumerate(paper_rows):
+        w = " ".join(f"{x:g}" for x in ds.waves.values[i])
+        lines.append(
+            f"| {p['growth_ratio']} | {p['L_over_hf']} | paper | {p['g_f_cr']:.4f} | "
+            f"{p['eps_f_cr']:.4f} | {p['eps_s_cr']:.4f} | "
+            f"{' '.join(f'{x:g}' for x in p['waves'])} |"
+        )
+        lines.append(
+            f"| | | ours (FE) | {ds.g_f.values[i, 0]:.4f} | {ds.eps_f.values[i, 0]:.4f}"
+            f" | {ds.eps_s.values[i, 0]:.4f} | {w} |"
+        )
+        lines.append(
+            f"| | | exact | {ds.g_f_exact.values[i, 0]:.4f} | | | all five g_f: "
+            + ", ".join(f"{x:.5f}" for x in ds.g_f.values[i])
+            + " (FE) |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def cmd_accuracy_fe(args):
+    from wrinkle import io, sweeps
+
+    t = time.perf_counter()
+    ds = sweeps.fe_accuracy(nu=args.nu, levels=tuple(args.levels))
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
+    return {
+        "out": args.out,
+        "rate_vs_dofs": ds.attrs["rate_vs_dofs"],
+        "runtime_s": time.perf_counter() - t,
+    }
+
+
 def cmd_plot(args):
-    from wrinkle.plots import accuracy, accuracy_c1, fig3, fig4, fig5, fig6
+    from wrinkle.plots import accuracy, accuracy_c1, accuracy_fe, fig3, fig4, fig5, fig6
 
     single = {
-        "fig3": fig3.plot,
         "fig6": fig6.plot,
         "accuracy-critical": accuracy.plot,
         "accuracy-c1": accuracy_c1.plot,
+        "accuracy-fe": accuracy_fe.plot,
     }
-    multi = {"fig4": fig4.plot, "fig5": fig5.plot}
-    if args.figure in single:
+    if args.figure in single or args.figure == "fig3":
         if len(args.inputs) != 1:
             raise SystemExit(f"wrinkle plot: error: {args.figure} takes exactly one input file")
-        out = single[args.figure](args.inputs[0], args.stem)
+        if args.figure == "fig3":
+            out = fig3.plot(args.inputs[0], args.stem, args.fe)
+        else:
+            out = single[args.figure](args.inputs[0], args.stem)
+    elif args.figure == "fig4":
+        out = fig4.plot(args.inputs, args.stem, args.fe)
     else:
-        out = multi[args.figure](args.inputs, args.stem)
+        out = fig5.plot(args.inputs, args.stem)
     return {"figures": [str(p) for p in out]}
 
 
@@ -372,11 +460,37 @@ def build_parser():
     s.add_argument("--nu", type=NU, default=0.49)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
+    s = verb("fe-eigen", cmd_fe_eigen, "FE flat-path bifurcation points of a finite model")
+    phys(s)
+    s.add_argument("--length", type=pos, required=True, help="model width L/h_f")
+    s.add_argument("--depth", type=pos, required=True, help="substrate depth h_s/h_f")
+    s.add_argument("--modes", type=int, default=5)
+    s.add_argument("--mesh", type=int, choices=range(5), default=None, help="mesh level 0-4")
+    s = verb("fe-width", cmd_fe_width, "FE width minimisation: L_crw and the critical state")
+    phys(s)
+    s.add_argument("--mesh", type=int, choices=range(5), default=None, help="mesh level 0-4")
+    s.add_argument("--out", help="netCDF output (optional)")
+    s.add_argument("--config")
+    s = verb("table2", cmd_table2, "Table 2 (FE) beside the paper -> markdown + netCDF")
+    s.add_argument("--paper-values", required=True)
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
+    s.add_argument("--mesh", type=int, choices=range(5), default=None)
+    s.add_argument("--out-md", required=True)
+    s.add_argument("--out-nc", required=True)
+    s.add_argument("--config")
+    s = verb("accuracy-fe", cmd_accuracy_fe, "FE eigenvalue error vs DOFs -> netCDF")
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--levels", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
     s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")
     s.add_argument(
-        "figure", choices=("fig3", "fig4", "fig5", "fig6", "accuracy-critical", "accuracy-c1")
+        "figure",
+        choices=("fig3", "fig4", "fig5", "fig6", "accuracy-critical", "accuracy-c1", "accuracy-fe"),
     )
     s.add_argument("inputs", nargs="+")
+    s.add_argument("--fe", nargs="*", default=[], help="FE point files (Figs 3, 4)")
     s.add_argument("--stem", required=True, help="output path without extension")
     s = verb("verify", cmd_verify, "verification report (markdown + netCDF)")
     s.add_argument("--paper-values", required=True)

@@ -488,3 +488,147 @@ def c1_accuracy(
         ),
     )
     return ds
+
+
+# --- FE stage --------------------------------------------------------------------------------
+def fe_width_point(mu_ratio, growth_ratio, nu=0.49, level=None) -> xr.Dataset:
+    """One FE width-minimisation result (a Fig 3 triangle or Fig 4 square)."""
+    from wrinkle.fe.mesh import DEFAULT_LEVEL
+    from wrinkle.fe.width import fe_width
+
+    r = fe_width(mu_ratio, growth_ratio, nu, DEFAULT_LEVEL if level is None else level)
+    names = {
+        "L_crw_over_hf": "FE critical wavelength (minimising width / 1 wave)",
+        "g_f_cr": "FE critical film growth",
+        "eps_f_cr": "FE critical film strain",
+        "eps_s_cr": "FE critical substrate strain",
+        "L_crw_exact": "exact L_crw/h_f (local minimum)",
+        "g_f_cr_exact": "exact g_f at it",
+    }
+    ds = xr.Dataset(
+        {k: ((), float(r[k]), {"units": "1", "long_name": v}) for k, v in names.items()}
+    )
+    ds.attrs.update(
+        mu_ratio=float(mu_ratio),
+        growth_ratio=float(growth_ratio),
+        nu=float(nu),
+        level=int(r["level"]),
+        dofs=int(r["dofs"]),
+        evaluations=r["evaluations"],
+        runtime_s=r["runtime_s"],
+        title="FE width minimisation",
+    )
+    return ds
+
+
+def table2(rows, nu=0.49, level=None, count=5) -> xr.Dataset:
+    """Table 2: the first ``count`` flat-path bifurcation points of the paper's models."""
+    from wrinkle.fe.eigen import fe_eigen
+
+    g = np.zeros((len(rows), count))
+    gr = np.zeros_like(g)
+    waves = np.zeros_like(g)
+    rt, dofs = [], []
+    for i, r in enumerate(rows):
+        L = float(r["L_over_hf"])
+        out = fe_eigen(
+            float(r["mu_ratio"]),
+            float(r["growth_ratio"]),
+            L,
+            float(r["depth_over_L"]) * L,
+            nu,
+            count,
+            level,
+        )
+        g[i] = [m["g_f"] for m in out["modes"]]
+        gr[i] = [m["g_ref"] for m in out["modes"]]
+        waves[i] = [m["waves"] for m in out["modes"]]
+        rt.append(out["runtime_s"])
+        dofs.append(out["dofs"])
+    rg = [float(r["growth_ratio"]) for r in rows]
+    ds = xr.Dataset(
+        {
+            "g_f": _var(("growth_ratio", "point"), g, "1", "FE bifurcation growth g_f"),
+            "g_f_exact": _var(
+                ("growth_ratio", "point"),
+                gr,
+                "1",
+                "exact finite-model value (finite-depth Stroh) for the same mode",
+            ),
+            "eps_f": _var(("growth_ratio", "point"), nominal_strain(g), "1", "film strain"),
+            "eps_s": _var(
+                ("growth_ratio", "point"),
+                nominal_strain(g * np.array(rg)[:, None]),
+                "1",
+                "substrate strain",
+            ),
+            "waves": _var(("growth_ratio", "point"), waves, "1", "waves over the width"),
+            "L_over_hf": _var(
+                ("growth_ratio",),
+                [float(r["L_over_hf"]) for r in rows],
+                "1",
+                "model width L/h_f (the paper's)",
+            ),
+            "runtime": _var(("growth_ratio",), rt, "s", "run time (five points)"),
+            "dofs": _var(("growth_ratio",), dofs, "1", "degrees of freedom"),
+        },
+        coords={
+            "growth_ratio": ("growth_ratio", rg, {"units": "1", "long_name": "g_s/g_f"}),
+            "point": (
+                "point",
+                np.arange(1, count + 1),
+                {"units": "1", "long_name": "order on the path"},
+            ),
+        },
+    )
+    ds.attrs.update(
+        mu_ratio=float(rows[0]["mu_ratio"]),
+        nu=float(nu),
+        title="Table 2: flat-path bifurcation points",
+    )
+    return ds
+
+
+def fe_accuracy(
+    mu_ratio=2.5,
+    growth_ratio=2.065,
+    L=67.4701,
+    depth_over_L=7.5,
+    nu=0.49,
+    levels=(0, 1, 2, 3, 4),
+    count=5,
+) -> xr.Dataset:
+    """FE eigenvalue error vs the exact finite-model reference against DOFs and run time."""
+    from wrinkle.fe.eigen import fe_eigen
+
+    err = np.zeros((len(levels), count))
+    rt, dofs = [], []
+    for i, lv in enumerate(levels):
+        out = fe_eigen(mu_ratio, growth_ratio, L, depth_over_L * L, nu, count, lv)
+        err[i] = [m["g_f"] / m["g_ref"] - 1 for m in out["modes"]]
+        rt.append(out["runtime_s"])
+        dofs.append(out["dofs"])
+    ds = xr.Dataset(
+        {
+            "rel_err": _var(
+                ("level", "point"), err, "1", "(g_FE - g_exact)/g_exact (finite-model reference)"
+            ),
+            "runtime": _var(("level",), rt, "s", "run time for the first five points"),
+            "dofs": _var(("level",), dofs, "1", "degrees of freedom"),
+        },
+        coords={
+            "level": ("level", list(levels), {"units": "1", "long_name": "mesh level"}),
+            "point": ("point", np.arange(1, count + 1), {"units": "1", "long_name": "order"}),
+        },
+    )
+    lo = np.log(np.array(dofs, float))
+    e = np.log(np.abs(err).max(axis=1))
+    ds.attrs.update(
+        rate_vs_dofs=float(-np.polyfit(lo[-3:], e[-3:], 1)[0]),
+        nu=float(nu),
+        mu_ratio=mu_ratio,
+        growth_ratio=growth_ratio,
+        L_over_hf=L,
+        title="FE flat-path eigenvalues: error against DOFs and run time",
+    )
+    return ds

@@ -355,6 +355,104 @@ def c1_rows(pv, nu, boundary: xr.Dataset | None, accuracy: xr.Dataset | None):
     return rows
 
 
+def fe_rows(pv, nu, table2: xr.Dataset | None, acc: xr.Dataset | None, width_files):
+    """Rows of the FE stage (issue 4)."""
+    rows = []
+    if table2 is not None:
+        for i, p in enumerate(pv["table2"]):
+            ours = [float(w) for w in table2.waves.values[i]]
+            want = [float(w) for w in p["waves"]]
+            same = ours == want
+            swap = sorted(ours) == sorted(want) and all(
+                a == b or {a, b} == {3.5, 4.5} for a, b in zip(ours, want, strict=True)
+            )
+            r = _row(
+                f"Table 2, r_g = {p['growth_ratio']}: waves of the first five points",
+                " ".join(f"{w:g}" for w in want),
+                " ".join(f"{w:g}" for w in ours),
+                None,
+                runtime_s=float(table2.runtime.values[i]),
+                note="" if same else "3.5/4.5 pair nearly degenerate: order swapped",
+            )
+            r["status"] = "pass" if (same or swap) else "fail"
+            rows.append(r)
+            for key, name in (("g_f_cr", "g_f"), ("eps_f_cr", "eps_f"), ("eps_s_cr", "eps_s")):
+                rows.append(
+                    _row(
+                        f"Table 2, r_g = {p['growth_ratio']}: {key} (first point)",
+                        p[key],
+                        float(table2[name].values[i, 0]),
+                        0.002,
+                    )
+                )
+        rel = table2.g_f.values / table2.g_f_exact.values - 1
+        rows.append(
+            _row(
+                "FE flat-path points vs exact finite-model Stroh (Table-2 models, "
+                "default mesh): max rel. error",
+                0.0,
+                float(np.abs(rel).max()),
+                2e-4,
+            )
+        )
+        r = _row(
+            "FE eigenvalues converge from above (all 15 Table-2 points)",
+            "> 0",
+            f"min {rel.min():.2e}",
+            None,
+        )
+        r["status"] = "pass" if rel.min() > 0 else "fail"
+        rows.append(r)
+    if acc is not None:
+        rows.append(
+            _row(
+                "FE eigenvalue error: observed rate in DOFs (bicubic: h^6 = DOFs^-3)",
+                3.0,
+                acc.attrs["rate_vs_dofs"],
+                0.5,
+                runtime_s=float(acc.runtime.values.sum()),
+            )
+        )
+    for path in width_files:
+        ds = open_dataset(path)
+        m, rg = ds.attrs["mu_ratio"], ds.attrs["growth_ratio"]
+        e_g = float(ds.g_f_cr) / float(ds.g_f_cr_exact) - 1
+        e_l = float(ds.L_crw_over_hf) / float(ds.L_crw_exact) - 1
+        rows.append(
+            _row(
+                f"FE width minimisation, mu_f/mu_s = {m:g}, r_g = {rg:g}: g_f,cr "
+                "(FE - exact)/exact",
+                0.0,
+                e_g,
+                2e-4,
+                runtime_s=ds.attrs["runtime_s"],
+                note=f"L_crw FE/exact - 1 = {e_l:.1e}",
+            )
+        )
+    return rows
+
+
+def locking_row(nu_lock=0.499):
+    """Near-incompressibility: a one-wave model at nu = 0.499 vs its exact reference."""
+    from wrinkle.analytic.finite_depth import modal_growths
+    from wrinkle.fe.eigen import locate
+    from wrinkle.fe.model import BilayerModel
+
+    t0 = time.perf_counter()
+    loc = crit.local_minimum(10.0, 1.0, nu_lock)
+    L = 2 * math.pi / loc.kh
+    model = BilayerModel(10.0, 1.0, 4 * L, 30 * L, L, nu_lock)
+    g_ref = modal_growths(8, 4 * L, 30 * L, 10.0, 1.0, nu_lock)[0]
+    g, _ = locate(model, 8, g_ref)
+    return _row(
+        f"no locking at nu = {nu_lock}: FE vs exact, mu_f/mu_s = 10, L = 4 L_crw, 4 waves",
+        0.0,
+        g / g_ref - 1,
+        1e-3,
+        runtime_s=time.perf_counter() - t0,
+    )
+
+
 def build(paper_values_path, inputs, cfg):
     pv = yaml.safe_load(Path(paper_values_path).read_text())
     nu = float(cfg.get("nu", 0.49))
@@ -369,6 +467,15 @@ def build(paper_values_path, inputs, cfg):
             open_dataset(files["c1_boundary"]) if "c1_boundary" in files else None,
             open_dataset(files["accuracy_c1"]) if "accuracy_c1" in files else None,
         )
+    if "table2" in files or "fe_width" in files:
+        rows += fe_rows(
+            pv,
+            nu,
+            open_dataset(files["table2"]) if "table2" in files else None,
+            open_dataset(files["accuracy_fe"]) if "accuracy_fe" in files else None,
+            [p for p in files.get("fe_width", "").split(",") if p],
+        )
+        rows.append(locking_row())
     return rows
 
 

@@ -97,7 +97,8 @@ rule accuracy_critical:
 
 rule fig3:
     input:
-        rules.critical_uniform.output,
+        exact=rules.critical_uniform.output,
+        fe=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3],
     output:
         multiext(f"{R}/figures/fig3", ".pdf", ".png"),
     params:
@@ -107,12 +108,13 @@ rule fig3:
     benchmark:
         f"{R}/benchmarks/fig3.tsv"
     shell:
-        "wrinkle plot fig3 {input} --stem {params.stem} > {log} 2>&1"
+        "wrinkle plot fig3 {input.exact} --fe {input.fe} --stem {params.stem} > {log} 2>&1"
 
 
 rule fig4:
     input:
-        expand(f"{R}/critical/growth/mu_ratio~{{mu}}.nc", mu=FIG4_MU),
+        exact=expand(f"{R}/critical/growth/mu_ratio~{{mu}}.nc", mu=FIG4_MU),
+        fe=[fe_width_file(m, r) for m, r in FE_FIG4],
     output:
         multiext(f"{R}/figures/fig4", ".pdf", ".png"),
     params:
@@ -122,7 +124,7 @@ rule fig4:
     benchmark:
         f"{R}/benchmarks/fig4.tsv"
     shell:
-        "wrinkle plot fig4 {input} --stem {params.stem} > {log} 2>&1"
+        "wrinkle plot fig4 {input.exact} --fe {input.fe} --stem {params.stem} > {log} 2>&1"
 
 
 rule fig5:

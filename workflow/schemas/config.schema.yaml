@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: configuration of one scene of the wrinkle workflow
 type: object
 additionalProperties: false
-required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy]
+required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe]
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   logrange:
@@ -79,3 +79,27 @@ properties:
     required: [mu_ratio]
     properties:
       mu_ratio: {$ref: "#/$defs/logrange"}
+  fe:
+    type: object
+    additionalProperties: false
+    required: [level, accuracy_levels, fig3_mu_ratios, fig4]
+    properties:
+      level: {type: integer, minimum: 0, maximum: 4, description: default FE mesh level}
+      accuracy_levels:
+        type: array
+        minItems: 2
+        items: {type: integer, minimum: 0, maximum: 4}
+      fig3_mu_ratios:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+      fig4:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [mu_ratio, growth_ratios]
+          properties:
+            mu_ratio: {$ref: "#/$defs/positive"}
+            growth_ratios:
+              type: array
+              items: {type: number, minimum: 0}

@@ -33,7 +33,7 @@ LEVELS = {
     3: MeshLevel(per_wave=8, n_film=2, h0_per_wave=0.07, grading=1.25),
     4: MeshLevel(per_wave=11, n_film=2, h0_per_wave=0.05, grading=1.18),
 }
-DEFAULT_LEVEL = 2
+DEFAULT_LEVEL = 3  # first level with every Table-2 eigenvalue within 2e-4 of the exact reference
 
 
 @dataclass

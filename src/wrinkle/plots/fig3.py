@@ -17,10 +17,11 @@ def plot(uniform_nc, stem, fe_nc=None):
     b.plot(m, ds.L_crw_over_hf, "k-", label="exact")
     b.plot(m, ds.L_crw_over_hf_asym_first, "b--", label="first-order asymptotic")
     b.plot(m, ds.L_crw_over_hf_asym_higher, "r-.", label="higher-order asymptotic")
-    if fe_nc is not None:
-        fe = open_dataset(fe_nc)
-        a.plot(fe.mu_ratio, fe.eps_f_cr, "g^", mfc="none", label="FE")
-        b.plot(fe.mu_ratio, fe.L_crw_over_hf, "g^", mfc="none", label="FE")
+    if fe_nc:
+        fes = [open_dataset(p) for p in fe_nc]
+        mu = [f.attrs["mu_ratio"] for f in fes]
+        a.plot(mu, [float(f.eps_f_cr) for f in fes], "g^", mfc="none", label="FE")
+        b.plot(mu, [float(f.L_crw_over_hf) for f in fes], "g^", mfc="none", label="FE")
     a.set(xlabel=r"$\mu_f/\mu_s$", ylabel=r"$\varepsilon_{cr}$", xscale="log")
     b.set(xlabel=r"$\mu_f/\mu_s$", ylabel=r"$L_{crw}/h_f$", xscale="log", ylim=(0, None))
     a.legend(fontsize=7)

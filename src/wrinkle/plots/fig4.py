@@ -6,8 +6,9 @@ from wrinkle.io import open_dataset, save_figure
 from wrinkle.plots import new_figure
 
 
-def plot(growth_ncs, stem):
+def plot(growth_ncs, stem, fe_ncs=()):
     dss = [open_dataset(p) for p in growth_ncs]
+    fes = [open_dataset(p) for p in fe_ncs]
     fig, ax = new_figure(ncols=3, nrows=len(dss), width=3.0, height=2.4)
     for row, ds in zip(ax, dss, strict=True):
         r = ds.growth_ratio
@@ -19,6 +20,15 @@ def plot(growth_ncs, stem):
             strict=True,
         ):
             a.plot(r, ds[name], "k.-", ms=3)
+            pts = [f for f in fes if f.attrs["mu_ratio"] == ds.attrs["mu_ratio"]]
+            if pts:
+                rg = [f.attrs["growth_ratio"] for f in pts]
+                if name == "inv_Lbar":
+                    ref = float(ds.L_crw_over_hf_rg0)
+                    val = [ref / float(f.L_crw_over_hf) for f in pts]
+                else:
+                    val = [float(f[name]) for f in pts]
+                a.plot(rg, val, "gs", mfc="none", ms=4, label="FE")
             if thr == thr:
                 a.axvline(thr, color="r", ls=":", lw=0.8)
             a.set(xlabel=r"$g_s/g_f$", ylabel=lab)
