@@ -1,0 +1,146 @@
+"""FE model: element, exact pre-state, consistency of the kernels, inertia, eigenvalues."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wrinkle.analytic.critical import local_minimum, lowest_root
+from wrinkle.analytic.finite_depth import flat_path_spectrum, modal_growths
+from wrinkle.fe.eigen import flat_bifurcations, locate
+from wrinkle.fe.element import reference_element
+from wrinkle.fe.linalg import factorise
+from wrinkle.fe.mesh import bilayer_mesh
+from wrinkle.fe.model import BilayerModel
+from wrinkle.fe.solve import newton
+from wrinkle.fe.width import fe_width
+
+NU = 0.49
+
+
+def small_model(mu=10.0, rg=1.0, nu=NU, level=0, L=11.4, D=30.0, wavelength=None):
+    return BilayerModel(mu, rg, L, D, wavelength or L, nu, level)
+
+
+def test_reference_element():
+    N, dN, w = reference_element()
+    np.testing.assert_allclose(N.sum(axis=1), 1.0, atol=1e-14)
+    np.testing.assert_allclose(dN.sum(axis=1), 0.0, atol=1e-13)
+    assert w.sum() == pytest.approx(4.0)
+    # bicubic interpolation reproduces x^3 y^3 exactly
+    from wrinkle.fe.element import NODES_1D
+
+    xn = np.array([NODES_1D[a % 4] for a in range(16)])
+    yn = np.array([NODES_1D[a // 4] for a in range(16)])
+    g = np.polynomial.legendre.leggauss(4)[0]
+    xq = np.array([g[q % 4] for q in range(16)])
+    yq = np.array([g[q // 4] for q in range(16)])
+    np.testing.assert_allclose(N @ (xn**3 * yn**3), xq**3 * yq**3, atol=1e-13)
+
+
+def test_mesh_grading_and_extent():
+    m = bilayer_mesh(40.0, 300.0, 10.0, level=2)
+    assert m.y[0] == pytest.approx(-300.0) and m.y[-1] == pytest.approx(1.0)
+    assert m.x[-1] == pytest.approx(40.0)
+    sub = np.sort(m.hy[~m.film])
+    assert sub[0] < 2.0 and sub[-1] > 20 * sub[0]  # densest at the interface
+    np.testing.assert_allclose(m.hx.sum() / (len(m.hx) / (len(m.x) // 3)), 40.0)
+
+
+@pytest.mark.parametrize("mu,rg,nu", [(10.0, 1.0, NU), (2.5, 2.065, NU), (1.5, 0.0, NU),
+                                      (10.0, 3.0, 0.4999), (1.01, 1.0, 0.3)])
+def test_flat_state_is_exact_equilibrium(mu, rg, nu):
+    m = small_model(mu, rg, nu)
+    g = 0.2
+    r = m.residual(m.flat_state(g), g)
+    scale = np.abs(m.evaluate(np.zeros(m.ndof), g)["residual"]).max()
+    assert np.abs(r).max() < 1e-11 * scale
+
+
+def test_newton_from_zero_converges_quadratically_to_flat_state():
+    m = small_model()
+    g = 0.1
+    u, hist = newton(m, np.zeros(m.ndof), g, tol=1e-13)
+    np.testing.assert_allclose(u, m.flat_state(g), atol=1e-10)
+    rates = [np.log(hist[i + 1] / hist[0]) / np.log(hist[i] / hist[0])
+             for i in range(1, len(hist) - 2)]
+    assert max(rates) > 1.8  # quadratic once close
+
+
+def test_tangent_and_residual_are_derivatives():
+    m = small_model(rg=2.0)
+    rng = np.random.default_rng(0)
+    g = 0.15
+    u = m.flat_state(g) + 1e-2 * rng.standard_normal(m.ndof)
+    d = rng.standard_normal(m.ndof)
+    h = 1e-6
+    out = m.evaluate(u, g)
+    fd_r = (m.residual(u + h * d, g) - m.residual(u - h * d, g)) / (2 * h)
+    assert np.abs(out["tangent"] @ d - fd_r).max() < 1e-7 * np.abs(fd_r).max()
+    fd_e = (m.energy(u + h * d, g) - m.energy(u - h * d, g)) / (2 * h)
+    assert out["residual"] @ d == pytest.approx(fd_e, rel=1e-7)
+    K = out["tangent"]
+    assert abs(K - K.T).max() < 1e-12 * abs(K).max()
+
+
+@pytest.mark.parametrize("g", [0.05, 0.12, 0.135, 0.2, 0.3])
+def test_inertia_matches_dense_eigenvalues(g):
+    m = small_model()
+    K = m.tangent(m.flat_state(g), g)
+    assert factorise(K).negative == int((np.linalg.eigvalsh(K.toarray()) < 0).sum())
+
+
+def test_finite_depth_reference_tends_to_half_space():
+    loc = local_minimum(10.0, 1.0, NU)
+    L = 2 * math.pi / loc.kh
+    g = modal_growths(2, L, 200 * L, 10.0, 1.0, NU)[0]
+    assert g == pytest.approx(lowest_root(loc.kh, 10.0, 1.0, NU), rel=1e-12)
+    # a shallow substrate stiffens the model
+    assert modal_growths(2, L, 0.5 * L, 10.0, 1.0, NU)[0] > g
+
+
+def test_fe_eigenvalues_converge_from_above():
+    errs = []
+    for level in (1, 2, 3):
+        m = small_model(mu=2.5, rg=1.0, L=4 * 9.853, D=30 * 9.853, level=level, wavelength=9.853)
+        modes = flat_bifurcations(m, 3)
+        errs.append([p.g_f / p.g_ref - 1 for p in modes])
+    errs = np.array(errs)
+    assert np.all(errs > 0)
+    assert np.all(errs[1] < errs[0]) and np.all(errs[2] < errs[1])
+
+
+def test_table2_first_row(paper_values):
+    row = paper_values["table2"][0]
+    L = row["L_over_hf"]
+    m = BilayerModel(2.5, row["growth_ratio"], L, 7.5 * L, L / 4, NU)
+    modes = flat_bifurcations(m, 5)
+    ours = [p.waves for p in modes]
+    assert sorted(ours[1:3]) == [3.5, 4.5] and ours[0] == 4 and ours[3:] == [3, 5]
+    assert modes[0].g_f == pytest.approx(row["g_f_cr"], abs=0.002)
+    assert max(p.g_f / p.g_ref - 1 for p in modes) < 2e-4
+    ref = flat_path_spectrum(L, 7.5 * L, 2.5, row["growth_ratio"], NU, 5)
+    assert [n / 2 for _, n in ref][0] == 4
+
+
+def test_no_locking_near_incompressibility():
+    nu = 0.499
+    loc = local_minimum(10.0, 1.0, nu)
+    L = 2 * math.pi / loc.kh
+    m = BilayerModel(10.0, 1.0, 4 * L, 30 * L, L, nu)
+    g_ref = modal_growths(8, 4 * L, 30 * L, 10.0, 1.0, nu)[0]
+    g, _ = locate(m, 8, g_ref)
+    assert 0 < g / g_ref - 1 < 1e-3
+
+
+def test_width_minimisation_recovers_exact_critical_state():
+    out = fe_width(10.0, 1.0, NU)
+    assert out["L_crw_over_hf"] == pytest.approx(out["L_crw_exact"], rel=1e-3)
+    assert 0 < out["g_f_cr"] / out["g_f_cr_exact"] - 1 < 2e-4
+
+
+def test_bad_model_input():
+    with pytest.raises(ValueError, match="mu_ratio"):
+        BilayerModel(-1.0, 1.0, 10.0, 10.0)
+    with pytest.raises(ValueError, match="positive"):
+        bilayer_mesh(-1.0, 10.0, 1.0)
