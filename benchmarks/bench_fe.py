@@ -32,8 +32,15 @@ def bench_table2():
     for rg, L in TABLE2:
         r = fe_eigen(2.5, rg, L, 7.5 * L)
         err = max(m["g_f"] / m["g_ref"] - 1 for m in r["modes"])
-        out.append({"growth_ratio": rg, "dofs": r["dofs"], "wall_s": r["runtime_s"],
-                    "max_rel_err": err, "waves": [m["waves"] for m in r["modes"]]})
+        out.append(
+            {
+                "growth_ratio": rg,
+                "dofs": r["dofs"],
+                "wall_s": r["runtime_s"],
+                "max_rel_err": err,
+                "waves": [m["waves"] for m in r["modes"]],
+            }
+        )
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {"models": out, "peak_rss_MB": peak}
 
@@ -52,8 +59,7 @@ def bench_ours(model, g=0.4, repeat=5):
         model.evaluate(u, g)
         ts.append(time.perf_counter() - t)
     n = len(model.mesh.conn)
-    return {"elements": n, "dofs": model.ndof, "best_s": min(ts),
-            "elements_per_s": n / min(ts)}
+    return {"elements": n, "dofs": model.ndof, "best_s": min(ts), "elements_per_s": n / min(ts)}
 
 
 def bench_skfem(model, g=0.4, repeat=5):
@@ -83,15 +89,19 @@ def bench_skfem(model, g=0.4, repeat=5):
         d = mu - lam * np.log(J)
         gu, gv = grad(u), grad(v)
         t1 = mu * np.einsum("ij...,ij...->...", gu, gv)
-        t2 = lam * np.einsum("ij...,ij...->...", Hinv, gu) * np.einsum("ij...,ij...->...",
-                                                                          Hinv, gv)
+        t2 = lam * np.einsum("ij...,ij...->...", Hinv, gu) * np.einsum("ij...,ij...->...", Hinv, gv)
         t3 = d * np.einsum("ia...,ja...,jb...,ib...->...", Hinv, gu, Hinv, gv)
         return t1 + t2 + t3
 
     def assemble():
-        return skfem.asm(tangent, basis, u0=basis.interpolate(u0),
-                         mu=_elem(basis, mu_e),
-                         lam=_elem(basis, lam_e), g=_elem(basis, g_e))
+        return skfem.asm(
+            tangent,
+            basis,
+            u0=basis.interpolate(u0),
+            mu=_elem(basis, mu_e),
+            lam=_elem(basis, lam_e),
+            g=_elem(basis, g_e),
+        )
 
     assemble()
     ts = []
@@ -100,8 +110,13 @@ def bench_skfem(model, g=0.4, repeat=5):
         assemble()
         ts.append(time.perf_counter() - t)
     n = mesh.t.shape[1]
-    return {"elements": int(n), "dofs": int(basis.N), "best_s": min(ts), "elements_per_s": n / min(ts),
-            "version": skfem.__version__}
+    return {
+        "elements": int(n),
+        "dofs": int(basis.N),
+        "best_s": min(ts),
+        "elements_per_s": n / min(ts),
+        "version": skfem.__version__,
+    }
 
 
 def _elem(basis, vals):

@@ -47,8 +47,10 @@ def test_mesh_grading_and_extent():
     np.testing.assert_allclose(m.hx.sum() / (len(m.hx) / (len(m.x) // 3)), 40.0)
 
 
-@pytest.mark.parametrize("mu,rg,nu", [(10.0, 1.0, NU), (2.5, 2.065, NU), (1.5, 0.0, NU),
-                                      (10.0, 3.0, 0.4999), (1.01, 1.0, 0.3)])
+@pytest.mark.parametrize(
+    "mu,rg,nu",
+    [(10.0, 1.0, NU), (2.5, 2.065, NU), (1.5, 0.0, NU), (10.0, 3.0, 0.4999), (1.01, 1.0, 0.3)],
+)
 def test_flat_state_is_exact_equilibrium(mu, rg, nu):
     m = small_model(mu, rg, nu)
     g = 0.2
@@ -62,8 +64,9 @@ def test_newton_from_zero_converges_quadratically_to_flat_state():
     g = 0.1
     u, hist = newton(m, np.zeros(m.ndof), g, tol=1e-13)
     np.testing.assert_allclose(u, m.flat_state(g), atol=1e-10)
-    rates = [np.log(hist[i + 1] / hist[0]) / np.log(hist[i] / hist[0])
-             for i in range(1, len(hist) - 2)]
+    rates = [
+        np.log(hist[i + 1] / hist[0]) / np.log(hist[i] / hist[0]) for i in range(1, len(hist) - 2)
+    ]
     assert max(rates) > 1.8  # quadratic once close
 
 

@@ -513,10 +513,12 @@ def main(argv=None):
         if getattr(args, name, 1) < 1:
             parser.error(f"--{name} must be a positive integer, got {getattr(args, name)}")
     from wrinkle.analytic.critical import CriticalStateError
+    from wrinkle.fe.eigen import EigenError
+    from wrinkle.fe.linalg import FactorisationError
 
     try:
         out = args.func(args)
-    except (CriticalStateError, ValueError) as exc:
+    except (CriticalStateError, EigenError, FactorisationError, ValueError) as exc:
         print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
         return 1
     _emit(out, getattr(args, "json", False))

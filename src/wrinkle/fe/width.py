@@ -4,7 +4,8 @@ A model of width ``L`` holding one wave (mode ``n = 2`` half-waves) and a substr
 ``30 L`` (self-similar meshes, so ``g_f(L)`` is smooth) is analysed on its flat path; ``L`` is
 varied by bounded Brent minimisation until the bifurcation growth is minimal. Then
 ``L_crw = L`` (one wave) and ``g_f,cr``, ``eps_cr`` are the FE critical state. Starting bracket
-``[0.75, 1.35] L_crw`` of the exact local minimum.
+``[0.85, 1.2] L_crw`` of the exact local minimum (wider brackets reach widths whose
+one-wave mode lies beyond the Biot point near the Biot threshold).
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ def fe_width(mu_ratio, growth_ratio, nu=0.49, level=DEFAULT_LEVEL, xatol=1e-4):
         cache[s] = (g, g_ref, ndof)
         return g
 
-    res = minimize_scalar(f, bounds=(0.75, 1.35), method="bounded", options={"xatol": xatol})
+    res = minimize_scalar(f, bounds=(0.85, 1.2), method="bounded", options={"xatol": xatol})
     g, g_ref, ndof = cache.get(res.x) or (f(res.x), *cache[res.x][1:])
     return {
         "mu_ratio": mu_ratio,

@@ -1,0 +1,95 @@
+"""The problem interface of the continuation engine (after BifurcationKit's split of problem
+and algorithm): ``R(u, p) = 0`` with Jacobian ``J = dR/du`` (dense or scipy sparse,
+symmetric for the inertia to mean stability) and ``dR/dp``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+
+class Problem:
+    """Subclass and implement :meth:`residual` and :meth:`jacobian`; :meth:`dp` defaults to a
+    central difference."""
+
+    dp_step = 1e-7
+
+    def residual(self, u, p):  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def jacobian(self, u, p):  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def dp(self, u, p):
+        h = self.dp_step * max(1.0, abs(p))
+        return (self.residual(u, p + h) - self.residual(u, p - h)) / (2 * h)
+
+    def check(self, u, p):
+        """Hook for stop criteria (e.g. element inversion); return a message to stop."""
+        return None
+
+
+@dataclass
+class Factorised:
+    """A factorised Jacobian: ``solve(b)``, the number of negative eigenvalues."""
+
+    solve: object
+    negative: int
+    singular: bool = False
+    null_space: object = None  # k -> (n, k) approximate null vectors
+
+    def nulls(self, k, n, seed=1):
+        """``k`` orthonormal vectors spanning the near-null space (inverse iteration)."""
+        if self.null_space is not None:
+            return self.null_space(k)
+        rng = np.random.default_rng(seed)
+        X = rng.standard_normal((n, k))
+        for _ in range(6):
+            X = np.column_stack([self.solve(X[:, j]) for j in range(k)])
+            X, _ = np.linalg.qr(X)
+        return X
+
+
+def factorise(J) -> Factorised:
+    if sp.issparse(J):
+        from wrinkle.fe.linalg import factorise as sparse_factorise
+
+        f = sparse_factorise(J)
+        return Factorised(solve=f.solve, negative=f.negative)
+    J = np.asarray(J, float)
+    w, V = np.linalg.eigh(0.5 * (J + J.T))
+    neg = int(np.sum(w < 0))
+    order = np.argsort(np.abs(w))
+
+    def null_space(k):
+        return V[:, order[:k]]
+
+    singular = bool(np.min(np.abs(w)) <= 1e-14 * max(1.0, np.max(np.abs(w))))
+    if singular:  # exactly at a singular point: pseudo-inverse (callers check the flag)
+        big = np.abs(w) > 1e-14 * max(1.0, np.max(np.abs(w)))
+        winv = np.divide(1.0, w, out=np.zeros_like(w), where=big)
+        return Factorised(
+            solve=lambda b: V @ (winv * (V.T @ b)),
+            negative=neg,
+            singular=True,
+            null_space=null_space,
+        )
+    return Factorised(solve=lambda b: np.linalg.solve(J, b), negative=neg, null_space=null_space)
+
+
+class FunctionProblem(Problem):
+    """A problem from plain functions ``R(u, p)``, ``J(u, p)`` and optionally ``Rp(u, p)``."""
+
+    def __init__(self, R, J, Rp=None):
+        self._R, self._J, self._Rp = R, J, Rp
+
+    def residual(self, u, p):
+        return np.asarray(self._R(u, p), float)
+
+    def jacobian(self, u, p):
+        return self._J(u, p)
+
+    def dp(self, u, p):
+        return super().dp(u, p) if self._Rp is None else np.asarray(self._Rp(u, p), float)

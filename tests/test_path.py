@@ -1,0 +1,110 @@
+"""Continuation engine on problems with closed-form answers (no FE)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wrinkle.path.continuation import Params, continuation, switch
+from wrinkle.path.problem import FunctionProblem
+
+ALPHA, BETA, K = 0.5, 1.0, 2.0
+SLOPE = BETA - 2 * ALPHA**2 / K  # post-buckling p = 1 + SLOPE x^2
+
+
+def pitchfork(alpha=ALPHA, beta=BETA):
+    # E = 1/2 (1-p) x^2 + 1/2 K y^2 + alpha x^2 y + 1/4 beta x^4
+    def R(u, p):
+        x, y = u
+        return [(1 - p) * x + 2 * alpha * x * y + beta * x**3, K * y + alpha * x**2]
+
+    def J(u, p):
+        x, y = u
+        return np.array(
+            [[1 - p + 2 * alpha * y + 3 * beta * x**2, 2 * alpha * x], [2 * alpha * x, K]]
+        )
+
+    return FunctionProblem(R, J, lambda u, p: [-u[0], 0.0])
+
+
+def test_pitchfork_point_and_post_buckling_slope():
+    prob = pitchfork()
+    br = continuation(prob, [0.0, 0.0], 0.0, Params(ds=0.05, p_max=2.0))
+    bif = [e for e in br.events if e.kind == "bifurcation"]
+    assert len(bif) == 1
+    ev = bif[0]
+    assert ev.p == pytest.approx(1.0, rel=1e-8)
+    assert abs(ev.null_vectors[0][0]) == pytest.approx(1.0, abs=1e-6)  # mode along x
+    assert br.points[0].stable and not br.points[-1].stable
+    kids = switch(prob, ev, Params(ds=0.01), max_steps=20)
+    assert len(kids) == 2  # +x and -x
+    for kid in kids:
+        for pt in kid.points[1:]:
+            x, y = pt.u
+            assert pt.p == pytest.approx(1 + SLOPE * x**2, abs=1e-8)
+            assert y == pytest.approx(-ALPHA * x**2 / K, abs=1e-9)
+        assert all(pt.stable for pt in kid.points[1:])  # SLOPE > 0: supercritical
+
+
+def test_subcritical_pitchfork_is_unstable():
+    prob = pitchfork(alpha=1.0, beta=0.5)  # slope 0.5 - 1 = -0.5
+    br = continuation(prob, [0.0, 0.0], 0.0, Params(ds=0.05, p_max=2.0))
+    ev = br.events[0]
+    kids = switch(prob, ev, Params(ds=0.01), max_steps=15)
+    for kid in kids:
+        assert kid.points[-1].p < 1.0
+        assert not any(pt.stable for pt in kid.points[1:])
+
+
+def test_transcritical():
+    gam = 0.8
+    prob = FunctionProblem(
+        lambda u, p: [(1 - p) * u[0] + gam * u[0] ** 2, 3 * u[1]],
+        lambda u, p: np.array([[1 - p + 2 * gam * u[0], 0], [0, 3.0]]),
+        lambda u, p: [-u[0], 0.0],
+    )
+    br = continuation(prob, [0.0, 0.0], 0.0, Params(ds=0.05, p_max=2.0))
+    ev = br.events[0]
+    assert ev.kind == "bifurcation" and ev.p == pytest.approx(1.0, rel=1e-8)
+    kids = switch(prob, ev, Params(ds=0.01), max_steps=15)
+    assert len(kids) == 2
+    for kid in kids:
+        for pt in kid.points[1:]:
+            assert pt.p == pytest.approx(1 + gam * pt.u[0], abs=1e-8)  # p = 1 + gamma x
+
+
+def test_fold_is_a_limit_point():
+    # R = u^3 - u - p: folds at u = -+1/sqrt(3), p = +-2/(3 sqrt 3)
+    prob = FunctionProblem(
+        lambda u, p: [u[0] ** 3 - u[0] - p],
+        lambda u, p: np.array([[3 * u[0] ** 2 - 1]]),
+        lambda u, p: [-1.0],
+    )
+    br = continuation(prob, [-1.5], -1.875, Params(ds=0.05, max_steps=200, p_max=1.0))
+    folds = [e for e in br.events if e.kind == "limit"]
+    assert len(folds) == 2 and not [e for e in br.events if e.kind == "bifurcation"]
+    pf = 2 / (3 * math.sqrt(3))
+    assert folds[0].p == pytest.approx(pf, rel=1e-8)
+    assert folds[0].u[0] == pytest.approx(-1 / math.sqrt(3), rel=1e-4)
+    assert folds[1].p == pytest.approx(-pf, rel=1e-8)
+
+
+def test_double_eigenvalue():
+    # O(2)-symmetric: every direction bifurcates, p = 1 + r^2
+    def R(u, p):
+        r2 = u @ u
+        return (1 - p) * u + r2 * u
+
+    def J(u, p):
+        return (1 - p + u @ u) * np.eye(2) + 2 * np.outer(u, u)
+
+    prob = FunctionProblem(R, J, lambda u, p: -np.asarray(u))
+    br = continuation(prob, [0.0, 0.0], 0.0, Params(ds=0.07, p_max=2.0))
+    ev = br.events[0]
+    assert ev.negative_after - ev.negative_before == 2  # two eigenvalues in one step
+    assert ev.p == pytest.approx(1.0, rel=1e-8) and len(ev.null_vectors) == 2
+    kids = switch(prob, ev, Params(ds=0.01), max_steps=10)
+    assert len(kids) >= 4
+    for kid in kids:
+        for pt in kid.points[1:]:
+            assert pt.p == pytest.approx(1 + pt.u @ pt.u, abs=1e-8)

@@ -1,0 +1,55 @@
+"""The continuation engine on the FE bilayer: B1 and the weakly nonlinear amplitude."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wrinkle.analytic.critical import local_minimum
+from wrinkle.analytic.finite_depth import modal_growths
+from wrinkle.analytic.weakly_nonlinear import c1_coefficient
+from wrinkle.fe.eigen import locate
+from wrinkle.fe.model import BilayerModel
+from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.continuation import Params, continuation, switch
+
+NU = 0.49
+
+
+def one_wave(mu_ratio, rg=1.0):
+    loc = local_minimum(mu_ratio, rg, NU)
+    L = 2 * math.pi / loc.kh
+    return BilayerModel(mu_ratio, rg, L, 30 * L, L, NU), loc
+
+
+@pytest.mark.parametrize("mu_ratio", [10.0, 1.5])
+def test_b1_and_amplitude_against_c1(mu_ratio):
+    model, loc = one_wave(mu_ratio)
+    prob = BilayerProblem(model)
+    g0 = 0.8 * loc.g_f
+    prm = Params(ds=0.05 * loc.g_f, ds_max=0.1 * loc.g_f, p_max=1.1 * loc.g_f, max_steps=40)
+    br = continuation(prob, prob.to_x(model.flat_state(g0)), g0, prm)
+    b1 = next(e for e in br.events if e.kind == "bifurcation")
+    g_ref = modal_growths(2, model.length, model.depth, mu_ratio, 1.0, NU)[0]
+    g_fe, _ = locate(model, 2, g_ref)
+    assert b1.p == pytest.approx(g_fe, rel=1e-6)  # engine == fe-eigen
+    c1 = c1_coefficient(mu_ratio, 1.0, NU).c1
+    # follow the bifurcated branch a little and fit A_s^2 = (g - g_c)/c1
+    # step sizes in the scaled unknowns: surface amplitude per unit of the null vector
+    per = abs(prob.surface_amplitude(b1.u + b1.null_vectors[0], b1.p, 1.0))
+    a0 = 0.004  # first point: A_s = 0.004 h_f, then steps of ~0.003 h_f
+    kids = switch(
+        prob,
+        b1,
+        Params(ds=0.003 / per, ds_max=0.004 / per, ds_min=1e-12, max_steps=6, detect=False),
+        eps=a0 / per,
+    )
+    kid = kids[0]
+    amps = np.array([prob.surface_amplitude(pt.u, pt.p, 1.0) for pt in kid.points])
+    dg = np.array([pt.p for pt in kid.points]) - b1.p
+    ok = np.abs(amps) > 1e-3
+    slope = np.polyfit(amps[ok] ** 2, dg[ok], 1)[0]  # = c1 near B1
+    assert np.sign(slope) == np.sign(c1)
+    assert slope == pytest.approx(c1, rel=0.10)
+    # stability of the bifurcated branch follows the sign of c1
+    assert kid.points[-1].stable == (c1 > 0)
