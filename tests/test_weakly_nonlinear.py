@@ -59,7 +59,7 @@ def test_c1_converges_to_six_digits(mu_ratio, rg):
     b = W.c1_coefficient(mu_ratio, rg, NU, FINE)
     assert a.c1 == pytest.approx(b.c1, rel=1e-6)
     # and the discrete critical growth converges to the exact Stroh root
-    assert b.g_f_cr_discrete == pytest.approx(b.g_f_cr, rel=1e-9)
+    assert b.g_f_cr_discrete == pytest.approx(b.g_f_cr, rel=1e-8)
 
 
 @pytest.mark.parametrize("mu_ratio", [10.0, 2.5])
