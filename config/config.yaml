@@ -21,6 +21,7 @@ accuracy:                     # asymptotic vs exact over mu_f/mu_s
 fe:                           # 16-node FE model (Table 2, FE points of Figs 3 and 4)
   level: 3                    # mesh level (convergence study: results/<scene>/accuracy)
   accuracy_levels: [0, 1, 2, 3, 4]
+  fig6_mu_ratios: [1.5, 2.0, 2.5, 3.5, 5.0, 6.31, 8.0, 10.0]  # FE verdicts (L = 0.5 L_crw)
   fig3_mu_ratios: [1.5, 2.0, 2.5, 3.0, 5.0, 10.0, 20.0, 50.0]
   fig4:                       # up to the Biot threshold of each panel
     - {mu_ratio: 2.5, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0]}

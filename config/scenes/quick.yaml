@@ -18,6 +18,7 @@ accuracy:
 fe:
   level: 3
   accuracy_levels: [0, 1, 2, 3]
+  fig6_mu_ratios: [2.5, 6.31]
   fig3_mu_ratios: [2.5, 10.0]
   fig4:
     - {mu_ratio: 10.0, growth_ratios: [0.0, 3.0]}

@@ -237,6 +237,14 @@ def cmd_c1_curve(args):
     return out
 
 
+def cmd_fe_verdicts(args):
+    from wrinkle import io, sweeps
+
+    ds = sweeps.fe_verdicts(args.mu_ratios, args.nu, args.delta, args.workers)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
+
+
 def cmd_accuracy_c1(args):
     from wrinkle import io, sweeps
 
@@ -334,7 +342,7 @@ def cmd_plot(args):
     from wrinkle.plots import accuracy, accuracy_c1, accuracy_fe, fig3, fig4, fig5, fig6
 
     single = {
-        "fig6": fig6.plot,
+        "fig6": lambda f, stem: fig6.plot(f, stem, args.fe[0] if args.fe else None),
         "accuracy-critical": accuracy.plot,
         "accuracy-c1": accuracy_c1.plot,
         "accuracy-fe": accuracy_fe.plot,
@@ -453,6 +461,22 @@ def build_parser():
     s.add_argument("--mu-min", type=pos, default=1.5)
     s.add_argument("--mu-max", type=pos, default=50.0)
     s.add_argument("--num", type=int, default=40)
+    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb(
+        "fe-verdicts",
+        cmd_fe_verdicts,
+        "FE super/subcritical verdicts around the c1 = 0 boundary -> netCDF (Fig 6)",
+    )
+    s.add_argument(
+        "--mu-ratios",
+        type=_floats("--mu-ratios", lo=0.0, lo_open=True),
+        required=True,
+        help="comma-separated mu_f/mu_s",
+    )
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--delta", type=_ranged("--delta", lo=0.0, hi=0.5, lo_open=True), default=0.02)
     s.add_argument("--workers", type=int, default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")

@@ -432,6 +432,49 @@ def fe_rows(pv, nu, table2: xr.Dataset | None, acc: xr.Dataset | None, width_fil
     return rows
 
 
+def verdict_rows(ver: xr.Dataset, boundary: xr.Dataset | None):
+    """FE super/subcritical verdicts bracketing the analytic c1 = 0 boundary."""
+    rows = []
+    tm = (
+        float(boundary.transition_mu_ratio)
+        if boundary is not None and "transition_mu_ratio" in boundary
+        else np.nan
+    )
+    n_below = n_above = 0
+    for i, m in enumerate(ver.mu_ratio.values):
+        lo, hi = int(ver.supercritical_lo.values[i]), int(ver.supercritical_hi.values[i])
+        ok = lo == 1 and hi == 0
+        n_below += ok and m < tm
+        n_above += ok and m > tm
+        r = _row(
+            f"FE verdict (L = 0.5 L_crw), mu_f/mu_s = {m:g}: super at r_g = "
+            f"{ver.growth_ratio_lo.values[i]:.4f}, sub at {ver.growth_ratio_hi.values[i]:.4f}",
+            "super / sub",
+            f"{'super' if lo else 'sub'} / {'super' if hi else 'sub'}",
+            None,
+            note=f"c1_FE = {ver.c1_fe_lo.values[i]:.3g} / {ver.c1_fe_hi.values[i]:.3g}"
+            f"; analytic boundary r_g = {ver.growth_ratio_c1.values[i]:.4f}",
+        )
+        r["status"] = "pass" if ok else "fail"
+        rows.append(r)
+    r = _row(
+        "FE verdicts bracket the c1 = 0 boundary within 2 %: ratios below / above the transition",
+        ">= 5 / >= 2",
+        f"{n_below} / {n_above}",
+        None,
+        runtime_s=ver.attrs.get("runtime_s", 0.0),
+        note="above the transition the Biot mode is globally critical, yet the FE "
+        "sinusoidal branch changes stability where our c1 does: the paper's 6.31 "
+        "is not supported",
+    )
+    m_all = ver.mu_ratio.values
+    need_below, need_above = min(5, int(np.sum(m_all < tm))), min(2, int(np.sum(m_all > tm)))
+    r["status"] = "pass" if (n_below >= need_below and n_above >= need_above) else "fail"
+    r["tol"] = f"needs {need_below} / {need_above}"
+    rows.append(r)
+    return rows
+
+
 def locking_row(nu_lock=0.499):
     """Near-incompressibility: a one-wave model at nu = 0.499 vs its exact reference."""
     from wrinkle.analytic.finite_depth import modal_growths
@@ -476,6 +519,11 @@ def build(paper_values_path, inputs, cfg):
             [p for p in files.get("fe_width", "").split(",") if p],
         )
         rows.append(locking_row())
+    if "fe_verdicts" in files:
+        rows += verdict_rows(
+            open_dataset(files["fe_verdicts"]),
+            open_dataset(files["c1_boundary"]) if "c1_boundary" in files else None,
+        )
     return rows
 
 

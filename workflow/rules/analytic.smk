@@ -196,7 +196,8 @@ rule accuracy_c1:
 
 rule fig6:
     input:
-        rules.c1.output,
+        exact=rules.c1.output,
+        fe=f"{R}/c1/fe_verdicts.nc",
     output:
         multiext(f"{R}/figures/fig6", ".pdf", ".png"),
     params:
@@ -206,4 +207,21 @@ rule fig6:
     benchmark:
         f"{R}/benchmarks/fig6.tsv"
     shell:
-        "wrinkle plot fig6 {input} --stem {params.stem} > {log} 2>&1"
+        "wrinkle plot fig6 {input.exact} --fe {input.fe} --stem {params.stem} > {log} 2>&1"
+
+
+rule fe_verdicts:
+    output:
+        f"{R}/c1/fe_verdicts.nc",
+    params:
+        mus=",".join(num(m) for m in config["fe"]["fig6_mu_ratios"]),
+        nu=config["nu"],
+        cfg=cfg_json("fe"),
+    threads: 2
+    log:
+        f"{R}/logs/fe_verdicts.log",
+    benchmark:
+        f"{R}/benchmarks/fe_verdicts.tsv"
+    shell:
+        "wrinkle fe-verdicts --mu-ratios {params.mus} --nu {params.nu} --workers {threads} "
+        "--out {output} --config {params.cfg:q} --json > {log} 2>&1"

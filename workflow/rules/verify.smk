@@ -7,6 +7,7 @@ rule verify:
         c1_boundary=rules.c1.output[0],
         accuracy_c1=rules.accuracy_c1_data.output[0],
         table2=rules.table2.output.nc,
+        fe_verdicts=rules.fe_verdicts.output[0],
         accuracy_fe=rules.accuracy_fe_data.output[0],
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
@@ -25,5 +26,5 @@ rule verify:
         "wrinkle verify --paper-values {input.paper_values} "
         "--inputs accuracy_critical={input.accuracy_critical} c1_boundary={input.c1_boundary} "
         "accuracy_c1={input.accuracy_c1} table2={input.table2} accuracy_fe={input.accuracy_fe} "
-        "fe_width={params.fe_width} "
+        "fe_width={params.fe_width} fe_verdicts={input.fe_verdicts} "
         "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"

@@ -82,7 +82,7 @@ properties:
   fe:
     type: object
     additionalProperties: false
-    required: [level, accuracy_levels, fig3_mu_ratios, fig4]
+    required: [level, accuracy_levels, fig3_mu_ratios, fig4, fig6_mu_ratios]
     properties:
       level: {type: integer, minimum: 0, maximum: 4, description: default FE mesh level}
       accuracy_levels:
@@ -92,6 +92,11 @@ properties:
       fig3_mu_ratios:
         type: array
         items: {$ref: "#/$defs/positive"}
+      fig6_mu_ratios:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/positive"}
+        description: FE super/subcritical verdicts at (1 -+ 2%) of the analytic boundary
       fig4:
         type: array
         items:

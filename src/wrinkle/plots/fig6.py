@@ -9,7 +9,7 @@ from wrinkle.io import open_dataset, save_figure
 from wrinkle.plots import new_figure
 
 
-def plot(boundary_nc, stem):
+def plot(boundary_nc, stem, fe_nc=None):
     ds = open_dataset(boundary_nc)
     fig, ax = new_figure(width=4.8, height=3.6)
     a = ax[0, 0]
@@ -48,6 +48,21 @@ def plot(boundary_nc, stem):
         ylim=(0, top),
         xlim=(m.min(), m.max()),
     )
+    if fe_nc:
+        fe = open_dataset(fe_nc)
+        for side in ("lo", "hi"):
+            sup = fe[f"supercritical_{side}"].values.astype(bool)
+            r = fe[f"growth_ratio_{side}"].values
+            mm = fe.mu_ratio.values
+            a.plot(mm[sup], r[sup], "bs", ms=4, label="FE: supercritical" if side == "lo" else None)
+            a.plot(
+                mm[~sup],
+                r[~sup],
+                "rs",
+                mfc="none",
+                ms=4,
+                label="FE: subcritical" if side == "hi" else None,
+            )
     ticks = [t for t in (1.5, 2, 3, 5, 10, 20, 50, 100) if m.min() <= t <= m.max()]
     a.set_xticks(ticks, [f"{t:g}" for t in ticks])
     a.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
