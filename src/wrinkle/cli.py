@@ -245,12 +245,36 @@ def cmd_fe_verdicts(args):
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
 
+def c1_table(ds):
+    """Markdown table of c1 against resolution (the finest level is the reference)."""
+    pts = [
+        f"{float(m):g}/{float(r):g}"
+        for m, r in zip(ds.point_mu_ratio.values, ds.point_growth_ratio.values, strict=True)
+    ]
+    head = "| p | elements | kH | " + " | ".join(f"c1 ({p})" for p in pts) + " | max time [s] |"
+    lines = [
+        "# c1 against resolution (mu_f/mu_s / r_g per column; last row = reference)",
+        "",
+        head,
+        "|" + "---|" * (4 + len(pts)),
+    ]
+    for i in range(ds.sizes["level"]):
+        vals = " | ".join(f"{ds.c1.values[i, j]:.10f}" for j in range(len(pts)))
+        mark = " (default)" if i == ds.attrs.get("default_level") else ""
+        lines.append(
+            f"| {int(ds.p[i])}{mark} | {int(ds.n_elements[i])} | "
+            f"{float(ds.depth[i]):g} | {vals} | {ds.runtime.values[i].max():.3f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def cmd_accuracy_c1(args):
     from wrinkle import io, sweeps
 
     t = time.perf_counter()
     ds = sweeps.c1_accuracy(nu=args.nu)
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
+    io.write_text(c1_table(ds), str(args.out).rsplit(".", 1)[0] + ".md")
     return {"out": args.out, "runtime_s": time.perf_counter() - t}
 
 

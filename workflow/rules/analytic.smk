@@ -167,6 +167,7 @@ rule c1:
 rule accuracy_c1_data:
     output:
         f"{R}/accuracy/c1_error_vs_runtime.nc",
+        f"{R}/accuracy/c1_error_vs_runtime.md",
     params:
         nu=config["nu"],
         cfg=cfg_json(),
@@ -175,13 +176,13 @@ rule accuracy_c1_data:
     benchmark:
         f"{R}/benchmarks/accuracy_c1.tsv"
     shell:
-        "wrinkle accuracy-c1 --nu {params.nu} --out {output} --config {params.cfg:q} "
+        "wrinkle accuracy-c1 --nu {params.nu} --out {output[0]} --config {params.cfg:q} "
         "--json > {log} 2>&1"
 
 
 rule accuracy_c1:
     input:
-        rules.accuracy_c1_data.output,
+        rules.accuracy_c1_data.output[0],
     output:
         multiext(f"{R}/accuracy/c1_error_vs_runtime", ".pdf", ".png"),
     params:

@@ -91,6 +91,54 @@ def _phi_exp(x):
 
 
 @njit(cache=True)
+def _equilibrate(M):
+    """Scale rows, then columns, to unit max-norm (positive factors keep the sign of det)."""
+    n = M.shape[0]
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s = max(s, abs(M[i, j]))
+        if s > 0.0:
+            for j in range(n):
+                M[i, j] /= s
+    for j in range(n):
+        s = 0.0
+        for i in range(n):
+            s = max(s, abs(M[i, j]))
+        if s > 0.0:
+            for i in range(n):
+                M[i, j] /= s
+
+
+@njit(cache=True)
+def _film_columns(M, Cf, pf1, pf2, h, c0, top):
+    """The four film columns ``c0..c0+3``: interface rows 0-3, traction-free top rows
+    ``top, top+1``. Upward-growing modes are referenced at the top, decaying ones at the
+    interface, so every entry is bounded by one."""
+    v = np.empty(4)
+    w = np.empty(4)
+    e1 = math.exp(-pf1 * h)
+    e2 = math.exp(-pf2 * h)
+    dde = -h * e1 * _phi_exp(-(pf2 - pf1) * h)  # (e2 - e1)/(pf2 - pf1)
+    _phi(Cf, pf1, v)
+    _phi_dd(Cf, pf1, pf2, 1.0, w)
+    for m in range(4):
+        M[m, c0] = e1 * v[m]
+        M[m, c0 + 1] = e2 * w[m] + dde * v[m]
+    for m in range(2):
+        M[top + m, c0] = v[2 + m]
+        M[top + m, c0 + 1] = w[2 + m]
+    _phi(Cf, -pf1, v)
+    _phi_dd(Cf, pf1, pf2, -1.0, w)
+    for m in range(4):
+        M[m, c0 + 2] = v[m]
+        M[m, c0 + 3] = w[m]
+    for m in range(2):
+        M[top + m, c0 + 2] = e1 * v[2 + m]
+        M[top + m, c0 + 3] = e2 * w[2 + m] + dde * v[2 + m]
+
+
+@njit(cache=True)
 def bifurcation_matrix(gf, kh, r_m, r_g, lam_f, lam_s):
     """Equilibrated 6x6 matrix whose determinant vanishes at bifurcation (see module doc).
 
@@ -117,43 +165,8 @@ def bifurcation_matrix(gf, kh, r_m, r_g, lam_f, lam_s):
     for m in range(4):
         M[m, 0] = -v[m]
         M[m, 1] = -w[m]
-    h = kh
-    e1 = math.exp(-pf1 * h)
-    e2 = math.exp(-pf2 * h)
-    dde = -h * e1 * _phi_exp(-(pf2 - pf1) * h)  # (e2 - e1)/(pf2 - pf1)
-    # film, upward-growing modes exp(p (y - h)) referenced at the top
-    _phi(Cf, pf1, v)
-    _phi_dd(Cf, pf1, pf2, 1.0, w)
-    for m in range(4):
-        M[m, 2] = e1 * v[m]
-        M[m, 3] = e2 * w[m] + dde * v[m]
-    for m in range(2):
-        M[4 + m, 2] = v[2 + m]
-        M[4 + m, 3] = w[2 + m]
-    # film, upward-decaying modes exp(-p y) referenced at the interface
-    _phi(Cf, -pf1, v)
-    _phi_dd(Cf, pf1, pf2, -1.0, w)
-    for m in range(4):
-        M[m, 4] = v[m]
-        M[m, 5] = w[m]
-    for m in range(2):
-        M[4 + m, 4] = e1 * v[2 + m]
-        M[4 + m, 5] = e2 * w[2 + m] + dde * v[2 + m]
-    # equilibrate: rows then columns to unit max-norm (positive factors keep the sign)
-    for i in range(6):
-        s = 0.0
-        for j in range(6):
-            s = max(s, abs(M[i, j]))
-        if s > 0.0:
-            for j in range(6):
-                M[i, j] /= s
-    for j in range(6):
-        s = 0.0
-        for i in range(6):
-            s = max(s, abs(M[i, j]))
-        if s > 0.0:
-            for i in range(6):
-                M[i, j] /= s
+    _film_columns(M, Cf, pf1, pf2, kh, 2, 4)
+    _equilibrate(M)
     return M
 
 
@@ -258,40 +271,8 @@ def finite_depth_matrix(gf, kh, kd, r_m, r_g, lam_f, lam_s):
     M[7, 2] = v[2]
     M[6, 3] = w[1]
     M[7, 3] = w[2]
-    # film (as in bifurcation_matrix, shifted by 2 columns)
-    h = kh
-    e1, e2 = math.exp(-pf1 * h), math.exp(-pf2 * h)
-    dde = -h * e1 * _phi_exp(-(pf2 - pf1) * h)
-    _phi(Cf, pf1, v)
-    _phi_dd(Cf, pf1, pf2, 1.0, w)
-    for m in range(4):
-        M[m, 4] = e1 * v[m]
-        M[m, 5] = e2 * w[m] + dde * v[m]
-    for m in range(2):
-        M[4 + m, 4] = v[2 + m]
-        M[4 + m, 5] = w[2 + m]
-    _phi(Cf, -pf1, v)
-    _phi_dd(Cf, pf1, pf2, -1.0, w)
-    for m in range(4):
-        M[m, 6] = v[m]
-        M[m, 7] = w[m]
-    for m in range(2):
-        M[4 + m, 6] = e1 * v[2 + m]
-        M[4 + m, 7] = e2 * w[2 + m] + dde * v[2 + m]
-    for i in range(8):
-        s = 0.0
-        for j in range(8):
-            s = max(s, abs(M[i, j]))
-        if s > 0.0:
-            for j in range(8):
-                M[i, j] /= s
-    for j in range(8):
-        s = 0.0
-        for i in range(8):
-            s = max(s, abs(M[i, j]))
-        if s > 0.0:
-            for i in range(8):
-                M[i, j] /= s
+    _film_columns(M, Cf, pf1, pf2, kh, 4, 4)
+    _equilibrate(M)
     return M
 
 
