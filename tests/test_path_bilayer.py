@@ -53,3 +53,39 @@ def test_b1_and_amplitude_against_c1(mu_ratio):
     assert slope == pytest.approx(c1, rel=0.10)
     # stability of the bifurcated branch follows the sign of c1
     assert kid.points[-1].stable == (c1 > 0)
+
+
+def test_path_command_one_wave_period_doubling(tmp_path, capsys):
+    import json
+
+    from wrinkle.cli import main
+    from wrinkle.io import open_dataset
+
+    out = tmp_path / "path.nc"
+    rc = main(
+        [
+            "path",
+            "--mu-ratio",
+            "10",
+            "--growth-ratio",
+            "1",
+            "--width-over-lcrw",
+            "1",
+            "--max-depth",
+            "2",
+            "--growth-max-factor",
+            "2.2",
+            "--out",
+            str(out),
+            "--json",
+        ]
+    )
+    assert rc == 0
+    res = json.loads(capsys.readouterr().out)
+    pts = res["bifurcation_points"]
+    assert [p["mode"] for p in pts] == ["sinusoidal", "period-doubling"]
+    assert pts[0]["g_f"] == pytest.approx(0.11901, rel=1e-4) and pts[0]["stable_branch"]
+    assert pts[1]["g_f"] > 1.5 * pts[0]["g_f"]
+    ds = open_dataset(out)
+    assert set(np.unique(ds.branch.values)) >= {0, 1}
+    assert ds.negative_eigenvalues.values[ds.branch.values == 0][0] == 0

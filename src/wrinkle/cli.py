@@ -362,6 +362,65 @@ def cmd_accuracy_fe(args):
     }
 
 
+def cmd_path(args):
+    from wrinkle import io
+    from wrinkle.analytic.critical import local_minimum
+    from wrinkle.fe.mesh import DEFAULT_LEVEL
+    from wrinkle.fe.model import BilayerModel
+    from wrinkle.path.bilayer import BilayerProblem
+    from wrinkle.path.explore import observable_path, to_dataset
+
+    loc = local_minimum(args.mu_ratio, args.growth_ratio, args.nu)
+    if loc is None:
+        raise ValueError(
+            "no sinusoidal critical state: L_crw undefined (use a Biot-regime width explicitly)"
+        )
+    Lcrw = 2 * math.pi / loc.kh
+    model = BilayerModel(
+        args.mu_ratio,
+        args.growth_ratio,
+        args.width_over_lcrw * Lcrw,
+        args.depth_over_lcrw * Lcrw,
+        Lcrw,
+        args.nu,
+        DEFAULT_LEVEL if args.mesh is None else args.mesh,
+    )
+    prob = BilayerProblem(model)
+    print(
+        f"model: L = {model.length:.4f} h_f, depth {model.depth:.1f} h_f, {model.ndof} dofs",
+        file=sys.stderr,
+    )
+    ex = observable_path(
+        prob,
+        0.8 * loc.g_f,
+        args.growth_max_factor * loc.g_f,
+        max_depth=args.max_depth,
+        max_steps=args.max_steps,
+    )
+    ds = to_dataset(ex, prob)
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
+    print(
+        f"{'label':6s} {'g_f':>10s} {'eps_f':>8s} {'eps_s':>8s} {'kind':12s} {'mode':20s} "
+        f"{'waves':>5s} stable branch",
+        file=sys.stderr,
+    )
+    for r in ex.points:
+        print(
+            f"{r.label:6s} {r.g_f:10.6f} {r.eps_f:8.5f} {r.eps_s:8.5f} {r.kind:12s} "
+            f"{r.mode:20s} {r.waves:5g} {r.stable_branch}",
+            file=sys.stderr,
+        )
+    return {
+        "bifurcation_points": [r.to_dict() for r in ex.points],
+        "observable_path": [
+            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
+        ],
+        "stop": ex.stop,
+        "dofs": model.ndof,
+        "runtime_s": ex.runtime_s,
+    }
+
+
 def cmd_plot(args):
     from wrinkle.plots import accuracy, accuracy_c1, accuracy_fe, fig3, fig4, fig5, fig6
 
@@ -530,6 +589,18 @@ def build_parser():
     s = verb("accuracy-fe", cmd_accuracy_fe, "FE eigenvalue error vs DOFs -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
     s.add_argument("--levels", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("path", cmd_path, "observable path with branch switching -> netCDF + summary")
+    phys(s)
+    s.add_argument("--width-over-lcrw", type=pos, required=True)
+    s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
+    s.add_argument("--mesh", type=int, choices=range(5), default=None)
+    s.add_argument("--max-depth", type=int, default=4, help="bifurcations to follow")
+    s.add_argument("--max-steps", type=int, default=150, help="step budget per branch")
+    s.add_argument(
+        "--growth-max-factor", type=pos, default=3.0, help="stop at g_f = factor * g_f,cr"
+    )
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")

@@ -203,7 +203,9 @@ def pinpoint(problem, a: Point, b: Point, ds, prm: Params):
     )
 
 
-def continuation(problem: Problem, u0, p0, prm: Params | None = None, direction=1.0, t0=None):
+def continuation(
+    problem: Problem, u0, p0, prm: Params | None = None, direction=1.0, t0=None, progress=None
+):
     """Follow the branch through ``(u0, p0)`` (corrected first) in ``direction`` of ``p``."""
     prm = prm or Params()
     out = correct(problem, np.asarray(u0, float), p0, np.append(np.zeros(len(u0)), 1.0), prm)
@@ -239,6 +241,8 @@ def continuation(problem: Problem, u0, p0, prm: Params | None = None, direction=
             events.append(pinpoint(problem, pts[-1], new, ds, prm))
             events[-1].index = len(pts) - 1
         pts.append(new)
+        if progress is not None:
+            progress(len(pts) - 1, new)
         if not (prm.p_min <= new.p <= prm.p_max):
             stop = "parameter limit"
             break
@@ -249,7 +253,15 @@ def continuation(problem: Problem, u0, p0, prm: Params | None = None, direction=
     return Branch(points=pts, events=events, stop=stop)
 
 
-def switch(problem: Problem, ev: Event, prm: Params | None = None, eps=None, max_steps=50):
+def switch(
+    problem: Problem,
+    ev: Event,
+    prm: Params | None = None,
+    eps=None,
+    max_steps=50,
+    progress=None,
+    first_only=False,
+):
     """Branches emanating from a bifurcation event: a list of :class:`Branch` (one per
     distinct direction ``+-phi``), each continued for ``max_steps``."""
     prm = prm or Params()
@@ -277,6 +289,8 @@ def switch(problem: Problem, ev: Event, prm: Params | None = None, eps=None, max
             if tt[:-1] @ (u - ev.u) < 0:
                 tt = -tt
             sub = Params(**{**prm.__dict__, "max_steps": max_steps})
-            br = continuation(problem, u, p, sub, t0=tt)
+            br = continuation(problem, u, p, sub, t0=tt, progress=progress)
             out.append(br)
+            if first_only:
+                return out
     return out
