@@ -141,24 +141,24 @@ def observable_path(
         sub = Params(
             ds=amp_step / per, ds_max=0.02 * g_scale, ds_min=1e-12, p_max=g_end, max_steps=max_steps
         )
-        kids = switch(
-            prob,
-            ev,
-            sub,
-            eps=amp_step / per,
-            max_steps=max_steps,
-            progress=progress(len(out.branches)),
-        )
-        stable = [k for k in kids if len(k.points) > 1 and k.points[1].stable]
+        # probe both directions +-phi for a few steps (mirror images are not followed twice),
+        # then follow the first stable child with the full budget
+        kids = switch(prob, ev, sub, eps=amp_step / per, max_steps=3)
+        stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
         rec.stable_branch = bool(stable)
-        for k in kids:
-            out.branches.append((len(out.branches), bid, k))
         if not stable:
+            for k in kids:
+                out.branches.append((len(out.branches), bid, k))
             out.stop = f"no stable branch at {rec.label}: the observable path jumps"
             break
-        br = stable[0]
-        bid = next(i for i, _, b in out.branches if b is br)
-        parent_waves = waves if parent_waves is None else waves
+        start = stable[0].points[-1]
+        br = continuation(
+            prob, start.u, start.p, sub, t0=start.tangent, progress=progress(len(out.branches))
+        )
+        br.points = stable[0].points[:-1] + br.points
+        out.branches.append((len(out.branches), bid, br))
+        bid = len(out.branches) - 1
+        parent_waves = waves
         pattern, g_from = name, ev.p
     out.runtime_s = time.perf_counter() - t0
     return out
