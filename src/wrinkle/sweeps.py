@@ -598,16 +598,27 @@ def fe_accuracy(
     levels=(0, 1, 2, 3, 4),
     count=5,
 ) -> xr.Dataset:
-    """FE eigenvalue error vs the exact finite-model reference against DOFs and run time."""
-    from wrinkle.fe.eigen import fe_eigen
+    """FE eigenvalue error vs the exact finite-model reference against DOFs and run time, for
+    the first ``count`` exact modes (each followed by its number of half-waves ``n``)."""
+    import math as _m
 
-    err = np.zeros((len(levels), count))
+    from wrinkle.analytic.critical import local_minimum
+    from wrinkle.analytic.finite_depth import flat_path_spectrum
+    from wrinkle.fe.eigen import locate
+    from wrinkle.fe.model import BilayerModel
+
+    D = depth_over_L * L
+    ref = flat_path_spectrum(L, D, mu_ratio, growth_ratio, nu, count=count)
+    wl = 2 * _m.pi / local_minimum(mu_ratio, growth_ratio, nu).kh
+    err = np.zeros((len(levels), len(ref)))
     rt, dofs = [], []
     for i, lv in enumerate(levels):
-        out = fe_eigen(mu_ratio, growth_ratio, L, depth_over_L * L, nu, count, lv)
-        err[i] = [m["g_f"] / m["g_ref"] - 1 for m in out["modes"]]
-        rt.append(out["runtime_s"])
-        dofs.append(out["dofs"])
+        t = time.perf_counter()
+        model = BilayerModel(mu_ratio, growth_ratio, L, D, wl, nu, lv)
+        for j, (g_ref, n) in enumerate(ref):
+            err[i, j] = locate(model, n, g_ref)[0] / g_ref - 1
+        rt.append(time.perf_counter() - t)
+        dofs.append(model.ndof)
     ds = xr.Dataset(
         {
             "rel_err": _var(
@@ -615,10 +626,15 @@ def fe_accuracy(
             ),
             "runtime": _var(("level",), rt, "s", "run time for the first five points"),
             "dofs": _var(("level",), dofs, "1", "degrees of freedom"),
+            "waves": _var(("point",), [n / 2 for _, n in ref], "1", "waves of the mode"),
         },
         coords={
             "level": ("level", list(levels), {"units": "1", "long_name": "mesh level"}),
-            "point": ("point", np.arange(1, count + 1), {"units": "1", "long_name": "order"}),
+            "point": (
+                "point",
+                np.arange(1, len(ref) + 1),
+                {"units": "1", "long_name": "exact order"},
+            ),
         },
     )
     lo = np.log(np.array(dofs, float))

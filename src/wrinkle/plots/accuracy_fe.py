@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import matplotlib.ticker
 import numpy as np
 
 from wrinkle.io import open_dataset, save_figure
@@ -14,7 +15,7 @@ def plot(accuracy_nc, stem):
     a, b = ax[0]
     for j in range(ds.sizes["point"]):
         e = np.abs(ds.rel_err.values[:, j])
-        a.loglog(ds.dofs, e, "o-", ms=3, label=f"point {j + 1}")
+        a.loglog(ds.dofs, e, "o-", ms=3, label=f"{float(ds.waves[j]):g} waves")
         b.loglog(ds.runtime, e, "o-", ms=3)
     d = ds.dofs.values.astype(float)
     ref = np.abs(ds.rel_err.values).max(axis=1)[-1] * (d / d[-1]) ** -3.0
@@ -28,4 +29,8 @@ def plot(accuracy_nc, stem):
     )
     b.set(xlabel="run time, first five points [s]", title="error vs cost")
     a.legend(fontsize=6)
+    for x in (a, b):  # short, non-overlapping tick labels on the (narrow) log axes
+        x.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        x.xaxis.set_minor_locator(matplotlib.ticker.LogLocator(subs=(2.0, 5.0)))
+        x.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
     return save_figure(fig, stem)
