@@ -34,6 +34,7 @@ def cfg_json(*keys):
 
 
 include: "workflow/rules/fe.smk"
+include: "workflow/rules/path.smk"
 include: "workflow/rules/analytic.smk"
 include: "workflow/rules/verify.smk"
 

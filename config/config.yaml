@@ -27,3 +27,10 @@ fe:                           # 16-node FE model (Table 2, FE points of Figs 3 a
     - {mu_ratio: 2.5, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0]}
     - {mu_ratio: 10.0, growth_ratios: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
     - {mu_ratio: 50.0, growth_ratios: [0.0, 5.0, 10.0, 15.0, 20.0]}
+path:                         # observable paths (continuation + branch switching), L = 4 L_crw
+  mesh: 2
+  runs:
+    - {mu_ratio: 1.5, growth_ratio: 1.0, width_over_lcrw: 4}
+    - {mu_ratio: 2.0, growth_ratio: 1.0, width_over_lcrw: 4}
+    - {mu_ratio: 10.0, growth_ratio: 1.0, width_over_lcrw: 4}
+    - {mu_ratio: 50.0, growth_ratio: 1.0, width_over_lcrw: 4}

@@ -22,3 +22,6 @@ fe:
   fig3_mu_ratios: [2.5, 10.0]
   fig4:
     - {mu_ratio: 10.0, growth_ratios: [0.0, 3.0]}
+path:
+  mesh: 2
+  runs: []                    # the path runs take minutes each: paper scene only

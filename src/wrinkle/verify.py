@@ -475,6 +475,51 @@ def verdict_rows(ver: xr.Dataset, boundary: xr.Dataset | None):
     return rows
 
 
+def path_rows(pv, paths):
+    """Stable patterns on the observable path (L = 4 L_crw) against the paper's thresholds."""
+    import json
+
+    pu = pv["phase_uniform_growth"]
+    rows = []
+    for path in paths:
+        d = json.loads(Path(path).read_text())
+        pts = d["bifurcation_points"]
+        m = float(Path(path).parent.parent.name.split("~")[1])
+        seq = " -> ".join(
+            f"{p['label']} {p['mode']} ({p['waves']:g} w, "
+            f"{'stable' if p['stable_branch'] else 'unstable'} branch)"
+            for p in pts
+        )
+        got = {
+            "sinusoidal": any(p["mode"] == "sinusoidal" and p["stable_branch"] for p in pts),
+            "period-doubling": any(
+                p["mode"] == "period-doubling" and p["stable_branch"] for p in pts
+            ),
+            "period-quadrupling": any(
+                p["mode"] == "period-quadrupling" and p["stable_branch"] for p in pts
+            ),
+        }
+        for name, key in (
+            ("sinusoidal", "stable_sinusoidal_for_mu_ratio_above"),
+            ("period-doubling", "stable_period_doubling_for_mu_ratio_above"),
+            ("period-quadrupling", "stable_period_quadrupling_for_mu_ratio_above"),
+        ):
+            want = m > pu[key]
+            r = _row(
+                f"observable path, mu_f/mu_s = {m:g}, L = 4 L_crw: stable {name}",
+                "yes" if want else "no",
+                "yes" if got[name] else "no",
+                None,
+                runtime_s=d["runtime_s"],
+                note=f"paper: above {pu[key]}; {seq}; stop: {d['stop']}",
+            )
+            r["status"] = "pass" if want == got[name] else "fail"
+            if name == "period-quadrupling" or (name == "sinusoidal" and 1.74 < m < 1.8):
+                r["status"] = "info"  # deeper branches / the compressible shift: not yet verified
+            rows.append(r)
+    return rows
+
+
 def locking_row(nu_lock=0.499):
     """Near-incompressibility: a one-wave model at nu = 0.499 vs its exact reference."""
     from wrinkle.analytic.finite_depth import modal_growths
@@ -519,6 +564,8 @@ def build(paper_values_path, inputs, cfg):
             [p for p in files.get("fe_width", "").split(",") if p],
         )
         rows.append(locking_row())
+    if files.get("paths"):
+        rows += path_rows(pv, [p for p in files["paths"].split(",") if p])
     if "fe_verdicts" in files:
         rows += verdict_rows(
             open_dataset(files["fe_verdicts"]),

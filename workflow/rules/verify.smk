@@ -8,6 +8,7 @@ rule verify:
         accuracy_c1=rules.accuracy_c1_data.output[0],
         table2=rules.table2.output.nc,
         fe_verdicts=rules.fe_verdicts.output[0],
+        paths=[path_file(m, r, w, "json") for m, r, w in PATH_RUNS],
         accuracy_fe=rules.accuracy_fe_data.output[0],
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
@@ -18,6 +19,7 @@ rule verify:
     params:
         cfg=cfg_json(),
         fe_width=lambda wc, input: ",".join(input.fe_width),
+        paths=lambda wc, input: ",".join(input.paths),
     log:
         f"{R}/logs/verify.log",
     benchmark:
@@ -26,5 +28,5 @@ rule verify:
         "wrinkle verify --paper-values {input.paper_values} "
         "--inputs accuracy_critical={input.accuracy_critical} c1_boundary={input.c1_boundary} "
         "accuracy_c1={input.accuracy_c1} table2={input.table2} accuracy_fe={input.accuracy_fe} "
-        "fe_width={params.fe_width} fe_verdicts={input.fe_verdicts} "
+        "fe_width={params.fe_width} fe_verdicts={input.fe_verdicts} paths={params.paths} "
         "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: configuration of one scene of the wrinkle workflow
 type: object
 additionalProperties: false
-required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe]
+required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe, path]
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   logrange:
@@ -108,3 +108,19 @@ properties:
             growth_ratios:
               type: array
               items: {type: number, minimum: 0}
+  path:
+    type: object
+    additionalProperties: false
+    required: [mesh, runs]
+    properties:
+      mesh: {type: integer, minimum: 0, maximum: 4}
+      runs:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [mu_ratio, growth_ratio, width_over_lcrw]
+          properties:
+            mu_ratio: {$ref: "#/$defs/positive"}
+            growth_ratio: {type: number, minimum: 0}
+            width_over_lcrw: {$ref: "#/$defs/positive"}

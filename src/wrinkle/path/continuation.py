@@ -96,6 +96,17 @@ def tangent(problem: Problem, u, p, prev=None, fac=None):
 
 
 def correct(problem: Problem, u, p, t, prm: Params, anchor=None):
+    """Corrector (see :func:`_correct`); a singular or failed factorisation (e.g. after an
+    element inverted during the iteration) rejects the step instead of aborting."""
+    from wrinkle.fe.linalg import FactorisationError
+
+    try:
+        return _correct(problem, u, p, t, prm, anchor)
+    except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
+        return None
+
+
+def _correct(problem: Problem, u, p, t, prm: Params, anchor=None):
     """Newton on ``R = 0`` and the arclength condition through ``anchor = (u_pred, p_pred)``
     with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``."""
     up, pp = (u.copy(), p) if anchor is None else anchor
