@@ -393,7 +393,7 @@ def cmd_path(args):
     ex = observable_path(
         prob,
         0.8 * loc.g_f,
-        args.growth_max_factor * loc.g_f,
+        max(args.growth_max_factor * loc.g_f, args.growth_max),
         max_depth=args.max_depth,
         max_steps=args.max_steps,
     )
@@ -599,8 +599,12 @@ def build_parser():
     s.add_argument("--max-depth", type=int, default=4, help="bifurcations to follow")
     s.add_argument("--max-steps", type=int, default=150, help="step budget per branch")
     s.add_argument(
-        "--growth-max-factor", type=pos, default=3.0, help="stop at g_f = factor * g_f,cr"
+        "--growth-max-factor",
+        type=pos,
+        default=3.0,
+        help="stop at g_f = max(factor * g_f,cr, --growth-max)",
     )
+    s.add_argument("--growth-max", type=pos, default=0.45, help="see --growth-max-factor")
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")

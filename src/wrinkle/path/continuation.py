@@ -43,6 +43,7 @@ class Params:
     p_max: float = np.inf
     pin_tol: float = 1e-10  # relative |dp| of pinpointed events
     detect: bool = True
+    stop_at_instability: bool = False  # end the branch once a stable branch turns unstable
 
 
 @dataclass
@@ -219,15 +220,19 @@ def continuation(
 ):
     """Follow the branch through ``(u0, p0)`` (corrected first) in ``direction`` of ``p``."""
     prm = prm or Params()
-    out = correct(problem, np.asarray(u0, float), p0, np.append(np.zeros(len(u0)), 1.0), prm)
-    if out is None:
-        raise RuntimeError("no equilibrium at the starting point")
-    u, p, _, fac = out
-    t, _ = tangent(problem, u, p, fac=fac)
-    if t0 is not None:
+    if t0 is not None:  # a converged point with a known direction (e.g. after switching):
+        # re-correcting at fixed p could fall back onto another branch at the same p
+        u, p = np.asarray(u0, float), float(p0)
+        fac = factorise(problem.jacobian(u, p))
         t = t0 / np.linalg.norm(t0)
-    elif t[-1] * direction < 0:
-        t = -t
+    else:
+        out = correct(problem, np.asarray(u0, float), p0, np.append(np.zeros(len(u0)), 1.0), prm)
+        if out is None:
+            raise RuntimeError("no equilibrium at the starting point")
+        u, p, _, fac = out
+        t, _ = tangent(problem, u, p, fac=fac)
+        if t[-1] * direction < 0:
+            t = -t
     pts = [Point(u=u, p=p, negative=fac.negative, tangent=t)]
     events = []
     ds = prm.ds
@@ -252,6 +257,14 @@ def continuation(
             events.append(pinpoint(problem, pts[-1], new, ds, prm))
             events[-1].index = len(pts) - 1
         pts.append(new)
+        if (
+            prm.stop_at_instability
+            and events
+            and events[-1].negative_before == 0
+            and events[-1].negative_after > 0
+        ):
+            stop = "stability lost"
+            break
         if progress is not None:
             progress(len(pts) - 1, new)
         if not (prm.p_min <= new.p <= prm.p_max):

@@ -99,7 +99,13 @@ def observable_path(
         return cb
 
     g_scale = g_end - g_start
-    prm = Params(ds=0.05 * g_scale, ds_max=0.1 * g_scale, p_max=g_end, max_steps=max_steps)
+    prm = Params(
+        ds=0.02 * g_scale,
+        ds_max=0.05 * g_scale,
+        p_max=g_end,
+        max_steps=max_steps,
+        stop_at_instability=True,
+    )
     br = continuation(
         prob, prob.to_x(prob.model.flat_state(g_start)), g_start, prm, progress=progress(0)
     )
