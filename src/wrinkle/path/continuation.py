@@ -67,6 +67,7 @@ class Event:
     negative_after: int
     null_vectors: list = field(repr=False, default_factory=list)
     index: int = 0  # accepted-point index after which it lies
+    old_tangent: np.ndarray | None = field(repr=False, default=None)
 
 
 @dataclass
@@ -212,6 +213,7 @@ def pinpoint(problem, a: Point, b: Point, ds, prm: Params):
         negative_before=a.negative,
         negative_after=b.negative,
         null_vectors=vecs,
+        old_tangent=a.tangent,
     )
 
 
@@ -291,6 +293,11 @@ def switch(
     prm = prm or Params()
     eps = eps or 10 * prm.ds
     cands = list(ev.null_vectors)
+    if ev.old_tangent is not None and np.linalg.norm(ev.old_tangent[:-1]) > 1e-12:
+        # predictor orthogonal to the old branch's tangent
+        tu = ev.old_tangent[:-1] / np.linalg.norm(ev.old_tangent[:-1])
+        cands = [c - (c @ tu) * tu for c in cands]
+        cands = [c / np.linalg.norm(c) for c in cands]
     if len(cands) >= 2:
         p1, p2 = cands[0], cands[1]
         cands += [(p1 + p2) / math.sqrt(2), (p1 - p2) / math.sqrt(2)]

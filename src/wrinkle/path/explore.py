@@ -145,7 +145,12 @@ def observable_path(
         # start with a step of amplitude ~amp_step, then let the step grow to the flat-path
         # scale (on the wrinkled branch the arclength is dominated by g_f)
         sub = Params(
-            ds=amp_step / per, ds_max=0.02 * g_scale, ds_min=1e-12, p_max=g_end, max_steps=max_steps
+            ds=amp_step / per,
+            ds_max=0.02 * g_scale,
+            ds_min=1e-12,
+            p_max=g_end,
+            max_steps=max_steps,
+            stop_at_instability=True,
         )
         # probe both directions +-phi for a few steps (mirror images are not followed twice),
         # then follow the first stable child with the full budget
