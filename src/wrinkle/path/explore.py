@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wrinkle.fe.eigen import name_waves
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.continuation import Params, continuation, switch
 from wrinkle.prestate import nominal_strain
@@ -53,25 +52,46 @@ class Exploration:
 
 
 def mode_name(prob: BilayerProblem, phi, parent_waves):
+    """Name an eigenmode from the harmonic content of its surface profile.
+
+    ``c_m`` are the coefficients of ``cos(m pi X1/L)`` (``m/2`` waves). Off the flat path the
+    dominant ``m`` names it (``m = 1``: Biot half cosine). On a wrinkled branch with ``M``
+    half-waves the period of the eigenmode is set by the greatest common divisor ``d`` of the
+    significant ``m`` (a 1-wave modulation of a 4-wave pattern shows up at 3 and 5 waves):
+    ``M/d = 2`` period doubling, ``4`` quadrupling, ``3`` tripling; an odd ``d`` that does
+    not divide ``M`` with a profile odd about the mid-width is ``anti-symmetric``.
+    """
     m = prob.model
     u = prob.to_u(phi)
-    waves = name_waves(m, u)
     x, w = m.surface_profile(u)
-    rev = w[::-1]
-    odd = np.linalg.norm(w - rev) > 3 * np.linalg.norm(w + rev)
+    mmax = max(8, (len(x) - 1) // 2)
+    basis = np.cos(np.outer(x, np.arange(mmax + 1)) * math.pi / m.length)
+    coef, *_ = np.linalg.lstsq(basis, w, rcond=None)
+    amp = np.abs(coef)
+    waves = 0.5 * int(np.argmax(amp))
     if parent_waves is None:
         return ("biot" if waves == 0.5 else "sinusoidal"), waves
+    sig = [k for k in range(1, mmax + 1) if amp[k] > 0.25 * amp.max()]
+    d = 0
+    for k in sig:
+        d = math.gcd(d, k)
+    M = int(round(2 * parent_waves))
+    rev = w[::-1]
+    odd = np.linalg.norm(w - rev) > np.linalg.norm(w + rev)
+    names = {
+        1: "sinusoidal",
+        2: "period-doubling",
+        3: "period-tripling",
+        4: "period-quadrupling",
+        5: "period-quintupling",
+    }
     if (
-        odd
-        and parent_waves
-        and abs(waves - parent_waves) > 1e-9
-        and waves not in (parent_waves / 2, parent_waves / 4)
+        d
+        and M % d == 0
+        and M // d in names
+        and not (odd and d % 2 == 1 and M % 2 == 0 and M // d not in (2, 4))
     ):
-        return "anti-symmetric", waves
-    if parent_waves and math.isclose(waves, parent_waves / 2):
-        return "period-doubling", waves
-    if parent_waves and math.isclose(waves, parent_waves / 4):
-        return "period-quadrupling", waves
+        return names[M // d], waves
     return ("anti-symmetric" if odd else f"{waves:g}-wave"), waves
 
 
