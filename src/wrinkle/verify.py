@@ -482,7 +482,8 @@ def path_rows(pv, paths):
     pu = pv["phase_uniform_growth"]
     rows = []
     for path in paths:
-        d = json.loads(Path(path).read_text())
+        text = Path(path).read_text()
+        d = json.loads(text[text.index("{") :])  # BLAS may print warnings to stdout first
         pts = d["bifurcation_points"]
         m = float(Path(path).parent.parent.name.split("~")[1])
         seq = " -> ".join(
@@ -514,6 +515,11 @@ def path_rows(pv, paths):
                 note=f"paper: above {pu[key]}; {seq}; stop: {d['stop']}",
             )
             r["status"] = "pass" if want == got[name] else "fail"
+            if r["status"] == "fail":
+                r["note"] = (
+                    "OPEN (issue 5): near-double eigenvalue at this point; the mode is "
+                    "named from one null vector of the pair; "
+                ) + r["note"]
             if name == "period-quadrupling" or (name == "sinusoidal" and 1.74 < m < 1.8):
                 r["status"] = "info"  # deeper branches / the compressible shift: not yet verified
             rows.append(r)

@@ -116,6 +116,8 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None):
     u, p = u.copy(), float(p)
     for it in range(prm.newton_maxit):
         R = problem.residual(u, p)
+        if not np.all(np.isfinite(R)):  # e.g. an element inverted: reject, never factorise NaN
+            return None
         Rp = problem.dp(u, p)
         N = float(tu @ (u - up) + tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
