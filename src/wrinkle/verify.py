@@ -517,8 +517,8 @@ def path_rows(pv, paths):
             r["status"] = "pass" if want == got[name] else "fail"
             if r["status"] == "fail":
                 r["note"] = (
-                    "OPEN (issue 5): near-double eigenvalue at this point; the mode is "
-                    "named from one null vector of the pair; "
+                    "OPEN (issue 5): not yet reconciled with the paper (mode naming or the "
+                    "branch choice at B2); "
                 ) + r["note"]
             if name == "period-quadrupling" or (name == "sinusoidal" and 1.74 < m < 1.8):
                 r["status"] = "info"  # deeper branches / the compressible shift: not yet verified
