@@ -97,33 +97,46 @@ def tangent(problem: Problem, u, p, prev=None, fac=None):
     return t, fac
 
 
-def correct(problem: Problem, u, p, t, prm: Params, anchor=None):
+def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None):
     """Corrector (see :func:`_correct`); a singular or failed factorisation (e.g. after an
     element inverted during the iteration) rejects the step instead of aborting."""
     from wrinkle.fe.linalg import FactorisationError
 
     try:
-        return _correct(problem, u, p, t, prm, anchor)
+        return _correct(problem, u, p, t, prm, anchor, fac0)
     except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
         return None
 
 
-def _correct(problem: Problem, u, p, t, prm: Params, anchor=None):
+def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None):
     """Newton on ``R = 0`` and the arclength condition through ``anchor = (u_pred, p_pred)``
-    with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``."""
+    with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``.
+
+    With ``fac0`` (the factorisation at the previous point) the first iterations are chord
+    (modified Newton) iterations reusing it, so a step costs one new factorisation, at the
+    converged point, where it also gives the inertia and the tangent; if the chord
+    iterations stall, fresh factorisations take over."""
     up, pp = (u.copy(), p) if anchor is None else anchor
     tu, tp = t[:-1], t[-1]
     u, p = u.copy(), float(p)
-    for it in range(prm.newton_maxit):
+    chord = fac0 is not None
+    fac = fac0
+    prev = np.inf
+    for it in range(prm.newton_maxit + (6 if chord else 0)):
         R = problem.residual(u, p)
         if not np.all(np.isfinite(R)):  # e.g. an element inverted: reject, never factorise NaN
             return None
         Rp = problem.dp(u, p)
         N = float(tu @ (u - up) + tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
-        if np.linalg.norm(R) <= prm.newton_tol * scale and abs(N) <= 1e-12:
+        nr = float(np.linalg.norm(R))
+        if nr <= prm.newton_tol * scale and abs(N) <= 1e-12:
             return u, p, it, factorise(problem.jacobian(u, p))
-        fac = factorise(problem.jacobian(u, p))
+        if chord and (it >= 6 or nr > 0.5 * prev):
+            chord = False  # slow contraction: switch to full Newton
+        prev = nr
+        if not chord:
+            fac = factorise(problem.jacobian(u, p))
         a = fac.solve(-R)
         b = fac.solve(Rp)
         den = tp - tu @ b
@@ -137,15 +150,15 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None):
     return None
 
 
-def _step(problem, pt: Point, ds, prm):
+def _step(problem, pt: Point, ds, prm, fac0=None):
     up = pt.u + ds * pt.tangent[:-1]
     pp = pt.p + ds * pt.tangent[-1]
-    out = correct(problem, up, pp, pt.tangent, prm, anchor=(up, pp))
+    out = correct(problem, up, pp, pt.tangent, prm, anchor=(up, pp), fac0=fac0)
     if out is None:
         return None
     u, p, it, fac = out
     t, _ = tangent(problem, u, p, pt.tangent, fac)
-    return Point(u=u, p=p, negative=fac.negative, tangent=t), it
+    return Point(u=u, p=p, negative=fac.negative, tangent=t), it, fac
 
 
 def _sigma(problem, u, p, c):
@@ -238,6 +251,7 @@ def continuation(
         if t[-1] * direction < 0:
             t = -t
     pts = [Point(u=u, p=p, negative=fac.negative, tangent=t)]
+    last_fac = fac
     events = []
     ds = prm.ds
     stop = "step budget"
@@ -246,7 +260,7 @@ def continuation(
         if msg:
             stop = msg
             break
-        res = _step(problem, pts[-1], ds, prm)
+        res = _step(problem, pts[-1], ds, prm, last_fac)
         if (
             res is None
             or math.acos(min(1.0, max(-1.0, res[0].tangent @ pts[-1].tangent))) > prm.max_angle
@@ -256,7 +270,7 @@ def continuation(
                 stop = "step size underflow"
                 break
             continue
-        new, it = res
+        new, it, last_fac = res
         if prm.detect and new.negative != pts[-1].negative:
             events.append(pinpoint(problem, pts[-1], new, ds, prm))
             events[-1].index = len(pts) - 1
