@@ -86,6 +86,16 @@ def test_tangent_and_residual_are_derivatives():
     assert abs(K - K.T).max() < 1e-12 * abs(K).max()
 
 
+def test_growth_derivative_of_residual():
+    m = small_model(rg=2.0)
+    rng = np.random.default_rng(2)
+    g = 0.15
+    u = m.flat_state(g) + 1e-2 * rng.standard_normal(m.ndof)
+    h = 1e-6
+    fd = (m.residual(u, g + h) - m.residual(u, g - h)) / (2 * h)
+    assert np.abs(m.dresidual_dg(u, g) - fd).max() < 1e-6 * np.abs(fd).max()
+
+
 @pytest.mark.parametrize("g", [0.05, 0.12, 0.135, 0.2, 0.3])
 def test_inertia_matches_dense_eigenvalues(g):
     m = small_model()

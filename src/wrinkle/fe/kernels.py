@@ -104,3 +104,31 @@ def scatter_vec(blocks, dofs, out):
             d = dofs[e, a]
             if d >= 0:
                 out[d] += blocks[e, a]
+
+
+@njit(cache=True, parallel=True)
+def element_dr_dg(u_el, hx, hy, g_el, gfac_el, mu_el, lam_el, dNr, wq):
+    """``dR/dg_f`` per element at fixed ``u``: with ``Pbar = (1+g) P(F/(1+g))``,
+    ``dPbar/dg = P(Fe) - A(Fe) : Fe`` and ``g = gfac g_f`` in each layer."""
+    n_el = u_el.shape[0]
+    R = np.zeros((n_el, 32))
+    for e in prange(n_el):
+        dN = _gradients(dNr, hx[e], hy[e])
+        detj = 0.25 * hx[e] * hy[e]
+        g, mu, lam = g_el[e], mu_el[e], lam_el[e]
+        s = 1.0 + g
+        for q in range(wq.size):
+            F = _deformation(dN, u_el[e], q)
+            Fe = F / s
+            P = piola_grown(F, g, mu, lam) / s  # = P(Fe)
+            A = moduli_grown(F, g, mu, lam)  # = A(Fe)
+            wt = wq[q] * detj * gfac_el[e]
+            for i in range(2):
+                for a in range(2):
+                    d = P[i, a]
+                    for j in range(2):
+                        for b in range(2):
+                            d -= A[i, a, j, b] * Fe[j, b]
+                    for n in range(16):
+                        R[e, 2 * n + i] += wt * d * dN[q, n, a]
+    return R

@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from wrinkle.fe.element import reference_element
-from wrinkle.fe.kernels import element_blocks, scatter_add, scatter_vec
+from wrinkle.fe.kernels import element_blocks, element_dr_dg, scatter_add, scatter_vec
 from wrinkle.fe.mesh import DEFAULT_LEVEL, bilayer_mesh
 from wrinkle.material import lame_lambda
 from wrinkle.prestate import vertical_elastic_stretch
@@ -105,6 +105,24 @@ class BilayerModel:
             scatter_add(K, self.pos, data)
             out["tangent"] = sp.csr_matrix((data, self.indices, self.indptr), shape=self._shape)
         return out
+
+    def dresidual_dg(self, u, g_f):
+        """``dR/dg_f`` at fixed ``u`` (analytic, from the material law)."""
+        m = self.mesh
+        R = element_dr_dg(
+            self._element_fields(u),
+            m.hx,
+            m.hy,
+            self.gfac_el * g_f,
+            self.gfac_el,
+            self.mu_el,
+            self.lam_el,
+            self.dNr,
+            self.wq,
+        )
+        r = np.zeros(self.ndof)
+        scatter_vec(R, self.el_dofs, r)
+        return r
 
     def energy(self, u, g_f):
         return self.evaluate(u, g_f, want_k=False)["energy"]

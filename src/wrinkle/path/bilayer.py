@@ -31,6 +31,9 @@ class BilayerProblem(Problem):
     def residual(self, x, g):
         return self.model.residual(self.to_u(x), g)
 
+    def dp(self, x, g):
+        return self.model.dresidual_dg(self.to_u(x), g)
+
     def jacobian(self, x, g):
         return self.model.tangent(self.to_u(x), g) * self.S
 
