@@ -94,6 +94,14 @@ def _config_arg(args):
     return json.loads(args.config) if getattr(args, "config", None) else vars_config(args)
 
 
+def _save(ds, args, runtime_s=None):
+    """Write a verb's dataset to ``--out`` with the resolved arguments as provenance."""
+    from wrinkle import io
+
+    rt = ds.attrs.get("runtime_s") if runtime_s is None else runtime_s
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=rt)
+
+
 def vars_config(args):
     return {
         k: v
@@ -130,28 +138,28 @@ def cmd_asymptotic(args):
 
 
 def cmd_curve(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     ds = sweeps.kh_curve(args.mu_ratio, args.growth_ratio, args.kh, args.nu)
-    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    _save(ds, args)
     return {"out": args.out, "points": int(ds.sizes["kh"]), "runtime_s": ds.attrs["runtime_s"]}
 
 
 def cmd_sweep_mu(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     mus = np.geomspace(args.mu_min, args.mu_max, args.num)
     ds = sweeps.critical_vs_mu_ratio(mus, args.growth_ratio, args.nu)
-    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    _save(ds, args)
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
 
 def cmd_sweep_growth(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     rgs = np.linspace(args.rg_min, args.rg_max, args.num)
     ds = sweeps.critical_vs_growth_ratio(args.mu_ratio, rgs, args.nu)
-    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    _save(ds, args)
     return {
         "out": args.out,
         "biot_threshold": float(ds.biot_threshold),
@@ -169,7 +177,7 @@ def cmd_accuracy_critical(args):
 
 
 def cmd_landscape(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     ds = sweeps.landscape(
         np.geomspace(args.mu_min, args.mu_max, args.num),
@@ -177,7 +185,7 @@ def cmd_landscape(args):
         args.nu,
         workers=args.workers,
     )
-    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    _save(ds, args)
     return {"out": args.out, "points": args.num**2, "runtime_s": ds.attrs["runtime_s"]}
 
 
@@ -225,12 +233,12 @@ def cmd_transition_point(args):
 
 
 def cmd_c1_curve(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     ds = sweeps.c1_boundary_curve(
         np.geomspace(args.mu_min, args.mu_max, args.num), args.nu, workers=args.workers
     )
-    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    _save(ds, args)
     out = {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
     if "transition_mu_ratio" in ds:
         out["transition_mu_ratio"] = float(ds.transition_mu_ratio)
@@ -238,10 +246,10 @@ def cmd_c1_curve(args):
 
 
 def cmd_fe_verdicts(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     ds = sweeps.fe_verdicts(args.mu_ratios, args.nu, args.delta, args.workers)
-    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+    _save(ds, args)
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
 
@@ -287,11 +295,11 @@ def cmd_fe_eigen(args):
 
 
 def cmd_fe_width(args):
-    from wrinkle import io, sweeps
+    from wrinkle import sweeps
 
     ds = sweeps.fe_width_point(args.mu_ratio, args.growth_ratio, args.nu, args.mesh)
     if args.out:
-        io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ds.attrs["runtime_s"])
+        _save(ds, args)
     out = {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu}
     out.update({k: float(ds[k]) for k in ("L_crw_over_hf", "g_f_cr", "eps_f_cr", "eps_s_cr")})
     out["runtime_s"] = ds.attrs["runtime_s"]
