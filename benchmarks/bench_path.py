@@ -32,14 +32,19 @@ def main():
     for _ in range(5):
         factorise(model.evaluate(u, g)["tangent"])
     unit = (time.perf_counter() - t) / 5
-    prm = Params(ds=0.02 * loc.g_f, ds_max=0.02 * loc.g_f, p_max=0.95 * loc.g_f, max_steps=20,
-                 detect=False)
+    prm = Params(
+        ds=0.02 * loc.g_f, ds_max=0.02 * loc.g_f, p_max=0.95 * loc.g_f, max_steps=20, detect=False
+    )
     t = time.perf_counter()
     br = continuation(prob, prob.to_x(model.flat_state(0.5 * loc.g_f)), 0.5 * loc.g_f, prm)
     per_step = (time.perf_counter() - t) / (len(br.points) - 1)
-    return {"dofs": model.ndof, "assembly_plus_factorisation_s": unit,
-            "per_step_s": per_step, "overhead": per_step / unit - 1,
-            "steps": len(br.points) - 1}
+    return {
+        "dofs": model.ndof,
+        "assembly_plus_factorisation_s": unit,
+        "per_step_s": per_step,
+        "overhead": per_step / unit - 1,
+        "steps": len(br.points) - 1,
+    }
 
 
 if __name__ == "__main__":
