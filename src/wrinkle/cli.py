@@ -372,18 +372,13 @@ def cmd_accuracy_fe(args):
 
 def cmd_path(args):
     from wrinkle import io
-    from wrinkle.analytic.critical import local_minimum
+    from wrinkle.analytic.critical import sinusoidal_minimum
     from wrinkle.fe.mesh import DEFAULT_LEVEL
     from wrinkle.fe.model import BilayerModel
     from wrinkle.path.bilayer import BilayerProblem
     from wrinkle.path.explore import observable_path, to_dataset
 
-    loc = local_minimum(args.mu_ratio, args.growth_ratio, args.nu)
-    if loc is None:
-        raise ValueError(
-            "no sinusoidal critical state: L_crw undefined (use a Biot-regime width explicitly)"
-        )
-    Lcrw = 2 * math.pi / loc.kh
+    loc, Lcrw = sinusoidal_minimum(args.mu_ratio, args.growth_ratio, args.nu, "L_crw")
     model = BilayerModel(
         args.mu_ratio,
         args.growth_ratio,

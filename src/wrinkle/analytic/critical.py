@@ -392,6 +392,18 @@ def local_minimum(
     return best
 
 
+def sinusoidal_minimum(mu_ratio, growth_ratio, nu=0.49, purpose="this analysis"):
+    """The local minimum and ``L_crw = 2 pi / kh`` (in h_f); a specific
+    :class:`CriticalStateError` if ``g_f(kh)`` has no local minimum at ``kh_f > 0``."""
+    loc = local_minimum(mu_ratio, growth_ratio, nu)
+    if loc is None:
+        raise CriticalStateError(
+            f"no local minimum of g_f(kh) at kh_f > 0 for mu_ratio={mu_ratio}, "
+            f"growth_ratio={growth_ratio}: no sinusoidal critical state for {purpose}"
+        )
+    return loc, 2.0 * math.pi / loc.kh
+
+
 @dataclass
 class CriticalState:
     """Critical state of the infinite bilayer (lengths in units of h_f)."""

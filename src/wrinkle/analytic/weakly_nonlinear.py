@@ -291,12 +291,7 @@ def c1_coefficient(
     t0 = time.perf_counter()
     crit._check_params(mu_ratio, growth_ratio, nu)
     if kh is None:
-        loc = crit.local_minimum(mu_ratio, growth_ratio, nu)
-        if loc is None:
-            raise crit.CriticalStateError(
-                f"no local minimum of g_f(kh) at kh_f > 0 for mu_ratio={mu_ratio}, "
-                f"growth_ratio={growth_ratio}: c1 of the sinusoidal mode is undefined"
-            )
+        loc, _ = crit.sinusoidal_minimum(mu_ratio, growth_ratio, nu, "c1")
         kh, g_exact = loc.kh, loc.g_f
     else:
         g_exact = crit.lowest_root(kh, mu_ratio, growth_ratio, nu)

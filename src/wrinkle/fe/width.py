@@ -10,12 +10,11 @@ one-wave mode lies beyond the Biot point near the Biot threshold).
 
 from __future__ import annotations
 
-import math
 import time
 
 from scipy.optimize import minimize_scalar
 
-from wrinkle.analytic.critical import CriticalStateError, local_minimum
+from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.fe.eigen import locate
 from wrinkle.fe.mesh import DEFAULT_LEVEL
@@ -36,13 +35,7 @@ def one_wave_growth(mu_ratio, growth_ratio, L, nu=0.49, level=DEFAULT_LEVEL):
 
 def fe_width(mu_ratio, growth_ratio, nu=0.49, level=DEFAULT_LEVEL, xatol=1e-4):
     t0 = time.perf_counter()
-    loc = local_minimum(mu_ratio, growth_ratio, nu)
-    if loc is None:
-        raise CriticalStateError(
-            f"no sinusoidal critical state (no local minimum) for mu_ratio={mu_ratio}, "
-            f"growth_ratio={growth_ratio}: width minimisation does not apply"
-        )
-    L0 = 2 * math.pi / loc.kh
+    loc, L0 = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "width minimisation")
     cache = {}
 
     def f(s):

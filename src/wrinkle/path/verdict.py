@@ -10,12 +10,11 @@ branch points reported beside it.
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
 
-from wrinkle.analytic.critical import local_minimum
+from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
@@ -33,13 +32,7 @@ def fe_verdict(
     steps=5,
 ):
     t0 = time.perf_counter()
-    loc = local_minimum(mu_ratio, growth_ratio, nu)
-    if loc is None:
-        raise ValueError(
-            f"no sinusoidal mode (no local minimum) at mu_ratio={mu_ratio}, "
-            f"growth_ratio={growth_ratio}"
-        )
-    Lcrw = 2 * math.pi / loc.kh
+    loc, Lcrw = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "the FE verdict")
     L = width_over_lcrw * Lcrw
     model = BilayerModel(mu_ratio, growth_ratio, L, depth_over_lcrw * Lcrw, Lcrw, nu, level)
     prob = BilayerProblem(model)
