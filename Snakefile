@@ -11,6 +11,9 @@ from wrinkle.config import ConfigError, validate_config
 configfile: "config/config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 try:
     validate_config(config, workflow.source_path("workflow/schemas/config.schema.yaml"))
 except ConfigError as exc:

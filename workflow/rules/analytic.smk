@@ -84,7 +84,12 @@ rule accuracy_critical:
     input:
         rules.accuracy_critical_data.output,
     output:
-        multiext(f"{R}/accuracy/critical_error_vs_runtime", ".pdf", ".png"),
+        f"{R}/accuracy/critical_error_vs_runtime.pdf",
+        report(
+            f"{R}/accuracy/critical_error_vs_runtime.png",
+            caption="../report/accuracy_critical.rst",
+            category="Accuracy studies",
+        ),
     params:
         stem=f"{R}/accuracy/critical_error_vs_runtime",
     log:
@@ -100,7 +105,8 @@ rule fig3:
         exact=rules.critical_uniform.output,
         fe=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3],
     output:
-        multiext(f"{R}/figures/fig3", ".pdf", ".png"),
+        f"{R}/figures/fig3.pdf",
+        report(f"{R}/figures/fig3.png", caption="../report/fig3.rst", category="Figures"),
     params:
         stem=f"{R}/figures/fig3",
     log:
@@ -116,7 +122,8 @@ rule fig4:
         exact=expand(f"{R}/critical/growth/mu_ratio~{{mu}}.nc", mu=FIG4_MU),
         fe=[fe_width_file(m, r) for m, r in FE_FIG4],
     output:
-        multiext(f"{R}/figures/fig4", ".pdf", ".png"),
+        f"{R}/figures/fig4.pdf",
+        report(f"{R}/figures/fig4.png", caption="../report/fig4.rst", category="Figures"),
     params:
         stem=f"{R}/figures/fig4",
     log:
@@ -132,7 +139,8 @@ rule fig5:
         expand(f"{R}/critical/curve/mu_ratio~{num(config['fig5']['mu_ratio'])}"
                f"/growth_ratio~{{rg}}.nc", rg=FIG5_RG),
     output:
-        multiext(f"{R}/figures/fig5", ".pdf", ".png"),
+        f"{R}/figures/fig5.pdf",
+        report(f"{R}/figures/fig5.png", caption="../report/fig5.rst", category="Figures"),
     params:
         stem=f"{R}/figures/fig5",
     log:
@@ -167,7 +175,11 @@ rule c1:
 rule accuracy_c1_data:
     output:
         f"{R}/accuracy/c1_error_vs_runtime.nc",
-        f"{R}/accuracy/c1_error_vs_runtime.md",
+        report(
+            f"{R}/accuracy/c1_error_vs_runtime.md",
+            caption="../report/accuracy_c1_table.rst",
+            category="Accuracy studies",
+        ),
     params:
         nu=config["nu"],
         cfg=cfg_json(),
@@ -184,7 +196,12 @@ rule accuracy_c1:
     input:
         rules.accuracy_c1_data.output[0],
     output:
-        multiext(f"{R}/accuracy/c1_error_vs_runtime", ".pdf", ".png"),
+        f"{R}/accuracy/c1_error_vs_runtime.pdf",
+        report(
+            f"{R}/accuracy/c1_error_vs_runtime.png",
+            caption="../report/accuracy_c1.rst",
+            category="Accuracy studies",
+        ),
     params:
         stem=f"{R}/accuracy/c1_error_vs_runtime",
     log:
@@ -200,7 +217,8 @@ rule fig6:
         exact=rules.c1.output,
         fe=f"{R}/c1/fe_verdicts.nc",
     output:
-        multiext(f"{R}/figures/fig6", ".pdf", ".png"),
+        f"{R}/figures/fig6.pdf",
+        report(f"{R}/figures/fig6.png", caption="../report/fig6.rst", category="Figures"),
     params:
         stem=f"{R}/figures/fig6",
     log:

@@ -31,7 +31,11 @@ rule table2:
     input:
         paper_values=config["paper_values"],
     output:
-        md=f"{R}/table2.md",
+        md=report(
+            f"{R}/table2.md",
+            caption="../report/table2.rst",
+            category="Tables and verification",
+        ),
         nc=f"{R}/fe/table2.nc",
     params:
         nu=config["nu"],
@@ -67,7 +71,12 @@ rule accuracy_fe:
     input:
         rules.accuracy_fe_data.output,
     output:
-        multiext(f"{R}/accuracy/fe_error_vs_runtime", ".pdf", ".png"),
+        f"{R}/accuracy/fe_error_vs_runtime.pdf",
+        report(
+            f"{R}/accuracy/fe_error_vs_runtime.png",
+            caption="../report/accuracy_fe.rst",
+            category="Accuracy studies",
+        ),
     params:
         stem=f"{R}/accuracy/fe_error_vs_runtime",
     log:

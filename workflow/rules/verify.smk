@@ -14,7 +14,11 @@ rule verify:
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         paper_values=config["paper_values"],
     output:
-        md=f"{R}/verification.md",
+        md=report(
+            f"{R}/verification.md",
+            caption="../report/verification.rst",
+            category="Tables and verification",
+        ),
         nc=f"{R}/verification.nc",
     params:
         cfg=cfg_json(),
