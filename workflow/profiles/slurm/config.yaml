@@ -20,11 +20,12 @@ default-resources:
   - mem_mb=1000
   - cpus_per_task=threads
 
-# Per rule, from results/paper/benchmarks/*.tsv (2-core machine) with head room.
+# Per rule, from results/paper/benchmarks/*.tsv (2-core machine) with head room. These override
+# a rule's own `resources:`. Rules not listed (plots, analytic sweeps: seconds) get the defaults.
 set-resources:
-  path:                       # arc-length continuation + branch switching, 1-5 min, ~400 MB
+  path:                       # one exploration (continuation + branch switching), 1-5 min, ~400 MB
     runtime: 30
-    mem_mb: 1000
+    mem_mb: 1500
     cpus_per_task: 1
   c1:                         # c1 = 0 boundary, 2 worker processes, ~25 s, ~650 MB
     runtime: 15
@@ -46,7 +47,6 @@ set-resources:
   verify:
     runtime: 10
     mem_mb: 1000
-  landscape:                  # phase-diagram sweep (workflow/rules/phase.smk, in progress), 2 threads
+  accuracy_path_data:         # path accuracy study (several meshes and step sizes; not yet timed)
     runtime: 60
     mem_mb: 2000
-    cpus_per_task: 2

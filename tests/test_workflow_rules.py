@@ -1,0 +1,36 @@
+"""Every workflow rule that runs something has a `log:` and a `benchmark:` directive."""
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RULE = re.compile(r"^(?:rule|checkpoint)\s+(\w+)\s*:", re.M)
+RUNS = re.compile(r"^\s+(?:shell|run|script|notebook|wrapper):", re.M)
+
+
+def rules_missing(path: Path) -> list[str]:
+    text = path.read_text()
+    heads = list(RULE.finditer(text))
+    out = []
+    for i, m in enumerate(heads):
+        end = heads[i + 1].start() if i + 1 < len(heads) else len(text)
+        body = re.split(r"^\S", text[m.end() : end], maxsplit=1, flags=re.M)[0]
+        if not RUNS.search(body):  # aggregation rules such as `all`
+            continue
+        for d in ("log", "benchmark"):
+            if not re.search(rf"^\s+{d}:", body, re.M):
+                out.append(f"{path.name}: rule {m.group(1)} has no {d}")
+    return out
+
+
+def test_every_rule_has_log_and_benchmark():
+    files = [ROOT / "Snakefile", *sorted((ROOT / "workflow" / "rules").glob("*.smk"))]
+    assert len(files) > 1
+    missing = [line for f in files for line in rules_missing(f)]
+    assert not missing, "\n".join(missing)
+
+
+def test_checker_sees_a_missing_log(tmp_path):
+    f = tmp_path / "x.smk"
+    f.write_text('rule x:\n    output:\n        "a"\n    benchmark:\n        "b"\n    shell:\n')
+    assert rules_missing(f) == ["x.smk: rule x has no log"]
