@@ -153,7 +153,10 @@ def test_shipped_configs_validate():
     cfg = _paper_config()
     validate_config(cfg, SCHEMA)
     quick = yaml.safe_load((ROOT / "config" / "scenes" / "quick.yaml").read_text())
-    validate_config({**cfg, **quick}, SCHEMA)
+    from snakemake.utils import update_config  # the merge `--configfile` applies
+
+    update_config(cfg, quick)
+    validate_config(cfg, SCHEMA)
 
 
 @pytest.mark.parametrize(

@@ -94,6 +94,9 @@ def test_growth_derivative_of_residual():
     h = 1e-6
     fd = (m.residual(u, g + h) - m.residual(u, g - h)) / (2 * h)
     assert np.abs(m.dresidual_dg(u, g) - fd).max() < 1e-6 * np.abs(fd).max()
+    # the tangent assembly computes it too (one pass for the continuation's converged point)
+    fused = m.evaluate(u, g)["dresidual_dg"]
+    assert np.abs(fused - m.dresidual_dg(u, g)).max() < 1e-12 * np.abs(fd).max()
 
 
 @pytest.mark.parametrize("g", [0.05, 0.12, 0.135, 0.2, 0.3])

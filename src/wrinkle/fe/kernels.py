@@ -41,12 +41,14 @@ def _deformation(dN, ue, q):
 
 @njit(cache=True, parallel=True)
 def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
-    """Energy ``(n_el,)``, residual ``(n_el, 32)``, tangent ``(n_el, 32, 32)`` (if want_k),
-    and the minimum ``det F`` over the Gauss points (for inversion checks)."""
+    """Energy ``(n_el,)``, residual ``(n_el, 32)``, tangent ``(n_el, 32, 32)`` and ``dR/dg``
+    at fixed ``u`` per unit layer growth ``(n_el, 32)`` (both if want_k; multiply the latter
+    by the layer's growth factor), and the minimum ``det F`` over the Gauss points."""
     n_el = u_el.shape[0]
     E = np.zeros(n_el)
     R = np.zeros((n_el, 32))
     K = np.zeros((n_el, 32, 32)) if want_k else np.zeros((1, 1, 1))
+    Rg = np.zeros((n_el, 32)) if want_k else np.zeros((1, 1))
     jmin = np.full(n_el, np.inf)
     for e in prange(n_el):
         dN = _gradients(dNr, hx[e], hy[e])
@@ -67,6 +69,16 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
                     R[e, 2 * a + i] += wt * (P[i, 0] * dN[q, a, 0] + P[i, 1] * dN[q, a, 1])
             if want_k:
                 A = moduli_grown(F, g, mu, lam)
+                # dPbar/dg = P(Fe) - A(Fe) : Fe, Fe = F/(1+g) (see element_dr_dg)
+                s = 1.0 + g
+                for i in range(2):
+                    for aa in range(2):
+                        d = P[i, aa] / s
+                        for j in range(2):
+                            for bb in range(2):
+                                d -= A[i, aa, j, bb] * F[j, bb] / s
+                        for n in range(16):
+                            Rg[e, 2 * n + i] += wt * d * dN[q, n, aa]
                 # contract with the material index of the test function first
                 for a in range(16):
                     for i in range(2):
@@ -81,7 +93,7 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
                                 K[e, 2 * a + i, 2 * b + j] += (
                                     c0[j, 0] * dN[q, b, 0] + c0[j, 1] * dN[q, b, 1]
                                 )
-    return E, R, K, jmin
+    return E, R, K, Rg, jmin
 
 
 @njit(cache=True)

@@ -32,6 +32,8 @@ class BilayerModel:
             raise ValueError(f"growth_ratio must be >= 0, got {growth_ratio}")
         self.mu_ratio, self.growth_ratio, self.nu = float(mu_ratio), float(growth_ratio), nu
         self.length, self.depth = float(length), float(depth)
+        self.level = level
+        self.wavelength = float(wavelength or length)
         self.mesh = bilayer_mesh(length, depth, wavelength or length, level)
         m = self.mesh
         self.r_m = 1.0 / mu_ratio
@@ -86,7 +88,7 @@ class BilayerModel:
 
     def evaluate(self, u, g_f, want_k=True):
         m = self.mesh
-        E, R, K, jmin = element_blocks(
+        E, R, K, Rg, jmin = element_blocks(
             self._element_fields(u),
             m.hx,
             m.hy,
@@ -104,6 +106,9 @@ class BilayerModel:
             data = np.zeros(self.indices.size)
             scatter_add(K, self.pos, data)
             out["tangent"] = sp.csr_matrix((data, self.indices, self.indptr), shape=self._shape)
+            rg = np.zeros(self.ndof)
+            scatter_vec(Rg * self.gfac_el[:, None], self.el_dofs, rg)
+            out["dresidual_dg"] = rg
         return out
 
     def dresidual_dg(self, u, g_f):

@@ -3,8 +3,10 @@ r"""Pseudo-arclength continuation with inertia-based detection, pinpointing and 
 Step: predictor ``(u, p) + ds t``; corrector Newton on ``R(u, p) = 0`` and the arclength
 condition ``t_u.(u - u_pred) + t_p (p - p_pred) = 0``, solved by block elimination with one
 factorisation of ``J`` per iteration (two solves: ``J a = -R``, ``J b = R_p``). The step
-length adapts to the Newton count and to the angle between consecutive tangents; failed
-steps are halved and retried.
+length adapts to the predictor error (corrector displacement / step, aiming at
+``corrector_ratio``), the Newton count and the angle between consecutive tangents; failed
+steps, and steps whose corrector lands farther than ``max_corrector_ratio * ds`` from the
+predictor (a jump onto another branch), are halved and retried.
 
 Events: the number of negative eigenvalues of ``J`` (inertia of the symmetric factorisation)
 is recorded at every accepted point, so several eigenvalues crossing in one step are not
@@ -36,7 +38,9 @@ class Params:
     ds_max: float = 0.2
     newton_tol: float = 1e-10  # |R| relative to max(1, |R_p|)
     newton_maxit: int = 12
-    newton_target: int = 4  # iterations for a neutral step-size update
+    newton_target: int = 4  # above newton_target + 2 iterations the step shrinks
+    corrector_ratio: float = 0.05  # target |corrector displacement| / ds (step-size control)
+    max_corrector_ratio: float = 0.5  # above it the step is rejected (a jump to another branch)
     max_angle: float = 0.3  # rad between consecutive tangents
     max_steps: int = 400
     p_min: float = -np.inf
@@ -44,6 +48,8 @@ class Params:
     pin_tol: float = 1e-10  # relative |dp| of pinpointed events
     detect: bool = True
     stop_at_instability: bool = False  # end the branch once a stable branch turns unstable
+    stop_at_bifurcation: bool = False  # end the branch at its first bifurcation point that
+    # adds a negative eigenvalue (where the count drops the branch restabilises: recorded only)
 
 
 @dataclass
@@ -52,6 +58,7 @@ class Point:
     p: float
     negative: int  # negative eigenvalues of J
     tangent: np.ndarray = field(repr=False)
+    rp: np.ndarray | None = field(repr=False, default=None)  # dR/dp at the point
 
     @property
     def stable(self):
@@ -81,84 +88,121 @@ class Branch:
         return np.array([pt.p for pt in self.points])
 
 
-def _norm(u, p):
-    return math.sqrt(float(u @ u) + p * p)
+def _norm(problem, u, p):
+    return math.sqrt(problem.inner(u, u) + p * p)
 
 
-def tangent(problem: Problem, u, p, prev=None, fac=None):
+def _tdot(problem, s, t):
+    """Arclength inner product of two tangents ``(t_u, t_p)``."""
+    return problem.inner(s[:-1], t[:-1]) + float(s[-1] * t[-1])
+
+
+def tangent(problem: Problem, u, p, prev=None, fac=None, rp=None):
     """Unit tangent ``(t_u, t_p)`` of the branch at ``(u, p)``, oriented like ``prev``."""
     fac = fac or factorise(problem.jacobian(u, p))
-    b = fac.solve(problem.dp(u, p))
+    b = fac.solve(problem.dp(u, p) if rp is None else rp)
     tu, tp = -b, 1.0
-    n = _norm(tu, tp)
+    n = _norm(problem, tu, tp)
     t = np.append(tu, tp) / n
-    if prev is not None and t @ prev < 0:
+    if prev is not None and _tdot(problem, t, prev) < 0:
         t = -t
     return t, fac
 
 
-def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None):
+def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
     """Corrector (see :func:`_correct`); a singular or failed factorisation (e.g. after an
     element inverted during the iteration) rejects the step instead of aborting."""
     from wrinkle.fe.linalg import FactorisationError
 
     try:
-        return _correct(problem, u, p, t, prm, anchor, fac0)
+        return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse)
     except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
         return None
 
 
-def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None):
+def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
     """Newton on ``R = 0`` and the arclength condition through ``anchor = (u_pred, p_pred)``
     with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``.
 
-    With ``fac0`` (the factorisation at the previous point) the first iterations are chord
-    (modified Newton) iterations reusing it, so a step costs one new factorisation, at the
-    converged point, where it also gives the inertia and the tangent; if the chord
-    iterations stall, fresh factorisations take over."""
+    With ``fac0`` and ``rp0`` (factorisation and ``dR/dp`` at the previous point) the first
+    iterations are chord (modified Newton) iterations reusing both: one residual and one
+    solve each. When the observed contraction predicts convergence at the next iterate, the
+    tangent is assembled there first (for a problem that caches evaluations, such as the FE
+    bilayer, that one assembly also gives the residual and ``dR/dp``), so a step costs one
+    tangent assembly and one factorisation, at the converged point, where they also give the
+    inertia and the tangent. If the chord iterations stall, a fresh factorisation is made
+    and the chord iterations go on with it (Shamanskii); if the converged point lies within
+    ``1e-7`` (arclength metric) of that factorisation's point, it is returned (``reuse``)
+    instead of a new one: its inertia and tangent are those of the converged point up to an
+    eigenvalue crossing in that distance, which the next step's inertia would reveal.
+    Returns ``(u, p, iterations, factorisation, dR/dp or None)``."""
     up, pp = (u.copy(), p) if anchor is None else anchor
     tu, tp = t[:-1], t[-1]
     u, p = u.copy(), float(p)
     chord = fac0 is not None
     fac = fac0
+    b0 = None
+    if chord:
+        rp0 = problem.dp(u, p) if rp0 is None else rp0
+        b0 = fac0.solve(rp0)
     prev = np.inf
-    for it in range(prm.newton_maxit + (6 if chord else 0)):
+    last_refactor = 0
+    u_ref = p_ref = None
+    for it in range(prm.newton_maxit + 6):
+        if not chord:
+            J = problem.jacobian(u, p)  # first: R and dR/dp may come with it
         R = problem.residual(u, p)
         if not np.all(np.isfinite(R)):  # e.g. an element inverted: reject, never factorise NaN
             return None
-        Rp = problem.dp(u, p)
-        N = float(tu @ (u - up) + tp * (p - pp))
+        Rp = rp0 if chord else problem.dp(u, p)
+        N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
         if nr <= prm.newton_tol * scale and abs(N) <= 1e-12:
-            return u, p, it, factorise(problem.jacobian(u, p))
-        if chord and (it >= 6 or nr > 0.5 * prev):
-            chord = False  # slow contraction: switch to full Newton
+            if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
+                return u, p, it, fac, rp0
+            return u, p, it, factorise(problem.jacobian(u, p)), None
+        refactor = not chord
+        if chord and (nr > 0.5 * prev or it - last_refactor >= 6):
+            # slow contraction: a fresh factorisation here, then chord iterations with it
+            # (Shamanskii); where that stalls too the next one follows, i.e. Newton at worst
+            refactor = True
+            J = problem.jacobian(u, p)
+            Rp = problem.dp(u, p)
+        rho = nr / prev if np.isfinite(prev) else 0.1
         prev = nr
-        if not chord:
-            fac = factorise(problem.jacobian(u, p))
+        if refactor:
+            fac = factorise(J)
+            b0 = b = fac.solve(Rp)
+            rp0, last_refactor, prev = Rp, it, np.inf
+            u_ref, p_ref = u, p
+            chord = True
+        else:
+            b = b0
         a = fac.solve(-R)
-        b = fac.solve(Rp)
-        den = tp - tu @ b
+        den = tp - problem.inner(tu, b)
         if den == 0 or not np.isfinite(den):
             return None
-        dp = (-N - tu @ a) / den
+        dp = (-N - problem.inner(tu, a)) / den
         u = u + a - dp * b
         p = p + dp
         if not (np.all(np.isfinite(u)) and np.isfinite(p)):
             return None
+        if chord and nr * min(rho, 0.5) <= prm.newton_tol * scale:
+            problem.jacobian(u, p)  # predicted to converge here: assemble everything once
     return None
 
 
 def _step(problem, pt: Point, ds, prm, fac0=None):
     up = pt.u + ds * pt.tangent[:-1]
     pp = pt.p + ds * pt.tangent[-1]
-    out = correct(problem, up, pp, pt.tangent, prm, anchor=(up, pp), fac0=fac0)
+    out = correct(problem, up, pp, pt.tangent, prm, anchor=(up, pp), fac0=fac0, rp0=pt.rp)
     if out is None:
         return None
-    u, p, it, fac = out
-    t, _ = tangent(problem, u, p, pt.tangent, fac)
-    return Point(u=u, p=p, negative=fac.negative, tangent=t), it, fac
+    u, p, it, fac, rp = out
+    rp = problem.dp(u, p) if rp is None else rp
+    t, _ = tangent(problem, u, p, pt.tangent, fac, rp)
+    return Point(u=u, p=p, negative=fac.negative, tangent=t, rp=rp), it, fac
 
 
 def _sigma(problem, u, p, c):
@@ -173,26 +217,58 @@ def _at(problem, a: Point, ds, prm):
     """Equilibrium at arclength ``ds`` from ``a`` (predictor along a's tangent)."""
     up = a.u + ds * a.tangent[:-1]
     pp = a.p + ds * a.tangent[-1]
-    out = correct(problem, up, pp, a.tangent, prm, anchor=(up, pp))
+    out = correct(problem, up, pp, a.tangent, prm, anchor=(up, pp), reuse=False)
     if out is None:
         raise RuntimeError("corrector failed while pinpointing")
     return out[0], out[1], out[3].negative
 
 
-def pinpoint(problem, a: Point, b: Point, ds, prm: Params):
-    """Locate the inertia change between accepted points ``a`` and ``b`` (arclength ``ds``)."""
-    lo, hi = 0.0, ds
-    n_lo = a.negative
-    for _ in range(60):  # bisection on the inertia
-        if abs(hi - lo) * (abs(a.tangent[-1]) + 1e-3) <= 1e-4 * max(1.0, abs(a.p)):
+def pinpoint_all(problem, a: Point, b: Point, ds, prm: Params, until=None):
+    """Every inertia change between accepted points ``a`` and ``b`` (arclength ``ds``): a
+    step that crossed several eigenvalues at different ``p`` gives one event per crossing,
+    each with as many null vectors as eigenvalues cross there (up to the first event for
+    which ``until(event)`` is true)."""
+    events, lo, n_lo = [], 0.0, a.negative
+    while n_lo != b.negative and len(events) < 50:
+        ev, lo, n_lo = pinpoint(problem, a, b, ds, prm, lo, n_lo)
+        events.append(ev)
+        if until is not None and until(ev):
+            break
+    return events
+
+
+def _destabilising(e):
+    return e.kind == "bifurcation" and e.negative_after > e.negative_before
+
+
+def _ends(prm):
+    def until(e):
+        if prm.stop_at_instability and e.negative_before == 0 and e.negative_after > 0:
+            return True
+        return prm.stop_at_bifurcation and _destabilising(e)
+
+    return until
+
+
+def pinpoint(problem, a: Point, b: Point, ds, prm: Params, lo=0.0, n_lo=None):
+    """Locate the first inertia change after arclength ``lo`` (inertia ``n_lo`` there) on the
+    step from ``a`` to ``b``. Returns ``(event, l_after, inertia_after)``: the bisection
+    bracket is narrowed to ``1e-6 |p|``, so crossings further apart are separate events."""
+    hi = ds
+    n_lo = a.negative if n_lo is None else n_lo
+    n_hi = b.negative
+    for _ in range(80):  # bisection on the inertia
+        if abs(hi - lo) * (abs(a.tangent[-1]) + 1e-3) <= 1e-6 * max(1e-3, abs(a.p)):
             break
         mid = 0.5 * (lo + hi)
         _, _, n = _at(problem, a, mid, prm)
         if n == n_lo:
             lo = mid
         else:
-            hi = mid
-    # approximate null vector at the bracket, then secant on sigma(l) to the root
+            hi, n_hi = mid, n
+    # approximate null vector at the bracket, then safeguarded secant on sigma(l): iterates
+    # stay inside the inertia bracket [lo, hi] (bisection when the secant leaves it or the
+    # corrector fails there)
     u, p, _ = _at(problem, a, 0.5 * (lo + hi), prm)
     c = factorise(problem.jacobian(u, p)).nulls(1, u.size)[:, 0]
     l0, l1 = lo, hi
@@ -201,35 +277,45 @@ def pinpoint(problem, a: Point, b: Point, ds, prm: Params):
     s0 = _sigma(problem, u0, p0, c)[0]
     s1 = _sigma(problem, u1, p1, c)[0]
     u2, p2 = (u0, p0) if abs(s0) < abs(s1) else (u1, p1)
+    b_lo, b_hi = lo, hi
     for _ in range(40):
-        if s1 == 0.0 or s0 == 0.0:
-            break
-        if s1 == s0:
+        if s1 == 0.0 or s0 == 0.0 or s1 == s0:
             break
         l2 = l1 - s1 * (l1 - l0) / (s1 - s0)
-        u2, p2, _ = _at(problem, a, l2, prm)
+        if not (min(b_lo, b_hi) < l2 < max(b_lo, b_hi)):
+            l2 = 0.5 * (b_lo + b_hi)
+        try:
+            u2, p2, n2 = _at(problem, a, l2, prm)
+        except RuntimeError:
+            l2 = 0.5 * (b_lo + b_hi)
+            u2, p2, n2 = _at(problem, a, l2, prm)
         s2, v, _ = _sigma(problem, u2, p2, c)
+        if n2 == n_lo:
+            b_lo = l2
+        else:
+            b_hi = l2
         l0, s0, p0, l1, s1 = l1, s1, p1, l2, s2
         done = abs(p2 - p0) <= prm.pin_tol * max(1.0, abs(p2))
         p1 = p2
         if done:
             break
     u, p = u2, p2
-    # null space: as many vectors as eigenvalues crossed
-    k = max(1, abs(b.negative - a.negative))
+    # null space: as many vectors as eigenvalues cross here
+    k = max(1, abs(n_hi - n_lo))
     fac = factorise(problem.jacobian(u, p))
     X = fac.nulls(k, u.size)
-    vecs = [X[:, j] / np.linalg.norm(X[:, j]) for j in range(k)]
+    vecs = [X[:, j] / math.sqrt(problem.inner(X[:, j], X[:, j])) for j in range(k)]
     kind = "limit" if a.tangent[-1] * b.tangent[-1] < 0 else "bifurcation"
-    return Event(
+    ev = Event(
         kind=kind,
         p=float(p),
         u=u,
-        negative_before=a.negative,
-        negative_after=b.negative,
+        negative_before=n_lo,
+        negative_after=n_hi,
         null_vectors=vecs,
         old_tangent=a.tangent,
     )
+    return ev, hi, n_hi
 
 
 def continuation(
@@ -241,12 +327,12 @@ def continuation(
         # re-correcting at fixed p could fall back onto another branch at the same p
         u, p = np.asarray(u0, float), float(p0)
         fac = factorise(problem.jacobian(u, p))
-        t = t0 / np.linalg.norm(t0)
+        t = t0 / math.sqrt(_tdot(problem, t0, t0))
     else:
         out = correct(problem, np.asarray(u0, float), p0, np.append(np.zeros(len(u0)), 1.0), prm)
         if out is None:
             raise RuntimeError("no equilibrium at the starting point")
-        u, p, _, fac = out
+        u, p, _, fac, _ = out
         t, _ = tangent(problem, u, p, fac=fac)
         if t[-1] * direction < 0:
             t = -t
@@ -261,9 +347,16 @@ def continuation(
             stop = msg
             break
         res = _step(problem, pts[-1], ds, prm, last_fac)
+        ratio = np.inf
+        if res is not None:
+            pred_u = pts[-1].u + ds * pts[-1].tangent[:-1]
+            pred_p = pts[-1].p + ds * pts[-1].tangent[-1]
+            ratio = _norm(problem, res[0].u - pred_u, res[0].p - pred_p) / ds
         if (
             res is None
-            or math.acos(min(1.0, max(-1.0, res[0].tangent @ pts[-1].tangent))) > prm.max_angle
+            or ratio > prm.max_corrector_ratio
+            or math.acos(min(1.0, max(-1.0, _tdot(problem, res[0].tangent, pts[-1].tangent))))
+            > prm.max_angle
         ):
             ds *= 0.5
             if ds < prm.ds_min:
@@ -271,28 +364,46 @@ def continuation(
                 break
             continue
         new, it, last_fac = res
+        new_events = []
         if prm.detect and new.negative != pts[-1].negative:
-            events.append(pinpoint(problem, pts[-1], new, ds, prm))
-            events[-1].index = len(pts) - 1
+            # a branch that ends at an event needs nothing beyond it pinpointed
+            new_events = pinpoint_all(problem, pts[-1], new, ds, prm, until=_ends(prm))
+            for ev in new_events:
+                ev.index = len(pts) - 1
+            events.extend(new_events)
         pts.append(new)
-        if (
-            prm.stop_at_instability
-            and events
-            and events[-1].negative_before == 0
-            and events[-1].negative_after > 0
+        if prm.stop_at_instability and any(
+            e.negative_before == 0 and e.negative_after > 0 for e in new_events
         ):
             stop = "stability lost"
+            break
+        if prm.stop_at_bifurcation and any(_destabilising(e) for e in new_events):
+            stop = "bifurcation point"
             break
         if progress is not None:
             progress(len(pts) - 1, new)
         if not (prm.p_min <= new.p <= prm.p_max):
             stop = "parameter limit"
             break
-        ds = min(
-            prm.ds_max,
-            ds * (1.5 if it < prm.newton_target else 0.7 if it > prm.newton_target + 2 else 1.0),
-        )
+        # predictor-error control: the corrector displacement grows like ds^2 (curvature),
+        # so ds * sqrt(target/ratio) aims at |displacement| = target * ds; the Newton count
+        # (inflated by chord iterations) only caps it
+        f = min(2.0, max(0.5, math.sqrt(prm.corrector_ratio / max(ratio, 1e-12))))
+        if it > prm.newton_target + 2:
+            f = min(f, 0.7)
+        ds = min(prm.ds_max, ds * f)
     return Branch(points=pts, events=events, stop=stop)
+
+
+def same_state(problem: Problem, u, v, tol=1e-6):
+    """``"identical"``, ``"mirror"`` (``u`` is the problem's mirror image of ``v``) or ``None``."""
+    scale = tol * max(1.0, float(np.linalg.norm(u)))
+    if np.linalg.norm(u - v) < scale:
+        return "identical"
+    mirror = getattr(problem, "mirror", None)
+    if mirror is not None and np.linalg.norm(mirror(u) - v) < scale:
+        return "mirror"
+    return None
 
 
 def switch(
@@ -303,21 +414,34 @@ def switch(
     max_steps=50,
     progress=None,
     first_only=False,
+    energy=None,
 ):
     """Branches emanating from a bifurcation event: a list of :class:`Branch` (one per
-    distinct direction ``+-phi``), each continued for ``max_steps``."""
+    distinct direction ``+-phi``), each continued for ``max_steps``.
+
+    A direction whose first corrected point is the same state as a kept one, or its mirror
+    image (``problem.mirror``), or - with ``energy(u, p)`` given - has the same growth and
+    energy to 1e-9 (a symmetric copy, e.g. the half-period shift of a period-doubled
+    pattern) is not traced again; ``Branch.stop`` of the kept one does not change, the
+    duplicates are listed in ``switch.skipped`` (attribute of the returned list)."""
     prm = prm or Params()
     eps = eps or 10 * prm.ds
     cands = list(ev.null_vectors)
-    if ev.old_tangent is not None and np.linalg.norm(ev.old_tangent[:-1]) > 1e-12:
-        # predictor orthogonal to the old branch's tangent
-        tu = ev.old_tangent[:-1] / np.linalg.norm(ev.old_tangent[:-1])
-        cands = [c - (c @ tu) * tu for c in cands]
-        cands = [c / np.linalg.norm(c) for c in cands]
+    told = ev.old_tangent
+    if told is not None and problem.inner(told[:-1], told[:-1]) > 1e-24:
+        # predictor orthogonal (arclength metric) to the old branch's tangent
+        tu = told[:-1] / math.sqrt(problem.inner(told[:-1], told[:-1]))
+        cands = [c - problem.inner(c, tu) * tu for c in cands]
+        cands = [c / math.sqrt(problem.inner(c, c)) for c in cands]
+    for j in range(1, len(cands)):  # orthonormal in the arclength metric
+        for i in range(j):
+            cands[j] = cands[j] - problem.inner(cands[j], cands[i]) * cands[i]
+        cands[j] = cands[j] / math.sqrt(problem.inner(cands[j], cands[j]))
     if len(cands) >= 2:
         p1, p2 = cands[0], cands[1]
         cands += [(p1 + p2) / math.sqrt(2), (p1 - p2) / math.sqrt(2)]
-    out = []
+    out = _Children()
+    starts = []  # (u, p, E) of the kept branches' first points
     for phi in cands:
         for sgn in (1.0, -1.0):
             t = np.append(sgn * phi, 0.0)
@@ -325,15 +449,24 @@ def switch(
             res = correct(problem, up, ev.p, t, prm, anchor=(up, ev.p))
             if res is None:
                 continue
-            u, p, _, fac = res
-            # a branch is new if its amplitude along phi is not a known one (up to sign)
-            dup = any(
-                np.linalg.norm(b.points[0].u - u) < 1e-6 * max(1, np.linalg.norm(u)) for b in out
-            )
-            if dup:
+            u, p, _, fac, _ = res
+            E = energy(u, p) if energy is not None else None
+            why = None
+            for u0, p0, E0 in starts:
+                why = same_state(problem, u, u0)
+                if why is None and E is not None:
+                    if abs(p - p0) <= 1e-9 * max(1, abs(p)) and abs(E - E0) <= 1e-9 * max(
+                        1, abs(E)
+                    ):
+                        why = "symmetric copy (same growth and energy)"
+                if why:
+                    break
+            if why:
+                out.skipped.append(why)
                 continue
+            starts.append((u, p, E))
             tt, _ = tangent(problem, u, p, fac=fac)
-            if tt[:-1] @ (u - ev.u) < 0:
+            if problem.inner(tt[:-1], u - ev.u) < 0:
                 tt = -tt
             sub = Params(**{**prm.__dict__, "max_steps": max_steps})
             br = continuation(problem, u, p, sub, t0=tt, progress=progress)
@@ -341,3 +474,11 @@ def switch(
             if first_only:
                 return out
     return out
+
+
+class _Children(list):
+    """List of child branches, with the reasons duplicates were skipped."""
+
+    def __init__(self):
+        super().__init__()
+        self.skipped = []

@@ -1,9 +1,23 @@
-"""The observable path of the bilayer: always stay on the stable branch as ``g_f`` grows.
+"""Exploration of the bilayer's branch tree: the observable path and the pathway to the crease.
 
-Start on the flat path; at each point where the followed branch loses stability, pinpoint it,
-name its eigenmode from the surface profile, switch onto the bifurcated branch and keep the
-stable child (if none is stable the observable path ends there: the system jumps). Repeat up
-to ``max_depth`` bifurcations, a growth limit, element inversion or a step budget.
+1. *Observable path*: start on the flat path; where the followed branch loses stability,
+   pinpoint the point, name its eigenmode, switch onto the bifurcated branches and keep a
+   stable child. Repeat while a stable child exists.
+2. *Pathway to the crease*: where no child is stable the observable path ends (the system
+   jumps). The unstable child is followed to its next bifurcation point that adds a negative
+   eigenvalue (points where the count drops are recorded, not switched at), the eigenmode
+   named, and so on; the child of an anti-symmetric point (the crease branch) is followed to
+   its end: the free surface touches itself (the crease), an element inverts, the growth
+   limit, the step budget or ``max_depth`` bifurcation points.
+
+Branch tree: every branch keeps its parent and the bifurcation point it starts from. At a
+point the directions ``+-phi`` (and, at a double point, ``phi1 +- phi2``) are probed for a few
+steps; a direction whose state equals a kept one, its mirror image ``X1 -> L - X1``, or has
+the same growth and energy (a symmetric copy) is not traced again. Of the distinct children
+the stable one is followed on the observable path; on the crease pathway the first one
+(``+phi1``): the children of a symmetric pitchfork are copies of each other, and at a double
+point ``phi1`` is the eigenvector of the smallest eigenvalue. The other children stay in the
+tree as short probes.
 
 Mode names, relative to the branch being followed (parent with ``N`` waves over the width):
 ``sinusoidal`` (off the flat path), ``biot`` (a half cosine over the width off the flat path),
@@ -21,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.continuation import Params, continuation, switch
+from wrinkle.path.continuation import Branch, Params, continuation, switch
 from wrinkle.prestate import nominal_strain
 
 
@@ -37,17 +51,38 @@ class BifurcationRecord:
     branch: int
     on_observable_path: bool = True
     stable_branch: bool | None = None
+    negative_before: int = 0
+    negative_after: int = 0
+    children: list = field(default_factory=list)
+    skipped: list = field(default_factory=list)  # duplicate directions (mirror / copy)
+    u: np.ndarray | None = field(default=None, repr=False)
+    phi: np.ndarray | None = field(default=None, repr=False)
 
     def to_dict(self):
-        return dict(self.__dict__)
+        return {k: v for k, v in self.__dict__.items() if k not in ("u", "phi")}
+
+
+@dataclass
+class BranchRecord:
+    id: int
+    parent: int  # -1 for the flat path
+    origin: str  # label of the bifurcation point it starts from ("" for the flat path)
+    role: str  # "flat" | "observable" | "crease-pathway" | "probe"
+    branch: Branch
+    runtime_s: float = 0.0
+
+    @property
+    def stop(self):
+        return self.branch.stop
 
 
 @dataclass
 class Exploration:
-    branches: list = field(default_factory=list)  # (branch id, parent id, Branch)
+    branches: list = field(default_factory=list)  # BranchRecord
     points: list = field(default_factory=list)  # BifurcationRecord
     observable: list = field(default_factory=list)  # (g_from, g_to, pattern)
     stop: str = ""
+    crease: bool = False
     runtime_s: float = 0.0
 
 
@@ -101,11 +136,24 @@ def surface_amplitude(prob: BilayerProblem, x, g):
     return float(0.5 * (w.max() - w.min()))
 
 
-def observable_path(
-    prob: BilayerProblem, g_start, g_end, max_depth=4, amp_step=0.02, max_steps=150, log=sys.stderr
+def explore(
+    prob: BilayerProblem,
+    g_start,
+    g_end,
+    max_depth=6,
+    amp_step=0.02,
+    max_steps=150,
+    log=sys.stderr,
+    crease_pathway=True,
+    ds_factor=1.0,
 ):
-    t0 = time.perf_counter()
+    """Observable path from ``g_start`` (flat) to ``g_end``, then (``crease_pathway``) the
+    unstable pathway to the crease; at most ``max_depth`` bifurcation points are switched at.
+    ``ds_factor`` scales every step-size setting (the path accuracy study varies it).
+    Returns an :class:`Exploration`."""
+    t_all = time.perf_counter()
     out = Exploration()
+    g_scale = g_end - g_start
 
     def progress(bid):
         def cb(i, pt):
@@ -118,134 +166,285 @@ def observable_path(
 
         return cb
 
-    g_scale = g_end - g_start
-    prm = Params(
-        ds=0.02 * g_scale,
-        ds_max=0.05 * g_scale,
+    def follow(start_pt, prm, bid):
+        return continuation(
+            prob, start_pt.u, start_pt.p, prm, t0=start_pt.tangent, progress=progress(bid)
+        )
+
+    prm_flat = Params(
+        ds=0.02 * g_scale * ds_factor,
+        ds_max=0.05 * g_scale * ds_factor,
+        p_min=0.0,
         p_max=g_end,
         max_steps=max_steps,
         stop_at_instability=True,
     )
+    t0 = time.perf_counter()
     br = continuation(
-        prob, prob.to_x(prob.model.flat_state(g_start)), g_start, prm, progress=progress(0)
+        prob, prob.to_x(prob.model.flat_state(g_start)), g_start, prm_flat, progress=progress(0)
     )
-    out.branches.append((0, -1, br))
-    bid, parent_waves, pattern, g_from = 0, None, "flat", g_start
-    label = 0
+    out.branches.append(BranchRecord(0, -1, "", "flat", br, time.perf_counter() - t0))
+    cur, parent_waves, pattern, g_from, observable = 0, None, "flat", g_start, True
+    past_antisymmetric = False
     while True:
-        ev = next((e for e in br.events if e.negative_before == 0 and e.negative_after > 0), None)
+        br = out.branches[cur].branch
+        if observable:
+            ev = next(
+                (e for e in br.events if e.negative_before == 0 and e.negative_after > 0), None
+            )
+        else:
+            ev = next(
+                (
+                    e
+                    for e in br.events
+                    if e.kind == "bifurcation" and e.negative_after > e.negative_before
+                ),
+                None,
+            )
+            if past_antisymmetric:  # the crease branch: followed to its end, not switched
+                ev = None
         if ev is None:
-            out.observable.append((g_from, float(br.points[-1].p), pattern))
+            if observable:
+                out.observable.append((g_from, float(br.points[-1].p), pattern))
             out.stop = br.stop
+            out.crease = br.stop.startswith("self-contact")
             break
-        label += 1
         name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
         rec = BifurcationRecord(
-            label=f"B{label}",
+            label=f"B{len(out.points) + 1}",
             g_f=ev.p,
             eps_f=nominal_strain(ev.p),
             eps_s=nominal_strain(prob.model.growth_ratio * ev.p),
             kind=ev.kind,
             mode=name,
             waves=waves,
-            branch=bid,
+            branch=cur,
+            on_observable_path=observable,
+            negative_before=ev.negative_before,
+            negative_after=ev.negative_after,
+            u=ev.u,
+            phi=ev.null_vectors[0],
         )
         out.points.append(rec)
-        out.observable.append((g_from, ev.p, pattern))
+        if observable:
+            out.observable.append((g_from, ev.p, pattern))
         if log is not None:
             print(
-                f"{rec.label}: g_f = {ev.p:.6f} ({ev.kind}, {name}, {waves:g} waves)",
+                f"{rec.label}: g_f = {ev.p:.6f} ({ev.kind}, {name}, {waves:g} waves, "
+                f"neg {ev.negative_before} -> {ev.negative_after}, "
+                f"{'observable path' if observable else 'unstable pathway'})",
                 file=log,
                 flush=True,
             )
-        if ev.kind != "bifurcation" or label >= max_depth:
+        if ev.kind != "bifurcation" or len(out.points) >= max_depth:
             out.stop = "limit point" if ev.kind != "bifurcation" else "max depth"
             break
         per = abs(prob.surface_amplitude(ev.u + ev.null_vectors[0], ev.p, waves)) or 1.0
         # start with a step of amplitude ~amp_step, then let the step grow to the flat-path
-        # scale (on the wrinkled branch the arclength is dominated by g_f)
+        # scale (on a wrinkled branch the arclength is dominated by g_f)
         sub = Params(
-            ds=amp_step / per,
-            ds_max=0.02 * g_scale,
+            ds=amp_step / per * ds_factor,
+            ds_max=0.05 * g_scale * ds_factor,
             ds_min=1e-12,
+            p_min=0.0,
             p_max=g_end,
             max_steps=max_steps,
-            stop_at_instability=True,
+            stop_at_instability=observable,
+            stop_at_bifurcation=not observable,
         )
-        # probe both directions +-phi for a few steps (mirror images are not followed twice),
-        # then follow the first stable child with the full budget
-        kids = switch(prob, ev, sub, eps=amp_step / per, max_steps=3)
+        t0 = time.perf_counter()
+        kids = switch(
+            prob, ev, sub, eps=amp_step / per * ds_factor, max_steps=3, energy=_energy(prob)
+        )
+        t_probe = (time.perf_counter() - t0) / max(1, len(kids))
+        rec.skipped = list(kids.skipped)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
         rec.stable_branch = bool(stable)
-        if not stable:
-            for k in kids:
-                out.branches.append((len(out.branches), bid, k))
-            out.stop = f"no stable branch at {rec.label}: the observable path jumps"
-            break
-        start = stable[0].points[-1]
-        br = continuation(
-            prob, start.u, start.p, sub, t0=start.tangent, progress=progress(len(out.branches))
+        if observable and not stable:
+            out.observable.append((ev.p, g_end, "unstable: jump"))
+            observable = False
+            if not crease_pathway:
+                _add_probes(out, kids, cur, rec, t_probe)
+                out.stop = f"no stable branch at {rec.label}: the observable path jumps"
+                break
+        chosen = (
+            stable[0]
+            if (observable and stable)
+            else next((k for k in kids if len(k.points) > 1), None)
         )
-        br.points = stable[0].points[:-1] + br.points
-        out.branches.append((len(out.branches), bid, br))
-        bid = len(out.branches) - 1
-        parent_waves = waves
-        pattern, g_from = name, ev.p
-    out.runtime_s = time.perf_counter() - t0
+        if chosen is None:
+            _add_probes(out, kids, cur, rec, t_probe)
+            out.stop = f"no branch could be followed from {rec.label}"
+            break
+        _add_probes(out, [k for k in kids if k is not chosen], cur, rec, t_probe)
+        past_antisymmetric = not observable and name == "anti-symmetric"
+        sub.stop_at_instability = observable
+        sub.stop_at_bifurcation = not observable and not past_antisymmetric
+        t0 = time.perf_counter()
+        nid = len(out.branches)
+        nxt = follow(chosen.points[-1], sub, nid)
+        nxt.points = chosen.points[:-1] + nxt.points
+        nxt.events = chosen.events + nxt.events
+        role = "observable" if observable else "crease-pathway"
+        out.branches.append(
+            BranchRecord(nid, cur, rec.label, role, nxt, time.perf_counter() - t0 + t_probe)
+        )
+        rec.children.append(nid)
+        cur, parent_waves = nid, waves
+        if observable:
+            pattern, g_from = name, ev.p
+    if out.crease and out.observable and out.observable[-1][2] == "unstable: jump":
+        g0 = out.observable[-1][0]
+        out.observable[-1] = (g0, g_end, "crease")
+    out.runtime_s = time.perf_counter() - t_all
     return out
 
 
+def observable_path(
+    prob, g_start, g_end, max_depth=4, amp_step=0.02, max_steps=150, log=sys.stderr
+):
+    """The observable path only (no crease pathway)."""
+    return explore(prob, g_start, g_end, max_depth, amp_step, max_steps, log, crease_pathway=False)
+
+
+def _energy(prob):
+    return lambda x, g: prob.model.energy(prob.to_u(x), g)
+
+
+def _add_probes(out, kids, parent, rec, t_probe):
+    for k in kids:
+        nid = len(out.branches)
+        out.branches.append(BranchRecord(nid, parent, rec.label, "probe", k, t_probe))
+        rec.children.append(nid)
+
+
 def to_dataset(ex: Exploration, prob: BilayerProblem, config=None):
-    """netCDF-ready dataset: every branch point (branch id, g_f, amplitude, energy, negative
-    eigenvalues), every bifurcation point, the observable path."""
+    """netCDF-ready dataset: every branch point (branch id, g_f, arclength, amplitude, energy,
+    negative eigenvalues), the branch tree (parent, origin point, role, stop reason, run time),
+    every bifurcation point (growth, kind, mode, eigenvector surface profile, deformed
+    surface), the observable path and the deformed surface at the end of every branch."""
     import xarray as xr
 
-    bid, parent, g, amp, energy, neg = [], [], [], [], [], []
-    for i, par, br in ex.branches:
-        for pt in br.points:
-            bid.append(i)
-            parent.append(par)
+    m = prob.model
+    top = m.top_nodes()
+    X1 = m.X[top, 0]
+
+    def deformed(x):
+        U = m.full_displacement(prob.to_u(x))
+        return m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1]
+
+    bid, g, s, amp, energy, neg = [], [], [], [], [], []
+    for b in ex.branches:
+        arc = 0.0
+        prev = None
+        for pt in b.branch.points:
+            if prev is not None:
+                arc += math.sqrt(float((pt.u - prev.u) @ (pt.u - prev.u)) + (pt.p - prev.p) ** 2)
+            prev = pt
+            bid.append(b.id)
             g.append(pt.p)
+            s.append(arc)
             amp.append(surface_amplitude(prob, pt.u, pt.p))
-            energy.append(prob.model.energy(prob.to_u(pt.u), pt.p))
+            energy.append(m.energy(prob.to_u(pt.u), pt.p))
             neg.append(pt.negative)
     P = ex.points
+    B = ex.branches
 
     def var(dim, data, units, long_name):
-        return ((dim,), np.asarray(data), {"units": units, "long_name": long_name})
+        dims = (dim,) if isinstance(dim, str) else dim
+        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
 
+    def text(seq):
+        return np.array(list(seq), dtype=object)
+
+    bif_phi = np.zeros((len(P), top.size))
+    bif_x, bif_y = np.zeros((len(P), top.size)), np.zeros((len(P), top.size))
+    for k, r in enumerate(P):
+        _, w = m.surface_profile(prob.to_u(r.phi))
+        bif_phi[k] = w / (np.abs(w).max() or 1.0)
+        bif_x[k], bif_y[k] = deformed(r.u)
+    end_x, end_y = np.zeros((len(B), top.size)), np.zeros((len(B), top.size))
+    for k, b in enumerate(B):
+        end_x[k], end_y[k] = deformed(b.branch.points[-1].u)
     ds = xr.Dataset(
         {
             "branch": var("point", bid, "1", "branch id (0 = flat path)"),
-            "parent": var("point", parent, "1", "parent branch id"),
             "g_f": var("point", g, "1", "film growth factor"),
+            "arclength": var("point", s, "1", "arclength along the branch (scaled unknowns)"),
             "amplitude": var("point", amp, "1", "half peak-to-peak surface deflection / h_f"),
             "energy": var("point", energy, "1", "total energy per unit depth (mu_f h_f^2)"),
             "negative_eigenvalues": var("point", neg, "1", "inertia of the tangent"),
+            "branch_parent": var("branch_id", [b.parent for b in B], "1", "parent branch id"),
+            "branch_origin": var(
+                "branch_id", text(b.origin for b in B), "1", "bifurcation point it starts from"
+            ),
+            "branch_role": var(
+                "branch_id",
+                text(b.role for b in B),
+                "1",
+                "flat | observable | crease-pathway | probe",
+            ),
+            "branch_stop": var("branch_id", text(b.stop for b in B), "1", "why it ended"),
+            "branch_runtime": var("branch_id", [b.runtime_s for b in B], "s", "run time"),
+            "branch_end_x": var(
+                ("branch_id", "surface_node"),
+                end_x,
+                "1",
+                "deformed surface x at the branch end / h_f",
+            ),
+            "branch_end_y": var(
+                ("branch_id", "surface_node"),
+                end_y,
+                "1",
+                "deformed surface y at the branch end / h_f",
+            ),
             "bif_g_f": var("bifurcation", [r.g_f for r in P], "1", "bifurcation growth"),
+            "bif_eps_f": var("bifurcation", [r.eps_f for r in P], "1", "film nominal strain"),
+            "bif_eps_s": var("bifurcation", [r.eps_s for r in P], "1", "substrate strain"),
             "bif_waves": var("bifurcation", [r.waves for r in P], "1", "eigenmode waves"),
-            "bif_mode": var(
-                "bifurcation", np.array([r.mode for r in P], dtype=object), "1", "eigenmode name"
+            "bif_kind": var("bifurcation", text(r.kind for r in P), "1", "bifurcation | limit"),
+            "bif_mode": var("bifurcation", text(r.mode for r in P), "1", "eigenmode name"),
+            "bif_label": var("bifurcation", text(r.label for r in P), "1", "label"),
+            "bif_branch": var("bifurcation", [r.branch for r in P], "1", "branch it lies on"),
+            "bif_observable": var(
+                "bifurcation",
+                [bool(r.on_observable_path) for r in P],
+                "1",
+                "on the observable path",
             ),
-            "bif_label": var(
-                "bifurcation", np.array([r.label for r in P], dtype=object), "1", "label"
+            "bif_stable_child": var(
+                "bifurcation", [bool(r.stable_branch) for r in P], "1", "a child is stable"
             ),
+            "bif_eigenmode": var(
+                ("bifurcation", "surface_node"),
+                bif_phi,
+                "1",
+                "eigenvector surface deflection (max |.| = 1)",
+            ),
+            "bif_surface_x": var(
+                ("bifurcation", "surface_node"), bif_x, "1", "deformed surface x at the point / h_f"
+            ),
+            "bif_surface_y": var(
+                ("bifurcation", "surface_node"), bif_y, "1", "deformed surface y at the point / h_f"
+            ),
+            "surface_X1": var("surface_node", X1, "1", "reference X1 of the surface nodes / h_f"),
             "obs_from": var("interval", [o[0] for o in ex.observable], "1", "g_f from"),
             "obs_to": var("interval", [o[1] for o in ex.observable], "1", "g_f to"),
             "obs_pattern": var(
-                "interval",
-                np.array([o[2] for o in ex.observable], dtype=object),
-                "1",
-                "observed pattern",
+                "interval", text(o[2] for o in ex.observable), "1", "observed pattern"
             ),
         }
     )
     ds.attrs.update(
         stop=ex.stop,
+        crease=int(ex.crease),
         runtime_s=ex.runtime_s,
-        dofs=prob.model.ndof,
-        length=prob.model.length,
-        depth=prob.model.depth,
-        title="observable path (continuation with branch switching)",
+        dofs=m.ndof,
+        length=m.length,
+        depth=m.depth,
+        mu_ratio=m.mu_ratio,
+        growth_ratio=m.growth_ratio,
+        nu=m.nu,
+        title="branch tree of the growing bilayer (continuation with branch switching)",
     )
     return ds

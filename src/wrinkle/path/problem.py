@@ -15,6 +15,13 @@ class Problem:
     central difference."""
 
     dp_step = 1e-7
+    #: diagonal weights of the arclength metric ``<a, b> = sum_i w_i a_i b_i`` (None: 1)
+    weights = None
+
+    def inner(self, a, b):
+        """The arclength inner product of two displacement-like vectors."""
+        w = self.weights
+        return float(a @ b) if w is None else float((w * a) @ b)
 
     def residual(self, u, p):  # pragma: no cover - interface
         raise NotImplementedError
