@@ -52,5 +52,10 @@ rule all:
         rules.accuracy_critical.output,
         rules.accuracy_c1.output,
         rules.accuracy_fe.output,
+        rules.accuracy_path.output,
         rules.table2.output,
         rules.verify.output,
+        # scenes without explorations (quick) leave the phase diagrams out
+        rules.fig7.output if UNIFORM else [],
+        rules.fig8.output if DIFF_RUNS else [],
+        rules.phase3d.output if (UNIFORM and DIFF_RUNS) else [],

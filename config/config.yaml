@@ -27,10 +27,25 @@ fe:                           # 16-node FE model (Table 2, FE points of Figs 3 a
     - {mu_ratio: 2.5, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0]}
     - {mu_ratio: 10.0, growth_ratios: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
     - {mu_ratio: 50.0, growth_ratios: [0.0, 5.0, 10.0, 15.0, 20.0]}
-path:                         # observable paths (continuation + branch switching), L = 4 L_crw
-  mesh: 2
-  runs:
-    - {mu_ratio: 1.5, growth_ratio: 1.0, width_over_lcrw: 4}
-    - {mu_ratio: 2.0, growth_ratio: 1.0, width_over_lcrw: 4}
-    - {mu_ratio: 10.0, growth_ratio: 1.0, width_over_lcrw: 4}
-    - {mu_ratio: 50.0, growth_ratio: 1.0, width_over_lcrw: 4}
+path:                         # explorations, L = 4 L_crw, depth 30 L_crw (Figs 7, 8)
+  mesh: 2                     # FE mesh level (path accuracy study: results/<scene>/accuracy)
+  max_steps: 150              # per branch
+  max_depth: 6                # bifurcation points switched at (observable path + to the crease)
+  width_over_lcrw: 4
+  uniform:                    # Fig 7(a): dense enough to place 1.753, 2.5 and 16
+    growth_ratio: 1.0
+    mu_ratios: [1.5, 1.75, 1.8, 2.0, 2.25, 2.75, 3.5, 5.0, 10.0, 14.0, 18.0, 30.0, 50.0]
+  fig7_paths: [1.5, 2.0, 10.0, 50.0]
+  fig7_modes: 10.0
+  differential:               # Fig 8: FE up to the Biot kink, analytic above it
+    - {mu_ratio: 10.0, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0],
+       analytic_growth_ratios: [6.5, 7.0, 8.0]}
+    - {mu_ratio: 2.5, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0],
+       analytic_growth_ratios: [2.2, 2.5, 3.0]}
+accuracy_path:                # path-following error vs mesh level and step size (run time)
+  mu_ratio: 10.0
+  growth_ratio: 1.0
+  width_over_lcrw: 2          # B1 sinusoidal (2 waves) and B2 period doubling
+  max_depth: 2
+  levels: [1, 2, 3]
+  ds_factors: [0.5, 1.0, 2.0]

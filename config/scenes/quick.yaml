@@ -22,6 +22,14 @@ fe:
   fig3_mu_ratios: [2.5, 10.0]
   fig4:
     - {mu_ratio: 10.0, growth_ratios: [0.0, 3.0]}
-path:
-  mesh: 2
-  runs: []                    # the path runs take minutes each: paper scene only
+path:                         # the explorations take minutes each: paper scene only
+  uniform: {growth_ratio: 1.0, mu_ratios: []}
+  fig7_paths: []
+  differential: []
+accuracy_path:                # one wave: B1 sinusoidal, B2 period doubling
+  mu_ratio: 10.0
+  growth_ratio: 1.0
+  width_over_lcrw: 1
+  max_depth: 2
+  levels: [1, 2]
+  ds_factors: [1.0, 2.0]

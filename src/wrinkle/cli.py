@@ -370,13 +370,35 @@ def cmd_accuracy_fe(args):
     }
 
 
+def cmd_accuracy_path(args):
+    from wrinkle.path.accuracy import path_accuracy
+
+    t = time.perf_counter()
+    ds = path_accuracy(
+        args.mu_ratio,
+        args.growth_ratio,
+        args.width_over_lcrw,
+        tuple(args.levels),
+        tuple(args.ds_factors),
+        args.nu,
+        args.max_depth,
+    )
+    _save(ds, args, runtime_s=time.perf_counter() - t)
+    return {
+        "out": args.out,
+        "reference": ds.attrs["reference"],
+        "max_rel_err": float(np.nanmax(np.abs(ds.rel_err.values))),
+        "runtime_s": time.perf_counter() - t,
+    }
+
+
 def cmd_path(args):
     from wrinkle import io
     from wrinkle.analytic.critical import sinusoidal_minimum
     from wrinkle.fe.mesh import DEFAULT_LEVEL
     from wrinkle.fe.model import BilayerModel
     from wrinkle.path.bilayer import BilayerProblem
-    from wrinkle.path.explore import observable_path, to_dataset
+    from wrinkle.path.explore import explore, to_dataset
 
     loc, Lcrw = sinusoidal_minimum(args.mu_ratio, args.growth_ratio, args.nu, "L_crw")
     model = BilayerModel(
@@ -393,14 +415,18 @@ def cmd_path(args):
         f"model: L = {model.length:.4f} h_f, depth {model.depth:.1f} h_f, {model.ndof} dofs",
         file=sys.stderr,
     )
-    ex = observable_path(
+    if args.max_depth < 1 or args.max_steps < 1:
+        raise SystemExit("wrinkle path: error: --max-depth and --max-steps must be >= 1")
+    ex = explore(
         prob,
         0.8 * loc.g_f,
         max(args.growth_max_factor * loc.g_f, args.growth_max),
         max_depth=args.max_depth,
         max_steps=args.max_steps,
+        crease_pathway=not args.no_crease_pathway,
     )
     ds = to_dataset(ex, prob)
+    ds.attrs.update(mesh_level=model.level, L_crw=Lcrw, g_f_cr_exact=loc.g_f)
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
     print(
         f"{'label':6s} {'g_f':>10s} {'eps_f':>8s} {'eps_s':>8s} {'kind':12s} {'mode':20s} "
@@ -419,19 +445,46 @@ def cmd_path(args):
             {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
         ],
         "stop": ex.stop,
+        "crease": ex.crease,
+        "branches": [
+            {
+                "id": b.id,
+                "parent": b.parent,
+                "origin": b.origin,
+                "role": b.role,
+                "g_f_from": float(b.branch.points[0].p),
+                "g_f_to": float(b.branch.points[-1].p),
+                "steps": len(b.branch.points) - 1,
+                "stop": b.stop,
+                "runtime_s": b.runtime_s,
+            }
+            for b in ex.branches
+        ],
         "dofs": model.ndof,
+        "mesh_level": model.level,
+        "L_crw_over_hf": Lcrw,
         "runtime_s": ex.runtime_s,
     }
 
 
 def cmd_plot(args):
-    from wrinkle.plots import accuracy, accuracy_c1, accuracy_fe, fig3, fig4, fig5, fig6
+    from wrinkle.plots import (
+        accuracy,
+        accuracy_c1,
+        accuracy_fe,
+        accuracy_path,
+        fig3,
+        fig4,
+        fig5,
+        fig6,
+    )
 
     single = {
         "fig6": lambda f, stem: fig6.plot(f, stem, args.fe[0] if args.fe else None),
         "accuracy-critical": accuracy.plot,
         "accuracy-c1": accuracy_c1.plot,
         "accuracy-fe": accuracy_fe.plot,
+        "accuracy-path": accuracy_path.plot,
     }
     if args.figure in single or args.figure == "fig3":
         if len(args.inputs) != 1:
@@ -442,9 +495,42 @@ def cmd_plot(args):
             out = single[args.figure](args.inputs[0], args.stem)
     elif args.figure == "fig4":
         out = fig4.plot(args.inputs, args.stem, args.fe)
+    elif args.figure in ("fig7", "fig8", "phase3d"):
+        from wrinkle.plots import phase
+
+        if args.figure == "fig7":
+            out = phase.plot_fig7(args.inputs[0], args.stem, args.inputs[1:], args.modes)
+        elif args.figure == "fig8":
+            out = phase.plot_fig8(args.inputs[0], args.stem)
+        else:
+            out = phase.plot_phase3d(args.inputs, args.stem)
     else:
         out = fig5.plot(args.inputs, args.stem)
     return {"figures": [str(p) for p in out]}
+
+
+def cmd_phase(args):
+    from wrinkle.phase import phase_dataset
+
+    analytic = []
+    for item in args.analytic:
+        try:
+            m, r = (float(x) for x in item.split(":"))
+        except ValueError:
+            raise SystemExit(
+                f"wrinkle phase: error: --analytic {item!r}: expected MU_RATIO:GROWTH_RATIO"
+            ) from None
+        analytic.append((m, r))
+    try:
+        ds = phase_dataset(args.inputs, analytic, nu=args.nu, kink_mu_ratios=args.kink_mu_ratios)
+    except ValueError as exc:
+        raise SystemExit(f"wrinkle phase: error: {exc}") from None
+    _save(ds, args, runtime_s=float(np.nansum(ds.runtime.values)))
+    return {
+        "cases": int(ds.sizes["case"]),
+        "phases": sorted({str(p) for p in ds.phase.values.ravel() if p}),
+        "out": args.out,
+    }
 
 
 def cmd_verify(args):
@@ -599,7 +685,12 @@ def build_parser():
     s.add_argument("--width-over-lcrw", type=pos, required=True)
     s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
     s.add_argument("--mesh", type=int, choices=range(5), default=None)
-    s.add_argument("--max-depth", type=int, default=4, help="bifurcations to follow")
+    s.add_argument("--max-depth", type=int, default=6, help="bifurcation points to switch at")
+    s.add_argument(
+        "--no-crease-pathway",
+        action="store_true",
+        help="stop where the observable path ends (do not follow the unstable pathway)",
+    )
     s.add_argument("--max-steps", type=int, default=150, help="step budget per branch")
     s.add_argument(
         "--growth-max-factor",
@@ -610,11 +701,43 @@ def build_parser():
     s.add_argument("--growth-max", type=pos, default=0.45, help="see --growth-max-factor")
     s.add_argument("--out", required=True)
     s.add_argument("--config")
+    s = verb("accuracy-path", cmd_accuracy_path, "path-following error vs mesh and step size")
+    phys(s)
+    s.add_argument("--width-over-lcrw", type=pos, default=2.0)
+    s.add_argument("--levels", type=int, nargs="+", default=[1, 2, 3])
+    s.add_argument("--ds-factors", type=pos, nargs="+", default=[0.5, 1.0, 2.0])
+    s.add_argument("--max-depth", type=int, default=2)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("phase", cmd_phase, "phase intervals from explorations -> netCDF")
+    s.add_argument("inputs", nargs="+", help="JSON summaries of `wrinkle path`")
+    s.add_argument(
+        "--analytic", nargs="*", default=[], help="MU:RG points above the Biot threshold"
+    )
+    s.add_argument(
+        "--kink-mu-ratios", type=MU, nargs="*", default=[], help="store their Biot thresholds"
+    )
+    s.add_argument("--nu", type=NU, default=0.49)
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
     s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")
     s.add_argument(
         "figure",
-        choices=("fig3", "fig4", "fig5", "fig6", "accuracy-critical", "accuracy-c1", "accuracy-fe"),
+        choices=(
+            "fig3",
+            "fig4",
+            "fig5",
+            "fig6",
+            "fig7",
+            "fig8",
+            "phase3d",
+            "accuracy-critical",
+            "accuracy-c1",
+            "accuracy-fe",
+            "accuracy-path",
+        ),
     )
+    s.add_argument("--modes", help="fig7: exploration whose eigenmodes form panel (c)")
     s.add_argument("inputs", nargs="+")
     s.add_argument("--fe", nargs="*", default=[], help="FE point files (Figs 3, 4)")
     s.add_argument("--stem", required=True, help="output path without extension")

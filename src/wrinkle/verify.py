@@ -475,30 +475,68 @@ def verdict_rows(ver: xr.Dataset, boundary: xr.Dataset | None):
     return rows
 
 
-def path_rows(pv, paths):
-    """Stable patterns on the observable path (L = 4 L_crw) against the paper's thresholds."""
+#: the uniform-growth sequences of paper Sec. 5.1 (paper_values.yaml phase_uniform_growth,
+#: mu_*): eigenmode at B1, B2, ... and whether the branch bifurcating there is stable
+PAPER_SEQUENCES = {
+    1.5: [("sinusoidal", False), ("anti-symmetric", False)],
+    2.0: [("sinusoidal", True), ("period-quadrupling", False), ("anti-symmetric", False)],
+    10.0: [
+        ("sinusoidal", True),
+        ("period-doubling", True),
+        ("period-quadrupling", False),
+        ("anti-symmetric", False),
+    ],
+    50.0: [
+        ("sinusoidal", True),
+        ("period-doubling", True),
+        ("period-quadrupling", True),
+        ("anti-symmetric", False),
+    ],
+}
+
+#: differences from the paper that are explained by evidence (see README, "Known differences")
+EXPLAINED = {
+    50.0: (
+        "at mu_f/mu_s = 50 the 4-wave sinusoidal branch first loses stability to an "
+        "anti-symmetric 2.5-wave mode (g_f = 0.2540 at mesh level 2, 0.2507 at level 3), before "
+        "any period-doubling eigenvalue crosses; the paper reports period doubling first"
+    ),
+}
+
+
+def _path_summary(path):
     import json
 
+    text = Path(path).read_text()
+    d = json.loads(text[text.index("{") :])  # BLAS may print warnings to stdout first
+    parts = {k: v for k, v in (p.split("~") for p in Path(path).with_suffix("").parts[-3:])}
+    return d, float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"])
+
+
+def _sequence(pts):
+    return " -> ".join(
+        f"{p['label']} {p['mode']} ({p['waves']:g} w, "
+        f"{'stable' if p['stable_branch'] else 'unstable'} branch"
+        f"{'' if p.get('on_observable_path', True) else ', unstable path'})"
+        for p in pts
+    )
+
+
+def path_rows(pv, paths):
+    """Uniform growth, L = 4 L_crw: stable patterns on the observable path against the
+    paper's thresholds, the B1, B2, ... sequence, and the pathway to the crease."""
     pu = pv["phase_uniform_growth"]
     rows = []
     for path in paths:
-        text = Path(path).read_text()
-        d = json.loads(text[text.index("{") :])  # BLAS may print warnings to stdout first
+        d, m, rg, w = _path_summary(path)
+        if rg != 1.0 or w != 4.0:
+            continue
         pts = d["bifurcation_points"]
-        m = float(Path(path).parent.parent.name.split("~")[1])
-        seq = " -> ".join(
-            f"{p['label']} {p['mode']} ({p['waves']:g} w, "
-            f"{'stable' if p['stable_branch'] else 'unstable'} branch)"
-            for p in pts
-        )
+        seq = _sequence(pts)
+        obs = [p for p in pts if p.get("on_observable_path", True)]
         got = {
-            "sinusoidal": any(p["mode"] == "sinusoidal" and p["stable_branch"] for p in pts),
-            "period-doubling": any(
-                p["mode"] == "period-doubling" and p["stable_branch"] for p in pts
-            ),
-            "period-quadrupling": any(
-                p["mode"] == "period-quadrupling" and p["stable_branch"] for p in pts
-            ),
+            name: any(p["mode"] == name and p["stable_branch"] for p in obs)
+            for name in ("sinusoidal", "period-doubling", "period-quadrupling")
         }
         for name, key in (
             ("sinusoidal", "stable_sinusoidal_for_mu_ratio_above"),
@@ -512,17 +550,240 @@ def path_rows(pv, paths):
                 "yes" if got[name] else "no",
                 None,
                 runtime_s=d["runtime_s"],
-                note=f"paper: above {pu[key]}; {seq}; stop: {d['stop']}",
+                note=f"paper: above {pu[key]}; stop: {d['stop']}",
             )
             r["status"] = "pass" if want == got[name] else "fail"
-            if r["status"] == "fail":
-                r["note"] = (
-                    "OPEN (issue 5): not yet reconciled with the paper (mode naming or the "
-                    "branch choice at B2); "
-                ) + r["note"]
-            if name == "period-quadrupling" or (name == "sinusoidal" and 1.74 < m < 1.8):
-                r["status"] = "info"  # deeper branches / the compressible shift: not yet verified
+            if r["status"] == "fail" and m in EXPLAINED:
+                r["status"], r["note"] = "explained", EXPLAINED[m] + "; " + r["note"]
             rows.append(r)
+        if m in PAPER_SEQUENCES:
+            paper = PAPER_SEQUENCES[m]
+            ours = [(p["mode"], bool(p["stable_branch"])) for p in pts]
+            key = "mu_" + f"{m:g}".replace(".", "p")
+            r = _row(
+                f"sequence of bifurcation points, mu_f/mu_s = {m:g}, L = 4 L_crw",
+                " -> ".join(f"{a} ({'stable' if b else 'unstable'})" for a, b in paper),
+                seq,
+                None,
+                runtime_s=d["runtime_s"],
+                note=f"paper: {pu.get(key, '')}",
+            )
+            r["status"] = "pass" if ours[: len(paper)] == paper else "fail"
+            if r["status"] == "fail" and m in EXPLAINED:
+                r["status"], r["note"] = "explained", EXPLAINED[m]
+            rows.append(r)
+        last = pts[-1] if pts else None
+        crease_ok = bool(
+            d.get("crease")
+            and last is not None
+            and last["mode"] == "anti-symmetric"
+            and not last.get("on_observable_path", True)
+        )
+        r = _row(
+            f"crease pathway, mu_f/mu_s = {m:g}: crease via an unstable path from an "
+            "anti-symmetric point",
+            "yes",
+            "yes" if crease_ok else "no",
+            None,
+            runtime_s=d["runtime_s"],
+            note=f"{pu['crease']}; stop: {d['stop']}; last point: "
+            + (f"{last['label']} {last['mode']}" if last else "none"),
+        )
+        r["status"] = "pass" if crease_ok else "fail"
+        rows.append(r)
+    return rows
+
+
+def path_accuracy_rows(ds, cfg):
+    """The path stage against the exact finite-model eigenvalue (B1) and against its finest
+    mesh / smallest step (B2), at the mesh level the scene's explorations use."""
+    level = int(cfg.get("path", {}).get("mesh", 2))
+    rows = []
+    lev, fac = ds.level.values, ds.ds_factor.values
+    sel = np.flatnonzero((lev == level) & np.isclose(fac, 1.0))
+    if sel.size == 0:
+        return rows
+    i = int(sel[0])
+    rt = float(ds.runtime.values[i])
+    where = (
+        f"mu_f/mu_s = {ds.attrs['mu_ratio']:g}, L = {ds.attrs['width_over_lcrw']:g} L_crw, "
+        f"mesh level {level}"
+    )
+    rows.append(
+        _row(
+            f"path: B1 pinpointed by continuation vs exact finite-model eigenvalue ({where})",
+            0.0,
+            float(ds.rel_err_b1_exact.values[i]),
+            1e-3,
+            runtime_s=rt,
+            note="relative; exact = finite-depth Stroh solution of the FE geometry",
+        )
+    )
+    if ds.sizes["point"] > 1:
+        e = ds.rel_err.values[i, 1]
+        rows.append(
+            _row(
+                f"path: B2 (period doubling) g_f vs finest mesh, smallest step ({where})",
+                0.0,
+                float(e),
+                1e-2,
+                runtime_s=rt,
+                note=f"relative; reference {ds.attrs['reference']}",
+            )
+        )
+    steps = np.flatnonzero(lev == lev.max())
+    if steps.size > 1:
+        spread = float(np.nanmax(np.abs(ds.rel_err.values[steps, :])))
+        rows.append(
+            _row(
+                "path: pinpointed g_f independent of the step size (finest mesh, all factors)",
+                0.0,
+                spread,
+                1e-6,
+                note="pinpointing to 1e-10 relative makes the located points step-independent",
+            )
+        )
+    return rows
+
+
+def _bracket(ds, phase):
+    """``(largest mu without, smallest mu with)`` stable ``phase`` at r_g = 1 (FE cases)."""
+    mus, has = [], []
+    for i in range(ds.sizes["case"]):
+        if str(ds.source.values[i]) != "FE" or not np.isclose(float(ds.growth_ratio[i]), 1.0):
+            continue
+        mus.append(float(ds.mu_ratio[i]))
+        has.append(phase in [str(p) for p in ds.phase.values[i]])
+    mus, has = np.array(mus), np.array(has)
+    order = np.argsort(mus)
+    mus, has = mus[order], has[order]
+    if not has.any():
+        return None
+    first = int(np.argmax(has))
+    return (float(mus[first - 1]) if first > 0 else None, float(mus[first])), bool(
+        has[first:].all()
+    )
+
+
+def phase_uniform_rows(pv, ds):
+    """Fig 7(a): the stiffness ratios above which a stable pattern is observed."""
+    pu = pv["phase_uniform_growth"]
+    rows = []
+    for phase, key in (
+        ("sinusoidal", "stable_sinusoidal_for_mu_ratio_above"),
+        ("period doubling", "stable_period_doubling_for_mu_ratio_above"),
+        ("period quadrupling", "stable_period_quadrupling_for_mu_ratio_above"),
+    ):
+        paper = float(pu[key])
+        br = _bracket(ds, phase)
+        if br is None:
+            r = _row(
+                f"phase diagram (uniform): stable {phase} appears above mu_f/mu_s",
+                paper,
+                "never",
+                None,
+                note="no FE case shows it",
+            )
+            r["status"] = "fail"
+        else:
+            (lo, hi), monotone = br
+            r = _row(
+                f"phase diagram (uniform): stable {phase} appears above mu_f/mu_s",
+                paper,
+                f"in ({lo}, {hi}]" + ("" if monotone else ", not at every larger ratio"),
+                None,
+                note="bracket between neighbouring computed ratios",
+            )
+            inside = (lo is None or lo < paper) and paper <= hi
+            r["status"] = "pass" if inside else "fail"
+        if r["status"] == "fail" and phase == "period quadrupling" and 50.0 in EXPLAINED:
+            r["status"], r["note"] = "explained", EXPLAINED[50.0]
+        if r["status"] == "fail" and phase == "sinusoidal" and br is not None:
+            (lo, hi), _ = br
+            if lo is not None and lo < 1.7785 <= hi:  # the nu = 0.49 c1 sign change
+                r["status"] = "explained"
+                r["note"] = (
+                    "the paper quotes the incompressible 1.753; at nu = 0.49 c1 changes sign at "
+                    "1.7785 (weakly nonlinear rows), which the bracket contains"
+                )
+        rows.append(r)
+    return rows
+
+
+def phase_differential_rows(pv, ds):
+    """Fig 8: Biot kinks, stable quadrupling ranges, period doubling as r_g -> 0."""
+    pd = pv["phase_differential_growth"]
+    rows = []
+    kinks = dict(
+        zip(ds.kink_mu_ratio.values.tolist(), ds.kink_growth_ratio.values.tolist(), strict=True)
+    )
+    for mu, key in ((10.0, "mu_10_biot_kink_growth_ratio"), (2.5, "mu_2p5_biot_kink_growth_ratio")):
+        if mu in kinks:
+            rows.append(
+                _row(
+                    f"phase diagram (differential): Biot kink, mu_f/mu_s = {mu:g}",
+                    float(pd[key]),
+                    float(kinks[mu]),
+                    0.01,
+                    note="exact analysis",
+                )
+            )
+
+    def with_phase(mu, phase):
+        return sorted(
+            float(ds.growth_ratio[i])
+            for i in range(ds.sizes["case"])
+            if np.isclose(float(ds.mu_ratio[i]), mu)
+            and str(ds.source.values[i]) == "FE"
+            and phase in [str(p) for p in ds.phase.values[i]]
+        )
+
+    def fe_rgs(mu):
+        return sorted(
+            float(ds.growth_ratio[i])
+            for i in range(ds.sizes["case"])
+            if np.isclose(float(ds.mu_ratio[i]), mu) and str(ds.source.values[i]) == "FE"
+        )
+
+    lo, hi = pd["mu_10_stable_quadrupling_growth_ratio_range"]
+    got = with_phase(10.0, "period quadrupling")
+    grid = fe_rgs(10.0)
+    want = [r for r in grid if lo <= r <= hi]
+    r = _row(
+        "phase diagram (differential): stable quadrupling at mu_f/mu_s = 10 for r_g in",
+        f"[{lo}, {hi}]",
+        str(got),
+        None,
+        note=f"computed r_g: {grid}; expected at {want}",
+    )
+    r["status"] = "pass" if got == want else "fail"
+    rows.append(r)
+    got25 = with_phase(2.5, "period quadrupling")
+    r = _row(
+        "phase diagram (differential): stable quadrupling at mu_f/mu_s = 2.5",
+        "none",
+        str(got25) if got25 else "none",
+        None,
+        note=f"computed r_g: {fe_rgs(2.5)}",
+    )
+    r["status"] = "pass" if not got25 else "fail"
+    rows.append(r)
+    for mu in (10.0, 2.5):
+        grid = fe_rgs(mu)
+        if not grid or grid[0] != 0.0:
+            continue
+        pdb = with_phase(mu, "period doubling")
+        r = _row(
+            f"phase diagram (differential): no stable period doubling at r_g = 0, "
+            f"mu_f/mu_s = {mu:g}",
+            "none",
+            "present" if 0.0 in pdb else "none",
+            None,
+            note=f"stable doubling at r_g = {pdb}; paper: disappears as r_g -> "
+            f"{pd['period_doubling_disappears_as_growth_ratio_to']}",
+        )
+        r["status"] = "pass" if 0.0 not in pdb else "fail"
+        rows.append(r)
     return rows
 
 
@@ -572,6 +833,12 @@ def build(paper_values_path, inputs, cfg):
         rows.append(locking_row())
     if files.get("paths"):
         rows += path_rows(pv, [p for p in files["paths"].split(",") if p])
+    if "accuracy_path" in files:
+        rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
+    if "phase_uniform" in files:
+        rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]))
+    if "phase_differential" in files:
+        rows += phase_differential_rows(pv, open_dataset(files["phase_differential"]))
     if "fe_verdicts" in files:
         rows += verdict_rows(
             open_dataset(files["fe_verdicts"]),
@@ -598,6 +865,8 @@ def write(rows, out_md, out_nc, cfg):
         f"# Verification report (scene `{cfg.get('scene', '?')}`)",
         "",
         f"{len(rows)} rows, {sum(r['status'] == 'pass' for r in rows)} pass, {n_fail} fail, "
+        f"{sum(r['status'] == 'explained' for r in rows)} explained (we differ from the paper; "
+        "the note gives the evidence), "
         f"{sum(r['status'] == 'info' for r in rows)} info (quoted claims, not targets).",
         "",
         "| quantity | paper | ours | error | tol | status | run time [s] | note |",

@@ -1,7 +1,20 @@
-# Stage 4 (in progress): observable paths with branch switching (paper scene only).
+# Stage 4: explorations (continuation + branch switching) and the phase diagrams (Figs 7, 8,
+# the 3-D diagram). One exploration per parameter point; its files follow the pattern
+#   results/<scene>/path/mu_ratio~M/growth_ratio~G/width~W.{nc,json}
+# so `snakemake -c2 results/paper/path/mu_ratio~10/growth_ratio~1/width~4.json` reruns one.
 
-PATH_RUNS = [(num(r["mu_ratio"]), num(r["growth_ratio"]), num(r["width_over_lcrw"]))
-             for r in config["path"]["runs"]]
+PATH_CFG = config["path"]
+W4 = num(PATH_CFG["width_over_lcrw"])
+UNIFORM_RG = num(PATH_CFG["uniform"]["growth_ratio"])
+UNIFORM = [num(m) for m in PATH_CFG["uniform"]["mu_ratios"]]
+DIFF = PATH_CFG["differential"]
+DIFF_RUNS = [(num(p["mu_ratio"]), num(r)) for p in DIFF for r in p["growth_ratios"]]
+DIFF_ANALYTIC = [f"{num(p['mu_ratio'])}:{num(r)}" for p in DIFF
+                 for r in p["analytic_growth_ratios"]]
+FIG7_PATHS = [num(m) for m in PATH_CFG["fig7_paths"]]
+FIG7_MODES = num(PATH_CFG["fig7_modes"])
+# runs listed for the verification report (uniform growth, L = 4 L_crw)
+PATH_RUNS = [(m, UNIFORM_RG, W4) for m in UNIFORM]
 
 
 def path_file(mu, rg, w, ext):
@@ -14,8 +27,13 @@ rule path:
         json=f"{R}/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.json",
     params:
         nu=config["nu"],
-        mesh=config["path"]["mesh"],
+        mesh=PATH_CFG["mesh"],
+        steps=PATH_CFG["max_steps"],
+        depth=PATH_CFG["max_depth"],
         cfg=cfg_json("path"),
+    resources:
+        mem_mb=1500,
+        runtime=30,
     log:
         f"{R}/logs/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.log",
     benchmark:
@@ -23,5 +41,127 @@ rule path:
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {params.mesh} "
+        "--max-steps {params.steps} --max-depth {params.depth} "
         "--out {output.nc} --config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
         "&& mv {output.json}.tmp {output.json}"
+
+
+rule phase_uniform:
+    input:
+        [path_file(m, UNIFORM_RG, W4, "json") for m in UNIFORM],
+    output:
+        f"{R}/phase/uniform.nc",
+    params:
+        nu=config["nu"],
+        cfg=cfg_json("path"),
+    log:
+        f"{R}/logs/phase_uniform.log",
+    benchmark:
+        f"{R}/benchmarks/phase_uniform.tsv"
+    shell:
+        "wrinkle phase {input} --nu {params.nu} --out {output} --config {params.cfg:q} "
+        "--json > {log} 2>&1"
+
+
+rule phase_differential:
+    input:
+        [path_file(m, r, W4, "json") for m, r in DIFF_RUNS],
+    output:
+        f"{R}/phase/differential.nc",
+    params:
+        nu=config["nu"],
+        analytic=" ".join(DIFF_ANALYTIC),
+        kinks=" ".join(num(p["mu_ratio"]) for p in DIFF),
+        cfg=cfg_json("path"),
+    log:
+        f"{R}/logs/phase_differential.log",
+    benchmark:
+        f"{R}/benchmarks/phase_differential.tsv"
+    shell:
+        "wrinkle phase {input} --analytic {params.analytic} --kink-mu-ratios {params.kinks} "
+        "--nu {params.nu} --out {output} --config {params.cfg:q} --json > {log} 2>&1"
+
+
+rule fig7:
+    input:
+        phase=rules.phase_uniform.output,
+        paths=[path_file(m, UNIFORM_RG, W4, "nc") for m in FIG7_PATHS],
+        modes=path_file(FIG7_MODES, UNIFORM_RG, W4, "nc"),
+    output:
+        multiext(f"{R}/figures/fig7", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig7",
+    log:
+        f"{R}/logs/fig7.log",
+    benchmark:
+        f"{R}/benchmarks/fig7.tsv"
+    shell:
+        "wrinkle plot fig7 {input.phase} {input.paths} --modes {input.modes} "
+        "--stem {params.stem} > {log} 2>&1"
+
+
+rule fig8:
+    input:
+        rules.phase_differential.output,
+    output:
+        multiext(f"{R}/figures/fig8", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig8",
+    log:
+        f"{R}/logs/fig8.log",
+    benchmark:
+        f"{R}/benchmarks/fig8.tsv"
+    shell:
+        "wrinkle plot fig8 {input} --stem {params.stem} > {log} 2>&1"
+
+
+rule phase3d:
+    input:
+        rules.phase_uniform.output,
+        rules.phase_differential.output,
+    output:
+        multiext(f"{R}/figures/phase3d", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/phase3d",
+    log:
+        f"{R}/logs/phase3d.log",
+    benchmark:
+        f"{R}/benchmarks/phase3d.tsv"
+    shell:
+        "wrinkle plot phase3d {input} --stem {params.stem} > {log} 2>&1"
+
+
+rule accuracy_path_data:
+    output:
+        f"{R}/accuracy/path_error_vs_runtime.nc",
+    params:
+        a=config["accuracy_path"],
+        levels=" ".join(str(x) for x in config["accuracy_path"]["levels"]),
+        factors=" ".join(num(x) for x in config["accuracy_path"]["ds_factors"]),
+        nu=config["nu"],
+        cfg=cfg_json("accuracy_path"),
+    log:
+        f"{R}/logs/accuracy_path.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_path.tsv"
+    shell:
+        "wrinkle accuracy-path --mu-ratio {params.a[mu_ratio]} "
+        "--growth-ratio {params.a[growth_ratio]} --width-over-lcrw {params.a[width_over_lcrw]} "
+        "--levels {params.levels} --ds-factors {params.factors} "
+        "--max-depth {params.a[max_depth]} --nu {params.nu} --out {output} "
+        "--config {params.cfg:q} --json > {log} 2>&1"
+
+
+rule accuracy_path:
+    input:
+        rules.accuracy_path_data.output,
+    output:
+        multiext(f"{R}/accuracy/path_error_vs_runtime", ".pdf", ".png"),
+    params:
+        stem=f"{R}/accuracy/path_error_vs_runtime",
+    log:
+        f"{R}/logs/accuracy_path_plot.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_path_plot.tsv"
+    shell:
+        "wrinkle plot accuracy-path {input} --stem {params.stem} > {log} 2>&1"

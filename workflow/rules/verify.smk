@@ -9,7 +9,10 @@ rule verify:
         table2=rules.table2.output.nc,
         fe_verdicts=rules.fe_verdicts.output[0],
         paths=[path_file(m, r, w, "json") for m, r, w in PATH_RUNS],
+        phase=[rules.phase_uniform.output[0]] if UNIFORM else [],
+        phase_differential=[rules.phase_differential.output[0]] if DIFF_RUNS else [],
         accuracy_fe=rules.accuracy_fe_data.output[0],
+        accuracy_path=rules.accuracy_path_data.output[0],
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         paper_values=config["paper_values"],
@@ -21,9 +24,17 @@ rule verify:
         ),
         nc=f"{R}/verification.nc",
     params:
-        cfg=cfg_json(),
+        cfg=cfg_json("path"),
         fe_width=lambda wc, input: ",".join(input.fe_width),
         paths=lambda wc, input: ",".join(input.paths),
+        phase=lambda wc, input: " ".join(
+            f"{k}={v[0]}"
+            for k, v in (
+                ("phase_uniform", input.phase),
+                ("phase_differential", input.phase_differential),
+            )
+            if v
+        ),
     log:
         f"{R}/logs/verify.log",
     benchmark:
@@ -32,5 +43,7 @@ rule verify:
         "wrinkle verify --paper-values {input.paper_values} "
         "--inputs accuracy_critical={input.accuracy_critical} c1_boundary={input.c1_boundary} "
         "accuracy_c1={input.accuracy_c1} table2={input.table2} accuracy_fe={input.accuracy_fe} "
+        "accuracy_path={input.accuracy_path} "
         "fe_width={params.fe_width} fe_verdicts={input.fe_verdicts} paths={params.paths} "
+        "{params.phase} "
         "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: configuration of one scene of the wrinkle workflow
 type: object
 additionalProperties: false
-required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe, path]
+required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe, path, accuracy_path]
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   logrange:
@@ -111,16 +111,54 @@ properties:
   path:
     type: object
     additionalProperties: false
-    required: [mesh, runs]
+    required: [mesh, max_steps, max_depth, width_over_lcrw, uniform, fig7_paths, fig7_modes,
+               differential]
+    description: explorations (continuation + branch switching) for Figs 7 and 8
     properties:
-      mesh: {type: integer, minimum: 0, maximum: 4}
-      runs:
+      mesh: {type: integer, minimum: 0, maximum: 4, description: FE mesh level of the runs}
+      max_steps: {type: integer, minimum: 1, maximum: 5000, description: steps per branch}
+      max_depth: {type: integer, minimum: 1, maximum: 20, description: bifurcation points}
+      width_over_lcrw: {$ref: "#/$defs/positive"}
+      uniform:
+        type: object
+        additionalProperties: false
+        required: [growth_ratio, mu_ratios]
+        properties:
+          growth_ratio: {type: number, minimum: 0}
+          mu_ratios: {type: array, items: {$ref: "#/$defs/positive"}}
+      fig7_paths:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        description: stiffness ratios (among uniform.mu_ratios) whose paths Fig 7(b) shows
+      fig7_modes: {$ref: "#/$defs/positive"}
+      differential:
         type: array
         items:
           type: object
           additionalProperties: false
-          required: [mu_ratio, growth_ratio, width_over_lcrw]
+          required: [mu_ratio, growth_ratios, analytic_growth_ratios]
           properties:
             mu_ratio: {$ref: "#/$defs/positive"}
-            growth_ratio: {type: number, minimum: 0}
-            width_over_lcrw: {$ref: "#/$defs/positive"}
+            growth_ratios: {type: array, items: {type: number, minimum: 0}}
+            analytic_growth_ratios:
+              type: array
+              items: {type: number, minimum: 0}
+              description: above the Biot kink (analytic data, as in the paper)
+  accuracy_path:
+    type: object
+    additionalProperties: false
+    required: [mu_ratio, growth_ratio, width_over_lcrw, max_depth, levels, ds_factors]
+    description: error vs run time of the path-following stage
+    properties:
+      mu_ratio: {$ref: "#/$defs/positive"}
+      growth_ratio: {type: number, minimum: 0}
+      width_over_lcrw: {$ref: "#/$defs/positive"}
+      max_depth: {type: integer, minimum: 1, maximum: 6}
+      levels:
+        type: array
+        minItems: 2
+        items: {type: integer, minimum: 0, maximum: 4}
+      ds_factors:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/positive"}

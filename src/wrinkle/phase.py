@@ -1,0 +1,162 @@
+"""Phase diagrams: the observable pattern as a function of ``g_f`` for each (mu_f/mu_s, r_g).
+
+Each parameter point is one exploration (``wrinkle path``, L = 4 L_crw): its observable path
+gives intervals of ``g_f`` bounded by the observable bifurcation points, with the pattern
+followed on each; after the last one the system jumps and (if the unstable pathway reaches
+self-contact) creases. Above the Biot threshold the paper uses the analytic model: flat up to
+the Biot growth ``g_B/r_g``, then the Biot mode (a surface instability of the substrate that
+creases). Patterns are mapped to the paper's phases:
+
+    flat, sinusoidal, period doubling, period quadrupling, crease,
+
+plus ``localised`` (a stable anti-symmetric branch: a crease precursor that is itself stable)
+and ``jump`` (unstable beyond the last observable point, no crease reached by the pathway).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+PHASES = [
+    "flat",
+    "sinusoidal",
+    "period doubling",
+    "period quadrupling",
+    "localised",
+    "crease",
+    "jump",
+]
+
+_PATTERN_TO_PHASE = {
+    "flat": "flat",
+    "sinusoidal": "sinusoidal",
+    "period-doubling": "period doubling",
+    "period-quadrupling": "period quadrupling",
+    "anti-symmetric": "localised",
+    "crease": "crease",
+    "unstable: jump": "jump",
+}
+
+
+def phase_of(pattern):
+    """The phase name of an observable-path pattern (unknown patterns are kept verbatim)."""
+    return _PATTERN_TO_PHASE.get(pattern, pattern)
+
+
+def read_run(json_path):
+    """(mu_ratio, growth_ratio, width, summary) of a ``wrinkle path --json`` output whose
+    name follows ``.../mu_ratio~M/growth_ratio~G/width~W.json``."""
+    p = Path(json_path)
+    text = p.read_text()
+    d = json.loads(text[text.index("{") :])
+    parts = dict(q.split("~") for q in p.with_suffix("").parts[-3:])
+    return float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"]), d
+
+
+def intervals(summary, g_top):
+    """``[(g_from, g_to, phase)]`` of one run, the last interval extended to ``g_top``."""
+    out = []
+    for o in summary["observable_path"]:
+        out.append([float(o["g_f_from"]), float(o["g_f_to"]), phase_of(o["pattern"])])
+    if out:
+        out[-1][1] = max(out[-1][1], g_top)
+    return [tuple(x) for x in out]
+
+
+def analytic_intervals(growth_ratio, g_top, nu=0.49):
+    """Above the Biot threshold: flat up to ``g_B/r_g`` (exact), then crease."""
+    from wrinkle.analytic.critical import biot_growth
+
+    gb = biot_growth(growth_ratio, nu)
+    return [(0.0, gb, "flat"), (gb, max(g_top, gb), "crease")]
+
+
+def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
+    """Dataset over ``case`` (one parameter point) and ``interval``.
+
+    ``runs``: JSON files of ``wrinkle path``; ``analytic``: ``(mu_ratio, growth_ratio)`` points
+    above the Biot threshold, filled from the exact Biot growth (an error below it);
+    ``kink_mu_ratios``: stiffness ratios whose Biot threshold (the kink) is stored."""
+    import xarray as xr
+
+    from wrinkle.analytic.critical import biot_threshold
+
+    kinks = {m: biot_threshold(m, nu) for m in kink_mu_ratios}
+    for m, rg in analytic:
+        k = kinks.get(m) or biot_threshold(m, nu)
+        if k is None or rg <= k:
+            raise ValueError(
+                f"analytic point mu_ratio={m:g}, growth_ratio={rg:g} is not above the Biot "
+                f"threshold ({k}): the FE explorations cover it"
+            )
+
+    rows = []
+    for f in runs:
+        m, rg, w, d = read_run(f)
+        rows.append((m, rg, w, "FE", d))
+    g_max = g_top or max([o["g_f_to"] for *_, d in rows for o in d["observable_path"]] + [0.0])
+    cases = []
+    for m, rg, w, src, d in rows:
+        pts = [p for p in d["bifurcation_points"] if p.get("on_observable_path", True)]
+        cases.append((m, rg, w, src, intervals(d, g_max), pts, d.get("runtime_s", np.nan)))
+    for m, rg in analytic:
+        cases.append((m, rg, np.nan, "analytic", analytic_intervals(rg, g_max, nu), [], 0.0))
+    cases.sort(key=lambda c: (c[0], c[1]))
+    ni = max(len(c[4]) for c in cases)
+    nb = max([len(c[5]) for c in cases] + [1])
+    n = len(cases)
+    g0, g1 = np.full((n, ni), np.nan), np.full((n, ni), np.nan)
+    ph = np.full((n, ni), "", dtype=object)
+    bg, bm = np.full((n, nb), np.nan), np.full((n, nb), "", dtype=object)
+    for i, (_, _, _, _, iv, pts, _) in enumerate(cases):
+        for j, (a, b, p) in enumerate(iv):
+            g0[i, j], g1[i, j], ph[i, j] = a, b, p
+        for j, p in enumerate(pts):
+            bg[i, j], bm[i, j] = p["g_f"], p["mode"]
+
+    def v(dims, data, units, long_name):
+        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
+
+    return xr.Dataset(
+        {
+            "mu_ratio": v(("case",), [c[0] for c in cases], "1", "mu_f/mu_s"),
+            "growth_ratio": v(("case",), [c[1] for c in cases], "1", "r_g = g_s/g_f"),
+            "width_over_lcrw": v(("case",), [c[2] for c in cases], "1", "L / L_crw"),
+            "source": v(
+                ("case",),
+                np.array([c[3] for c in cases], dtype=object),
+                "1",
+                "FE exploration | analytic (above the Biot threshold)",
+            ),
+            "runtime": v(("case",), [c[6] for c in cases], "s", "exploration run time"),
+            "g_from": v(("case", "interval"), g0, "1", "g_f at the start of the phase"),
+            "g_to": v(("case", "interval"), g1, "1", "g_f at the end of the phase"),
+            "phase": v(("case", "interval"), ph, "1", "observed phase"),
+            "bif_g_f": v(("case", "point"), bg, "1", "observable bifurcation points"),
+            "bif_mode": v(("case", "point"), bm, "1", "their eigenmodes"),
+            "kink_mu_ratio": v(("kink",), list(kinks), "1", "mu_f/mu_s of the Biot kink"),
+            "kink_growth_ratio": v(
+                ("kink",),
+                [np.nan if k is None else k for k in kinks.values()],
+                "1",
+                "Biot threshold growth ratio (exact)",
+            ),
+        },
+        attrs={"title": "phase diagram (observable pattern vs g_f)", "phases": ", ".join(PHASES)},
+    )
+
+
+def stable_range(ds, phase, mu_ratio=None):
+    """Growth ratios (FE cases) at which ``phase`` is observed (optionally at one mu)."""
+    out = []
+    for i in range(ds.sizes["case"]):
+        if mu_ratio is not None and not np.isclose(float(ds.mu_ratio[i]), mu_ratio):
+            continue
+        if str(ds.source.values[i]) != "FE":
+            continue
+        if phase in [str(p) for p in ds.phase.values[i]]:
+            out.append(float(ds.growth_ratio[i]))
+    return out
