@@ -59,3 +59,5 @@ rule all:
         rules.fig7.output if UNIFORM else [],
         rules.fig8.output if DIFF_RUNS else [],
         rules.phase3d.output if (UNIFORM and DIFF_RUNS) else [],
+        rules.fig9.output if MULTI_W else [],
+        rules.summary.output,

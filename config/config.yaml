@@ -49,3 +49,12 @@ accuracy_path:                # path-following error vs mesh level and step size
   max_depth: 2
   levels: [1, 2, 3]
   ds_factors: [0.5, 1.0, 2.0]
+multistability:               # Fig 9: stable n-tupling states off the loading path + nudging
+  mu_ratio: 10.0
+  growth_ratio: 2.5
+  widths: [5, 6, 7]           # L / L_crw
+  mesh: 2
+  max_depth: 2                # generations of the tree search below the loss of stability
+  max_branches: 10
+  max_steps: 60               # per branch
+  nudge: [0.002, 0.01, 0.05]  # growth-imperfection sizes

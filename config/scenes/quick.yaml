@@ -33,3 +33,5 @@ accuracy_path:                # one wave: B1 sinusoidal, B2 period doubling
   max_depth: 2
   levels: [1, 2]
   ds_factors: [1.0, 2.0]
+multistability:               # paper scene only
+  widths: []

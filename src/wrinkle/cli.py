@@ -392,6 +392,71 @@ def cmd_accuracy_path(args):
     }
 
 
+def cmd_multistability(args):
+    from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.fe.model import BilayerModel
+    from wrinkle.path.bilayer import BilayerProblem
+    from wrinkle.path.tree import explore_tree, nudge, tree_dataset
+
+    loc, Lcrw = sinusoidal_minimum(args.mu_ratio, args.growth_ratio, args.nu, "L_crw")
+    model = BilayerModel(
+        args.mu_ratio,
+        args.growth_ratio,
+        args.width_over_lcrw * Lcrw,
+        args.depth_over_lcrw * Lcrw,
+        Lcrw,
+        args.nu,
+        args.mesh,
+    )
+    prob = BilayerProblem(model)
+    t = time.perf_counter()
+    g0, g1 = 0.8 * loc.g_f, max(3.0 * loc.g_f, 0.45)
+    tree = explore_tree(
+        prob,
+        g0,
+        g1,
+        max_depth=args.max_depth,
+        max_branches=args.max_branches,
+        max_steps=args.max_steps,
+    )
+    nudging = []
+    target = next((s for s in tree.stable if "tupling" in s.name), None)
+    if target is not None and args.nudge:
+        # the competing (natural) state: the observable path's point nearest in growth
+        obs = [b for b in tree.exploration.branches if b.role in ("observable", "flat")]
+        pts = [p for b in obs for p in b.branch.points]
+        ref = min(pts, key=lambda p: abs(p.p - target.g))
+        nudging = nudge(prob, target, (ref.u, ref.p), g0, args.nudge)
+    ds = tree_dataset(tree, prob, nudging)
+    ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
+    _save(ds, args, runtime_s=time.perf_counter() - t)
+    return {
+        "bifurcation_points": [p.to_dict() for p in tree.exploration.points],
+        "stable_off_observable_path": [
+            {
+                "branch": s.branch,
+                "origin": s.origin,
+                "g_f_from": s.g_from,
+                "g_f_to": s.g_to,
+                "pattern": s.name,
+            }
+            for s in tree.stable
+        ],
+        "nudging": [
+            {"delta": n[0], "corr_target": n[1], "corr_natural": n[2], "stable": n[3], "g_f": n[4]}
+            for n in nudging
+        ],
+        "observable_stable_patterns": [
+            {"label": p.label, "pattern": p.mode, "g_f_from": p.g_f}
+            for p in tree.exploration.points
+            if p.on_observable_path and p.stable_branch
+        ],
+        "target": None if target is None else target.name,
+        "branches": len(tree.exploration.branches),
+        "runtime_s": time.perf_counter() - t,
+    }
+
+
 def cmd_path(args):
     from wrinkle import io
     from wrinkle.analytic.critical import sinusoidal_minimum
@@ -495,6 +560,10 @@ def cmd_plot(args):
             out = single[args.figure](args.inputs[0], args.stem)
     elif args.figure == "fig4":
         out = fig4.plot(args.inputs, args.stem, args.fe)
+    elif args.figure == "fig9":
+        from wrinkle.plots import fig9
+
+        out = fig9.plot(args.inputs, args.stem)
     elif args.figure in ("fig7", "fig8", "phase3d"):
         from wrinkle.plots import phase
 
@@ -530,6 +599,32 @@ def cmd_phase(args):
         "cases": int(ds.sizes["case"]),
         "phases": sorted({str(p) for p in ds.phase.values.ravel() if p}),
         "out": args.out,
+    }
+
+
+def cmd_summary(args):
+    from wrinkle import summary
+    from wrinkle.io import open_dataset
+
+    def opt(path):
+        return open_dataset(path) if path else None
+
+    stages = summary.stage_rows(
+        opt(args.critical),
+        opt(args.c1),
+        opt(args.fe),
+        opt(args.path),
+        fe_level=args.fe_level,
+        mesh=args.mesh,
+    )
+    bench = summary.benchmark_table(args.benchmarks)
+    total = summary.write(stages, bench, args.out_md, args.scene)
+    figs = summary.plot(stages, args.stem)
+    return {
+        "stages": len(stages),
+        "jobs": len(bench),
+        "total_cpu_s": total,
+        "figures": [str(f) for f in figs],
     }
 
 
@@ -709,6 +804,38 @@ def build_parser():
     s.add_argument("--max-depth", type=int, default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
+    s = verb(
+        "multistability",
+        cmd_multistability,
+        "stable states off the observable path (branch-tree search) and modal nudging",
+    )
+    phys(s)
+    s.add_argument("--width-over-lcrw", type=pos, required=True)
+    s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
+    s.add_argument("--mesh", type=int, choices=range(5), default=2)
+    s.add_argument("--max-depth", type=int, default=2, help="generations below the loss point")
+    s.add_argument("--max-branches", type=int, default=10)
+    s.add_argument("--max-steps", type=int, default=60, help="step budget per branch")
+    s.add_argument(
+        "--nudge",
+        type=pos,
+        nargs="*",
+        default=[0.002, 0.01, 0.05],
+        help="imperfection sizes (relative growth amplitude)",
+    )
+    s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb("summary", cmd_summary, "study summary: error vs run time per stage, cost per figure")
+    s.add_argument("--critical")
+    s.add_argument("--c1")
+    s.add_argument("--fe")
+    s.add_argument("--path")
+    s.add_argument("--fe-level", type=int, default=3)
+    s.add_argument("--mesh", type=int, default=2, help="mesh level of the explorations")
+    s.add_argument("--benchmarks", required=True, help="the scene's benchmarks directory")
+    s.add_argument("--scene", default="?")
+    s.add_argument("--out-md", required=True)
+    s.add_argument("--stem", required=True)
     s = verb("phase", cmd_phase, "phase intervals from explorations -> netCDF")
     s.add_argument("inputs", nargs="+", help="JSON summaries of `wrinkle path`")
     s.add_argument(
@@ -730,6 +857,7 @@ def build_parser():
             "fig6",
             "fig7",
             "fig8",
+            "fig9",
             "phase3d",
             "accuracy-critical",
             "accuracy-c1",

@@ -787,6 +787,62 @@ def phase_differential_rows(pv, ds):
     return rows
 
 
+def multistability_rows(pv, paths):
+    """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
+    (on the observable path or off it) and the modal-nudging check."""
+    import json
+
+    ms = pv["multistability"]
+    want = {
+        5.0: (["period-quintupling"], ms["L_5_Lcrw"]),
+        6.0: (["period-tripling", "period-sextupling"], ms["L_6_Lcrw"]),
+        7.0: (["period-septupling"], ms["L_7_Lcrw"]),
+    }
+    rows = []
+    for path in paths:
+        text = Path(path).read_text()
+        d = json.loads(text[text.index("{") :])
+        w = float(Path(path).stem.split("~")[1])
+        found = {p["pattern"] for p in d["observable_stable_patterns"]} | {
+            p["pattern"] for p in d["stable_off_observable_path"]
+        }
+        off = sorted({p["pattern"] for p in d["stable_off_observable_path"]})
+        if w in want:
+            names, text_paper = want[w]
+            for name in names:
+                r = _row(
+                    f"multistability, L = {w:g} L_crw: stable {name}",
+                    "yes",
+                    "yes" if name in found else "no",
+                    None,
+                    runtime_s=d["runtime_s"],
+                    note=f"paper: {text_paper}; ours stable: {sorted(found)} "
+                    f"(off the loading path: {off})",
+                )
+                r["status"] = "pass" if name in found else "fail"
+                rows.append(r)
+        nud = d.get("nudging", [])
+        if nud:
+            best = max(nud, key=lambda n: n["corr_target"] - n["corr_natural"])
+            ok = best["corr_target"] > 0.9 and best["corr_target"] > best["corr_natural"]
+            r = _row(
+                f"modal nudging, L = {w:g} L_crw: imperfection shaped like the stable "
+                f"{d['target']} steers the loading path onto it",
+                "idea only (Sec 5.3)",
+                f"delta {best['delta']:g}: corr {best['corr_target']:.3f} with the target vs "
+                f"{best['corr_natural']:.3f} with the natural pattern",
+                None,
+                runtime_s=d["runtime_s"],
+                note="; ".join(
+                    f"delta {n['delta']:g}: {n['corr_target']:.3f} / {n['corr_natural']:.3f}"
+                    for n in nud
+                ),
+            )
+            r["status"] = "pass" if ok else "fail"
+            rows.append(r)
+    return rows
+
+
 def locking_row(nu_lock=0.499):
     """Near-incompressibility: a one-wave model at nu = 0.499 vs its exact reference."""
     from wrinkle.analytic.finite_depth import modal_growths
@@ -837,6 +893,8 @@ def build(paper_values_path, inputs, cfg):
         rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
     if "phase_uniform" in files:
         rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]))
+    if files.get("multistability"):
+        rows += multistability_rows(pv, [p for p in files["multistability"].split(",") if p])
     if "phase_differential" in files:
         rows += phase_differential_rows(pv, open_dataset(files["phase_differential"]))
     if "fe_verdicts" in files:

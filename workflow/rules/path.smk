@@ -30,7 +30,12 @@ rule path:
         mesh=PATH_CFG["mesh"],
         steps=PATH_CFG["max_steps"],
         depth=PATH_CFG["max_depth"],
-        cfg=cfg_json("path"),
+        # provenance: only what this run depends on (adding a parameter point elsewhere in
+        # the config must not rerun the others)
+        cfg=lambda wc: json.dumps(
+            {"scene": config["scene"], "nu": config["nu"],
+             "path": {k: PATH_CFG[k] for k in ("mesh", "max_steps", "max_depth")},
+             "point": dict(wc)}, sort_keys=True),
     resources:
         mem_mb=1500,
         runtime=30,
@@ -165,3 +170,50 @@ rule accuracy_path:
         f"{R}/benchmarks/accuracy_path_plot.tsv"
     shell:
         "wrinkle plot accuracy-path {input} --stem {params.stem} > {log} 2>&1"
+
+
+# Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
+MULTI = config["multistability"]
+MULTI_W = [num(w) for w in MULTI["widths"]]
+
+
+rule multistability:
+    output:
+        nc=f"{R}/multistability/width~{{w}}.nc",
+        json=f"{R}/multistability/width~{{w}}.json",
+    params:
+        m=MULTI,
+        nudge=" ".join(num(d) for d in MULTI["nudge"]),
+        nu=config["nu"],
+        cfg=lambda wc: json.dumps(
+            {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI,
+             "point": dict(wc)}, sort_keys=True),
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    log:
+        f"{R}/logs/multistability/width~{{w}}.log",
+    benchmark:
+        f"{R}/benchmarks/multistability/width~{{w}}.tsv"
+    shell:
+        "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
+        "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
+        "--nu {params.nu} --mesh {params.m[mesh]} --max-depth {params.m[max_depth]} "
+        "--max-branches {params.m[max_branches]} --max-steps {params.m[max_steps]} "
+        "--nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
+        "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
+
+
+rule fig9:
+    input:
+        [f"{R}/multistability/width~{w}.nc" for w in MULTI_W],
+    output:
+        multiext(f"{R}/figures/fig9", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/fig9",
+    log:
+        f"{R}/logs/fig9.log",
+    benchmark:
+        f"{R}/benchmarks/fig9.tsv"
+    shell:
+        "wrinkle plot fig9 {input} --stem {params.stem} > {log} 2>&1"

@@ -11,6 +11,7 @@ rule verify:
         paths=[path_file(m, r, w, "json") for m, r, w in PATH_RUNS],
         phase=[rules.phase_uniform.output[0]] if UNIFORM else [],
         phase_differential=[rules.phase_differential.output[0]] if DIFF_RUNS else [],
+        multistability=[f"{R}/multistability/width~{w}.json" for w in MULTI_W],
         accuracy_fe=rules.accuracy_fe_data.output[0],
         accuracy_path=rules.accuracy_path_data.output[0],
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
@@ -34,7 +35,8 @@ rule verify:
                 ("phase_differential", input.phase_differential),
             )
             if v
-        ),
+        )
+        + (" multistability=" + ",".join(input.multistability) if input.multistability else ""),
     log:
         f"{R}/logs/verify.log",
     benchmark:
@@ -47,3 +49,35 @@ rule verify:
         "fe_width={params.fe_width} fe_verdicts={input.fe_verdicts} paths={params.paths} "
         "{params.phase} "
         "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"
+
+
+# Study summary: error vs run time of every stage at the scene's settings, cost per figure.
+rule summary:
+    input:
+        critical=rules.accuracy_critical_data.output[0],
+        c1=rules.accuracy_c1_data.output[0],
+        fe=rules.accuracy_fe_data.output[0],
+        path=rules.accuracy_path_data.output[0],
+        # after everything else, so that every benchmark file exists
+        done=[rules.verify.output.md]
+        + (rules.fig7.output if UNIFORM else [])
+        + (rules.fig8.output if DIFF_RUNS else [])
+        + (rules.fig9.output if MULTI_W else []),
+    output:
+        md=f"{R}/summary.md",
+        fig=multiext(f"{R}/figures/summary", ".pdf", ".png"),
+    params:
+        stem=f"{R}/figures/summary",
+        bench=f"{R}/benchmarks",
+        level=config["fe"]["level"],
+        mesh=config["path"]["mesh"],
+        scene=config["scene"],
+    log:
+        f"{R}/logs/summary.log",
+    benchmark:
+        f"{R}/benchmarks/summary.tsv"
+    shell:
+        "wrinkle summary --critical {input.critical} --c1 {input.c1} --fe {input.fe} "
+        "--path {input.path} --fe-level {params.level} --mesh {params.mesh} "
+        "--benchmarks {params.bench} --scene {params.scene} --out-md {output.md} "
+        "--stem {params.stem} --json > {log} 2>&1"

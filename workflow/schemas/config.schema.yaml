@@ -2,7 +2,8 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: configuration of one scene of the wrinkle workflow
 type: object
 additionalProperties: false
-required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe, path, accuracy_path]
+required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe, path, accuracy_path,
+           multistability]
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   logrange:
@@ -162,3 +163,17 @@ properties:
         type: array
         minItems: 1
         items: {$ref: "#/$defs/positive"}
+  multistability:
+    type: object
+    additionalProperties: false
+    required: [mu_ratio, growth_ratio, widths, mesh, max_depth, max_branches, max_steps, nudge]
+    description: Fig 9, stable states off the natural loading path and modal nudging
+    properties:
+      mu_ratio: {$ref: "#/$defs/positive"}
+      growth_ratio: {type: number, minimum: 0}
+      widths: {type: array, items: {$ref: "#/$defs/positive"}}
+      mesh: {type: integer, minimum: 0, maximum: 4}
+      max_depth: {type: integer, minimum: 1, maximum: 5}
+      max_branches: {type: integer, minimum: 1, maximum: 100}
+      max_steps: {type: integer, minimum: 1, maximum: 2000}
+      nudge: {type: array, items: {$ref: "#/$defs/positive"}}

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from wrinkle.fe.linalg import FactorisationError
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.problem import Problem
 
@@ -57,6 +58,8 @@ class BilayerProblem(Problem):
         return out
 
     def residual(self, x, g):
+        # an intermediate Newton iterate may invert an element (its Gauss points then add
+        # nothing); a converged point that does is stopped at by check()
         return self._evaluate(x, g, False)["residual"]
 
     def dp(self, x, g):
@@ -66,7 +69,10 @@ class BilayerProblem(Problem):
         return self.model.dresidual_dg(self.to_u(x), g)
 
     def jacobian(self, x, g):
-        return self._evaluate(x, g, True)["tangent"] * self.S
+        out = self._evaluate(x, g, True)
+        if not out["min_det_F"] > 0:  # the kernels skip inverted points: K would be garbage
+            raise FactorisationError(f"element inversion (det F = {out['min_det_F']:.3g})")
+        return out["tangent"] * self.S
 
     def check(self, x, g):
         jmin = self._evaluate(x, g, False)["min_det_F"]

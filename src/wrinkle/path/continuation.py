@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wrinkle.fe.linalg import FactorisationError
 from wrinkle.path.problem import Problem, factorise
 
 
@@ -38,7 +39,7 @@ class Params:
     ds_max: float = 0.2
     newton_tol: float = 1e-10  # |R| relative to max(1, |R_p|)
     newton_maxit: int = 12
-    newton_target: int = 4  # above newton_target + 2 iterations the step shrinks
+    max_refactorisations: int = 4  # more fresh factorisations in a corrector shrink the step
     corrector_ratio: float = 0.05  # target |corrector displacement| / ds (step-size control)
     max_corrector_ratio: float = 0.5  # above it the step is rejected (a jump to another branch)
     max_angle: float = 0.3  # rad between consecutive tangents
@@ -112,8 +113,6 @@ def tangent(problem: Problem, u, p, prev=None, fac=None, rp=None):
 def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
     """Corrector (see :func:`_correct`); a singular or failed factorisation (e.g. after an
     element inverted during the iteration) rejects the step instead of aborting."""
-    from wrinkle.fe.linalg import FactorisationError
-
     try:
         return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse)
     except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
@@ -130,12 +129,13 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
     tangent is assembled there first (for a problem that caches evaluations, such as the FE
     bilayer, that one assembly also gives the residual and ``dR/dp``), so a step costs one
     tangent assembly and one factorisation, at the converged point, where they also give the
-    inertia and the tangent. If the chord iterations stall, a fresh factorisation is made
-    and the chord iterations go on with it (Shamanskii); if the converged point lies within
-    ``1e-7`` (arclength metric) of that factorisation's point, it is returned (``reuse``)
-    instead of a new one: its inertia and tangent are those of the converged point up to an
-    eigenvalue crossing in that distance, which the next step's inertia would reveal.
-    Returns ``(u, p, iterations, factorisation, dR/dp or None)``."""
+    inertia and the tangent. If the chord iterations stall (or a chord step increases the
+    residual: then from the iterate before it), full Newton takes over; if the converged
+    point lies within ``1e-7`` (arclength metric) of the last factorisation's point, that
+    factorisation is returned (``reuse``) instead of a new one: its inertia and tangent are
+    those of the converged point up to an eigenvalue crossing in that distance, which the
+    next step's inertia would reveal.
+    Returns ``(u, p, fresh factorisations made, factorisation, dR/dp or None)``."""
     up, pp = (u.copy(), p) if anchor is None else anchor
     tu, tp = t[:-1], t[-1]
     u, p = u.copy(), float(p)
@@ -146,8 +146,9 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         rp0 = problem.dp(u, p) if rp0 is None else rp0
         b0 = fac0.solve(rp0)
     prev = np.inf
-    last_refactor = 0
-    u_ref = p_ref = None
+    n_fact = 0  # fresh factorisations in this corrector (the step-size control counts them)
+    u_ref = p_ref = None  # where the last fresh factorisation was made
+    last = None  # the previous iterate (u, p, R, N)
     for it in range(prm.newton_maxit + 6):
         if not chord:
             J = problem.jacobian(u, p)  # first: R and dR/dp may come with it
@@ -160,25 +161,27 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         nr = float(np.linalg.norm(R))
         if nr <= prm.newton_tol * scale and abs(N) <= 1e-12:
             if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
-                return u, p, it, fac, rp0
-            return u, p, it, factorise(problem.jacobian(u, p)), None
-        refactor = not chord
-        if chord and (nr > 0.5 * prev or it - last_refactor >= 6):
-            # slow contraction: a fresh factorisation here, then chord iterations with it
-            # (Shamanskii); where that stalls too the next one follows, i.e. Newton at worst
-            refactor = True
+                return u, p, n_fact, fac, rp0 if chord else Rp
+            return u, p, n_fact, factorise(problem.jacobian(u, p)), None
+        if chord and (nr > 0.5 * prev or it >= 6):
+            # slow chord contraction: full Newton from here on, from the previous iterate if
+            # the chord step made things worse
+            if nr > prev and last is not None:
+                u, p, R, N = last
+                nr = prev
+            chord = False
             J = problem.jacobian(u, p)
             Rp = problem.dp(u, p)
         rho = nr / prev if np.isfinite(prev) else 0.1
         prev = nr
-        if refactor:
-            fac = factorise(J)
-            b0 = b = fac.solve(Rp)
-            rp0, last_refactor, prev = Rp, it, np.inf
-            u_ref, p_ref = u, p
-            chord = True
-        else:
+        last = (u, p, R, N)
+        if chord:
             b = b0
+        else:
+            fac = factorise(J)
+            b = fac.solve(Rp)
+            rp0, u_ref, p_ref = Rp, u, p
+            n_fact += 1
         a = fac.solve(-R)
         den = tp - problem.inner(tu, b)
         if den == 0 or not np.isfinite(den):
@@ -189,7 +192,10 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         if not (np.all(np.isfinite(u)) and np.isfinite(p)):
             return None
         if chord and nr * min(rho, 0.5) <= prm.newton_tol * scale:
-            problem.jacobian(u, p)  # predicted to converge here: assemble everything once
+            try:  # predicted to converge here: assemble everything once
+                problem.jacobian(u, p)
+            except FactorisationError:
+                pass  # (an inverted element at this iterate: the next iterations decide)
     return None
 
 
@@ -341,7 +347,12 @@ def continuation(
     events = []
     ds = prm.ds
     stop = "step budget"
-    for _ in range(prm.max_steps):
+    attempts = 0
+    while len(pts) - 1 < prm.max_steps:
+        attempts += 1
+        if attempts > 3 * prm.max_steps:
+            stop = "step budget (rejected steps)"
+            break
         msg = problem.check(pts[-1].u, pts[-1].p)
         if msg:
             stop = msg
@@ -389,7 +400,7 @@ def continuation(
         # so ds * sqrt(target/ratio) aims at |displacement| = target * ds; the Newton count
         # (inflated by chord iterations) only caps it
         f = min(2.0, max(0.5, math.sqrt(prm.corrector_ratio / max(ratio, 1e-12))))
-        if it > prm.newton_target + 2:
+        if it > prm.max_refactorisations:  # the chord iterations kept stalling: shorter steps
             f = min(f, 0.7)
         ds = min(prm.ds_max, ds * f)
     return Branch(points=pts, events=events, stop=stop)

@@ -119,6 +119,9 @@ def mode_name(prob: BilayerProblem, phi, parent_waves):
         3: "period-tripling",
         4: "period-quadrupling",
         5: "period-quintupling",
+        6: "period-sextupling",
+        7: "period-septupling",
+        8: "period-octupling",
     }
     if (
         d
@@ -253,9 +256,12 @@ def explore(
             stop_at_bifurcation=not observable,
         )
         t0 = time.perf_counter()
-        kids = switch(
-            prob, ev, sub, eps=amp_step / per * ds_factor, max_steps=3, energy=_energy(prob)
-        )
+        eps = amp_step / per * ds_factor
+        for _ in range(3):  # no child converged: retry closer to the point
+            kids = switch(prob, ev, sub, eps=eps, max_steps=3, energy=_energy(prob))
+            if any(len(k.points) > 1 for k in kids):
+                break
+            eps, sub.ds = 0.2 * eps, 0.2 * sub.ds
         t_probe = (time.perf_counter() - t0) / max(1, len(kids))
         rec.skipped = list(kids.skipped)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
