@@ -19,10 +19,11 @@ the stable one is followed on the observable path; on the crease pathway the fir
 point ``phi1`` is the eigenvector of the smallest eigenvalue. The other children stay in the
 tree as short probes.
 
-Mode names, relative to the branch being followed (parent with ``N`` waves over the width):
+Mode names, relative to the first wrinkle pattern (``N`` waves over the width, from B1):
 ``sinusoidal`` (off the flat path), ``biot`` (a half cosine over the width off the flat path),
-``period-doubling`` / ``period-quadrupling`` (dominant wavelength 2x / 4x the parent's),
-``anti-symmetric`` (surface profile odd about the mid-width, the crease precursor).
+``period-doubling`` / ``-tripling`` / ``-quadrupling`` / ... (period 2, 3, 4, ... wavelengths
+of the first pattern), ``anti-symmetric`` (surface profile odd about the mid-width, the crease
+precursor).
 """
 
 from __future__ import annotations
@@ -296,7 +297,9 @@ def explore(
             BranchRecord(nid, cur, rec.label, role, nxt, time.perf_counter() - t0 + t_probe)
         )
         rec.children.append(nid)
-        cur, parent_waves = nid, waves
+        cur = nid
+        if parent_waves is None:  # modes are named relative to the first wrinkle pattern
+            parent_waves = waves
         if observable:
             pattern, g_from = name, ev.p
     if out.crease and out.observable and out.observable[-1][2] == "unstable: jump":
