@@ -60,14 +60,22 @@ def phase_panel(ax, ds, sel, xvar, log, g_max):
         ax.plot(np.full(g.size, x[k]), g, "ko", mfc="w", ms=3.5)
     if log:
         ax.set_xscale("log")
-    ax.set_xlim(e[0], e[-1])
+    ax.set_xlim(e[0] if log else max(e[0], 0.0), e[-1])
     ax.set_ylim(0, g_max)
     ax.set_ylabel(r"$g_\mathrm{f}$")
     handles, labels = ax.get_legend_handles_labels()
     keep = sorted(
         range(len(labels)), key=lambda i: PHASES.index(labels[i]) if labels[i] in PHASES else 99
     )
-    ax.legend([handles[i] for i in keep], [labels[i] for i in keep], fontsize=7, loc="upper right")
+    ax.legend(
+        [handles[i] for i in keep],
+        [labels[i] for i in keep],
+        fontsize=6,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.14),
+        ncol=4,
+        frameon=False,
+    )
 
 
 def equilibrium_paths(ax, path_nc, title):
@@ -182,13 +190,17 @@ def plot_phase3d(phase_ncs, stem):
     fig = plt.figure(figsize=(6.0, 5.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     used = set()
-    for ds, i in ((d, i) for d in map(open_dataset, phase_ncs) for i in range(d.sizes["case"])):
+    dsets = [open_dataset(f) for f in phase_ncs]
+    g_max = 1.25 * max(float(np.nanmax(d.bif_g_f.values)) for d in dsets)
+    for ds, i in ((d, i) for d in dsets for i in range(d.sizes["case"])):
         x, y = np.log10(float(ds.mu_ratio[i])), float(ds.growth_ratio[i])
         for j in range(ds.sizes["interval"]):
             ph = str(ds.phase.values[i, j])
             if not ph:
                 continue
-            a, b = float(ds.g_from.values[i, j]), float(ds.g_to.values[i, j])
+            a, b = float(ds.g_from.values[i, j]), min(float(ds.g_to.values[i, j]), g_max)
+            if a >= b:
+                continue
             ax.plot(
                 [x, x],
                 [y, y],
@@ -203,5 +215,6 @@ def plot_phase3d(phase_ncs, stem):
     ax.set_ylabel(r"$r_\mathrm{g}$")
     ax.set_zlabel(r"$g_\mathrm{f}$")
     ax.legend(fontsize=7, loc="upper left")
+    ax.set_zlim(0, g_max)
     ax.view_init(elev=22, azim=-58)
     return save_figure(fig, stem)
