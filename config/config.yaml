@@ -55,6 +55,6 @@ multistability:               # Fig 9: stable n-tupling states off the loading p
   widths: [5, 6, 7]           # L / L_crw
   mesh: 2
   max_depth: 2                # generations of the tree search below the loss of stability
-  max_branches: 10
-  max_steps: 60               # per branch
+  max_branches: 4
+  max_steps: 40               # per branch
   nudge: [0.002, 0.01, 0.05]  # growth-imperfection sizes

@@ -9,8 +9,11 @@ creases). Patterns are mapped to the paper's phases:
 
     flat, sinusoidal, period doubling, period quadrupling, crease,
 
-plus ``localised`` (a stable anti-symmetric branch: a crease precursor that is itself stable)
-and ``jump`` (unstable beyond the last observable point, no crease reached by the pathway).
+plus ``anti-symmetric`` (a stable branch whose eigenmode at its bifurcation point is odd about
+the mid-width: after period doubling it is the 3.5/4.5-wave side-band modulation, i.e. a
+one-hump amplitude modulation over the 4 waves, which the paper calls period quadrupling; see
+README, "Naming of the modes") and ``jump`` (unstable beyond the last observable point, no
+crease reached by the pathway).
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ PHASES = [
     "sinusoidal",
     "period doubling",
     "period quadrupling",
-    "localised",
+    "anti-symmetric",
     "crease",
     "jump",
 ]
@@ -35,7 +38,7 @@ _PATTERN_TO_PHASE = {
     "sinusoidal": "sinusoidal",
     "period-doubling": "period doubling",
     "period-quadrupling": "period quadrupling",
-    "anti-symmetric": "localised",
+    "anti-symmetric": "anti-symmetric",
     "crease": "crease",
     "unstable: jump": "jump",
 }

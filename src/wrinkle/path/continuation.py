@@ -378,7 +378,14 @@ def continuation(
         new_events = []
         if prm.detect and new.negative != pts[-1].negative:
             # a branch that ends at an event needs nothing beyond it pinpointed
-            new_events = pinpoint_all(problem, pts[-1], new, ds, prm, until=_ends(prm))
+            try:
+                new_events = pinpoint_all(problem, pts[-1], new, ds, prm, until=_ends(prm))
+            except RuntimeError:  # a corrector inside the step failed: retry a shorter step
+                ds *= 0.5
+                if ds < prm.ds_min:
+                    stop = "step size underflow (pinpointing)"
+                    break
+                continue
             for ev in new_events:
                 ev.index = len(pts) - 1
             events.extend(new_events)

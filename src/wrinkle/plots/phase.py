@@ -13,7 +13,7 @@ COLORS = {
     "sinusoidal": "tab:purple",
     "period doubling": "tab:green",
     "period quadrupling": "tab:olive",
-    "localised": "tab:orange",
+    "anti-symmetric": "tab:orange",
     "crease": "tab:red",
     "jump": "0.8",
 }
