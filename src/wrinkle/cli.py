@@ -392,11 +392,13 @@ def cmd_accuracy_path(args):
     }
 
 
-def cmd_multistability(args):
+def _exploration_problem(args):
+    """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` / ``--depth-over-lcrw``
+    / ``--mesh`` (default level if None), L_crw from the exact local minimum."""
     from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.fe.mesh import DEFAULT_LEVEL
     from wrinkle.fe.model import BilayerModel
     from wrinkle.path.bilayer import BilayerProblem
-    from wrinkle.path.tree import explore_tree, nudge, tree_dataset
 
     loc, Lcrw = sinusoidal_minimum(args.mu_ratio, args.growth_ratio, args.nu, "L_crw")
     model = BilayerModel(
@@ -406,9 +408,15 @@ def cmd_multistability(args):
         args.depth_over_lcrw * Lcrw,
         Lcrw,
         args.nu,
-        args.mesh,
+        DEFAULT_LEVEL if args.mesh is None else args.mesh,
     )
-    prob = BilayerProblem(model)
+    return loc, Lcrw, model, BilayerProblem(model)
+
+
+def cmd_multistability(args):
+    from wrinkle.path.tree import explore_tree, nudge, tree_dataset
+
+    loc, Lcrw, model, prob = _exploration_problem(args)
     t = time.perf_counter()
     g0, g1 = 0.8 * loc.g_f, max(3.0 * loc.g_f, 0.45)
     tree = explore_tree(
@@ -459,23 +467,9 @@ def cmd_multistability(args):
 
 def cmd_path(args):
     from wrinkle import io
-    from wrinkle.analytic.critical import sinusoidal_minimum
-    from wrinkle.fe.mesh import DEFAULT_LEVEL
-    from wrinkle.fe.model import BilayerModel
-    from wrinkle.path.bilayer import BilayerProblem
     from wrinkle.path.explore import explore, to_dataset
 
-    loc, Lcrw = sinusoidal_minimum(args.mu_ratio, args.growth_ratio, args.nu, "L_crw")
-    model = BilayerModel(
-        args.mu_ratio,
-        args.growth_ratio,
-        args.width_over_lcrw * Lcrw,
-        args.depth_over_lcrw * Lcrw,
-        Lcrw,
-        args.nu,
-        DEFAULT_LEVEL if args.mesh is None else args.mesh,
-    )
-    prob = BilayerProblem(model)
+    loc, Lcrw, model, prob = _exploration_problem(args)
     print(
         f"model: L = {model.length:.4f} h_f, depth {model.depth:.1f} h_f, {model.ndof} dofs",
         file=sys.stderr,

@@ -62,6 +62,26 @@ class BifurcationRecord:
     def to_dict(self):
         return {k: v for k, v in self.__dict__.items() if k not in ("u", "phi")}
 
+    @classmethod
+    def from_event(cls, prob, ev, label, branch, parent_waves, observable):
+        """The record of a pinpointed event, its eigenmode named (:func:`mode_name`)."""
+        name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
+        return cls(
+            label=label,
+            g_f=ev.p,
+            eps_f=nominal_strain(ev.p),
+            eps_s=nominal_strain(prob.model.growth_ratio * ev.p),
+            kind=ev.kind,
+            mode=name,
+            waves=waves,
+            branch=branch,
+            on_observable_path=observable,
+            negative_before=ev.negative_before,
+            negative_after=ev.negative_after,
+            u=ev.u,
+            phi=ev.null_vectors[0],
+        )
+
 
 @dataclass
 class BranchRecord:
@@ -213,22 +233,10 @@ def explore(
             out.stop = br.stop
             out.crease = br.stop.startswith("self-contact")
             break
-        name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
-        rec = BifurcationRecord(
-            label=f"B{len(out.points) + 1}",
-            g_f=ev.p,
-            eps_f=nominal_strain(ev.p),
-            eps_s=nominal_strain(prob.model.growth_ratio * ev.p),
-            kind=ev.kind,
-            mode=name,
-            waves=waves,
-            branch=cur,
-            on_observable_path=observable,
-            negative_before=ev.negative_before,
-            negative_after=ev.negative_after,
-            u=ev.u,
-            phi=ev.null_vectors[0],
+        rec = BifurcationRecord.from_event(
+            prob, ev, f"B{len(out.points) + 1}", cur, parent_waves, observable
         )
+        name, waves = rec.mode, rec.waves
         out.points.append(rec)
         if observable:
             out.observable.append((g_from, ev.p, pattern))

@@ -29,7 +29,14 @@ import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.continuation import Params, continuation, switch
-from wrinkle.path.explore import BranchRecord, Exploration, _energy, explore, mode_name
+from wrinkle.path.explore import (
+    BifurcationRecord,
+    BranchRecord,
+    Exploration,
+    _energy,
+    explore,
+    mode_name,
+)
 
 
 @dataclass
@@ -109,26 +116,9 @@ def explore_tree(
         for ev in [e for e in br.events if e.kind == "bifurcation"]:
             if ev.negative_after <= ev.negative_before or n_followed >= max_branches:
                 continue
-            name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
             label = f"T{len(ex.points) + 1}"
-            from wrinkle.path.explore import BifurcationRecord
-            from wrinkle.prestate import nominal_strain
-
-            rec = BifurcationRecord(
-                label=label,
-                g_f=ev.p,
-                eps_f=nominal_strain(ev.p),
-                eps_s=nominal_strain(prob.model.growth_ratio * ev.p),
-                kind=ev.kind,
-                mode=name,
-                waves=waves,
-                branch=bid,
-                on_observable_path=False,
-                negative_before=ev.negative_before,
-                negative_after=ev.negative_after,
-                u=ev.u,
-                phi=ev.null_vectors[0],
-            )
+            rec = BifurcationRecord.from_event(prob, ev, label, bid, parent_waves, False)
+            name, waves = rec.mode, rec.waves
             ex.points.append(rec)
             if log is not None:
                 print(
