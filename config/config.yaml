@@ -49,12 +49,11 @@ accuracy_path:                # path-following error vs mesh level and step size
   max_depth: 2
   levels: [1, 2, 3]
   ds_factors: [0.5, 1.0, 2.0]
-multistability:               # Fig 9: stable n-tupling states off the loading path + nudging
+multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5
   widths: [5, 6, 7]           # L / L_crw
   mesh: 2
-  max_depth: 2                # generations of the tree search below the loss of stability
-  max_branches: 4
-  max_steps: 40               # per branch
-  nudge: [0.002, 0.01, 0.05]  # growth-imperfection sizes
+  blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
+  delta: 0.01                 # search: dent traction / mu_s
+  nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s

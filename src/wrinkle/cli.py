@@ -414,53 +414,48 @@ def _exploration_problem(args):
 
 
 def cmd_multistability(args):
-    from wrinkle.path.tree import explore_tree, nudge, tree_dataset
+    from wrinkle.path.search import multistability, multistability_dataset
 
     loc, Lcrw, model, prob = _exploration_problem(args)
     t = time.perf_counter()
     g0, g1 = 0.8 * loc.g_f, max(3.0 * loc.g_f, 0.45)
-    tree = explore_tree(
-        prob,
-        g0,
-        g1,
-        max_depth=args.max_depth,
-        max_branches=args.max_branches,
-        max_steps=args.max_steps,
+    res = multistability(
+        prob, g0, g1, blocks=args.blocks, delta=args.delta, nudge_deltas=args.nudge
     )
-    nudging = []
-    target = next((s for s in tree.stable if "tupling" in s.name), None)
-    if target is not None and args.nudge:
-        # the competing (natural) state: the observable path's point nearest in growth
-        obs = [b for b in tree.exploration.branches if b.role in ("observable", "flat")]
-        pts = [p for b in obs for p in b.branch.points]
-        ref = min(pts, key=lambda p: abs(p.p - target.g))
-        nudging = nudge(prob, target, (ref.u, ref.p), g0, args.nudge)
-    ds = tree_dataset(tree, prob, nudging)
+    ds = multistability_dataset(res, prob)
     ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
     _save(ds, args, runtime_s=time.perf_counter() - t)
+    ex = res.exploration
     return {
-        "bifurcation_points": [p.to_dict() for p in tree.exploration.points],
-        "stable_off_observable_path": [
+        "g_star": res.g_star,
+        "bifurcation_points": [p.to_dict() for p in ex.points],
+        "search": [
             {
-                "branch": s.branch,
-                "origin": s.origin,
-                "g_f_from": s.g_from,
-                "g_f_to": s.g_to,
-                "pattern": s.name,
+                "shape": f.shape,
+                "negative": f.negative,
+                "new": f.new,
+                "same_as": f.same_as,
+                "pattern": f.name,
+                "dents": [round(d, 3) for d in f.dents],
+                "homotopy_fold_delta": f.delta_fold,
+                "g_f_from": f.g_from,
+                "g_f_to": f.g_to,
+                "ends": list(f.ends),
+                "runtime_s": f.runtime_s,
             }
-            for s in tree.stable
+            for f in res.finds
         ],
-        "nudging": [
-            {"delta": n[0], "corr_target": n[1], "corr_natural": n[2], "stable": n[3], "g_f": n[4]}
-            for n in nudging
+        "stable_off_observable_path": [
+            {"shape": f.shape, "g_f_from": f.g_from, "g_f_to": f.g_to, "pattern": f.name}
+            for f in res.finds
+            if f.new and f.negative == 0
         ],
+        "nudging": res.nudging,
         "observable_stable_patterns": [
             {"label": p.label, "pattern": p.mode, "g_f_from": p.g_f}
-            for p in tree.exploration.points
+            for p in ex.points
             if p.on_observable_path and p.stable_branch
         ],
-        "target": None if target is None else target.name,
-        "branches": len(tree.exploration.branches),
         "runtime_s": time.perf_counter() - t,
     }
 
@@ -801,21 +796,26 @@ def build_parser():
     s = verb(
         "multistability",
         cmd_multistability,
-        "stable states off the observable path (branch-tree search) and modal nudging",
+        "stable states off the observable path (imperfection-homotopy search) and modal nudging",
     )
     phys(s)
     s.add_argument("--width-over-lcrw", type=pos, required=True)
     s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
     s.add_argument("--mesh", type=int, choices=range(5), default=2)
-    s.add_argument("--max-depth", type=int, default=2, help="generations below the loss point")
-    s.add_argument("--max-branches", type=int, default=10)
-    s.add_argument("--max-steps", type=int, default=60, help="step budget per branch")
+    s.add_argument(
+        "--blocks",
+        type=pos,
+        nargs="+",
+        default=[3, 4, 5, 6, 7],
+        help="dent spacings (wavelengths) of the search's imperfection patterns",
+    )
+    s.add_argument("--delta", type=pos, default=0.01, help="dent traction / mu_s of the search")
     s.add_argument(
         "--nudge",
         type=pos,
         nargs="*",
-        default=[0.002, 0.01, 0.05],
-        help="imperfection sizes (relative growth amplitude)",
+        default=[0.002, 0.005],
+        help="dent tractions / mu_s of the nudging check",
     )
     s.add_argument("--out", required=True)
     s.add_argument("--config")

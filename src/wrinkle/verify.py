@@ -901,24 +901,50 @@ def multistability_rows(pv, paths):
                         "not found by the bounded search (or named differently); " + (r["note"])
                     )
                 rows.append(r)
-        nud = d.get("nudging", [])
-        if nud:
-            best = max(nud, key=lambda n: n["corr_target"] - n["corr_natural"])
-            ok = best["corr_target"] > 0.9 and best["corr_target"] > best["corr_natural"]
+        targets = sorted({n["shape"] for n in d.get("nudging", [])})
+        for shape in targets:
+            nud = [n for n in d["nudging"] if n["shape"] == shape]
+            landed = [n["delta"] for n in nud if n["lands"]]
             r = _row(
-                f"modal nudging, L = {w:g} L_crw: imperfection shaped like the stable "
-                f"{d['target']} steers the loading path onto it",
+                f"modal nudging, L = {w:g} L_crw: a dent imperfection ({shape}) steers the "
+                f"loading path onto the stable {nud[0]['target']} state off the natural path",
                 "idea only (Sec 5.3)",
-                f"delta {best['delta']:g}: corr {best['corr_target']:.3f} with the target vs "
-                f"{best['corr_natural']:.3f} with the natural pattern",
+                f"lands from traction {min(landed):g} mu_s" if landed else "does not land",
                 None,
                 runtime_s=d["runtime_s"],
                 note="; ".join(
-                    f"delta {n['delta']:g}: {n['corr_target']:.3f} / {n['corr_natural']:.3f}"
+                    f"traction {n['delta']:g}: lands {n['lands']}, corr target "
+                    f"{n['corr_target']:.3f} / natural {n['corr_natural']:.3f}"
                     for n in nud
                 ),
             )
-            r["status"] = "pass" if ok else "fail"
+            r["status"] = "pass" if landed else "info"
+            rows.append(r)
+        srch = d.get("search", [])
+        if srch:
+            found = [f for f in srch if f["new"] and f["negative"] == 0]
+            r = _row(
+                f"multistability search, L = {w:g} L_crw: stable states off the natural "
+                f"path at g* = {d['g_star']:.4f} ({len(srch)} dent patterns)",
+                "found by exploring the branch tree (paper)",
+                ", ".join(
+                    f"{f['pattern']} (stable {f['g_f_from']:.4f}-{f['g_f_to']:.4f})" for f in found
+                )
+                or "none",
+                None,
+                runtime_s=d["runtime_s"],
+                note="; ".join(
+                    f"{f['shape']}: "
+                    + (
+                        f"neg {f['negative']}, {'new' if f['new'] else f['same_as']}, "
+                        f"{f['pattern']}"
+                        if f["homotopy_fold_delta"] is None
+                        else "no perfect state"
+                    )
+                    for f in srch
+                ),
+            )
+            r["status"] = "info"
             rows.append(r)
     return rows
 

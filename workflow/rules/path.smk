@@ -184,6 +184,7 @@ rule multistability:
     params:
         m=MULTI,
         nudge=" ".join(num(d) for d in MULTI["nudge"]),
+        blocks=" ".join(num(b) for b in MULTI["blocks"]),
         nu=config["nu"],
         cfg=lambda wc: json.dumps(
             {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI,
@@ -198,9 +199,8 @@ rule multistability:
     shell:
         "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
-        "--nu {params.nu} --mesh {params.m[mesh]} --max-depth {params.m[max_depth]} "
-        "--max-branches {params.m[max_branches]} --max-steps {params.m[max_steps]} "
-        "--nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
+        "--nu {params.nu} --mesh {params.m[mesh]} --blocks {params.blocks} "
+        "--delta {params.m[delta]} --nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
 

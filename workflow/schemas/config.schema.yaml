@@ -166,14 +166,13 @@ properties:
   multistability:
     type: object
     additionalProperties: false
-    required: [mu_ratio, growth_ratio, widths, mesh, max_depth, max_branches, max_steps, nudge]
+    required: [mu_ratio, growth_ratio, widths, mesh, blocks, delta, nudge]
     description: Fig 9, stable states off the natural loading path and modal nudging
     properties:
       mu_ratio: {$ref: "#/$defs/positive"}
       growth_ratio: {type: number, minimum: 0}
       widths: {type: array, items: {$ref: "#/$defs/positive"}}
       mesh: {type: integer, minimum: 0, maximum: 4}
-      max_depth: {type: integer, minimum: 1, maximum: 5}
-      max_branches: {type: integer, minimum: 1, maximum: 100}
-      max_steps: {type: integer, minimum: 1, maximum: 2000}
+      blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
+      delta: {type: number, exclusiveMinimum: 0, maximum: 1}
       nudge: {type: array, items: {$ref: "#/$defs/positive"}}

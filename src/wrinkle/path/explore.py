@@ -266,8 +266,14 @@ def explore(
         )
         t0 = time.perf_counter()
         eps = amp_step / per * ds_factor
+        # off the flat path the +-phi wrinkles of an integer wave number are the same periodic
+        # wrinkle shifted by half a wavelength (equal growth and energy), but the sliding ends
+        # admit different perturbations on each: both are followed (see _first_to_destabilise)
+        first_wrinkle = observable and parent_waves is None
         for _ in range(3):  # no child converged: retry closer to the point
-            kids = switch(prob, ev, sub, eps=eps, max_steps=3, energy=_energy(prob))
+            kids = switch(
+                prob, ev, sub, eps=eps, max_steps=3, energy=None if first_wrinkle else _energy(prob)
+            )
             if any(len(k.points) > 1 for k in kids):
                 break
             eps, sub.ds = 0.2 * eps, 0.2 * sub.ds
@@ -275,6 +281,19 @@ def explore(
         rec.skipped = list(kids.skipped)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
         rec.stable_branch = bool(stable)
+        if first_wrinkle and len(stable) > 1:
+            first, others = _first_to_destabilise(stable, sub, follow, len(out.branches))
+            for _k, br_k, t_k, g_k in others:
+                nid = len(out.branches)
+                out.branches.append(BranchRecord(nid, cur, rec.label, "shifted copy", br_k, t_k))
+                rec.children.append(nid)
+                rec.skipped.append(
+                    "half-wavelength-shifted copy, followed: stable to g_f = "
+                    f"{g_k:.6f} (the observable path loses stability first)"
+                )
+            drop = {id(k) for k, *_ in others}
+            kids = [k for k in kids if id(k) not in drop]
+            stable = [first]
         if observable and not stable:
             out.observable.append((ev.p, g_end, "unstable: jump"))
             observable = False
@@ -297,9 +316,11 @@ def explore(
         sub.stop_at_bifurcation = not observable and not past_antisymmetric
         t0 = time.perf_counter()
         nid = len(out.branches)
-        nxt = follow(chosen.points[-1], sub, nid)
-        nxt.points = chosen.points[:-1] + nxt.points
-        nxt.events = chosen.events + nxt.events
+        nxt = getattr(chosen, "_followed", None)
+        if nxt is None:
+            nxt = follow(chosen.points[-1], sub, nid)
+            nxt.points = chosen.points[:-1] + nxt.points
+            nxt.events = chosen.events + nxt.events
         role = "observable" if observable else "crease-pathway"
         out.branches.append(
             BranchRecord(nid, cur, rec.label, role, nxt, time.perf_counter() - t0 + t_probe)
@@ -315,6 +336,25 @@ def explore(
         out.observable[-1] = (g0, g_end, "crease")
     out.runtime_s = time.perf_counter() - t_all
     return out
+
+
+def _first_to_destabilise(stable, sub, follow, next_id):
+    """Follow each stable child to its loss of stability. The one that loses it first is the
+    physical wrinkle's (the infinite bilayer admits the perturbations of both copies); it is
+    returned with its followed branch attached (``_followed``), the others as
+    ``(child, branch, run time, g_f where it loses stability)``."""
+    runs = []
+    for j, k in enumerate(stable):
+        t0 = time.perf_counter()
+        br = follow(k.points[-1], sub, next_id + j)
+        br.points = k.points[:-1] + br.points
+        br.events = k.events + br.events
+        ends = [e.p for e in br.events if e.negative_before == 0 and e.negative_after > 0]
+        runs.append((ends[0] if ends else math.inf, j, br, time.perf_counter() - t0))
+    runs.sort(key=lambda r: (r[0], r[1]))
+    first = stable[runs[0][1]]
+    first._followed = runs[0][2]
+    return first, [(stable[r[1]], r[2], r[3], r[0]) for r in runs[1:]]
 
 
 def observable_path(

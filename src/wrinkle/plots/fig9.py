@@ -1,5 +1,6 @@
-"""Fig 9: stable n-tupling states off the natural loading path (mu_f/mu_s = 10, r_g = 2.5,
-L = 5, 6, 7 L_crw), their surfaces, and the modal-nudging check."""
+"""Fig 9: multistability at mu_f/mu_s = 10, r_g = 2.5, L = 5, 6, 7 L_crw: the observable path,
+the stable states the imperfection-homotopy search finds off it (with their stable stretches),
+and their surfaces at the search growth g*."""
 
 from __future__ import annotations
 
@@ -9,75 +10,86 @@ import numpy as np
 from wrinkle.io import open_dataset, save_figure
 
 
-def plot(tree_ncs, stem):
-    n = len(tree_ncs)
-    fig, ax = plt.subplots(2, n, figsize=(3.6 * n, 6.0), layout="constrained", squeeze=False)
-    for k, f in enumerate(tree_ncs):
-        ds = open_dataset(f)
-        a, b = ax[0, k], ax[1, k]
-        br, g, amp, neg = (
-            ds[v].values for v in ("branch", "g_f", "amplitude", "negative_eigenvalues")
-        )
-        roles = ds.branch_role.values
-        for bid in np.unique(br):
-            s = br == bid
-            role = str(roles[bid])
-            if role == "flat":
-                continue
-            col = {"observable": "k", "beyond": "0.5"}.get(role, "tab:blue")
-            a.plot(g[s], amp[s], "-" if role == "observable" else "--", color=col, lw=0.8)
-            st = s & (neg == 0) & (role not in ("observable",))
-            if st.any():
-                a.plot(
-                    np.where(st, g, np.nan),
-                    np.where(st, amp, np.nan),
-                    "-",
-                    color="tab:green",
-                    lw=2.2,
-                )
-        for j in range(ds.sizes.get("bifurcation", 0)):
-            sel = br == int(ds.bif_branch.values[j])
-            if not sel.any():
-                continue
+def _path_panel(a, ds):
+    br, g, amp, neg = (ds[v].values for v in ("branch", "g_f", "amplitude", "negative_eigenvalues"))
+    roles = ds.branch_role.values
+    for bid in np.unique(br):
+        role = str(roles[bid])
+        if role == "flat":
+            continue
+        s = br == bid
+        col = "k" if role == "observable" else "0.6"
+        a.plot(g[s], amp[s], "-", color=col, lw=0.6)
+        st = s & (neg == 0)
+        a.plot(np.where(st, g, np.nan), np.where(st, amp, np.nan), "-", color=col, lw=1.8)
+    for j in range(ds.sizes.get("bifurcation", 0)):
+        sel = br == int(ds.bif_branch.values[j])
+        if sel.any():
             i = np.argmin(np.abs(g[sel] - float(ds.bif_g_f.values[j])))
             a.plot(ds.bif_g_f.values[j], amp[sel][i], "o", mfc="w", mec="k", ms=3.5)
+            a.annotate(
+                str(ds.bif_label.values[j]),
+                (ds.bif_g_f.values[j], amp[sel][i]),
+                fontsize=6,
+                xytext=(2, 2),
+                textcoords="offset points",
+            )
+    if ds.sizes.get("stretch_point", 0):
+        k, gs, a_s = (ds[v].values for v in ("stretch_find", "stretch_g_f", "stretch_amplitude"))
+        for f in np.unique(k):
+            s = k == f
+            a.plot(gs[s], a_s[s], "-", color="tab:green", lw=2.0)
+    a.axvline(float(ds.attrs["g_star"]), color="tab:green", ls=":", lw=0.8)
+
+
+def plot(ncs, stem):
+    n = len(ncs)
+    fig, ax = plt.subplots(2, n, figsize=(3.8 * n, 6.4), layout="constrained", squeeze=False)
+    for k, f in enumerate(ncs):
+        ds = open_dataset(f)
+        a, b = ax[0, k], ax[1, k]
+        _path_panel(a, ds)
         L = float(ds.attrs["length"]) / float(ds.attrs["L_crw"])
-        a.set_title(
-            f"(a{k + 1}) L = {L:.0f} L_crw: green = stable off the loading path", fontsize=8
-        )
+        a.set_title(f"({'abc'[k % 3]}) L = {L:.0f} L_crw", fontsize=9)
         a.set_xlabel(r"$g_\mathrm{f}$")
         a.set_ylabel(r"amplitude $/h_\mathrm{f}$")
-        ns = ds.sizes.get("stable", 0)
-        for j in range(ns):
-            x, y = ds.stable_surface_x.values[j], ds.stable_surface_y.values[j]
-            b.plot(x, y - y.max() - 3.0 * j, "k-", lw=0.8)
-            b.text(
-                x.max(),
-                -3.0 * j,
-                f" {ds.stable_name.values[j]}\n"
-                f" g_f {float(ds.stable_g_from.values[j]):.4f}-"
-                f"{float(ds.stable_g_to.values[j]):.4f}",
-                fontsize=6,
-                va="top",
+        x, y = ds.natural_surface_x.values, ds.natural_surface_y.values
+        off = 0.0
+        b.plot(x, y - y.max(), "k-", lw=0.9)
+        b.text(x.max(), 0.0, " observable", fontsize=6, va="top")
+        nf = ds.sizes.get("find", 0)
+        for j in range(nf):
+            if (
+                not bool(ds.find_new.values[j])
+                or not np.isfinite(ds.find_surface_y.values[j]).all()
+            ):
+                continue
+            stable = int(ds.find_negative.values[j]) == 0
+            off -= 3.0
+            x, y = ds.find_surface_x.values[j], ds.find_surface_y.values[j]
+            b.plot(
+                x,
+                y - y.max() + off,
+                "-",
+                color="tab:green" if stable else "0.55",
+                lw=1.0 if stable else 0.6,
             )
-        if ns == 0:
-            b.text(
-                0.5,
-                0.5,
-                "no stable state off the loading path found",
-                ha="center",
-                transform=b.transAxes,
-                fontsize=8,
-            )
-        nud = ds.sizes.get("nudge", 0)
-        if nud:
-            lines = [
-                f"delta {float(ds.nudge_delta.values[j]):g}: corr target "
-                f"{float(ds.nudge_corr_target.values[j]):.3f}, natural "
-                f"{float(ds.nudge_corr_natural.values[j]):.3f}"
-                for j in range(nud)
-            ]
-            b.set_title("(b) stable surfaces; nudging: " + "; ".join(lines), fontsize=6)
+            txt = f" {ds.find_pattern.values[j]}, neg {int(ds.find_negative.values[j])}"
+            if stable:
+                txt += (
+                    f"\n stable {float(ds.find_g_from.values[j]):.4f}-"
+                    f"{float(ds.find_g_to.values[j]):.4f}"
+                )
+            b.text(x.max(), off, txt, fontsize=5.5, va="top")
+        b.set_title(
+            f"surfaces at g* = {float(ds.attrs['g_star']):.4f} (green: stable, new)", fontsize=7
+        )
+        b.set_xlabel(r"$x/h_\mathrm{f}$")
         b.set_yticks([])
-        b.set_xlabel(r"$x_1 / h_\mathrm{f}$")
-    return save_figure(fig, stem)
+    fig.suptitle(
+        r"Fig 9: $\mu_\mathrm{f}/\mu_\mathrm{s}$ = 10, $r_g$ = 2.5; black: observable path "
+        "(thick: stable), grey: other branches, green: stable states off the path",
+        fontsize=8,
+    )
+    save_figure(fig, stem)
+    plt.close(fig)

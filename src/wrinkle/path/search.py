@@ -1,0 +1,585 @@
+"""A systematic search for stable states off the natural loading path: imperfection homotopy.
+
+Imperfection: a small dead surface traction ``t2(X1) = -delta mu_s psi(X1)`` that presses dents
+into the free surface, ``psi`` a sum of Gaussian bumps (width a quarter wavelength) at the dent
+positions of a building-block pattern (:func:`dent_pattern`: dents every ``n`` wavelengths,
+on or half a block off the ends). It plays the part of the paper's geometric imperfection
+(Sec. 5.3: "localizing dents at positions where creases form"); like it, it couples to the
+wrinkle at first order (a growth modulation of the film would not: in-plane growth couples to
+the deflection only through the wrinkle's own curvature). For each pattern the search
+
+1. loads the imperfect bilayer from flat (well below the first bifurcation point) to the target
+   growth ``g*`` along its natural path, without branch switching: the nudging experiment;
+2. removes the imperfection at fixed ``g*``: continuation in ``delta`` from ``delta0`` to 0
+   (``delta`` turning back before 0 means the pattern exists only with the imperfection);
+3. at ``delta = 0`` (the perfect bilayer) takes the inertia of the tangent stiffness and
+   compares the state with those already known (the observable path's, earlier finds and
+   their mirror images, by the deflection from the flat state);
+4. follows every new stable state in ``g_f`` both ways (perfect bilayer) to the ends of its
+   stable stretch.
+
+A new stable state is an equilibrium of the perfect system (residual 1e-10), stable by the
+inertia and different from the observable path's state at the same growth: the natural loading
+path does not reach it. Whether the imperfect loading lands on it (step 1 then 2 return it) is
+the nudging result.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.continuation import Params, continuation, correct
+from wrinkle.path.problem import Problem, factorise
+
+
+def dent_pattern(n_waves, block, offset):
+    """Dent positions (units of the wavelength) on ``[0, n_waves]``: ``offset + block i``.
+
+    >>> dent_pattern(6, 3, 1.5), dent_pattern(6, 4, 0.0), dent_pattern(7, 7, 3.5)
+    ([1.5, 4.5], [0.0, 4.0], [3.5])
+    """
+    pos, x = [], float(offset)
+    while x <= n_waves + 1e-9:
+        pos.append(x)
+        x += block
+    return pos
+
+
+def dent_patterns(n_waves, blocks, offsets=(0.5,)):
+    """The search family: for every block length ``n`` (and ``n = n_waves``: one dent per
+    model, the paper's ``N``-tupling at ``L = N L_crw``), dents every ``n`` wavelengths from
+    ``offset n`` (``0.5``: half a block from the end, the dent centred in its block; ``0``:
+    at the end). Both placements continue the pattern across the sliding end ``X1 = 0``."""
+    out = []
+    nw = int(round(n_waves)) if abs(n_waves - round(n_waves)) < 1e-9 else None
+    for n in sorted(set(blocks) | ({nw} if nw else set())):
+        if n > n_waves + 1e-9:  # a block longer than the model
+            continue
+        for off in (f * n for f in offsets):
+            pos = dent_pattern(n_waves, n, off)
+            if pos and (n, pos) not in out:
+                out.append((n, pos))
+    return out
+
+
+def dent_load(prob: BilayerProblem, dents_at, width=0.25):
+    """Nodal force vector (unknown space, units mu_s h_f) of the traction ``t2 = -psi(X1)``,
+    ``psi = sum_j exp(-((X1 - x_j) / (width wavelength))^2)``, lumped on the surface nodes
+    with trapezoidal weights: a unit imperfection pressing dents at ``x_j`` (wavelengths)."""
+    m = prob.model
+    top = m.top_nodes()
+    X1 = m.X[top, 0]
+    lam = m.wavelength
+    psi = np.zeros_like(X1)
+    for d in dents_at:
+        psi += np.exp(-(((X1 - d * lam) / (width * lam)) ** 2))
+    wts = np.zeros_like(X1)
+    dx = np.diff(X1)
+    wts[:-1] += 0.5 * dx
+    wts[1:] += 0.5 * dx
+    F = np.zeros(m.ndof)
+    dof = m.node_dof[top, 1]
+    ok = dof >= 0
+    F[dof[ok]] = -(psi * wts)[ok]
+    return F
+
+
+class Imperfect(Problem):
+    """The bilayer under a dead surface load ``delta F`` in ``(x, g_f)`` (``parameter="g"``)
+    or in ``(x, delta)`` at fixed ``g_f`` (``parameter="delta"``):
+    ``R(x) = R_perfect(x, g_f) - delta F``; the tangent is the perfect one."""
+
+    def __init__(self, prob: BilayerProblem, F, delta=0.0, g=None, parameter="g"):
+        self.prob, self.F, self.delta, self.g = prob, F, float(delta), g
+        self.parameter = parameter
+        self.weights = prob.weights
+        self.model = prob.model
+
+    def _args(self, p):
+        return (p, self.delta) if self.parameter == "g" else (self.g, p)
+
+    def residual(self, x, p):
+        g, d = self._args(p)
+        return self.prob.residual(x, g) - d * self.F
+
+    def jacobian(self, x, p):
+        return self.prob.jacobian(x, self._args(p)[0])
+
+    def dp(self, x, p):
+        return self.prob.dp(x, p) if self.parameter == "g" else -self.F
+
+    def check(self, x, p):
+        return self.prob.check(x, self._args(p)[0])
+
+    def to_u(self, x):
+        return self.prob.to_u(x)
+
+    def to_x(self, u):
+        return self.prob.to_x(u)
+
+
+def surface_deflection(prob: BilayerProblem, x, g):
+    m = prob.model
+    return m.surface_profile(prob.to_u(x) - m.flat_state(g))
+
+
+def same_pattern(prob: BilayerProblem, x, y, g, tol=1e-4):
+    """``"identical"``, ``"mirror"`` or ``None``: two states at the same growth compared by
+    their deviation from the flat state (the flat state's norm would hide any wrinkle)."""
+    flat = prob.to_x(prob.model.flat_state(g))
+    a, b = x - flat, y - flat
+    scale = tol * max(math.sqrt(prob.inner(a, a)), math.sqrt(prob.inner(b, b)), 1e-300)
+    if math.sqrt(prob.inner(a - b, a - b)) < scale:
+        return "identical"
+    mb = prob.mirror(y) - flat
+    if math.sqrt(prob.inner(a - mb, a - mb)) < scale:
+        return "mirror"
+    return None
+
+
+def correlation(a, b):
+    a, b = a - a.mean(), b - b.mean()
+    return float(a @ b / math.sqrt((a @ a) * (b @ b) or 1.0))
+
+
+def dents(prob: BilayerProblem, x, g, wavelength):
+    """:func:`dents_of_profile` of a state's surface deflection."""
+    X1, w = surface_deflection(prob, x, g)
+    return dents_of_profile(X1, w, prob.model.length, wavelength)
+
+
+def dents_of_profile(X1, w, length, wavelength):
+    """Positions (units of the wrinkle wavelength) of the dents of a surface deflection
+    ``w(X1)`` on ``[0, length]``, and the lengths of the building blocks between them.
+
+    Troughs are the local minima of ``w``; a dent is a trough deeper than the midpoint between
+    the shallowest and the deepest trough (every trough if they are within 5 % of the
+    amplitude: a uniform wrinkle). Blocks: the spacings of consecutive dents and, at a sliding
+    end, twice the distance to the end (the dent of the mirror image).
+
+    >>> X1 = np.linspace(0, 6, 601); w = np.cos(2 * np.pi * X1)
+    >>> dents_of_profile(X1, w - 0.5 * np.exp(-((X1 - 3.5) / 0.3) ** 2), 6, 1)[1]
+    [7.0, 5.0]
+    """
+    X1, w = np.asarray(X1), np.asarray(w)
+    idx = list(np.flatnonzero((w[1:-1] < w[:-2]) & (w[1:-1] <= w[2:])) + 1)
+    mean = w.mean()  # an end is a trough only below the mean (sliding end: zero slope)
+    if w[0] < w[1] and w[0] < mean:
+        idx.insert(0, 0)
+    if w[-1] < w[-2] and w[-1] < mean:
+        idx.append(len(w) - 1)
+    if not idx:
+        return [], []
+    t = w[idx]
+    amp = 0.5 * (w.max() - w.min()) or 1.0
+    if t.max() - t.min() < 0.05 * amp:
+        pos = X1[idx] / wavelength
+    else:
+        pos = X1[[i for i in idx if w[i] < 0.5 * (t.max() + t.min())]] / wavelength
+    Lw = length / wavelength
+    blocks = list(np.diff(pos))
+    if pos[0] > 1e-6 * Lw:
+        blocks.insert(0, 2 * pos[0])
+    if Lw - pos[-1] > 1e-6 * Lw:
+        blocks.append(2 * (Lw - pos[-1]))
+    return [float(p) for p in pos], [float(b) for b in blocks]
+
+
+_TUPLE = {
+    1: "sinusoidal",
+    2: "period-doubling",
+    3: "period-tripling",
+    4: "period-quadrupling",
+    5: "period-quintupling",
+    6: "period-sextupling",
+    7: "period-septupling",
+    8: "period-octupling",
+}
+
+
+def block_name(blocks):
+    """The pattern of a state from its building blocks (:func:`dents_of_profile`), in the
+    names of :func:`~wrinkle.path.explore.mode_name`: ``"period-tripling"`` for equal blocks of
+    3 wavelengths, ``"blocks 4+3"`` for adjacent blocks of 4 and 3."""
+    if not blocks:
+        return "none"
+    r = sorted({int(round(b)) for b in blocks if round(b) > 0}, reverse=True)
+    if len(r) == 1:
+        return _TUPLE.get(r[0], f"period-{r[0]}-tupling")
+    return "blocks " + "+".join(str(v) for v in r)
+
+
+def shape_label(block, pos):
+    return f"dents every {block:g} at {', '.join(f'{p:g}' for p in pos)}"
+
+
+@dataclass
+class Found:
+    shape: str  # e.g. "dents every 3 at 1.5, 4.5", see shape_label
+    g: float
+    x: np.ndarray = field(repr=False)
+    negative: int = 0
+    new: bool = False
+    same_as: str = ""
+    corr_natural: float = 0.0  # correlation of the deflection with the observable state's
+    corr_loaded: float = 0.0  # imperfect loading result vs the perfect state (nudging)
+    delta_fold: float | None = None  # the homotopy folded here (no perfect state)
+    dents: list = field(default_factory=list)
+    blocks: list = field(default_factory=list)
+    g_from: float = math.nan
+    g_to: float = math.nan
+    ends: tuple = ("", "")
+    stretch: list = field(default_factory=list, repr=False)  # (g, amplitude) of the stretch
+    surface: tuple = field(default=(None, None), repr=False)  # deformed surface x, y
+    runtime_s: float = 0.0
+    dents_imposed: list = field(default_factory=list)  # the imperfection's dents
+    loaded_stable: bool = False  # the imperfect loading path stable throughout
+
+    @property
+    def name(self):
+        return block_name(self.blocks)
+
+
+def load_imperfect(prob: BilayerProblem, F, delta, g_start, g_goal, max_steps=300):
+    """The natural path of the bilayer under the load imperfection ``delta F`` from flat at
+    ``g_start`` to ``g_goal`` (no branch switching): ``(state at exactly g_goal or None,
+    branch)``; the branch's points carry the inertia (stability along the loading)."""
+    imp = Imperfect(prob, F, delta)
+    span = g_goal - g_start
+    prm = Params(
+        ds=0.02 * span,
+        ds_max=0.04 * span,
+        ds_min=1e-12,
+        p_max=g_goal,
+        max_steps=max_steps,
+        detect=False,
+    )
+    x0 = prob.to_x(prob.model.flat_state(g_start))
+    try:
+        br = continuation(imp, x0, g_start, prm)
+    except RuntimeError:  # no equilibrium found from the flat state at g_start
+        return None, None
+    if br.points[-1].p < g_goal or len(br.points) < 2:
+        return None, br
+    a, b = br.points[-2], br.points[-1]
+    x_pred = a.u + (b.u - a.u) * ((g_goal - a.p) / (b.p - a.p))
+    out = correct(imp, x_pred, g_goal, _e_p(x_pred), Params(newton_maxit=25))
+    return (None if out is None else out[0]), br
+
+
+def _e_p(x):
+    return np.append(np.zeros(len(x)), 1.0)
+
+
+def remove_imperfection(prob, F, delta0, g, x):
+    """Continuation in ``delta`` from ``delta0`` to 0 at fixed ``g``: ``(x at delta = 0, None)``
+    or ``(None, smallest delta reached)`` if ``delta`` turns back first (a fold: no perfect
+    state on this sheet)."""
+    hom = Imperfect(prob, F, g=g, parameter="delta")
+    prm = Params(
+        ds=0.1 * delta0,
+        ds_max=0.25 * delta0,
+        ds_min=1e-9 * delta0,
+        p_min=0.0,
+        max_steps=80,
+        detect=False,
+    )
+    try:
+        br = continuation(hom, x, delta0, prm, direction=-1.0)
+    except RuntimeError:  # Newton at (g, delta0) did not converge to the homotopy's tolerance
+        return None, math.nan
+    ps = br.p
+    back = np.flatnonzero(np.diff(ps) > 0)
+    if back.size:
+        return None, float(ps[: back[0] + 1].min())
+    if ps[-1] > 0.0 or len(br.points) < 2:
+        return None, float(ps.min())
+    # the last point went past delta = 0: interpolate to 0 and correct there
+    a, b = br.points[-2], br.points[-1]
+    x_pred = a.u + (b.u - a.u) * (a.p / (a.p - b.p))
+    out = correct(hom, x_pred, 0.0, _e_p(x_pred), Params(newton_maxit=25))
+    return (None, float(ps.min())) if out is None else (out[0], None)
+
+
+def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=None):
+    """Follow a stable state of the perfect bilayer both ways in ``g_f`` until it loses
+    stability: ``(g_from, g_to, (end reason low, end reason high), [(g, x), ...])``."""
+    span = g_max - g_min
+    prm = Params(
+        ds=ds or 0.003 * span,
+        ds_max=0.02 * span,
+        ds_min=1e-12,
+        p_min=g_min,
+        p_max=g_max,
+        max_steps=max_steps,
+        stop_at_instability=True,
+    )
+    lo = continuation(prob, x, g, prm, direction=-1.0)
+    hi = continuation(prob, x, g, prm, direction=1.0)
+    pts = [p for p in lo.points[::-1] if p.stable] + [p for p in hi.points[1:] if p.stable]
+    return (
+        min(p.p for p in pts),
+        max(p.p for p in pts),
+        (lo.stop, hi.stop),
+        pts,
+    )
+
+
+def imperfection_search(
+    prob: BilayerProblem,
+    g_star,
+    g_load,
+    known,
+    blocks=(3, 4, 5, 6, 7),
+    delta=0.01,
+    g_range=None,
+    log=sys.stderr,
+):
+    """Run the search at target growth ``g_star`` over :func:`dent_patterns` of ``blocks``,
+    loading from ``g_load``. ``known``: ``(label, x)`` states of the perfect bilayer at
+    ``g_star`` (the observable path's first); ``g_range``: growth limits of the stable
+    stretches. Returns ``[Found]``."""
+    m = prob.model
+    wl = m.wavelength
+    n_waves = m.length / wl
+    g_lo, g_hi = g_range or (g_load, 2 * g_star)
+    known = list(known)
+    x_nat = known[0][1] if known else None
+    w_nat = surface_deflection(prob, x_nat, g_star)[1] if x_nat is not None else None
+    finds = []
+    for block, pos in dent_patterns(n_waves, blocks):
+        shape = shape_label(block, pos)
+        t0 = time.perf_counter()
+        F = dent_load(prob, pos)
+        x_imp, br = load_imperfect(prob, F, delta, g_load, g_star)
+        if x_imp is None:
+            if log:
+                print(f"{shape}: the imperfect loading did not reach g* = {g_star:.5f}", file=log)
+            continue
+        x0, fold = remove_imperfection(prob, F, delta, g_star, x_imp)
+        f = Found(shape=shape, g=g_star, x=x_imp if x0 is None else x0, delta_fold=fold)
+        f.dents_imposed = list(pos)
+        f.loaded_stable = bool(all(p.stable for p in br.points))
+        if x0 is None:
+            f.runtime_s = time.perf_counter() - t0
+            finds.append(f)
+            if log:
+                print(f"{shape}: no perfect state (homotopy ends at delta {fold:.3g})", file=log)
+            continue
+        f.negative = factorise(prob.jacobian(x0, g_star)).negative
+        w0 = surface_deflection(prob, x0, g_star)[1]
+        f.corr_loaded = correlation(surface_deflection(prob, x_imp, g_star)[1], w0)
+        f.corr_natural = correlation(w0, w_nat) if w_nat is not None else math.nan
+        f.dents, f.blocks = dents(prob, x0, g_star, wl)
+        for label, xk in known:
+            rel = same_pattern(prob, x0, xk, g_star)
+            if rel:
+                f.same_as = label if rel == "identical" else f"mirror of {label}"
+                break
+        f.new = not f.same_as
+        if f.new:
+            known.append((shape, x0))
+            if f.negative == 0:
+                lo, hi, ends, pts = stable_stretch(prob, x0, g_star, g_lo, g_hi)
+                f.g_from, f.g_to, f.ends = lo, hi, ends
+                f.stretch = [(p.p, _amplitude(prob, p.u, p.p)) for p in pts]
+        U = m.full_displacement(prob.to_u(x0))
+        top = m.top_nodes()
+        f.surface = (m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1])
+        f.runtime_s = time.perf_counter() - t0
+        finds.append(f)
+        if log:
+            print(
+                f"{shape}: loading {'stable' if f.loaded_stable else 'unstable'}; perfect "
+                f"state neg {f.negative}, {'new' if f.new else 'same as ' + f.same_as}, "
+                f"{f.name} (dents {np.round(f.dents, 2).tolist()}), corr natural "
+                f"{f.corr_natural:.3f}, stable {f.g_from:.5f}-{f.g_to:.5f}, "
+                f"{f.runtime_s:.0f} s",
+                file=log,
+                flush=True,
+            )
+    return finds
+
+
+def _amplitude(prob, x, g):
+    _, w = surface_deflection(prob, x, g)
+    return float(0.5 * (w.max() - w.min()))
+
+
+@dataclass
+class Multistability:
+    exploration: object  # the observable path (wrinkle.path.explore.Exploration)
+    g_star: float
+    natural: np.ndarray = field(repr=False)  # the observable path's state at g_star
+    finds: list = field(default_factory=list)  # Found
+    nudging: list = field(default_factory=list)  # dict per (find, delta)
+    runtime_s: float = 0.0
+
+
+def multistability(
+    prob: BilayerProblem,
+    g_start,
+    g_end,
+    blocks=(3, 4, 5, 6, 7),
+    delta=0.01,
+    nudge_deltas=(0.002, 0.005),
+    log=sys.stderr,
+):
+    """Observable path, then :func:`imperfection_search` at ``g*`` = the middle of the last
+    stable stretch of the observable path (the natural pattern is stable there; competing
+    stable states are sought at the same growth), then the nudging check of every new stable
+    state: load the bilayer with that state's imperfection at each size in ``nudge_deltas``
+    and test whether removing the imperfection at ``g*`` returns the state (the loading
+    ended in its basin) or another one."""
+    from wrinkle.path.explore import explore
+
+    t0 = time.perf_counter()
+    # imperfect systems are loaded from well below the first bifurcation point
+    g_load = 0.4 * g_start
+    ex = explore(prob, g_start, g_end, max_depth=4, log=log, crease_pathway=False)
+    obs = [b for b in ex.branches if b.role == "observable"]
+    stab = [p for p in (obs[-1].branch.points if obs else []) if p.stable]
+    if not stab:
+        raise RuntimeError("the observable path has no stable wrinkled stretch to search from")
+    mid = stab[len(stab) // 2]
+    out = Multistability(exploration=ex, g_star=mid.p, natural=mid.u)
+    if log:
+        print(
+            f"search at g* = {mid.p:.6f} (stable stretch {stab[0].p:.5f}-{stab[-1].p:.5f})",
+            file=log,
+            flush=True,
+        )
+    known = [("observable", mid.u)]
+    for b in ex.branches:  # the half-wavelength-shifted sinusoid, where it reaches g*
+        pts = b.branch.points
+        if b.role == "shifted copy" and min(p.p for p in pts) <= mid.p <= max(p.p for p in pts):
+            near = min(pts, key=lambda p: abs(p.p - mid.p))
+            x = correct(prob, near.u, mid.p, _e_p(near.u), Params(newton_maxit=25))
+            if x is not None:
+                known.append(("shifted sinusoid", x[0]))
+    out.finds = imperfection_search(
+        prob, mid.p, g_load, known, blocks, delta, (g_start, g_end), log
+    )
+    w_n = surface_deflection(prob, mid.u, mid.p)[1]
+    for f in out.finds:
+        if not (f.new and f.negative == 0):
+            continue
+        F = dent_load(prob, f.dents_imposed)
+        w_t = surface_deflection(prob, f.x, f.g)[1]
+        for d in nudge_deltas:
+            x_imp, br = load_imperfect(prob, F, d, g_load, f.g)
+            rec = {
+                "shape": f.shape,
+                "target": f.name,
+                "delta": float(d),
+                "lands": False,
+                "loading_stable": bool(br is not None and all(p.stable for p in br.points)),
+                "corr_target": math.nan,
+                "corr_natural": math.nan,
+            }
+            if x_imp is not None:
+                w = surface_deflection(prob, x_imp, f.g)[1]
+                rec["corr_target"], rec["corr_natural"] = correlation(w, w_t), correlation(w, w_n)
+                x0, _ = remove_imperfection(prob, F, d, f.g, x_imp)
+                rec["lands"] = x0 is not None and same_pattern(prob, x0, f.x, f.g, 1e-3) is not None
+            out.nudging.append(rec)
+            if log:
+                print(
+                    f"nudge {f.shape}, delta {d:g}: lands {rec['lands']}, corr target "
+                    f"{rec['corr_target']:.3f}, natural {rec['corr_natural']:.3f}",
+                    file=log,
+                    flush=True,
+                )
+    out.runtime_s = time.perf_counter() - t0
+    ex.runtime_s = out.runtime_s
+    return out
+
+
+def multistability_dataset(res: Multistability, prob: BilayerProblem):
+    """:func:`~wrinkle.path.explore.to_dataset` of the observable path plus the search: every
+    imperfection shape's perfect state (stability, new or known, pattern, stable stretch,
+    surface), the stretches' points, and the nudging table."""
+    from wrinkle.path.explore import to_dataset
+
+    ds = to_dataset(res.exploration, prob)
+    F = res.finds
+    n_top = prob.model.top_nodes().size
+    sx = np.full((len(F), n_top), np.nan)
+    sy = np.full((len(F), n_top), np.nan)
+    for k, f in enumerate(F):
+        if f.surface[0] is not None:
+            sx[k], sy[k] = f.surface
+    sp = [(k, g, a) for k, f in enumerate(F) for g, a in f.stretch]
+    N = res.nudging
+
+    def v(dims, data, units, long_name):
+        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
+
+    def s(data):
+        return np.array([str(x) for x in data], dtype=object)
+
+    ds = ds.assign(
+        find_shape=v(("find",), s(f.shape for f in F), "1", "imperfection (dent pattern)"),
+        find_dents_imposed=v(
+            ("find",), s(f.dents_imposed for f in F), "1", "imperfection dents / wavelength"
+        ),
+        find_loading_stable=v(
+            ("find",), [f.loaded_stable for f in F], "1", "imperfect loading stable throughout"
+        ),
+        find_negative=v(("find",), [f.negative for f in F], "1", "negative eigenvalues at g*"),
+        find_new=v(("find",), [f.new for f in F], "1", "not the observable state (or a mirror)"),
+        find_same_as=v(("find",), s(f.same_as for f in F), "1", "known state it equals"),
+        find_pattern=v(("find",), s(f.name for f in F), "1", "pattern by building blocks"),
+        find_dents=v(
+            ("find",),
+            s(np.round(f.dents, 2).tolist() for f in F),
+            "1",
+            "dent positions / wavelength",
+        ),
+        find_fold_delta=v(
+            ("find",),
+            [np.nan if f.delta_fold is None else f.delta_fold for f in F],
+            "1",
+            "homotopy fold (no perfect state)",
+        ),
+        find_g_from=v(("find",), [f.g_from for f in F], "1", "stable from g_f"),
+        find_g_to=v(("find",), [f.g_to for f in F], "1", "stable to g_f"),
+        find_ends=v(("find",), s(" / ".join(f.ends) for f in F), "1", "why the stretch ends"),
+        find_surface_x=v(("find", "surface_node"), sx, "1", "deformed surface x / h_f at g*"),
+        find_surface_y=v(("find", "surface_node"), sy, "1", "deformed surface y / h_f at g*"),
+        stretch_find=v(("stretch_point",), [p[0] for p in sp], "1", "find of the point"),
+        stretch_g_f=v(("stretch_point",), [p[1] for p in sp], "1", "g_f"),
+        stretch_amplitude=v(("stretch_point",), [p[2] for p in sp], "1", "amplitude / h_f"),
+        nudge_shape=v(("nudge",), s(n["shape"] for n in N), "1", "imperfection shape"),
+        nudge_delta=v(("nudge",), [n["delta"] for n in N], "1", "imperfection size"),
+        nudge_lands=v(("nudge",), [n["lands"] for n in N], "1", "loading ends on the target"),
+        nudge_corr_target=v(("nudge",), [n["corr_target"] for n in N], "1", "corr. with target"),
+        nudge_corr_natural=v(
+            ("nudge",), [n["corr_natural"] for n in N], "1", "corr. with the natural pattern"
+        ),
+    )
+    m = prob.model
+    top = m.top_nodes()
+    U = m.full_displacement(prob.to_u(res.natural))
+    ds = ds.assign(
+        natural_surface_x=v(
+            ("surface_node",),
+            m.X[top, 0] + U[top, 0],
+            "1",
+            "observable state at g*: deformed surface x / h_f",
+        ),
+        natural_surface_y=v(
+            ("surface_node",),
+            m.X[top, 1] + U[top, 1],
+            "1",
+            "observable state at g*: deformed surface y / h_f",
+        ),
+    )
+    ds.attrs.update(g_star=res.g_star, title="multistability: imperfection-homotopy search")
+    return ds

@@ -1,0 +1,88 @@
+"""The imperfection-homotopy search: dent/block naming, the load imperfection, the homotopy."""
+
+import numpy as np
+import pytest
+
+from wrinkle.fe.model import BilayerModel
+from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.search import (
+    Imperfect,
+    block_name,
+    dent_load,
+    dent_patterns,
+    dents_of_profile,
+    load_imperfect,
+    remove_imperfection,
+)
+
+X = np.linspace(0.0, 7.0, 1401)  # 7 wavelengths of unit length, troughs at 0.5, 1.5, ...
+
+
+def dent(at, depth=0.6, width=0.25):
+    return -depth * np.exp(-(((X - at) / width) ** 2))
+
+
+def test_uniform_wrinkle_is_sinusoidal():
+    pos, blocks = dents_of_profile(X, np.cos(2 * np.pi * X), 7.0, 1.0)
+    assert pos == pytest.approx(np.arange(7) + 0.5, abs=1e-3)
+    assert block_name(blocks) == "sinusoidal"
+
+
+def test_alternating_troughs_are_period_doubling():
+    # troughs at the sliding ends and every integer (as the FE wrinkle at L = 7 L_crw), the odd
+    # ones deeper: dents at 1, 3, 5, 7, blocks of 2 (the dent at X = 7 is its own mirror image)
+    w = -np.cos(2 * np.pi * X) + 0.3 * np.cos(np.pi * X)
+    pos, blocks = dents_of_profile(X, w, 7.0, 1.0)
+    assert pos == pytest.approx([1, 3, 5, 7], abs=0.02)
+    assert block_name(blocks) == "period-doubling"
+
+
+def test_one_dent_and_mixed_blocks():
+    w0 = np.cos(2 * np.pi * X)
+    pos, blocks = dents_of_profile(X, w0 + dent(3.5), 7.0, 1.0)
+    assert blocks == pytest.approx([7.0, 7.0], abs=0.02)  # the dent and its mirror images
+    assert block_name(blocks) == "period-septupling"
+    pos, blocks = dents_of_profile(X, w0 + dent(1.5) + dent(4.5), 7.0, 1.0)
+    assert blocks == pytest.approx([3.0, 3.0, 5.0], abs=0.02)
+    assert block_name(blocks) == "blocks 5+3"
+
+
+def test_dent_patterns_of_the_search():
+    pats = dent_patterns(6, (3, 6), offsets=(0.5, 0.0))
+    assert pats == [(3, [1.5, 4.5]), (3, [0.0, 3.0, 6.0]), (6, [3.0]), (6, [0.0, 6.0])]
+    # default: dents centred in their blocks; one dent per model always included
+    assert dent_patterns(7, (3, 4, 8)) == [(3, [1.5, 4.5]), (4, [2.0, 6.0]), (7, [3.5])]
+
+
+@pytest.fixture(scope="module")
+def small():
+    return BilayerProblem(
+        BilayerModel(10.0, 1.0, length=20.0, depth=60.0, wavelength=10.0, level=1)
+    )
+
+
+def test_dent_load_is_a_downward_surface_traction(small):
+    m = small.model
+    F = dent_load(small, [1.0])  # one Gaussian dent at X1 = 10 (one wavelength)
+    top = m.top_nodes()
+    assert np.count_nonzero(F) == np.count_nonzero(m.node_dof[top, 1] >= 0)  # u2 of the top
+    # total force = integral of the Gaussian, sqrt(pi) * width * wavelength (to quadrature)
+    assert -F.sum() == pytest.approx(np.sqrt(np.pi) * 0.25 * 10.0, rel=1e-3)
+    x = small.to_x(m.flat_state(0.05))
+    imp = Imperfect(small, F, 0.3)
+    assert np.allclose(imp.residual(x, 0.05), small.residual(x, 0.05) - 0.3 * F)
+    hom = Imperfect(small, F, g=0.05, parameter="delta")
+    assert np.array_equal(hom.dp(x, 0.1), -F)
+
+
+def test_removing_the_imperfection_returns_the_flat_state(small):
+    # below the first bifurcation point the only perfect equilibrium is the flat state (known
+    # exactly); under the dent load the state differs from it by O(delta)
+    g, F = 0.05, dent_load(small, [1.0])
+    x_imp, br = load_imperfect(small, F, 0.01, 0.02, g)
+    assert all(p.stable for p in br.points)
+    x_flat = small.to_x(small.model.flat_state(g))
+    assert np.linalg.norm(x_imp - x_flat) > 1e-3 * np.linalg.norm(x_flat)
+    x0, fold = remove_imperfection(small, F, 0.01, g, x_imp)
+    assert fold is None
+    assert np.linalg.norm(x0 - x_flat) < 1e-8 * np.linalg.norm(x_flat)
