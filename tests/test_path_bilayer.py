@@ -89,3 +89,38 @@ def test_path_command_one_wave_period_doubling(tmp_path, capsys):
     ds = open_dataset(out)
     assert set(np.unique(ds.branch.values)) >= {0, 1}
     assert ds.negative_eigenvalues.values[ds.branch.values == 0][0] == 0
+
+
+def test_observable_path_does_not_depend_on_the_eigenvector_sign(monkeypatch):
+    # +-phi at B1 (integer wave number) are the same periodic wrinkle shifted by half a
+    # wavelength, but the sliding ends admit different perturbations on each: troughs at the
+    # ends admit period doubling, crests at the ends do not (their first loss of stability is
+    # much later). Following only the child of the solver's sign made B2 mesh dependent.
+    import wrinkle.path.explore as ex_mod
+    from wrinkle.analytic.critical import sinusoidal_minimum
+
+    loc, Lc = sinusoidal_minimum(10.0, 1.0, NU, "test")
+    model = BilayerModel(10.0, 1.0, 2 * Lc, 30 * Lc, Lc, NU, 1)
+    prob = BilayerProblem(model)
+
+    def run():
+        ex = ex_mod.explore(
+            prob, 0.8 * loc.g_f, 3 * loc.g_f, max_depth=2, log=None, crease_pathway=False
+        )
+        return ex, [(p.mode, p.g_f) for p in ex.points]
+
+    ex_a, pts_a = run()
+    real_switch = ex_mod.switch
+
+    def flipped(problem, ev, *a, **k):
+        ev.null_vectors = [-v for v in ev.null_vectors]
+        return real_switch(problem, ev, *a, **k)
+
+    monkeypatch.setattr(ex_mod, "switch", flipped)
+    _, pts_b = run()
+    assert [m for m, _ in pts_a] == ["sinusoidal", "period-doubling"]
+    assert [m for m, _ in pts_b] == [m for m, _ in pts_a]
+    assert pts_b[1][1] == pytest.approx(pts_a[1][1], rel=1e-6)
+    copy = next(b for b in ex_a.branches if b.role == "shifted copy")
+    lost = [e.p for e in copy.branch.events if e.negative_before == 0 and e.negative_after > 0]
+    assert not lost or min(lost) > pts_a[1][1]  # the copy destabilises later

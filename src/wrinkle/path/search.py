@@ -282,6 +282,11 @@ def remove_imperfection(prob, F, delta0, g, x):
     or ``(None, smallest delta reached)`` if ``delta`` turns back first (a fold: no perfect
     state on this sheet)."""
     hom = Imperfect(prob, F, g=g, parameter="delta")
+    # the engine's tolerance is relative to |dR/dp|: here |F| ~ 1, far below |dR/dg|, and
+    # 1e-10 |F| sits at the residual's round-off floor; keep the loading path's absolute one
+    tol = (
+        1e-10 * max(1.0, float(np.linalg.norm(prob.dp(x, g)))) / max(1.0, float(np.linalg.norm(F)))
+    )
     prm = Params(
         ds=0.1 * delta0,
         ds_max=0.25 * delta0,
@@ -289,6 +294,7 @@ def remove_imperfection(prob, F, delta0, g, x):
         p_min=0.0,
         max_steps=80,
         detect=False,
+        newton_tol=tol,
     )
     try:
         br = continuation(hom, x, delta0, prm, direction=-1.0)
@@ -303,7 +309,7 @@ def remove_imperfection(prob, F, delta0, g, x):
     # the last point went past delta = 0: interpolate to 0 and correct there
     a, b = br.points[-2], br.points[-1]
     x_pred = a.u + (b.u - a.u) * (a.p / (a.p - b.p))
-    out = correct(hom, x_pred, 0.0, _e_p(x_pred), Params(newton_maxit=25))
+    out = correct(hom, x_pred, 0.0, _e_p(x_pred), Params(newton_maxit=25, newton_tol=tol))
     return (None, float(ps.min())) if out is None else (out[0], None)
 
 

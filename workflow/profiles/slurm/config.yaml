@@ -50,7 +50,7 @@ set-resources:
   accuracy_path_data:         # path accuracy study (several meshes and step sizes; not yet timed)
     runtime: 60
     mem_mb: 2000
-  multistability:             # Fig 9: tree search + nudging at L = 5-7 L_crw, ~10-20 min
+  multistability:             # Fig 9: imperfection-homotopy search + nudging at L = 5-7 L_crw
     runtime: 60
     mem_mb: 2500
     cpus_per_task: 1
