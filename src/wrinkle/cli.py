@@ -438,6 +438,7 @@ def cmd_multistability(args):
                 "pattern": f.name,
                 "dents": [round(d, 3) for d in f.dents],
                 "homotopy_fold_delta": f.delta_fold,
+                "stable_pattern": f.stable_pattern,
                 "g_f_from": f.g_from,
                 "g_f_to": f.g_to,
                 "ends": list(f.ends),
@@ -446,9 +447,15 @@ def cmd_multistability(args):
             for f in res.finds
         ],
         "stable_off_observable_path": [
-            {"shape": f.shape, "g_f_from": f.g_from, "g_f_to": f.g_to, "pattern": f.name}
+            {
+                "shape": f.shape,
+                "g_f_from": f.g_from,
+                "g_f_to": f.g_to,
+                "pattern": f.stable_pattern,
+                "stable_at_g_star": f.negative == 0,
+            }
             for f in res.finds
-            if f.new and f.negative == 0
+            if f.new and f.stable_pattern
         ],
         "nudging": res.nudging,
         "observable_stable_patterns": [

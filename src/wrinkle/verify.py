@@ -922,13 +922,14 @@ def multistability_rows(pv, paths):
             rows.append(r)
         srch = d.get("search", [])
         if srch:
-            found = [f for f in srch if f["new"] and f["negative"] == 0]
+            found = [f for f in srch if f["new"] and f.get("stable_pattern")]
             r = _row(
                 f"multistability search, L = {w:g} L_crw: stable states off the natural "
                 f"path at g* = {d['g_star']:.4f} ({len(srch)} dent patterns)",
                 "found by exploring the branch tree (paper)",
                 ", ".join(
-                    f"{f['pattern']} (stable {f['g_f_from']:.4f}-{f['g_f_to']:.4f})" for f in found
+                    f"{f['stable_pattern']} (stable {f['g_f_from']:.4f}-{f['g_f_to']:.4f})"
+                    for f in found
                 )
                 or "none",
                 None,

@@ -240,6 +240,8 @@ class Found:
     runtime_s: float = 0.0
     dents_imposed: list = field(default_factory=list)  # the imperfection's dents
     loaded_stable: bool = False  # the imperfect loading path stable throughout
+    stable_elsewhere: bool = False  # unstable at g*, stable on a stretch of its branch
+    stable_pattern: str = ""  # pattern on the stable stretch (new states only)
 
     @property
     def name(self):
@@ -337,6 +339,35 @@ def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=No
     )
 
 
+def restabilised(prob: BilayerProblem, x, g, g_min, g_max, max_steps=25):
+    """Follow an unstable state of the perfect bilayer both ways in ``g_f`` for
+    ``max_steps``; the first contiguous stretch of stable points (empty if none)."""
+    span = g_max - g_min
+    prm = Params(
+        ds=0.003 * span,
+        ds_max=0.02 * span,
+        ds_min=1e-12,
+        p_min=g_min,
+        p_max=g_max,
+        max_steps=max_steps,
+        detect=False,
+    )
+    for direction in (1.0, -1.0):
+        try:
+            br = continuation(prob, x, g, prm, direction=direction)
+        except RuntimeError:
+            continue
+        run = []
+        for p in br.points:
+            if p.stable:
+                run.append(p)
+            elif run:
+                break
+        if run:
+            return sorted(run, key=lambda p: p.p)
+    return []
+
+
 def imperfection_search(
     prob: BilayerProblem,
     g_star,
@@ -395,6 +426,16 @@ def imperfection_search(
                 lo, hi, ends, pts = stable_stretch(prob, x0, g_star, g_lo, g_hi)
                 f.g_from, f.g_to, f.ends = lo, hi, ends
                 f.stretch = [(p.p, _amplitude(prob, p.u, p.p)) for p in pts]
+                f.stable_pattern = f.name
+            else:  # unstable at g*: does its branch restabilise nearby?
+                pts = restabilised(prob, x0, g_star, g_lo, g_hi)
+                if pts:
+                    f.g_from, f.g_to = pts[0].p, pts[-1].p
+                    f.ends = ("restabilised", "")
+                    f.stretch = [(p.p, _amplitude(prob, p.u, p.p)) for p in pts]
+                    f.stable_elsewhere = True
+                    mid = pts[len(pts) // 2]
+                    f.stable_pattern = block_name(dents(prob, mid.u, mid.p, wl)[1])
         U = m.full_displacement(prob.to_u(x0))
         top = m.top_nodes()
         f.surface = (m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1])
@@ -553,6 +594,9 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
             [np.nan if f.delta_fold is None else f.delta_fold for f in F],
             "1",
             "homotopy fold (no perfect state)",
+        ),
+        find_stable_pattern=v(
+            ("find",), s(f.stable_pattern for f in F), "1", "pattern on the stable stretch"
         ),
         find_g_from=v(("find",), [f.g_from for f in F], "1", "stable from g_f"),
         find_g_to=v(("find",), [f.g_to for f in F], "1", "stable to g_f"),

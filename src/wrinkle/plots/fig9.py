@@ -64,7 +64,7 @@ def plot(ncs, stem):
                 or not np.isfinite(ds.find_surface_y.values[j]).all()
             ):
                 continue
-            stable = int(ds.find_negative.values[j]) == 0
+            stable = bool(str(ds.find_stable_pattern.values[j]))
             off -= 3.0
             x, y = ds.find_surface_x.values[j], ds.find_surface_y.values[j]
             b.plot(
@@ -77,7 +77,8 @@ def plot(ncs, stem):
             txt = f" {ds.find_pattern.values[j]}, neg {int(ds.find_negative.values[j])}"
             if stable:
                 txt += (
-                    f"\n stable {float(ds.find_g_from.values[j]):.4f}-"
+                    f"\n stable ({ds.find_stable_pattern.values[j]}) "
+                    f"{float(ds.find_g_from.values[j]):.4f}-"
                     f"{float(ds.find_g_to.values[j]):.4f}"
                 )
             b.text(x.max(), off, txt, fontsize=5.5, va="top")
