@@ -49,6 +49,7 @@ accuracy_path:                # path-following error vs mesh level and step size
   max_depth: 2
   levels: [1, 2, 3]
   ds_factors: [0.5, 1.0, 2.0]
+  level_check: {mu_ratio: 10.0, growth_ratio: 1.0, width_over_lcrw: 4, mesh: 3, max_depth: 4}
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

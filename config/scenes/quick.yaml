@@ -33,5 +33,6 @@ accuracy_path:                # one wave: B1 sinusoidal, B2 period doubling
   max_depth: 2
   levels: [1, 2]
   ds_factors: [1.0, 2.0]
+  level_check: null          # paper scene only
 multistability:               # paper scene only
   widths: []

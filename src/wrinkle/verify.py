@@ -688,6 +688,52 @@ def path_accuracy_rows(ds, cfg):
     return rows
 
 
+def level_check_rows(check_json, paths, cfg):
+    """The observable sequence of one phase-diagram point at a finer mesh vs the scene's."""
+    import json
+
+    def load(p):
+        t = Path(p).read_text()
+        return json.loads(t[t.index("{") :])
+
+    chk = load(check_json)
+    c = cfg.get("accuracy_path", {}).get("level_check", {})
+    key = f"mu_ratio~{num_str(c.get('mu_ratio'))}/growth_ratio~{num_str(c.get('growth_ratio'))}/"
+    base = next((p for p in paths if key in p), None)
+    if base is None:
+        return []
+    d = load(base)
+
+    def seq(x):
+        return [p["mode"] for p in x["bifurcation_points"] if p["on_observable_path"]]
+
+    def gs(x):
+        return [p["g_f"] for p in x["bifurcation_points"] if p["on_observable_path"]]
+
+    level = int(cfg.get("path", {}).get("mesh", 2))
+    n = min(len(seq(d)), len(seq(chk)), 3)
+    r = _row(
+        f"path: observable sequence B1-B{n} at mesh level {c.get('mesh')} = level {level} "
+        f"(mu_f/mu_s = {c.get('mu_ratio'):g}, r_g = {c.get('growth_ratio'):g}, "
+        f"L = {c.get('width_over_lcrw'):g} L_crw)",
+        " -> ".join(seq(chk)[:n]),
+        " -> ".join(seq(d)[:n]),
+        None,
+        runtime_s=chk.get("runtime_s", 0.0),
+        note="g_f level "
+        + f"{level}: "
+        + ", ".join(f"{g:.4f}" for g in gs(d)[:n])
+        + f"; level {c.get('mesh')}: "
+        + ", ".join(f"{g:.4f}" for g in gs(chk)[:n]),
+    )
+    r["status"] = "pass" if seq(d)[:n] == seq(chk)[:n] else "fail"
+    return [r]
+
+
+def num_str(x):
+    return f"{float(x):g}"
+
+
 def _has_phase(ds, i, phase):
     """Phase ``phase`` observed in case ``i``; ``"after doubling"``: any stable pattern
     that follows a period-doubling interval."""
@@ -998,6 +1044,8 @@ def build(paper_values_path, inputs, cfg):
         rows += path_rows(pv, [p for p in files["paths"].split(",") if p])
     if "accuracy_path" in files:
         rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
+    if files.get("level_check") and files.get("paths"):
+        rows += level_check_rows(files["level_check"], files["paths"].split(","), cfg)
     if "phase_uniform" in files:
         rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]))
     if files.get("multistability"):

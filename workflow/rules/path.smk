@@ -157,6 +157,34 @@ rule accuracy_path_data:
         "--config {params.cfg:q} --json > {log} 2>&1"
 
 
+LEVEL_CHECK = config["accuracy_path"].get("level_check")
+
+
+# One exploration of a phase-diagram point repeated on a finer mesh: is the order of the
+# instabilities beyond B1 (which the phase intervals rest on) the same as at the scene's mesh?
+rule path_level_check:
+    output:
+        nc=f"{R}/accuracy/path_level_check.nc",
+        json=f"{R}/accuracy/path_level_check.json",
+    params:
+        c=LEVEL_CHECK,
+        nu=config["nu"],
+        cfg=cfg_json("accuracy_path"),
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        f"{R}/logs/path_level_check.log",
+    benchmark:
+        f"{R}/benchmarks/path_level_check.tsv"
+    shell:
+        "wrinkle path --mu-ratio {params.c[mu_ratio]} --growth-ratio {params.c[growth_ratio]} "
+        "--width-over-lcrw {params.c[width_over_lcrw]} --nu {params.nu} --mesh {params.c[mesh]} "
+        "--max-depth {params.c[max_depth]} --no-crease-pathway --out {output.nc} "
+        "--config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
+        "&& mv {output.json}.tmp {output.json}"
+
+
 rule accuracy_path:
     input:
         rules.accuracy_path_data.output,

@@ -29,8 +29,7 @@ class MeshLevel:
 LEVELS = {
     0: MeshLevel(per_wave=3, n_film=1, h0_per_wave=0.25, grading=1.6),
     1: MeshLevel(per_wave=4, n_film=1, h0_per_wave=0.16, grading=1.45),
-    # two film elements from level 2 up: with one, the path's B2 (period doubling) is 7 % high
-    2: MeshLevel(per_wave=6, n_film=2, h0_per_wave=0.10, grading=1.32),
+    2: MeshLevel(per_wave=6, n_film=1, h0_per_wave=0.10, grading=1.32),
     3: MeshLevel(per_wave=8, n_film=2, h0_per_wave=0.07, grading=1.25),
     4: MeshLevel(per_wave=11, n_film=2, h0_per_wave=0.05, grading=1.18),
 }
