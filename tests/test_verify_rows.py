@@ -19,7 +19,9 @@ CFG = {
 
 
 def _summary(path, modes, gs):
-    pts = [{"mode": m, "g_f": g, "on_observable_path": True} for m, g in zip(modes, gs)]
+    pts = [
+        {"mode": m, "g_f": g, "on_observable_path": True} for m, g in zip(modes, gs, strict=True)
+    ]
     path.parent.mkdir(parents=True, exist_ok=True)
     # BLAS may print to stdout before the JSON: the reader skips to the first brace
     path.write_text("warning\n" + json.dumps({"runtime_s": 1.0, "bifurcation_points": pts}))
