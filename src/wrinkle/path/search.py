@@ -377,11 +377,14 @@ def imperfection_search(
     delta=0.01,
     g_range=None,
     log=sys.stderr,
+    on_path=None,
 ):
     """Run the search at target growth ``g_star`` over :func:`dent_patterns` of ``blocks``,
     loading from ``g_load``. ``known``: ``(label, x)`` states of the perfect bilayer at
     ``g_star`` (the observable path's first); ``g_range``: growth limits of the stable
-    stretches. Returns ``[Found]``."""
+    stretches; ``on_path(x, g)``: whether a state at another growth is the observable
+    path's (a state unstable at ``g*`` whose branch is stable elsewhere may be it).
+    Returns ``[Found]``."""
     m = prob.model
     wl = m.wavelength
     n_waves = m.length / wl
@@ -429,6 +432,10 @@ def imperfection_search(
                 f.stable_pattern = f.name
             else:  # unstable at g*: does its branch restabilise nearby?
                 pts = restabilised(prob, x0, g_star, g_lo, g_hi)
+                mid = pts[len(pts) // 2] if pts else None
+                if mid is not None and on_path is not None and on_path(mid.u, mid.p):
+                    f.same_as = "observable (where its branch is stable)"
+                    f.new, pts = False, []
                 if pts:
                     f.g_from, f.g_to = pts[0].p, pts[-1].p
                     f.ends = ("restabilised", "")
@@ -510,8 +517,21 @@ def multistability(
             x = correct(prob, near.u, mid.p, _e_p(near.u), Params(newton_maxit=25))
             if x is not None:
                 known.append(("shifted sinusoid", x[0]))
+    obs_pts = [
+        p
+        for b in ex.branches
+        if b.role in ("observable", "flat")
+        for p in b.branch.points
+        if p.stable
+    ]
+
+    def on_path(x, g):
+        near = min(obs_pts, key=lambda p: abs(p.p - g))
+        y = correct(prob, near.u, g, _e_p(near.u), Params(newton_maxit=25))
+        return y is not None and same_pattern(prob, x, y[0], g, 1e-3) is not None
+
     out.finds = imperfection_search(
-        prob, mid.p, g_load, known, blocks, delta, (g_start, g_end), log
+        prob, mid.p, g_load, known, blocks, delta, (g_start, g_end), log, on_path=on_path
     )
     w_n = surface_deflection(prob, mid.u, mid.p)[1]
     for f in out.finds:
