@@ -39,3 +39,20 @@ def test_level_check_row_compares_the_observable_sequences(tmp_path):
     (row,) = level_check_rows(fine, [other, str(base)], CFG)
     assert row["status"] == "fail"
     assert level_check_rows(fine, [other], CFG) == []  # the point was not explored
+
+
+def test_a_restabilised_stretch_on_the_observable_path_is_not_off_it():
+    from wrinkle.verify import _off_path_only
+
+    obs = [0.1218, 0.156347, 0.157559]
+    d = {
+        "bifurcation_points": [{"g_f": g, "on_observable_path": True} for g in obs],
+        "stable_off_observable_path": [
+            # unstable at g*, stable exactly between B2 and B3: the observable doubling branch
+            {"shape": "a", "g_f_from": 0.15636, "g_f_to": 0.15752, "stable_at_g_star": False},
+            # stable at g*: off the path whatever its range
+            {"shape": "b", "g_f_from": 0.15636, "g_f_to": 0.15752, "stable_at_g_star": True},
+            {"shape": "c", "g_f_from": 0.14942, "g_f_to": 0.14975, "stable_at_g_star": False},
+        ],
+    }
+    assert [s["shape"] for s in _off_path_only(d)] == ["b", "c"]

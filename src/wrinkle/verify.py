@@ -897,6 +897,21 @@ def phase_differential_rows(pv, ds):
 _TUPLE = {3: "tripling", 4: "quadrupling", 5: "quintupling", 6: "sextupling", 7: "septupling"}
 
 
+def _off_path_only(d, rel=1e-3):
+    """The search's stable states without those whose stable stretch is an interval of the
+    observable path (a state unstable at g* whose branch restabilises where the observable
+    path runs, e.g. the doubling branch between B2 and B3)."""
+    obs = sorted(p["g_f"] for p in d["bifurcation_points"] if p["on_observable_path"])
+    spans = list(zip(obs[:-1], obs[1:], strict=True))
+
+    def on_path(s):
+        return not s.get("stable_at_g_star", True) and any(
+            abs(s["g_f_from"] - a) <= rel * a and abs(s["g_f_to"] - b) <= rel * b for a, b in spans
+        )
+
+    return [s for s in d["stable_off_observable_path"] if not on_path(s)]
+
+
 def multistability_rows(pv, paths):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
     (on the observable path or off it) and the modal-nudging check."""
@@ -913,6 +928,7 @@ def multistability_rows(pv, paths):
         text = Path(path).read_text()
         d = json.loads(text[text.index("{") :])
         w = float(Path(path).stem.split("~")[1])
+        d["stable_off_observable_path"] = _off_path_only(d)
         found = {p["pattern"] for p in d["observable_stable_patterns"]} | {
             p["pattern"] for p in d["stable_off_observable_path"]
         }
@@ -968,7 +984,12 @@ def multistability_rows(pv, paths):
             rows.append(r)
         srch = d.get("search", [])
         if srch:
-            found = [f for f in srch if f["new"] and f.get("stable_pattern")]
+            keep = {(s["shape"], s["g_f_from"]) for s in d["stable_off_observable_path"]}
+            found = [
+                f
+                for f in srch
+                if f["new"] and f.get("stable_pattern") and (f["shape"], f["g_f_from"]) in keep
+            ]
             r = _row(
                 f"multistability search, L = {w:g} L_crw: stable states off the natural "
                 f"path at g* = {d['g_star']:.4f} ({len(srch)} dent patterns)",
