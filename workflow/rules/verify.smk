@@ -26,7 +26,7 @@ rule verify:
         ),
         nc=f"{R}/verification.nc",
     params:
-        cfg=cfg_json("path"),
+        cfg=cfg_json("path", "accuracy_path"),
         fe_width=lambda wc, input: ",".join(input.fe_width),
         paths=lambda wc, input: ",".join(input.paths),
         phase=lambda wc, input: " ".join(

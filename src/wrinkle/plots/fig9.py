@@ -92,5 +92,6 @@ def plot(ncs, stem):
         "(thick: stable), grey: other branches, green: stable states off the path",
         fontsize=8,
     )
-    save_figure(fig, stem)
+    out = save_figure(fig, stem)
     plt.close(fig)
+    return out
