@@ -107,6 +107,19 @@ class Exploration:
     runtime_s: float = 0.0
 
 
+#: name of a pattern whose period is n wavelengths of the first wrinkle
+PERIOD_NAMES = {
+    1: "sinusoidal",
+    2: "period-doubling",
+    3: "period-tripling",
+    4: "period-quadrupling",
+    5: "period-quintupling",
+    6: "period-sextupling",
+    7: "period-septupling",
+    8: "period-octupling",
+}
+
+
 def mode_name(prob: BilayerProblem, phi, parent_waves):
     """Name an eigenmode from the harmonic content of its surface profile.
 
@@ -134,16 +147,7 @@ def mode_name(prob: BilayerProblem, phi, parent_waves):
     M = int(round(2 * parent_waves))
     rev = w[::-1]
     odd = np.linalg.norm(w - rev) > np.linalg.norm(w + rev)
-    names = {
-        1: "sinusoidal",
-        2: "period-doubling",
-        3: "period-tripling",
-        4: "period-quadrupling",
-        5: "period-quintupling",
-        6: "period-sextupling",
-        7: "period-septupling",
-        8: "period-octupling",
-    }
+    names = PERIOD_NAMES
     if (
         d
         and M % d == 0

@@ -35,6 +35,7 @@ import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.continuation import Params, continuation, correct
+from wrinkle.path.explore import PERIOD_NAMES, explore, surface_amplitude
 from wrinkle.path.problem import Problem, factorise
 
 
@@ -191,18 +192,6 @@ def dents_of_profile(X1, w, length, wavelength):
     return [float(p) for p in pos], [float(b) for b in blocks]
 
 
-_TUPLE = {
-    1: "sinusoidal",
-    2: "period-doubling",
-    3: "period-tripling",
-    4: "period-quadrupling",
-    5: "period-quintupling",
-    6: "period-sextupling",
-    7: "period-septupling",
-    8: "period-octupling",
-}
-
-
 def block_name(blocks):
     """The pattern of a state from its building blocks (:func:`dents_of_profile`), in the
     names of :func:`~wrinkle.path.explore.mode_name`: ``"period-tripling"`` for equal blocks of
@@ -211,7 +200,7 @@ def block_name(blocks):
         return "none"
     r = sorted({int(round(b)) for b in blocks if round(b) > 0}, reverse=True)
     if len(r) == 1:
-        return _TUPLE.get(r[0], f"period-{r[0]}-tupling")
+        return PERIOD_NAMES.get(r[0], f"period-{r[0]}-tupling")
     return "blocks " + "+".join(str(v) for v in r)
 
 
@@ -315,19 +304,24 @@ def remove_imperfection(prob, F, delta0, g, x):
     return (None, float(ps.min())) if out is None else (out[0], None)
 
 
-def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=None):
-    """Follow a stable state of the perfect bilayer both ways in ``g_f`` until it loses
-    stability: ``(g_from, g_to, (end reason low, end reason high), [(g, x), ...])``."""
+def _growth_params(g_min, g_max, max_steps, ds=None, **kw):
+    """Continuation in ``g_f`` on ``[g_min, g_max]`` along a wrinkled branch."""
     span = g_max - g_min
-    prm = Params(
+    return Params(
         ds=ds or 0.003 * span,
         ds_max=0.02 * span,
         ds_min=1e-12,
         p_min=g_min,
         p_max=g_max,
         max_steps=max_steps,
-        stop_at_instability=True,
+        **kw,
     )
+
+
+def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=None):
+    """Follow a stable state of the perfect bilayer both ways in ``g_f`` until it loses
+    stability: ``(g_from, g_to, (end reason low, end reason high), [(g, x), ...])``."""
+    prm = _growth_params(g_min, g_max, max_steps, ds=ds, stop_at_instability=True)
     lo = continuation(prob, x, g, prm, direction=-1.0)
     hi = continuation(prob, x, g, prm, direction=1.0)
     pts = [p for p in lo.points[::-1] if p.stable] + [p for p in hi.points[1:] if p.stable]
@@ -342,16 +336,7 @@ def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=No
 def restabilised(prob: BilayerProblem, x, g, g_min, g_max, max_steps=25):
     """Follow an unstable state of the perfect bilayer both ways in ``g_f`` for
     ``max_steps``; the first contiguous stretch of stable points (empty if none)."""
-    span = g_max - g_min
-    prm = Params(
-        ds=0.003 * span,
-        ds_max=0.02 * span,
-        ds_min=1e-12,
-        p_min=g_min,
-        p_max=g_max,
-        max_steps=max_steps,
-        detect=False,
-    )
+    prm = _growth_params(g_min, g_max, max_steps, detect=False)
     for direction in (1.0, -1.0):
         try:
             br = continuation(prob, x, g, prm, direction=direction)
@@ -428,7 +413,7 @@ def imperfection_search(
             if f.negative == 0:
                 lo, hi, ends, pts = stable_stretch(prob, x0, g_star, g_lo, g_hi)
                 f.g_from, f.g_to, f.ends = lo, hi, ends
-                f.stretch = [(p.p, _amplitude(prob, p.u, p.p)) for p in pts]
+                f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
                 f.stable_pattern = f.name
             else:  # unstable at g*: does its branch restabilise nearby?
                 pts = restabilised(prob, x0, g_star, g_lo, g_hi)
@@ -439,7 +424,7 @@ def imperfection_search(
                 if pts:
                     f.g_from, f.g_to = pts[0].p, pts[-1].p
                     f.ends = ("restabilised", "")
-                    f.stretch = [(p.p, _amplitude(prob, p.u, p.p)) for p in pts]
+                    f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
                     f.stable_elsewhere = True
                     mid = pts[len(pts) // 2]
                     f.stable_pattern = block_name(dents(prob, mid.u, mid.p, wl)[1])
@@ -459,11 +444,6 @@ def imperfection_search(
                 flush=True,
             )
     return finds
-
-
-def _amplitude(prob, x, g):
-    _, w = surface_deflection(prob, x, g)
-    return float(0.5 * (w.max() - w.min()))
 
 
 @dataclass
@@ -491,7 +471,6 @@ def multistability(
     state: load the bilayer with that state's imperfection at each size in ``nudge_deltas``
     and test whether removing the imperfection at ``g*`` returns the state (the loading
     ended in its basin) or another one."""
-    from wrinkle.path.explore import explore
 
     t0 = time.perf_counter()
     # imperfect systems are loaded from well below the first bifurcation point
