@@ -3,6 +3,7 @@
 #   snakemake -c2 --configfile config/scenes/quick.yaml  # quick scene
 #   snakemake -c2 fig5                                   # one figure
 import json
+import os
 import sys
 
 from wrinkle.config import ConfigError, validate_config
@@ -21,6 +22,12 @@ except ConfigError as exc:
     sys.exit(1)
 
 R = f"results/{config['scene']}"
+
+# One thread per job unless the caller says otherwise: `-c2` runs two jobs side by side, and
+# two jobs with two numba/BLAS threads each oversubscribe the two cores (measured: searches ran
+# at 58 % of a core). Rules that parallelise do it with worker processes (--workers {threads}).
+for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 def num(x):

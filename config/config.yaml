@@ -28,7 +28,9 @@ fe:                           # 16-node FE model (Table 2, FE points of Figs 3 a
     - {mu_ratio: 10.0, growth_ratios: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
     - {mu_ratio: 50.0, growth_ratios: [0.0, 5.0, 10.0, 15.0, 20.0]}
 path:                         # explorations, L = 4 L_crw, depth 30 L_crw (Figs 7, 8)
-  mesh: 2                     # FE mesh level (path accuracy study: results/<scene>/accuracy)
+  mesh: 3                     # FE mesh level: 2 film elements through the thickness (level 2 has one
+                              # and gets the branch born where doubling loses stability wrong;
+                              # path_level_check, README "Mesh and the verdict after doubling")
   max_steps: 150              # per branch
   max_depth: 6                # bifurcation points switched at (observable path + to the crease)
   width_over_lcrw: 4
@@ -47,9 +49,10 @@ accuracy_path:                # path-following error vs mesh level and step size
   growth_ratio: 1.0
   width_over_lcrw: 2          # B1 sinusoidal (2 waves) and B2 period doubling
   max_depth: 2
-  levels: [1, 2, 3]
+  levels: [1, 2, 3, 4]
   ds_factors: [0.5, 1.0, 2.0]
-  level_check: {mu_ratio: 10.0, growth_ratio: 1.0, width_over_lcrw: 4, mesh: 3, max_depth: 4}
+  # one phase-diagram point explored again on a coarser and a finer mesh than path.mesh
+  level_check: {mu_ratio: 10.0, growth_ratio: 1.0, width_over_lcrw: 4, meshes: [2, 4], max_depth: 4}
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5
@@ -57,4 +60,5 @@ multistability:               # Fig 9: stable states off the loading path + moda
   mesh: 2
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
   delta: 0.01                 # search: dent traction / mu_s
-  nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s
+  nudge: [0.005]              # nudging check: smaller dent tractions / mu_s (ascending, up to the
+                              # first that lands)

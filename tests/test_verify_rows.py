@@ -5,40 +5,73 @@ import json
 from wrinkle.verify import level_check_rows
 
 CFG = {
-    "path": {"mesh": 2},
+    "path": {"mesh": 3},
     "accuracy_path": {
         "level_check": {
             "mu_ratio": 10.0,
             "growth_ratio": 1.0,
             "width_over_lcrw": 4,
-            "mesh": 3,
+            "meshes": [2, 4],
             "max_depth": 4,
         }
     },
 }
 
 
-def _summary(path, modes, gs):
-    pts = [
-        {"mode": m, "g_f": g, "on_observable_path": True} for m, g in zip(modes, gs, strict=True)
+def _summary(path, patterns, gs, fold=None):
+    """An exploration summary: observable intervals ``patterns`` bounded by the points ``gs``
+    (the first from g = 0.1); ``fold`` = (g_fold, g_stable) of the last point's child."""
+    pts = [{"label": f"B{i + 1}", "g_f": g, "on_observable_path": True} for i, g in enumerate(gs)]
+    if fold:
+        pts[-1]["fold_g_f"], pts[-1]["restabilises_g_f"] = fold
+    bounds = [0.1, *gs, 0.45]
+    obs = [
+        {"g_f_from": a, "g_f_to": b, "pattern": p}
+        for a, b, p in zip(bounds[:-1], bounds[1:], patterns, strict=False)
     ]
     path.parent.mkdir(parents=True, exist_ok=True)
     # BLAS may print to stdout before the JSON: the reader skips to the first brace
-    path.write_text("warning\n" + json.dumps({"runtime_s": 1.0, "bifurcation_points": pts}))
+    path.write_text(
+        "warning\n"
+        + json.dumps({"runtime_s": 1.0, "bifurcation_points": pts, "observable_path": obs})
+    )
     return str(path)
 
 
-def test_level_check_row_compares_the_observable_sequences(tmp_path):
-    fine = _summary(tmp_path / "chk.json", ["sinusoidal", "period-doubling"], [0.119, 0.233])
+SEQ = ["flat", "sinusoidal", "period-doubling", "anti-symmetric"]
+
+
+def test_level_check_rows_compare_the_observable_phase_sequences(tmp_path):
     base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
-    other = _summary(tmp_path / "path/mu_ratio~2/growth_ratio~1/width~4.json", ["x"], [0.4])
-    _summary(base, ["sinusoidal", "period-doubling", "anti-symmetric"], [0.119, 0.247, 0.249])
-    (row,) = level_check_rows(fine, [other, str(base)], CFG)
-    assert row["status"] == "pass" and "0.2470" in row["note"] and "0.2330" in row["note"]
-    _summary(base, ["sinusoidal", "anti-symmetric"], [0.119, 0.232])
-    (row,) = level_check_rows(fine, [other, str(base)], CFG)
-    assert row["status"] == "fail"
-    assert level_check_rows(fine, [other], CFG) == []  # the point was not explored
+    other = _summary(tmp_path / "path/mu_ratio~2/growth_ratio~1/width~4.json", ["flat"], [0.4])
+    _summary(base, SEQ, [0.119, 0.233, 0.2416])
+    fine = _summary(tmp_path / "chk/mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
+    # one film element: the child of B3 is subcritical, the observable path jumps to a crease
+    crease = [*SEQ[:3], "crease"]
+    coarse = _summary(tmp_path / "chk/mesh~2.json", crease, [0.119, 0.247, 0.249], (0.2492, 0.2493))
+    rows = level_check_rows([coarse, fine], [other, str(base)], CFG)
+    assert [r["status"] for r in rows] == ["info", "pass"]
+    assert "fold at 0.249200" in rows[0]["note"] and "0.2571" in rows[1]["note"]
+    # the finer level disagreeing is a failure
+    _summary(tmp_path / "chk/mesh~4.json", crease, [0.119, 0.2316, 0.2571])
+    assert level_check_rows([fine], [str(base)], CFG)[0]["status"] == "fail"
+    assert level_check_rows([fine], [other], CFG) == []  # the point was not explored
+
+
+def test_the_mesh_evidence_explains_a_threshold_only_when_finer_levels_agree(tmp_path):
+    from wrinkle.verify import _mesh_confirms, level_evidence
+
+    base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
+    _summary(base, SEQ, [0.119, 0.233, 0.2416])
+    fine = _summary(tmp_path / "chk/mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
+    coarse = _summary(tmp_path / "chk/mesh~2.json", [*SEQ[:3], "crease"], [0.119, 0.247, 0.249])
+    ev = level_evidence([coarse, fine], [str(base)], CFG)
+    # the paper: no stable pattern after doubling at mu = 10 (only above 16)
+    ok, note = _mesh_confirms(ev, paper_after=False)
+    assert ok and "level 2: none (jump)" in note and "level 4: stable branch" in note
+    assert not _mesh_confirms(ev, paper_after=True)[0]  # we agree with the paper there
+    # without a finer level nothing is confirmed
+    assert not _mesh_confirms(level_evidence([coarse], [str(base)], CFG), False)[0]
 
 
 def test_a_restabilised_stretch_on_the_observable_path_is_not_off_it():

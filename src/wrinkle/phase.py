@@ -114,11 +114,14 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
     g0, g1 = np.full((n, ni), np.nan), np.full((n, ni), np.nan)
     ph = np.full((n, ni), "", dtype=object)
     bg, bm = np.full((n, nb), np.nan), np.full((n, nb), "", dtype=object)
+    bfold, bre = np.full((n, nb), np.nan), np.full((n, nb), np.nan)
     for i, (_, _, _, _, iv, pts, _) in enumerate(cases):
         for j, (a, b, p) in enumerate(iv):
             g0[i, j], g1[i, j], ph[i, j] = a, b, p
         for j, p in enumerate(pts):
             bg[i, j], bm[i, j] = p["g_f"], p["mode"]
+            if p.get("restabilises_g_f") is not None:
+                bfold[i, j], bre[i, j] = p["fold_g_f"], p["restabilises_g_f"]
 
     def v(dims, data, units, long_name):
         return (dims, np.asarray(data), {"units": units, "long_name": long_name})
@@ -140,6 +143,18 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
             "phase": v(("case", "interval"), ph, "1", "observed phase"),
             "bif_g_f": v(("case", "point"), bg, "1", "observable bifurcation points"),
             "bif_mode": v(("case", "point"), bm, "1", "their eigenmodes"),
+            "bif_fold_g_f": v(
+                ("case", "point"),
+                bfold,
+                "1",
+                "subcritical point: g_f of the fold of its followed branch (nan: none)",
+            ),
+            "bif_restabilises_g_f": v(
+                ("case", "point"),
+                bre,
+                "1",
+                "subcritical point: g_f where its followed branch turns stable (nan: never)",
+            ),
             "kink_mu_ratio": v(("kink",), list(kinks), "1", "mu_f/mu_s of the Biot kink"),
             "kink_growth_ratio": v(
                 ("kink",),

@@ -587,7 +587,7 @@ def path_rows(pv, paths):
                 r["status"] = "explained"
                 r["note"] = (
                     "within 2 % of the c1 sign change at nu = 0.49 (1.7785; the paper quotes "
-                    "the incompressible 1.753): the FE verdict at mesh level 2 and L = 4 L_crw "
+                    "the incompressible 1.753): the FE verdict at L = 4 L_crw "
                     "is not resolved this close to c1 = 0; " + r["note"]
                 )
             if r["status"] == "fail" and m in EXPLAINED:
@@ -688,46 +688,94 @@ def path_accuracy_rows(ds, cfg):
     return rows
 
 
-def level_check_rows(check_json, paths, cfg):
-    """The observable sequence of one phase-diagram point at a finer mesh vs the scene's."""
+def _load_summary(p):
     import json
 
-    def load(p):
-        t = Path(p).read_text()
-        return json.loads(t[t.index("{") :])
+    t = Path(p).read_text()
+    return json.loads(t[t.index("{") :])  # BLAS may print warnings to stdout first
 
-    chk = load(check_json)
-    c = cfg.get("accuracy_path", {}).get("level_check", {})
-    key = f"mu_ratio~{num_str(c.get('mu_ratio'))}/growth_ratio~{num_str(c.get('growth_ratio'))}/"
+
+def _stable_after_doubling_seq(patterns):
+    """A stable pattern follows a stable period-doubling interval on the observable path."""
+    return any(
+        a == "period-doubling" and b not in ("crease", "unstable: jump", "flat")
+        for a, b in zip(patterns, patterns[1:], strict=False)
+    )
+
+
+def level_evidence(check_jsons, paths, cfg):
+    """The level check: one phase-diagram point explored at other mesh levels. Returns
+    ``None`` (no check, or the point was not explored at the scene's mesh) or a dict with the
+    point, the scene's level and, per level (the scene's included), the summary, its
+    observable patterns and whether a stable pattern follows period doubling."""
+    c = (cfg.get("accuracy_path", {}) or {}).get("level_check") or {}
+    if not c or not check_jsons:
+        return None
+    key = f"mu_ratio~{num_str(c['mu_ratio'])}/growth_ratio~{num_str(c['growth_ratio'])}/"
     base = next((p for p in paths if key in p), None)
     if base is None:
-        return []
-    d = load(base)
+        return None
+    level = int(cfg.get("path", {}).get("mesh", 2))
+    by = {}
+    for lev, p in [(level, base)] + [
+        (int(Path(q).stem.split("~")[1]), q)
+        for q in check_jsons
+        if Path(q).stem.startswith("mesh~")
+    ]:
+        d = _load_summary(p)
+        pats = [o["pattern"] for o in d["observable_path"]]
+        by[lev] = {"summary": d, "patterns": pats, "after": _stable_after_doubling_seq(pats)}
+    return {"point": c, "level": level, "by_level": by}
 
-    def seq(x):
-        return [p["mode"] for p in x["bifurcation_points"] if p["on_observable_path"]]
+
+def level_check_rows(check_jsons, paths, cfg):
+    """The observable phase sequence of one phase-diagram point at other mesh levels vs the
+    scene's: a finer level must reproduce it (pass/fail); a coarser one is shown (info)."""
+    ev = level_evidence(check_jsons, paths, cfg)
+    if ev is None:
+        return []
+    c, level, by = ev["point"], ev["level"], ev["by_level"]
 
     def gs(x):
         return [p["g_f"] for p in x["bifurcation_points"] if p["on_observable_path"]]
 
-    level = int(cfg.get("path", {}).get("mesh", 2))
-    n = min(len(seq(d)), len(seq(chk)), 3)
-    r = _row(
-        f"path: observable sequence B1-B{n} at mesh level {c.get('mesh')} = level {level} "
-        f"(mu_f/mu_s = {c.get('mu_ratio'):g}, r_g = {c.get('growth_ratio'):g}, "
-        f"L = {c.get('width_over_lcrw'):g} L_crw)",
-        " -> ".join(seq(chk)[:n]),
-        " -> ".join(seq(d)[:n]),
-        None,
-        runtime_s=chk.get("runtime_s", 0.0),
-        note="g_f level "
-        + f"{level}: "
-        + ", ".join(f"{g:.4f}" for g in gs(d)[:n])
-        + f"; level {c.get('mesh')}: "
-        + ", ".join(f"{g:.4f}" for g in gs(chk)[:n]),
-    )
-    r["status"] = "pass" if seq(d)[:n] == seq(chk)[:n] else "fail"
-    return [r]
+    def folds(x):
+        return "; ".join(
+            f"{p['label']} subcritical, fold at {p['fold_g_f']:.6f}, stable from "
+            f"{p['restabilises_g_f']:.6f}"
+            for p in x["bifurcation_points"]
+            if p.get("restabilises_g_f") is not None
+        )
+
+    def describe(lev):
+        d = by[lev]["summary"]
+        f = folds(d)
+        return f"level {lev}: " + ", ".join(f"{g:.4f}" for g in gs(d)) + (f" ({f})" if f else "")
+
+    rows = []
+    for lev in sorted(k for k in by if k != level):
+        ours, other = by[level]["patterns"], by[lev]["patterns"]
+        n = min(len(ours), len(other))
+        r = _row(
+            f"path: observable phase sequence at mesh level {lev} vs level {level} "
+            f"(mu_f/mu_s = {c['mu_ratio']:g}, r_g = {c['growth_ratio']:g}, "
+            f"L = {c['width_over_lcrw']:g} L_crw)",
+            " -> ".join(other[:n]),
+            " -> ".join(ours[:n]),
+            None,
+            runtime_s=by[lev]["summary"].get("runtime_s", 0.0),
+            note="observable points g_f, " + describe(level) + "; " + describe(lev),
+        )
+        same = ours[:n] == other[:n]
+        if lev > level:
+            r["status"] = "pass" if same else "fail"
+        else:
+            r["status"] = "info"
+            r["note"] = (
+                f"coarser mesh (shown, not a target){'' if same else ': differs'}; " + r["note"]
+            )
+        rows.append(r)
+    return rows
 
 
 def num_str(x):
@@ -765,8 +813,32 @@ def _bracket(ds, phase):
     )
 
 
-def phase_uniform_rows(pv, ds):
-    """Fig 7(a): the stiffness ratios above which a stable pattern is observed."""
+def _mesh_confirms(evidence, paper_after):
+    """Does the level check confirm, at its point, a verdict on "stable pattern after
+    doubling" that contradicts the paper's (``paper_after``)? ``(confirmed, note)``: confirmed
+    when the scene's level and every finer level agree and differ from the paper."""
+    if not evidence:
+        return False, ""
+    by, level, c = evidence["by_level"], evidence["level"], evidence["point"]
+    ours = by[level]["after"]
+    finer = [k for k in by if k > level]
+    confirmed = ours != paper_after and bool(finer) and all(by[k]["after"] == ours for k in finer)
+
+    def verdict(k):
+        return "stable branch after doubling" if by[k]["after"] else "none (jump)"
+
+    note = (
+        f"mesh evidence at mu_f/mu_s = {c['mu_ratio']:g}, r_g = {c['growth_ratio']:g}: "
+        + ", ".join(f"level {k}: {verdict(k)}" for k in sorted(by))
+        + f" (scene: level {level}; level-check rows)"
+    )
+    return confirmed, note
+
+
+def phase_uniform_rows(pv, ds, evidence=None):
+    """Fig 7(a): the stiffness ratios above which a stable pattern is observed. A difference
+    from the paper after doubling is explained when the level check confirms ours at a ratio
+    the paper's threshold excludes (:func:`_mesh_confirms`)."""
     pu = pv["phase_uniform_growth"]
     rows = []
     for phase, key in (
@@ -802,20 +874,26 @@ def phase_uniform_rows(pv, ds):
                 "period quadrupling) appears above mu_f/mu_s"
             )
             r["note"] += "; " + NAMING
+            if evidence and np.isclose(float(evidence["point"]["growth_ratio"]), 1.0):
+                m_c = float(evidence["point"]["mu_ratio"])
+                ok, note = _mesh_confirms(evidence, paper_after=m_c > paper)
+                r["note"] = note + "; " + r["note"]
+                if r["status"] == "fail" and ok:
+                    r["status"] = "explained"
         if r["status"] == "fail" and phase == "sinusoidal" and br is not None:
             (lo, hi), _ = br
             if hi >= 1.7785 / 1.02:  # within 2 % of the nu = 0.49 c1 sign change
                 r["status"] = "explained"
                 r["note"] = (
                     "the paper quotes the incompressible 1.753; at nu = 0.49 c1 changes sign at "
-                    "1.7785 (weakly nonlinear rows); the FE onset at mesh level 2, L = 4 L_crw "
+                    "1.7785 (weakly nonlinear rows); the FE onset at L = 4 L_crw "
                     "lies within 2 % of it"
                 )
         rows.append(r)
     return rows
 
 
-def phase_differential_rows(pv, ds):
+def phase_differential_rows(pv, ds, evidence=None):
     """Fig 8: Biot kinks, stable quadrupling ranges, period doubling as r_g -> 0."""
     pd = pv["phase_differential_growth"]
     rows = []
@@ -863,6 +941,14 @@ def phase_differential_rows(pv, ds):
         note=f"computed r_g: {grid}; expected at {want}",
     )
     r["status"] = "pass" if got == want else "fail"
+    if evidence and np.isclose(float(evidence["point"]["mu_ratio"]), 10.0):
+        rg_c = float(evidence["point"]["growth_ratio"])
+        ok, note = _mesh_confirms(evidence, paper_after=lo <= rg_c <= hi)
+        r["note"] = note + "; " + r["note"]
+        # explained only if every r_g where we differ is the checked one
+        differ = sorted(set(got) ^ set(want))
+        if r["status"] == "fail" and ok and all(np.isclose(x, rg_c) for x in differ):
+            r["status"] = "explained"
     rows.append(r)
     got25 = with_phase(2.5, "after doubling")
     r = _row(
@@ -1065,14 +1151,17 @@ def build(paper_values_path, inputs, cfg):
         rows += path_rows(pv, [p for p in files["paths"].split(",") if p])
     if "accuracy_path" in files:
         rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
-    if files.get("level_check") and files.get("paths"):
-        rows += level_check_rows(files["level_check"], files["paths"].split(","), cfg)
+    checks = [p for p in files.get("level_check", "").split(",") if p]
+    paths = [p for p in files.get("paths", "").split(",") if p]
+    evidence = level_evidence(checks, paths, cfg) if checks and paths else None
+    if evidence:
+        rows += level_check_rows(checks, paths, cfg)
     if "phase_uniform" in files:
-        rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]))
+        rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]), evidence)
     if files.get("multistability"):
         rows += multistability_rows(pv, [p for p in files["multistability"].split(",") if p])
     if "phase_differential" in files:
-        rows += phase_differential_rows(pv, open_dataset(files["phase_differential"]))
+        rows += phase_differential_rows(pv, open_dataset(files["phase_differential"]), evidence)
     if "fe_verdicts" in files:
         rows += verdict_rows(
             open_dataset(files["fe_verdicts"]),

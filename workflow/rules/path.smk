@@ -160,27 +160,39 @@ rule accuracy_path_data:
 LEVEL_CHECK = config["accuracy_path"].get("level_check")
 
 
-# One exploration of a phase-diagram point repeated on a finer mesh: is the order of the
-# instabilities beyond B1 (which the phase intervals rest on) the same as at the scene's mesh?
+def level_check_files():
+    """The level check's explorations (one per mesh level), empty without a level check."""
+    if not LEVEL_CHECK:
+        return []
+    c = LEVEL_CHECK
+    return [
+        f"{R}/accuracy/level_check/mu_ratio~{num(c['mu_ratio'])}/"
+        f"growth_ratio~{num(c['growth_ratio'])}/width~{num(c['width_over_lcrw'])}/mesh~{k}.json"
+        for k in c["meshes"]
+    ]
+
+
+# One exploration of a phase-diagram point repeated on other meshes: is the observable phase
+# sequence (which the phase intervals rest on) the same as at the scene's mesh?
 rule path_level_check:
     output:
-        nc=f"{R}/accuracy/path_level_check.nc",
-        json=f"{R}/accuracy/path_level_check.json",
+        nc=f"{R}/accuracy/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.nc",
+        json=f"{R}/accuracy/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.json",
     params:
-        c=LEVEL_CHECK,
+        depth=(LEVEL_CHECK or {}).get("max_depth", 4),
         nu=config["nu"],
         cfg=cfg_json("accuracy_path"),
     resources:
-        mem_mb=2000,
+        mem_mb=3000,
         runtime=30,
     log:
-        f"{R}/logs/path_level_check.log",
+        f"{R}/logs/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.log",
     benchmark:
-        f"{R}/benchmarks/path_level_check.tsv"
+        f"{R}/benchmarks/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.tsv"
     shell:
-        "wrinkle path --mu-ratio {params.c[mu_ratio]} --growth-ratio {params.c[growth_ratio]} "
-        "--width-over-lcrw {params.c[width_over_lcrw]} --nu {params.nu} --mesh {params.c[mesh]} "
-        "--max-depth {params.c[max_depth]} --no-crease-pathway --out {output.nc} "
+        "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
+        "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {wildcards.mesh} "
+        "--max-depth {params.depth} --no-crease-pathway --out {output.nc} "
         "--config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
         "&& mv {output.json}.tmp {output.json}"
 
@@ -217,6 +229,9 @@ rule multistability:
         cfg=lambda wc: json.dumps(
             {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI,
              "point": dict(wc)}, sort_keys=True),
+    # the longest jobs of the scene: start them first so that the explorations fill the other
+    # core instead of leaving a 20-min tail
+    priority: 10
     resources:
         mem_mb=2000,
         runtime=60,

@@ -14,7 +14,7 @@ rule verify:
         multistability=[f"{R}/multistability/width~{w}.json" for w in MULTI_W],
         accuracy_fe=rules.accuracy_fe_data.output[0],
         accuracy_path=rules.accuracy_path_data.output[0],
-        level_check=[rules.path_level_check.output.json] if LEVEL_CHECK else [],
+        level_check=level_check_files(),
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         paper_values=config["paper_values"],
@@ -38,7 +38,7 @@ rule verify:
             if v
         )
         + (" multistability=" + ",".join(input.multistability) if input.multistability else "")
-        + (f" level_check={input.level_check[0]}" if input.level_check else ""),
+        + (" level_check=" + ",".join(input.level_check) if input.level_check else ""),
     log:
         f"{R}/logs/verify.log",
     benchmark:

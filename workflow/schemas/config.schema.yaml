@@ -164,17 +164,20 @@ properties:
         minItems: 1
         items: {$ref: "#/$defs/positive"}
       level_check:
-        description: one exploration repeated at a finer mesh (null = none)
+        description: one exploration repeated at other mesh levels (null = none)
         oneOf:
           - type: "null"
           - type: object
             additionalProperties: false
-            required: [mu_ratio, growth_ratio, width_over_lcrw, mesh, max_depth]
+            required: [mu_ratio, growth_ratio, width_over_lcrw, meshes, max_depth]
             properties:
               mu_ratio: {$ref: "#/$defs/positive"}
               growth_ratio: {type: number, minimum: 0}
               width_over_lcrw: {$ref: "#/$defs/positive"}
-              mesh: {type: integer, minimum: 0, maximum: 4}
+              meshes:
+                type: array
+                minItems: 1
+                items: {type: integer, minimum: 0, maximum: 4}
               max_depth: {type: integer, minimum: 1, maximum: 6}
   multistability:
     type: object

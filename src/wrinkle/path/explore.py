@@ -56,6 +56,10 @@ class BifurcationRecord:
     negative_after: int = 0
     children: list = field(default_factory=list)
     skipped: list = field(default_factory=list)  # duplicate directions (mirror / copy)
+    # a followed child that starts unstable (subcritical) and turns stable after a fold:
+    # g_f of the fold and of the first stable point (None: supercritical or never stable)
+    fold_g_f: float | None = None
+    restabilises_g_f: float | None = None
     u: np.ndarray | None = field(default=None, repr=False)
     phi: np.ndarray | None = field(default=None, repr=False)
 
@@ -325,6 +329,8 @@ def explore(
             nxt = follow(chosen.points[-1], sub, nid)
             nxt.points = chosen.points[:-1] + nxt.points
             nxt.events = chosen.events + nxt.events
+        if rec.stable_branch is False:
+            rec.fold_g_f, rec.restabilises_g_f = restabilisation(nxt)
         role = "observable" if observable else "crease-pathway"
         out.branches.append(
             BranchRecord(nid, cur, rec.label, role, nxt, time.perf_counter() - t0 + t_probe)
@@ -340,6 +346,21 @@ def explore(
         out.observable[-1] = (g0, g_end, "crease")
     out.runtime_s = time.perf_counter() - t_all
     return out
+
+
+def restabilisation(branch):
+    """``(g_fold, g_stable)`` of a branch that leaves its bifurcation point unstable: the
+    smallest g_f before its first stable point and that point's g_f; ``(None, None)`` if it
+    starts stable or never turns stable. A subcritical pitchfork whose fold lies just below
+    the point (g_stable - g_fold << g_f) is a near-degenerate one (cubic coefficient ~ 0):
+    the jump lands next to the bifurcation point, on the restabilised part of the branch."""
+    pts = branch.points
+    if not pts or pts[0].negative == 0:
+        return None, None
+    k = next((i for i, q in enumerate(pts) if q.negative == 0), None)
+    if k is None:
+        return None, None
+    return float(min(q.p for q in pts[: k + 1])), float(pts[k].p)
 
 
 def _first_to_destabilise(stable, sub, follow, next_id):

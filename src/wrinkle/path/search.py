@@ -468,9 +468,9 @@ def multistability(
     """Observable path, then :func:`imperfection_search` at ``g*`` = the middle of the last
     stable stretch of the observable path (the natural pattern is stable there; competing
     stable states are sought at the same growth), then the nudging check of every new stable
-    state: load the bilayer with that state's imperfection at each size in ``nudge_deltas``
-    and test whether removing the imperfection at ``g*`` returns the state (the loading
-    ended in its basin) or another one."""
+    state: load the bilayer with that state's imperfection at the sizes ``nudge_deltas`` in
+    ascending order, up to the first that lands (removing the imperfection at ``g*`` returns
+    the state: the loading ended in its basin)."""
 
     t0 = time.perf_counter()
     # imperfect systems are loaded from well below the first bifurcation point
@@ -518,7 +518,7 @@ def multistability(
             continue
         F = dent_load(prob, f.dents_imposed)
         w_t = surface_deflection(prob, f.x, f.g)[1]
-        for d in nudge_deltas:
+        for d in sorted(nudge_deltas):
             x_imp, br = load_imperfect(prob, F, d, g_load, f.g)
             rec = {
                 "shape": f.shape,
@@ -542,6 +542,8 @@ def multistability(
                     file=log,
                     flush=True,
                 )
+            if rec["lands"]:  # sizes ascend: the smallest that lands is the answer
+                break
     out.runtime_s = time.perf_counter() - t0
     ex.runtime_s = out.runtime_s
     return out
