@@ -51,8 +51,12 @@ accuracy_path:                # path-following error vs mesh level and step size
   max_depth: 2
   levels: [1, 2, 3, 4]
   ds_factors: [0.5, 1.0, 2.0]
-  # one phase-diagram point explored again on a coarser and a finer mesh than path.mesh
-  level_check: {mu_ratio: 10.0, growth_ratio: 1.0, width_over_lcrw: 4, meshes: [2, 4], max_depth: 4}
+  level_check:                # phase-diagram points explored again on other meshes than path.mesh
+    width_over_lcrw: 4
+    max_depth: 4
+    points:                   # where we differ from the paper after period doubling
+      - {mu_ratio: 10.0, growth_ratio: 1.0, meshes: [2, 4]}
+      - {mu_ratio: 10.0, growth_ratio: 0.5, meshes: [4]}
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5
@@ -60,5 +64,5 @@ multistability:               # Fig 9: stable states off the loading path + moda
   mesh: 2
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
   delta: 0.01                 # search: dent traction / mu_s
-  nudge: [0.005]              # nudging check: smaller dent tractions / mu_s (ascending, up to the
-                              # first that lands)
+  nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the
+                              # first that lands; landing is not monotone in the size)

@@ -8,11 +8,12 @@ CFG = {
     "path": {"mesh": 3},
     "accuracy_path": {
         "level_check": {
-            "mu_ratio": 10.0,
-            "growth_ratio": 1.0,
             "width_over_lcrw": 4,
-            "meshes": [2, 4],
             "max_depth": 4,
+            "points": [
+                {"mu_ratio": 10.0, "growth_ratio": 1.0, "meshes": [2, 4]},
+                {"mu_ratio": 10.0, "growth_ratio": 0.5, "meshes": [4]},
+            ],
         }
     },
 }
@@ -38,6 +39,7 @@ def _summary(path, patterns, gs, fold=None):
     return str(path)
 
 
+CHK = "accuracy/level_check/mu_ratio~10/growth_ratio~1/width~4"
 SEQ = ["flat", "sinusoidal", "period-doubling", "anti-symmetric"]
 
 
@@ -45,15 +47,17 @@ def test_level_check_rows_compare_the_observable_phase_sequences(tmp_path):
     base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
     other = _summary(tmp_path / "path/mu_ratio~2/growth_ratio~1/width~4.json", ["flat"], [0.4])
     _summary(base, SEQ, [0.119, 0.233, 0.2416])
-    fine = _summary(tmp_path / "chk/mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
+    fine = _summary(tmp_path / CHK / "mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
     # one film element: the child of B3 is subcritical, the observable path jumps to a crease
     crease = [*SEQ[:3], "crease"]
-    coarse = _summary(tmp_path / "chk/mesh~2.json", crease, [0.119, 0.247, 0.249], (0.2492, 0.2493))
+    coarse = _summary(
+        tmp_path / CHK / "mesh~2.json", crease, [0.119, 0.247, 0.249], (0.2492, 0.2493)
+    )
     rows = level_check_rows([coarse, fine], [other, str(base)], CFG)
     assert [r["status"] for r in rows] == ["info", "pass"]
     assert "fold at 0.249200" in rows[0]["note"] and "0.2571" in rows[1]["note"]
     # the finer level disagreeing is a failure
-    _summary(tmp_path / "chk/mesh~4.json", crease, [0.119, 0.2316, 0.2571])
+    _summary(tmp_path / CHK / "mesh~4.json", crease, [0.119, 0.2316, 0.2571])
     assert level_check_rows([fine], [str(base)], CFG)[0]["status"] == "fail"
     assert level_check_rows([fine], [other], CFG) == []  # the point was not explored
 
@@ -63,15 +67,33 @@ def test_the_mesh_evidence_explains_a_threshold_only_when_finer_levels_agree(tmp
 
     base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
     _summary(base, SEQ, [0.119, 0.233, 0.2416])
-    fine = _summary(tmp_path / "chk/mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
-    coarse = _summary(tmp_path / "chk/mesh~2.json", [*SEQ[:3], "crease"], [0.119, 0.247, 0.249])
-    ev = level_evidence([coarse, fine], [str(base)], CFG)
+    fine = _summary(tmp_path / CHK / "mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
+    coarse = _summary(tmp_path / CHK / "mesh~2.json", [*SEQ[:3], "crease"], [0.119, 0.247, 0.249])
+    (ev,) = level_evidence([coarse, fine], [str(base)], CFG)  # r_g = 0.5 not explored
     # the paper: no stable pattern after doubling at mu = 10 (only above 16)
     ok, note = _mesh_confirms(ev, paper_after=False)
     assert ok and "level 2: none (jump)" in note and "level 4: stable branch" in note
     assert not _mesh_confirms(ev, paper_after=True)[0]  # we agree with the paper there
     # without a finer level nothing is confirmed
-    assert not _mesh_confirms(level_evidence([coarse], [str(base)], CFG), False)[0]
+    (ev,) = level_evidence([coarse], [str(base)], CFG)
+    assert not _mesh_confirms(ev, False)[0]
+
+
+def test_per_ratio_rows_follow_an_explained_threshold():
+    from wrinkle.verify import _follow_threshold
+
+    def row(q, paper, ours, status):
+        return {"quantity": q, "paper": paper, "ours": ours, "status": status, "note": ""}
+
+    q = "observable path, mu_f/mu_s = {}, L = 4 L_crw: stable pattern after period doubling"
+    thr = row("phase diagram (uniform): a stable pattern after ...", 16, "in (3.5, 5]", "explained")
+    rows = [thr, row(q.format(10), "no", "yes", "fail"), row(q.format(50), "yes", "no", "fail")]
+    _follow_threshold(rows)
+    # ours yes below the paper's threshold: the threshold's difference; the other is not
+    assert [r["status"] for r in rows[1:]] == ["explained", "fail"]
+    thr["status"], rows[1]["status"] = "fail", "fail"
+    _follow_threshold(rows)
+    assert rows[1]["status"] == "fail"
 
 
 def test_a_restabilised_stretch_on_the_observable_path_is_not_off_it():

@@ -703,37 +703,45 @@ def _stable_after_doubling_seq(patterns):
     )
 
 
-def level_evidence(check_jsons, paths, cfg):
-    """The level check: one phase-diagram point explored at other mesh levels. Returns
-    ``None`` (no check, or the point was not explored at the scene's mesh) or a dict with the
-    point, the scene's level and, per level (the scene's included), the summary, its
-    observable patterns and whether a stable pattern follows period doubling."""
+def level_check_points(cfg):
+    """The level check's points ``[(mu_ratio, growth_ratio, meshes)]`` from the config."""
     c = (cfg.get("accuracy_path", {}) or {}).get("level_check") or {}
-    if not c or not check_jsons:
-        return None
-    key = f"mu_ratio~{num_str(c['mu_ratio'])}/growth_ratio~{num_str(c['growth_ratio'])}/"
-    base = next((p for p in paths if key in p), None)
-    if base is None:
-        return None
+    return [
+        (float(p["mu_ratio"]), float(p["growth_ratio"]), p["meshes"]) for p in c.get("points", [])
+    ]
+
+
+def level_evidence(check_jsons, paths, cfg):
+    """The level check: phase-diagram points explored again at other mesh levels. One dict
+    per point explored at the scene's mesh (``paths``) and at least one other level
+    (``check_jsons``, ``.../mu_ratio~M/growth_ratio~G/width~W/mesh~K.json``): the point, the
+    scene's level and, per level (the scene's included), the summary, its observable
+    patterns and whether a stable pattern follows period doubling."""
     level = int(cfg.get("path", {}).get("mesh", 2))
-    by = {}
-    for lev, p in [(level, base)] + [
-        (int(Path(q).stem.split("~")[1]), q)
-        for q in check_jsons
-        if Path(q).stem.startswith("mesh~")
-    ]:
-        d = _load_summary(p)
-        pats = [o["pattern"] for o in d["observable_path"]]
-        by[lev] = {"summary": d, "patterns": pats, "after": _stable_after_doubling_seq(pats)}
-    return {"point": c, "level": level, "by_level": by}
+    out = []
+    for mu, rg, _ in level_check_points(cfg):
+        key = f"mu_ratio~{num_str(mu)}/growth_ratio~{num_str(rg)}/"
+        base = next((p for p in paths if key in p), None)
+        checks = [q for q in check_jsons if key in q and Path(q).stem.startswith("mesh~")]
+        if base is None or not checks:
+            continue
+        by = {}
+        for lev, p in [(level, base)] + [(int(Path(q).stem.split("~")[1]), q) for q in checks]:
+            d = _load_summary(p)
+            pats = [o["pattern"] for o in d["observable_path"]]
+            by[lev] = {"summary": d, "patterns": pats, "after": _stable_after_doubling_seq(pats)}
+        out.append({"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": level, "by_level": by})
+    return out
 
 
 def level_check_rows(check_jsons, paths, cfg):
-    """The observable phase sequence of one phase-diagram point at other mesh levels vs the
+    """The observable phase sequence of each level-check point at other mesh levels vs the
     scene's: a finer level must reproduce it (pass/fail); a coarser one is shown (info)."""
-    ev = level_evidence(check_jsons, paths, cfg)
-    if ev is None:
-        return []
+    w = ((cfg.get("accuracy_path", {}) or {}).get("level_check") or {}).get("width_over_lcrw", 4)
+    return [r for ev in level_evidence(check_jsons, paths, cfg) for r in _level_rows(ev, float(w))]
+
+
+def _level_rows(ev, width):
     c, level, by = ev["point"], ev["level"], ev["by_level"]
 
     def gs(x):
@@ -759,7 +767,7 @@ def level_check_rows(check_jsons, paths, cfg):
         r = _row(
             f"path: observable phase sequence at mesh level {lev} vs level {level} "
             f"(mu_f/mu_s = {c['mu_ratio']:g}, r_g = {c['growth_ratio']:g}, "
-            f"L = {c['width_over_lcrw']:g} L_crw)",
+            f"L = {width:g} L_crw)",
             " -> ".join(other[:n]),
             " -> ".join(ours[:n]),
             None,
@@ -835,6 +843,30 @@ def _mesh_confirms(evidence, paper_after):
     return confirmed, note
 
 
+def _follow_threshold(rows):
+    """Per-ratio rows "stable pattern after period doubling" that differ from the paper only
+    because its threshold (16) differs from ours take the threshold row's explained status:
+    ours yes where the paper's threshold says no, the same difference."""
+    thr = next(
+        (r for r in rows if r["quantity"].startswith("phase diagram (uniform): a stable pattern")),
+        None,
+    )
+    if thr is None or thr["status"] != "explained":
+        return
+    for r in rows:
+        if (
+            r["quantity"].startswith("observable path, mu_f/mu_s")
+            and "stable pattern after period doubling" in r["quantity"]
+            and r["status"] == "fail"
+            and (r["paper"], r["ours"]) == ("no", "yes")
+        ):
+            r["status"] = "explained"
+            r["note"] = (
+                "the threshold row's difference (ours " + str(thr["ours"]) + ", explained "
+                "there by the level check); " + r["note"]
+            )
+
+
 def phase_uniform_rows(pv, ds, evidence=None):
     """Fig 7(a): the stiffness ratios above which a stable pattern is observed. A difference
     from the paper after doubling is explained when the level check confirms ours at a ratio
@@ -874,12 +906,14 @@ def phase_uniform_rows(pv, ds, evidence=None):
                 "period quadrupling) appears above mu_f/mu_s"
             )
             r["note"] += "; " + NAMING
-            if evidence and np.isclose(float(evidence["point"]["growth_ratio"]), 1.0):
-                m_c = float(evidence["point"]["mu_ratio"])
-                ok, note = _mesh_confirms(evidence, paper_after=m_c > paper)
-                r["note"] = note + "; " + r["note"]
-                if r["status"] == "fail" and ok:
-                    r["status"] = "explained"
+            # the paper's threshold excludes (or includes) the checked ratios: a finer mesh
+            # agreeing with ours where we differ from the paper explains the difference
+            checked = [e for e in evidence or [] if np.isclose(e["point"]["growth_ratio"], 1.0)]
+            found = [_mesh_confirms(e, paper_after=e["point"]["mu_ratio"] > paper) for e in checked]
+            if found:
+                r["note"] = "; ".join(n for _, n in found) + "; " + r["note"]
+            if r["status"] == "fail" and any(ok for ok, _ in found):
+                r["status"] = "explained"
         if r["status"] == "fail" and phase == "sinusoidal" and br is not None:
             (lo, hi), _ = br
             if hi >= 1.7785 / 1.02:  # within 2 % of the nu = 0.49 c1 sign change
@@ -941,14 +975,21 @@ def phase_differential_rows(pv, ds, evidence=None):
         note=f"computed r_g: {grid}; expected at {want}",
     )
     r["status"] = "pass" if got == want else "fail"
-    if evidence and np.isclose(float(evidence["point"]["mu_ratio"]), 10.0):
-        rg_c = float(evidence["point"]["growth_ratio"])
-        ok, note = _mesh_confirms(evidence, paper_after=lo <= rg_c <= hi)
+    checked = [e for e in evidence or [] if np.isclose(e["point"]["mu_ratio"], 10.0)]
+    confirmed = []
+    for e in checked:
+        rg_c = e["point"]["growth_ratio"]
+        ok, note = _mesh_confirms(e, paper_after=lo <= rg_c <= hi)
         r["note"] = note + "; " + r["note"]
-        # explained only if every r_g where we differ is the checked one
-        differ = sorted(set(got) ^ set(want))
-        if r["status"] == "fail" and ok and all(np.isclose(x, rg_c) for x in differ):
-            r["status"] = "explained"
+        if ok:
+            confirmed.append(rg_c)
+    # explained only if a finer mesh confirms ours at every r_g where we differ
+    differ = sorted(set(got) ^ set(want))
+    if r["status"] == "fail" and all(any(np.isclose(x, c) for c in confirmed) for x in differ):
+        r["status"] = "explained"
+        r["note"] = f"differs at r_g = {differ}, each confirmed on a finer mesh; " + r["note"]
+    elif r["status"] == "fail":
+        r["note"] = f"differs at r_g = {differ}; " + r["note"]
     rows.append(r)
     got25 = with_phase(2.5, "after doubling")
     r = _row(
@@ -1153,11 +1194,12 @@ def build(paper_values_path, inputs, cfg):
         rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
     checks = [p for p in files.get("level_check", "").split(",") if p]
     paths = [p for p in files.get("paths", "").split(",") if p]
-    evidence = level_evidence(checks, paths, cfg) if checks and paths else None
+    evidence = level_evidence(checks, paths, cfg) if checks and paths else []
     if evidence:
         rows += level_check_rows(checks, paths, cfg)
     if "phase_uniform" in files:
         rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]), evidence)
+    _follow_threshold(rows)
     if files.get("multistability"):
         rows += multistability_rows(pv, [p for p in files["multistability"].split(",") if p])
     if "phase_differential" in files:

@@ -161,14 +161,15 @@ LEVEL_CHECK = config["accuracy_path"].get("level_check")
 
 
 def level_check_files():
-    """The level check's explorations (one per mesh level), empty without a level check."""
+    """The level check's explorations (one per point and mesh level), empty without one."""
     if not LEVEL_CHECK:
         return []
-    c = LEVEL_CHECK
+    w = num(LEVEL_CHECK["width_over_lcrw"])
     return [
-        f"{R}/accuracy/level_check/mu_ratio~{num(c['mu_ratio'])}/"
-        f"growth_ratio~{num(c['growth_ratio'])}/width~{num(c['width_over_lcrw'])}/mesh~{k}.json"
-        for k in c["meshes"]
+        f"{R}/accuracy/level_check/mu_ratio~{num(p['mu_ratio'])}/"
+        f"growth_ratio~{num(p['growth_ratio'])}/width~{w}/mesh~{k}.json"
+        for p in LEVEL_CHECK["points"]
+        for k in p["meshes"]
     ]
 
 

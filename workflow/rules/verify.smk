@@ -8,7 +8,13 @@ rule verify:
         accuracy_c1=rules.accuracy_c1_data.output[0],
         table2=rules.table2.output.nc,
         fe_verdicts=rules.fe_verdicts.output[0],
-        paths=[path_file(m, r, w, "json") for m, r, w in PATH_RUNS],
+        # every exploration (the level check compares differential points too)
+        paths=list(
+            dict.fromkeys(
+                [path_file(m, r, w, "json") for m, r, w in PATH_RUNS]
+                + [path_file(m, r, W4, "json") for m, r in DIFF_RUNS]
+            )
+        ),
         phase=[rules.phase_uniform.output[0]] if UNIFORM else [],
         phase_differential=[rules.phase_differential.output[0]] if DIFF_RUNS else [],
         multistability=[f"{R}/multistability/width~{w}.json" for w in MULTI_W],

@@ -164,21 +164,29 @@ properties:
         minItems: 1
         items: {$ref: "#/$defs/positive"}
       level_check:
-        description: one exploration repeated at other mesh levels (null = none)
+        description: phase-diagram points explored again at other mesh levels (null = none)
         oneOf:
           - type: "null"
           - type: object
             additionalProperties: false
-            required: [mu_ratio, growth_ratio, width_over_lcrw, meshes, max_depth]
+            required: [width_over_lcrw, max_depth, points]
             properties:
-              mu_ratio: {$ref: "#/$defs/positive"}
-              growth_ratio: {type: number, minimum: 0}
               width_over_lcrw: {$ref: "#/$defs/positive"}
-              meshes:
+              max_depth: {type: integer, minimum: 1, maximum: 6}
+              points:
                 type: array
                 minItems: 1
-                items: {type: integer, minimum: 0, maximum: 4}
-              max_depth: {type: integer, minimum: 1, maximum: 6}
+                items:
+                  type: object
+                  additionalProperties: false
+                  required: [mu_ratio, growth_ratio, meshes]
+                  properties:
+                    mu_ratio: {$ref: "#/$defs/positive"}
+                    growth_ratio: {type: number, minimum: 0}
+                    meshes:
+                      type: array
+                      minItems: 1
+                      items: {type: integer, minimum: 0, maximum: 4}
   multistability:
     type: object
     additionalProperties: false
