@@ -57,6 +57,8 @@ accuracy_path:                # path-following error vs mesh level and step size
     points:                   # where we differ from the paper after period doubling
       - {mu_ratio: 10.0, growth_ratio: 1.0, meshes: [2, 4]}
       - {mu_ratio: 10.0, growth_ratio: 0.5, meshes: [4]}
+      - {mu_ratio: 10.0, growth_ratio: 2.5, meshes: [4]}
+      - {mu_ratio: 2.75, growth_ratio: 1.0, meshes: [4]}
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

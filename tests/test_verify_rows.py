@@ -85,15 +85,33 @@ def test_per_ratio_rows_follow_an_explained_threshold():
     def row(q, paper, ours, status):
         return {"quantity": q, "paper": paper, "ours": ours, "status": status, "note": ""}
 
-    q = "observable path, mu_f/mu_s = {}, L = 4 L_crw: stable pattern after period doubling"
-    thr = row("phase diagram (uniform): a stable pattern after ...", 16, "in (3.5, 5]", "explained")
-    rows = [thr, row(q.format(10), "no", "yes", "fail"), row(q.format(50), "yes", "no", "fail")]
+    q = "observable path, mu_f/mu_s = {}, L = 4 L_crw: {}"
+    after = "stable pattern after period doubling (paper: period quadrupling)"
+    thr = row(
+        "phase diagram (uniform): a stable pattern after period doubling (paper: period "
+        "quadrupling) appears above mu_f/mu_s",
+        16,
+        "in (3.5, 5]",
+        "explained",
+    )
+    dbl = row("phase diagram (uniform): stable period doubling appears above", 2.5, "x", "fail")
+    rows = [
+        thr,
+        dbl,
+        row(q.format(10, after), "no", "yes", "fail"),
+        row(q.format(50, after), "yes", "no", "fail"),
+        row(q.format(2.75, "stable period-doubling"), "yes", "no", "fail"),
+    ]
     _follow_threshold(rows)
-    # ours yes below the paper's threshold: the threshold's difference; the other is not
-    assert [r["status"] for r in rows[1:]] == ["explained", "fail"]
-    thr["status"], rows[1]["status"] = "fail", "fail"
+    # ours yes below the paper's threshold: the threshold's difference; the others are not
+    # (the other direction; a threshold row that is not explained)
+    assert [r["status"] for r in rows[2:]] == ["explained", "fail", "fail"]
+    dbl["status"] = "explained"
     _follow_threshold(rows)
-    assert rows[1]["status"] == "fail"
+    assert rows[4]["status"] == "explained"
+    thr["status"], rows[2]["status"] = "fail", "fail"
+    _follow_threshold(rows)
+    assert rows[2]["status"] == "fail"
 
 
 def test_a_restabilised_stretch_on_the_observable_path_is_not_off_it():
@@ -111,3 +129,39 @@ def test_a_restabilised_stretch_on_the_observable_path_is_not_off_it():
         ],
     }
     assert [s["shape"] for s in _off_path_only(d)] == ["b", "c"]
+
+
+def test_a_jump_the_scene_followed_to_a_crease_matches_a_check_that_stops_there(tmp_path):
+    base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
+    _summary(base, ["flat", "sinusoidal", "crease"], [0.3258, 0.3417])
+    fine = _summary(
+        tmp_path / CHK / "mesh~4.json", ["flat", "sinusoidal", "unstable: jump"], [0.3258, 0.3412]
+    )
+    (row,) = level_check_rows([fine], [str(base)], CFG)
+    assert row["status"] == "pass"
+    _summary(
+        tmp_path / CHK / "mesh~4.json", ["flat", "sinusoidal", "period-doubling"], [0.3258, 0.35]
+    )
+    assert level_check_rows([fine], [str(base)], CFG)[0]["status"] == "fail"
+
+
+def test_the_side_band_after_doubling_takes_the_papers_name():
+    from wrinkle.verify import _by_structure
+
+    def p(mode, waves, stable):
+        return {"mode": mode, "waves": waves, "stable_branch": stable}
+
+    pts = [
+        p("sinusoidal", 4, True),
+        p("period-doubling", 2, True),
+        p("anti-symmetric", 3.5, True),
+        p("anti-symmetric", 1.5, False),
+    ]
+    assert [m for m, _ in _by_structure(pts)] == [
+        "sinusoidal",
+        "period-doubling",
+        "period-quadrupling",
+        "anti-symmetric",
+    ]
+    # not after doubling (mu = 2: the sinusoid's own side band keeps its name)
+    assert _by_structure([pts[0], pts[2]])[1][0] == "anti-symmetric"

@@ -502,14 +502,7 @@ NAMING = (
 )
 
 #: differences from the paper that are explained by evidence (see README, "Known differences")
-EXPLAINED = {
-    50.0: (
-        "at mu_f/mu_s = 50 the 4-wave sinusoidal branch first loses stability to an "
-        "anti-symmetric 2.5-wave mode (g_f = 0.2540 at mesh level 2, 0.2507 at level 3), before "
-        "any period-doubling eigenvalue crosses; its branch is stable and creases; the paper "
-        "reports period doubling first"
-    ),
-}
+EXPLAINED: dict = {}  # stiffness ratio -> note (none left: mu 50 was the B1 branch-choice bug)
 
 
 def _path_summary(path):
@@ -528,6 +521,23 @@ def _sequence(pts):
         f"{'' if p.get('on_observable_path', True) else ', unstable path'})"
         for p in pts
     )
+
+
+def _by_structure(pts):
+    """``[(mode, stable branch)]`` with the paper's name for the side-band mode where period
+    doubling loses stability (odd, at N -+ 1/2 waves of the N-wave wrinkle: the one-hump
+    modulation the paper calls period quadrupling; see NAMING); other names unchanged."""
+    out, first = [], None
+    for k, p in enumerate(pts):
+        mode = p["mode"]
+        if first is None and mode == "sinusoidal":
+            first = p["waves"]
+        after_doubling = k > 0 and pts[k - 1]["mode"] == "period-doubling"
+        side_band = first is not None and abs(abs(p["waves"] - first) - 0.5) < 1e-9
+        if mode == "anti-symmetric" and after_doubling and side_band:
+            mode = "period-quadrupling"
+        out.append((mode, bool(p["stable_branch"])))
+    return out
 
 
 def stable_after_doubling(pts):
@@ -604,7 +614,7 @@ def path_rows(pv, paths):
                 runtime_s=d["runtime_s"],
                 note=f"paper: {pu.get(key, '')}; {NAMING}",
             )
-            ours = [(p["mode"], bool(p["stable_branch"])) for p in pts]
+            ours = _by_structure(pts)
             r["status"] = "pass" if ours[: len(paper)] == paper else "info"
             if m in EXPLAINED:
                 r["status"], r["note"] = "explained", EXPLAINED[m]
@@ -729,9 +739,18 @@ def level_evidence(check_jsons, paths, cfg):
         for lev, p in [(level, base)] + [(int(Path(q).stem.split("~")[1]), q) for q in checks]:
             d = _load_summary(p)
             pats = [o["pattern"] for o in d["observable_path"]]
-            by[lev] = {"summary": d, "patterns": pats, "after": _stable_after_doubling_seq(pats)}
+            by[lev] = {
+                "summary": d,
+                "patterns": pats,
+                "after": _stable_after_doubling_seq(pats),
+                "doubling": "period-doubling" in pats,
+            }
         out.append({"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": level, "by_level": by})
     return out
+
+
+def _jumps_alike(patterns):
+    return ["unstable: jump" if p == "crease" else p for p in patterns]
 
 
 def level_check_rows(check_jsons, paths, cfg):
@@ -774,7 +793,9 @@ def _level_rows(ev, width):
             runtime_s=by[lev]["summary"].get("runtime_s", 0.0),
             note="observable points g_f, " + describe(level) + "; " + describe(lev),
         )
-        same = ours[:n] == other[:n]
+        # the check runs stop where the observable path jumps (no crease pathway): a jump
+        # that the scene's run followed to self-contact is the same observable
+        same = _jumps_alike(ours[:n]) == _jumps_alike(other[:n])
         if lev > level:
             r["status"] = "pass" if same else "fail"
         else:
@@ -821,50 +842,68 @@ def _bracket(ds, phase):
     )
 
 
-def _mesh_confirms(evidence, paper_after):
-    """Does the level check confirm, at its point, a verdict on "stable pattern after
-    doubling" that contradicts the paper's (``paper_after``)? ``(confirmed, note)``: confirmed
-    when the scene's level and every finer level agree and differ from the paper."""
+_VERDICTS = {
+    "after": ("stable branch after doubling", "none (jump)"),
+    "doubling": ("stable period doubling", "no stable period doubling"),
+}
+
+
+def _mesh_confirms(evidence, paper_after, kind="after"):
+    """Does the level check confirm, at its point, a verdict that contradicts the paper's
+    (``paper_after``)? ``kind``: ``"after"`` (a stable pattern after period doubling) or
+    ``"doubling"`` (stable period doubling). ``(confirmed, note)``: confirmed when the scene's
+    level and every finer level agree and differ from the paper."""
     if not evidence:
         return False, ""
     by, level, c = evidence["by_level"], evidence["level"], evidence["point"]
-    ours = by[level]["after"]
+    ours = by[level][kind]
     finer = [k for k in by if k > level]
-    confirmed = ours != paper_after and bool(finer) and all(by[k]["after"] == ours for k in finer)
-
-    def verdict(k):
-        return "stable branch after doubling" if by[k]["after"] else "none (jump)"
-
+    confirmed = ours != paper_after and bool(finer) and all(by[k][kind] == ours for k in finer)
+    yes, no = _VERDICTS[kind]
     note = (
         f"mesh evidence at mu_f/mu_s = {c['mu_ratio']:g}, r_g = {c['growth_ratio']:g}: "
-        + ", ".join(f"level {k}: {verdict(k)}" for k in sorted(by))
+        + ", ".join(f"level {k}: {yes if by[k][kind] else no}" for k in sorted(by))
         + f" (scene: level {level}; level-check rows)"
     )
     return confirmed, note
 
 
 def _follow_threshold(rows):
-    """Per-ratio rows "stable pattern after period doubling" that differ from the paper only
-    because its threshold (16) differs from ours take the threshold row's explained status:
-    ours yes where the paper's threshold says no, the same difference."""
-    thr = next(
-        (r for r in rows if r["quantity"].startswith("phase diagram (uniform): a stable pattern")),
-        None,
-    )
-    if thr is None or thr["status"] != "explained":
-        return
-    for r in rows:
-        if (
-            r["quantity"].startswith("observable path, mu_f/mu_s")
-            and "stable pattern after period doubling" in r["quantity"]
-            and r["status"] == "fail"
-            and (r["paper"], r["ours"]) == ("no", "yes")
-        ):
-            r["status"] = "explained"
-            r["note"] = (
-                "the threshold row's difference (ours " + str(thr["ours"]) + ", explained "
-                "there by the level check); " + r["note"]
-            )
+    """Per-ratio rows ("observable path, mu_f/mu_s = m: stable ...") that differ from the
+    paper only because its threshold differs from ours take the threshold row's explained
+    status: the same difference, in the direction the threshold row explains (ours "yes"
+    below the paper's threshold after doubling; ours "no" above it for period doubling)."""
+    for per_ratio, threshold, direction in (
+        (
+            "stable pattern after period doubling",
+            "a stable pattern after period doubling",
+            ("no", "yes"),
+        ),
+        ("stable period-doubling", "stable period doubling appears", ("yes", "no")),
+    ):
+        thr = next(
+            (
+                r
+                for r in rows
+                if r["quantity"].startswith("phase diagram (uniform)")
+                and threshold in r["quantity"]
+            ),
+            None,
+        )
+        if thr is None or thr["status"] != "explained":
+            continue
+        for r in rows:
+            if (
+                r["quantity"].startswith("observable path, mu_f/mu_s")
+                and per_ratio in r["quantity"]
+                and r["status"] == "fail"
+                and (r["paper"], r["ours"]) == direction
+            ):
+                r["status"] = "explained"
+                r["note"] = (
+                    "the threshold row's difference (ours " + str(thr["ours"]) + ", explained "
+                    "there by the level check); " + r["note"]
+                )
 
 
 def phase_uniform_rows(pv, ds, evidence=None):
@@ -923,6 +962,15 @@ def phase_uniform_rows(pv, ds, evidence=None):
                     "1.7785 (weakly nonlinear rows); the FE onset at L = 4 L_crw "
                     "lies within 2 % of it"
                 )
+        if phase == "period doubling":
+            checked = [e for e in evidence or [] if np.isclose(e["point"]["growth_ratio"], 1.0)]
+            found = [
+                _mesh_confirms(e, paper_after=e["point"]["mu_ratio"] > paper, kind="doubling")
+                for e in checked
+            ]
+            if r["status"] == "fail" and any(ok for ok, _ in found):
+                r["status"] = "explained"
+                r["note"] = "; ".join(n for ok, n in found if ok) + "; " + r["note"]
         rows.append(r)
     return rows
 

@@ -144,7 +144,11 @@ rule accuracy_path_data:
         levels=" ".join(str(x) for x in config["accuracy_path"]["levels"]),
         factors=" ".join(num(x) for x in config["accuracy_path"]["ds_factors"]),
         nu=config["nu"],
-        cfg=cfg_json("accuracy_path"),
+        # provenance: the study's own settings (not the level check's points)
+        cfg=json.dumps(
+            {"scene": config["scene"], "nu": config["nu"],
+             "accuracy_path": {k: v for k, v in config["accuracy_path"].items()
+                               if k != "level_check"}}, sort_keys=True),
     log:
         f"{R}/logs/accuracy_path.log",
     benchmark:
@@ -182,7 +186,11 @@ rule path_level_check:
     params:
         depth=(LEVEL_CHECK or {}).get("max_depth", 4),
         nu=config["nu"],
-        cfg=cfg_json("accuracy_path"),
+        # provenance: this point only (adding a point must not rerun the others)
+        cfg=lambda wc: json.dumps(
+            {"scene": config["scene"], "nu": config["nu"],
+             "level_check": {"max_depth": (LEVEL_CHECK or {}).get("max_depth", 4),
+                             "point": dict(wc)}}, sort_keys=True),
     resources:
         mem_mb=3000,
         runtime=30,
