@@ -47,7 +47,7 @@ set-resources:
   verify:
     runtime: 10
     mem_mb: 1000
-  accuracy_path_data:         # path accuracy study (several meshes and step sizes; not yet timed)
+  accuracy_path_data:         # path accuracy study, mesh levels 1-4 x 3 step sizes: ~8 min, 500 MB
     runtime: 60
     mem_mb: 2000
   multistability:             # Fig 9: imperfection-homotopy search + nudging at L = 5-7 L_crw
