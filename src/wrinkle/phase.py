@@ -23,6 +23,18 @@ from pathlib import Path
 
 import numpy as np
 
+#: name of a pattern whose period is n wavelengths of the first wrinkle (eigenmodes, search finds)
+PERIOD_NAMES = {
+    1: "sinusoidal",
+    2: "period-doubling",
+    3: "period-tripling",
+    4: "period-quadrupling",
+    5: "period-quintupling",
+    6: "period-sextupling",
+    7: "period-septupling",
+    8: "period-octupling",
+}
+
 PHASES = [
     "flat",
     "sinusoidal",

@@ -18,6 +18,7 @@ import yaml
 from wrinkle.analytic import asymptotic as asy
 from wrinkle.analytic import critical as crit
 from wrinkle.io import open_dataset, write_dataset, write_text
+from wrinkle.phase import PERIOD_NAMES, phase_of
 from wrinkle.prestate import nominal_strain
 
 
@@ -501,15 +502,16 @@ NAMING = (
     "(README, 'Naming of the modes')"
 )
 
-#: differences from the paper that are explained by evidence (see README, "Known differences")
-EXPLAINED: dict = {}  # stiffness ratio -> note (none left: mu 50 was the B1 branch-choice bug)
+
+def _load_summary(p):
+    import json
+
+    t = Path(p).read_text()
+    return json.loads(t[t.index("{") :])  # BLAS may print warnings to stdout first
 
 
 def _path_summary(path):
-    import json
-
-    text = Path(path).read_text()
-    d = json.loads(text[text.index("{") :])  # BLAS may print warnings to stdout first
+    d = _load_summary(path)
     parts = {k: v for k, v in (p.split("~") for p in Path(path).with_suffix("").parts[-3:])}
     return d, float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"])
 
@@ -600,8 +602,6 @@ def path_rows(pv, paths):
                     "the incompressible 1.753): the FE verdict at L = 4 L_crw "
                     "is not resolved this close to c1 = 0; " + r["note"]
                 )
-            if r["status"] == "fail" and m in EXPLAINED:
-                r["status"], r["note"] = "explained", EXPLAINED[m] + "; " + r["note"]
             rows.append(r)
         if m in PAPER_SEQUENCES:
             paper = PAPER_SEQUENCES[m]
@@ -616,8 +616,6 @@ def path_rows(pv, paths):
             )
             ours = _by_structure(pts)
             r["status"] = "pass" if ours[: len(paper)] == paper else "info"
-            if m in EXPLAINED:
-                r["status"], r["note"] = "explained", EXPLAINED[m]
             rows.append(r)
         last = pts[-1] if pts else None
         crease_ok = bool(
@@ -640,8 +638,6 @@ def path_rows(pv, paths):
         if not d.get("crease"):  # the claim is not tested where no crease was reached
             r["status"] = "info"
             r["note"] = "no crease reached within the growth range / step budget; " + r["note"]
-        if r["status"] == "fail" and m in EXPLAINED:
-            r["status"], r["note"] = "explained", EXPLAINED[m] + "; " + r["note"]
         rows.append(r)
     return rows
 
@@ -698,21 +694,6 @@ def path_accuracy_rows(ds, cfg):
     return rows
 
 
-def _load_summary(p):
-    import json
-
-    t = Path(p).read_text()
-    return json.loads(t[t.index("{") :])  # BLAS may print warnings to stdout first
-
-
-def _stable_after_doubling_seq(patterns):
-    """A stable pattern follows a stable period-doubling interval on the observable path."""
-    return any(
-        a == "period-doubling" and b not in ("crease", "unstable: jump", "flat")
-        for a, b in zip(patterns, patterns[1:], strict=False)
-    )
-
-
 def level_check_points(cfg):
     """The level check's points ``[(mu_ratio, growth_ratio, meshes)]`` from the config."""
     c = (cfg.get("accuracy_path", {}) or {}).get("level_check") or {}
@@ -739,11 +720,12 @@ def level_evidence(check_jsons, paths, cfg):
         for lev, p in [(level, base)] + [(int(Path(q).stem.split("~")[1]), q) for q in checks]:
             d = _load_summary(p)
             pats = [o["pattern"] for o in d["observable_path"]]
+            phases = [phase_of(q) for q in pats]
             by[lev] = {
                 "summary": d,
                 "patterns": pats,
-                "after": _stable_after_doubling_seq(pats),
-                "doubling": "period-doubling" in pats,
+                "after": _after_doubling(phases),
+                "doubling": "period doubling" in phases,
             }
         out.append({"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": level, "by_level": by})
     return out
@@ -811,16 +793,18 @@ def num_str(x):
     return f"{float(x):g}"
 
 
-def _has_phase(ds, i, phase):
-    """Phase ``phase`` observed in case ``i``; ``"after doubling"``: any stable pattern
-    that follows a period-doubling interval."""
-    phases = [str(p) for p in ds.phase.values[i] if str(p)]
-    if phase != "after doubling":
-        return phase in phases
+def _after_doubling(phases):
+    """A stable pattern follows a period-doubling interval (phase names, :mod:`wrinkle.phase`)."""
     return any(
         a == "period doubling" and b not in ("crease", "jump", "flat")
         for a, b in zip(phases, phases[1:], strict=False)
     )
+
+
+def _has_phase(ds, i, phase):
+    """Phase ``phase`` observed in case ``i``; ``"after doubling"``: :func:`_after_doubling`."""
+    phases = [str(p) for p in ds.phase.values[i] if str(p)]
+    return _after_doubling(phases) if phase == "after doubling" else phase in phases
 
 
 def _bracket(ds, phase):
@@ -866,6 +850,18 @@ def _mesh_confirms(evidence, paper_after, kind="after"):
         + f" (scene: level {level}; level-check rows)"
     )
     return confirmed, note
+
+
+def _explain_threshold(r, evidence, paper, kind):
+    """Threshold row ``r`` (the paper: ``kind`` is stable above ``paper``) with the level
+    check's uniform-growth points: their evidence goes in the note, and a failing row is
+    explained where a finer mesh confirms ours against the paper (:func:`_mesh_confirms`)."""
+    checked = [e for e in evidence or [] if np.isclose(e["point"]["growth_ratio"], 1.0)]
+    found = [_mesh_confirms(e, e["point"]["mu_ratio"] > paper, kind) for e in checked]
+    if found:
+        r["note"] = "; ".join(n for _, n in found) + "; " + r["note"]
+    if r["status"] == "fail" and any(ok for ok, _ in found):
+        r["status"] = "explained"
 
 
 def _follow_threshold(rows):
@@ -945,14 +941,7 @@ def phase_uniform_rows(pv, ds, evidence=None):
                 "period quadrupling) appears above mu_f/mu_s"
             )
             r["note"] += "; " + NAMING
-            # the paper's threshold excludes (or includes) the checked ratios: a finer mesh
-            # agreeing with ours where we differ from the paper explains the difference
-            checked = [e for e in evidence or [] if np.isclose(e["point"]["growth_ratio"], 1.0)]
-            found = [_mesh_confirms(e, paper_after=e["point"]["mu_ratio"] > paper) for e in checked]
-            if found:
-                r["note"] = "; ".join(n for _, n in found) + "; " + r["note"]
-            if r["status"] == "fail" and any(ok for ok, _ in found):
-                r["status"] = "explained"
+            _explain_threshold(r, evidence, paper, "after")
         if r["status"] == "fail" and phase == "sinusoidal" and br is not None:
             (lo, hi), _ = br
             if hi >= 1.7785 / 1.02:  # within 2 % of the nu = 0.49 c1 sign change
@@ -963,14 +952,7 @@ def phase_uniform_rows(pv, ds, evidence=None):
                     "lies within 2 % of it"
                 )
         if phase == "period doubling":
-            checked = [e for e in evidence or [] if np.isclose(e["point"]["growth_ratio"], 1.0)]
-            found = [
-                _mesh_confirms(e, paper_after=e["point"]["mu_ratio"] > paper, kind="doubling")
-                for e in checked
-            ]
-            if r["status"] == "fail" and any(ok for ok, _ in found):
-                r["status"] = "explained"
-                r["note"] = "; ".join(n for ok, n in found if ok) + "; " + r["note"]
+            _explain_threshold(r, evidence, paper, "doubling")
         rows.append(r)
     return rows
 
@@ -1069,9 +1051,6 @@ def phase_differential_rows(pv, ds, evidence=None):
     return rows
 
 
-_TUPLE = {3: "tripling", 4: "quadrupling", 5: "quintupling", 6: "sextupling", 7: "septupling"}
-
-
 def _off_path_only(d, rel=1e-3):
     """The search's stable states without those whose stable stretch is an interval of the
     observable path (a state unstable at g* whose branch restabilises where the observable
@@ -1090,7 +1069,6 @@ def _off_path_only(d, rel=1e-3):
 def multistability_rows(pv, paths):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
     (on the observable path or off it) and the modal-nudging check."""
-    import json
 
     ms = pv["multistability"]
     want = {
@@ -1100,8 +1078,7 @@ def multistability_rows(pv, paths):
     }
     rows = []
     for path in paths:
-        text = Path(path).read_text()
-        d = json.loads(text[text.index("{") :])
+        d = _load_summary(path)
         w = float(Path(path).stem.split("~")[1])
         d["stable_off_observable_path"] = _off_path_only(d)
         found = {p["pattern"] for p in d["observable_stable_patterns"]} | {
@@ -1122,7 +1099,7 @@ def multistability_rows(pv, paths):
         if w in want:
             names, text_paper = want[w]
             for name in names:
-                hit = name in found or (name == f"period-{_TUPLE.get(n_w, '')}" and one_hump)
+                hit = name in found or (name == PERIOD_NAMES.get(n_w) and one_hump)
                 r = _row(
                     f"multistability, L = {w:g} L_crw: stable {name}",
                     "yes",

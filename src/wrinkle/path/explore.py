@@ -37,6 +37,7 @@ import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.continuation import Branch, Params, continuation, switch
+from wrinkle.phase import PERIOD_NAMES
 from wrinkle.prestate import nominal_strain
 
 
@@ -111,19 +112,6 @@ class Exploration:
     runtime_s: float = 0.0
 
 
-#: name of a pattern whose period is n wavelengths of the first wrinkle
-PERIOD_NAMES = {
-    1: "sinusoidal",
-    2: "period-doubling",
-    3: "period-tripling",
-    4: "period-quadrupling",
-    5: "period-quintupling",
-    6: "period-sextupling",
-    7: "period-septupling",
-    8: "period-octupling",
-}
-
-
 def mode_name(prob: BilayerProblem, phi, parent_waves):
     """Name an eigenmode from the harmonic content of its surface profile.
 
@@ -151,14 +139,13 @@ def mode_name(prob: BilayerProblem, phi, parent_waves):
     M = int(round(2 * parent_waves))
     rev = w[::-1]
     odd = np.linalg.norm(w - rev) > np.linalg.norm(w + rev)
-    names = PERIOD_NAMES
     if (
         d
         and M % d == 0
-        and M // d in names
+        and M // d in PERIOD_NAMES
         and not (odd and d % 2 == 1 and M % 2 == 0 and M // d not in (2, 4))
     ):
-        return names[M // d], waves
+        return PERIOD_NAMES[M // d], waves
     return ("anti-symmetric" if odd else f"{waves:g}-wave"), waves
 
 

@@ -35,8 +35,9 @@ import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.continuation import Params, continuation, correct
-from wrinkle.path.explore import PERIOD_NAMES, explore, surface_amplitude
+from wrinkle.path.explore import explore, surface_amplitude
 from wrinkle.path.problem import Problem, factorise
+from wrinkle.phase import PERIOD_NAMES
 
 
 def dent_pattern(n_waves, block, offset):
