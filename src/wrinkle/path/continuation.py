@@ -11,12 +11,12 @@ predictor (a jump onto another branch), are halved and retried.
 Events: the number of negative eigenvalues of ``J`` (inertia of the symmetric factorisation)
 is recorded at every accepted point, so several eigenvalues crossing in one step are not
 missed. A change is a *limit point* if ``dp/ds`` changes sign, else a *bifurcation point*.
-Pinpointing bisects on the inertia along the step, then converges by secant on
-``s(l) = -1/(c^T J^{-1} c)`` (``c`` the approximate null vector) along the arclength to
-``|dp| <= pin_tol |p|``. Branch switching predicts along the null vector ``phi`` (orthogonal
-to the old tangent) and corrects with the constraint ``phi.(u - u*) = eps``; at a double or
-near-double point the candidates ``phi1, phi2, (phi1 +- phi2)/sqrt 2`` (both signs) are tried
-and duplicates (same point up to the sign of the amplitude) are dropped.
+Pinpointing: Brent's method along the step on the smallest-magnitude
+eigenvalue, signed by the inertia (see :func:`pinpoint`), to ``|dl| |dp/ds| <= pin_tol |p| /
+10``. Branch switching predicts along the null vector ``phi`` (orthogonal to the old tangent)
+and corrects with the constraint ``phi.(u - u*) = eps``; at a double or near-double point
+the candidates ``phi1, phi2, (phi1 +- phi2)/sqrt 2`` (both signs) are tried and duplicates
+(same point up to the sign of the amplitude) are dropped.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import brentq
 
 from wrinkle.fe.linalg import FactorisationError
 from wrinkle.path.problem import Problem, factorise
@@ -110,16 +111,38 @@ def tangent(problem: Problem, u, p, prev=None, fac=None, rp=None):
     return t, fac
 
 
-def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
+def correct(
+    problem: Problem,
+    u,
+    p,
+    t,
+    prm: Params,
+    anchor=None,
+    fac0=None,
+    rp0=None,
+    reuse=True,
+    min_newton=0,
+):
     """Corrector (see :func:`_correct`); a singular or failed factorisation (e.g. after an
     element inverted during the iteration) rejects the step instead of aborting."""
     try:
-        return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse)
+        return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse, min_newton)
     except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
         return None
 
 
-def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
+def _correct(
+    problem: Problem,
+    u,
+    p,
+    t,
+    prm: Params,
+    anchor=None,
+    fac0=None,
+    rp0=None,
+    reuse=True,
+    min_newton=0,
+):
     """Newton on ``R = 0`` and the arclength condition through ``anchor = (u_pred, p_pred)``
     with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``.
 
@@ -134,7 +157,8 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
     point lies within ``1e-7`` (arclength metric) of the last factorisation's point, that
     factorisation is returned (``reuse``) instead of a new one: its inertia and tangent are
     those of the converged point up to an eigenvalue crossing in that distance, which the
-    next step's inertia would reveal.
+    next step's inertia would reveal. ``min_newton``: iterations taken even from a start
+    within tolerance.
     Returns ``(u, p, fresh factorisations made, factorisation, dR/dp or None)``."""
     up, pp = (u.copy(), p) if anchor is None else anchor
     tu, tp = t[:-1], t[-1]
@@ -159,7 +183,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
-        if nr <= prm.newton_tol * scale and abs(N) <= 1e-12:
+        if nr <= prm.newton_tol * scale and abs(N) <= 1e-12 and it >= min_newton:
             if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
                 return u, p, n_fact, fac, rp0 if chord else Rp
             return u, p, n_fact, factorise(problem.jacobian(u, p)), None
@@ -211,32 +235,40 @@ def _step(problem, pt: Point, ds, prm, fac0=None):
     return Point(u=u, p=p, negative=fac.negative, tangent=t, rp=rp), it, fac
 
 
-def _sigma(problem, u, p, c):
-    fac = factorise(problem.jacobian(u, p))
-    if fac.singular:
-        return 0.0, c, fac.negative
-    v = fac.solve(c)
-    return -1.0 / float(c @ v), v, fac.negative
-
-
-def _at(problem, a: Point, ds, prm):
-    """Equilibrium at arclength ``ds`` from ``a`` (predictor along a's tangent)."""
-    up = a.u + ds * a.tangent[:-1]
-    pp = a.p + ds * a.tangent[-1]
+def _at(problem, a: Point, l, prm):
+    """Equilibrium at arclength ``l`` from ``a`` on the hyperplane through the predictor
+    ``(u_a, p_a) + l t_a`` normal to ``t_a``, as ``(l, u, p, factorisation, dR/dp)``. Full
+    Newton from the predictor: near a bifurcation point the factorisation of a neighbouring
+    point is nearly singular (chord iterations on it amplify the null-vector component), and
+    a neighbouring solution as the start carries its own error along the null vector."""
+    up = a.u + l * a.tangent[:-1]
+    pp = a.p + l * a.tangent[-1]
     out = correct(problem, up, pp, a.tangent, prm, anchor=(up, pp), reuse=False)
     if out is None:
         raise RuntimeError("corrector failed while pinpointing")
-    return out[0], out[1], out[3].negative
+    u, p, _, fac, rp = out
+    return l, u, p, fac, (problem.dp(u, p) if rp is None else rp)
 
 
-def pinpoint_all(problem, a: Point, b: Point, ds, prm: Params, until=None):
+def _solved(problem, l, pt: Point, fac):
+    """``pt`` (at arclength ``l`` on the step) as an ``_at`` tuple, factorised if needed."""
+    fac = fac if fac is not None else factorise(problem.jacobian(pt.u, pt.p))
+    rp = pt.rp if pt.rp is not None else problem.dp(pt.u, pt.p)
+    return l, pt.u, pt.p, fac, rp
+
+
+def pinpoint_all(problem, a: Point, b: Point, ds, prm: Params, until=None, facs=(None, None)):
     """Every inertia change between accepted points ``a`` and ``b`` (arclength ``ds``): a
     step that crossed several eigenvalues at different ``p`` gives one event per crossing,
     each with as many null vectors as eigenvalues cross there (up to the first event for
-    which ``until(event)`` is true)."""
-    events, lo, n_lo = [], 0.0, a.negative
-    while n_lo != b.negative and len(events) < 50:
-        ev, lo, n_lo = pinpoint(problem, a, b, ds, prm, lo, n_lo)
+    which ``until(event)`` is true). ``facs``: the factorisations at ``a`` and ``b`` if known."""
+    lo = _solved(problem, 0.0, a, facs[0])
+    hi = _solved(problem, ds, b, facs[1])
+    events, located = [], []
+    while lo[3].negative != b.negative and len(events) < 50:
+        deflate = np.linalg.qr(np.column_stack(located))[0] if located else None
+        ev, lo = pinpoint(problem, a, b, prm, lo, hi, deflate)
+        located.extend(ev.null_vectors)
         events.append(ev)
         if until is not None and until(ev):
             break
@@ -256,59 +288,80 @@ def _ends(prm):
     return until
 
 
-def pinpoint(problem, a: Point, b: Point, ds, prm: Params, lo=0.0, n_lo=None):
-    """Locate the first inertia change after arclength ``lo`` (inertia ``n_lo`` there) on the
-    step from ``a`` to ``b``. Returns ``(event, l_after, inertia_after)``: the bisection
-    bracket is narrowed to ``1e-6 |p|``, so crossings further apart are separate events."""
-    hi = ds
-    n_lo = a.negative if n_lo is None else n_lo
-    n_hi = b.negative
-    for _ in range(80):  # bisection on the inertia
-        if abs(hi - lo) * (abs(a.tangent[-1]) + 1e-3) <= 1e-6 * max(1e-3, abs(a.p)):
-            break
-        mid = 0.5 * (lo + hi)
-        _, _, n = _at(problem, a, mid, prm)
-        if n == n_lo:
-            lo = mid
-        else:
-            hi, n_hi = mid, n
-    # approximate null vector at the bracket, then safeguarded secant on sigma(l): iterates
-    # stay inside the inertia bracket [lo, hi] (bisection when the secant leaves it or the
-    # corrector fails there)
-    u, p, _ = _at(problem, a, 0.5 * (lo + hi), prm)
-    c = factorise(problem.jacobian(u, p)).nulls(1, u.size)[:, 0]
-    l0, l1 = lo, hi
-    u0, p0, _ = _at(problem, a, l0, prm)
-    u1, p1, _ = _at(problem, a, l1, prm)
-    s0 = _sigma(problem, u0, p0, c)[0]
-    s1 = _sigma(problem, u1, p1, c)[0]
-    u2, p2 = (u0, p0) if abs(s0) < abs(s1) else (u1, p1)
-    b_lo, b_hi = lo, hi
-    for _ in range(40):
-        if s1 == 0.0 or s0 == 0.0 or s1 == s0:
-            break
-        l2 = l1 - s1 * (l1 - l0) / (s1 - s0)
-        if not (min(b_lo, b_hi) < l2 < max(b_lo, b_hi)):
-            l2 = 0.5 * (b_lo + b_hi)
-        try:
-            u2, p2, n2 = _at(problem, a, l2, prm)
-        except RuntimeError:
-            l2 = 0.5 * (b_lo + b_hi)
-            u2, p2, n2 = _at(problem, a, l2, prm)
-        s2, v, _ = _sigma(problem, u2, p2, c)
-        if n2 == n_lo:
-            b_lo = l2
-        else:
-            b_hi = l2
-        l0, s0, p0, l1, s1 = l1, s1, p1, l2, s2
-        done = abs(p2 - p0) <= prm.pin_tol * max(1.0, abs(p2))
-        p1 = p2
-        if done:
-            break
-    u, p = u2, p2
-    # null space: as many vectors as eigenvalues cross here
+def _smallest_eigenvalue(fac, c, iterations, deflate=None):
+    """Signed eigenvalue of smallest magnitude and its vector by inverse iteration from
+    unit ``c`` (``lambda ~ 1 / (c^T J^{-1} c)``), orthogonal to the orthonormal columns of
+    ``deflate`` (eigenvectors of eigenvalues already located)."""
+    lam = 0.0
+    for _ in range(iterations):
+        w = fac.solve(c)
+        if deflate is not None:
+            w -= deflate @ (deflate.T @ w)
+        cw = float(c @ w)
+        lam = 1.0 / cw if cw != 0.0 else 0.0
+        c = w / np.linalg.norm(w)
+    return lam, c
+
+
+def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
+    """Locate the first inertia change on the step from ``a`` to ``b`` between the solved
+    points ``lo`` and ``hi`` (:func:`_at` tuples). Returns ``(event, after)``, ``after`` the
+    solved point just beyond the event (where the search for the next one starts).
+
+    Test function: ``f(l) = s(l) |lambda(l)|`` with ``s = +1`` where the inertia is that of
+    ``lo``, ``-1`` elsewhere, and ``lambda`` the eigenvalue of ``J`` of smallest magnitude
+    (inverse iteration on each iterate's factorisation, started from the previous iterate's
+    vector, orthogonal to ``deflate``: the null vectors of events already located on this
+    step). ``f`` changes sign only at the first crossing after ``lo`` and is linear there
+    (also when several eigenvalues cross together). Brent's method on ``f`` keeps the
+    bracket and stops at a width of ``pin_tol |p|`` (arclength scaled by ``|dp/ds|``).
+    Eigenvalues that cross within ``1e-6 |p|`` beyond the located point belong to the same
+    event (its null space has as many vectors); crossings further apart are separate events.
+    An iterate costs one corrector and two solves."""
+    n_lo = lo[3].negative
+    scale = abs(a.tangent[-1]) + 1e-3  # |dp| per unit arclength (floored at a fold)
+    c = np.random.default_rng(1).standard_normal(a.u.size)
+    if deflate is not None:
+        c -= deflate @ (deflate.T @ c)
+    state = {"c": c / np.linalg.norm(c), "solved": []}
+
+    def value(e, iterations=2):
+        if e[3].singular:
+            return 0.0
+        lam, state["c"] = _smallest_eigenvalue(e[3], state["c"], iterations, deflate)
+        return (1.0 if e[3].negative == n_lo else -1.0) * abs(lam)
+
+    ends = {lo[0]: value(lo, 4), hi[0]: value(hi, 3)}
+
+    def f(l):
+        if l in ends:
+            return ends[l]
+        e = _at(problem, a, l, prm)
+        state["solved"].append(e)
+        return value(e)
+
+    if ends[hi[0]] == 0.0:
+        l_root = hi[0]
+        best = hi
+    else:
+        tol = 0.1 * prm.pin_tol * max(1.0, abs(a.p)) / scale
+        l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=60)
+        best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
+    l_star, u, p, fac, _ = best
+    after = min(
+        (e for e in state["solved"] + [hi] if e[0] > l_star and e[3].negative != n_lo),
+        key=lambda e: e[0],
+        default=hi,
+    )
+    dl = 1e-6 * max(1e-3, abs(p)) / scale
+    if after[0] - l_star > dl:  # eigenvalues crossing just beyond: the same event
+        e = _at(problem, a, l_star + dl, prm)
+        if e[3].negative != n_lo:
+            after = e
+    n_hi = after[3].negative
+    if best[3].negative != n_lo:  # the located point lies just past the crossing
+        n_hi = max(n_hi, best[3].negative, key=lambda n: abs(n - n_lo))
     k = max(1, abs(n_hi - n_lo))
-    fac = factorise(problem.jacobian(u, p))
     X = fac.nulls(k, u.size)
     vecs = [X[:, j] / math.sqrt(problem.inner(X[:, j], X[:, j])) for j in range(k)]
     kind = "limit" if a.tangent[-1] * b.tangent[-1] < 0 else "bifurcation"
@@ -321,7 +374,7 @@ def pinpoint(problem, a: Point, b: Point, ds, prm: Params, lo=0.0, n_lo=None):
         null_vectors=vecs,
         old_tangent=a.tangent,
     )
-    return ev, hi, n_hi
+    return ev, after
 
 
 def continuation(
@@ -374,12 +427,14 @@ def continuation(
                 stop = "step size underflow"
                 break
             continue
-        new, it, last_fac = res
+        new, it, new_fac = res
         new_events = []
         if prm.detect and new.negative != pts[-1].negative:
             # a branch that ends at an event needs nothing beyond it pinpointed
             try:
-                new_events = pinpoint_all(problem, pts[-1], new, ds, prm, until=_ends(prm))
+                new_events = pinpoint_all(
+                    problem, pts[-1], new, ds, prm, _ends(prm), (last_fac, new_fac)
+                )
             except RuntimeError:  # a corrector inside the step failed: retry a shorter step
                 ds *= 0.5
                 if ds < prm.ds_min:
@@ -390,6 +445,7 @@ def continuation(
                 ev.index = len(pts) - 1
             events.extend(new_events)
         pts.append(new)
+        last_fac = new_fac
         if prm.stop_at_instability and any(
             e.negative_before == 0 and e.negative_after > 0 for e in new_events
         ):
