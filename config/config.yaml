@@ -63,7 +63,7 @@ multistability:               # Fig 9: stable states off the loading path + moda
   mu_ratio: 10.0
   growth_ratio: 2.5
   widths: [5, 6, 7]           # L / L_crw
-  mesh: 2
+  mesh: 3                     # as the explorations (level 2 gets the verdict after doubling wrong)
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
   delta: 0.01                 # search: dent traction / mu_s
   nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the

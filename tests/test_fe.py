@@ -4,12 +4,14 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from wrinkle.analytic.critical import local_minimum, lowest_root
 from wrinkle.analytic.finite_depth import flat_path_spectrum, modal_growths
+from wrinkle.fe import pardiso
 from wrinkle.fe.eigen import flat_bifurcations, locate
 from wrinkle.fe.element import reference_element
-from wrinkle.fe.linalg import factorise
+from wrinkle.fe.linalg import FactorisationError, factorise, superlu
 from wrinkle.fe.mesh import bilayer_mesh
 from wrinkle.fe.model import BilayerModel
 from wrinkle.fe.solve import newton
@@ -100,10 +102,32 @@ def test_growth_derivative_of_residual():
 
 
 @pytest.mark.parametrize("g", [0.05, 0.12, 0.135, 0.2, 0.3])
-def test_inertia_matches_dense_eigenvalues(g):
+@pytest.mark.parametrize("solver", [factorise, superlu])
+def test_inertia_matches_dense_eigenvalues(g, solver):
     m = small_model()
     K = m.tangent(m.flat_state(g), g)
-    assert factorise(K).negative == int((np.linalg.eigvalsh(K.toarray()) < 0).sum())
+    assert solver(K).negative == int((np.linalg.eigvalsh(K.toarray()) < 0).sum())
+
+
+@pytest.mark.skipif(not pardiso.available(), reason="MKL PARDISO not installed")
+def test_pardiso_solves_like_superlu_and_refuses_a_singular_matrix():
+    m = small_model()
+    K = m.tangent(m.flat_state(0.2), 0.2)  # indefinite
+    f = pardiso.factorise(K)
+    assert f is not None and f.negative > 0 and f.negative + f.positive == K.shape[0]
+    b = np.random.default_rng(0).standard_normal(K.shape[0])
+    x = f.solve(b)
+    assert np.linalg.norm(K @ x - b) <= 1e-10 * np.linalg.norm(b)
+    assert np.linalg.norm(x - superlu(K).solve(b)) <= 1e-8 * np.linalg.norm(x)
+    g = f.solve(np.column_stack([b, 2 * b]))
+    assert np.allclose(g[:, 1], 2 * x, rtol=0, atol=1e-12 * np.abs(x).max())
+    # handles are pooled: a second factorisation of the same structure while f lives
+    assert pardiso.factorise(K).negative == f.negative
+    # exactly singular: PARDISO would perturb a pivot, so it refuses and SuperLU reports it
+    S = sp.csr_matrix(np.array([[1.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 2.0]]))
+    assert pardiso.factorise(S) is None
+    with pytest.raises(FactorisationError):
+        factorise(S)
 
 
 def test_finite_depth_reference_tends_to_half_space():

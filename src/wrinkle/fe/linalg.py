@@ -1,5 +1,7 @@
 """Sparse symmetric factorisation with inertia (number of negative eigenvalues).
 
+MKL PARDISO's ``L D L^T`` where available (:mod:`wrinkle.fe.pardiso`, about 4x faster),
+else, and for matrices on which PARDISO had to perturb pivots, SuperLU:
 SuperLU in symmetric mode with ``diag_pivot_thresh = 0`` uses the same symmetric
 fill-reducing ordering for rows and columns and never pivots off the diagonal, so
 ``P A P^T = L U`` with ``U = D L^T``: the signs of ``diag(U)`` are the signs of the pivots of
@@ -31,7 +33,18 @@ class Factor:
         return self.lu.solve(b)
 
 
-def factorise(K) -> Factor:
+def factorise(K):
+    """Factorisation of the symmetric sparse ``K`` with ``solve(b)`` and ``negative``."""
+    from wrinkle.fe import pardiso
+
+    f = pardiso.factorise(K)
+    if f is not None:
+        return f
+    return superlu(K)
+
+
+def superlu(K) -> Factor:
+    """SuperLU in symmetric mode (see the module docstring)."""
     K = sp.csc_matrix(K)
     try:
         lu = spla.splu(
