@@ -108,3 +108,21 @@ def test_double_eigenvalue():
     for kid in kids:
         for pt in kid.points[1:]:
             assert pt.p == pytest.approx(1 + pt.u @ pt.u, abs=1e-8)
+
+
+def test_crossings_in_one_step_are_separate_events_unless_closer_than_1e_6():
+    # R = diag(c - p) u: eigenvalue c_i - p crosses at p = c_i; the first two are 5e-7 apart
+    # (one event with two null vectors), the next 1e-4 and 0.2 further (separate events)
+    c = np.array([1.0, 1.0 + 5e-7, 1.0001, 1.2, 3.0])
+
+    prob = FunctionProblem(
+        lambda u, p: (c - p) * u, lambda u, p: np.diag(c - p), lambda u, p: -np.asarray(u)
+    )
+    br = continuation(prob, np.zeros(5), 0.5, Params(ds=1.0, ds_max=1.0, p_max=1.5))
+    got = [(e.p, e.negative_before, e.negative_after, len(e.null_vectors)) for e in br.events]
+    assert [g[1:] for g in got] == [(0, 2, 2), (2, 3, 1), (3, 4, 1)]
+    for (p, *_), ref in zip(got, [1.0, 1.0001, 1.2], strict=True):
+        assert p == pytest.approx(ref, abs=1e-10)
+    # the null vectors of the double event span the two crossing directions
+    X = np.column_stack(br.events[0].null_vectors)
+    assert np.linalg.norm(X[2:]) < 1e-6

@@ -348,13 +348,11 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
         l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=60)
         best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
     l_star, u, p, fac, _ = best
-    after = min(
-        (e for e in state["solved"] + [hi] if e[0] > l_star and e[3].negative != n_lo),
-        key=lambda e: e[0],
-        default=hi,
-    )
     dl = 1e-6 * max(1e-3, abs(p)) / scale
-    if after[0] - l_star > dl:  # eigenvalues crossing just beyond: the same event
+    # eigenvalues crossing up to dl beyond the located one belong to this event: its inertia
+    # after is that at l* + dl (a solved point there or beyond, else solved for)
+    after = min((e for e in state["solved"] + [hi] if e[0] >= l_star + dl), key=lambda e: e[0])
+    if after[0] > l_star + dl:
         e = _at(problem, a, l_star + dl, prm)
         if e[3].negative != n_lo:
             after = e
