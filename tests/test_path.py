@@ -126,3 +126,18 @@ def test_crossings_in_one_step_are_separate_events_unless_closer_than_1e_6():
     # the null vectors of the double event span the two crossing directions
     X = np.column_stack(br.events[0].null_vectors)
     assert np.linalg.norm(X[2:]) < 1e-6
+
+
+def test_crossing_at_the_end_of_a_step():
+    # the first step (p 0.5 -> 1.5) ends 1e-8 after a crossing: within the 1e-6 |p| that
+    # would join later crossings, at the step's end
+    c = np.array([1.5 - 1e-8, 1.5 + 1e-7, 3.0])
+    prob = FunctionProblem(
+        lambda u, p: (c - p) * u, lambda u, p: np.diag(c - p), lambda u, p: -np.asarray(u)
+    )
+    br = continuation(prob, np.zeros(3), 0.5, Params(ds=1.0, ds_max=1.0, p_max=1.6))
+    assert br.points[1].p == pytest.approx(1.5, abs=1e-12)
+    ev = br.events[0]
+    assert ev.p == pytest.approx(1.5 - 1e-8, abs=1e-11)
+    assert (ev.negative_before, ev.negative_after) == (0, 1)  # the end's inertia
+    assert sum(e.negative_after - e.negative_before for e in br.events) == 2

@@ -351,7 +351,9 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
     dl = 1e-6 * max(1e-3, abs(p)) / scale
     # eigenvalues crossing up to dl beyond the located one belong to this event: its inertia
     # after is that at l* + dl (a solved point there or beyond, else solved for)
-    after = min((e for e in state["solved"] + [hi] if e[0] >= l_star + dl), key=lambda e: e[0])
+    # (at the end of the step: the end's inertia; crossings beyond are the next step's)
+    beyond = [e for e in state["solved"] + [hi] if e[0] >= l_star + dl]
+    after = min(beyond, key=lambda e: e[0]) if beyond else hi
     if after[0] > l_star + dl:
         e = _at(problem, a, l_star + dl, prm)
         if e[3].negative != n_lo:
