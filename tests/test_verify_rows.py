@@ -165,3 +165,88 @@ def test_the_side_band_after_doubling_takes_the_papers_name():
     ]
     # not after doubling (mu = 2: the sinusoid's own side band keeps its name)
     assert _by_structure([pts[0], pts[2]])[1][0] == "anti-symmetric"
+
+
+def test_multistability_row_says_why_a_pattern_is_not_stable(tmp_path):
+    from wrinkle.verify import multistability_rows
+
+    pts = [
+        {
+            "label": "B1",
+            "g_f": 0.1217,
+            "mode": "sinusoidal",
+            "waves": 7.0,
+            "kind": "bifurcation",
+            "stable_branch": True,
+            "on_observable_path": True,
+        },
+        {
+            "label": "B2",
+            "g_f": 0.1541,
+            "mode": "period-doubling",
+            "waves": 3.5,
+            "kind": "bifurcation",
+            "stable_branch": True,
+            "on_observable_path": True,
+        },
+        {
+            "label": "B3",
+            "g_f": 0.1567,
+            "mode": "2-wave",
+            "waves": 2.0,
+            "kind": "bifurcation",
+            "stable_branch": False,
+            "on_observable_path": True,
+        },
+    ]
+    search = [
+        {
+            "shape": "dents every 7 at 3.5",
+            "negative": 1,
+            "new": True,
+            "same_as": "",
+            "pattern": "period-septupling",
+            "homotopy_fold_delta": None,
+            "stable_pattern": "",
+            "g_f_from": float("nan"),
+            "g_f_to": float("nan"),
+        },
+        {
+            "shape": "dents every 3 at 1.5, 4.5",
+            "negative": 0,
+            "new": True,
+            "same_as": "",
+            "pattern": "blocks 9+5",
+            "homotopy_fold_delta": None,
+            "stable_pattern": "blocks 9+5",
+            "g_f_from": 0.1547,
+            "g_f_to": 0.1828,
+        },
+    ]
+    d = {
+        "g_star": 0.155,
+        "runtime_s": 1.0,
+        "bifurcation_points": pts,
+        "search": search,
+        "observable_stable_patterns": [{"label": "B1", "pattern": "sinusoidal", "g_f_from": 0.12}],
+        "stable_off_observable_path": [
+            {
+                "shape": "dents every 3 at 1.5, 4.5",
+                "g_f_from": 0.1547,
+                "g_f_to": 0.1828,
+                "pattern": "blocks 9+5",
+                "stable_at_g_star": True,
+            }
+        ],
+        "nudging": [],
+    }
+    path = tmp_path / "width~7.json"
+    path.write_text(json.dumps(d))
+    pv = {"multistability": {"L_5_Lcrw": "", "L_6_Lcrw": "", "L_7_Lcrw": "stable septupling"}}
+    rows = multistability_rows(pv, [str(path)])
+    sept = next(r for r in rows if "stable period-septupling" in r["quantity"])
+    assert sept["status"] == "info" and sept["ours"] == "no"
+    assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept["note"]
+    assert "dents every 7 at 3.5 (neg 1 at g*)" in sept["note"]
+    search_row = next(r for r in rows if r["quantity"].startswith("multistability search"))
+    assert "blocks 9+5 (stable 0.1547-0.1828)" in search_row["ours"]

@@ -1066,6 +1066,26 @@ def _off_path_only(d, rel=1e-3):
     return [s for s in d["stable_off_observable_path"] if not on_path(s)]
 
 
+def _why_not_stable(d, name):
+    """What a multistability run shows about a pattern it did not find stable: the loading
+    path's bifurcation points after B1 and the search states of that name."""
+    pts = [
+        f"{p['label']} {p['g_f']:.4f} {p['mode']} ({p['waves']:g} waves, branch "
+        f"{'stable' if p['stable_branch'] else 'unstable'})"
+        for p in d["bifurcation_points"][1:]
+        if p["on_observable_path"] and p["kind"] == "bifurcation"
+    ]
+    named = [
+        f"{f['shape']} (neg {f['negative']} at g*)"
+        for f in d.get("search", [])
+        if f["pattern"] == name and f["homotopy_fold_delta"] is None
+    ]
+    return (
+        f"loading path {', '.join(pts) or 'without further points'}; search states "
+        f"named so: {', '.join(named) or 'none'}"
+    )
+
+
 def multistability_rows(pv, paths):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
     (on the observable path or off it) and the modal-nudging check."""
@@ -1111,9 +1131,7 @@ def multistability_rows(pv, paths):
                 )
                 r["status"] = "pass" if hit else "info"
                 if not hit:
-                    r["note"] = (
-                        "not found by the bounded search (or named differently); " + (r["note"])
-                    )
+                    r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
                 rows.append(r)
         targets = sorted({n["shape"] for n in d.get("nudging", [])})
         for shape in targets:
