@@ -68,3 +68,4 @@ multistability:               # Fig 9: stable states off the loading path + moda
   delta: 0.01                 # search: dent traction / mu_s
   nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the
                               # first that lands; landing is not monotone in the size)
+  check_meshes: [4]           # each width's loading path again on level 4 (rule path_level_check)

@@ -250,3 +250,58 @@ def test_multistability_row_says_why_a_pattern_is_not_stable(tmp_path):
     assert "dents every 7 at 3.5 (neg 1 at g*)" in sept["note"]
     search_row = next(r for r in rows if r["quantity"].startswith("multistability search"))
     assert "blocks 9+5 (stable 0.1547-0.1828)" in search_row["ours"]
+
+
+def test_multistability_loading_path_checked_on_a_finer_mesh(tmp_path):
+    from wrinkle.verify import multistability_rows
+
+    def point(label, g, mode, stable):
+        return {
+            "label": label,
+            "g_f": g,
+            "mode": mode,
+            "waves": 1.0,
+            "kind": "bifurcation",
+            "stable_branch": stable,
+            "on_observable_path": True,
+        }
+
+    run = {
+        "g_star": 0.155,
+        "runtime_s": 1.0,
+        "search": [],
+        "nudging": [],
+        "bifurcation_points": [
+            point("B1", 0.12, "sinusoidal", True),
+            point("B2", 0.154, "period-doubling", True),
+            point("B3", 0.157, "anti-symmetric", False),
+        ],
+        "observable_stable_patterns": [],
+        "stable_off_observable_path": [],
+    }
+    (tmp_path / "width~5.json").write_text(json.dumps(run))
+    pv = {"multistability": {"L_5_Lcrw": "stable quintupling", "L_6_Lcrw": "", "L_7_Lcrw": ""}}
+
+    def check(level, after_stable):
+        d = tmp_path / f"c{level}{after_stable}" / "width~5"
+        d.mkdir(parents=True)
+        pts = run["bifurcation_points"][:2] + [point("B3", 0.158, "anti-symmetric", after_stable)]
+        (d / f"mesh~{level}.json").write_text(
+            json.dumps({"runtime_s": 2.0, "bifurcation_points": pts})
+        )
+        return str(d / f"mesh~{level}.json")
+
+    ms = [str(tmp_path / "width~5.json")]
+    # level 4 confirms level 3 (no stable pattern after doubling): the quintupling is explained
+    rows = multistability_rows(pv, ms, [check(4, False)], mesh=3)
+    chk = next(r for r in rows if "mesh level 4 vs the scene's 3" in r["quantity"])
+    assert chk["status"] == "pass" and chk["ours"] == "no"
+    quint = next(r for r in rows if "stable period-quintupling" in r["quantity"])
+    assert quint["status"] == "explained" and "mesh level 4 confirms" in quint["note"]
+    # level 4 disagrees: the check fails and the row stays info
+    rows = multistability_rows(pv, ms, [check(4, True)], mesh=3)
+    assert next(r for r in rows if "mesh level 4" in r["quantity"])["status"] == "fail"
+    assert next(r for r in rows if "quintupling" in r["quantity"])["status"] == "info"
+    # a coarser level is shown only
+    rows = multistability_rows(pv, ms, [check(2, True)], mesh=3)
+    assert next(r for r in rows if "mesh level 2" in r["quantity"])["status"] == "info"

@@ -709,11 +709,13 @@ def level_evidence(check_jsons, paths, cfg):
     scene's level and, per level (the scene's included), the summary, its observable
     patterns and whether a stable pattern follows period doubling."""
     level = int(cfg.get("path", {}).get("mesh", 2))
+    w = ((cfg.get("accuracy_path", {}) or {}).get("level_check") or {}).get("width_over_lcrw", 4)
     out = []
     for mu, rg, _ in level_check_points(cfg):
         key = f"mu_ratio~{num_str(mu)}/growth_ratio~{num_str(rg)}/"
         base = next((p for p in paths if key in p), None)
-        checks = [q for q in check_jsons if key in q and Path(q).stem.startswith("mesh~")]
+        at = f"{key}width~{num_str(float(w))}/mesh~"  # (Fig 9's checks share the directory)
+        checks = [q for q in check_jsons if at in q]
         if base is None or not checks:
             continue
         by = {}
@@ -1086,9 +1088,50 @@ def _why_not_stable(d, name):
     )
 
 
-def multistability_rows(pv, paths):
+def _loading_path(d):
+    """The stable patterns of a run's loading path (its observable bifurcation points whose
+    branch is stable, in order) and whether one follows period doubling."""
+    pats = [
+        p["mode"]
+        for p in d["bifurcation_points"]
+        if p["on_observable_path"] and p["kind"] == "bifurcation" and p["stable_branch"]
+    ]
+    return pats, "period-doubling" in pats[:-1]
+
+
+def _multistability_check_rows(d, w, checks, mesh):
+    """The loading path of a Fig 9 run at its mesh vs explorations of the same point and width
+    on other meshes (a finer one must reproduce whether a stable pattern follows doubling).
+    Returns the rows and the finer levels that confirm it."""
+    pats, after = _loading_path(d)
+    rows, confirmed = [], []
+    for q in checks:
+        k = int(Path(q).stem.split("~")[1])
+        c = _load_summary(q)
+        pats_k, after_k = _loading_path(c)
+        r = _row(
+            f"multistability, L = {w:g} L_crw: a stable pattern after doubling on the loading "
+            f"path, mesh level {k} vs the scene's {mesh}",
+            "-",
+            "yes" if after_k else "no",
+            None,
+            runtime_s=c["runtime_s"],
+            note=f"level {mesh}: {' -> '.join(pats)} ({'yes' if after else 'no'}); level {k}: "
+            f"{' -> '.join(pats_k)}",
+        )
+        r["status"] = "info" if k < mesh else ("pass" if after_k == after else "fail")
+        if k > mesh and after_k == after:
+            confirmed.append(k)
+        rows.append(r)
+    return rows, confirmed
+
+
+def multistability_rows(pv, paths, checks=(), mesh=None):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
-    (on the observable path or off it) and the modal-nudging check."""
+    (on the observable path or off it) and the modal-nudging check. ``checks``: explorations
+    of the same point and widths on other mesh levels (``.../width~W/mesh~K.json``) than the
+    runs' ``mesh``; where a finer level confirms the loading path, a one-hump n-tupling that
+    is not found stable is explained (it is the branch after doubling the mesh decides)."""
 
     ms = pv["multistability"]
     want = {
@@ -1116,6 +1159,9 @@ def multistability_rows(pv, paths):
         if one_hump:
             found = found | {f"one-hump modulation of {n_w} waves"}
         off = sorted({p["pattern"] for p in d["stable_off_observable_path"]})
+        mine = [q for q in checks if f"/width~{num_str(w)}/mesh~" in q]
+        check_rows, confirmed = _multistability_check_rows(d, w, mine, mesh)
+        rows += check_rows
         if w in want:
             names, text_paper = want[w]
             for name in names:
@@ -1132,6 +1178,12 @@ def multistability_rows(pv, paths):
                 r["status"] = "pass" if hit else "info"
                 if not hit:
                     r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
+                    if confirmed and name == PERIOD_NAMES.get(n_w):
+                        r["status"] = "explained"
+                        r["note"] = (
+                            f"mesh level {max(confirmed)} confirms the loading path (no stable "
+                            "one-hump branch after doubling); " + r["note"]
+                        )
                 rows.append(r)
         targets = sorted({n["shape"] for n in d.get("nudging", [])})
         for shape in targets:
@@ -1244,7 +1296,12 @@ def build(paper_values_path, inputs, cfg):
         rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]), evidence)
     _follow_threshold(rows)
     if files.get("multistability"):
-        rows += multistability_rows(pv, [p for p in files["multistability"].split(",") if p])
+        rows += multistability_rows(
+            pv,
+            [p for p in files["multistability"].split(",") if p],
+            [p for p in files.get("multistability_check", "").split(",") if p],
+            int((cfg.get("multistability") or {}).get("mesh", cfg.get("path", {}).get("mesh", 2))),
+        )
     if "phase_differential" in files:
         rows += phase_differential_rows(pv, open_dataset(files["phase_differential"]), evidence)
     if "fe_verdicts" in files:

@@ -224,6 +224,18 @@ rule accuracy_path:
 # Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
 MULTI = config["multistability"]
 MULTI_W = [num(w) for w in MULTI["widths"]]
+# what a search depends on (the check meshes are separate jobs)
+MULTI_RUN = {k: v for k, v in MULTI.items() if k != "check_meshes"}
+
+
+def multistability_check_files():
+    """Fig 9's loading paths explored again on other meshes (rule path_level_check)."""
+    mu, rg = num(MULTI["mu_ratio"]), num(MULTI["growth_ratio"])
+    return [
+        f"{R}/accuracy/level_check/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}/mesh~{k}.json"
+        for w in MULTI_W
+        for k in MULTI.get("check_meshes", [])
+    ]
 
 
 rule multistability:
@@ -231,12 +243,12 @@ rule multistability:
         nc=f"{R}/multistability/width~{{w}}.nc",
         json=f"{R}/multistability/width~{{w}}.json",
     params:
-        m=MULTI,
+        m=MULTI_RUN,
         nudge=" ".join(num(d) for d in MULTI["nudge"]),
         blocks=" ".join(num(b) for b in MULTI["blocks"]),
         nu=config["nu"],
         cfg=lambda wc: json.dumps(
-            {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI,
+            {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
              "point": dict(wc)}, sort_keys=True),
     # the longest jobs of the scene: start them first so that the explorations fill the other
     # core instead of leaving a 20-min tail

@@ -21,6 +21,7 @@ rule verify:
         accuracy_fe=rules.accuracy_fe_data.output[0],
         accuracy_path=rules.accuracy_path_data.output[0],
         level_check=level_check_files(),
+        multistability_check=multistability_check_files(),
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         paper_values=config["paper_values"],
@@ -32,7 +33,7 @@ rule verify:
         ),
         nc=f"{R}/verification.nc",
     params:
-        cfg=cfg_json("path", "accuracy_path"),
+        cfg=cfg_json("path", "accuracy_path", "multistability"),
         fe_width=lambda wc, input: ",".join(input.fe_width),
         paths=lambda wc, input: ",".join(input.paths),
         phase=lambda wc, input: " ".join(
@@ -44,7 +45,12 @@ rule verify:
             if v
         )
         + (" multistability=" + ",".join(input.multistability) if input.multistability else "")
-        + (" level_check=" + ",".join(input.level_check) if input.level_check else ""),
+        + (" level_check=" + ",".join(input.level_check) if input.level_check else "")
+        + (
+            " multistability_check=" + ",".join(input.multistability_check)
+            if input.multistability_check
+            else ""
+        ),
     log:
         f"{R}/logs/verify.log",
     benchmark:

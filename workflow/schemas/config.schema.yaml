@@ -200,3 +200,8 @@ properties:
       blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
       delta: {type: number, exclusiveMinimum: 0, maximum: 1}
       nudge: {type: array, items: {$ref: "#/$defs/positive"}}
+      check_meshes:
+        type: array
+        items: {type: integer, minimum: 0, maximum: 4}
+        description: other mesh levels on which each width's loading path is explored again
+          (rule path_level_check) to confirm whether a stable pattern follows doubling
