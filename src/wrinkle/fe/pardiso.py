@@ -13,7 +13,8 @@ the sparsity structure only: it is done once per solver handle, and handles are 
 structure and reused once the factorisation that held one is garbage-collected.
 
 The library is MKL's runtime ``libmkl_rt`` from the ``mkl`` wheel (a dependency on x86-64
-Linux); ``WRINKLE_MKL_RT`` names another file, ``WRINKLE_SOLVER=superlu`` disables PARDISO.
+Linux), in ``sys.prefix/lib`` or the user base's ``lib``; ``WRINKLE_MKL_RT`` names another
+file, ``WRINKLE_SOLVER=superlu`` disables PARDISO.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from __future__ import annotations
 import ctypes
 import glob
 import os
+import site
 import sys
 import weakref
 
@@ -42,7 +44,12 @@ def _library():
     if os.environ.get("WRINKLE_SOLVER", "").lower() == "superlu":
         return None
     named = os.environ.get("WRINKLE_MKL_RT")
-    paths = [named] if named else sorted(glob.glob(f"{sys.prefix}/lib/libmkl_rt.so*"), key=len)
+    # the mkl wheel's data directory: the environment's prefix, or the user base for --user
+    found = [
+        sorted(glob.glob(f"{base}/lib/libmkl_rt.so*"), key=len)
+        for base in (sys.prefix, site.getuserbase())
+    ]
+    paths = [named] if named else [p for group in found for p in group]
     for path in paths:
         try:
             lib = ctypes.CDLL(path)
