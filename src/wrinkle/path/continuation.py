@@ -111,38 +111,16 @@ def tangent(problem: Problem, u, p, prev=None, fac=None, rp=None):
     return t, fac
 
 
-def correct(
-    problem: Problem,
-    u,
-    p,
-    t,
-    prm: Params,
-    anchor=None,
-    fac0=None,
-    rp0=None,
-    reuse=True,
-    min_newton=0,
-):
+def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
     """Corrector (see :func:`_correct`); a singular or failed factorisation (e.g. after an
     element inverted during the iteration) rejects the step instead of aborting."""
     try:
-        return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse, min_newton)
+        return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse)
     except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
         return None
 
 
-def _correct(
-    problem: Problem,
-    u,
-    p,
-    t,
-    prm: Params,
-    anchor=None,
-    fac0=None,
-    rp0=None,
-    reuse=True,
-    min_newton=0,
-):
+def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
     """Newton on ``R = 0`` and the arclength condition through ``anchor = (u_pred, p_pred)``
     with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``.
 
@@ -157,8 +135,7 @@ def _correct(
     point lies within ``1e-7`` (arclength metric) of the last factorisation's point, that
     factorisation is returned (``reuse``) instead of a new one: its inertia and tangent are
     those of the converged point up to an eigenvalue crossing in that distance, which the
-    next step's inertia would reveal. ``min_newton``: iterations taken even from a start
-    within tolerance.
+    next step's inertia would reveal.
     Returns ``(u, p, fresh factorisations made, factorisation, dR/dp or None)``."""
     up, pp = (u.copy(), p) if anchor is None else anchor
     tu, tp = t[:-1], t[-1]
@@ -183,7 +160,7 @@ def _correct(
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
-        if nr <= prm.newton_tol * scale and abs(N) <= 1e-12 and it >= min_newton:
+        if nr <= prm.newton_tol * scale and abs(N) <= 1e-12:
             if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
                 return u, p, n_fact, fac, rp0 if chord else Rp
             return u, p, n_fact, factorise(problem.jacobian(u, p)), None
