@@ -305,3 +305,62 @@ def test_multistability_loading_path_checked_on_a_finer_mesh(tmp_path):
     # a coarser level is shown only
     rows = multistability_rows(pv, ms, [check(2, True)], mesh=3)
     assert next(r for r in rows if "mesh level 2" in r["quantity"])["status"] == "info"
+
+
+def test_multistability_search_repeated_on_a_finer_mesh(tmp_path):
+    from wrinkle.verify import multistability_rows
+
+    def state(neg, stable=""):
+        return {
+            "shape": "dents every 3 at 1.5, 4.5",
+            "negative": neg,
+            "new": True,
+            "same_as": "",
+            "pattern": "period-tripling",
+            "homotopy_fold_delta": None,
+            "stable_pattern": stable,
+            "g_f_from": 0.15,
+            "g_f_to": 0.16,
+        }
+
+    pts = [
+        {
+            "label": "B1",
+            "g_f": 0.12,
+            "mode": "sinusoidal",
+            "waves": 6.0,
+            "kind": "bifurcation",
+            "stable_branch": True,
+            "on_observable_path": True,
+        }
+    ]
+    run = {
+        "g_star": 0.159,
+        "runtime_s": 1.0,
+        "bifurcation_points": pts,
+        "nudging": [],
+        "search": [state(2)],
+        "observable_stable_patterns": [],
+        "stable_off_observable_path": [],
+    }
+    (tmp_path / "width~6.json").write_text(json.dumps(run))
+    pv = {"multistability": {"L_5_Lcrw": "", "L_6_Lcrw": "tripling", "L_7_Lcrw": ""}}
+
+    def check(tag, mesh, st):
+        d = tmp_path / tag / "width~6" / f"mesh~{mesh}"
+        d.mkdir(parents=True)
+        (d / "blocks~3.json").write_text(json.dumps({"runtime_s": 1.0, "search": [st]}))
+        return str(d / "blocks~3.json")
+
+    ms = [str(tmp_path / "width~6.json")]
+
+    def tripling(checks):
+        rows = multistability_rows(pv, ms, mesh=3, search_checks=checks)
+        return next(r for r in rows if "stable period-tripling" in r["quantity"])
+
+    assert tripling([])["status"] == "info"
+    r = tripling([check("a", 4, state(1))])
+    assert r["status"] == "explained"
+    assert "dents every 3 at 1.5, 4.5 neg 1 at g* on level 4" in r["note"]
+    assert tripling([check("b", 4, state(0, "period-tripling"))])["status"] == "info"  # stable
+    assert tripling([check("c", 2, state(1))])["status"] == "info"  # coarser: no evidence

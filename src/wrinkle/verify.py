@@ -1126,12 +1126,34 @@ def _multistability_check_rows(d, w, checks, mesh):
     return rows, confirmed
 
 
-def multistability_rows(pv, paths, checks=(), mesh=None):
+def _search_confirms(name, search_checks, mesh):
+    """Searches repeated on finer meshes than ``mesh`` (``.../mesh~K/blocks~B.json``) that
+    find a state named ``name`` unstable and not restabilising in the followed range, as a
+    note; empty if none, or if one finds it stable somewhere."""
+    out = []
+    for q in search_checks:
+        k = int(Path(q).parent.name.split("~")[1])
+        states = [
+            f
+            for f in _load_summary(q).get("search", [])
+            if f["pattern"] == name and f["homotopy_fold_delta"] is None
+        ]
+        if k <= mesh or not states:
+            continue
+        if any(f["negative"] == 0 or f.get("stable_pattern") for f in states):
+            return ""
+        out += [f"{f['shape']} neg {f['negative']} at g* on level {k}" for f in states]
+    return "; ".join(out)
+
+
+def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
     (on the observable path or off it) and the modal-nudging check. ``checks``: explorations
     of the same point and widths on other mesh levels (``.../width~W/mesh~K.json``) than the
     runs' ``mesh``; where a finer level confirms the loading path, a one-hump n-tupling that
-    is not found stable is explained (it is the branch after doubling the mesh decides)."""
+    is not found stable is explained (it is the branch after doubling the mesh decides).
+    ``search_checks``: searches repeated on other meshes (``.../width~W/mesh~K/blocks~B.json``);
+    a pattern they find unstable again (and not stable elsewhere) is explained."""
 
     ms = pv["multistability"]
     want = {
@@ -1178,12 +1200,18 @@ def multistability_rows(pv, paths, checks=(), mesh=None):
                 r["status"] = "pass" if hit else "info"
                 if not hit:
                     r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
+                    again = _search_confirms(
+                        name, [q for q in search_checks if f"/width~{num_str(w)}/" in q], mesh
+                    )
                     if confirmed and name == PERIOD_NAMES.get(n_w):
                         r["status"] = "explained"
                         r["note"] = (
                             f"mesh level {max(confirmed)} confirms the loading path (no stable "
                             "one-hump branch after doubling); " + r["note"]
                         )
+                    elif again:
+                        r["status"] = "explained"
+                        r["note"] = f"the search on a finer mesh confirms: {again}; " + r["note"]
                 rows.append(r)
         targets = sorted({n["shape"] for n in d.get("nudging", [])})
         for shape in targets:
@@ -1301,6 +1329,7 @@ def build(paper_values_path, inputs, cfg):
             [p for p in files["multistability"].split(",") if p],
             [p for p in files.get("multistability_check", "").split(",") if p],
             int((cfg.get("multistability") or {}).get("mesh", cfg.get("path", {}).get("mesh", 2))),
+            [p for p in files.get("multistability_search_check", "").split(",") if p],
         )
     if "phase_differential" in files:
         rows += phase_differential_rows(pv, open_dataset(files["phase_differential"]), evidence)

@@ -224,8 +224,17 @@ rule accuracy_path:
 # Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
 MULTI = config["multistability"]
 MULTI_W = [num(w) for w in MULTI["widths"]]
-# what a search depends on (the check meshes are separate jobs)
-MULTI_RUN = {k: v for k, v in MULTI.items() if k != "check_meshes"}
+# what a search depends on (the checks on other meshes are separate jobs)
+MULTI_RUN = {k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_searches")}
+
+
+def multistability_search_check_files():
+    """Fig 9 searches repeated on another mesh for some dent spacings (rule below)."""
+    return [
+        f"{R}/accuracy/multistability_check/width~{num(c['width'])}/mesh~{c['mesh']}/"
+        f"blocks~{'-'.join(num(b) for b in c['blocks'])}.json"
+        for c in MULTI.get("check_searches", [])
+    ]
 
 
 def multistability_check_files():
@@ -265,6 +274,34 @@ rule multistability:
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
         "--nu {params.nu} --mesh {params.m[mesh]} --blocks {params.blocks} "
         "--delta {params.m[delta]} --nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
+        "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
+
+
+# A search repeated on a finer mesh for the dent spacings whose states the verdicts rest on
+# (no nudging): does a state found unstable stay unstable?
+rule multistability_search_check:
+    output:
+        nc=f"{R}/accuracy/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.nc",
+        json=f"{R}/accuracy/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.json",
+    params:
+        m=MULTI_RUN,
+        nu=config["nu"],
+        blocks=lambda wc: wc.blocks.replace("-", " "),
+        cfg=lambda wc: json.dumps(
+            {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
+             "check": dict(wc)}, sort_keys=True),
+    resources:
+        mem_mb=3000,
+        runtime=60,
+    log:
+        f"{R}/logs/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.log",
+    benchmark:
+        f"{R}/benchmarks/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.tsv"
+    shell:
+        "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
+        "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
+        "--nu {params.nu} --mesh {wildcards.mesh} --blocks {params.blocks} "
+        "--delta {params.m[delta]} --nudge --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
 

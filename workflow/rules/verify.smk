@@ -22,6 +22,7 @@ rule verify:
         accuracy_path=rules.accuracy_path_data.output[0],
         level_check=level_check_files(),
         multistability_check=multistability_check_files(),
+        multistability_search_check=multistability_search_check_files(),
         fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         paper_values=config["paper_values"],
@@ -46,10 +47,13 @@ rule verify:
         )
         + (" multistability=" + ",".join(input.multistability) if input.multistability else "")
         + (" level_check=" + ",".join(input.level_check) if input.level_check else "")
-        + (
-            " multistability_check=" + ",".join(input.multistability_check)
-            if input.multistability_check
-            else ""
+        + "".join(
+            f" {k}=" + ",".join(v)
+            for k, v in (
+                ("multistability_check", input.multistability_check),
+                ("multistability_search_check", input.multistability_search_check),
+            )
+            if v
         ),
     log:
         f"{R}/logs/verify.log",

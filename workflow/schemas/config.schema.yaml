@@ -205,3 +205,15 @@ properties:
         items: {type: integer, minimum: 0, maximum: 4}
         description: other mesh levels on which each width's loading path is explored again
           (rule path_level_check) to confirm whether a stable pattern follows doubling
+      check_searches:
+        type: array
+        description: searches repeated on another mesh for some dent spacings (no nudging),
+          to confirm the stability of the states they find
+        items:
+          type: object
+          additionalProperties: false
+          required: [width, blocks, mesh]
+          properties:
+            width: {$ref: "#/$defs/positive"}
+            blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
+            mesh: {type: integer, minimum: 0, maximum: 4}
