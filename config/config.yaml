@@ -69,5 +69,5 @@ multistability:               # Fig 9: stable states off the loading path + moda
   nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the
                               # first that lands; landing is not monotone in the size)
   check_meshes: [4]           # each width's loading path again on level 4 (rule path_level_check)
-  check_searches:             # the tripling at L = 6 (dents every 3), found unstable, on level 4
+  check_searches:             # the tripling at L = 6 (dents every 3; unstable on level 3) on level 4
     - {width: 6, blocks: [3], mesh: 4}

@@ -362,5 +362,7 @@ def test_multistability_search_repeated_on_a_finer_mesh(tmp_path):
     r = tripling([check("a", 4, state(1))])
     assert r["status"] == "explained"
     assert "dents every 3 at 1.5, 4.5 neg 1 at g* on level 4" in r["note"]
-    assert tripling([check("b", 4, state(0, "period-tripling"))])["status"] == "info"  # stable
+    r = tripling([check("b", 4, state(0, "period-tripling"))])  # the finer mesh finds it
+    assert r["status"] == "pass" and r["ours"] == "yes (finer mesh)"
+    assert "not at mesh level 3, so mesh-dependent" in r["note"]
     assert tripling([check("c", 2, state(1))])["status"] == "info"  # coarser: no evidence

@@ -1126,24 +1126,29 @@ def _multistability_check_rows(d, w, checks, mesh):
     return rows, confirmed
 
 
-def _search_confirms(name, search_checks, mesh):
-    """Searches repeated on finer meshes than ``mesh`` (``.../mesh~K/blocks~B.json``) that
-    find a state named ``name`` unstable and not restabilising in the followed range, as a
-    note; empty if none, or if one finds it stable somewhere."""
-    out = []
+def _search_on_finer_mesh(name, search_checks, mesh):
+    """What searches repeated on finer meshes than ``mesh`` (``.../mesh~K/blocks~B.json``)
+    find for the states named ``name``: ``("stable", note)`` if one is stable (at ``g*`` or
+    where its branch restabilises), ``("unstable", note)`` if all are unstable and do not
+    restabilise, ``(None, "")`` without such a state."""
+    verdict, notes = None, []
     for q in search_checks:
         k = int(Path(q).parent.name.split("~")[1])
-        states = [
-            f
-            for f in _load_summary(q).get("search", [])
-            if f["pattern"] == name and f["homotopy_fold_delta"] is None
-        ]
-        if k <= mesh or not states:
+        if k <= mesh:
             continue
-        if any(f["negative"] == 0 or f.get("stable_pattern") for f in states):
-            return ""
-        out += [f"{f['shape']} neg {f['negative']} at g* on level {k}" for f in states]
-    return "; ".join(out)
+        for f in _load_summary(q).get("search", []):
+            if f["pattern"] != name or f["homotopy_fold_delta"] is not None:
+                continue
+            if f["negative"] == 0 or f.get("stable_pattern"):
+                verdict = "stable"
+                notes.append(
+                    f"{f['shape']} on level {k}: neg {f['negative']} at g*, stable "
+                    f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
+                )
+            else:
+                verdict = verdict or "unstable"
+                notes.append(f"{f['shape']} neg {f['negative']} at g* on level {k}")
+    return verdict, "; ".join(notes)
 
 
 def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
@@ -1153,7 +1158,8 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
     runs' ``mesh``; where a finer level confirms the loading path, a one-hump n-tupling that
     is not found stable is explained (it is the branch after doubling the mesh decides).
     ``search_checks``: searches repeated on other meshes (``.../width~W/mesh~K/blocks~B.json``);
-    a pattern they find unstable again (and not stable elsewhere) is explained."""
+    a pattern they find unstable again is explained, one they find stable passes (the finer
+    mesh's answer, the note says that the scene's mesh did not find it)."""
 
     ms = pv["multistability"]
     want = {
@@ -1200,7 +1206,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                 r["status"] = "pass" if hit else "info"
                 if not hit:
                     r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
-                    again = _search_confirms(
+                    finer, again = _search_on_finer_mesh(
                         name, [q for q in search_checks if f"/width~{num_str(w)}/" in q], mesh
                     )
                     if confirmed and name == PERIOD_NAMES.get(n_w):
@@ -1209,9 +1215,15 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                             f"mesh level {max(confirmed)} confirms the loading path (no stable "
                             "one-hump branch after doubling); " + r["note"]
                         )
-                    elif again:
+                    elif finer == "unstable":
                         r["status"] = "explained"
                         r["note"] = f"the search on a finer mesh confirms: {again}; " + r["note"]
+                    elif finer == "stable":  # the finer mesh finds it: ours there, as the paper
+                        r["ours"], r["status"] = "yes (finer mesh)", "pass"
+                        r["note"] = (
+                            f"found stable by the search on a finer mesh ({again}); not at mesh "
+                            f"level {mesh}, so mesh-dependent; " + r["note"]
+                        )
                 rows.append(r)
         targets = sorted({n["shape"] for n in d.get("nudging", [])})
         for shape in targets:
