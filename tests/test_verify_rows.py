@@ -292,12 +292,12 @@ def test_multistability_loading_path_checked_on_a_finer_mesh(tmp_path):
         return str(d / f"mesh~{level}.json")
 
     ms = [str(tmp_path / "width~5.json")]
-    # level 4 confirms level 3 (no stable pattern after doubling): the quintupling is explained
+    # level 4 confirms level 3 (no stable pattern after doubling): noted on the quintupling row
     rows = multistability_rows(pv, ms, [check(4, False)], mesh=3)
     chk = next(r for r in rows if "mesh level 4 vs the scene's 3" in r["quantity"])
     assert chk["status"] == "pass" and chk["ours"] == "no"
     quint = next(r for r in rows if "stable period-quintupling" in r["quantity"])
-    assert quint["status"] == "explained" and "mesh level 4 confirms" in quint["note"]
+    assert quint["status"] == "info" and "mesh level 4 confirms" in quint["note"]
     # level 4 disagrees: the check fails and the row stays info
     rows = multistability_rows(pv, ms, [check(4, True)], mesh=3)
     assert next(r for r in rows if "mesh level 4" in r["quantity"])["status"] == "fail"

@@ -1155,8 +1155,9 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
     (on the observable path or off it) and the modal-nudging check. ``checks``: explorations
     of the same point and widths on other mesh levels (``.../width~W/mesh~K.json``) than the
-    runs' ``mesh``; where a finer level confirms the loading path, a one-hump n-tupling that
-    is not found stable is explained (it is the branch after doubling the mesh decides).
+    runs' ``mesh`` (a finer level must reproduce whether a stable pattern follows doubling;
+    a one-hump n-tupling not found stable says so in its note, but stays "info": the paper's
+    n-tuplings lie off the loading path).
     ``search_checks``: searches repeated on other meshes (``.../width~W/mesh~K/blocks~B.json``);
     a pattern they find unstable again is explained, one they find stable passes (the finer
     mesh's answer, the note says that the scene's mesh did not find it)."""
@@ -1210,12 +1211,13 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                         name, [q for q in search_checks if f"/width~{num_str(w)}/" in q], mesh
                     )
                     if confirmed and name == PERIOD_NAMES.get(n_w):
-                        r["status"] = "explained"
+                        # the paper's n-tuplings lie off the loading path: confirming that
+                        # path does not explain their absence, it only places it
                         r["note"] = (
                             f"mesh level {max(confirmed)} confirms the loading path (no stable "
                             "one-hump branch after doubling); " + r["note"]
                         )
-                    elif finer == "unstable":
+                    if finer == "unstable":
                         r["status"] = "explained"
                         r["note"] = f"the search on a finer mesh confirms: {again}; " + r["note"]
                     elif finer == "stable":  # the finer mesh finds it: ours there, as the paper
