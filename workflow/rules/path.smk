@@ -37,7 +37,7 @@ rule path:
              "path": {k: PATH_CFG[k] for k in ("mesh", "max_steps", "max_depth")},
              "point": dict(wc)}, sort_keys=True),
     resources:
-        mem_mb=1500,
+        mem_mb=2500,
         runtime=30,
     log:
         f"{R}/logs/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.log",
@@ -263,7 +263,7 @@ rule multistability:
     # core instead of leaving a 20-min tail
     priority: 10
     resources:
-        mem_mb=2000,
+        mem_mb=3000,
         runtime=60,
     log:
         f"{R}/logs/multistability/width~{{w}}.log",
@@ -291,7 +291,7 @@ rule multistability_search_check:
             {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
              "check": dict(wc)}, sort_keys=True),
     resources:
-        mem_mb=3000,
+        mem_mb=4000,
         runtime=60,
     log:
         f"{R}/logs/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.log",

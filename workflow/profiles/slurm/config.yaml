@@ -23,9 +23,9 @@ default-resources:
 # Per rule, from results/paper/benchmarks/*.tsv (2-core machine) with head room. These override
 # a rule's own `resources:`. Rules not listed (plots, analytic sweeps: seconds) get the defaults.
 set-resources:
-  path:                       # one exploration (continuation + branch switching), 1-5 min, ~400 MB
+  path:                       # one exploration (continuation + branch switching), 0.3-2.5 min, <= 1.6 GB
     runtime: 30
-    mem_mb: 1500
+    mem_mb: 2500
     cpus_per_task: 1
   c1:                         # c1 = 0 boundary, 2 worker processes, ~25 s, ~650 MB
     runtime: 15
@@ -47,10 +47,10 @@ set-resources:
   verify:
     runtime: 10
     mem_mb: 1000
-  accuracy_path_data:         # path accuracy study, mesh levels 1-4 x 3 step sizes: ~8 min, 500 MB
+  accuracy_path_data:         # path accuracy study, mesh levels 1-4 x 3 step sizes: ~3 min, 2.1 GB
     runtime: 60
-    mem_mb: 2000
+    mem_mb: 3000
   multistability:             # Fig 9: imperfection-homotopy search + nudging at L = 5-7 L_crw
     runtime: 60
-    mem_mb: 2500
+    mem_mb: 3000
     cpus_per_task: 1
