@@ -34,3 +34,20 @@ def test_checker_sees_a_missing_log(tmp_path):
     f = tmp_path / "x.smk"
     f.write_text('rule x:\n    output:\n        "a"\n    benchmark:\n        "b"\n    shell:\n')
     assert rules_missing(f) == ["x.smk: rule x has no log"]
+
+
+def test_quick_scene_runs_no_fig9_jobs():
+    # the quick scene has no Fig 9: its searches and their checks on other meshes are left out
+    import subprocess
+
+    out = subprocess.run(
+        ["snakemake", "-n", "-F", "--nolock", "--configfile", "config/scenes/quick.yaml"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    jobs = re.findall(r"^rule (\w+):", out.stdout + out.stderr, re.M)
+    assert "verify" in jobs and "fig5" in jobs
+    assert not {"multistability", "multistability_search_check", "path_level_check"} & set(jobs)

@@ -36,3 +36,5 @@ accuracy_path:                # one wave: B1 sinusoidal, B2 period doubling
   level_check: null          # paper scene only
 multistability:               # paper scene only
   widths: []
+  check_meshes: []
+  check_searches: []

@@ -229,11 +229,13 @@ MULTI_RUN = {k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_
 
 
 def multistability_search_check_files():
-    """Fig 9 searches repeated on another mesh for some dent spacings (rule below)."""
+    """Fig 9 searches repeated on another mesh for some dent spacings (rule below), for the
+    scene's Fig 9 widths only (a scene without Fig 9 runs none)."""
     return [
         f"{R}/accuracy/multistability_check/width~{num(c['width'])}/mesh~{c['mesh']}/"
         f"blocks~{'-'.join(num(b) for b in c['blocks'])}.json"
         for c in MULTI.get("check_searches", [])
+        if num(c["width"]) in MULTI_W
     ]
 
 
