@@ -115,10 +115,9 @@ class _Handle:
         b = np.zeros(1) if b is None else b
         x = np.zeros(1) if x is None else x
         err = _INT(0)
-        one = _INT(1)
         _library().pardiso(
             self.pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
-            ctypes.byref(one),  # maxfct
+            ctypes.byref(_INT(1)),  # maxfct
             ctypes.byref(_INT(1)),  # mnum
             ctypes.byref(_INT(-2)),  # real symmetric indefinite
             ctypes.byref(_INT(phase)),

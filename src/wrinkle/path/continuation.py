@@ -214,7 +214,7 @@ def _step(problem, pt: Point, ds, prm, fac0=None):
 
 def _at(problem, a: Point, l, prm):
     """Equilibrium at arclength ``l`` from ``a`` on the hyperplane through the predictor
-    ``(u_a, p_a) + l t_a`` normal to ``t_a``, as ``(l, u, p, factorisation, dR/dp)``. Full
+    ``(u_a, p_a) + l t_a`` normal to ``t_a``, as ``(l, u, p, factorisation)``. Full
     Newton from the predictor: near a bifurcation point the factorisation of a neighbouring
     point is nearly singular (chord iterations on it amplify the null-vector component), and
     a neighbouring solution as the start carries its own error along the null vector."""
@@ -223,15 +223,13 @@ def _at(problem, a: Point, l, prm):
     out = correct(problem, up, pp, a.tangent, prm, anchor=(up, pp), reuse=False)
     if out is None:
         raise RuntimeError("corrector failed while pinpointing")
-    u, p, _, fac, rp = out
-    return l, u, p, fac, (problem.dp(u, p) if rp is None else rp)
+    u, p, _, fac, _ = out
+    return l, u, p, fac
 
 
 def _solved(problem, l, pt: Point, fac):
     """``pt`` (at arclength ``l`` on the step) as an ``_at`` tuple, factorised if needed."""
-    fac = fac if fac is not None else factorise(problem.jacobian(pt.u, pt.p))
-    rp = pt.rp if pt.rp is not None else problem.dp(pt.u, pt.p)
-    return l, pt.u, pt.p, fac, rp
+    return l, pt.u, pt.p, fac if fac is not None else factorise(problem.jacobian(pt.u, pt.p))
 
 
 def pinpoint_all(problem, a: Point, b: Point, ds, prm: Params, until=None, facs=(None, None)):
@@ -317,14 +315,10 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
         state["solved"].append(e)
         return value(e)
 
-    if ends[hi[0]] == 0.0:
-        l_root = hi[0]
-        best = hi
-    else:
-        tol = 0.1 * prm.pin_tol * max(1.0, abs(a.p)) / scale
-        l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=60)
-        best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
-    l_star, u, p, fac, _ = best
+    tol = 0.1 * prm.pin_tol * max(1.0, abs(a.p)) / scale
+    l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=60)
+    best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
+    l_star, u, p, fac = best
     dl = 1e-6 * max(1e-3, abs(p)) / scale
     # eigenvalues crossing up to dl beyond the located one belong to this event: its inertia
     # after is that at l* + dl (a solved point there or beyond, else solved for)
@@ -336,8 +330,6 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
         if e[3].negative != n_lo:
             after = e
     n_hi = after[3].negative
-    if best[3].negative != n_lo:  # the located point lies just past the crossing
-        n_hi = max(n_hi, best[3].negative, key=lambda n: abs(n - n_lo))
     k = max(1, abs(n_hi - n_lo))
     X = fac.nulls(k, u.size)
     vecs = [X[:, j] / math.sqrt(problem.inner(X[:, j], X[:, j])) for j in range(k)]
