@@ -1151,6 +1151,29 @@ def _search_on_finer_mesh(name, search_checks, mesh):
     return verdict, "; ".join(notes)
 
 
+def _not_found(r, d, name, one_hump, confirmed, finer, mesh):
+    """Annotate the row ``r`` of a paper pattern that the run ``d`` did not find stable: why
+    (:func:`_why_not_stable`), a finer level confirming the loading path (noted only: the
+    paper's n-tuplings lie off it), and what searches on finer meshes (``finer``) find:
+    unstable again explains the row, stable passes it with the finer mesh's answer."""
+    r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
+    if confirmed and one_hump:
+        r["note"] = (
+            f"mesh level {max(confirmed)} confirms the loading path (no stable one-hump branch "
+            "after doubling); " + r["note"]
+        )
+    verdict, evidence = _search_on_finer_mesh(name, finer, mesh)
+    if verdict == "unstable":
+        r["status"] = "explained"
+        r["note"] = f"the search on a finer mesh confirms: {evidence}; " + r["note"]
+    elif verdict == "stable":
+        r["ours"], r["status"] = "yes (finer mesh)", "pass"
+        r["note"] = (
+            f"found stable by the search on a finer mesh ({evidence}); not at mesh level "
+            f"{mesh}, so mesh-dependent; " + r["note"]
+        )
+
+
 def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
     """Fig 9 (mu_f/mu_s = 10, r_g = 2.5): stable n-tupling patterns at L = 5, 6, 7 L_crw
     (on the observable path or off it) and the modal-nudging check. ``checks``: explorations
@@ -1206,26 +1229,8 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                 )
                 r["status"] = "pass" if hit else "info"
                 if not hit:
-                    r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
-                    finer, again = _search_on_finer_mesh(
-                        name, [q for q in search_checks if f"/width~{num_str(w)}/" in q], mesh
-                    )
-                    if confirmed and name == PERIOD_NAMES.get(n_w):
-                        # the paper's n-tuplings lie off the loading path: confirming that
-                        # path does not explain their absence, it only places it
-                        r["note"] = (
-                            f"mesh level {max(confirmed)} confirms the loading path (no stable "
-                            "one-hump branch after doubling); " + r["note"]
-                        )
-                    if finer == "unstable":
-                        r["status"] = "explained"
-                        r["note"] = f"the search on a finer mesh confirms: {again}; " + r["note"]
-                    elif finer == "stable":  # the finer mesh finds it: ours there, as the paper
-                        r["ours"], r["status"] = "yes (finer mesh)", "pass"
-                        r["note"] = (
-                            f"found stable by the search on a finer mesh ({again}); not at mesh "
-                            f"level {mesh}, so mesh-dependent; " + r["note"]
-                        )
+                    finer = [q for q in search_checks if f"/width~{num_str(w)}/" in q]
+                    _not_found(r, d, name, name == PERIOD_NAMES.get(n_w), confirmed, finer, mesh)
                 rows.append(r)
         targets = sorted({n["shape"] for n in d.get("nudging", [])})
         for shape in targets:
