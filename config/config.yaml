@@ -63,11 +63,12 @@ multistability:               # Fig 9: stable states off the loading path + moda
   mu_ratio: 10.0
   growth_ratio: 2.5
   widths: [5, 6, 7]           # L / L_crw
-  mesh: 3                     # as the explorations (level 2 gets the verdict after doubling wrong)
+  mesh: 4                     # the finest level: off-path stability changes from level 3 to 4
+                              # (README "Fig 9"); level 2 gets the verdict after doubling wrong
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
   delta: 0.01                 # search: dent traction / mu_s
   nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the
                               # first that lands; landing is not monotone in the size)
-  check_meshes: [4]           # each width's loading path again on level 4 (rule path_level_check)
-  check_searches:             # the tripling at L = 6 (dents every 3; unstable on level 3) on level 4
-    - {width: 6, blocks: [3], mesh: 4}
+  check_meshes: [3]           # each width's loading path again on level 3 (rule path_level_check;
+                              # a coarser level is a comparison, "info"; a finer one must agree)
+  check_searches: []          # searches repeated on other meshes, e.g. {width: 6, blocks: [3], mesh: 3}

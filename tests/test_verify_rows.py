@@ -250,6 +250,16 @@ def test_multistability_row_says_why_a_pattern_is_not_stable(tmp_path):
     assert "dents every 7 at 3.5 (neg 1 at g*)" in sept["note"]
     search_row = next(r for r in rows if r["quantity"].startswith("multistability search"))
     assert "blocks 9+5 (stable 0.1547-0.1828)" in search_row["ours"]
+    # the paper's "adjacent quadrupling + tripling blocks" is one dent at 4 / 3 wavelengths
+    blocks = next(r for r in rows if "stable blocks 4+3 (adjacent" in r["quantity"])
+    assert blocks["status"] == "info" and blocks["ours"] == "no"
+    for f in (d["search"][1], d["stable_off_observable_path"][0]):
+        f.update(pattern="blocks 4+3", shape="dents every 7 at 3.5")
+    d["search"][1]["stable_pattern"] = "blocks 4+3"
+    path.write_text(json.dumps(d))
+    rows = multistability_rows(pv, [str(path)])
+    blocks = next(r for r in rows if "stable blocks 4+3 (adjacent" in r["quantity"])
+    assert blocks["status"] == "pass" and blocks["ours"] == "yes"
 
 
 def test_multistability_loading_path_checked_on_a_finer_mesh(tmp_path):

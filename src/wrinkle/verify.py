@@ -1189,7 +1189,9 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
     want = {
         5.0: (["period-quintupling"], ms["L_5_Lcrw"]),
         6.0: (["period-tripling", "period-sextupling"], ms["L_6_Lcrw"]),
-        7.0: (["period-septupling"], ms["L_7_Lcrw"]),
+        # "later adjacent quadrupling + tripling blocks": one dent 4 and 3 wavelengths from the
+        # ends (a dent's distance to a sliding end counts twice in the block name)
+        7.0: (["period-septupling", "blocks 4+3"], ms["L_7_Lcrw"]),
     }
     rows = []
     for path in paths:
@@ -1218,8 +1220,9 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
             names, text_paper = want[w]
             for name in names:
                 hit = name in found or (name == PERIOD_NAMES.get(n_w) and one_hump)
+                label = f"{name} (adjacent quadrupling + tripling)" if "+" in name else name
                 r = _row(
-                    f"multistability, L = {w:g} L_crw: stable {name}",
+                    f"multistability, L = {w:g} L_crw: stable {label}",
                     "yes",
                     "yes" if hit else "no",
                     None,

@@ -265,8 +265,8 @@ rule multistability:
     # core instead of leaving a 20-min tail
     priority: 10
     resources:
-        mem_mb=3000,
-        runtime=60,
+        mem_mb=4500,
+        runtime=90,
     log:
         f"{R}/logs/multistability/width~{{w}}.log",
     benchmark:

@@ -204,7 +204,8 @@ properties:
         type: array
         items: {type: integer, minimum: 0, maximum: 4}
         description: other mesh levels on which each width's loading path is explored again
-          (rule path_level_check) to confirm whether a stable pattern follows doubling
+          (rule path_level_check); a finer level must reproduce whether a stable pattern follows
+          doubling, a coarser one is a comparison (info)
       check_searches:
         type: array
         description: searches repeated on another mesh for some dent spacings (no nudging),

@@ -50,7 +50,7 @@ set-resources:
   accuracy_path_data:         # path accuracy study, mesh levels 1-4 x 3 step sizes: ~3 min, 2.1 GB
     runtime: 60
     mem_mb: 3000
-  multistability:             # Fig 9: imperfection-homotopy search + nudging at L = 5-7 L_crw
-    runtime: 60
-    mem_mb: 3000
+  multistability:             # Fig 9 on mesh level 4: imperfection-homotopy search + nudging at L = 5-7 L_crw
+    runtime: 90
+    mem_mb: 4500
     cpus_per_task: 1
