@@ -66,9 +66,13 @@ multistability:               # Fig 9: stable states off the loading path + moda
   mesh: 4                     # the finest level: off-path stability changes from level 3 to 4
                               # (README "Fig 9"); level 2 gets the verdict after doubling wrong
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
+  layouts:                    # search: further dent layouts (positions in wavelengths) per width
+    - {width: 7, dents: [0, 4, 7]}   # the paper's adjacent quadrupling + tripling blocks
   delta: 0.01                 # search: dent traction / mu_s
   nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the
                               # first that lands; landing is not monotone in the size)
   check_meshes: [3]           # each width's loading path again on level 3 (rule path_level_check;
                               # a coarser level is a comparison, "info"; a finer one must agree)
-  check_searches: []          # searches repeated on other meshes, e.g. {width: 6, blocks: [3], mesh: 3}
+  check_searches:             # on level 3: the dent layouts aimed at the paper's quintupling,
+    - {width: 5, blocks: [5], mesh: 3}                        # septupling and 4 + 3 blocks
+    - {width: 7, blocks: [7], mesh: 3, layouts: [[0, 4, 7]]}

@@ -100,6 +100,10 @@ def test_curve_writes_netcdf_with_provenance(tmp_path, capsys):
     assert json.loads(ds.attrs["config"])["mu_ratio"] == 2.5
 
 
+MULTI = ["multistability", "--mu-ratio", "10", "--growth-ratio", "2.5", "--width-over-lcrw", "7"]
+MULTI += ["--out", "x.nc"]
+
+
 @pytest.mark.parametrize(
     "args,field",
     [
@@ -113,6 +117,8 @@ def test_curve_writes_netcdf_with_provenance(tmp_path, capsys):
             ["curve", "--mu-ratio", "2", "--growth-ratio", "1", "--kh", "3:1:5", "--out", "X"],
             "--kh",
         ),
+        (MULTI + ["--layout", "0,4,8"], "--layout"),  # outside the 7-wavelength model
+        (MULTI + ["--layout", "0,x"], "--layout"),
     ],
 )
 def test_bad_cli_input_one_line(args, field, tmp_path, monkeypatch):

@@ -13,6 +13,7 @@ from wrinkle.path.search import (
     dents_of_profile,
     load_imperfect,
     remove_imperfection,
+    shape_label,
 )
 
 X = np.linspace(0.0, 7.0, 1401)  # 7 wavelengths of unit length, troughs at 0.5, 1.5, ...
@@ -52,6 +53,23 @@ def test_dent_patterns_of_the_search():
     assert pats == [(3, [1.5, 4.5]), (3, [0.0, 3.0, 6.0]), (6, [3.0]), (6, [0.0, 6.0])]
     # default: dents centred in their blocks; one dent per model always included
     assert dent_patterns(7, (3, 4, 8)) == [(3, [1.5, 4.5]), (4, [2.0, 6.0]), (7, [3.5])]
+    # a further layout (the paper's adjacent 4 + 3 blocks), not duplicated, and checked
+    pats = dent_patterns(7, (7,), layouts=([7, 0, 4], [3.5]))
+    assert pats == [(7, [3.5]), (None, [0.0, 4.0, 7.0])]
+    assert shape_label(*pats[1]) == "dents at 0, 4, 7"
+    with pytest.raises(ValueError, match="not inside"):
+        dent_patterns(7, (3,), layouts=([0, 8],))
+
+
+def test_half_wavelength_blocks_are_not_rounded_to_integers():
+    # the L = 7 state with dents at both ends and at mid-width, located on the surface nodes
+    # at 3.52: two blocks of 3.5 wavelengths (rounding them to 4 + 3 named it wrongly)
+    w = dent(0.0) + dent(3.52) + dent(7.0)
+    pos, blocks = dents_of_profile(X, w, 7.0, 1.0)
+    assert pos == pytest.approx([0.0, 3.52, 7.0], abs=0.02)
+    assert block_name(blocks) == "blocks 3.5"
+    assert block_name([4.1, 2.9]) == "blocks 4+3"
+    assert block_name([2.96, 3.04, 2.96]) == "period-tripling"
 
 
 @pytest.fixture(scope="module")

@@ -376,3 +376,86 @@ def test_multistability_search_repeated_on_a_finer_mesh(tmp_path):
     assert r["status"] == "pass" and r["ours"] == "yes (finer mesh)"
     assert "not at mesh level 3, so mesh-dependent" in r["note"]
     assert tripling([check("c", 2, state(1))])["status"] == "info"  # coarser: no evidence
+
+
+def test_dent_layout_aims_at_the_pattern_of_its_blocks():
+    from wrinkle.verify import _aimed_at
+
+    assert _aimed_at("dents every 5 at 2.5", 5) == "period-quintupling"
+    assert _aimed_at("dents every 7 at 3.5", 7) == "period-septupling"
+    # a dent's distance to a sliding end counts twice: blocks 3, 3, 5
+    assert _aimed_at("dents every 3 at 1.5, 4.5", 7) == "blocks 5+3"
+
+
+def test_multistability_row_explained_when_a_coarser_mesh_agrees(tmp_path):
+    """Fig 9 on the finest level: a paper n-tupling not found stable is explained when the
+    next coarser level repeats the dent layout aimed at it, does not find it stable either and
+    has the same loading path; a coarser level finding it stable leaves it "info"."""
+    from wrinkle.verify import multistability_rows
+
+    def point(label, g, mode, stable):
+        return {
+            "label": label,
+            "g_f": g,
+            "mode": mode,
+            "waves": 1.5,
+            "kind": "bifurcation",
+            "stable_branch": stable,
+            "on_observable_path": True,
+        }
+
+    def rec(pattern, negative, same_as="", stable=""):
+        return {
+            "shape": "dents every 5 at 2.5",
+            "negative": negative,
+            "new": not same_as,
+            "same_as": same_as,
+            "pattern": pattern,
+            "homotopy_fold_delta": None,
+            "stable_pattern": stable,
+            "g_f_from": 0.155 if stable else float("nan"),
+            "g_f_to": 0.16 if stable else float("nan"),
+        }
+
+    pts = [
+        point("B1", 0.1217, "sinusoidal", True),
+        point("B2", 0.1539, "period-doubling", True),
+        point("B3", 0.1565, "anti-symmetric", False),
+    ]
+    run = {
+        "g_star": 0.1548,
+        "runtime_s": 1.0,
+        "nudging": [],
+        "bifurcation_points": pts,
+        "search": [rec("sinusoidal", 0, "shifted sinusoid")],
+        "observable_stable_patterns": [],
+        "stable_off_observable_path": [],
+    }
+    (tmp_path / "width~5.json").write_text(json.dumps(run))
+    ms = [str(tmp_path / "width~5.json")]
+    pv = {"multistability": {"L_5_Lcrw": "stable quintupling", "L_6_Lcrw": "", "L_7_Lcrw": ""}}
+
+    def files(tag, b3_stable, search):
+        d = tmp_path / tag / "width~5"
+        (d / "mesh~3").mkdir(parents=True)
+        p3 = pts[:2] + [point("B3", 0.1569, "anti-symmetric", b3_stable)]
+        (d / "mesh~3.json").write_text(json.dumps({"runtime_s": 2.0, "bifurcation_points": p3}))
+        (d / "mesh~3" / "blocks~5.json").write_text(json.dumps({"search": search}))
+        return [str(d / "mesh~3.json")], [str(d / "mesh~3" / "blocks~5.json")]
+
+    def quint(tag, b3_stable, search):
+        path, srch = files(tag, b3_stable, search)
+        rows = multistability_rows(pv, ms, path, mesh=4, search_checks=srch)
+        chk = next(r for r in rows if "mesh level 3 vs the scene's 4" in r["quantity"])
+        assert chk["status"] == "info"
+        return next(r for r in rows if "stable period-quintupling" in r["quantity"])
+
+    q = quint("agree", False, [rec("sinusoidal", 0, "shifted sinusoid")])
+    assert q["status"] == "explained" and q["ours"] == "no"
+    assert "levels 3 and 4 agree" in q["note"]
+    assert "aimed at it: dents every 5 at 2.5 -> sinusoidal" in q["note"]
+    # level 3's loading path has a stable one-hump branch after doubling: no agreement
+    assert quint("path", True, [rec("sinusoidal", 0, "shifted sinusoid")])["status"] == "info"
+    # level 3 finds the quintupling stable: mesh-dependent, noted, still "info"
+    q = quint("stable", False, [rec("period-quintupling", 0, stable="period-quintupling")])
+    assert q["status"] == "info" and "level 3 finds it stable" in q["note"]

@@ -44,6 +44,19 @@ def _ranged(name, lo=None, hi=None, lo_open=False, hi_open=False):
     return conv
 
 
+def dent_layout(text):
+    """``--layout 0,4,7``: dent positions in wavelengths (finite, >= 0)."""
+    try:
+        pos = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--layout must be comma-separated positions (e.g. 0,4,7), got {text!r}"
+        ) from None
+    if not all(math.isfinite(p) and p >= 0 for p in pos):
+        raise argparse.ArgumentTypeError(f"--layout positions must be finite and >= 0, got {text}")
+    return pos
+
+
 MU = _ranged("--mu-ratio", lo=0.0, lo_open=True)
 RG = _ranged("--growth-ratio", lo=0.0)
 NU = _ranged("--nu", lo=-1.0, hi=0.5, lo_open=True, hi_open=True)
@@ -414,13 +427,23 @@ def _exploration_problem(args):
 
 
 def cmd_multistability(args):
-    from wrinkle.path.search import multistability, multistability_dataset
+    from wrinkle.path.search import dent_patterns, multistability, multistability_dataset
 
+    try:  # a bad --layout fails before the exploration
+        dent_patterns(args.width_over_lcrw, args.blocks, layouts=args.layout)
+    except ValueError as exc:
+        raise ValueError(f"--layout: {exc}") from None
     loc, Lcrw, model, prob = _exploration_problem(args)
     t = time.perf_counter()
     g0, g1 = 0.8 * loc.g_f, max(3.0 * loc.g_f, 0.45)
     res = multistability(
-        prob, g0, g1, blocks=args.blocks, delta=args.delta, nudge_deltas=args.nudge
+        prob,
+        g0,
+        g1,
+        blocks=args.blocks,
+        delta=args.delta,
+        nudge_deltas=args.nudge,
+        layouts=args.layout,
     )
     ds = multistability_dataset(res, prob)
     ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
@@ -815,6 +838,14 @@ def build_parser():
         nargs="+",
         default=[3, 4, 5, 6, 7],
         help="dent spacings (wavelengths) of the search's imperfection patterns",
+    )
+    s.add_argument(
+        "--layout",
+        type=dent_layout,
+        action="append",
+        default=[],
+        help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
+        "(repeatable)",
     )
     s.add_argument("--delta", type=pos, default=0.01, help="dent traction / mu_s of the search")
     s.add_argument(

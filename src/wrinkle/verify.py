@@ -1068,9 +1068,35 @@ def _off_path_only(d, rel=1e-3):
     return [s for s in d["stable_off_observable_path"] if not on_path(s)]
 
 
-def _why_not_stable(d, name):
+def _aimed_at(shape, width):
+    """The pattern a search's dent layout aims at (:func:`wrinkle.path.search.block_name` of
+    its blocks, a dent's distance to a sliding end counted twice): ``"dents every 5 at 2.5"``
+    in a model of 5 wavelengths -> ``"period-quintupling"``."""
+    from wrinkle.path.search import block_name
+
+    pos = [float(v) for v in shape.split(" at ")[1].split(",")]
+    return block_name([2 * pos[0], *np.diff(pos), 2 * (width - pos[-1])])
+
+
+def _aimed_outcomes(d, name, width):
+    """What the search states from the dent layouts aimed at ``name`` turned into."""
+    return [
+        f"{f['shape']} -> "
+        + (
+            f"no perfect state (homotopy ends at delta {f['homotopy_fold_delta']:.2g})"
+            if f["homotopy_fold_delta"] is not None
+            else f"{f['pattern'] or 'none'} (neg {f['negative']} at g*"
+            + (f", same as {f['same_as']})" if f["same_as"] else ")")
+        )
+        for f in d.get("search", [])
+        if _aimed_at(f["shape"], width) == name
+    ]
+
+
+def _why_not_stable(d, name, width):
     """What a multistability run shows about a pattern it did not find stable: the loading
-    path's bifurcation points after B1 and the search states of that name."""
+    path's bifurcation points after B1, the search states of that name and what the dent
+    layouts aimed at it gave."""
     pts = [
         f"{p['label']} {p['g_f']:.4f} {p['mode']} ({p['waves']:g} waves, branch "
         f"{'stable' if p['stable_branch'] else 'unstable'})"
@@ -1082,9 +1108,11 @@ def _why_not_stable(d, name):
         for f in d.get("search", [])
         if f["pattern"] == name and f["homotopy_fold_delta"] is None
     ]
+    aimed = _aimed_outcomes(d, name, width)
     return (
         f"loading path {', '.join(pts) or 'without further points'}; search states "
         f"named so: {', '.join(named) or 'none'}"
+        + (f"; aimed at it: {', '.join(aimed)}" if aimed else "")
     )
 
 
@@ -1102,9 +1130,9 @@ def _loading_path(d):
 def _multistability_check_rows(d, w, checks, mesh):
     """The loading path of a Fig 9 run at its mesh vs explorations of the same point and width
     on other meshes (a finer one must reproduce whether a stable pattern follows doubling).
-    Returns the rows and the finer levels that confirm it."""
+    Returns the rows and, per other level, whether it agrees."""
     pats, after = _loading_path(d)
-    rows, confirmed = [], []
+    rows, agree = [], {}
     for q in checks:
         k = int(Path(q).stem.split("~")[1])
         c = _load_summary(q)
@@ -1120,58 +1148,97 @@ def _multistability_check_rows(d, w, checks, mesh):
             f"{' -> '.join(pats_k)}",
         )
         r["status"] = "info" if k < mesh else ("pass" if after_k == after else "fail")
-        if k > mesh and after_k == after:
-            confirmed.append(k)
+        agree[k] = after_k == after
         rows.append(r)
-    return rows, confirmed
+    return rows, agree
 
 
-def _search_on_finer_mesh(name, search_checks, mesh):
-    """What searches repeated on finer meshes than ``mesh`` (``.../mesh~K/blocks~B.json``)
-    find for the states named ``name``: ``("stable", note)`` if one is stable (at ``g*`` or
-    where its branch restabilises), ``("unstable", note)`` if all are unstable and do not
-    restabilise, ``(None, "")`` without such a state."""
+def _search_verdict(name, q):
+    """What the search in ``q`` (``.../mesh~K/blocks~B.json``) finds for the states named
+    ``name``: ``("stable", note)`` if one is stable (at ``g*`` or where its branch
+    restabilises), ``("unstable", note)`` if all are unstable and do not restabilise,
+    ``(None, "")`` without such a state."""
+    k = int(Path(q).parent.name.split("~")[1])
     verdict, notes = None, []
-    for q in search_checks:
-        k = int(Path(q).parent.name.split("~")[1])
-        if k <= mesh:
+    for f in _load_summary(q).get("search", []):
+        if f["pattern"] != name or f["homotopy_fold_delta"] is not None:
             continue
-        for f in _load_summary(q).get("search", []):
-            if f["pattern"] != name or f["homotopy_fold_delta"] is not None:
-                continue
-            if f["negative"] == 0 or f.get("stable_pattern"):
-                verdict = "stable"
-                notes.append(
-                    f"{f['shape']} on level {k}: neg {f['negative']} at g*, stable "
-                    f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
-                )
-            else:
-                verdict = verdict or "unstable"
-                notes.append(f"{f['shape']} neg {f['negative']} at g* on level {k}")
+        if f["negative"] == 0 or f.get("stable_pattern"):
+            verdict = "stable"
+            notes.append(
+                f"{f['shape']} on level {k}: neg {f['negative']} at g*, stable "
+                f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
+            )
+        else:
+            verdict = verdict or "unstable"
+            notes.append(f"{f['shape']} neg {f['negative']} at g* on level {k}")
     return verdict, "; ".join(notes)
 
 
-def _not_found(r, d, name, one_hump, confirmed, finer, mesh):
-    """Annotate the row ``r`` of a paper pattern that the run ``d`` did not find stable: why
-    (:func:`_why_not_stable`), a finer level confirming the loading path (noted only: the
-    paper's n-tuplings lie off it), and what searches on finer meshes (``finer``) find:
-    unstable again explains the row, stable passes it with the finer mesh's answer."""
-    r["note"] = f"not found stable: {_why_not_stable(d, name)}; " + r["note"]
-    if confirmed and one_hump:
+def _not_found(r, d, name, width, one_hump, path_agree, search_checks, mesh):
+    """Annotate the row ``r`` of a paper pattern that the run ``d`` (on mesh ``mesh``) did not
+    find stable: why (:func:`_why_not_stable`), then the searches repeated on other meshes
+    (``search_checks``, ``.../mesh~K/blocks~B.json``):
+
+    - a finer mesh finding it unstable again explains the row; finding it stable passes it
+      with the finer mesh's answer (noted as mesh-dependent);
+    - on the finest level (:data:`wrinkle.fe.mesh.LEVELS`), a coarser search that repeats the
+      dent layouts aimed at it and does not find it stable either, with (for the one-hump
+      n-tupling) that level's loading path agreeing (``path_agree``: level -> bool), explains
+      it: two mesh levels agree; a coarser one finding it stable is noted (mesh-dependent),
+      the row stays "info".
+    """
+    r["note"] = f"not found stable: {_why_not_stable(d, name, width)}; " + r["note"]
+    if one_hump and any(v for k, v in path_agree.items() if k > mesh):
         r["note"] = (
-            f"mesh level {max(confirmed)} confirms the loading path (no stable one-hump branch "
-            "after doubling); " + r["note"]
+            f"mesh level {max(k for k, v in path_agree.items() if v and k > mesh)} confirms "
+            "the loading path (no stable one-hump branch after doubling); " + r["note"]
         )
-    verdict, evidence = _search_on_finer_mesh(name, finer, mesh)
-    if verdict == "unstable":
-        r["status"] = "explained"
-        r["note"] = f"the search on a finer mesh confirms: {evidence}; " + r["note"]
-    elif verdict == "stable":
+    level = {q: int(Path(q).parent.name.split("~")[1]) for q in search_checks}
+    finer = [_search_verdict(name, q) for q in search_checks if level[q] > mesh]
+    if any(v == "stable" for v, _ in finer):
         r["ours"], r["status"] = "yes (finer mesh)", "pass"
         r["note"] = (
-            f"found stable by the search on a finer mesh ({evidence}); not at mesh level "
-            f"{mesh}, so mesh-dependent; " + r["note"]
+            f"found stable by the search on a finer mesh "
+            f"({'; '.join(e for v, e in finer if v == 'stable')}); not at mesh level {mesh}, "
+            "so mesh-dependent; " + r["note"]
         )
+        return
+    if any(v == "unstable" for v, _ in finer):
+        r["status"] = "explained"
+        r["note"] = (
+            "the search on a finer mesh confirms: "
+            f"{'; '.join(e for v, e in finer if v)}; " + r["note"]
+        )
+        return
+    from wrinkle.fe.mesh import LEVELS
+
+    if mesh is None or mesh < max(LEVELS):
+        return  # a finer level exists: a coarser one agreeing is no evidence
+    aims = {f["shape"] for f in d.get("search", []) if _aimed_at(f["shape"], width) == name}
+    for q in sorted(search_checks, key=lambda q: -level[q]):
+        k = level[q]
+        c = _load_summary(q)
+        if k >= mesh or not aims or not aims <= {f["shape"] for f in c.get("search", [])}:
+            continue
+        verdict, evidence = _search_verdict(name, q)
+        if verdict == "stable":
+            r["note"] = (
+                f"level {k} finds it stable ({evidence}): mesh-dependent, level {mesh} is the "
+                "finer; " + r["note"]
+            )
+            return
+        if one_hump and not path_agree.get(k):
+            continue
+        r["status"] = "explained"
+        r["note"] = (
+            f"levels {k} and {mesh} agree that it is not stable: on level {k} "
+            f"{', '.join(_aimed_outcomes(c, name, width))}"
+            + (", and the same loading path" if one_hump else "")
+            + "; "
+            + r["note"]
+        )
+        return
 
 
 def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
@@ -1181,9 +1248,9 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
     runs' ``mesh`` (a finer level must reproduce whether a stable pattern follows doubling;
     a one-hump n-tupling not found stable says so in its note, but stays "info": the paper's
     n-tuplings lie off the loading path).
-    ``search_checks``: searches repeated on other meshes (``.../width~W/mesh~K/blocks~B.json``);
-    a pattern they find unstable again is explained, one they find stable passes (the finer
-    mesh's answer, the note says that the scene's mesh did not find it)."""
+    ``search_checks``: searches repeated on other meshes (``.../width~W/mesh~K/blocks~B.json``),
+    for a paper pattern not found stable: see :func:`_not_found` (a finer search decides it;
+    on the finest level a coarser one agreeing explains it)."""
 
     ms = pv["multistability"]
     want = {
@@ -1214,7 +1281,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
             found = found | {f"one-hump modulation of {n_w} waves"}
         off = sorted({p["pattern"] for p in d["stable_off_observable_path"]})
         mine = [q for q in checks if f"/width~{num_str(w)}/mesh~" in q]
-        check_rows, confirmed = _multistability_check_rows(d, w, mine, mesh)
+        check_rows, path_agree = _multistability_check_rows(d, w, mine, mesh)
         rows += check_rows
         if w in want:
             names, text_paper = want[w]
@@ -1232,8 +1299,9 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                 )
                 r["status"] = "pass" if hit else "info"
                 if not hit:
-                    finer = [q for q in search_checks if f"/width~{num_str(w)}/" in q]
-                    _not_found(r, d, name, name == PERIOD_NAMES.get(n_w), confirmed, finer, mesh)
+                    other = [q for q in search_checks if f"/width~{num_str(w)}/" in q]
+                    one = name == PERIOD_NAMES.get(n_w)
+                    _not_found(r, d, name, w, one, path_agree, other, mesh)
                 rows.append(r)
         targets = sorted({n["shape"] for n in d.get("nudging", [])})
         for shape in targets:

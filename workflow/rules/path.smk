@@ -249,6 +249,17 @@ def multistability_check_files():
     ]
 
 
+def search_check_layouts(wc):
+    """``--layout`` options of the search check ``wc`` (its config entry's ``layouts``)."""
+    return " ".join(
+        "--layout " + ",".join(num(x) for x in lay)
+        for c in MULTI.get("check_searches", [])
+        if num(c["width"]) == wc.w and c["mesh"] == int(wc.mesh)
+        and "-".join(num(b) for b in c["blocks"]) == wc.blocks
+        for lay in c.get("layouts", [])
+    )
+
+
 rule multistability:
     output:
         nc=f"{R}/multistability/width~{{w}}.nc",
@@ -257,6 +268,11 @@ rule multistability:
         m=MULTI_RUN,
         nudge=" ".join(num(d) for d in MULTI["nudge"]),
         blocks=" ".join(num(b) for b in MULTI["blocks"]),
+        layouts=lambda wc: " ".join(
+            "--layout " + ",".join(num(x) for x in lay["dents"])
+            for lay in MULTI.get("layouts", [])
+            if num(lay["width"]) == wc.w
+        ),
         nu=config["nu"],
         cfg=lambda wc: json.dumps(
             {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
@@ -274,7 +290,7 @@ rule multistability:
     shell:
         "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
-        "--nu {params.nu} --mesh {params.m[mesh]} --blocks {params.blocks} "
+        "--nu {params.nu} --mesh {params.m[mesh]} --blocks {params.blocks} {params.layouts} "
         "--delta {params.m[delta]} --nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
@@ -289,9 +305,10 @@ rule multistability_search_check:
         m=MULTI_RUN,
         nu=config["nu"],
         blocks=lambda wc: wc.blocks.replace("-", " "),
+        layouts=search_check_layouts,
         cfg=lambda wc: json.dumps(
             {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
-             "check": dict(wc)}, sort_keys=True),
+             "check": dict(wc), "check_layouts": search_check_layouts(wc)}, sort_keys=True),
     resources:
         mem_mb=4000,
         runtime=60,
@@ -302,7 +319,7 @@ rule multistability_search_check:
     shell:
         "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
-        "--nu {params.nu} --mesh {wildcards.mesh} --blocks {params.blocks} "
+        "--nu {params.nu} --mesh {wildcards.mesh} --blocks {params.blocks} {params.layouts} "
         "--delta {params.m[delta]} --nudge --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 

@@ -198,6 +198,16 @@ properties:
       widths: {type: array, items: {$ref: "#/$defs/positive"}}
       mesh: {type: integer, minimum: 0, maximum: 4}
       blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
+      layouts:
+        type: array
+        description: further dent layouts of the search (positions in wavelengths) for a width
+        items:
+          type: object
+          additionalProperties: false
+          required: [width, dents]
+          properties:
+            width: {$ref: "#/$defs/positive"}
+            dents: {type: array, minItems: 1, items: {type: number, minimum: 0}}
       delta: {type: number, exclusiveMinimum: 0, maximum: 1}
       nudge: {type: array, items: {$ref: "#/$defs/positive"}}
       check_meshes:
@@ -218,3 +228,6 @@ properties:
             width: {$ref: "#/$defs/positive"}
             blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
             mesh: {type: integer, minimum: 0, maximum: 4}
+            layouts:
+              type: array
+              items: {type: array, minItems: 1, items: {type: number, minimum: 0}}

@@ -53,11 +53,17 @@ def dent_pattern(n_waves, block, offset):
     return pos
 
 
-def dent_patterns(n_waves, blocks, offsets=(0.5,)):
+def dent_patterns(n_waves, blocks, offsets=(0.5,), layouts=()):
     """The search family: for every block length ``n`` (and ``n = n_waves``: one dent per
     model, the paper's ``N``-tupling at ``L = N L_crw``), dents every ``n`` wavelengths from
     ``offset n`` (``0.5``: half a block from the end, the dent centred in its block; ``0``:
-    at the end). Both placements continue the pattern across the sliding end ``X1 = 0``."""
+    at the end). Both placements continue the pattern across the sliding end ``X1 = 0``.
+    ``layouts``: further dent positions, e.g. ``[0, 4, 7]`` at ``L = 7 L_crw`` (adjacent
+    blocks of 4 and 3), returned with block ``None``.
+
+    >>> dent_patterns(7, (7,), layouts=([0, 4, 7],))
+    [(7, [3.5]), (None, [0.0, 4.0, 7.0])]
+    """
     out = []
     nw = int(round(n_waves)) if abs(n_waves - round(n_waves)) < 1e-9 else None
     for n in sorted(set(blocks) | ({nw} if nw else set())):
@@ -67,6 +73,12 @@ def dent_patterns(n_waves, blocks, offsets=(0.5,)):
             pos = dent_pattern(n_waves, n, off)
             if pos and (n, pos) not in out:
                 out.append((n, pos))
+    for lay in layouts:
+        pos = sorted(float(x) for x in lay)
+        if not pos or pos[0] < -1e-9 or pos[-1] > n_waves + 1e-9:
+            raise ValueError(f"dent layout {list(lay)} is not inside [0, {n_waves:g}] wavelengths")
+        if all(p != pos for _, p in out):
+            out.append((None, pos))
     return out
 
 
@@ -196,17 +208,25 @@ def dents_of_profile(X1, w, length, wavelength):
 def block_name(blocks):
     """The pattern of a state from its building blocks (:func:`dents_of_profile`), in the
     names of :func:`~wrinkle.path.explore.mode_name`: ``"period-tripling"`` for equal blocks of
-    3 wavelengths, ``"blocks 4+3"`` for adjacent blocks of 4 and 3."""
+    3 wavelengths, ``"blocks 4+3"`` for adjacent blocks of 4 and 3. Blocks are rounded to the
+    nearest half wavelength (a dent located on the mesh's surface nodes is off by a node
+    spacing): a mirror-symmetric state with dents at 0, 3.5, 7 has ``"blocks 3.5"``, not 4+3.
+
+    >>> block_name([3.04, 2.96, 3.0]), block_name([3.52, 3.48]), block_name([4.1, 2.9])
+    ('period-tripling', 'blocks 3.5', 'blocks 4+3')
+    """
     if not blocks:
         return "none"
-    r = sorted({int(round(b)) for b in blocks if round(b) > 0}, reverse=True)
-    if len(r) == 1:
-        return PERIOD_NAMES.get(r[0], f"period-{r[0]}-tupling")
-    return "blocks " + "+".join(str(v) for v in r)
+    r = sorted({round(2 * b) / 2 for b in blocks if round(2 * b) > 0}, reverse=True)
+    if len(r) == 1 and r[0] == int(r[0]):
+        n = int(r[0])
+        return PERIOD_NAMES.get(n, f"period-{n}-tupling")
+    return "blocks " + "+".join(f"{v:g}" for v in r)
 
 
 def shape_label(block, pos):
-    return f"dents every {block:g} at {', '.join(f'{p:g}' for p in pos)}"
+    at = ", ".join(f"{p:g}" for p in pos)
+    return f"dents at {at}" if block is None else f"dents every {block:g} at {at}"
 
 
 @dataclass
@@ -364,13 +384,14 @@ def imperfection_search(
     g_range=None,
     log=sys.stderr,
     on_path=None,
+    layouts=(),
 ):
     """Run the search at target growth ``g_star`` over :func:`dent_patterns` of ``blocks``,
     loading from ``g_load``. ``known``: ``(label, x)`` states of the perfect bilayer at
     ``g_star`` (the observable path's first); ``g_range``: growth limits of the stable
     stretches; ``on_path(x, g)``: whether a state at another growth is the observable
     path's (a state unstable at ``g*`` whose branch is stable elsewhere may be it).
-    Returns ``[Found]``."""
+    ``layouts``: further dent positions (:func:`dent_patterns`). Returns ``[Found]``."""
     m = prob.model
     wl = m.wavelength
     n_waves = m.length / wl
@@ -379,7 +400,7 @@ def imperfection_search(
     x_nat = known[0][1] if known else None
     w_nat = surface_deflection(prob, x_nat, g_star)[1] if x_nat is not None else None
     finds = []
-    for block, pos in dent_patterns(n_waves, blocks):
+    for block, pos in dent_patterns(n_waves, blocks, layouts=layouts):
         shape = shape_label(block, pos)
         t0 = time.perf_counter()
         F = dent_load(prob, pos)
@@ -465,13 +486,14 @@ def multistability(
     delta=0.01,
     nudge_deltas=(0.002, 0.005),
     log=sys.stderr,
+    layouts=(),
 ):
-    """Observable path, then :func:`imperfection_search` at ``g*`` = the middle of the last
-    stable stretch of the observable path (the natural pattern is stable there; competing
-    stable states are sought at the same growth), then the nudging check of every new stable
-    state: load the bilayer with that state's imperfection at the sizes ``nudge_deltas`` in
-    ascending order, up to the first that lands (removing the imperfection at ``g*`` returns
-    the state: the loading ended in its basin)."""
+    """Observable path, then :func:`imperfection_search` (``blocks``, ``layouts``) at ``g*`` =
+    the middle of the last stable stretch of the observable path (the natural pattern is
+    stable there; competing stable states are sought at the same growth), then the nudging
+    check of every new stable state: load the bilayer with that state's imperfection at the
+    sizes ``nudge_deltas`` in ascending order, up to the first that lands (removing the
+    imperfection at ``g*`` returns the state: the loading ended in its basin)."""
 
     t0 = time.perf_counter()
     # imperfect systems are loaded from well below the first bifurcation point
@@ -511,7 +533,16 @@ def multistability(
         return y is not None and same_pattern(prob, x, y[0], g, 1e-3) is not None
 
     out.finds = imperfection_search(
-        prob, mid.p, g_load, known, blocks, delta, (g_start, g_end), log, on_path=on_path
+        prob,
+        mid.p,
+        g_load,
+        known,
+        blocks,
+        delta,
+        (g_start, g_end),
+        log,
+        on_path=on_path,
+        layouts=layouts,
     )
     w_n = surface_deflection(prob, mid.u, mid.p)[1]
     for f in out.finds:
