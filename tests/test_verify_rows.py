@@ -452,7 +452,7 @@ def test_multistability_row_explained_when_a_coarser_mesh_agrees(tmp_path):
 
     q = quint("agree", False, [rec("sinusoidal", 0, "shifted sinusoid")])
     assert q["status"] == "explained" and q["ours"] == "no"
-    assert "levels 3 and 4 agree" in q["note"]
+    assert "levels 3 and 4 agree, not found stable" in q["note"]
     assert "aimed at it: dents every 5 at 2.5 -> sinusoidal" in q["note"]
     # level 3's loading path has a stable one-hump branch after doubling: no agreement
     assert quint("path", True, [rec("sinusoidal", 0, "shifted sinusoid")])["status"] == "info"

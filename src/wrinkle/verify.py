@@ -1232,7 +1232,7 @@ def _not_found(r, d, name, width, one_hump, path_agree, search_checks, mesh):
             continue
         r["status"] = "explained"
         r["note"] = (
-            f"levels {k} and {mesh} agree that it is not stable: on level {k} "
+            f"levels {k} and {mesh} agree, not found stable: on level {k} "
             f"{', '.join(_aimed_outcomes(c, name, width))}"
             + (", and the same loading path" if one_hump else "")
             + "; "
