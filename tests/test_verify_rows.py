@@ -262,19 +262,24 @@ def test_multistability_row_says_why_a_pattern_is_not_stable(tmp_path):
     assert blocks["status"] == "pass" and blocks["ours"] == "yes"
 
 
+def _observable_point(label, g, mode, stable, waves):
+    """A bifurcation point on the observable path, as in a multistability run's summary."""
+    return {
+        "label": label,
+        "g_f": g,
+        "mode": mode,
+        "waves": waves,
+        "kind": "bifurcation",
+        "stable_branch": stable,
+        "on_observable_path": True,
+    }
+
+
 def test_multistability_loading_path_checked_on_a_finer_mesh(tmp_path):
     from wrinkle.verify import multistability_rows
 
     def point(label, g, mode, stable):
-        return {
-            "label": label,
-            "g_f": g,
-            "mode": mode,
-            "waves": 1.0,
-            "kind": "bifurcation",
-            "stable_branch": stable,
-            "on_observable_path": True,
-        }
+        return _observable_point(label, g, mode, stable, waves=1.0)
 
     run = {
         "g_star": 0.155,
@@ -394,15 +399,7 @@ def test_multistability_row_explained_when_a_coarser_mesh_agrees(tmp_path):
     from wrinkle.verify import multistability_rows
 
     def point(label, g, mode, stable):
-        return {
-            "label": label,
-            "g_f": g,
-            "mode": mode,
-            "waves": 1.5,
-            "kind": "bifurcation",
-            "stable_branch": stable,
-            "on_observable_path": True,
-        }
+        return _observable_point(label, g, mode, stable, waves=1.5)
 
     def rec(pattern, negative, same_as="", stable=""):
         return {

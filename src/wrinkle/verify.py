@@ -8,6 +8,7 @@ Rows carry ``quantity, paper, ours, error, tol, status, runtime_s, note``; ``sta
 from __future__ import annotations
 
 import math
+import re
 import time
 from pathlib import Path
 
@@ -719,7 +720,7 @@ def level_evidence(check_jsons, paths, cfg):
         if base is None or not checks:
             continue
         by = {}
-        for lev, p in [(level, base)] + [(int(Path(q).stem.split("~")[1]), q) for q in checks]:
+        for lev, p in [(level, base)] + [(_mesh_level(q), q) for q in checks]:
             d = _load_summary(p)
             pats = [o["pattern"] for o in d["observable_path"]]
             phases = [phase_of(q) for q in pats]
@@ -1134,7 +1135,7 @@ def _multistability_check_rows(d, w, checks, mesh):
     pats, after = _loading_path(d)
     rows, agree = [], {}
     for q in checks:
-        k = int(Path(q).stem.split("~")[1])
+        k = _mesh_level(q)
         c = _load_summary(q)
         pats_k, after_k = _loading_path(c)
         r = _row(
@@ -1153,14 +1154,18 @@ def _multistability_check_rows(d, w, checks, mesh):
     return rows, agree
 
 
-def _search_verdict(name, q):
-    """What the search in ``q`` (``.../mesh~K/blocks~B.json``) finds for the states named
-    ``name``: ``("stable", note)`` if one is stable (at ``g*`` or where its branch
-    restabilises), ``("unstable", note)`` if all are unstable and do not restabilise,
+def _mesh_level(q):
+    """The mesh level ``K`` of a check file: ``.../mesh~K.json`` or ``.../mesh~K/blocks~B.json``."""
+    return int(re.search(r"mesh~(\d+)", q).group(1))
+
+
+def _search_verdict(name, c, k):
+    """What the search ``c`` (a loaded ``.../mesh~K/blocks~B.json``, level ``k``) finds for
+    the states named ``name``: ``("stable", note)`` if one is stable (at ``g*`` or where its
+    branch restabilises), ``("unstable", note)`` if all are unstable and do not restabilise,
     ``(None, "")`` without such a state."""
-    k = int(Path(q).parent.name.split("~")[1])
     verdict, notes = None, []
-    for f in _load_summary(q).get("search", []):
+    for f in c.get("search", []):
         if f["pattern"] != name or f["homotopy_fold_delta"] is not None:
             continue
         if f["negative"] == 0 or f.get("stable_pattern"):
@@ -1194,8 +1199,12 @@ def _not_found(r, d, name, width, one_hump, path_agree, search_checks, mesh):
             f"mesh level {max(k for k, v in path_agree.items() if v and k > mesh)} confirms "
             "the loading path (no stable one-hump branch after doubling); " + r["note"]
         )
-    level = {q: int(Path(q).parent.name.split("~")[1]) for q in search_checks}
-    finer = [_search_verdict(name, q) for q in search_checks if level[q] > mesh]
+    checks = sorted(
+        ((_mesh_level(q), _load_summary(q)) for q in search_checks),
+        reverse=True,
+        key=lambda kc: kc[0],
+    )
+    finer = [_search_verdict(name, c, k) for k, c in checks if k > mesh]
     if any(v == "stable" for v, _ in finer):
         r["ours"], r["status"] = "yes (finer mesh)", "pass"
         r["note"] = (
@@ -1216,12 +1225,10 @@ def _not_found(r, d, name, width, one_hump, path_agree, search_checks, mesh):
     if mesh is None or mesh < max(LEVELS):
         return  # a finer level exists: a coarser one agreeing is no evidence
     aims = {f["shape"] for f in d.get("search", []) if _aimed_at(f["shape"], width) == name}
-    for q in sorted(search_checks, key=lambda q: -level[q]):
-        k = level[q]
-        c = _load_summary(q)
+    for k, c in checks:
         if k >= mesh or not aims or not aims <= {f["shape"] for f in c.get("search", [])}:
             continue
-        verdict, evidence = _search_verdict(name, q)
+        verdict, evidence = _search_verdict(name, c, k)
         if verdict == "stable":
             r["note"] = (
                 f"level {k} finds it stable ({evidence}): mesh-dependent, level {mesh} is the "
