@@ -499,7 +499,10 @@ def fe_width_point(mu_ratio, growth_ratio, nu=0.49, level=None) -> xr.Dataset:
     r = fe_width(mu_ratio, growth_ratio, nu, DEFAULT_LEVEL if level is None else level)
     names = {
         "L_crw_over_hf": "FE critical wavelength (minimising width / 1 wave)",
+        "L_crw_error": "error bound of the minimiser: stencils h and 2h + rounding (fe.width)",
+        "L_crw_brent": "Brent's minimiser before the stencil (noise-limited)",
         "g_f_cr": "FE critical film growth",
+        "g_f_cr_noise": "rounding resolution of g_f_cr (bordered-function noise / slope)",
         "eps_f_cr": "FE critical film strain",
         "eps_s_cr": "FE critical substrate strain",
         "L_crw_exact": "exact L_crw/h_f (local minimum)",

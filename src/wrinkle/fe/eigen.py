@@ -1,18 +1,33 @@
 """Bifurcation points of the flat (homogeneous) path of the FE model.
 
 On the flat path the tangent ``K(g_f)`` is assembled at the exact homogeneous state. A
-bifurcation point is a ``g_f`` where ``K`` is singular. Each one is located by a secant
-iteration on the bordered system::
+bifurcation point is a ``g_f`` where ``K`` is singular. Each one is a root of the bordered
+system's last unknown::
 
     [ K(g)  c ] [v]   [0]
     [ c^T   0 ] [s] = [1]          s(g) = 0  <=>  K(g) v = 0 with c^T v = 1,
 
 where ``c`` picks the top-surface deflection weighted by ``cos(n pi X1/L)``; eliminating
-``v`` gives ``s(g) = -1/(c^T K^-1 c)``, analytic through the root, from one symmetric
-factorisation of ``K`` per iterate (which also gives the inertia). Starting values
-come from the exact finite-model reference (:mod:`wrinkle.analytic.finite_depth`); the
-count of negative pivots of ``K`` (Sylvester inertia) between and around the located points
-then proves that none was missed. The mode is named from the surface profile of ``v``.
+``v`` gives ``s(g) = -1/(c^T K^-1 c)``, analytic through the root (``s ~ -lambda_n / (c.phi_n)^2``
+for the eigenvalue ``lambda_n`` of the mode ``n``), from one symmetric factorisation of ``K``
+per evaluation, which also gives the inertia.
+
+The root is found by :func:`bracket_root` so that it cannot fail on rounding:
+
+1. secant steps from the exact finite-model reference (:mod:`wrinkle.analytic.finite_depth`)
+   until two evaluations bracket a sign change of ``s`` across which the number of negative
+   eigenvalues of ``K`` grows (Sylvester inertia: an eigenvalue crosses zero inside, so the
+   sign change is a root and not a pole of ``s``);
+2. the Illinois variant of regula falsi inside the bracket (superlinear, never leaves it);
+3. a stopping rule from the arithmetic: the computed ``s`` carries a rounding noise
+   ``delta_s = s^2 eps |v|^T |K| |v|`` (a perturbation ``|dK| <= eps |K|`` of the assembled
+   tangent moves ``c^T v`` by ``v^T dK v``), so ``g`` is resolved to
+   ``delta_g = delta_s / |ds/dg|``; the search stops once the bracket is narrower than
+   ``2 delta_g`` (or 8 ulp of ``g``), or an evaluation lies inside the noise band. The returned
+   ``noise`` is that ``delta_g``: two machines (MKL code paths, SuperLU) agree to about it.
+
+The count of negative pivots between and around the located points then proves that none was
+missed (:func:`flat_bifurcations`). The mode is named from the surface profile of ``v``.
 """
 
 from __future__ import annotations
@@ -70,33 +85,137 @@ def name_waves(model: BilayerModel, u, m_max=None):
     return 0.5 * int(np.argmax(np.abs(coef)))
 
 
-def _bordered_sigma(model, g, c):
-    """``s(g) = -1/(c^T K^-1 c)``: the bordered system's last unknown, from one symmetric
-    factorisation of ``K`` (analytic through the root, where ``K^-1 c`` blows up); also
-    returns ``v = K^-1 c`` and the inertia of ``K``."""
-    f = factorise(model.tangent(model.flat_state(g), g))
+EPS = float(np.finfo(float).eps)
+
+
+@dataclass
+class BorderedValue:
+    """One evaluation of the bordered function at ``g``: ``s``, its rounding noise, the
+    number of negative eigenvalues of ``K`` and ``v = K^-1 c``."""
+
+    g: float
+    s: float
+    noise: float
+    negative: int
+    v: np.ndarray = field(repr=False)
+
+
+def _bordered(model, g, c) -> BorderedValue:
+    """``s(g) = -1/(c^T K^-1 c)`` from one symmetric factorisation of ``K`` (see the module
+    docstring for the noise estimate ``s^2 eps |v|^T |K| |v|``)."""
+    K = model.tangent(model.flat_state(g), g)
+    f = factorise(K)
     v = f.solve(c)
-    return -1.0 / (c @ v), v, f.negative
+    s = -1.0 / (c @ v)
+    a = np.abs(v)
+    noise = s * s * EPS * float(a @ (abs(K) @ a))
+    return BorderedValue(float(g), float(s), float(noise), int(f.negative), v)
 
 
-def locate(model: BilayerModel, n, g_guess, rtol=1e-11, maxit=30):
-    """FE bifurcation growth near ``g_guess`` of the mode with ``n`` half-waves."""
+@dataclass
+class FlatRoot:
+    """A located flat-path bifurcation point: ``g`` and its null vector ``v`` (``c^T v``
+    normalised away by the bordering), ``noise``: the resolution of ``g`` in this arithmetic
+    (``delta_s / |ds/dg|``), ``bracket``: the final ``(g_lo, g_hi)`` across which ``s``
+    changes sign and the inertia grows, ``evaluations``: factorisations used."""
+
+    g: float
+    v: np.ndarray = field(repr=False)
+    noise: float
+    bracket: tuple
+    evaluations: int
+
+
+def _crossing(a: BorderedValue, b: BorderedValue):
+    """Whether ``a``, ``b`` (``a.g < b.g``) bracket a root: ``s`` changes sign and at least
+    one eigenvalue crosses zero between them."""
+    return a.s * b.s <= 0 and b.negative > a.negative
+
+
+def _resolved(a: BorderedValue, b: BorderedValue):
+    """Bracket narrower than the arithmetic resolves (twice the noise in ``g``, 8 ulp)."""
+    slope = abs(b.s - a.s) / (b.g - a.g)
+    noise_g = max(a.noise, b.noise) / slope if slope > 0 else math.inf
+    width = b.g - a.g
+    return width <= max(2.0 * noise_g, 8 * EPS * abs(b.g)), min(noise_g, width)
+
+
+def bracket_root(model: BilayerModel, n, g_guess, maxit=80, max_rel_step=0.05) -> FlatRoot:
+    """FE bifurcation growth near ``g_guess`` of the mode with ``n`` half-waves (module
+    docstring: secant to a proven bracket, Illinois inside it, stop at the noise)."""
     c = _cos_pattern(model, n)
-    g_a, g_b = g_guess, g_guess * (1 + 1e-4)
-    s_a, _, _ = _bordered_sigma(model, g_a, c)
-    s_b, v, _ = _bordered_sigma(model, g_b, c)
+    seen = [_bordered(model, g_guess, c), _bordered(model, g_guess * (1 + 1e-4), c)]
+    x0, x1 = seen
+    bracket = None
     for _ in range(maxit):
-        if s_b == s_a:
+        pts = sorted(seen, key=lambda e: e.g)
+        pairs = [(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True) if _crossing(a, b)]
+        if pairs:
+            bracket = min(pairs, key=lambda ab: ab[1].g - ab[0].g)
             break
-        step = s_b * (g_b - g_a) / (s_b - s_a)
-        g_a, s_a = g_b, s_b
-        g_b = g_b - step
-        s_b, v, _ = _bordered_sigma(model, g_b, c)
-        if abs(step) <= rtol * abs(g_b):
+        if x1.s == x0.s:
+            step = 1e-4 * x1.g
+        else:
+            step = x1.s * (x1.g - x0.g) / (x1.s - x0.s)
+        step = max(-max_rel_step * abs(x1.g), min(max_rel_step * abs(x1.g), step))
+        if abs(x1.s) <= x1.noise or abs(step) <= 4 * EPS * abs(x1.g):
+            # on the root within the noise without a bracket yet: step out by the noise in g
+            slope = abs(x1.s - x0.s) / abs(x1.g - x0.g) if x1.g != x0.g else 0.0
+            h = max(4 * x1.noise / slope if slope > 0 else 0.0, 1e-12 * abs(x1.g))
+            seen += [_bordered(model, x1.g - h, c), _bordered(model, x1.g + h, c)]
+            x0, x1 = seen[-2], seen[-1]
+            continue
+        x0, x1 = x1, _bordered(model, x1.g - step, c)
+        seen.append(x1)
+    if bracket is None:
+        raise EigenError(
+            f"no bracket of the n = {n} mode near g_f = {g_guess:.10g}: the bordered function "
+            f"changed sign nowhere an eigenvalue crosses zero ({len(seen)} evaluations, "
+            f"g_f in [{min(e.g for e in seen):.10g}, {max(e.g for e in seen):.10g}])"
+        )
+    a, b = bracket
+    side = 0  # Illinois: which end was kept last (halve its weight when kept twice)
+    fa, fb = a.s, b.s
+    evaluations = len(seen)
+    for _ in range(maxit):
+        done, noise_g = _resolved(a, b)
+        if done:
             break
+        x = (a.g * fb - b.g * fa) / (fb - fa) if fb != fa else 0.5 * (a.g + b.g)
+        if not a.g < x < b.g:
+            x = 0.5 * (a.g + b.g)
+        e = _bordered(model, x, c)
+        evaluations += 1
+        if abs(e.s) <= e.noise:  # inside the noise band: as close as this arithmetic allows
+            return FlatRoot(e.g, e.v, noise_g, (a.g, b.g), evaluations)
+        if e.s * a.s > 0:
+            a, fa = e, e.s
+            fb = 0.5 * fb if side == -1 else fb
+            side = -1
+        else:
+            b, fb = e, e.s
+            fa = 0.5 * fa if side == 1 else fa
+            side = 1
     else:
-        raise EigenError(f"secant for the n = {n} mode did not converge near g_f = {g_guess}")
-    return g_b, v
+        raise EigenError(
+            f"n = {n} mode near g_f = {g_guess:.10g}: bracket [{a.g:.15g}, {b.g:.15g}] not "
+            f"resolved in {maxit} Illinois steps (noise {a.noise:.3g}, {b.noise:.3g})"
+        )
+    if b.negative <= a.negative:
+        raise EigenError(
+            f"n = {n} mode near g_f = {g_guess:.10g}: the sign change of the bordered function "
+            f"in [{a.g:.15g}, {b.g:.15g}] has no eigenvalue crossing (a pole, not a root)"
+        )
+    g = (a.g * b.s - b.g * a.s) / (b.s - a.s) if b.s != a.s else 0.5 * (a.g + b.g)
+    near = a if abs(a.s) < abs(b.s) else b
+    return FlatRoot(float(g), near.v, noise_g, (a.g, b.g), evaluations)
+
+
+def locate(model: BilayerModel, n, g_guess):
+    """``(g, v)``: the FE bifurcation growth near ``g_guess`` of the mode with ``n`` half-waves
+    and its null vector (:func:`bracket_root`)."""
+    r = bracket_root(model, n, g_guess)
+    return r.g, r.v
 
 
 def inertia(model: BilayerModel, g):

@@ -2,60 +2,134 @@
 
 A model of width ``L`` holding one wave (mode ``n = 2`` half-waves) and a substrate of depth
 ``30 L`` (self-similar meshes, so ``g_f(L)`` is smooth) is analysed on its flat path; ``L`` is
-varied by bounded Brent minimisation until the bifurcation growth is minimal. Then
-``L_crw = L`` (one wave) and ``g_f,cr``, ``eps_cr`` are the FE critical state. Starting bracket
-``[0.85, 1.2] L_crw`` of the exact local minimum (wider brackets reach widths whose
-one-wave mode lies beyond the Biot point near the Biot threshold).
+varied by bounded Brent minimisation until the bifurcation growth is near its minimum
+(starting bracket ``[0.85, 1.2] L_crw`` of the exact local minimum: wider brackets reach widths
+whose one-wave mode lies beyond the Biot point near the Biot threshold).
+
+Brent alone cannot place the minimiser better than ``sqrt(2 delta_g / g'')``: the flat-path
+root carries a rounding noise ``delta_g`` (up to ~1e-10 relative near a Biot threshold,
+:mod:`wrinkle.fe.eigen`), so the minimiser would move by ~1e-5 between MKL code paths. The
+minimum is therefore placed by differences over a wider stencil, where ``g`` changes by far
+more than its noise: quartics through ``g`` at ``L_0 (1 + t h)``, ``t = -2..2``, for ``h`` and
+``2 h`` (``h = 2.5e-3``, seven evaluations around Brent's ``L_0``); ``L_crw`` is the quartic's
+minimiser for ``h`` and ``L_crw_error = |L_crw(h) - L_crw(2h)|`` bounds its truncation error
+(``O(h^3)``, 8x larger for ``2h``) plus the effect of the roots' noise on the fine
+quartic's minimiser. ``g_f,cr`` is the FE value at ``L_crw``, ``g_f_cr_noise`` its rounding
+resolution.
 """
 
 from __future__ import annotations
 
+import math
 import time
 
+import numpy as np
 from scipy.optimize import minimize_scalar
 
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
-from wrinkle.fe.eigen import locate
+from wrinkle.fe.eigen import bracket_root
 from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.fe.model import BilayerModel
 from wrinkle.prestate import nominal_strain
 
 DEPTH_PER_WIDTH = 30.0
+STENCIL_STEP = 2.5e-3  # relative spacing h of the minimiser's stencil (module docstring)
+
+
+class WidthError(RuntimeError):
+    pass
+
+
+def one_wave_root(mu_ratio, growth_ratio, L, nu=0.49, level=DEFAULT_LEVEL):
+    """The located one-wave flat-path point of a width-``L`` model (:class:`FlatRoot`), the
+    exact finite-model value and the model's dofs."""
+    depth = DEPTH_PER_WIDTH * L
+    model = BilayerModel(mu_ratio, growth_ratio, L, depth, L, nu, level)
+    g_ref = modal_growths(2, L, depth, mu_ratio, growth_ratio, nu)[0]
+    return bracket_root(model, 2, g_ref), g_ref, model.ndof
 
 
 def one_wave_growth(mu_ratio, growth_ratio, L, nu=0.49, level=DEFAULT_LEVEL):
     """FE bifurcation growth of the one-wave mode of a width-``L`` model."""
-    depth = DEPTH_PER_WIDTH * L
-    model = BilayerModel(mu_ratio, growth_ratio, L, depth, L, nu, level)
-    g_ref = modal_growths(2, L, depth, mu_ratio, growth_ratio, nu)[0]
-    g, _ = locate(model, 2, g_ref)
-    return g, g_ref, model.ndof
+    root, g_ref, ndof = one_wave_root(mu_ratio, growth_ratio, L, nu, level)
+    return root.g, g_ref, ndof
 
 
-def fe_width(mu_ratio, growth_ratio, nu=0.49, level=DEFAULT_LEVEL, xatol=1e-4):
+def _quartic_vertex(t, y, x0):
+    """Relative offset of the minimiser of the quartic through ``(t, y)`` nearest ``t = 0``
+    (``None`` if it has none within the stencil)."""
+    d = np.polyder(np.polyfit(t, y, 4))
+    span = np.abs(t).max()
+    roots = [r.real for r in np.roots(d) if abs(r.imag) <= 1e-9 * span]
+    inside = [r for r in roots if abs(r) <= span and np.polyval(np.polyder(d), r) > 0]
+    return min(inside, key=abs) if inside else None
+
+
+def stencil_minimiser(f, x0, h):
+    """Minimiser of ``f`` near ``x0`` from quartics through ``f(x0 (1 + t h))`` and
+    ``f(x0 (1 + 2 t h))``, ``t = -2..2`` (module docstring). ``f`` returns ``(value, noise)``.
+    Returns ``(x, error)``: the fine stencil's minimiser and a bound on its error, the
+    coarse-fine difference (truncation) plus the effect of the values' noise (each value moved
+    by its noise, the vertex's first-order change summed in absolute value)."""
+    t = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
+    evals = {k: f(x0 * (1 + k * h)) for k in (-4, -2, -1, 0, 1, 2, 4)}
+
+    def stencil(m):
+        y = np.array([evals[int(k * m)][0] for k in t])
+        noise = np.array([evals[int(k * m)][1] for k in t])
+        tm = t * m * h
+        v = _quartic_vertex(tm, y, x0)
+        if v is None:
+            raise WidthError(
+                f"no minimum of g_f(L) within {2 * m * h:.2g} (relative) of L = {x0:.8g} "
+                f"L_crw(exact): g_f = {', '.join(f'{x:.12g}' for x in y)}"
+            )
+        spread = 0.0
+        for i in range(t.size):
+            dy = np.zeros_like(y)
+            dy[i] = noise[i]
+            w = _quartic_vertex(tm, y + dy, x0)
+            spread += abs(w - v) if w is not None else math.inf
+        return v, spread
+
+    fine, noise_fine = stencil(1)
+    coarse, _ = stencil(2)
+    return x0 * (1 + fine), x0 * (abs(fine - coarse) + noise_fine)
+
+
+def fe_width(mu_ratio, growth_ratio, nu=0.49, level=DEFAULT_LEVEL, xatol=1e-3):
     t0 = time.perf_counter()
     loc, L0 = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "width minimisation")
     cache = {}
 
     def f(s):
-        g, g_ref, ndof = one_wave_growth(mu_ratio, growth_ratio, s * L0, nu, level)
-        cache[s] = (g, g_ref, ndof)
-        return g
+        if s not in cache:
+            cache[s] = one_wave_root(mu_ratio, growth_ratio, s * L0, nu, level)
+        return cache[s][0].g
+
+    def g_and_noise(s):
+        f(s)
+        return cache[s][0].g, cache[s][0].noise
 
     res = minimize_scalar(f, bounds=(0.85, 1.2), method="bounded", options={"xatol": xatol})
-    g, g_ref, ndof = cache.get(res.x) or (f(res.x), *cache[res.x][1:])
+    s_cr, s_err = stencil_minimiser(g_and_noise, res.x, STENCIL_STEP)
+    root, g_ref, ndof = one_wave_root(mu_ratio, growth_ratio, s_cr * L0, nu, level)
+    g = root.g
     return {
         "mu_ratio": mu_ratio,
         "growth_ratio": growth_ratio,
         "nu": nu,
-        "L_crw_over_hf": res.x * L0,
+        "L_crw_over_hf": s_cr * L0,
+        "L_crw_error": s_err * L0,
+        "L_crw_brent": res.x * L0,
         "g_f_cr": g,
+        "g_f_cr_noise": root.noise,
         "eps_f_cr": nominal_strain(g),
         "eps_s_cr": nominal_strain(growth_ratio * g),
         "L_crw_exact": L0,
         "g_f_cr_exact": loc.g_f,
-        "evaluations": int(res.nfev),
+        "evaluations": len(cache) + 1,
         "dofs": ndof,
         "level": level,
         "runtime_s": time.perf_counter() - t0,
