@@ -14,8 +14,10 @@ class NewtonError(RuntimeError):
 def newton(model, u0, g_f, tol=1e-10, maxit=25):
     """Equilibrium near ``u0``; returns ``(u, history of residual norms)``.
 
-    Converged when ``|R| <= tol * max(1, |R(0)|)``; raises :class:`NewtonError` (with the
-    history) otherwise, or if an element inverts (``det F <= 0``).
+    Converged when ``|R| <= max(tol * max(1, |R(0)|), 2 eps || |K| |u| ||)`` (the second
+    term: the rounding level of the residual, whose gradients are formed from ``|u|``);
+    raises :class:`NewtonError` (with the history) otherwise, or if an element inverts
+    (``det F <= 0``).
     """
     u = np.array(u0, dtype=float)
     hist = []
@@ -29,7 +31,9 @@ def newton(model, u0, g_f, tol=1e-10, maxit=25):
         hist.append(nr)
         if scale is None:
             scale = max(1.0, nr)
-        if nr <= tol * scale:
+        K = out["tangent"]
+        floor = 2 * np.finfo(float).eps * float(np.linalg.norm(abs(K) @ np.abs(u)))
+        if nr <= max(tol * scale, floor):
             return u, hist
-        u -= factorise(out["tangent"]).solve(r)
+        u -= factorise(K).solve(r)
     raise NewtonError(f"Newton did not converge in {maxit} iterations: {hist}")

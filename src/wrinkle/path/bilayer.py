@@ -35,6 +35,7 @@ class BilayerProblem(Problem):
         # the last model evaluation (x, g, outputs): the corrector asks for the residual, the
         # tangent and dR/dg at the same point; a tangent evaluation provides all three
         self._cache = (None, None, {})
+        self._last_tangent = None  # |K| of a nearby point sets the residual's rounding level
         self._mirror = _mirror_map(model)
         self.weights = _arclength_weights(model, self.S, self.A_REF)
 
@@ -72,7 +73,18 @@ class BilayerProblem(Problem):
         out = self._evaluate(x, g, True)
         if not out["min_det_F"] > 0:  # the kernels skip inverted points: K would be garbage
             raise FactorisationError(f"element inversion (det F = {out['min_det_F']:.3g})")
+        self._last_tangent = out["tangent"]
         return out["tangent"] * self.S
+
+    def residual_floor(self, x, g):
+        """``eps || |K| |u| ||`` with the last assembled tangent: the residual's gradients are
+        formed from displacements ``|u|`` (up to ~200 h_f at depth), which round by ``eps |u|``;
+        the exact flat state's computed ``|R|`` is 0.2-0.35 of this bound (levels 3-4,
+        mu_f/mu_s 1.5-50)."""
+        K = self._last_tangent
+        if K is None:
+            K = self._evaluate(x, g, True)["tangent"]
+        return float(np.finfo(float).eps * np.linalg.norm(abs(K) @ np.abs(self.to_u(x))))
 
     def check(self, x, g):
         jmin = self._evaluate(x, g, False)["min_det_F"]

@@ -38,7 +38,8 @@ class Params:
     ds: float = 0.02  # initial step
     ds_min: float = 1e-7
     ds_max: float = 0.2
-    newton_tol: float = 1e-10  # |R| relative to max(1, |R_p|)
+    newton_tol: float = 1e-10  # |R| relative to max(1, |R_p|), floored at the problem's
+    # rounding level (Problem.residual_floor): the corrector's stop is reachable on any machine
     newton_maxit: int = 12
     max_refactorisations: int = 4  # more fresh factorisations in a corrector shrink the step
     corrector_ratio: float = 0.05  # target |corrector displacement| / ds (step-size control)
@@ -120,6 +121,21 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
         return None
 
 
+_EPS = float(np.finfo(float).eps)
+
+
+def _stop_tolerances(problem: Problem, u, p, r_tol, nr):
+    """The corrector's stop on ``|R|`` and on the arclength condition ``|N|``, neither below
+    what the arithmetic resolves: ``|R| <= max(r_tol, 2 floor)`` with the problem's rounding
+    level of ``R`` (asked for only once ``|R|`` is within 1e4 of ``r_tol``), and
+    ``|N| <= max(1e-12, 16 eps (|u| + |p|))`` (the update ``u + a - dp b`` rounds each entry by
+    ``eps |u|``)."""
+    if r_tol < nr <= 1e4 * r_tol:
+        r_tol = max(r_tol, 2.0 * problem.residual_floor(u, p))
+    n_tol = max(1e-12, 16 * _EPS * (math.sqrt(problem.inner(u, u)) + abs(p)))
+    return r_tol, n_tol
+
+
 def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
     """Newton on ``R = 0`` and the arclength condition through ``anchor = (u_pred, p_pred)``
     with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``.
@@ -160,7 +176,8 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
-        if nr <= prm.newton_tol * scale and abs(N) <= 1e-12:
+        r_tol, n_tol = _stop_tolerances(problem, u, p, prm.newton_tol * scale, nr)
+        if nr <= r_tol and abs(N) <= n_tol:
             if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
                 return u, p, n_fact, fac, rp0 if chord else Rp
             return u, p, n_fact, factorise(problem.jacobian(u, p)), None
@@ -316,7 +333,7 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
         return value(e)
 
     tol = 0.1 * prm.pin_tol * max(1.0, abs(a.p)) / scale
-    l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=60)
+    l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * _EPS, maxiter=100)
     best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
     l_star, u, p, fac = best
     dl = 1e-6 * max(1e-3, abs(p)) / scale

@@ -33,6 +33,11 @@ class Problem:
         h = self.dp_step * max(1.0, abs(p))
         return (self.residual(u, p + h) - self.residual(u, p - h)) / (2 * h)
 
+    def residual_floor(self, u, p):
+        """The rounding level of ``|R(u, p)|``: the corrector never asks for less (0: none
+        known; the tolerance alone decides)."""
+        return 0.0
+
     def check(self, u, p):
         """Hook for stop criteria (e.g. element inversion); return a message to stop."""
         return None
