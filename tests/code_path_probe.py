@@ -1,0 +1,51 @@
+"""Print, as JSON, the numbers that must not depend on the CPU's MKL code path or the solver.
+
+Run by ``tests/test_code_paths.py`` in fresh processes (``MKL_CBWR`` and ``WRINKLE_SOLVER`` are
+read once, when MKL and the solver are first loaded): the flat-path points of Table 2 (paper
+scene: level 3, depth 30 L_crw) and the width minimisation that failed on an AVX-512 machine
+(mu_f/mu_s = 50, g_s/g_f = 20, close to its Biot threshold 20.75, where the flat-path root is
+noisiest).
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+from wrinkle.fe import pardiso
+from wrinkle.fe.width import fe_width
+from wrinkle.sweeps import table2
+
+ROOT = Path(__file__).resolve().parents[1]
+LEVEL = 3
+
+
+def main():
+    pv = yaml.safe_load((ROOT / "reference" / "paper_values.yaml").read_text())
+    rows = [
+        {
+            "mu_ratio": 2.5,
+            "growth_ratio": r["growth_ratio"],
+            "L_over_hf": r["L_over_hf"],
+            "depth_over_L": 7.5,
+        }
+        for r in pv["table2"]
+    ]
+    ds = table2(rows, 0.49, LEVEL)
+    w = fe_width(50.0, 20.0, 0.49, LEVEL)
+    json.dump(
+        {
+            "solver": "pardiso" if pardiso.available() else "superlu",
+            "table2_g_f": ds["g_f"].values.tolist(),
+            "L_crw": w["L_crw_over_hf"],
+            "L_crw_error": w["L_crw_error"],
+            "g_f_cr": w["g_f_cr"],
+            "g_f_cr_noise": w["g_f_cr_noise"],
+        },
+        sys.stdout,
+    )
+
+
+if __name__ == "__main__":
+    main()
