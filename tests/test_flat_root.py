@@ -29,8 +29,9 @@ def test_root_is_bracketed_by_an_inertia_step_and_resolved_to_its_noise():
     lo, hi = r.bracket
     assert lo <= r.g <= hi
     assert eigen.inertia(model, lo) + 1 == eigen.inertia(model, hi)
-    # the resolution is what the arithmetic gives near the Biot threshold: ~1e-10 relative
-    assert 1e-13 < r.noise / r.g < 1e-9
+    # the resolution is what the arithmetic gives near the Biot threshold: 3.1e-10 relative
+    # (measured scatter of s: 1e-10 relative in g)
+    assert 1e-10 < r.noise / r.g < 1e-9
     # resolved: either the bracket is down to the noise, or s at the root is inside its noise
     at_root = eigen._bordered(model, r.g, eigen._cos_pattern(model, 2))
     narrow = hi - lo <= max(2 * r.noise, 8 * np.finfo(float).eps * r.g) * (1 + 1e-12)
@@ -53,11 +54,12 @@ def test_noise_estimate_bounds_the_observed_scatter():
     assert np.max(np.abs(s - fit)) <= np.median([v.noise for v in vals])
 
 
-@pytest.mark.parametrize("amplify", [1e2, 1e4])
-def test_converges_when_the_function_is_far_noisier(monkeypatch, amplify):
-    """A bordered function ``amplify`` times noisier than the arithmetic's (noise estimate
-    scaled with it): the search still ends, inside a proven bracket, within its own reported
-    resolution of the clean root. A fixed relative step of 1e-11 could not be reached here."""
+@pytest.mark.parametrize("amplify, under", [(1e2, 1.0), (1e4, 1.0), (1e2, 3.0), (1e4, 10.0)])
+def test_converges_when_the_function_is_far_noisier(monkeypatch, amplify, under):
+    """A bordered function ``amplify`` times noisier than the arithmetic's, its noise estimate
+    scaled with it but ``under`` times too small (the scatter then exceeds the estimate, so the
+    signs near the root are random): the search still ends, inside a proven bracket, close to
+    the clean root. A fixed relative step of 1e-11 could not be reached here."""
     model, g_ref = _hard_model(level=2)
     clean = bracket_root(model, 2, g_ref)
     rng = np.random.default_rng(7)
@@ -66,15 +68,37 @@ def test_converges_when_the_function_is_far_noisier(monkeypatch, amplify):
     def noisy(model, g, c):
         e = bordered(model, g, c)
         e.noise *= amplify
-        e.s += e.noise * rng.uniform(-1, 1)
+        e.s += under * e.noise * rng.uniform(-1, 1)
         return e
 
     monkeypatch.setattr(eigen, "_bordered", noisy)
     r = bracket_root(model, 2, g_ref)
     assert r.noise > 10 * clean.noise
-    assert abs(r.g - clean.g) <= 2 * r.noise + clean.noise
+    assert abs(r.g - clean.g) <= 2 * under * r.noise + clean.noise
     lo, hi = r.bracket
     assert eigen.inertia(model, lo) < eigen.inertia(model, hi)
+
+
+def _synthetic(root, pole, w=1.0):
+    """``s = -lam / (w + R lam)``, ``lam = root - g`` (one eigenvalue crossing at ``root``; the
+    other modes' ``R`` puts a pole of ``s`` at ``pole``), noise 1e-14 |s|^2."""
+
+    def value(model, g, c):
+        lam = root - g
+        R = -w / (root - pole)
+        s = -lam / (w + R * lam)
+        return eigen.BorderedValue(g, s, 1e-14 * (1 + s * s), int(g > root), np.zeros(2))
+
+    return value
+
+
+def test_a_pole_of_the_bordered_function_is_not_taken_for_a_root(monkeypatch):
+    model, _ = _hard_model(level=0)
+    monkeypatch.setattr(eigen, "_bordered", _synthetic(root=1.0, pole=1.003))
+    r = bracket_root(model, 2, 1.0025)  # started next to the pole
+    assert r.g == pytest.approx(1.0, abs=1e-12)
+    monkeypatch.setattr(eigen, "_bordered", _synthetic(root=1.0, pole=0.997))
+    assert bracket_root(model, 2, 0.9975).g == pytest.approx(1.0, abs=1e-12)
 
 
 def test_no_root_near_the_guess_fails_with_a_specific_message(monkeypatch):
@@ -84,23 +108,67 @@ def test_no_root_near_the_guess_fails_with_a_specific_message(monkeypatch):
         return eigen.BorderedValue(g, 1.0 + g, 1e-16, 0, np.zeros(model.ndof))
 
     monkeypatch.setattr(eigen, "_bordered", never)
-    with pytest.raises(EigenError, match="no bracket of the n = 2 mode"):
+    with pytest.raises(EigenError, match="no FE root of the n = 2 mode"):
         bracket_root(model, 2, g_ref, maxit=10)
 
 
 def test_stencil_minimiser_on_a_closed_form():
-    """``f(x) = (x - a)^2 + b (x - a)^3 + noise``: minimiser ``a`` to the stated error."""
-    a, b = 1.0123, 0.7
+    """``f(x) = exp(k (x - a)) - k (x - a) + noise``: every derivative nonzero (the quartic's
+    truncation shows), minimiser ``a``; the error bar covers the error and is not vacuous."""
+    a, k = 1.0123, 20.0
     rng = np.random.default_rng(3)
     noise = 1e-12
 
     def f(x):
-        return (x - a) ** 2 + b * (x - a) ** 3 + noise * rng.uniform(-1, 1), noise
+        return math.exp(k * (x - a)) - k * (x - a) + noise * rng.uniform(-1, 1), noise
 
     for x0 in (a - 1e-3, a + 3e-3):  # Brent (xatol 1e-3) lands within the fine stencil
         x, err = stencil_minimiser(f, x0, 2.5e-3)
         assert abs(x - a) <= err
         assert err < 1e-6
-    exact_cubic = stencil_minimiser(lambda x: ((x - a) ** 2 + b * (x - a) ** 3, 0.0), a, 2.5e-3)
-    assert exact_cubic[0] == pytest.approx(a, abs=1e-13)  # a quartic fits a cubic exactly
-    assert math.isfinite(exact_cubic[1])
+    exact = stencil_minimiser(lambda x: ((x - a) ** 2 + 0.7 * (x - a) ** 3, 0.0), a, 2.5e-3)
+    assert exact[0] == pytest.approx(a, abs=1e-13)  # a quartic fits a cubic exactly
+    assert exact[1] < 1e-12
+
+
+@pytest.mark.parametrize(
+    "mu, rg, nu, L_factor, level, tol",
+    [
+        (1.2, 1.0, NU, 1.0, 1, 5e-3),  # film barely stiffer than the substrate (measured 2.3e-3)
+        (1000.0, 1.0, NU, 1.0, 1, 5e-3),  # very stiff film (2.7e-3)
+        (10.0, 1.0, 0.4999, 1.0, 1, 2e-2),  # nearly incompressible: the coarse mesh locks (1.1e-2)
+        (10.0, 1.0, 0.05, 1.0, 1, 5e-3),  # little Poisson effect (3.5e-4; nu = 0: bad-input issue)
+        (10.0, 0.0, NU, 1.0, 1, 5e-3),  # growth in the film only (1.4e-3)
+        (10.0, 1.0, NU, 8.0, 1, 5e-3),  # kh -> 0: one wave over 8 L_crw (2.7e-4)
+        (10.0, 1.0, NU, 0.5, 3, 2e-3),  # kh large: a wave 5.7 h_f long (5e-4; level 1: 2.1e-2)
+    ],
+)
+def test_stiff_and_extreme_cases_are_bracketed_and_resolved(mu, rg, nu, L_factor, level, tol):
+    """The root finder on the extremes: a bracket proven by the inertia, the FE value above the
+    exact finite model's (the FE tangent is stiffer) by less than ``tol`` (the discretisation
+    error of that mesh level, measured value beside each case), a resolution no coarser than
+    1e-8 relative (measured 3e-13 to 2.3e-9, the largest at mu_f/mu_s = 1000)."""
+    from wrinkle.analytic.critical import local_minimum
+
+    loc = local_minimum(mu, rg, nu)
+    L = L_factor * 2 * math.pi / loc.kh
+    model = BilayerModel(mu, rg, L, 30 * L, L, nu, level)
+    g_ref = modal_growths(2, L, 30 * L, mu, rg, nu)[0]
+    r = bracket_root(model, 2, g_ref)
+    lo, hi = r.bracket
+    assert eigen.inertia(model, lo) < eigen.inertia(model, hi)
+    assert 0 <= r.g / g_ref - 1 < tol
+    assert r.noise / r.g < 1e-8
+
+
+def test_a_mode_the_mesh_cannot_resolve_is_an_error_not_a_far_root():
+    """A wave 1.4 h_f long (kh_f = 4.4): the exact finite model bifurcates at g_f = 0.836, the
+    FE model has no crossing of that mode within [0.9, 1.5] of it (before the search window,
+    the secant walked to g_f = 13.3, 16x the exact value, and returned it)."""
+    from wrinkle.analytic.critical import local_minimum
+
+    L = 0.125 * 2 * math.pi / local_minimum(10.0, 1.0, NU).kh
+    model = BilayerModel(10.0, 1.0, L, 30 * L, L, NU, 1)
+    g_ref = modal_growths(2, L, 30 * L, 10.0, 1.0, NU)[0]
+    with pytest.raises(EigenError, match=r"no FE root of the n = 2 mode within \[0.9, 1.5\]"):
+        bracket_root(model, 2, g_ref)

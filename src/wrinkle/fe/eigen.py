@@ -18,13 +18,16 @@ The root is found by :func:`bracket_root` so that it cannot fail on rounding:
    until two evaluations bracket a sign change of ``s`` across which the number of negative
    eigenvalues of ``K`` grows (Sylvester inertia: an eigenvalue crosses zero inside, so the
    sign change is a root and not a pole of ``s``);
-2. the Illinois variant of regula falsi inside the bracket (superlinear, never leaves it);
+2. the Illinois variant of regula falsi inside the bracket (superlinear, never leaves it), with
+   a bisection whenever two steps have not halved the bracket;
 3. a stopping rule from the arithmetic: the computed ``s`` carries a rounding noise
    ``delta_s = s^2 eps |v|^T |K| |v|`` (a perturbation ``|dK| <= eps |K|`` of the assembled
-   tangent moves ``c^T v`` by ``v^T dK v``), so ``g`` is resolved to
-   ``delta_g = delta_s / |ds/dg|``; the search stops once the bracket is narrower than
-   ``2 delta_g`` (or 8 ulp of ``g``), or an evaluation lies inside the noise band. The returned
-   ``noise`` is that ``delta_g``: two machines (MKL code paths, SuperLU) agree to about it.
+   tangent moves ``c^T v`` by ``v^T dK v``; the measured scatter is 0.1-0.7 of it), so ``g`` is
+   resolved to ``delta_g = delta_s / |ds/dg|``, with the slope taken from a bracket whose ends
+   lie well outside the noise; the search stops once the bracket is narrower than
+   ``2 delta_g`` (or 8 ulp of ``g``), or an evaluation lies inside the noise band (and not near
+   a pole of ``s``, where the band widens as ``s^2``). The returned ``noise`` is that
+   ``delta_g``: two machines (MKL code paths, SuperLU) agree to about it.
 
 The count of negative pivots between and around the located points then proves that none was
 missed (:func:`flat_bifurcations`). The mode is named from the surface profile of ``v``.
@@ -127,26 +130,39 @@ class FlatRoot:
 
 
 def _crossing(a: BorderedValue, b: BorderedValue):
-    """Whether ``a``, ``b`` (``a.g < b.g``) bracket a root: ``s`` changes sign and at least
-    one eigenvalue crosses zero between them."""
-    return a.s * b.s <= 0 and b.negative > a.negative
+    """Whether ``a``, ``b`` (``a.g < b.g``) bracket a root: ``s`` rises through zero (at a root
+    ``s ~ -lambda_n / (c.phi_n)^2`` and ``lambda_n`` falls with growth; at a pole of ``s`` it
+    falls) and at least one eigenvalue crosses zero between them."""
+    return a.s <= 0 <= b.s and a.s < b.s and b.negative > a.negative
 
 
-def _resolved(a: BorderedValue, b: BorderedValue):
-    """Bracket narrower than the arithmetic resolves (twice the noise in ``g``, 8 ulp)."""
-    slope = abs(b.s - a.s) / (b.g - a.g)
-    noise_g = max(a.noise, b.noise) / slope if slope > 0 else math.inf
-    width = b.g - a.g
-    return width <= max(2.0 * noise_g, 8 * EPS * abs(b.g)), min(noise_g, width)
+def _root_found(model, n, g_guess, a, b, g, v, noise_g, evaluations):
+    if b.negative <= a.negative:
+        raise EigenError(
+            f"n = {n} mode near g_f = {g_guess:.10g}: the sign change of the bordered function "
+            f"in [{a.g:.15g}, {b.g:.15g}] has no eigenvalue crossing (a pole, not a root)"
+        )
+    return FlatRoot(float(g), v, float(noise_g), (a.g, b.g), evaluations)
 
 
-def bracket_root(model: BilayerModel, n, g_guess, maxit=80, max_rel_step=0.05) -> FlatRoot:
+SEARCH_WINDOW = (0.9, 1.5)  # the FE root is sought in [0.9, 1.5] x the exact finite model's
+
+
+def bracket_root(
+    model: BilayerModel, n, g_guess, maxit=80, max_rel_step=0.05, window=SEARCH_WINDOW
+) -> FlatRoot:
     """FE bifurcation growth near ``g_guess`` of the mode with ``n`` half-waves (module
-    docstring: secant to a proven bracket, Illinois inside it, stop at the noise)."""
+    docstring: secant to a proven bracket, Illinois inside it, stop at the noise).
+
+    The secant stays within ``window`` x ``g_guess``: the FE value lies above the exact
+    finite-model value (a stiffer discretisation) by 1e-5..1e-2 on the meshes used; a mode the
+    mesh cannot resolve has no root there, and that is an error, not a far-away root."""
     c = _cos_pattern(model, n)
+    g_min, g_max = window[0] * g_guess, window[1] * g_guess
     seen = [_bordered(model, g_guess, c), _bordered(model, g_guess * (1 + 1e-4), c)]
     x0, x1 = seen
     bracket = None
+    step_out = 0  # step-outs from points inside the noise band so far (each doubles h)
     for _ in range(maxit):
         pts = sorted(seen, key=lambda e: e.g)
         pairs = [(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True) if _crossing(a, b)]
@@ -162,33 +178,56 @@ def bracket_root(model: BilayerModel, n, g_guess, maxit=80, max_rel_step=0.05) -
             # on the root within the noise without a bracket yet: step out by the noise in g
             slope = abs(x1.s - x0.s) / abs(x1.g - x0.g) if x1.g != x0.g else 0.0
             h = max(4 * x1.noise / slope if slope > 0 else 0.0, 1e-12 * abs(x1.g))
-            seen += [_bordered(model, x1.g - h, c), _bordered(model, x1.g + h, c)]
+            h *= 2.0**step_out
+            step_out += 1
+            centre = x1.g
+            seen += [_bordered(model, centre - h, c), _bordered(model, centre + h, c)]
             x0, x1 = seen[-2], seen[-1]
             continue
-        x0, x1 = x1, _bordered(model, x1.g - step, c)
+        g_next = x1.g - step
+        if not g_min <= g_next <= g_max:
+            if min(x0.g, x1.g) <= g_min or max(x0.g, x1.g) >= g_max:
+                break  # the window's edge was evaluated already: no root inside
+            g_next = min(max(g_next, g_min), g_max)
+        x0, x1 = x1, _bordered(model, g_next, c)
         seen.append(x1)
     if bracket is None:
         raise EigenError(
-            f"no bracket of the n = {n} mode near g_f = {g_guess:.10g}: the bordered function "
-            f"changed sign nowhere an eigenvalue crosses zero ({len(seen)} evaluations, "
-            f"g_f in [{min(e.g for e in seen):.10g}, {max(e.g for e in seen):.10g}])"
+            f"no FE root of the n = {n} mode within [{window[0]:g}, {window[1]:g}] x the exact "
+            f"finite-model g_f = {g_guess:.10g}: the bordered function rose through zero "
+            f"nowhere an eigenvalue crosses zero ({len(seen)} evaluations, g_f in "
+            f"[{min(e.g for e in seen):.10g}, {max(e.g for e in seen):.10g}]); a mode the mesh "
+            f"does not resolve (mesh level {model.level}, width {model.length:.6g} h_f)?"
         )
     a, b = bracket
-    side = 0  # Illinois: which end was kept last (halve its weight when kept twice)
+    # ds/dg from the first bracket (its ends lie well outside the noise band in practice),
+    # refreshed only from brackets whose ends still differ by far more than the noise
+    slope = (b.s - a.s) / (b.g - a.g)
     fa, fb = a.s, b.s
+    side = 0  # Illinois: -1 after a moved, +1 after b moved; an end kept twice is halved
+    width0, stalled = b.g - a.g, 0
     evaluations = len(seen)
     for _ in range(maxit):
-        done, noise_g = _resolved(a, b)
-        if done:
+        noise_s = max(a.noise, b.noise)
+        if b.s - a.s > 20 * noise_s:
+            slope = (b.s - a.s) / (b.g - a.g)
+        noise_g = noise_s / slope
+        width = b.g - a.g
+        if width <= max(2.0 * noise_g, 8 * EPS * abs(b.g)):
             break
+        # bisection whenever regula falsi has not halved the bracket in two steps
+        stalled = stalled + 1 if width > 0.5 * width0 else 0
+        if stalled == 0:
+            width0 = width
         x = (a.g * fb - b.g * fa) / (fb - fa) if fb != fa else 0.5 * (a.g + b.g)
-        if not a.g < x < b.g:
-            x = 0.5 * (a.g + b.g)
+        if stalled >= 2 or not a.g < x < b.g:
+            x, stalled, width0 = 0.5 * (a.g + b.g), 0, width
         e = _bordered(model, x, c)
         evaluations += 1
-        if abs(e.s) <= e.noise:  # inside the noise band: as close as this arithmetic allows
-            return FlatRoot(e.g, e.v, noise_g, (a.g, b.g), evaluations)
-        if e.s * a.s > 0:
+        # inside the noise band (and not near a pole, where |s| blows up): done
+        if abs(e.s) <= e.noise and abs(e.s) <= max(-a.s, b.s):
+            return _root_found(model, n, g_guess, a, b, e.g, e.v, noise_g, evaluations)
+        if e.s < 0 or (e.s == 0 and e.negative == a.negative):
             a, fa = e, e.s
             fb = 0.5 * fb if side == -1 else fb
             side = -1
@@ -199,16 +238,11 @@ def bracket_root(model: BilayerModel, n, g_guess, maxit=80, max_rel_step=0.05) -
     else:
         raise EigenError(
             f"n = {n} mode near g_f = {g_guess:.10g}: bracket [{a.g:.15g}, {b.g:.15g}] not "
-            f"resolved in {maxit} Illinois steps (noise {a.noise:.3g}, {b.noise:.3g})"
-        )
-    if b.negative <= a.negative:
-        raise EigenError(
-            f"n = {n} mode near g_f = {g_guess:.10g}: the sign change of the bordered function "
-            f"in [{a.g:.15g}, {b.g:.15g}] has no eigenvalue crossing (a pole, not a root)"
+            f"resolved in {maxit} steps (noise {a.noise:.3g}, {b.noise:.3g})"
         )
     g = (a.g * b.s - b.g * a.s) / (b.s - a.s) if b.s != a.s else 0.5 * (a.g + b.g)
     near = a if abs(a.s) < abs(b.s) else b
-    return FlatRoot(float(g), near.v, noise_g, (a.g, b.g), evaluations)
+    return _root_found(model, n, g_guess, a, b, g, near.v, noise_g, evaluations)
 
 
 def locate(model: BilayerModel, n, g_guess):

@@ -13,9 +13,11 @@ minimum is therefore placed by differences over a wider stencil, where ``g`` cha
 more than its noise: quartics through ``g`` at ``L_0 (1 + t h)``, ``t = -2..2``, for ``h`` and
 ``2 h`` (``h = 2.5e-3``, seven evaluations around Brent's ``L_0``); ``L_crw`` is the quartic's
 minimiser for ``h`` and ``L_crw_error = |L_crw(h) - L_crw(2h)|`` bounds its truncation error
-(``O(h^3)``, 8x larger for ``2h``) plus the effect of the roots' noise on the fine
-quartic's minimiser. ``g_f,cr`` is the FE value at ``L_crw``, ``g_f_cr_noise`` its rounding
-resolution.
+(``O(h^4)`` near the centre of the symmetric stencil, 16x larger for ``2h``: the difference
+overestimates the fine error about 15x; stencils are recentred on a minimiser farther than
+``h/2`` from their centre, see :func:`stencil_minimiser`) plus the effect of the roots' noise
+on the fine quartic's minimiser. ``g_f,cr`` is the FE value at ``L_crw``, ``g_f_cr_noise``
+its rounding resolution.
 """
 
 from __future__ import annotations
@@ -66,12 +68,18 @@ def _quartic_vertex(t, y, x0):
     return min(inside, key=abs) if inside else None
 
 
-def stencil_minimiser(f, x0, h):
+def stencil_minimiser(f, x0, h, recentre=2):
     """Minimiser of ``f`` near ``x0`` from quartics through ``f(x0 (1 + t h))`` and
     ``f(x0 (1 + 2 t h))``, ``t = -2..2`` (module docstring). ``f`` returns ``(value, noise)``.
     Returns ``(x, error)``: the fine stencil's minimiser and a bound on its error, the
     coarse-fine difference (truncation) plus the effect of the values' noise (each value moved
-    by its noise, the vertex's first-order change summed in absolute value)."""
+    by its noise, the vertex's first-order change summed in absolute value).
+
+    The truncation bound holds for a minimiser within ``h/2`` of the centre: the derivative of
+    the interpolation error is proportional to ``5 d^4 - 15 h^2 d^2 + 4 h^4`` at an offset ``d``
+    (``h -> 2h`` for the coarse stencil), so coarse and fine errors have the same sign and
+    equal size at ``d = 1.15 h``, where their difference would vanish. A minimiser farther out
+    than ``h/2`` recentres the stencils on it (at most ``recentre`` times)."""
     t = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
     evals = {k: f(x0 * (1 + k * h)) for k in (-4, -2, -1, 0, 1, 2, 4)}
 
@@ -94,6 +102,8 @@ def stencil_minimiser(f, x0, h):
         return v, spread
 
     fine, noise_fine = stencil(1)
+    if abs(fine) > 0.5 * h and recentre > 0:
+        return stencil_minimiser(f, x0 * (1 + fine), h, recentre - 1)
     coarse, _ = stencil(2)
     return x0 * (1 + fine), x0 * (abs(fine - coarse) + noise_fine)
 
