@@ -105,9 +105,12 @@ class NonlinearStrip:
         for it in range(maxit):
             E, R, K = self.evaluate(U)
             r = R[idx]
-            if np.linalg.norm(r) <= tol * max(1.0, amplitude**3):
+            Ka = K[np.ix_(idx, idx)]
+            # floored at the residual's rounding level eps || |K| |U| || (reachable anywhere)
+            floor = 2 * np.finfo(float).eps * np.linalg.norm(np.abs(Ka) @ np.abs(U[idx]))
+            if np.linalg.norm(r) <= max(tol * max(1.0, amplitude**3), floor):
                 return E, U, it
-            dU = np.linalg.solve(K[np.ix_(idx, idx)], -r)
+            dU = np.linalg.solve(Ka, -r)
             U[idx] += dU
         raise RuntimeError(f"finite-amplitude Newton did not converge (amplitude {amplitude})")
 

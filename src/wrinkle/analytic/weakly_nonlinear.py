@@ -232,20 +232,34 @@ def _critical_mode(strip: BilayerStrip, g0):
         rhs = np.zeros(n + 1)
         rhs[n] = 1.0
         x = np.linalg.solve(M, rhs)
-        return x[n], x[:n]
+        # rounding level of sigma: a perturbation |dK| <= eps |K| moves it by V^T dK V
+        noise = np.finfo(float).eps * float(np.abs(x[:n]) @ np.abs(K) @ np.abs(x[:n]))
+        return x[n], x[:n], noise
 
     g_a, g_b = g0, g0 * (1.0 + 1e-7)
-    s_a, _ = solve(g_a)
-    s_b, u = solve(g_b)
-    for _ in range(16):
-        if s_b == s_a or s_b == 0.0:
+    s_a, _, _ = solve(g_a)
+    s_b, u, noise = solve(g_b)
+    for _ in range(30):
+        # stop once sigma is inside its rounding noise (a step from noise means nothing) or
+        # the step is below a few ulp of g
+        if abs(s_b) <= noise:
             break
+        if s_b == s_a:
+            raise crit.CriticalStateError(
+                f"critical mode of the X2 discretisation: sigma stalled at {s_b:.3g} (rounding "
+                f"level {noise:.3g}) near g_f = {g_b:.10g}"
+            )
         step = s_b * (g_b - g_a) / (s_b - s_a)
-        if abs(step) <= 1e-9 * abs(g_b):  # sigma is linear here; its noise floor is ~1e-10
-            break
         g_a, s_a = g_b, s_b
         g_b = g_b - step
-        s_b, u = solve(g_b)
+        s_b, u, noise = solve(g_b)
+        if abs(step) <= 8 * np.finfo(float).eps * abs(g_b):
+            break
+    else:
+        raise crit.CriticalStateError(
+            f"critical mode of the X2 discretisation: the secant from g_f = {g0:.10g} did not "
+            f"reach sigma's rounding level ({abs(s_b):.3g} > {noise:.3g}) in 30 steps"
+        )
     U = np.zeros(2 * strip.n_nodes)
     U[free] = u
     return g_b, U

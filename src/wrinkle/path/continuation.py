@@ -209,7 +209,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         p = p + dp
         if not (np.all(np.isfinite(u)) and np.isfinite(p)):
             return None
-        if chord and nr * min(rho, 0.5) <= prm.newton_tol * scale:
+        if chord and nr * min(rho, 0.5) <= r_tol:
             try:  # predicted to converge here: assemble everything once
                 problem.jacobian(u, p)
             except FactorisationError:

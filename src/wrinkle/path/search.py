@@ -131,6 +131,9 @@ class Imperfect(Problem):
     def check(self, x, p):
         return self.prob.check(x, self._args(p)[0])
 
+    def residual_floor(self, x, p):
+        return self.prob.residual_floor(x, self._args(p)[0])
+
     def to_u(self, x):
         return self.prob.to_u(x)
 
