@@ -63,6 +63,15 @@ def test_pardiso_and_superlu_both_exercised(results):
         assert "pardiso" in solvers  # the mkl wheel is a dependency there
 
 
+def test_the_settings_really_change_the_arithmetic(results):
+    """Not vacuous: SuperLU (another factorisation) changes the last digits somewhere."""
+    values = {
+        name: tuple(np.ravel(r["table2_g_f"])) + (r["g_f_cr"], r["L_crw"])
+        for name, r in results.items()
+    }
+    assert values["superlu"] != values["default"]
+
+
 def test_table2_flat_path_points_agree_across_code_paths(results):
     ref = np.array(results["default"]["table2_g_f"])
     assert ref.shape == (3, 5)
