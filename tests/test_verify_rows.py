@@ -456,3 +456,18 @@ def test_multistability_row_explained_when_a_coarser_mesh_agrees(tmp_path):
     # level 3 finds the quintupling stable: mesh-dependent, noted, still "info"
     q = quint("stable", False, [rec("period-quintupling", 0, stable="period-quintupling")])
     assert q["status"] == "info" and "level 3 finds it stable" in q["note"]
+
+
+def test_the_c1_explanation_of_the_sinusoidal_onset_is_two_sided():
+    """The onset bracket must reach within 2 % of the computed c1 sign change from either
+    side (before: any bracket with hi >= 1.7785 / 1.02, e.g. (18, 30], was explained)."""
+    from wrinkle.verify import C1_NEAR, _near_c1, onset_gap
+
+    mu_c1 = 1.7785
+    assert onset_gap(1.75, 1.8, mu_c1) == 0.0
+    assert onset_gap(None, 1.76, mu_c1) <= C1_NEAR  # 1.0 % below
+    assert onset_gap(1.5, 1.7, mu_c1) > C1_NEAR  # 4.4 % below
+    assert onset_gap(18.0, 30.0, mu_c1) > C1_NEAR  # far above: not explained
+    assert onset_gap(1.8, 2.0, mu_c1) <= C1_NEAR  # 1.2 % above
+    assert _near_c1(1.75, mu_c1) <= C1_NEAR < _near_c1(2.0, mu_c1)
+    assert _near_c1(1.75, None) is None  # no c1 stage in the scene: no explanation

@@ -7,6 +7,7 @@ Rows carry ``quantity, paper, ours, error, tol, status, runtime_s, note``; ``sta
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 import time
@@ -228,6 +229,10 @@ def accuracy_rows(acc: xr.Dataset):
     return rows
 
 
+C1_NEAR = 0.02  # an FE verdict this close (relative) to the c1 sign change is not resolved
+
+
+@functools.lru_cache(maxsize=16)
 def c1_sign_change(nu, res=None, bracket=(1.5, 2.2)):
     """Stiffness ratio where c1 changes sign for uniform growth (r_g = 1)."""
     from scipy.optimize import brentq
@@ -553,7 +558,21 @@ def stable_after_doubling(pts):
     return False, None
 
 
-def path_rows(pv, paths):
+def onset_gap(lo, hi, mu_c1):
+    """Relative distance of the onset bracket ``(lo, hi]`` from ``mu_c1`` (0 inside it): a
+    bracket far above or far below the c1 sign change is not explained by it."""
+    return max(0.0, (lo or 0.0) / mu_c1 - 1, 1 - hi / mu_c1)
+
+
+def _near_c1(x, mu_c1):
+    """Relative distance of the ratio ``x`` from the computed c1 sign change (None: unknown)."""
+    return None if mu_c1 is None else abs(x / mu_c1 - 1)
+
+
+def path_rows(pv, paths, mu_c1=None):
+    """Rows of the explorations; ``mu_c1``: the c1 sign change at r_g = 1 and the scene's nu
+    (computed by :func:`c1_sign_change`), which a sinusoidal verdict this close to cannot
+    resolve."""
     """Uniform growth, L = 4 L_crw: stable patterns on the observable path against the
     paper's thresholds, the B1, B2, ... sequence, and the pathway to the crease."""
     pu = pv["phase_uniform_growth"]
@@ -596,13 +615,15 @@ def path_rows(pv, paths):
                 note=note,
             )
             r["status"] = "pass" if want == got[name] else "fail"
-            if r["status"] == "fail" and name == "sinusoidal" and 1.7 <= m <= 1.8:
-                r["status"] = "explained"
-                r["note"] = (
-                    "within 2 % of the c1 sign change at nu = 0.49 (1.7785; the paper quotes "
-                    "the incompressible 1.753): the FE verdict at L = 4 L_crw "
-                    "is not resolved this close to c1 = 0; " + r["note"]
-                )
+            near = _near_c1(m, mu_c1)
+            if r["status"] == "fail" and name == "sinusoidal" and near is not None:
+                if near <= C1_NEAR:
+                    r["status"] = "explained"
+                    r["note"] = (
+                        f"{near:.1%} from the c1 sign change at this nu ({mu_c1:.5f}, c1 rows; "
+                        "the paper quotes the incompressible 1.753): the FE verdict at "
+                        f"L = 4 L_crw is not resolved within {C1_NEAR:.0%} of c1 = 0; " + r["note"]
+                    )
             rows.append(r)
         if m in PAPER_SEQUENCES:
             paper = PAPER_SEQUENCES[m]
@@ -905,7 +926,7 @@ def _follow_threshold(rows):
                 )
 
 
-def phase_uniform_rows(pv, ds, evidence=None):
+def phase_uniform_rows(pv, ds, evidence=None, mu_c1=None):
     """Fig 7(a): the stiffness ratios above which a stable pattern is observed. A difference
     from the paper after doubling is explained when the level check confirms ours at a ratio
     the paper's threshold excludes (:func:`_mesh_confirms`)."""
@@ -945,14 +966,15 @@ def phase_uniform_rows(pv, ds, evidence=None):
             )
             r["note"] += "; " + NAMING
             _explain_threshold(r, evidence, paper, "after")
-        if r["status"] == "fail" and phase == "sinusoidal" and br is not None:
+        if r["status"] == "fail" and phase == "sinusoidal" and br is not None and mu_c1:
             (lo, hi), _ = br
-            if hi >= 1.7785 / 1.02:  # within 2 % of the nu = 0.49 c1 sign change
+            gap = onset_gap(lo, hi, mu_c1)
+            if gap <= C1_NEAR:
                 r["status"] = "explained"
                 r["note"] = (
-                    "the paper quotes the incompressible 1.753; at nu = 0.49 c1 changes sign at "
-                    "1.7785 (weakly nonlinear rows); the FE onset at L = 4 L_crw "
-                    "lies within 2 % of it"
+                    f"the paper quotes the incompressible 1.753; at this nu c1 changes sign at "
+                    f"{mu_c1:.5f} (c1 rows); the FE onset bracket ({lo}, {hi}] reaches "
+                    f"within {gap:.1%} of it (resolution {C1_NEAR:.0%})"
                 )
         if phase == "period doubling":
             _explain_threshold(r, evidence, paper, "doubling")
@@ -1385,6 +1407,13 @@ def locking_row(nu_lock=0.499):
     )
 
 
+def _mu_c1(files, nu):
+    """The c1 sign change at r_g = 1 for the scene's nu, when the scene has the c1 stage."""
+    if "c1_boundary" not in files and "accuracy_c1" not in files:
+        return None
+    return float(c1_sign_change(float(nu)))
+
+
 def build(paper_values_path, inputs, cfg):
     pv = yaml.safe_load(Path(paper_values_path).read_text())
     nu = float(cfg.get("nu", 0.49))
@@ -1409,7 +1438,7 @@ def build(paper_values_path, inputs, cfg):
         )
         rows.append(locking_row())
     if files.get("paths"):
-        rows += path_rows(pv, [p for p in files["paths"].split(",") if p])
+        rows += path_rows(pv, [p for p in files["paths"].split(",") if p], _mu_c1(files, nu))
     if "accuracy_path" in files:
         rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
     checks = [p for p in files.get("level_check", "").split(",") if p]
@@ -1418,7 +1447,9 @@ def build(paper_values_path, inputs, cfg):
     if evidence:
         rows += level_check_rows(checks, paths, cfg)
     if "phase_uniform" in files:
-        rows += phase_uniform_rows(pv, open_dataset(files["phase_uniform"]), evidence)
+        rows += phase_uniform_rows(
+            pv, open_dataset(files["phase_uniform"]), evidence, _mu_c1(files, nu)
+        )
     _follow_threshold(rows)
     if files.get("multistability"):
         rows += multistability_rows(
