@@ -215,3 +215,21 @@ def test_fig5_target_needs_only_its_curves(tmp_path):
     assert "kh_curve" in text and "fig5" in text
     for other in ("critical_uniform", "critical_growth", "accuracy_critical", "verify"):
         assert other not in text
+
+
+def test_outputs_follow_the_umask(tmp_path):
+    """Results are written atomically with the mode open() would give them (not mkstemp's
+    0600): group-readable under umask 022 and 027, private under 077."""
+    import os
+    import stat
+
+    from wrinkle.io import write_text
+
+    old = os.umask(0o022)
+    try:
+        for mask, mode in ((0o022, 0o644), (0o027, 0o640), (0o077, 0o600)):
+            os.umask(mask)
+            out = write_text("x\n", tmp_path / f"m{mask:o}.md")
+            assert stat.S_IMODE(out.stat().st_mode) == mode
+    finally:
+        os.umask(old)

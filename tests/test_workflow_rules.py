@@ -39,9 +39,12 @@ def test_checker_sees_a_missing_log(tmp_path):
 def test_quick_scene_runs_no_fig9_jobs():
     # the quick scene has no Fig 9: its searches and their checks on other meshes are left out
     import subprocess
+    import sys
 
+    # the interpreter running the tests, so that a venv need not be activated
     out = subprocess.run(
-        ["snakemake", "-n", "-F", "--nolock", "--configfile", "config/scenes/quick.yaml"],
+        [sys.executable, "-m", "snakemake", "-n", "-F", "--nolock"]
+        + ["--configfile", "config/scenes/quick.yaml"],
         cwd=ROOT,
         capture_output=True,
         text=True,
