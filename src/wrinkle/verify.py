@@ -174,7 +174,7 @@ def limit_rows(nu):
             g2_exact,
             0.02,
             runtime_s=t,
-            note="g2(nu=0.5) = -27/20; exact solver agrees",
+            note=f"g2(nu=0.5) = -27/20; exact solver at nu = {nu_i}: {g2_exact:.4f}",
         )
     )
     rows.append(
@@ -241,6 +241,22 @@ def c1_sign_change(nu, res=None, bracket=(1.5, 2.2)):
 
     res = res or wn.DEFAULT_RES
     return brentq(lambda m: wn.c1_coefficient(m, 1.0, nu, res).c1, *bracket, xtol=1e-10)
+
+
+def _c1_evidence(rows):
+    """What the c1 rows computed so far say about c1's own accuracy (for the transition row)."""
+    out = []
+    for r in rows:
+        q = r["quantity"]
+        if q.startswith("C4 (quartic energy)"):
+            out.append(f"C4 vs finite-amplitude {r['error']:.1e} ({r['status']})")
+        elif q.startswith("c1 at the default resolution"):
+            out.append(f"c1 resolution {r['ours']:.1e} ({r['status']})")
+        elif "Cai & Fu" in q:
+            out.append(f"incompressible r_m {r['ours']:.5f} vs Cai & Fu ({r['status']})")
+        elif q.startswith("c1 sign change, r_g = 1"):
+            out.append(f"r_g = 1 sign change {r['ours']:.5f} ({r['status']})")
+    return "; ".join(out) + "; FE verdicts: the rows 'FE verdict (L = 0.5 L_crw)'"
 
 
 def c1_rows(pv, nu, boundary: xr.Dataset | None, accuracy: xr.Dataset | None):
@@ -343,9 +359,7 @@ def c1_rows(pv, nu, boundary: xr.Dataset | None, accuracy: xr.Dataset | None):
                     tm,
                     None,
                     runtime_s=float(boundary.transition_runtime),
-                    note=f"at r_g = {tr:.5f}. Paper's 6.31 not reproduced: c1 converged "
-                    "to 1e-7, confirmed by the finite-amplitude energies, and the "
-                    "r_g = 1 sign change matches Cai & Fu; FE verdicts pending",
+                    note=f"at r_g = {tr:.5f}; evidence: {_c1_evidence(rows)}",
                 )
             )
             m = boundary.mu_ratio.values
