@@ -186,3 +186,25 @@ def test_bad_parameters_raise():
 def test_wavelength_definition():
     cs = C.critical_state(10.0, 1.0, NU)
     assert cs.L_crw_over_hf == pytest.approx(2 * math.pi / cs.kh_cr)
+
+
+def test_nu_zero_is_computed_not_a_crash():
+    """nu = 0 (lambda = 0): the Biot determinant's traction basis degenerates exactly at the
+    Biot point (R12 = 0); before, the normalisation divided by zero there. The Biot growth is
+    continuous in nu through 0 and equals sqrt(2 + sqrt 5) - 1 (the stretch (1+g)^2 = 2 + sqrt 5
+    = phi^3, found numerically here to 1e-15); the local minimum and c1 are finite and
+    continuous."""
+    import math
+
+    from wrinkle.analytic.critical import biot_growth_substrate, local_minimum
+    from wrinkle.analytic.weakly_nonlinear import c1_coefficient
+
+    g0 = biot_growth_substrate(0.0)
+    assert g0 == pytest.approx(math.sqrt(2 + math.sqrt(5)) - 1, rel=1e-14)
+    for nu in (-1e-6, 1e-6):
+        assert biot_growth_substrate(nu) == pytest.approx(g0, rel=1e-8)
+    a, b = local_minimum(10.0, 1.0, 0.0), local_minimum(10.0, 1.0, 1e-6)
+    assert a.g_f == pytest.approx(b.g_f, rel=1e-5)
+    assert a.kh == pytest.approx(b.kh, rel=1e-5)
+    c_a, c_b = c1_coefficient(10.0, 1.0, 0.0).c1, c1_coefficient(10.0, 1.0, 1e-6).c1
+    assert math.isfinite(c_a) and c_a == pytest.approx(c_b, rel=1e-4)

@@ -223,6 +223,10 @@ def biot_det(gs, mu, lam):
     _phi_dd(C, p1, p2, 1.0, w)
     nv = max(abs(v[2]), abs(v[3]))
     nw = max(abs(w[2]), abs(w[3]))
+    if nv == 0.0 or nw == 0.0:
+        # a basis vector with no traction is itself a traction-free mode: det = 0 (exactly
+        # met at nu = 0, where R12 = 0, at the Biot point itself)
+        return 0.0
     return (v[2] * w[3] - v[3] * w[2]) / (nv * nw)
 
 
