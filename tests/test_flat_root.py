@@ -137,7 +137,7 @@ def test_stencil_minimiser_on_a_closed_form():
         (1.2, 1.0, NU, 1.0, 1, 5e-3),  # film barely stiffer than the substrate (measured 2.3e-3)
         (1000.0, 1.0, NU, 1.0, 1, 5e-3),  # very stiff film (2.7e-3)
         (10.0, 1.0, 0.4999, 1.0, 1, 2e-2),  # nearly incompressible: the coarse mesh locks (1.1e-2)
-        (10.0, 1.0, 0.05, 1.0, 1, 5e-3),  # little Poisson effect (3.5e-4; nu = 0: bad-input issue)
+        (10.0, 1.0, 0.0, 1.0, 1, 5e-3),  # no Poisson effect, lambda = 0 (3.5e-4)
         (10.0, 0.0, NU, 1.0, 1, 5e-3),  # growth in the film only (1.4e-3)
         (10.0, 1.0, NU, 8.0, 1, 5e-3),  # kh -> 0: one wave over 8 L_crw (2.7e-4)
         (10.0, 1.0, NU, 0.5, 3, 2e-3),  # kh large: a wave 5.7 h_f long (5e-4; level 1: 2.1e-2)
