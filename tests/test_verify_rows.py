@@ -471,3 +471,37 @@ def test_the_c1_explanation_of_the_sinusoidal_onset_is_two_sided():
     assert onset_gap(1.8, 2.0, mu_c1) <= C1_NEAR  # 1.2 % above
     assert _near_c1(1.75, mu_c1) <= C1_NEAR < _near_c1(2.0, mu_c1)
     assert _near_c1(1.75, None) is None  # no c1 stage in the scene: no explanation
+
+
+def _verdicts(mus, lo, hi):
+    import numpy as np
+    import xarray as xr
+
+    n = len(mus)
+    v = {
+        "supercritical_lo": ("mu_ratio", np.array(lo)),
+        "supercritical_hi": ("mu_ratio", np.array(hi)),
+        "growth_ratio_lo": ("mu_ratio", np.full(n, 1.0)),
+        "growth_ratio_hi": ("mu_ratio", np.full(n, 1.1)),
+        "growth_ratio_c1": ("mu_ratio", np.full(n, 1.05)),
+        "c1_fe_lo": ("mu_ratio", np.full(n, 0.1)),
+        "c1_fe_hi": ("mu_ratio", np.full(n, -0.1)),
+    }
+    return xr.Dataset(v, coords={"mu_ratio": np.array(mus, float)})
+
+
+def test_the_aggregate_fe_verdict_row_can_fail():
+    """Every computed ratio must bracket the boundary, with one on each side of the
+    transition; no transition point, a ratio that disagrees or an empty side fails (before,
+    the bar shrank to what the data had and 0 / 0 passed)."""
+    import xarray as xr
+
+    from wrinkle.verify import verdict_rows
+
+    boundary = xr.Dataset({"transition_mu_ratio": 5.0})
+    agg = [verdict_rows(_verdicts([2.5, 8.0], [1, 1], [0, 0]), boundary)[-1]]
+    agg.append(verdict_rows(_verdicts([2.5, 8.0], [1, 1], [0, 0]), None)[-1])
+    agg.append(verdict_rows(_verdicts([2.5, 8.0], [1, 0], [0, 0]), boundary)[-1])
+    agg.append(verdict_rows(_verdicts([2.5, 3.0], [1, 1], [0, 0]), boundary)[-1])
+    assert [r["status"] for r in agg] == ["pass", "fail", "fail", "fail"]
+    assert "no c1 = 0 / Biot transition" in agg[1]["note"]

@@ -478,20 +478,29 @@ def verdict_rows(ver: xr.Dataset, boundary: xr.Dataset | None):
         )
         r["status"] = "pass" if ok else "fail"
         rows.append(r)
+    m_all = ver.mu_ratio.values
+    have_below, have_above = int(np.sum(m_all < tm)), int(np.sum(m_all > tm))
     r = _row(
         "FE verdicts bracket the c1 = 0 boundary within 2 %: ratios below / above the transition",
-        ">= 5 / >= 2",
-        f"{n_below} / {n_above}",
+        "all / all",
+        f"{n_below} of {have_below} / {n_above} of {have_above}",
         None,
         runtime_s=ver.attrs.get("runtime_s", 0.0),
         note="above the transition the Biot mode is globally critical, yet the FE "
-        "sinusoidal branch changes stability where our c1 does: the paper's 6.31 "
-        "is not supported",
+        "sinusoidal branch changes stability where our c1 does"
+        if np.isfinite(tm)
+        else "no c1 = 0 / Biot transition point computed: nothing to bracket",
     )
-    m_all = ver.mu_ratio.values
-    need_below, need_above = min(5, int(np.sum(m_all < tm))), min(2, int(np.sum(m_all > tm)))
-    r["status"] = "pass" if (n_below >= need_below and n_above >= need_above) else "fail"
-    r["tol"] = f"needs {need_below} / {need_above}"
+    # every computed ratio must agree, with at least one on each side of the transition
+    ok = (
+        np.isfinite(tm)
+        and have_below >= 1
+        and have_above >= 1
+        and n_below == have_below
+        and n_above == have_above
+    )
+    r["status"] = "pass" if ok else "fail"
+    r["tol"] = "every ratio, >= 1 each side"
     rows.append(r)
     return rows
 
