@@ -505,3 +505,18 @@ def test_the_aggregate_fe_verdict_row_can_fail():
     agg.append(verdict_rows(_verdicts([2.5, 3.0], [1, 1], [0, 0]), boundary)[-1])
     assert [r["status"] for r in agg] == ["pass", "fail", "fail", "fail"]
     assert "no c1 = 0 / Biot transition" in agg[1]["note"]
+
+
+def test_a_sequence_with_another_stability_structure_fails():
+    """Bifurcation sequences: a structural difference (another branch stable, fewer points)
+    fails; only a naming difference is info (before: any mismatch was info)."""
+    from wrinkle.verify import sequence_status
+
+    paper = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", False)]
+    assert sequence_status(list(paper), paper)[0] == "pass"
+    renamed = [("sinusoidal", True), ("period-doubling", True), ("anti-symmetric", False)]
+    assert sequence_status(renamed, paper)[0] == "info"
+    restab = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", True)]
+    status, why = sequence_status(restab, paper)
+    assert status == "fail" and "B3 is stable (paper: unstable)" in why
+    assert sequence_status(paper[:2], paper)[0] == "fail"

@@ -571,6 +571,31 @@ def _by_structure(pts):
     return out
 
 
+def sequence_status(ours, paper):
+    """``(status, why)`` of a B1, B2, ... sequence ``[(mode, stable branch)]`` against the
+    paper's: ``pass`` when equal; ``fail`` when the structure differs (fewer points, or
+    another branch stable after some point); ``info`` when only the mode names differ."""
+    ours = ours[: len(paper)]
+    if ours == paper:
+        return "pass", ""
+    if len(ours) < len(paper):
+        return "fail", f"structure differs: {len(ours)} of the paper's {len(paper)} points"
+    stab, stab_p = [s for _, s in ours], [s for _, s in paper]
+    if stab != stab_p:
+        k = next(i for i, (a, b) in enumerate(zip(stab, stab_p, strict=True)) if a != b)
+        word = {True: "stable", False: "unstable"}
+        return "fail", (
+            f"structure differs: the branch at B{k + 1} is {word[stab[k]]} "
+            f"(paper: {word[stab_p[k]]})"
+        )
+    names = ", ".join(
+        f"B{i + 1} {a} (paper: {b})"
+        for i, ((a, _), (b, _)) in enumerate(zip(ours, paper, strict=True))
+        if a != b
+    )
+    return "info", f"same stability structure, names differ: {names}"
+
+
 def stable_after_doubling(pts):
     """Is the branch bifurcating at the observable point that follows a stable period
     doubling stable? (The paper's "stable period quadrupling", whatever the eigenmode's name.)"""
@@ -593,11 +618,10 @@ def _near_c1(x, mu_c1):
 
 
 def path_rows(pv, paths, mu_c1=None):
-    """Rows of the explorations; ``mu_c1``: the c1 sign change at r_g = 1 and the scene's nu
-    (computed by :func:`c1_sign_change`), which a sinusoidal verdict this close to cannot
-    resolve."""
     """Uniform growth, L = 4 L_crw: stable patterns on the observable path against the
-    paper's thresholds, the B1, B2, ... sequence, and the pathway to the crease."""
+    paper's thresholds, the B1, B2, ... sequence, and the pathway to the crease. ``mu_c1``:
+    the c1 sign change at r_g = 1 and the scene's nu (:func:`c1_sign_change`), which a
+    sinusoidal verdict this close to cannot resolve."""
     pu = pv["phase_uniform_growth"]
     rows = []
     for path in paths:
@@ -659,8 +683,9 @@ def path_rows(pv, paths, mu_c1=None):
                 runtime_s=d["runtime_s"],
                 note=f"paper: {pu.get(key, '')}; {NAMING}",
             )
-            ours = _by_structure(pts)
-            r["status"] = "pass" if ours[: len(paper)] == paper else "info"
+            r["status"], why = sequence_status(_by_structure(pts), paper)
+            if why:
+                r["note"] = why + "; " + r["note"]
             rows.append(r)
         last = pts[-1] if pts else None
         crease_ok = bool(
@@ -1372,7 +1397,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                     for n in nud
                 ),
             )
-            r["status"] = "pass" if landed else "info"
+            r["status"] = "info"  # the paper names the idea only: no claim to reproduce
             rows.append(r)
         srch = d.get("search", [])
         if srch:
