@@ -508,8 +508,9 @@ def test_the_aggregate_fe_verdict_row_can_fail():
 
 
 def test_a_sequence_with_another_stability_structure_fails():
-    """Bifurcation sequences: a structural difference (another branch stable, fewer points)
-    fails; only a naming difference is info (before: any mismatch was info)."""
+    """Bifurcation sequences: a structural difference (another branch stable at a point both
+    have) fails; a naming difference, or paper points beyond our exploration's end, is info
+    (before: any mismatch was info)."""
     from wrinkle.verify import sequence_status
 
     paper = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", False)]
@@ -517,6 +518,9 @@ def test_a_sequence_with_another_stability_structure_fails():
     renamed = [("sinusoidal", True), ("period-doubling", True), ("anti-symmetric", False)]
     assert sequence_status(renamed, paper)[0] == "info"
     restab = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", True)]
-    status, why = sequence_status(restab, paper)
-    assert status == "fail" and "B3 is stable (paper: unstable)" in why
-    assert sequence_status(paper[:2], paper)[0] == "fail"
+    status, why, k = sequence_status(restab, paper)
+    assert (status, k) == ("fail", 2) and "B3 is stable (paper: unstable)" in why
+    status, why, _ = sequence_status(paper[:2], paper, stop="crease")
+    assert status == "info" and "beyond our exploration (stop: crease)" in why
+    early = [("sinusoidal", False)]
+    assert sequence_status(early, paper)[0] == "fail"

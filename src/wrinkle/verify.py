@@ -571,29 +571,38 @@ def _by_structure(pts):
     return out
 
 
-def sequence_status(ours, paper):
-    """``(status, why)`` of a B1, B2, ... sequence ``[(mode, stable branch)]`` against the
-    paper's: ``pass`` when equal; ``fail`` when the structure differs (fewer points, or
-    another branch stable after some point); ``info`` when only the mode names differ."""
-    ours = ours[: len(paper)]
-    if ours == paper:
-        return "pass", ""
-    if len(ours) < len(paper):
-        return "fail", f"structure differs: {len(ours)} of the paper's {len(paper)} points"
-    stab, stab_p = [s for _, s in ours], [s for _, s in paper]
-    if stab != stab_p:
-        k = next(i for i, (a, b) in enumerate(zip(stab, stab_p, strict=True)) if a != b)
-        word = {True: "stable", False: "unstable"}
-        return "fail", (
-            f"structure differs: the branch at B{k + 1} is {word[stab[k]]} "
-            f"(paper: {word[stab_p[k]]})"
-        )
+def sequence_status(ours, paper, stop=None):
+    """``(status, why, k)`` of a B1, B2, ... sequence ``[(mode, stable branch)]`` against the
+    paper's: ``fail`` when the structure differs, i.e. the branch at a point both have
+    (index ``k``) is stable in one and unstable in the other; else ``info`` when only the mode
+    names differ or the paper has points beyond our exploration's end (``stop``); else
+    ``pass``."""
+    word = {True: "stable", False: "unstable"}
+    n = min(len(ours), len(paper))
+    for k in range(n):
+        if ours[k][1] != paper[k][1]:
+            return (
+                "fail",
+                f"structure differs: the branch at B{k + 1} is {word[ours[k][1]]} "
+                f"(paper: {word[paper[k][1]]})",
+                k,
+            )
+    why = []
     names = ", ".join(
         f"B{i + 1} {a} (paper: {b})"
-        for i, ((a, _), (b, _)) in enumerate(zip(ours, paper, strict=True))
+        for i, ((a, _), (b, _)) in enumerate(zip(ours[:n], paper[:n], strict=True))
         if a != b
     )
-    return "info", f"same stability structure, names differ: {names}"
+    if names:
+        why.append(f"same stability structure, names differ: {names}")
+    if len(ours) < len(paper):
+        beyond = f"B{n + 1}" + (f"-B{len(paper)}" if len(paper) > n + 1 else "")
+        why.append(
+            f"the paper's {beyond} beyond our exploration"
+            + (f" (stop: {stop})" if stop else "")
+            + ": not compared"
+        )
+    return ("info" if why else "pass"), "; ".join(why), None
 
 
 def stable_after_doubling(pts):
@@ -617,11 +626,12 @@ def _near_c1(x, mu_c1):
     return None if mu_c1 is None else abs(x / mu_c1 - 1)
 
 
-def path_rows(pv, paths, mu_c1=None):
+def path_rows(pv, paths, mu_c1=None, evidence=None):
     """Uniform growth, L = 4 L_crw: stable patterns on the observable path against the
     paper's thresholds, the B1, B2, ... sequence, and the pathway to the crease. ``mu_c1``:
     the c1 sign change at r_g = 1 and the scene's nu (:func:`c1_sign_change`), which a
-    sinusoidal verdict this close to cannot resolve."""
+    sinusoidal verdict this close to cannot resolve. ``evidence``: the level check
+    (:func:`level_evidence`), which can confirm a sequence's stability after doubling."""
     pu = pv["phase_uniform_growth"]
     rows = []
     for path in paths:
@@ -683,7 +693,23 @@ def path_rows(pv, paths, mu_c1=None):
                 runtime_s=d["runtime_s"],
                 note=f"paper: {pu.get(key, '')}; {NAMING}",
             )
-            r["status"], why = sequence_status(_by_structure(pts), paper)
+            r["status"], why, k = sequence_status(_by_structure(pts), paper, d.get("stop"))
+            if r["status"] == "fail" and k and paper[k - 1][0] == "period-doubling":
+                # the stability after doubling is what the level check measures at this ratio
+                ev = next(
+                    (
+                        e
+                        for e in evidence or []
+                        if np.isclose(e["point"]["mu_ratio"], m)
+                        and np.isclose(e["point"]["growth_ratio"], 1.0)
+                    ),
+                    None,
+                )
+                confirmed, mesh_note = _mesh_confirms(ev, paper[k][1], "after")
+                if mesh_note:
+                    why += "; " + mesh_note
+                if confirmed:
+                    r["status"] = "explained"
             if why:
                 r["note"] = why + "; " + r["note"]
             rows.append(r)
@@ -1485,13 +1511,13 @@ def build(paper_values_path, inputs, cfg):
             [p for p in files.get("fe_width", "").split(",") if p],
         )
         rows.append(locking_row())
-    if files.get("paths"):
-        rows += path_rows(pv, [p for p in files["paths"].split(",") if p], _mu_c1(files, nu))
-    if "accuracy_path" in files:
-        rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
     checks = [p for p in files.get("level_check", "").split(",") if p]
     paths = [p for p in files.get("paths", "").split(",") if p]
     evidence = level_evidence(checks, paths, cfg) if checks and paths else []
+    if paths:
+        rows += path_rows(pv, paths, _mu_c1(files, nu), evidence)
+    if "accuracy_path" in files:
+        rows += path_accuracy_rows(open_dataset(files["accuracy_path"]), cfg)
     if evidence:
         rows += level_check_rows(checks, paths, cfg)
     if "phase_uniform" in files:
