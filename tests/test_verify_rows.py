@@ -524,3 +524,18 @@ def test_a_sequence_with_another_stability_structure_fails():
     assert status == "info" and "beyond our exploration (stop: crease)" in why
     early = [("sinusoidal", False)]
     assert sequence_status(early, paper)[0] == "fail"
+
+
+def test_the_report_opens_with_every_row_that_is_not_a_plain_pass():
+    from wrinkle.verify import reviewer_summary
+
+    rows = [
+        {"quantity": "a", "paper": 1.0, "ours": 1.0, "status": "pass", "note": ""},
+        {"quantity": "b", "paper": 2.0, "ours": 3.0, "status": "info", "note": "quoted; more"},
+        {"quantity": "c", "paper": 2.0, "ours": 3.0, "status": "fail", "note": "x" * 300},
+        {"quantity": "d", "paper": "yes", "ours": "no", "status": "explained", "note": "ev; z"},
+    ]
+    body = [line for line in reviewer_summary(rows) if line.startswith("| ") and "---" not in line]
+    assert [line.split(" | ")[0] for line in body[1:]] == ["| 3", "| 4", "| 2"]  # fail first
+    assert "| explained | d | yes | no | ev |" in body[2]
+    assert body[1].endswith("... |") and len(body[1]) < 220

@@ -1555,6 +1555,37 @@ def _fmt(x):
     return str(x)
 
 
+def _first_clause(note, limit=160):
+    """The note up to its first ``;`` (the row's own evidence comes first), at most ``limit``
+    characters."""
+    head = str(note).split("; ")[0].strip()
+    return head if len(head) <= limit else head[: limit - 3].rstrip() + "..."
+
+
+def reviewer_summary(rows):
+    """Markdown lines: every row that is not a plain ``pass`` (fail first, then explained,
+    then info), with its row number in the full table and its note's first clause, so that a
+    reviewer sees each disagreement with the paper before the full table."""
+    order = {"fail": 0, "explained": 1, "info": 2}
+    picked = sorted(
+        ((i, r) for i, r in enumerate(rows, 1) if r["status"] != "pass"),
+        key=lambda ir: (order.get(ir[1]["status"], 3), ir[0]),
+    )
+    out = [
+        "",
+        "## For the reviewer: every row that is not a plain pass",
+        "",
+        "| # | status | quantity | paper | ours | evidence (first clause of the note) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for i, r in picked:
+        cells = (r["status"], r["quantity"], _fmt(r["paper"]), _fmt(r["ours"]))
+        out.append(f"| {i} | " + " | ".join(cells) + f" | {_first_clause(r['note'])} |")
+    if not picked:
+        out.append("| - | - | every row passes | - | - | - |")
+    return out
+
+
 def write(rows, out_md, out_nc, cfg):
     n_fail = sum(r["status"] == "fail" for r in rows)
     lines = [
@@ -1565,12 +1596,18 @@ def write(rows, out_md, out_nc, cfg):
         "the note gives the evidence), "
         f"{sum(r['status'] == 'info' for r in rows)} info (quoted claims, not targets).",
         "",
-        "| quantity | paper | ours | error | tol | status | run time [s] | note |",
-        "|---|---|---|---|---|---|---|---|",
     ]
-    for r in rows:
+    lines += reviewer_summary(rows)
+    lines += [
+        "",
+        "## All rows",
+        "",
+        "| # | quantity | paper | ours | error | tol | status | run time [s] | note |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for i, r in enumerate(rows, 1):
         lines.append(
-            "| "
+            f"| {i} | "
             + " | ".join(
                 _fmt(r[k])
                 for k in (
