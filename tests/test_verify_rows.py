@@ -539,3 +539,41 @@ def test_the_report_opens_with_every_row_that_is_not_a_plain_pass():
     assert [line.split(" | ")[0] for line in body[1:]] == ["| 3", "| 4", "| 2"]  # fail first
     assert "| explained | d | yes | no | ev |" in body[2]
     assert body[1].endswith("... |") and len(body[1]) < 220
+
+
+def _phases(cases):
+    """A phase dataset of FE cases at r_g = 1: ``[(mu_ratio, [phase, ...]), ...]``."""
+    import numpy as np
+    import xarray as xr
+
+    n = max(len(p) for _, p in cases)
+    ph = np.array([p + [""] * (n - len(p)) for _, p in cases], dtype=object)
+    return xr.Dataset(
+        {
+            "source": ("case", np.array(["FE"] * len(cases), dtype=object)),
+            "growth_ratio": ("case", np.ones(len(cases))),
+            "mu_ratio": ("case", np.array([m for m, _ in cases], float)),
+            "phase": (("case", "interval"), ph),
+        }
+    )
+
+
+def test_a_threshold_that_comes_and_goes_above_its_onset_fails(paper_values):
+    """ "Stable period doubling above 2.5" also claims every larger ratio: onset bracket (2, 3]
+    contains 2.5, yet the phase is absent at 10: fail, not pass (before, the flag was printed
+    and ignored)."""
+    from wrinkle.verify import phase_uniform_rows
+
+    pd = ["flat", "sinusoidal", "period doubling", "crease"]
+    sin = ["flat", "sinusoidal", "crease"]
+    keep = [(2.0, sin), (3.0, pd), (10.0, pd), (14.0, pd)]
+    gone = [(2.0, sin), (3.0, pd), (10.0, sin), (14.0, pd)]
+
+    def doubling(ds):
+        return next(
+            r for r in phase_uniform_rows(paper_values, ds) if "period doubling ap" in r["quantity"]
+        )
+
+    assert doubling(_phases(keep))["status"] == "pass"
+    r = doubling(_phases(gone))
+    assert r["status"] == "fail" and r["note"].startswith("not monotone")

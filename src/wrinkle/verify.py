@@ -1032,15 +1032,24 @@ def phase_uniform_rows(pv, ds, evidence=None, mu_c1=None):
                 note="bracket between neighbouring computed ratios",
             )
             inside = (lo is None or lo < paper) and paper <= hi
-            r["status"] = "pass" if inside else "fail"
+            # "stable above X" also claims every larger ratio: a phase that comes and goes
+            # above its onset contradicts it, whatever the onset
+            r["status"] = "pass" if inside and monotone else "fail"
+            if not monotone:
+                r["note"] = (
+                    f"not monotone: stable {phase} at {hi} but absent at a larger computed "
+                    "ratio; " + r["note"]
+                )
+        monotone = br is None or br[1]
         if phase == "after doubling":
             r["quantity"] = (
                 "phase diagram (uniform): a stable pattern after period doubling (paper: "
                 "period quadrupling) appears above mu_f/mu_s"
             )
             r["note"] += "; " + NAMING
-            _explain_threshold(r, evidence, paper, "after")
-        if r["status"] == "fail" and phase == "sinusoidal" and br is not None and mu_c1:
+            if monotone:
+                _explain_threshold(r, evidence, paper, "after")
+        if r["status"] == "fail" and phase == "sinusoidal" and monotone and br and mu_c1:
             (lo, hi), _ = br
             gap = onset_gap(lo, hi, mu_c1)
             if gap <= C1_NEAR:
@@ -1050,7 +1059,7 @@ def phase_uniform_rows(pv, ds, evidence=None, mu_c1=None):
                     f"{mu_c1:.5f} (c1 rows); the FE onset bracket ({lo}, {hi}] reaches "
                     f"within {gap:.1%} of it (resolution {C1_NEAR:.0%})"
                 )
-        if phase == "period doubling":
+        if phase == "period doubling" and monotone:
             _explain_threshold(r, evidence, paper, "doubling")
         rows.append(r)
     return rows
