@@ -119,6 +119,25 @@ MULTI += ["--out", "x.nc"]
         ),
         (MULTI + ["--layout", "0,4,8"], "--layout"),  # outside the 7-wavelength model
         (MULTI + ["--layout", "0,x"], "--layout"),
+        # files: refused before computing (unwritable or invalid --out, missing inputs)
+        (["fe-width", "--mu-ratio", "10", "--growth-ratio", "1", "--out", "/sys/F.nc"], "--out"),
+        (["fe-width", "--mu-ratio", "10", "--growth-ratio", "1", "--out", "."], "--out"),
+        (["fe-width", "--mu-ratio", "10", "--growth-ratio", "1", "--out", ""], "--out"),
+        (
+            ["curve", "--mu-ratio", "2", "--growth-ratio", "1", "--out", "/etc/hostname/x.nc"],
+            "--out",
+        ),
+        (
+            ["table2", "--paper-values", "no.yaml", "--out-md", "t.md", "--out-nc", "t.nc"],
+            "no.yaml",
+        ),
+        (["plot", "fig5", "missing.nc", "--stem", "f"], "missing.nc"),
+        (
+            ["verify", "--paper-values", "no.yaml", "--inputs", "a=b.nc"]
+            + ["--out-md", "v.md", "--out-nc", "v.nc"],
+            "--paper-values",
+        ),
+        (["summary", "--benchmarks", "nodir", "--out-md", "s.md", "--stem", "s"], "--benchmarks"),
     ],
 )
 def test_bad_cli_input_one_line(args, field, tmp_path, monkeypatch):

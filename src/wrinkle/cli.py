@@ -10,7 +10,9 @@ import argparse
 import json
 import logging
 import math
+import os
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -910,9 +912,69 @@ def build_parser():
     return p
 
 
+#: arguments naming files a verb writes / reads (checked before any computation)
+OUTPUT_ARGS = ("out", "out_md", "out_nc", "stem")
+INPUT_FILE_ARGS = ("paper_values", "modes", "critical", "c1", "path")
+INPUT_LIST_ARGS = ("inputs", "fe")  # paths, or key=path (verify)
+
+
+def _unwritable(path) -> str | None:
+    """Why ``path`` cannot be written (``None`` if it can): empty, a directory, or no
+    writable directory to create it in."""
+    from pathlib import Path
+
+    if not str(path).strip():
+        return "empty path"
+    p = Path(path)
+    if p.is_dir():
+        return "is a directory"
+    parent = p.parent
+    while not parent.exists():
+        if parent == parent.parent:
+            break
+        parent = parent.parent
+    if not parent.is_dir():
+        return f"{parent} is not a directory"
+    try:  # a probe file, not os.access: root passes access() where the file system refuses
+        fd, probe = tempfile.mkstemp(prefix=".wrinkle-probe.", dir=parent)
+    except OSError as exc:
+        return f"{parent} is not writable: {exc.strerror}"
+    os.close(fd)
+    os.unlink(probe)
+    return None
+
+
+def preflight(args) -> str | None:
+    """One line naming the first option whose file cannot be read or written, else None:
+    checked before computing, so that a bad path costs nothing and leaves nothing behind."""
+    from pathlib import Path
+
+    for name in OUTPUT_ARGS:
+        value = getattr(args, name, None)
+        if value is not None and (why := _unwritable(value)):
+            return f"--{name.replace('_', '-')} {value!r}: cannot write ({why})"
+    for name in INPUT_FILE_ARGS:
+        value = getattr(args, name, None)
+        if isinstance(value, str) and not Path(value).is_file():
+            return f"--{name.replace('_', '-')} {value!r}: no such file"
+    for name in INPUT_LIST_ARGS:
+        value = getattr(args, name, None)
+        for item in [value] if isinstance(value, str) else value or []:
+            path = item.split("=", 1)[1] if args.verb == "verify" and "=" in item else item
+            if not Path(path).is_file():
+                opt = "inputs" if name == "inputs" else f"--{name}"
+                return f"{opt}: {path!r}: no such file"
+    bench = getattr(args, "benchmarks", None)
+    if isinstance(bench, str) and not Path(bench).is_dir():
+        return f"--benchmarks {bench!r}: no such directory"
+    return None
+
+
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
+    if why := preflight(args):
+        parser.exit(2, f"wrinkle {args.verb}: error: {why}\n")
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
         format="%(levelname)s %(name)s: %(message)s",
