@@ -252,3 +252,17 @@ def test_outputs_follow_the_umask(tmp_path):
             assert stat.S_IMODE(out.stat().st_mode) == mode
     finally:
         os.umask(old)
+
+
+def test_verify_inputs_are_checked_per_path(tmp_path):
+    """``key=a.nc,b.nc`` lists (and empty ones, ``paths=``) as the workflow passes them."""
+    import argparse
+
+    from wrinkle.cli import preflight
+
+    a = tmp_path / "a.nc"
+    a.write_text("x")
+    ns = argparse.Namespace(verb="verify", inputs=[f"w={a},{a}", "paths="], out_md=None)
+    assert preflight(ns) is None
+    ns.inputs = [f"w={a},{tmp_path / 'b.nc'}"]
+    assert "b.nc" in preflight(ns)

@@ -915,7 +915,7 @@ def build_parser():
 #: arguments naming files a verb writes / reads (checked before any computation)
 OUTPUT_ARGS = ("out", "out_md", "out_nc", "stem")
 INPUT_FILE_ARGS = ("paper_values", "modes", "critical", "c1", "path")
-INPUT_LIST_ARGS = ("inputs", "fe")  # paths, or key=path (verify)
+INPUT_LIST_ARGS = ("inputs", "fe")  # paths, or key=path[,path...] (verify; may be empty)
 
 
 def _unwritable(path) -> str | None:
@@ -960,10 +960,14 @@ def preflight(args) -> str | None:
     for name in INPUT_LIST_ARGS:
         value = getattr(args, name, None)
         for item in [value] if isinstance(value, str) else value or []:
-            path = item.split("=", 1)[1] if args.verb == "verify" and "=" in item else item
-            if not Path(path).is_file():
-                opt = "inputs" if name == "inputs" else f"--{name}"
-                return f"{opt}: {path!r}: no such file"
+            if args.verb == "verify" and "=" in item:
+                paths = [q for q in item.split("=", 1)[1].split(",") if q]
+            else:
+                paths = [item]
+            for path in paths:
+                if not Path(path).is_file():
+                    opt = "inputs" if name == "inputs" else f"--{name}"
+                    return f"{opt}: {path!r}: no such file"
     bench = getattr(args, "benchmarks", None)
     if isinstance(bench, str) and not Path(bench).is_dir():
         return f"--benchmarks {bench!r}: no such directory"
