@@ -16,6 +16,7 @@ import numpy as np
 from wrinkle.analytic.weakly_nonlinear import BilayerStrip, _critical_mode
 from wrinkle.material import grown_batch
 from wrinkle.prestate import vertical_elastic_stretch
+from wrinkle.rounding import residual_level
 
 NTHETA_NL = 32  # the nonlinear integrand is not a trigonometric polynomial: spectral rule
 
@@ -106,8 +107,8 @@ class NonlinearStrip:
             E, R, K = self.evaluate(U)
             r = R[idx]
             Ka = K[np.ix_(idx, idx)]
-            # floored at the residual's rounding level eps || |K| |U| || (reachable anywhere)
-            floor = 2 * np.finfo(float).eps * np.linalg.norm(np.abs(Ka) @ np.abs(U[idx]))
+            # floored at the residual's rounding level (reachable anywhere)
+            floor = 2 * residual_level(Ka, U[idx])
             if np.linalg.norm(r) <= max(tol * max(1.0, amplitude**3), floor):
                 return E, U, it
             dU = np.linalg.solve(Ka, -r)

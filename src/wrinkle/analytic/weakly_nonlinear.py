@@ -38,6 +38,7 @@ import numpy as np
 from wrinkle.analytic import critical as crit
 from wrinkle.material import lame_lambda, moduli, moduli3_grown, moduli4_grown
 from wrinkle.prestate import vertical_elastic_stretch
+from wrinkle.rounding import EPS, quadratic_form_level
 
 NTHETA = 8  # exact for trigonometric polynomials of degree < 8 (E4 of a harmonic-1 field: 4)
 NORMALISATION = (
@@ -233,7 +234,7 @@ def _critical_mode(strip: BilayerStrip, g0):
         rhs[n] = 1.0
         x = np.linalg.solve(M, rhs)
         # rounding level of sigma: a perturbation |dK| <= eps |K| moves it by V^T dK V
-        noise = np.finfo(float).eps * float(np.abs(x[:n]) @ np.abs(K) @ np.abs(x[:n]))
+        noise = quadratic_form_level(K, x[:n])
         return x[n], x[:n], noise
 
     g_a, g_b = g0, g0 * (1.0 + 1e-7)
@@ -253,7 +254,7 @@ def _critical_mode(strip: BilayerStrip, g0):
         g_a, s_a = g_b, s_b
         g_b = g_b - step
         s_b, u, noise = solve(g_b)
-        if abs(step) <= 8 * np.finfo(float).eps * abs(g_b):
+        if abs(step) <= 8 * EPS * abs(g_b):
             break
     else:
         raise crit.CriticalStateError(

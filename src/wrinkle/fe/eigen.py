@@ -45,6 +45,7 @@ from wrinkle.analytic.finite_depth import flat_path_spectrum
 from wrinkle.fe.linalg import factorise
 from wrinkle.fe.model import BilayerModel
 from wrinkle.prestate import nominal_strain
+from wrinkle.rounding import EPS, quadratic_form_level
 
 
 class EigenError(RuntimeError):
@@ -88,9 +89,6 @@ def name_waves(model: BilayerModel, u, m_max=None):
     return 0.5 * int(np.argmax(np.abs(coef)))
 
 
-EPS = float(np.finfo(float).eps)
-
-
 @dataclass
 class BorderedValue:
     """One evaluation of the bordered function at ``g``: ``s``, its rounding noise, the
@@ -110,8 +108,7 @@ def _bordered(model, g, c) -> BorderedValue:
     f = factorise(K)
     v = f.solve(c)
     s = -1.0 / (c @ v)
-    a = np.abs(v)
-    noise = s * s * EPS * float(a @ (abs(K) @ a))
+    noise = s * s * quadratic_form_level(K, v)
     return BorderedValue(float(g), float(s), float(noise), int(f.negative), v)
 
 
@@ -136,7 +133,7 @@ def _crossing(a: BorderedValue, b: BorderedValue):
     return a.s <= 0 <= b.s and a.s < b.s and b.negative > a.negative
 
 
-def _root_found(model, n, g_guess, a, b, g, v, noise_g, evaluations):
+def _root_found(n, g_guess, a, b, g, v, noise_g, evaluations):
     if b.negative <= a.negative:
         raise EigenError(
             f"n = {n} mode near g_f = {g_guess:.10g}: the sign change of the bordered function "
@@ -145,7 +142,52 @@ def _root_found(model, n, g_guess, a, b, g, v, noise_g, evaluations):
     return FlatRoot(float(g), v, float(noise_g), (a.g, b.g), evaluations)
 
 
+def _false_position(a_g, fa, b_g, fb):
+    """Root of the chord through ``(a_g, fa)``, ``(b_g, fb)`` (the midpoint if it is flat)."""
+    return (a_g * fb - b_g * fa) / (fb - fa) if fb != fa else 0.5 * (a_g + b_g)
+
+
 SEARCH_WINDOW = (0.9, 1.5)  # the FE root is sought in [0.9, 1.5] x the exact finite model's
+
+
+def _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window):
+    """Phase 1: secant steps from ``g_guess`` (bounded by ``max_rel_step`` and ``window``)
+    until two neighbouring evaluations are a :func:`_crossing`. Returns ``(a, b, evaluations)``."""
+    g_min, g_max = window[0] * g_guess, window[1] * g_guess
+    seen = [_bordered(model, g_guess, c), _bordered(model, g_guess * (1 + 1e-4), c)]
+    x0, x1 = seen
+    step_out = 0  # step-outs from points inside the noise band so far (each doubles h)
+    for _ in range(maxit):
+        pts = sorted(seen, key=lambda e: e.g)
+        pairs = [(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True) if _crossing(a, b)]
+        if pairs:
+            a, b = min(pairs, key=lambda ab: ab[1].g - ab[0].g)
+            return a, b, len(seen)
+        step = x1.g - _false_position(x0.g, x0.s, x1.g, x1.s) if x1.s != x0.s else 1e-4 * x1.g
+        step = max(-max_rel_step * abs(x1.g), min(max_rel_step * abs(x1.g), step))
+        if abs(x1.s) <= x1.noise or abs(step) <= 4 * EPS * abs(x1.g):
+            # on the root within the noise without a bracket yet: step out by the noise in g
+            slope = abs(x1.s - x0.s) / abs(x1.g - x0.g) if x1.g != x0.g else 0.0
+            h = max(4 * x1.noise / slope if slope > 0 else 0.0, 1e-12 * abs(x1.g))
+            h *= 2.0**step_out
+            step_out += 1
+            seen += [_bordered(model, x1.g - h, c), _bordered(model, x1.g + h, c)]
+            x0, x1 = seen[-2], seen[-1]
+            continue
+        g_next = x1.g - step
+        if not g_min <= g_next <= g_max:
+            if min(x0.g, x1.g) <= g_min or max(x0.g, x1.g) >= g_max:
+                break  # the window's edge was evaluated already: no root inside
+            g_next = min(max(g_next, g_min), g_max)
+        x0, x1 = x1, _bordered(model, g_next, c)
+        seen.append(x1)
+    raise EigenError(
+        f"no FE root of the n = {n} mode within [{window[0]:g}, {window[1]:g}] x the exact "
+        f"finite-model g_f = {g_guess:.10g}: the bordered function rose through zero "
+        f"nowhere an eigenvalue crosses zero ({len(seen)} evaluations, g_f in "
+        f"[{min(e.g for e in seen):.10g}, {max(e.g for e in seen):.10g}]); a mode the mesh "
+        f"does not resolve (mesh level {model.level}, width {model.length:.6g} h_f)?"
+    )
 
 
 def bracket_root(
@@ -158,55 +200,13 @@ def bracket_root(
     finite-model value (a stiffer discretisation) by 1e-5..1e-2 on the meshes used; a mode the
     mesh cannot resolve has no root there, and that is an error, not a far-away root."""
     c = _cos_pattern(model, n)
-    g_min, g_max = window[0] * g_guess, window[1] * g_guess
-    seen = [_bordered(model, g_guess, c), _bordered(model, g_guess * (1 + 1e-4), c)]
-    x0, x1 = seen
-    bracket = None
-    step_out = 0  # step-outs from points inside the noise band so far (each doubles h)
-    for _ in range(maxit):
-        pts = sorted(seen, key=lambda e: e.g)
-        pairs = [(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True) if _crossing(a, b)]
-        if pairs:
-            bracket = min(pairs, key=lambda ab: ab[1].g - ab[0].g)
-            break
-        if x1.s == x0.s:
-            step = 1e-4 * x1.g
-        else:
-            step = x1.s * (x1.g - x0.g) / (x1.s - x0.s)
-        step = max(-max_rel_step * abs(x1.g), min(max_rel_step * abs(x1.g), step))
-        if abs(x1.s) <= x1.noise or abs(step) <= 4 * EPS * abs(x1.g):
-            # on the root within the noise without a bracket yet: step out by the noise in g
-            slope = abs(x1.s - x0.s) / abs(x1.g - x0.g) if x1.g != x0.g else 0.0
-            h = max(4 * x1.noise / slope if slope > 0 else 0.0, 1e-12 * abs(x1.g))
-            h *= 2.0**step_out
-            step_out += 1
-            centre = x1.g
-            seen += [_bordered(model, centre - h, c), _bordered(model, centre + h, c)]
-            x0, x1 = seen[-2], seen[-1]
-            continue
-        g_next = x1.g - step
-        if not g_min <= g_next <= g_max:
-            if min(x0.g, x1.g) <= g_min or max(x0.g, x1.g) >= g_max:
-                break  # the window's edge was evaluated already: no root inside
-            g_next = min(max(g_next, g_min), g_max)
-        x0, x1 = x1, _bordered(model, g_next, c)
-        seen.append(x1)
-    if bracket is None:
-        raise EigenError(
-            f"no FE root of the n = {n} mode within [{window[0]:g}, {window[1]:g}] x the exact "
-            f"finite-model g_f = {g_guess:.10g}: the bordered function rose through zero "
-            f"nowhere an eigenvalue crosses zero ({len(seen)} evaluations, g_f in "
-            f"[{min(e.g for e in seen):.10g}, {max(e.g for e in seen):.10g}]); a mode the mesh "
-            f"does not resolve (mesh level {model.level}, width {model.length:.6g} h_f)?"
-        )
-    a, b = bracket
-    # ds/dg from the first bracket (its ends lie well outside the noise band in practice),
-    # refreshed only from brackets whose ends still differ by far more than the noise
+    a, b, evaluations = _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window)
+    # Phase 2. ds/dg from the first bracket (its ends lie well outside the noise band in
+    # practice), refreshed only from brackets whose ends still differ by far more than the noise
     slope = (b.s - a.s) / (b.g - a.g)
     fa, fb = a.s, b.s
     side = 0  # Illinois: -1 after a moved, +1 after b moved; an end kept twice is halved
     width0, stalled = b.g - a.g, 0
-    evaluations = len(seen)
     for _ in range(maxit):
         noise_s = max(a.noise, b.noise)
         if b.s - a.s > 20 * noise_s:
@@ -219,14 +219,14 @@ def bracket_root(
         stalled = stalled + 1 if width > 0.5 * width0 else 0
         if stalled == 0:
             width0 = width
-        x = (a.g * fb - b.g * fa) / (fb - fa) if fb != fa else 0.5 * (a.g + b.g)
+        x = _false_position(a.g, fa, b.g, fb)
         if stalled >= 2 or not a.g < x < b.g:
             x, stalled, width0 = 0.5 * (a.g + b.g), 0, width
         e = _bordered(model, x, c)
         evaluations += 1
         # inside the noise band (and not near a pole, where |s| blows up): done
         if abs(e.s) <= e.noise and abs(e.s) <= max(-a.s, b.s):
-            return _root_found(model, n, g_guess, a, b, e.g, e.v, noise_g, evaluations)
+            return _root_found(n, g_guess, a, b, e.g, e.v, noise_g, evaluations)
         if e.s < 0 or (e.s == 0 and e.negative == a.negative):
             a, fa = e, e.s
             fb = 0.5 * fb if side == -1 else fb
@@ -240,9 +240,9 @@ def bracket_root(
             f"n = {n} mode near g_f = {g_guess:.10g}: bracket [{a.g:.15g}, {b.g:.15g}] not "
             f"resolved in {maxit} steps (noise {a.noise:.3g}, {b.noise:.3g})"
         )
-    g = (a.g * b.s - b.g * a.s) / (b.s - a.s) if b.s != a.s else 0.5 * (a.g + b.g)
     near = a if abs(a.s) < abs(b.s) else b
-    return _root_found(model, n, g_guess, a, b, g, near.v, noise_g, evaluations)
+    g = _false_position(a.g, a.s, b.g, b.s)
+    return _root_found(n, g_guess, a, b, g, near.v, noise_g, evaluations)
 
 
 def locate(model: BilayerModel, n, g_guess):

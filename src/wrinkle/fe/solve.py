@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from wrinkle.fe.linalg import factorise
+from wrinkle.rounding import residual_level
 
 
 class NewtonError(RuntimeError):
@@ -32,8 +33,7 @@ def newton(model, u0, g_f, tol=1e-10, maxit=25):
         if scale is None:
             scale = max(1.0, nr)
         K = out["tangent"]
-        floor = 2 * np.finfo(float).eps * float(np.linalg.norm(abs(K) @ np.abs(u)))
-        if nr <= max(tol * scale, floor):
+        if nr <= max(tol * scale, 2 * residual_level(K, u)):
             return u, hist
         u -= factorise(K).solve(r)
     raise NewtonError(f"Newton did not converge in {maxit} iterations: {hist}")

@@ -22,6 +22,7 @@ import numpy as np
 from wrinkle.fe.linalg import FactorisationError
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.problem import Problem
+from wrinkle.rounding import residual_level
 
 
 class BilayerProblem(Problem):
@@ -77,14 +78,12 @@ class BilayerProblem(Problem):
         return out["tangent"] * self.S
 
     def residual_floor(self, x, g):
-        """``eps || |K| |u| ||`` with the last assembled tangent: the residual's gradients are
-        formed from displacements ``|u|`` (up to ~200 h_f at depth), which round by ``eps |u|``;
-        the exact flat state's computed ``|R|`` is 0.2-0.35 of this bound (levels 3-4,
-        mu_f/mu_s 1.5-50)."""
+        """:func:`wrinkle.rounding.residual_level` with the last assembled tangent (the
+        displacements reach ~200 h_f at depth)."""
         K = self._last_tangent
         if K is None:
             K = self._evaluate(x, g, True)["tangent"]
-        return float(np.finfo(float).eps * np.linalg.norm(abs(K) @ np.abs(self.to_u(x))))
+        return residual_level(K, self.to_u(x))
 
     def check(self, x, g):
         jmin = self._evaluate(x, g, False)["min_det_F"]

@@ -29,6 +29,7 @@ from scipy.optimize import brentq
 
 from wrinkle.fe.linalg import FactorisationError
 from wrinkle.path.problem import Problem, factorise
+from wrinkle.rounding import EPS
 
 
 @dataclass
@@ -121,9 +122,6 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
         return None
 
 
-_EPS = float(np.finfo(float).eps)
-
-
 def _stop_tolerances(problem: Problem, u, p, r_tol, nr):
     """The corrector's stop on ``|R|`` and on the arclength condition ``|N|``, neither below
     what the arithmetic resolves: ``|R| <= max(r_tol, 2 floor)`` with the problem's rounding
@@ -132,7 +130,7 @@ def _stop_tolerances(problem: Problem, u, p, r_tol, nr):
     ``eps |u|``)."""
     if r_tol < nr <= 1e4 * r_tol:
         r_tol = max(r_tol, 2.0 * problem.residual_floor(u, p))
-    n_tol = max(1e-12, 16 * _EPS * (math.sqrt(problem.inner(u, u)) + abs(p)))
+    n_tol = max(1e-12, 16 * EPS * (math.sqrt(problem.inner(u, u)) + abs(p)))
     return r_tol, n_tol
 
 
@@ -333,7 +331,7 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
         return value(e)
 
     tol = 0.1 * prm.pin_tol * max(1.0, abs(a.p)) / scale
-    l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * _EPS, maxiter=100)
+    l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * EPS, maxiter=100)
     best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
     l_star, u, p, fac = best
     dl = 1e-6 * max(1e-3, abs(p)) / scale
