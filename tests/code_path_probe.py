@@ -23,16 +23,8 @@ LEVEL = 3
 
 def main():
     pv = yaml.safe_load((ROOT / "reference" / "paper_values.yaml").read_text())
-    rows = [
-        {
-            "mu_ratio": 2.5,
-            "growth_ratio": r["growth_ratio"],
-            "L_over_hf": r["L_over_hf"],
-            "depth_over_L": 7.5,
-        }
-        for r in pv["table2"]
-    ]
-    ds = table2(rows, 0.49, LEVEL)
+    rows = pv["table2"]
+    ds = table2(2.5, [r["growth_ratio"] for r in rows], [r["L_over_hf"] for r in rows], 0.49, LEVEL)
     w = fe_width(50.0, 20.0, 0.49, LEVEL)
     json.dump(
         {

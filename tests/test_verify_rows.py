@@ -1,269 +1,210 @@
-"""Verification rows built from exploration summaries (no FE)."""
+"""Every status of every row builder of the verification report, from synthetic inputs.
+
+The builders decide through :mod:`wrinkle.verify.report`; these tests feed each one inputs
+that must give each status it can give, including the ones against us (``differs``,
+``not reproduced``, ``unresolved``)."""
 
 import json
 
-from wrinkle.verify import level_check_rows
+import numpy as np
+import pytest
+import xarray as xr
 
-CFG = {
-    "path": {"mesh": 3},
-    "accuracy_path": {
-        "level_check": {
-            "width_over_lcrw": 4,
-            "max_depth": 4,
-            "points": [
-                {"mu_ratio": 10.0, "growth_ratio": 1.0, "meshes": [2, 4]},
-                {"mu_ratio": 10.0, "growth_ratio": 0.5, "meshes": [4]},
-            ],
-        }
-    },
-}
+from wrinkle.verify.report import (
+    CLAIM,
+    DIFFERS,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    UNRESOLVED,
+    Printed,
+    load_paper_values,
+)
 
 
-def _summary(path, patterns, gs, fold=None):
-    """An exploration summary: observable intervals ``patterns`` bounded by the points ``gs``
-    (the first from g = 0.1); ``fold`` = (g_fold, g_stable) of the last point's child."""
-    pts = [{"label": f"B{i + 1}", "g_f": g, "on_observable_path": True} for i, g in enumerate(gs)]
-    if fold:
-        pts[-1]["fold_g_f"], pts[-1]["restabilises_g_f"] = fold
-    bounds = [0.1, *gs, 0.45]
-    obs = [
-        {"g_f_from": a, "g_f_to": b, "pattern": p}
-        for a, b, p in zip(bounds[:-1], bounds[1:], patterns, strict=False)
-    ]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # BLAS may print to stdout before the JSON: the reader skips to the first brace
-    path.write_text(
-        "warning\n"
-        + json.dumps({"runtime_s": 1.0, "bifurcation_points": pts, "observable_path": obs})
+def _pv(tmp_path, text):
+    p = tmp_path / "pv.yaml"
+    p.write_text(text)
+    return load_paper_values(p)
+
+
+def _status(rows, rid):
+    return next(r for r in rows if r.id == rid).status
+
+
+# --- linear stage ----------------------------------------------------------------------------
+
+
+def test_critical_rows_reproduced_differs_not_reproduced(tmp_path):
+    from wrinkle.analytic import critical as crit
+    from wrinkle.verify.critical import critical_state_rows
+
+    thr = crit.biot_threshold(2.5, 0.49)  # 2.06321...
+    pv = _pv(
+        tmp_path,
+        f"""critical_state:
+  - {{what: a, mu_ratio: 2.5, growth_ratio: {thr:.4f}, tol: 0.005}}
+  - {{what: b, mu_ratio: 2.5, growth_ratio: 2.065, tol: 0.005}}
+  - {{what: c, mu_ratio: 2.5, local_minimum_exists_at_growth_ratio: [2.0, 3.0],
+      no_local_minimum_at_growth_ratio: [3.0]}}
+""",
     )
-    return str(path)
+    pv["critical_state"][1]["mu_ratio"] = Printed(2.5, "2.5")
+    rows = critical_state_rows(pv, 0.49)
+    # the YAML's tol 0.005 is not used: half a unit of the printed last digit
+    assert [r.status for r in rows[:2]] == [REPRODUCED, DIFFERS]
+    assert rows[1].tol == pytest.approx(5e-4) and rows[1].error_bar < 1e-9
+    exists = [r.status for r in rows[2:]]
+    assert exists == [REPRODUCED, NOT_REPRODUCED, REPRODUCED]  # none at 3: the claim fails
 
 
-CHK = "accuracy/level_check/mu_ratio~10/growth_ratio~1/width~4"
-SEQ = ["flat", "sinusoidal", "period-doubling", "anti-symmetric"]
+def test_accuracy_rows_against_the_theory():
+    from wrinkle.verify.critical import ORDERS, accuracy_rows
 
-
-def test_level_check_rows_compare_the_observable_phase_sequences(tmp_path):
-    base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
-    other = _summary(tmp_path / "path/mu_ratio~2/growth_ratio~1/width~4.json", ["flat"], [0.4])
-    _summary(base, SEQ, [0.119, 0.233, 0.2416])
-    fine = _summary(tmp_path / CHK / "mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
-    # one film element: the child of B3 is subcritical, the observable path jumps to a crease
-    crease = [*SEQ[:3], "crease"]
-    coarse = _summary(
-        tmp_path / CHK / "mesh~2.json", crease, [0.119, 0.247, 0.249], (0.2492, 0.2493)
+    attrs = {name: expect for name, expect, _ in ORDERS}
+    acc = xr.Dataset(
+        {
+            "solver_rel_err_g": (("level", "mu"), np.array([[1e-6], [1e-13]])),
+            "solver_runtime": (("level", "mu"), np.array([[0.1], [0.2]])),
+        },
+        attrs=attrs,
     )
-    rows = level_check_rows([coarse, fine], [other, str(base)], CFG)
-    assert [r["status"] for r in rows] == ["info", "pass"]
-    assert "fold at 0.249200" in rows[0]["note"] and "0.2571" in rows[1]["note"]
-    # the finer level disagreeing is a failure
-    _summary(tmp_path / CHK / "mesh~4.json", crease, [0.119, 0.2316, 0.2571])
-    assert level_check_rows([fine], [str(base)], CFG)[0]["status"] == "fail"
-    assert level_check_rows([fine], [other], CFG) == []  # the point was not explored
+    assert {r.status for r in accuracy_rows(acc)} == {REPRODUCED}
+    acc.attrs["order_err_kh_first"] = 1.3
+    acc["solver_rel_err_g"][-1, 0] = 1e-8
+    rows = accuracy_rows(acc)
+    assert _status(rows, "accuracy.order_err_kh_first") == DIFFERS
+    assert rows[-1].status == DIFFERS and rows[-1].defect
 
 
-def test_the_mesh_evidence_explains_a_threshold_only_when_finer_levels_agree(tmp_path):
-    from wrinkle.verify import _mesh_confirms, level_evidence
+def test_the_limit_rows_are_reproduced():
+    """Our solver against closed forms: the Biot root of the cubic, the flat curve of a
+    homogeneous half-space and the nu -> 0.5 limit of g2; the printed +3/20 differs."""
+    from wrinkle.verify.critical import biot_strain_exact, limit_rows
 
-    base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
-    _summary(base, SEQ, [0.119, 0.233, 0.2416])
-    fine = _summary(tmp_path / CHK / "mesh~4.json", SEQ, [0.119, 0.2316, 0.2571])
-    coarse = _summary(tmp_path / CHK / "mesh~2.json", [*SEQ[:3], "crease"], [0.119, 0.247, 0.249])
-    (ev,) = level_evidence([coarse, fine], [str(base)], CFG)  # r_g = 0.5 not explored
-    # the paper: no stable pattern after doubling at mu = 10 (only above 16)
-    ok, note = _mesh_confirms(ev, paper_after=False)
-    assert ok and "level 2: none (jump)" in note and "level 4: stable branch" in note
-    assert not _mesh_confirms(ev, paper_after=True)[0]  # we agree with the paper there
-    # without a finer level nothing is confirmed
-    (ev,) = level_evidence([coarse], [str(base)], CFG)
-    assert not _mesh_confirms(ev, False)[0]
+    assert biot_strain_exact() == pytest.approx(0.456311, abs=5e-7)
+    rows = limit_rows(0.49)
+    assert [r.status for r in rows] == [REPRODUCED, REPRODUCED, REPRODUCED, DIFFERS]
+    assert not any(r.defect for r in rows)
 
 
-def test_per_ratio_rows_follow_an_explained_threshold():
-    from wrinkle.verify import _follow_threshold
-
-    def row(q, paper, ours, status):
-        return {"quantity": q, "paper": paper, "ours": ours, "status": status, "note": ""}
-
-    q = "observable path, mu_f/mu_s = {}, L = 4 L_crw: {}"
-    after = "stable pattern after period doubling (paper: period quadrupling)"
-    thr = row(
-        "phase diagram (uniform): a stable pattern after period doubling (paper: period "
-        "quadrupling) appears above mu_f/mu_s",
-        16,
-        "in (3.5, 5]",
-        "explained",
-    )
-    dbl = row("phase diagram (uniform): stable period doubling appears above", 2.5, "x", "fail")
-    rows = [
-        thr,
-        dbl,
-        row(q.format(10, after), "no", "yes", "fail"),
-        row(q.format(50, after), "yes", "no", "fail"),
-        row(q.format(2.75, "stable period-doubling"), "yes", "no", "fail"),
-    ]
-    _follow_threshold(rows)
-    # ours yes below the paper's threshold: the threshold's difference; the others are not
-    # (the other direction; a threshold row that is not explained)
-    assert [r["status"] for r in rows[2:]] == ["explained", "fail", "fail"]
-    dbl["status"] = "explained"
-    _follow_threshold(rows)
-    assert rows[4]["status"] == "explained"
-    thr["status"], rows[2]["status"] = "fail", "fail"
-    _follow_threshold(rows)
-    assert rows[2]["status"] == "fail"
+# --- weakly nonlinear stage --------------------------------------------------------------
 
 
-def test_a_restabilised_stretch_on_the_observable_path_is_not_off_it():
-    from wrinkle.verify import _off_path_only
-
-    obs = [0.1218, 0.156347, 0.157559]
-    d = {
-        "bifurcation_points": [{"g_f": g, "on_observable_path": True} for g in obs],
-        "stable_off_observable_path": [
-            # unstable at g*, stable exactly between B2 and B3: the observable doubling branch
-            {"shape": "a", "g_f_from": 0.15636, "g_f_to": 0.15752, "stable_at_g_star": False},
-            # stable at g*: off the path whatever its range
-            {"shape": "b", "g_f_from": 0.15636, "g_f_to": 0.15752, "stable_at_g_star": True},
-            {"shape": "c", "g_f_from": 0.14942, "g_f_to": 0.14975, "stable_at_g_star": False},
-        ],
+def _verdicts(mus, lo, hi, rc, delta=0.02):
+    n = len(mus)
+    rc = np.asarray(rc, float)
+    v = {
+        "supercritical_lo": ("mu_ratio", np.array(lo)),
+        "supercritical_hi": ("mu_ratio", np.array(hi)),
+        "growth_ratio_lo": ("mu_ratio", rc * (1 - delta)),
+        "growth_ratio_hi": ("mu_ratio", rc * (1 + delta)),
+        "growth_ratio_c1": ("mu_ratio", rc),
+        "c1_fe_lo": ("mu_ratio", np.full(n, 0.1)),
+        "c1_fe_hi": ("mu_ratio", np.full(n, -0.1)),
     }
-    assert [s["shape"] for s in _off_path_only(d)] == ["b", "c"]
+    return xr.Dataset(v, coords={"mu_ratio": np.array(mus, float)}, attrs={"delta": delta})
 
 
-def test_a_jump_the_scene_followed_to_a_crease_matches_a_check_that_stops_there(tmp_path):
-    base = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
-    _summary(base, ["flat", "sinusoidal", "crease"], [0.3258, 0.3417])
-    fine = _summary(
-        tmp_path / CHK / "mesh~4.json", ["flat", "sinusoidal", "unstable: jump"], [0.3258, 0.3412]
+def test_the_meeting_point_is_decided_by_the_fe_verdicts_at_the_quoted_ratio():
+    from wrinkle.analytic import critical as crit
+    from wrinkle.verify.c1 import transition_rows
+
+    rb = crit.biot_threshold(6.31, 0.49)
+    quoted = Printed(6.31, "6.31")
+    # our c1 = 0 ratio 3 % above the Biot threshold, the FE bracket (+-2 %) confirming it
+    rows = transition_rows(
+        quoted, 5.3856, 3.75, 1e-6, 0.49, _verdicts([6.31], [1], [0], [1.03 * rb])
     )
-    (row,) = level_check_rows([fine], [str(base)], CFG)
-    assert row["status"] == "pass"
-    _summary(
-        tmp_path / CHK / "mesh~4.json", ["flat", "sinusoidal", "period-doubling"], [0.3258, 0.35]
+    assert [r.status for r in rows] == [DIFFERS, DIFFERS]
+    # within the FE bracket: the FE cannot tell
+    v = _verdicts([6.31], [1], [0], [1.01 * rb])
+    assert transition_rows(quoted, 5.3856, 3.75, 1e-6, 0.49, v)[1].status == UNRESOLVED
+    # the FE does not confirm the c1 = 0 boundary there
+    v = _verdicts([6.31], [1], [1], [1.03 * rb])
+    assert transition_rows(quoted, 5.3856, 3.75, 1e-6, 0.49, v)[1].status == UNRESOLVED
+    # our meeting point at the quoted one, within the bar
+    assert transition_rows(quoted, 6.3101, 3.75, 1e-5, 0.49)[0].status == REPRODUCED
+    assert transition_rows(quoted, 6.3101, 3.75, 1e-2, 0.49)[0].status == UNRESOLVED
+
+
+# --- FE stage ----------------------------------------------------------------------------
+
+
+def _table2_ds(L, waves, g, gx, waves_p=None):
+    from wrinkle.prestate import nominal_strain
+
+    g, gx = np.array([g], float), np.array([gx], float)
+    v = {"L_over_hf": (("growth_ratio",), [L]), "L_crw_exact": (("growth_ratio",), [L / 4])}
+    for sfx, w in (("", waves), ("_paper_width", waves_p or waves)):
+        v["g_f" + sfx] = (("growth_ratio", "point"), g)
+        v["g_f_exact" + sfx] = (("growth_ratio", "point"), gx)
+        v["eps_f" + sfx] = (("growth_ratio", "point"), nominal_strain(g))
+        v["eps_s" + sfx] = (("growth_ratio", "point"), nominal_strain(2.065 * g))
+        v["waves" + sfx] = (("growth_ratio", "point"), np.array([w], float))
+        v["runtime" + sfx] = (("growth_ratio",), [1.0])
+    return xr.Dataset(v, coords={"growth_ratio": [2.065]})
+
+
+TABLE2 = """table2:
+  - {growth_ratio: 2.065, L_over_hf: 67.4701, g_f_cr: 0.4090, eps_f_cr: 0.2555, eps_s_cr: 0.5479,
+     waves: [4, 3.5, 4.5]}
+"""
+
+
+def test_table2_rows_on_our_width(tmp_path):
+    from wrinkle.prestate import nominal_strain
+    from wrinkle.verify.fe import table2_rows
+
+    pv = _pv(tmp_path, TABLE2)
+    e = pv["table2"][0]
+    e["eps_f_cr"] = Printed(round(float(nominal_strain(0.40902)), 4), "0.2555")
+    e["eps_s_cr"] = Printed(round(float(nominal_strain(2.065 * 0.40902)), 4), "0.5479")
+    # FE 0.40902 (exact 0.40901): the paper's 0.4090 within half a unit
+    rows = table2_rows(
+        pv, _table2_ds(67.4701, [4, 3.5, 4.5], [0.40902, 0.41, 0.42], [0.40901, 0.409995, 0.41998])
     )
-    assert level_check_rows([fine], [str(base)], CFG)[0]["status"] == "fail"
+    assert _status(rows, "fe.table2.rg2.065.width") == REPRODUCED
+    assert _status(rows, "fe.table2.rg2.065.waves") == REPRODUCED
+    assert _status(rows, "fe.table2.rg2.065.g_f_cr") == REPRODUCED
+    assert _status(rows, "fe.table2.rg2.065.paper_width.g_f_cr") == REPRODUCED
+    # our width 67.5393 (0.1 % wider), FE 0.40850: both differ from the paper's numbers
+    ds = _table2_ds(67.5393, [4, 4.5, 3.5], [0.40850, 0.41, 0.42], [0.40849, 0.409995, 0.41998])
+    rows = table2_rows(pv, ds)
+    assert _status(rows, "fe.table2.rg2.065.width") == DIFFERS
+    assert _status(rows, "fe.table2.rg2.065.g_f_cr") == DIFFERS
+    # our order is the exact finite-model order, the paper's is not: differs
+    assert _status(rows, "fe.table2.rg2.065.waves") == DIFFERS
+    # the FE's own error larger than the gap between the swapped modes: not resolved
+    g = [0.40850, 0.41, 0.41001]
+    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.410004, 0.410006])
+    assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.waves") == NOT_REPRODUCED
+    # a large FE error straddles the printed tolerance
+    ds = _table2_ds(67.4701, [4, 3.5, 4.5], [0.40904, 0.41, 0.42], [0.40895, 0.409995, 0.41998])
+    assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.g_f_cr") == UNRESOLVED
+    assert _status(rows, "fe.table2.vs_exact") == REPRODUCED
 
 
-def test_the_side_band_after_doubling_takes_the_papers_name():
-    from wrinkle.verify import _by_structure
+def test_fe_verdict_rows_can_fail():
+    """Every computed ratio must bracket the boundary, with one on each side of the meeting
+    point; no meeting point, a ratio that disagrees or an empty side is a defect."""
+    from wrinkle.verify.fe import verdict_rows
 
-    def p(mode, waves, stable):
-        return {"mode": mode, "waves": waves, "stable_branch": stable}
-
-    pts = [
-        p("sinusoidal", 4, True),
-        p("period-doubling", 2, True),
-        p("anti-symmetric", 3.5, True),
-        p("anti-symmetric", 1.5, False),
-    ]
-    assert [m for m, _ in _by_structure(pts)] == [
-        "sinusoidal",
-        "period-doubling",
-        "period-quadrupling",
-        "anti-symmetric",
-    ]
-    # not after doubling (mu = 2: the sinusoid's own side band keeps its name)
-    assert _by_structure([pts[0], pts[2]])[1][0] == "anti-symmetric"
+    boundary = xr.Dataset({"transition_mu_ratio": 5.0})
+    rc = [1.0, 1.1]
+    agg = [verdict_rows(_verdicts([2.5, 8.0], [1, 1], [0, 0], rc), boundary)[-1]]
+    agg.append(verdict_rows(_verdicts([2.5, 8.0], [1, 1], [0, 0], rc), None)[-1])
+    agg.append(verdict_rows(_verdicts([2.5, 8.0], [1, 0], [0, 0], rc), boundary)[-1])
+    agg.append(verdict_rows(_verdicts([2.5, 3.0], [1, 1], [0, 0], rc), boundary)[-1])
+    assert [r.status for r in agg] == [REPRODUCED] + 3 * [NOT_REPRODUCED]
+    assert all(r.defect for r in agg[1:]) and "no meeting point" in agg[1].note
+    rows = verdict_rows(_verdicts([2.5, 8.0], [1, 0], [0, 0], rc), boundary)
+    assert [r.status for r in rows[:2]] == [REPRODUCED, NOT_REPRODUCED]
 
 
-def test_multistability_row_says_why_a_pattern_is_not_stable(tmp_path):
-    from wrinkle.verify import multistability_rows
-
-    pts = [
-        {
-            "label": "B1",
-            "g_f": 0.1217,
-            "mode": "sinusoidal",
-            "waves": 7.0,
-            "kind": "bifurcation",
-            "stable_branch": True,
-            "on_observable_path": True,
-        },
-        {
-            "label": "B2",
-            "g_f": 0.1541,
-            "mode": "period-doubling",
-            "waves": 3.5,
-            "kind": "bifurcation",
-            "stable_branch": True,
-            "on_observable_path": True,
-        },
-        {
-            "label": "B3",
-            "g_f": 0.1567,
-            "mode": "2-wave",
-            "waves": 2.0,
-            "kind": "bifurcation",
-            "stable_branch": False,
-            "on_observable_path": True,
-        },
-    ]
-    search = [
-        {
-            "shape": "dents every 7 at 3.5",
-            "negative": 1,
-            "new": True,
-            "same_as": "",
-            "pattern": "period-septupling",
-            "homotopy_fold_delta": None,
-            "stable_pattern": "",
-            "g_f_from": float("nan"),
-            "g_f_to": float("nan"),
-        },
-        {
-            "shape": "dents every 3 at 1.5, 4.5",
-            "negative": 0,
-            "new": True,
-            "same_as": "",
-            "pattern": "blocks 9+5",
-            "homotopy_fold_delta": None,
-            "stable_pattern": "blocks 9+5",
-            "g_f_from": 0.1547,
-            "g_f_to": 0.1828,
-        },
-    ]
-    d = {
-        "g_star": 0.155,
-        "runtime_s": 1.0,
-        "bifurcation_points": pts,
-        "search": search,
-        "observable_stable_patterns": [{"label": "B1", "pattern": "sinusoidal", "g_f_from": 0.12}],
-        "stable_off_observable_path": [
-            {
-                "shape": "dents every 3 at 1.5, 4.5",
-                "g_f_from": 0.1547,
-                "g_f_to": 0.1828,
-                "pattern": "blocks 9+5",
-                "stable_at_g_star": True,
-            }
-        ],
-        "nudging": [],
-    }
-    path = tmp_path / "width~7.json"
-    path.write_text(json.dumps(d))
-    pv = {"multistability": {"L_5_Lcrw": "", "L_6_Lcrw": "", "L_7_Lcrw": "stable septupling"}}
-    rows = multistability_rows(pv, [str(path)])
-    sept = next(r for r in rows if "stable period-septupling" in r["quantity"])
-    assert sept["status"] == "info" and sept["ours"] == "no"
-    assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept["note"]
-    assert "dents every 7 at 3.5 (neg 1 at g*)" in sept["note"]
-    search_row = next(r for r in rows if r["quantity"].startswith("multistability search"))
-    assert "blocks 9+5 (stable 0.1547-0.1828)" in search_row["ours"]
-    # the paper's "adjacent quadrupling + tripling blocks" is one dent at 4 / 3 wavelengths
-    blocks = next(r for r in rows if "stable blocks 4+3 (adjacent" in r["quantity"])
-    assert blocks["status"] == "info" and blocks["ours"] == "no"
-    for f in (d["search"][1], d["stable_off_observable_path"][0]):
-        f.update(pattern="blocks 4+3", shape="dents every 7 at 3.5")
-    d["search"][1]["stable_pattern"] = "blocks 4+3"
-    path.write_text(json.dumps(d))
-    rows = multistability_rows(pv, [str(path)])
-    blocks = next(r for r in rows if "stable blocks 4+3 (adjacent" in r["quantity"])
-    assert blocks["status"] == "pass" and blocks["ours"] == "yes"
+# --- path stage --------------------------------------------------------------------------
 
 
-def _observable_point(label, g, mode, stable, waves):
-    """A bifurcation point on the observable path, as in a multistability run's summary."""
+def _point(label, mode, waves, stable, g=0.1):
     return {
         "label": label,
         "g_f": g,
@@ -275,305 +216,483 @@ def _observable_point(label, g, mode, stable, waves):
     }
 
 
-def test_multistability_loading_path_checked_on_a_finer_mesh(tmp_path):
-    from wrinkle.verify import multistability_rows
-
-    def point(label, g, mode, stable):
-        return _observable_point(label, g, mode, stable, waves=1.0)
-
-    run = {
-        "g_star": 0.155,
-        "runtime_s": 1.0,
-        "search": [],
-        "nudging": [],
-        "bifurcation_points": [
-            point("B1", 0.12, "sinusoidal", True),
-            point("B2", 0.154, "period-doubling", True),
-            point("B3", 0.157, "anti-symmetric", False),
-        ],
-        "observable_stable_patterns": [],
-        "stable_off_observable_path": [],
-    }
-    (tmp_path / "width~5.json").write_text(json.dumps(run))
-    pv = {"multistability": {"L_5_Lcrw": "stable quintupling", "L_6_Lcrw": "", "L_7_Lcrw": ""}}
-
-    def check(level, after_stable):
-        d = tmp_path / f"c{level}{after_stable}" / "width~5"
-        d.mkdir(parents=True)
-        pts = run["bifurcation_points"][:2] + [point("B3", 0.158, "anti-symmetric", after_stable)]
-        (d / f"mesh~{level}.json").write_text(
-            json.dumps({"runtime_s": 2.0, "bifurcation_points": pts})
-        )
-        return str(d / f"mesh~{level}.json")
-
-    ms = [str(tmp_path / "width~5.json")]
-    # level 4 confirms level 3 (no stable pattern after doubling): noted on the quintupling row
-    rows = multistability_rows(pv, ms, [check(4, False)], mesh=3)
-    chk = next(r for r in rows if "mesh level 4 vs the scene's 3" in r["quantity"])
-    assert chk["status"] == "pass" and chk["ours"] == "no"
-    quint = next(r for r in rows if "stable period-quintupling" in r["quantity"])
-    assert quint["status"] == "info" and "mesh level 4 confirms" in quint["note"]
-    # level 4 disagrees: the check fails and the row stays info
-    rows = multistability_rows(pv, ms, [check(4, True)], mesh=3)
-    assert next(r for r in rows if "mesh level 4" in r["quantity"])["status"] == "fail"
-    assert next(r for r in rows if "quintupling" in r["quantity"])["status"] == "info"
-    # a coarser level is shown only
-    rows = multistability_rows(pv, ms, [check(2, True)], mesh=3)
-    assert next(r for r in rows if "mesh level 2" in r["quantity"])["status"] == "info"
+SEQ10 = [
+    ("sinusoidal", 4.0, True),
+    ("period-doubling", 2.0, True),
+    ("anti-symmetric", 3.5, True),
+    ("anti-symmetric", 1.5, False),
+]
+PHASES10 = ["flat", "sinusoidal", "period-doubling", "anti-symmetric", "crease"]
 
 
-def test_multistability_search_repeated_on_a_finer_mesh(tmp_path):
-    from wrinkle.verify import multistability_rows
-
-    def state(neg, stable=""):
-        return {
-            "shape": "dents every 3 at 1.5, 4.5",
-            "negative": neg,
-            "new": True,
-            "same_as": "",
-            "pattern": "period-tripling",
-            "homotopy_fold_delta": None,
-            "stable_pattern": stable,
-            "g_f_from": 0.15,
-            "g_f_to": 0.16,
-        }
-
-    pts = [
-        {
-            "label": "B1",
-            "g_f": 0.12,
-            "mode": "sinusoidal",
-            "waves": 6.0,
-            "kind": "bifurcation",
-            "stable_branch": True,
-            "on_observable_path": True,
-        }
+def _run(path, points, patterns, stop="crease", crease=True):
+    """An exploration summary: bifurcation points ``(mode, waves, stable)`` and the observable
+    intervals ``patterns``."""
+    pts = [_point(f"B{i + 1}", m, w, s, g=0.1 + 0.01 * i) for i, (m, w, s) in enumerate(points)]
+    bounds = [0.0] + [p["g_f"] for p in pts] + [0.5]
+    obs = [
+        {"g_f_from": a, "g_f_to": b, "pattern": p}
+        for a, b, p in zip(bounds[:-1], bounds[1:], patterns, strict=False)
     ]
-    run = {
-        "g_star": 0.159,
+    path.parent.mkdir(parents=True, exist_ok=True)
+    d = {
         "runtime_s": 1.0,
         "bifurcation_points": pts,
-        "nudging": [],
-        "search": [state(2)],
-        "observable_stable_patterns": [],
-        "stable_off_observable_path": [],
+        "observable_path": obs,
+        "stop": stop,
+        "crease": crease,
     }
-    (tmp_path / "width~6.json").write_text(json.dumps(run))
-    pv = {"multistability": {"L_5_Lcrw": "", "L_6_Lcrw": "tripling", "L_7_Lcrw": ""}}
-
-    def check(tag, mesh, st):
-        d = tmp_path / tag / "width~6" / f"mesh~{mesh}"
-        d.mkdir(parents=True)
-        (d / "blocks~3.json").write_text(json.dumps({"runtime_s": 1.0, "search": [st]}))
-        return str(d / "blocks~3.json")
-
-    ms = [str(tmp_path / "width~6.json")]
-
-    def tripling(checks):
-        rows = multistability_rows(pv, ms, mesh=3, search_checks=checks)
-        return next(r for r in rows if "stable period-tripling" in r["quantity"])
-
-    assert tripling([])["status"] == "info"
-    r = tripling([check("a", 4, state(1))])
-    assert r["status"] == "explained"
-    assert "dents every 3 at 1.5, 4.5 neg 1 at g* on level 4" in r["note"]
-    r = tripling([check("b", 4, state(0, "period-tripling"))])  # the finer mesh finds it
-    assert r["status"] == "pass" and r["ours"] == "yes (finer mesh)"
-    assert "not at mesh level 3, so mesh-dependent" in r["note"]
-    assert tripling([check("c", 2, state(1))])["status"] == "info"  # coarser: no evidence
+    path.write_text("BLAS warning\n" + json.dumps(d))  # the reader skips to the first brace
+    return str(path)
 
 
-def test_dent_layout_aims_at_the_pattern_of_its_blocks():
-    from wrinkle.verify import _aimed_at
-
-    assert _aimed_at("dents every 5 at 2.5", 5) == "period-quintupling"
-    assert _aimed_at("dents every 7 at 3.5", 7) == "period-septupling"
-    # a dent's distance to a sliding end counts twice: blocks 3, 3, 5
-    assert _aimed_at("dents every 3 at 1.5, 4.5", 7) == "blocks 5+3"
+def _run_at(tmp_path, mu, points=SEQ10, patterns=PHASES10, rg=1, **kw):
+    return _run(
+        tmp_path / f"path/mu_ratio~{mu:g}/growth_ratio~{rg:g}/width~4.json", points, patterns, **kw
+    )
 
 
-def test_multistability_row_explained_when_a_coarser_mesh_agrees(tmp_path):
-    """Fig 9 on the finest level: a paper n-tupling not found stable is explained when the
-    next coarser level repeats the dent layout aimed at it, does not find it stable either and
-    has the same loading path; a coarser level finding it stable leaves it "info"."""
-    from wrinkle.verify import multistability_rows
-
-    def point(label, g, mode, stable):
-        return _observable_point(label, g, mode, stable, waves=1.5)
-
-    def rec(pattern, negative, same_as="", stable=""):
-        return {
-            "shape": "dents every 5 at 2.5",
-            "negative": negative,
-            "new": not same_as,
-            "same_as": same_as,
-            "pattern": pattern,
-            "homotopy_fold_delta": None,
-            "stable_pattern": stable,
-            "g_f_from": 0.155 if stable else float("nan"),
-            "g_f_to": 0.16 if stable else float("nan"),
+CFG = {
+    "path": {"mesh": 3},
+    "accuracy_path": {
+        "level_check": {
+            "width_over_lcrw": 4,
+            "points": [
+                {"mu_ratio": 10.0, "growth_ratio": 1.0, "meshes": [2, 4]},
+                {"mu_ratio": 2.75, "growth_ratio": 1.0, "meshes": [4]},
+            ],
         }
+    },
+}
 
-    pts = [
-        point("B1", 0.1217, "sinusoidal", True),
-        point("B2", 0.1539, "period-doubling", True),
-        point("B3", 0.1565, "anti-symmetric", False),
-    ]
-    run = {
-        "g_star": 0.1548,
-        "runtime_s": 1.0,
-        "nudging": [],
-        "bifurcation_points": pts,
-        "search": [rec("sinusoidal", 0, "shifted sinusoid")],
-        "observable_stable_patterns": [],
-        "stable_off_observable_path": [],
+
+def _check(tmp_path, mu, level, points=SEQ10, patterns=PHASES10, rg=1, tag=""):
+    d = tmp_path / f"check{tag}/mu_ratio~{mu:g}/growth_ratio~{rg:g}/width~4/mesh~{level}.json"
+    return _run(d, points, patterns)
+
+
+PV_PATH = {
+    "phase_uniform_growth": {
+        "stable_sinusoidal_for_mu_ratio_above": Printed(1.753, "1.753"),
+        "stable_period_doubling_for_mu_ratio_above": Printed(2.5, "2.5"),
+        "stable_period_quadrupling_for_mu_ratio_above": Printed(16, "16"),
+        "crease": "always via an unstable path from an anti-symmetric point",
     }
-    (tmp_path / "width~5.json").write_text(json.dumps(run))
-    ms = [str(tmp_path / "width~5.json")]
-    pv = {"multistability": {"L_5_Lcrw": "stable quintupling", "L_6_Lcrw": "", "L_7_Lcrw": ""}}
-
-    def files(tag, b3_stable, search):
-        d = tmp_path / tag / "width~5"
-        (d / "mesh~3").mkdir(parents=True)
-        p3 = pts[:2] + [point("B3", 0.1569, "anti-symmetric", b3_stable)]
-        (d / "mesh~3.json").write_text(json.dumps({"runtime_s": 2.0, "bifurcation_points": p3}))
-        (d / "mesh~3" / "blocks~5.json").write_text(json.dumps({"search": search}))
-        return [str(d / "mesh~3.json")], [str(d / "mesh~3" / "blocks~5.json")]
-
-    def quint(tag, b3_stable, search):
-        path, srch = files(tag, b3_stable, search)
-        rows = multistability_rows(pv, ms, path, mesh=4, search_checks=srch)
-        chk = next(r for r in rows if "mesh level 3 vs the scene's 4" in r["quantity"])
-        assert chk["status"] == "info"
-        return next(r for r in rows if "stable period-quintupling" in r["quantity"])
-
-    q = quint("agree", False, [rec("sinusoidal", 0, "shifted sinusoid")])
-    assert q["status"] == "explained" and q["ours"] == "no"
-    assert "levels 3 and 4 agree, not found stable" in q["note"]
-    assert "aimed at it: dents every 5 at 2.5 -> sinusoidal" in q["note"]
-    # level 3's loading path has a stable one-hump branch after doubling: no agreement
-    assert quint("path", True, [rec("sinusoidal", 0, "shifted sinusoid")])["status"] == "info"
-    # level 3 finds the quintupling stable: mesh-dependent, noted, still "info"
-    q = quint("stable", False, [rec("period-quintupling", 0, stable="period-quintupling")])
-    assert q["status"] == "info" and "level 3 finds it stable" in q["note"]
+}
 
 
-def test_the_c1_explanation_of_the_sinusoidal_onset_is_two_sided():
-    """The onset bracket must reach within 2 % of the computed c1 sign change from either
-    side (before: any bracket with hi >= 1.7785 / 1.02, e.g. (18, 30], was explained)."""
-    from wrinkle.verify import C1_NEAR, _near_c1, onset_gap
+def _path_rows(tmp_path, base, checks, mu_c1=None, c1_res=None):
+    from wrinkle.verify.path import level_evidence, path_rows
 
-    mu_c1 = 1.7785
-    assert onset_gap(1.75, 1.8, mu_c1) == 0.0
-    assert onset_gap(None, 1.76, mu_c1) <= C1_NEAR  # 1.0 % below
-    assert onset_gap(1.5, 1.7, mu_c1) > C1_NEAR  # 4.4 % below
-    assert onset_gap(18.0, 30.0, mu_c1) > C1_NEAR  # far above: not explained
-    assert onset_gap(1.8, 2.0, mu_c1) <= C1_NEAR  # 1.2 % above
-    assert _near_c1(1.75, mu_c1) <= C1_NEAR < _near_c1(2.0, mu_c1)
-    assert _near_c1(1.75, None) is None  # no c1 stage in the scene: no explanation
+    ev = level_evidence(checks, [base], CFG)
+    return path_rows(PV_PATH, [base], 3, ev, mu_c1, c1_res), ev
 
 
-def _verdicts(mus, lo, hi):
-    import numpy as np
-    import xarray as xr
-
-    n = len(mus)
-    v = {
-        "supercritical_lo": ("mu_ratio", np.array(lo)),
-        "supercritical_hi": ("mu_ratio", np.array(hi)),
-        "growth_ratio_lo": ("mu_ratio", np.full(n, 1.0)),
-        "growth_ratio_hi": ("mu_ratio", np.full(n, 1.1)),
-        "growth_ratio_c1": ("mu_ratio", np.full(n, 1.05)),
-        "c1_fe_lo": ("mu_ratio", np.full(n, 0.1)),
-        "c1_fe_hi": ("mu_ratio", np.full(n, -0.1)),
-    }
-    return xr.Dataset(v, coords={"mu_ratio": np.array(mus, float)})
-
-
-def test_the_aggregate_fe_verdict_row_can_fail():
-    """Every computed ratio must bracket the boundary, with one on each side of the
-    transition; no transition point, a ratio that disagrees or an empty side fails (before,
-    the bar shrank to what the data had and 0 / 0 passed)."""
-    import xarray as xr
-
-    from wrinkle.verify import verdict_rows
-
-    boundary = xr.Dataset({"transition_mu_ratio": 5.0})
-    agg = [verdict_rows(_verdicts([2.5, 8.0], [1, 1], [0, 0]), boundary)[-1]]
-    agg.append(verdict_rows(_verdicts([2.5, 8.0], [1, 1], [0, 0]), None)[-1])
-    agg.append(verdict_rows(_verdicts([2.5, 8.0], [1, 0], [0, 0]), boundary)[-1])
-    agg.append(verdict_rows(_verdicts([2.5, 3.0], [1, 1], [0, 0]), boundary)[-1])
-    assert [r["status"] for r in agg] == ["pass", "fail", "fail", "fail"]
-    assert "no c1 = 0 / Biot transition" in agg[1]["note"]
+def test_a_per_ratio_verdict_is_decided_over_the_levels_at_its_ratio(tmp_path):
+    base = _run_at(tmp_path, 10)
+    # one level: a stable pattern after doubling at 10 (paper: only above 16) is not reproduced
+    rows, _ = _path_rows(tmp_path, base, [])
+    assert _status(rows, "path.mu10.after") == NOT_REPRODUCED
+    assert _status(rows, "path.mu10.doubling") == REPRODUCED
+    # level 4 agrees with level 3: differs (level 2, one film element, does not count)
+    jump = ["flat", "sinusoidal", "period-doubling", "unstable: jump"]
+    coarse = _check(tmp_path, 10, 2, patterns=jump)
+    fine = _check(tmp_path, 10, 4)
+    rows, _ = _path_rows(tmp_path, base, [coarse, fine])
+    r = next(r for r in rows if r.id == "path.mu10.after")
+    assert r.status == DIFFERS and "#path.level_check.mu10.rg1.mesh4" in r.evidence
+    assert "level 2: none (jump), level 3: stable branch" in r.note
+    # level 4 disagrees: unresolved
+    fine = _check(tmp_path, 10, 4, patterns=jump, tag="b")
+    rows, _ = _path_rows(tmp_path, base, [fine])
+    assert _status(rows, "path.mu10.after") == UNRESOLVED
 
 
-def test_a_sequence_with_another_stability_structure_fails():
-    """Bifurcation sequences: a structural difference (another branch stable at a point both
-    have) fails; a naming difference, or paper points beyond our exploration's end, is info
-    (before: any mismatch was info)."""
-    from wrinkle.verify import sequence_status
+def test_a_sinusoidal_verdict_near_the_c1_sign_change_is_unresolved(tmp_path):
+    base = _run_at(tmp_path, 1.8, [("sinusoidal", 4.0, False)], ["flat", "unstable: jump"])
+    rows, _ = _path_rows(tmp_path, base, [])
+    assert _status(rows, "path.mu1.8.sinusoidal") == NOT_REPRODUCED
+    rows, _ = _path_rows(tmp_path, base, [], mu_c1=1.7785, c1_res=0.02)
+    assert _status(rows, "path.mu1.8.sinusoidal") == UNRESOLVED
+    rows, _ = _path_rows(tmp_path, base, [], mu_c1=1.7785, c1_res=0.001)
+    assert _status(rows, "path.mu1.8.sinusoidal") == NOT_REPRODUCED
+
+
+def test_the_sequence_row_decides_the_stability_structure(tmp_path):
+    from wrinkle.verify.path import sequence_status
 
     paper = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", False)]
-    assert sequence_status(list(paper), paper)[0] == "pass"
+    assert sequence_status({3: list(paper)}, paper, 3)[0] == REPRODUCED
     renamed = [("sinusoidal", True), ("period-doubling", True), ("anti-symmetric", False)]
-    assert sequence_status(renamed, paper)[0] == "info"
+    status, why = sequence_status({3: renamed}, paper, 3)
+    assert status == REPRODUCED and "mode labels differ: B3 anti-symmetric" in why
     restab = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", True)]
-    status, why, k = sequence_status(restab, paper)
-    assert (status, k) == ("fail", 2) and "B3 is stable (paper: unstable)" in why
-    status, why, _ = sequence_status(paper[:2], paper, stop="crease")
-    assert status == "info" and "beyond our exploration (stop: crease)" in why
-    early = [("sinusoidal", False)]
-    assert sequence_status(early, paper)[0] == "fail"
+    status, why = sequence_status({3: restab}, paper, 3)
+    assert status == NOT_REPRODUCED and "B3 is stable (paper: unstable)" in why
+    assert sequence_status({3: restab, 4: restab}, paper, 3)[0] == DIFFERS
+    assert sequence_status({3: restab, 4: list(paper)}, paper, 3)[0] == UNRESOLVED
+    status, why = sequence_status({3: paper[:2]}, paper, 3, stop="crease")
+    assert status == NOT_REPRODUCED and "beyond our exploration's end (stop: crease)" in why
+    # from the files: mu = 10, our B3 branch stable on levels 3 and 4
+    base = _run_at(tmp_path, 10)
+    rows, _ = _path_rows(tmp_path, base, [_check(tmp_path, 10, 4)])
+    r = next(r for r in rows if r.id == "path.mu10.sequence")
+    assert r.status == DIFFERS and "level 4: stable" in r.note
 
 
-def test_the_report_opens_with_every_row_that_is_not_a_plain_pass():
-    from wrinkle.verify import reviewer_summary
+def test_the_side_band_after_doubling_takes_the_papers_name():
+    from wrinkle.verify.path import by_structure
 
-    rows = [
-        {"quantity": "a", "paper": 1.0, "ours": 1.0, "status": "pass", "note": ""},
-        {"quantity": "b", "paper": 2.0, "ours": 3.0, "status": "info", "note": "quoted; more"},
-        {"quantity": "c", "paper": 2.0, "ours": 3.0, "status": "fail", "note": "x" * 300},
-        {"quantity": "d", "paper": "yes", "ours": "no", "status": "explained", "note": "ev; z"},
+    pts = [_point(f"B{i}", m, w, s) for i, (m, w, s) in enumerate(SEQ10)]
+    assert [m for m, _ in by_structure(pts)] == [
+        "sinusoidal",
+        "period-doubling",
+        "period-quadrupling",
+        "anti-symmetric",
     ]
-    body = [line for line in reviewer_summary(rows) if line.startswith("| ") and "---" not in line]
-    assert [line.split(" | ")[0] for line in body[1:]] == ["| 3", "| 4", "| 2"]  # fail first
-    assert "| explained | d | yes | no | ev |" in body[2]
-    assert body[1].endswith("... |") and len(body[1]) < 220
+    assert by_structure([pts[0], pts[2]])[1][0] == "anti-symmetric"  # not after doubling
 
 
-def _phases(cases):
-    """A phase dataset of FE cases at r_g = 1: ``[(mu_ratio, [phase, ...]), ...]``."""
-    import numpy as np
-    import xarray as xr
+def test_the_crease_row_can_fail(tmp_path):
+    rows, _ = _path_rows(tmp_path, _run_at(tmp_path, 10), [])
+    assert _status(rows, "path.mu10.crease") == REPRODUCED
+    base = _run_at(tmp_path, 50, stop="budget", crease=False)
+    assert _status(_path_rows(tmp_path, base, [])[0], "path.mu50.crease") == NOT_REPRODUCED
+    base = _run_at(tmp_path, 14, SEQ10[:2], PHASES10)  # a crease after a doubling point
+    assert _status(_path_rows(tmp_path, base, [])[0], "path.mu14.crease") == NOT_REPRODUCED
 
-    n = max(len(p) for _, p in cases)
-    ph = np.array([p + [""] * (n - len(p)) for _, p in cases], dtype=object)
+
+def test_level_check_rows(tmp_path):
+    from wrinkle.verify.path import level_check_rows
+
+    base = _run_at(tmp_path, 10)
+    jump = ["flat", "sinusoidal", "period-doubling", "unstable: jump"]
+    coarse = _check(tmp_path, 10, 2, patterns=jump)
+    fine = _check(tmp_path, 10, 4)
+    _, ev = _path_rows(tmp_path, base, [coarse, fine])
+    assert [r.status for r in level_check_rows(ev, CFG)] == [DIFFERS, REPRODUCED]
+    _, ev = _path_rows(tmp_path, base, [coarse])
+    assert [r.status for r in level_check_rows(ev, CFG)] == [UNRESOLVED]
+    other = ["flat", "sinusoidal", "period-doubling", "period-quadrupling"]
+    _, ev = _path_rows(tmp_path, base, [_check(tmp_path, 10, 4, patterns=other, tag="c")])
+    assert [r.status for r in level_check_rows(ev, CFG)] == [UNRESOLVED]
+    # a jump the scene's run followed to a crease is the check's jump
+    crease = ["flat", "sinusoidal", "crease"]
+    base = _run_at(tmp_path, 2.75, SEQ10[:1], crease)
+    _, ev = _path_rows(
+        tmp_path,
+        base,
+        [_check(tmp_path, 2.75, 4, SEQ10[:1], ["flat", "sinusoidal", "unstable: jump"])],
+    )
+    assert [r.status for r in level_check_rows(ev, CFG)] == [REPRODUCED]
+
+
+def test_level_evidence_needs_the_scene_run_and_a_check(tmp_path):
+    from wrinkle.verify.path import level_evidence
+
+    base = _run_at(tmp_path, 10)
+    assert level_evidence([_check(tmp_path, 10, 4)], [base], CFG)[0]["by_level"][4]["after"]
+    assert level_evidence([], [base], CFG) == []
+    other = _run_at(tmp_path, 2)
+    assert level_evidence([_check(tmp_path, 10, 4)], [other], CFG) == []
+
+
+# --- phase diagrams ----------------------------------------------------------------------
+
+
+def _phases(cases, rg=1.0):
+    """A phase dataset of FE cases ``[(mu_ratio, [phase, ...]), ...]`` at one r_g, or
+    ``[(mu_ratio, r_g, [phase, ...])]``."""
+    cases = [c if len(c) == 3 else (c[0], rg, c[1]) for c in cases]
+    n = max(len(p) for *_, p in cases)
+    ph = np.array([p + [""] * (n - len(p)) for *_, p in cases], dtype=object)
     return xr.Dataset(
         {
             "source": ("case", np.array(["FE"] * len(cases), dtype=object)),
-            "growth_ratio": ("case", np.ones(len(cases))),
-            "mu_ratio": ("case", np.array([m for m, _ in cases], float)),
+            "growth_ratio": ("case", np.array([r for _, r, _ in cases], float)),
+            "mu_ratio": ("case", np.array([m for m, _, _ in cases], float)),
             "phase": (("case", "interval"), ph),
         }
     )
 
 
-def test_a_threshold_that_comes_and_goes_above_its_onset_fails(paper_values):
-    """ "Stable period doubling above 2.5" also claims every larger ratio: onset bracket (2, 3]
-    contains 2.5, yet the phase is absent at 10: fail, not pass (before, the flag was printed
-    and ignored)."""
-    from wrinkle.verify import phase_uniform_rows
+PD = ["flat", "sinusoidal", "period doubling", "crease"]
+SIN = ["flat", "sinusoidal", "crease"]
+FLAT = ["flat", "crease"]
 
-    pd = ["flat", "sinusoidal", "period doubling", "crease"]
-    sin = ["flat", "sinusoidal", "crease"]
-    keep = [(2.0, sin), (3.0, pd), (10.0, pd), (14.0, pd)]
-    gone = [(2.0, sin), (3.0, pd), (10.0, sin), (14.0, pd)]
 
-    def doubling(ds):
-        return next(
-            r for r in phase_uniform_rows(paper_values, ds) if "period doubling ap" in r["quantity"]
+def _ev(mu, rg, levels, scene=3):
+    """Level-check evidence at one point: ``levels = {level: (sinusoidal, doubling, after)}``."""
+    by = {
+        k: {"sinusoidal": s, "doubling": d, "after": a, "patterns": [], "structure": []}
+        for k, (s, d, a) in levels.items()
+    }
+    return {"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": scene, "by_level": by}
+
+
+def _uniform(ds, ev=(), c1=None, kind="doubling"):
+    from wrinkle.verify.phase import phase_uniform_rows
+
+    return next(r for r in phase_uniform_rows(PV_PATH, ds, 3, ev, {}, c1) if r.id.endswith(kind))
+
+
+def test_a_threshold_is_decided_at_every_computed_ratio():
+    ok = _phases([(2.0, SIN), (3.0, PD), (10.0, PD)])
+    assert _uniform(ok).status == REPRODUCED
+    late = _phases([(2.0, SIN), (2.75, SIN), (3.5, PD), (10.0, PD)])
+    r = _uniform(late)
+    assert r.status == NOT_REPRODUCED and r.ours == "in (2.75, 3.5]"
+    # a finer level confirms no doubling at 2.75: differs; it finds doubling: unresolved
+    assert _uniform(late, [_ev(2.75, 1.0, {3: (1, 0, 0), 4: (1, 0, 0)})]).status == DIFFERS
+    assert _uniform(late, [_ev(2.75, 1.0, {3: (1, 0, 0), 4: (1, 1, 0)})]).status == UNRESOLVED
+    # "stable above X" claims every larger ratio: a phase that comes and goes fails
+    gone = _uniform(_phases([(2.0, SIN), (3.0, PD), (10.0, SIN), (14.0, PD)]))
+    assert gone.status == NOT_REPRODUCED and "not at every larger ratio" in gone.ours
+    assert _uniform(_phases([(2.0, SIN), (3.0, SIN)])).ours == "never"
+
+
+def test_the_sinusoidal_onset_is_decided_by_the_c1_sign_change():
+    ds = _phases([(1.5, FLAT), (1.75, FLAT), (1.8, SIN), (2.0, SIN)])
+    r = _uniform(ds, c1=(1.7785, 1e-8, 0.02), kind="sinusoidal")
+    assert r.status == DIFFERS and r.evidence[0] == "#c1.sign_change_scene_nu"
+    assert _uniform(ds, c1=(1.75305, 1e-6, 0.02), kind="sinusoidal").status == REPRODUCED
+    # an FE point outside the resolution that contradicts c1: the methods disagree
+    bad = _phases([(1.5, SIN), (1.75, FLAT), (1.8, SIN), (2.0, SIN)])
+    assert _uniform(bad, c1=(1.7785, 1e-8, 0.02), kind="sinusoidal").status == UNRESOLVED
+    # without the c1 stage the FE points alone: 1.75 and 1.8 sit either side of 1.753
+    assert _uniform(ds, kind="sinusoidal").status == REPRODUCED
+
+
+PV_DIFF = {
+    "phase_differential_growth": {
+        "mu_10_biot_kink_growth_ratio": Printed(6.055, "6.055"),
+        "mu_2p5_biot_kink_growth_ratio": Printed(2.065, "2.065"),
+        "mu_10_stable_quadrupling_growth_ratio_range": [1.5, 2.625],
+        "period_doubling_disappears_as_growth_ratio_to": 0,
+    }
+}
+AFTER = ["flat", "sinusoidal", "period doubling", "anti-symmetric", "crease"]
+
+
+def _diff(cases, kinks=(6.0591, 2.0632), ev=(), known=None):
+    from wrinkle.verify.phase import phase_differential_rows
+
+    ds = _phases(cases)
+    ds["kink_mu_ratio"] = ("kink", [10.0, 2.5])
+    ds["kink_growth_ratio"] = ("kink", list(kinks))
+    return {r.id: r for r in phase_differential_rows(PV_DIFF, ds, 3, ev, known)}
+
+
+def test_differential_rows():
+    from wrinkle.verify.report import Row
+
+    cases = [(10.0, 0.0, SIN), (10.0, 1.0, PD), (10.0, 1.5, AFTER), (10.0, 2.5, AFTER)]
+    cases += [(2.5, 0.0, SIN), (2.5, 1.0, PD)]
+    rows = _diff(cases)
+    assert rows["phase.differential.after.mu10"].status == REPRODUCED
+    assert rows["phase.differential.after.mu2.5"].status == REPRODUCED
+    assert rows["phase.differential.no_doubling_rg0.mu10"].status == REPRODUCED
+    # the kinks: without the critical-state row there is no error bar
+    assert rows["phase.differential.kink.mu10"].status == NOT_REPRODUCED
+    known = {
+        "critical.biot_threshold.mu10": Row(
+            "critical.biot_threshold.mu10", "q", 6.055, 6.0591, DIFFERS, error_bar=1e-12
         )
+    }
+    assert _diff(cases, known=known)["phase.differential.kink.mu10"].status == DIFFERS
+    # after doubling at r_g = 1 (paper: from 1.5), confirmed by level 4
+    more = cases[:1] + [(10.0, 1.0, AFTER)] + cases[2:]
+    assert _diff(more)["phase.differential.after.mu10"].status == NOT_REPRODUCED
+    ev = [_ev(10.0, 1.0, {3: (1, 1, 1), 4: (1, 1, 1)})]
+    assert _diff(more, ev=ev)["phase.differential.after.mu10"].status == DIFFERS
+    ev = [_ev(10.0, 1.0, {3: (1, 1, 1), 4: (1, 1, 0)})]
+    assert _diff(more, ev=ev)["phase.differential.after.mu10"].status == UNRESOLVED
+    # stable period doubling at r_g = 0
+    pd0 = [(10.0, 0.0, PD)] + cases[1:]
+    assert _diff(pd0)["phase.differential.no_doubling_rg0.mu10"].status == NOT_REPRODUCED
+    assert (
+        _diff(cases + [(2.5, 2.0, AFTER)])["phase.differential.after.mu2.5"].status
+        == NOT_REPRODUCED
+    )
 
-    assert doubling(_phases(keep))["status"] == "pass"
-    r = doubling(_phases(gone))
-    assert r["status"] == "fail" and r["note"].startswith("not monotone")
+
+# --- Fig 9 -------------------------------------------------------------------------------
+
+
+def _state(shape, pattern, neg, stable="", same_as="", g=(float("nan"), float("nan"))):
+    return {
+        "shape": shape,
+        "negative": neg,
+        "new": not same_as,
+        "same_as": same_as,
+        "pattern": pattern,
+        "homotopy_fold_delta": None,
+        "stable_pattern": stable,
+        "g_f_from": g[0],
+        "g_f_to": g[1],
+    }
+
+
+def _fig9_run(tmp_path, w, points, search=(), stable_off=(), nudging=()):
+    d = {
+        "g_star": 0.155,
+        "runtime_s": 1.0,
+        "bifurcation_points": points,
+        "search": list(search),
+        "observable_stable_patterns": [{"label": "B1", "pattern": "sinusoidal", "g_f_from": 0.12}],
+        "stable_off_observable_path": list(stable_off),
+        "nudging": list(nudging),
+    }
+    p = tmp_path / f"width~{w}.json"
+    p.write_text(json.dumps(d))
+    return str(p)
+
+
+PV9 = {"multistability": {"L_5_Lcrw": "quintupling", "L_6_Lcrw": "tripling", "L_7_Lcrw": "sept"}}
+PTS = [
+    _point("B1", "sinusoidal", 7.0, True, 0.1217),
+    _point("B2", "period-doubling", 3.5, True, 0.1541),
+    _point("B3", "2-wave", 2.0, False, 0.1567),
+]
+
+
+def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
+    from wrinkle.verify.multistability import multistability_rows
+
+    s1 = _state("dents every 7 at 3.5", "period-septupling", 1)
+    s2 = _state("dents every 3 at 1.5, 4.5", "blocks 9+5", 0, "blocks 9+5", g=(0.1547, 0.1828))
+    off = [{**s2, "stable_at_g_star": True}]
+    rows = {
+        r.id: r
+        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
+    }
+    sept = rows["multistability.L7.period-septupling"]
+    assert sept.status == NOT_REPRODUCED and sept.ours == "no"
+    assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept.note
+    assert "dents every 7 at 3.5 (neg 1 at g*)" in sept.note
+    assert "blocks 9+5 (stable 0.1547-0.1828)" in rows["multistability.L7.search"].ours
+    assert rows["multistability.L7.search"].status == CLAIM
+    # the paper's "adjacent quadrupling + tripling blocks": one dent at 4 / 3 wavelengths
+    s2.update(pattern="blocks 4+3", stable_pattern="blocks 4+3", shape="dents every 7 at 3.5")
+    off = [{**s2, "stable_at_g_star": True}]
+    rows = multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s2], off)], mesh=4)
+    assert _status(rows, "multistability.L7.blocks_4+3") == REPRODUCED
+
+
+def test_fig9_a_search_repeated_on_another_level(tmp_path):
+    from wrinkle.verify.multistability import multistability_rows
+
+    shape = "dents every 3 at 1.5, 4.5"
+    run = _fig9_run(tmp_path, 6, PTS[:1], [_state(shape, "period-tripling", 2)])
+
+    def check(tag, level, st):
+        d = tmp_path / tag / "width~6" / f"mesh~{level}"
+        d.mkdir(parents=True)
+        (d / "blocks~3.json").write_text(json.dumps({"runtime_s": 1.0, "search": [st]}))
+        return str(d / "blocks~3.json")
+
+    def tripling(checks, mesh=3):
+        rows = multistability_rows(PV9, [run], mesh=mesh, search_checks=checks)
+        return next(r for r in rows if r.id == "multistability.L6.period-tripling")
+
+    assert tripling([]).status == NOT_REPRODUCED
+    # a finer level does not find it stable either: a search cannot prove absence
+    r = tripling([check("a", 4, _state(shape, "period-tripling", 1))])
+    assert (
+        r.status == NOT_REPRODUCED and "level 4 search: dents every 3 at 1.5, 4.5: neg 1" in r.note
+    )
+    # a finer level finds it stable, the scene's does not: unresolved
+    found = _state(shape, "period-tripling", 0, "period-tripling", g=(0.15, 0.16))
+    assert tripling([check("b", 4, found)]).status == UNRESOLVED
+    # the scene on the finest level (4), the coarser level 3 finds it: unresolved (before:
+    # "levels 3 and 4 agree" whatever level 3 found)
+    assert tripling([check("c", 3, found)], mesh=4).status == UNRESOLVED
+    # found on both
+    run = _fig9_run(tmp_path, 6, PTS[:1], [found], [{**found, "stable_at_g_star": True}])
+    assert tripling([check("d", 3, found)], mesh=4).status == REPRODUCED
+
+
+def test_fig9_loading_path_on_other_levels(tmp_path):
+    from wrinkle.verify.multistability import multistability_rows
+
+    run = _fig9_run(tmp_path, 5, PTS)
+
+    def check(tag, level, b3_stable):
+        d = tmp_path / tag / "width~5"
+        d.mkdir(parents=True)
+        pts = PTS[:2] + [_point("B3", "anti-symmetric", 4.5, b3_stable, 0.158)]
+        (d / f"mesh~{level}.json").write_text(
+            json.dumps({"runtime_s": 2.0, "bifurcation_points": pts})
+        )
+        return str(d / f"mesh~{level}.json")
+
+    def rows(checks, mesh=4):
+        return {r.id: r for r in multistability_rows(PV9, [run], checks, mesh=mesh)}
+
+    assert rows([check("a", 3, False)])["multistability.L5.loading_path.mesh3"].status == REPRODUCED
+    r = rows([check("b", 3, True)])
+    assert r["multistability.L5.loading_path.mesh3"].status == UNRESOLVED
+    # level 3 has the one-hump quintupling (4.5 waves) stable on its loading path, 4 not
+    assert r["multistability.L5.period-quintupling"].status == UNRESOLVED
+    r = rows([check("c", 2, True), check("d", 5, False)], mesh=4)
+    assert r["multistability.L5.loading_path.mesh2"].status == DIFFERS
+    assert r["multistability.L5.loading_path.mesh5"].status == REPRODUCED
+
+
+def test_fig9_nudging_can_fail(tmp_path):
+    from wrinkle.verify.multistability import multistability_rows
+
+    def nud(delta, lands):
+        return {
+            "shape": "dents every 5 at 2.5",
+            "target": "blocks 7+5",
+            "delta": delta,
+            "lands": lands,
+            "corr_target": 0.9,
+            "corr_natural": 0.1,
+        }
+
+    def status(nudging):
+        rows = multistability_rows(PV9, [_fig9_run(tmp_path, 5, PTS, nudging=nudging)], mesh=4)
+        return next(r for r in rows if ".nudging." in r.id).status
+
+    assert status([nud(0.002, False), nud(0.005, True)]) == REPRODUCED
+    assert status([nud(0.002, False), nud(0.005, False)]) == NOT_REPRODUCED
+
+
+def test_fig9_helpers():
+    from wrinkle.verify.multistability import aimed_at, off_path_only
+
+    assert aimed_at("dents every 5 at 2.5", 5) == "period-quintupling"
+    assert aimed_at("dents every 7 at 3.5", 7) == "period-septupling"
+    assert aimed_at("dents every 3 at 1.5, 4.5", 7) == "blocks 5+3"
+    obs = [0.1218, 0.156347, 0.157559]
+    d = {
+        "bifurcation_points": [{"g_f": g, "on_observable_path": True} for g in obs],
+        "stable_off_observable_path": [
+            {"shape": "a", "g_f_from": 0.15636, "g_f_to": 0.15752, "stable_at_g_star": False},
+            {"shape": "b", "g_f_from": 0.15636, "g_f_to": 0.15752, "stable_at_g_star": True},
+            {"shape": "c", "g_f_from": 0.14942, "g_f_to": 0.14975, "stable_at_g_star": False},
+        ],
+    }
+    assert [s["shape"] for s in off_path_only(d)] == ["b", "c"]
+
+
+# --- the report's inputs -----------------------------------------------------------------
+
+
+def test_a_bad_report_input_names_the_file_and_its_rule(tmp_path):
+    from wrinkle import verify
+
+    pv = "reference/paper_values.yaml"
+    with pytest.raises(ValueError, match="key=path"):
+        verify.build(pv, ["nokey=a.nc"], {})
+    bad = tmp_path / "t2.nc"
+    bad.write_text("not netCDF")
+    with pytest.raises(ValueError, match=r"table2=.*t2.nc.*rule table2"):
+        verify.build(pv, [f"table2={bad}"], {})
+    with pytest.raises(ValueError, match="not a readable run summary"):
+        bad_json = tmp_path / "path/mu_ratio~10/growth_ratio~1/width~4.json"
+        bad_json.parent.mkdir(parents=True)
+        bad_json.write_text("{oops")
+        verify.build(pv, [f"paths={bad_json}"], {})

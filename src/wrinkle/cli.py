@@ -322,24 +322,22 @@ def cmd_fe_width(args):
 
 
 def cmd_table2(args):
-    import yaml
-
     from wrinkle import io, sweeps
+    from wrinkle.verify.report import load_paper_values
 
-    pv = yaml.safe_load(open(args.paper_values).read())
-    rows = [
-        {
-            "mu_ratio": 2.5,
-            "growth_ratio": r["growth_ratio"],
-            "L_over_hf": r["L_over_hf"],
-            "depth_over_L": args.depth_over_lcrw / 4.0,
-        }
-        for r in pv["table2"]
-    ]
+    pv = load_paper_values(args.paper_values)
+    paper = pv["table2"]
     t = time.perf_counter()
-    ds = sweeps.table2(rows, args.nu, args.mesh)
+    ds = sweeps.table2(
+        2.5,
+        [r["growth_ratio"] for r in paper],
+        [r["L_over_hf"] for r in paper],
+        args.nu,
+        args.mesh,
+        depth_over_lcrw=args.depth_over_lcrw,
+    )
     io.write_dataset(ds, args.out_nc, config=_config_arg(args), runtime_s=time.perf_counter() - t)
-    io.write_text(table2_markdown(ds, pv["table2"]), args.out_md)
+    io.write_text(table2_markdown(ds, paper), args.out_md)
     return {"out": args.out_md, "runtime_s": time.perf_counter() - t}
 
 
@@ -347,28 +345,32 @@ def table2_markdown(ds, paper_rows):
     lines = [
         "# Table 2: first five flat-path bifurcation points (mu_f/mu_s = 2.5)",
         "",
-        "FE (16-node, default mesh) beside the paper; `exact` is the finite-depth Stroh "
-        "value of the same finite model (L = the paper's, depth 30 L_crw).",
+        "FE (16-node, default mesh) beside the paper, on our width L = 4 L_crw (L_crw from our "
+        "exact local minimum) and on the paper's width; `exact` is the finite-depth Stroh value "
+        "of the same finite model (depth 30 L_crw).",
         "",
-        "| g_s/g_f | L/h_f | | g_f,cr | eps_f,cr | eps_s,cr | waves (1st..5th) |",
-        "|---|---|---|---|---|---|---|",
+        "| g_s/g_f | width | L/h_f | | g_f,cr | eps_f,cr | eps_s,cr | waves (1st..5th) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for i, p in enumerate(paper_rows):
-        w = " ".join(f"{x:g}" for x in ds.waves.values[i])
         lines.append(
-            f"| {p['growth_ratio']} | {p['L_over_hf']} | paper | {p['g_f_cr']:.4f} | "
+            f"| {p['growth_ratio']} | paper | {p['L_over_hf']} | paper | {p['g_f_cr']:.4f} | "
             f"{p['eps_f_cr']:.4f} | {p['eps_s_cr']:.4f} | "
             f"{' '.join(f'{x:g}' for x in p['waves'])} |"
         )
-        lines.append(
-            f"| | | ours (FE) | {ds.g_f.values[i, 0]:.4f} | {ds.eps_f.values[i, 0]:.4f}"
-            f" | {ds.eps_s.values[i, 0]:.4f} | {w} |"
-        )
-        lines.append(
-            f"| | | exact | {ds.g_f_exact.values[i, 0]:.4f} | | | all five g_f: "
-            + ", ".join(f"{x:.5f}" for x in ds.g_f.values[i])
-            + " (FE) |"
-        )
+        for sfx, word, L in (
+            ("", "ours", ds.L_over_hf.values[i]),
+            ("_paper_width", "paper's", ds.L_over_hf_paper.values[i]),
+        ):
+            g, w = ds["g_f" + sfx].values[i], ds["waves" + sfx].values[i]
+            lines.append(
+                f"| | {word} | {L:.4f} | FE | {g[0]:.4f} | {ds['eps_f' + sfx].values[i, 0]:.4f}"
+                f" | {ds['eps_s' + sfx].values[i, 0]:.4f} | {' '.join(f'{x:g}' for x in w)} |"
+            )
+            lines.append(
+                f"| | | | exact | {ds['g_f_exact' + sfx].values[i, 0]:.4f} | | | all five g_f "
+                "(FE): " + ", ".join(f"{x:.5f}" for x in g) + " |"
+            )
     return "\n".join(lines) + "\n"
 
 
@@ -654,9 +656,29 @@ def cmd_verify(args):
 
     cfg = json.loads(args.config) if args.config else {}
     rows = verify.build(args.paper_values, args.inputs, cfg)
-    verify.write(rows, args.out_md, args.out_nc, cfg)
-    failed = [r["quantity"] for r in rows if r["status"] == "fail"]
-    return {"rows": len(rows), "failed": failed, "out": args.out_md}
+    c = verify.write(rows, args.out_md, args.out_nc, cfg)
+    defects = [f"{r.id}: {r.quantity}" for r in rows if r.defect]
+    return {"rows": len(rows), "counts": c, "defects": defects, "out": args.out_md}
+
+
+def cmd_readme_counts(args):
+    from wrinkle import io
+    from wrinkle.verify.readme import count_block, replace_block
+
+    ds = io.open_dataset(args.report)
+    scene = json.loads(ds.attrs.get("config", "{}")).get("scene", "?")
+    block = count_block(ds, scene)
+    text = open(args.readme).read()
+    new = replace_block(text, scene, block)
+    if args.check:
+        if new != text:
+            raise ValueError(
+                f"{args.readme}: the verification counts of scene {scene!r} differ from "
+                f"{args.report}; run wrinkle readme-counts --report {args.report}"
+            )
+        return {"readme": args.readme, "scene": scene, "up_to_date": True}
+    io.write_text(new, args.readme)
+    return {"readme": args.readme, "scene": scene, "block": block}
 
 
 def build_parser():
@@ -909,12 +931,20 @@ def build_parser():
     s.add_argument("--out-md", required=True)
     s.add_argument("--out-nc", required=True)
     s.add_argument("--config")
+    s = verb(
+        "readme-counts",
+        cmd_readme_counts,
+        "write a report's status counts into the README block of its scene (or --check it)",
+    )
+    s.add_argument("--report", required=True, help="results/<scene>/verification.nc")
+    s.add_argument("--readme", default="README.md", help="file with the marked block")
+    s.add_argument("--check", action="store_true", help="exit 1 if the block differs")
     return p
 
 
 #: arguments naming files a verb writes / reads (checked before any computation)
 OUTPUT_ARGS = ("out", "out_md", "out_nc", "stem")
-INPUT_FILE_ARGS = ("paper_values", "modes", "critical", "c1", "path")
+INPUT_FILE_ARGS = ("paper_values", "modes", "critical", "c1", "path", "report", "readme")
 INPUT_LIST_ARGS = ("inputs", "fe")  # paths, or key=path[,path...] (verify; may be empty)
 
 

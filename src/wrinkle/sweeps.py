@@ -524,57 +524,81 @@ def fe_width_point(mu_ratio, growth_ratio, nu=0.49, level=None) -> xr.Dataset:
     return ds
 
 
-def table2(rows, nu=0.49, level=None, count=5) -> xr.Dataset:
-    """Table 2: the first ``count`` flat-path bifurcation points of the paper's models."""
+def _flat_path_points(mu_ratio, growth_ratio, L, depth, nu, count, level):
     from wrinkle.fe.eigen import fe_eigen
 
-    g = np.zeros((len(rows), count))
-    gr = np.zeros_like(g)
-    waves = np.zeros_like(g)
-    rt, dofs = [], []
-    for i, r in enumerate(rows):
-        L = float(r["L_over_hf"])
-        out = fe_eigen(
-            float(r["mu_ratio"]),
-            float(r["growth_ratio"]),
-            L,
-            float(r["depth_over_L"]) * L,
-            nu,
-            count,
-            level,
+    out = fe_eigen(mu_ratio, growth_ratio, L, depth, nu, count, level)
+    m = out["modes"]
+    return (
+        [x["g_f"] for x in m],
+        [x["g_ref"] for x in m],
+        [x["waves"] for x in m],
+        out["runtime_s"],
+        out["dofs"],
+    )
+
+
+def table2(
+    mu_ratio, growth_ratios, paper_widths, nu=0.49, level=None, count=5, depth_over_lcrw=30.0
+):
+    """Table 2: the first ``count`` flat-path bifurcation points of the FE model of width
+    ``L = 4 L_crw`` (``L_crw = 2 pi / kh`` of our exact local minimum) and depth
+    ``depth_over_lcrw L_crw``, and the same on the paper's widths ``paper_widths`` (L/h_f, one
+    per growth ratio; depth ``depth_over_lcrw L/4`` likewise), each beside the exact
+    finite-model value (finite-depth Stroh) of the same mode."""
+    from wrinkle.analytic.critical import local_minimum
+
+    n = len(growth_ratios)
+    shape = (n, count)
+    out = {w: {k: np.zeros(shape) for k in ("g", "gr", "waves")} for w in ("ours", "paper")}
+    rt = {"ours": [], "paper": []}
+    dofs = {"ours": [], "paper": []}
+    l_crw = []
+    for i, rg in enumerate(growth_ratios):
+        loc = local_minimum(mu_ratio, rg, nu)
+        if loc is None:
+            raise ValueError(f"table2: no local minimum at mu_ratio={mu_ratio}, r_g={rg}")
+        l_crw.append(2 * np.pi / loc.kh)
+        for w, L in (("ours", 4 * l_crw[-1]), ("paper", float(paper_widths[i]))):
+            g, gr, wv, t, nd = _flat_path_points(
+                mu_ratio, rg, L, depth_over_lcrw * L / 4, nu, count, level
+            )
+            out[w]["g"][i], out[w]["gr"][i], out[w]["waves"][i] = g, gr, wv
+            rt[w].append(t)
+            dofs[w].append(nd)
+    rg = np.asarray(growth_ratios, float)
+    dims = ("growth_ratio", "point")
+    v = {
+        "L_crw_exact": _var(
+            ("growth_ratio",), l_crw, "1", "critical wavelength L_crw/h_f (exact local minimum)"
+        ),
+        "L_over_hf": _var(
+            ("growth_ratio",), 4 * np.array(l_crw), "1", "model width L/h_f = 4 L_crw (ours)"
+        ),
+        "L_over_hf_paper": _var(
+            ("growth_ratio",), [float(x) for x in paper_widths], "1", "the paper's width L/h_f"
+        ),
+    }
+    for w, sfx, where in (
+        ("ours", "", "on L = 4 L_crw"),
+        ("paper", "_paper_width", "on the paper's L"),
+    ):
+        g = out[w]["g"]
+        v["g_f" + sfx] = _var(dims, g, "1", f"FE bifurcation growth g_f {where}")
+        v["g_f_exact" + sfx] = _var(
+            dims, out[w]["gr"], "1", f"exact finite-model g_f of the same mode {where}"
         )
-        g[i] = [m["g_f"] for m in out["modes"]]
-        gr[i] = [m["g_ref"] for m in out["modes"]]
-        waves[i] = [m["waves"] for m in out["modes"]]
-        rt.append(out["runtime_s"])
-        dofs.append(out["dofs"])
-    rg = [float(r["growth_ratio"]) for r in rows]
+        v["eps_f" + sfx] = _var(dims, nominal_strain(g), "1", f"film strain {where}")
+        v["eps_s" + sfx] = _var(
+            dims, nominal_strain(g * rg[:, None]), "1", f"substrate strain {where}"
+        )
+        v["waves" + sfx] = _var(dims, out[w]["waves"], "1", f"waves over the width {where}")
+        v["runtime" + sfx] = _var(
+            ("growth_ratio",), rt[w], "s", f"run time, {count} points {where}"
+        )
+        v["dofs" + sfx] = _var(("growth_ratio",), dofs[w], "1", f"degrees of freedom {where}")
     ds = xr.Dataset(
-        {
-            "g_f": _var(("growth_ratio", "point"), g, "1", "FE bifurcation growth g_f"),
-            "g_f_exact": _var(
-                ("growth_ratio", "point"),
-                gr,
-                "1",
-                "exact finite-model value (finite-depth Stroh) for the same mode",
-            ),
-            "eps_f": _var(("growth_ratio", "point"), nominal_strain(g), "1", "film strain"),
-            "eps_s": _var(
-                ("growth_ratio", "point"),
-                nominal_strain(g * np.array(rg)[:, None]),
-                "1",
-                "substrate strain",
-            ),
-            "waves": _var(("growth_ratio", "point"), waves, "1", "waves over the width"),
-            "L_over_hf": _var(
-                ("growth_ratio",),
-                [float(r["L_over_hf"]) for r in rows],
-                "1",
-                "model width L/h_f (the paper's)",
-            ),
-            "runtime": _var(("growth_ratio",), rt, "s", "run time (five points)"),
-            "dofs": _var(("growth_ratio",), dofs, "1", "degrees of freedom"),
-        },
+        v,
         coords={
             "growth_ratio": ("growth_ratio", rg, {"units": "1", "long_name": "g_s/g_f"}),
             "point": (
@@ -585,8 +609,9 @@ def table2(rows, nu=0.49, level=None, count=5) -> xr.Dataset:
         },
     )
     ds.attrs.update(
-        mu_ratio=float(rows[0]["mu_ratio"]),
+        mu_ratio=float(mu_ratio),
         nu=float(nu),
+        depth_over_lcrw=float(depth_over_lcrw),
         title="Table 2: flat-path bifurcation points",
     )
     return ds

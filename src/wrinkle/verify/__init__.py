@@ -1,0 +1,140 @@
+"""Verification report: one row per checked quantity, ours beside the paper's or a reference,
+each status decided by computed evidence (:mod:`wrinkle.verify.report`).
+
+One module per stage builds its rows (:mod:`.critical`, :mod:`.c1`, :mod:`.fe`, :mod:`.path`,
+:mod:`.phase`, :mod:`.multistability`); :func:`build` reads the stage outputs named by
+``inputs`` (``key=path[,path...]``) and calls them in the order that lets a later row cite an
+earlier one as evidence.
+"""
+
+from __future__ import annotations
+
+from wrinkle.io import open_dataset
+from wrinkle.verify.report import (
+    STATUSES,
+    Row,
+    count_line,
+    counts,
+    load_paper_values,
+    markdown,
+    reviewer_summary,
+    write,
+)
+
+__all__ = [
+    "STATUSES",
+    "Row",
+    "build",
+    "count_line",
+    "counts",
+    "load_paper_values",
+    "markdown",
+    "reviewer_summary",
+    "write",
+]
+
+#: the report's inputs: key -> the rule that makes it (for a missing or malformed input)
+INPUT_RULES = {
+    "accuracy_critical": "accuracy_critical_data",
+    "c1_boundary": "c1",
+    "accuracy_c1": "accuracy_c1_data",
+    "table2": "table2",
+    "accuracy_fe": "accuracy_fe_data",
+    "fe_width": "fe_width",
+    "fe_verdicts": "fe_verdicts",
+    "paths": "path",
+    "accuracy_path": "accuracy_path_data",
+    "level_check": "path_level_check",
+    "phase_uniform": "phase_uniform",
+    "phase_differential": "phase_differential",
+    "multistability": "multistability",
+    "multistability_check": "path_level_check",
+    "multistability_search_check": "multistability_search_check",
+}
+
+
+def parse_inputs(inputs):
+    """``{key: [paths]}`` from ``key=path[,path...]`` items; an unknown key raises ValueError."""
+    files = {}
+    for item in inputs:
+        key, sep, value = item.partition("=")
+        if not sep or key not in INPUT_RULES:
+            raise ValueError(
+                f"verify input {item!r}: expected key=path[,path...] with key in "
+                + ", ".join(INPUT_RULES)
+            )
+        files[key] = [p for p in value.split(",") if p]
+    return files
+
+
+def _open(files, key):
+    """The dataset of input ``key`` (None if absent); an unreadable one raises ValueError
+    naming the file and the rule that should have made it."""
+    paths = files.get(key) or []
+    if not paths:
+        return None
+    try:
+        return open_dataset(paths[0])
+    except Exception as exc:  # noqa: BLE001 (netCDF/HDF5 raise several types)
+        raise ValueError(
+            f"verify input {key}={paths[0]}: cannot read ({exc}); rule {INPUT_RULES[key]} "
+            "should have made it"
+        ) from None
+
+
+def build(paper_values_path, inputs, cfg):
+    """All rows of the scene's report (a list of :class:`Row`)."""
+    from wrinkle.verify import c1 as c1_rows
+    from wrinkle.verify import critical, fe, multistability, path, phase
+
+    pv = load_paper_values(paper_values_path)
+    nu = float(cfg.get("nu", 0.49))
+    files = parse_inputs(inputs)
+    scene_level = int(cfg.get("path", {}).get("mesh", 2))
+    rows = critical.critical_state_rows(pv, nu) + critical.limit_rows(nu)
+    acc = _open(files, "accuracy_critical")
+    if acc is not None:
+        rows += critical.accuracy_rows(acc)
+    boundary = _open(files, "c1_boundary")
+    verdicts = _open(files, "fe_verdicts")
+    has_c1 = boundary is not None or "accuracy_c1" in files
+    if has_c1:
+        rows += c1_rows.c1_rows(pv, nu, boundary, _open(files, "accuracy_c1"), verdicts)
+    table2 = _open(files, "table2")
+    if table2 is not None or files.get("fe_width"):
+        rows += fe.fe_rows(pv, table2, _open(files, "accuracy_fe"), files.get("fe_width", []))
+        rows.append(fe.locking_row())
+    if verdicts is not None:
+        rows += fe.verdict_rows(verdicts, boundary)
+    paths = files.get("paths", [])
+    checks = files.get("level_check", [])
+    evidence = path.level_evidence(checks, paths, cfg) if checks and paths else []
+    rows += path.level_check_rows(evidence, cfg)
+    c1 = None
+    if has_c1:
+        mu_c1, bar = c1_rows.c1_sign_change_with_bar(nu)
+        c1 = (mu_c1, bar, path.c1_resolution(boundary, verdicts, mu_c1))
+    if paths:
+        rows += path.path_rows(
+            pv, paths, scene_level, evidence, *(c1[0], c1[2]) if c1 else (None, None)
+        )
+    acc_path = _open(files, "accuracy_path")
+    if acc_path is not None:
+        rows += path.path_accuracy_rows(acc_path, cfg)
+    known = {r.id: r for r in rows}
+    uniform = _open(files, "phase_uniform")
+    if uniform is not None:
+        rows += phase.phase_uniform_rows(pv, uniform, scene_level, evidence, known, c1)
+    diff = _open(files, "phase_differential")
+    if diff is not None:
+        rows += phase.phase_differential_rows(pv, diff, scene_level, evidence, known)
+    if files.get("multistability"):
+        ms_cfg = cfg.get("multistability") or {}
+        rows += multistability.multistability_rows(
+            pv,
+            files["multistability"],
+            files.get("multistability_check", []),
+            int(ms_cfg.get("mesh", scene_level)),
+            files.get("multistability_search_check", []),
+        )
+    return rows

@@ -1,0 +1,287 @@
+"""Rows of the FE stage: Table 2 on our width and on the paper's, the FE model against its
+exact finite-model reference, the width minimisation, the super/subcritical verdicts and
+near-incompressibility."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from wrinkle.io import open_dataset
+from wrinkle.verify.report import (
+    DIFFERS,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    Row,
+    by_error,
+    by_value,
+    by_verdict,
+    printed_tolerance,
+)
+
+#: the location of a smooth minimum is resolvable to sqrt(eps) relative (the function is
+#: flat to second order there): the error bar of our exact L_crw
+LOCATION_REL = math.sqrt(np.finfo(float).eps)
+
+#: FE against the exact finite-model value at the scene's default mesh (level 3): the
+#: accuracy study's level-3 error (4.6e-5) with room for the other Table-2 and Fig 3/4 models
+FE_REL_TOL = 2e-4
+
+
+def _order_status(paper, ours, exact_order):
+    """Waves of the first points: reproduced if the same; differs if the paper's order is not
+    the exact finite-model order and ours is; else not reproduced."""
+    if ours == paper:
+        return REPRODUCED
+    return DIFFERS if ours == exact_order and paper != exact_order else NOT_REPRODUCED
+
+
+def _table2_width_rows(p, ds, i, sfx, where):
+    """Waves and the first point's g_f, eps_f, eps_s on one width (``sfx``: dataset suffix)."""
+    rg = p["growth_ratio"]
+    tag = f"fe.table2.rg{rg:g}{'.paper_width' if sfx else ''}"
+    g = ds["g_f" + sfx].values[i]
+    gx = ds["g_f_exact" + sfx].values[i]
+    waves = [float(w) for w in ds["waves" + sfx].values[i]]
+    exact_order = [w for _, w in sorted(zip(gx, waves, strict=True))]
+    want = [float(w) for w in p["waves"]]
+    rows = []
+    # the smallest exact gap between neighbours against the FE error: can the FE order be trusted?
+    gap = float(np.min(np.diff(np.sort(gx)))) if len(gx) > 1 else np.inf
+    fe_err = float(np.max(np.abs(g - gx)))
+    status = _order_status(want, waves, exact_order)
+    if status == DIFFERS and fe_err >= gap:
+        status = NOT_REPRODUCED  # the FE error exceeds the exact gap: order not resolved
+    rows.append(
+        Row(
+            f"{tag}.waves",
+            f"Table 2, r_g = {rg}: waves of the first five points ({where})",
+            " ".join(f"{w:g}" for w in want),
+            " ".join(f"{w:g}" for w in waves),
+            status,
+            runtime_s=float(ds["runtime" + sfx].values[i]),
+            note=f"exact finite-model order {' '.join(f'{w:g}' for w in exact_order)}; smallest "
+            f"exact gap {gap:.2e}, max FE error {fe_err:.2e}",
+        )
+    )
+    for key, var, fx in (
+        ("g_f_cr", "g_f", lambda x: x),
+        ("eps_f_cr", "eps_f", _nominal),
+        ("eps_s_cr", "eps_s", lambda x, r=rg: _nominal(r * x)),
+    ):
+        ours = float(ds[var + sfx].values[i, 0])
+        bar = abs(ours - float(fx(gx[0])))  # the FE's own error, against the exact model
+        tol = printed_tolerance(p[key])
+        rows.append(
+            Row(
+                f"{tag}.{key}",
+                f"Table 2, r_g = {rg}: {key} of the first point, FE ({where})",
+                p[key],
+                ours,
+                by_value(p[key], ours, tol, bar),
+                tol=tol,
+                error=ours - p[key],
+                error_bar=bar,
+                note=f"exact finite model {float(fx(gx[0])):.6f}; error bar: FE - exact",
+            )
+        )
+    return rows
+
+
+def _nominal(g):
+    from wrinkle.prestate import nominal_strain
+
+    return nominal_strain(g)
+
+
+def table2_rows(pv, ds):
+    """Table 2 on our width L = 4 L_crw (the paper's construction, from our exact L_crw),
+    a row comparing that width with the paper's, and the same comparison on the paper's width
+    (a second, labelled comparison)."""
+    rows = []
+    for i, p in enumerate(pv["table2"]):
+        rg = p["growth_ratio"]
+        L = float(ds.L_over_hf.values[i])
+        bar = LOCATION_REL * L
+        tol = printed_tolerance(p["L_over_hf"])
+        rows.append(
+            Row(
+                f"fe.table2.rg{rg:g}.width",
+                f"Table 2, r_g = {rg}: model width L/h_f = 4 L_crw",
+                p["L_over_hf"],
+                L,
+                by_value(p["L_over_hf"], L, tol, bar),
+                tol=tol,
+                error=L - p["L_over_hf"],
+                error_bar=bar,
+                note=f"L_crw/h_f = {float(ds.L_crw_exact.values[i]):.5f} from the exact local "
+                f"minimum ({L / p['L_over_hf'] - 1:+.2%} from the paper's); error bar: the "
+                "location of a smooth minimum to sqrt(eps)",
+            )
+        )
+        rows += _table2_width_rows(p, ds, i, "", "our width")
+        rows += _table2_width_rows(p, ds, i, "_paper_width", "the paper's width")
+    rel = np.concatenate(
+        [
+            (ds["g_f" + s].values / ds["g_f_exact" + s].values - 1).ravel()
+            for s in ("", "_paper_width")
+        ]
+    )
+    err = float(np.abs(rel).max())
+    rows.append(
+        Row(
+            "fe.table2.vs_exact",
+            "FE flat-path points vs the exact finite-model Stroh value (Table-2 models, default "
+            "mesh): max rel. error",
+            0.0,
+            err,
+            by_error(err, FE_REL_TOL),
+            against="reference",
+            tol=FE_REL_TOL,
+            error=err,
+            note=f"{rel.size} points on both widths",
+        )
+    )
+    above = bool(rel.min() > 0)
+    rows.append(
+        Row(
+            "fe.table2.from_above",
+            f"FE eigenvalues converge from above (all {rel.size} Table-2 points)",
+            "> 0",
+            f"min {rel.min():.2e}",
+            by_verdict(True, {0: above}),
+            against="reference",
+            note="a conforming displacement model overestimates a buckling load",
+        )
+    )
+    return rows
+
+
+def fe_rows(pv, table2=None, acc=None, width_files=()):
+    """Rows of the FE stage."""
+    rows = table2_rows(pv, table2) if table2 is not None else []
+    if acc is not None:
+        rate = float(acc.attrs["rate_vs_dofs"])
+        rows.append(
+            Row(
+                "fe.accuracy.rate",
+                "FE eigenvalue error: observed rate in DOFs (bicubic: h^6 = DOFs^-3)",
+                3.0,
+                rate,
+                by_error(rate - 3.0, 0.5),
+                against="reference",
+                tol=0.5,
+                error=rate - 3.0,
+                runtime_s=float(acc.runtime.values.sum()),
+                note="tolerance 0.5: pre-asymptotic levels on a graded mesh",
+            )
+        )
+    for path in width_files:
+        ds = open_dataset(path)
+        m, rg = ds.attrs["mu_ratio"], ds.attrs["growth_ratio"]
+        e_g = float(ds.g_f_cr) / float(ds.g_f_cr_exact) - 1
+        e_l = float(ds.L_crw_over_hf) / float(ds.L_crw_exact) - 1
+        rows.append(
+            Row(
+                f"fe.width.mu{m:g}.rg{rg:g}",
+                f"FE width minimisation, mu_f/mu_s = {m:g}, r_g = {rg:g}: g_f,cr "
+                "(FE - exact)/exact",
+                0.0,
+                e_g,
+                by_error(e_g, FE_REL_TOL),
+                against="reference",
+                tol=FE_REL_TOL,
+                error=e_g,
+                runtime_s=ds.attrs["runtime_s"],
+                note=f"L_crw FE/exact - 1 = {e_l:.1e}",
+            )
+        )
+    return rows
+
+
+def verdict_rows(ver, boundary=None):
+    """FE super/subcritical verdicts (second method) bracketing the analytic c1 = 0 boundary
+    at ``(1 -+ delta)`` of its growth ratio."""
+    rows = []
+    tm = (
+        float(boundary.transition_mu_ratio)
+        if boundary is not None and "transition_mu_ratio" in boundary
+        else np.nan
+    )
+    delta = float(ver.attrs.get("delta", np.nan))
+    n_below = n_above = 0
+    for i, m in enumerate(ver.mu_ratio.values):
+        lo, hi = int(ver.supercritical_lo.values[i]), int(ver.supercritical_hi.values[i])
+        ok = lo == 1 and hi == 0
+        n_below += ok and m < tm
+        n_above += ok and m > tm
+        rows.append(
+            Row(
+                f"fe.verdict.mu{m:g}",
+                f"FE verdict (L = 0.5 L_crw), mu_f/mu_s = {m:g}: super at r_g = "
+                f"{ver.growth_ratio_lo.values[i]:.4f}, sub at {ver.growth_ratio_hi.values[i]:.4f}",
+                "super / sub",
+                f"{'super' if lo else 'sub'} / {'super' if hi else 'sub'}",
+                by_verdict(True, {0: ok}),
+                against="reference",
+                tol=f"+-{delta:.0%} of the c1 = 0 growth ratio",
+                note=f"c1_FE = {ver.c1_fe_lo.values[i]:.3g} / {ver.c1_fe_hi.values[i]:.3g}; "
+                f"analytic boundary r_g = {ver.growth_ratio_c1.values[i]:.4f}",
+            )
+        )
+    m_all = ver.mu_ratio.values
+    have_below, have_above = int(np.sum(m_all < tm)), int(np.sum(m_all > tm))
+    ok = bool(
+        np.isfinite(tm)
+        and have_below >= 1
+        and have_above >= 1
+        and n_below == have_below
+        and n_above == have_above
+    )
+    rows.append(
+        Row(
+            "fe.verdict.all",
+            f"FE verdicts bracket the c1 = 0 boundary within {delta:.0%}: ratios below / above "
+            "the meeting point with the Biot threshold",
+            "all / all, >= 1 each side",
+            f"{n_below} of {have_below} / {n_above} of {have_above}",
+            by_verdict(True, {0: ok}),
+            against="reference",
+            runtime_s=ver.attrs.get("runtime_s", 0.0),
+            note="above the meeting point the Biot mode is globally critical, yet the FE "
+            "sinusoidal branch changes stability where our c1 does"
+            if np.isfinite(tm)
+            else "no meeting point computed: nothing to bracket",
+        )
+    )
+    return rows
+
+
+def locking_row(nu_lock=0.499):
+    """Near-incompressibility: a four-wave model at nu = 0.499 vs its exact reference."""
+    from wrinkle.analytic import critical as crit
+    from wrinkle.analytic.finite_depth import modal_growths
+    from wrinkle.fe.eigen import locate
+    from wrinkle.fe.model import BilayerModel
+
+    t0 = time.perf_counter()
+    loc = crit.local_minimum(10.0, 1.0, nu_lock)
+    L = 2 * math.pi / loc.kh
+    model = BilayerModel(10.0, 1.0, 4 * L, 30 * L, L, nu_lock)
+    g_ref = modal_growths(8, 4 * L, 30 * L, 10.0, 1.0, nu_lock)[0]
+    g, _ = locate(model, 8, g_ref)
+    err = g / g_ref - 1
+    return Row(
+        "fe.locking",
+        f"no locking at nu = {nu_lock}: FE vs exact, mu_f/mu_s = 10, L = 4 L_crw, 4 waves",
+        0.0,
+        err,
+        by_error(err, 1e-3),
+        against="reference",
+        tol=1e-3,
+        error=err,
+        runtime_s=time.perf_counter() - t0,
+        note="a locking element would be off by O(1); 1e-3 is 5x the compressible models' error",
+    )

@@ -1,0 +1,306 @@
+"""Rows of Fig 9 (mu_f/mu_s = 10, r_g = 2.5, L = 5, 6, 7 L_crw): the paper's stable
+n-tupling patterns on or off the loading path, the loading path on other meshes, modal
+nudging, and what the dent-layout search found."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from wrinkle.phase import PERIOD_NAMES
+from wrinkle.verify.path import load_summary, mesh_level, num_str
+from wrinkle.verify.report import (
+    CLAIM,
+    DIFFERS,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    UNRESOLVED,
+    Row,
+    by_verdict,
+)
+
+
+def off_path_only(d, rel=1e-3):
+    """The search's stable states without those whose stable stretch is an interval of the
+    observable path (a state unstable at g* whose branch restabilises where the observable
+    path runs, e.g. the doubling branch between B2 and B3)."""
+    obs = sorted(p["g_f"] for p in d["bifurcation_points"] if p["on_observable_path"])
+    spans = list(zip(obs[:-1], obs[1:], strict=True))
+
+    def on_path(s):
+        return not s.get("stable_at_g_star", True) and any(
+            abs(s["g_f_from"] - a) <= rel * a and abs(s["g_f_to"] - b) <= rel * b for a, b in spans
+        )
+
+    return [s for s in d["stable_off_observable_path"] if not on_path(s)]
+
+
+def aimed_at(shape, width):
+    """The pattern a search's dent layout aims at (:func:`wrinkle.path.search.block_name` of
+    its blocks, a dent's distance to a sliding end counted twice): ``"dents every 5 at 2.5"``
+    in a model of 5 wavelengths -> ``"period-quintupling"``."""
+    from wrinkle.path.search import block_name
+
+    pos = [float(v) for v in shape.split(" at ")[1].split(",")]
+    return block_name([2 * pos[0], *np.diff(pos), 2 * (width - pos[-1])])
+
+
+def aimed_outcomes(d, name, width):
+    """What the search states from the dent layouts aimed at ``name`` turned into."""
+    return [
+        f"{f['shape']} -> "
+        + (
+            f"no perfect state (homotopy ends at delta {f['homotopy_fold_delta']:.2g})"
+            if f["homotopy_fold_delta"] is not None
+            else f"{f['pattern'] or 'none'} (neg {f['negative']} at g*"
+            + (f", same as {f['same_as']})" if f["same_as"] else ")")
+        )
+        for f in d.get("search", [])
+        if aimed_at(f["shape"], width) == name
+    ]
+
+
+def why_not_stable(d, name, width):
+    """The loading path's points after B1, the search states of that name and what the dent
+    layouts aimed at it gave."""
+    pts = [
+        f"{p['label']} {p['g_f']:.4f} {p['mode']} ({p['waves']:g} waves, branch "
+        f"{'stable' if p['stable_branch'] else 'unstable'})"
+        for p in d["bifurcation_points"][1:]
+        if p["on_observable_path"] and p["kind"] == "bifurcation"
+    ]
+    named = [
+        f"{f['shape']} (neg {f['negative']} at g*)"
+        for f in d.get("search", [])
+        if f["pattern"] == name and f["homotopy_fold_delta"] is None
+    ]
+    aimed = aimed_outcomes(d, name, width)
+    return (
+        f"loading path {', '.join(pts) or 'without further points'}; search states "
+        f"named so: {', '.join(named) or 'none'}"
+        + (f"; aimed at it: {', '.join(aimed)}" if aimed else "")
+    )
+
+
+def loading_path(d):
+    """The stable patterns of a run's loading path (its observable bifurcation points whose
+    branch is stable, in order) and whether one follows period doubling."""
+    pats = [
+        p["mode"]
+        for p in d["bifurcation_points"]
+        if p["on_observable_path"] and p["kind"] == "bifurcation" and p["stable_branch"]
+    ]
+    return pats, "period-doubling" in pats[:-1]
+
+
+def one_hump(d, n):
+    """A stable branch of the one-hump modulation of ``n`` waves (anti-symmetric at
+    n -+ 1/2 waves) born on the loading path: the paper's period n-tupling at L = n L_crw."""
+    return any(
+        p["mode"] == "anti-symmetric"
+        and abs(abs(p["waves"] - n) - 0.5) < 1e-9
+        and p["stable_branch"]
+        for p in d["bifurcation_points"]
+    )
+
+
+def search_verdict(name, c):
+    """What a search finds for the states named ``name``: True if one is stable (at g* or
+    where its branch restabilises), False if all are unstable, None without such a state;
+    and the notes."""
+    verdict, notes = None, []
+    for f in c.get("search", []):
+        if f["pattern"] != name or f["homotopy_fold_delta"] is not None:
+            continue
+        if f["negative"] == 0 or f.get("stable_pattern"):
+            verdict = True
+            notes.append(
+                f"{f['shape']}: neg {f['negative']} at g*, stable "
+                f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
+            )
+        else:
+            verdict = bool(verdict)
+            notes.append(f"{f['shape']}: neg {f['negative']} at g*")
+    return verdict, notes
+
+
+def _w_id(w):
+    return f"multistability.L{w:g}"
+
+
+def _loading_path_rows(d, w, checks, mesh):
+    """The loading path at the scene's mesh vs the same width on other meshes (against
+    ``mesh``): whether a stable pattern follows doubling. A finer level that disagrees leaves
+    it unresolved; so does a coarser one without a finer one (the two finest disagree)."""
+    pats, after = loading_path(d)
+    rows, by_level = [], {mesh: d}
+    other = [(mesh_level(q), load_summary(q)) for q in checks]
+    finer_agree = any(loading_path(c)[1] == after for k, c in other if k > mesh)
+    for k, c in other:
+        by_level[k] = c
+        pats_k, after_k = loading_path(c)
+        if after_k == after:
+            status = REPRODUCED
+        elif k < mesh and finer_agree:
+            status = DIFFERS
+        else:
+            status = UNRESOLVED
+        rows.append(
+            Row(
+                f"{_w_id(w)}.loading_path.mesh{k}",
+                f"multistability, L = {w:g} L_crw: a stable pattern after doubling on the "
+                f"loading path, mesh level {k} vs the scene's {mesh}",
+                "yes" if after else "no",
+                "yes" if after_k else "no",
+                status,
+                against="mesh",
+                runtime_s=c.get("runtime_s", 0.0),
+                note=f"level {mesh}: {' -> '.join(pats)}; level {k}: {' -> '.join(pats_k)}",
+            )
+        )
+    return rows, by_level
+
+
+def pattern_levels(name, d, w, mesh, path_levels, search_checks):
+    """``({level: found stable}, notes)`` of the paper's pattern ``name`` at width ``w``: the
+    scene's run (its loading path, its search); the searches repeated on other meshes where
+    they repeat the dent layouts aimed at it; for the one-hump n-tupling also the loading
+    path on other meshes. A level with none of these has no verdict."""
+    n = int(round(w))
+    one = name == PERIOD_NAMES.get(n)
+    found = {p["pattern"] for p in d["observable_stable_patterns"]} | {
+        p["pattern"] for p in d["stable_off_observable_path"]
+    }
+    levels = {mesh: name in found or (one and one_hump(d, n))}
+    notes = []
+    if one:
+        for k, c in path_levels.items():
+            if k != mesh and one_hump(c, n):
+                levels[k] = True
+                notes.append(f"level {k}: stable one-hump branch on the loading path")
+    aims = {f["shape"] for f in d.get("search", []) if aimed_at(f["shape"], w) == name}
+    for q in search_checks:
+        k, c = mesh_level(q), load_summary(q)
+        verdict, v_notes = search_verdict(name, c)
+        repeated = bool(aims) and aims <= {f["shape"] for f in c.get("search", [])}
+        if verdict is None and not repeated:
+            continue
+        levels[k] = bool(levels.get(k)) or bool(verdict)
+        notes += [f"level {k} search: {x}" for x in v_notes] or [
+            f"level {k} search: {', '.join(aimed_outcomes(c, name, w))}"
+        ]
+    return levels, notes
+
+
+def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
+    """Fig 9 rows. ``paths``: the runs ``.../width~W.json`` on mesh level ``mesh``;
+    ``checks``: the loading path of the same widths on other levels
+    (``.../width~W/mesh~K.json``); ``search_checks``: searches repeated on other levels
+    (``.../width~W/mesh~K/blocks~B.json``). A paper pattern is decided over the levels that
+    looked for it (:func:`pattern_levels`, :func:`wrinkle.verify.report.by_verdict`): a
+    search that does not find a state cannot prove it absent, so a pattern not found on any
+    level is ``not reproduced``, found on one of the two finest only ``unresolved``."""
+    ms = pv["multistability"]
+    want = {
+        5.0: (["period-quintupling"], ms["L_5_Lcrw"]),
+        6.0: (["period-tripling", "period-sextupling"], ms["L_6_Lcrw"]),
+        # "later adjacent quadrupling + tripling blocks": one dent 4 and 3 wavelengths from the
+        # ends (a dent's distance to a sliding end counts twice in the block name)
+        7.0: (["period-septupling", "blocks 4+3"], ms["L_7_Lcrw"]),
+    }
+    rows = []
+    for path in paths:
+        d = load_summary(path)
+        try:
+            w = float(Path(path).stem.split("~")[1])
+        except (IndexError, ValueError):
+            raise ValueError(f"{path}: not a .../width~W.json name") from None
+        d["stable_off_observable_path"] = off_path_only(d)
+        mine = [q for q in checks if f"/width~{num_str(w)}/mesh~" in q]
+        check_rows, path_levels = _loading_path_rows(d, w, mine, mesh)
+        rows += check_rows
+        srch_checks = [q for q in search_checks if f"/width~{num_str(w)}/" in q]
+        found = sorted(
+            {p["pattern"] for p in d["observable_stable_patterns"]}
+            | {p["pattern"] for p in d["stable_off_observable_path"]}
+        )
+        for name in want.get(w, ([], ""))[0]:
+            levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
+            label = f"{name} (adjacent quadrupling + tripling)" if "+" in name else name
+            status = by_verdict(True, levels, can_differ=False)
+            why = "" if levels[mesh] else f"not found stable: {why_not_stable(d, name, w)}; "
+            rows.append(
+                Row(
+                    f"{_w_id(w)}.{name.replace(' ', '_')}",
+                    f"multistability, L = {w:g} L_crw: stable {label}",
+                    "yes",
+                    "yes" if levels[mesh] else "no",
+                    status,
+                    runtime_s=d["runtime_s"],
+                    evidence=["#" + r.id for r in check_rows],
+                    note=why
+                    + "; ".join(
+                        [
+                            f"level {k}: {'found stable' if v else 'not found'}"
+                            for k, v in sorted(levels.items())
+                        ]
+                        + notes
+                    )
+                    + f"; paper: {want[w][1]}; ours stable: {found}",
+                )
+            )
+        for shape in sorted({n["shape"] for n in d.get("nudging", [])}):
+            nud = [n for n in d["nudging"] if n["shape"] == shape]
+            landed = [n["delta"] for n in nud if n["lands"]]
+            rows.append(
+                Row(
+                    f"{_w_id(w)}.nudging.{shape.replace(' ', '_')}",
+                    f"modal nudging, L = {w:g} L_crw: a dent imperfection ({shape}) steers the "
+                    f"loading path onto the stable {nud[0]['target']} state off the natural path",
+                    "the paper's idea (Sec 5.3): it steers",
+                    f"lands from traction {min(landed):g} mu_s" if landed else "does not land",
+                    REPRODUCED if landed else NOT_REPRODUCED,
+                    runtime_s=d["runtime_s"],
+                    note="; ".join(
+                        f"traction {n['delta']:g}: lands {n['lands']}, corr target "
+                        f"{n['corr_target']:.3f} / natural {n['corr_natural']:.3f}"
+                        for n in nud
+                    ),
+                )
+            )
+        srch = d.get("search", [])
+        if srch:
+            keep = {(s["shape"], s["g_f_from"]) for s in d["stable_off_observable_path"]}
+            new = [
+                f
+                for f in srch
+                if f["new"] and f.get("stable_pattern") and (f["shape"], f["g_f_from"]) in keep
+            ]
+            rows.append(
+                Row(
+                    f"{_w_id(w)}.search",
+                    f"multistability search, L = {w:g} L_crw: stable states off the natural "
+                    f"path at g* = {d['g_star']:.4f} ({len(srch)} dent patterns)",
+                    "found by exploring the branch tree (paper)",
+                    ", ".join(
+                        f"{f['stable_pattern']} (stable {f['g_f_from']:.4f}-{f['g_f_to']:.4f})"
+                        for f in new
+                    )
+                    or "none",
+                    CLAIM,
+                    runtime_s=d["runtime_s"],
+                    note="the paper names no states to compare beyond the rows above; "
+                    + "; ".join(
+                        f"{f['shape']}: "
+                        + (
+                            f"neg {f['negative']}, {'new' if f['new'] else f['same_as']}, "
+                            f"{f['pattern']}"
+                            if f["homotopy_fold_delta"] is None
+                            else "no perfect state"
+                        )
+                        for f in srch
+                    ),
+                )
+            )
+    return rows

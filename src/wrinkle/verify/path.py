@@ -1,0 +1,485 @@
+"""Rows of the path stage: stable patterns on the observable path (uniform growth,
+L = 4 L_crw), the bifurcation sequences, the crease pathway, the path accuracy study and
+the level check (phase-diagram points explored again on other meshes)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+
+from wrinkle.phase import phase_of
+from wrinkle.verify.report import (
+    DIFFERS,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    UNRESOLVED,
+    Row,
+    by_error,
+    by_verdict,
+)
+
+#: the uniform-growth sequences of paper Sec. 5.1 (paper_values.yaml phase_uniform_growth,
+#: mu_*, in words there): eigenmode at B1, B2, ... and whether the branch born there is stable
+PAPER_SEQUENCES = {
+    1.5: [("sinusoidal", False), ("anti-symmetric", False)],
+    2.0: [("sinusoidal", True), ("period-quadrupling", False), ("anti-symmetric", False)],
+    10.0: [
+        ("sinusoidal", True),
+        ("period-doubling", True),
+        ("period-quadrupling", False),
+        ("anti-symmetric", False),
+    ],
+    50.0: [
+        ("sinusoidal", True),
+        ("period-doubling", True),
+        ("period-quadrupling", True),
+        ("anti-symmetric", False),
+    ],
+}
+
+NAMING = (
+    "naming: the eigenmode where period doubling loses stability has its harmonics at "
+    "3.5/4.5 waves (gcd 1, odd about the mid-width): by period we call it anti-symmetric; "
+    "as a one-hump amplitude modulation of the 4 waves it is the paper's period quadrupling "
+    "(README, 'Naming of the modes')"
+)
+
+#: the three observable verdicts per run, and the paper's threshold key of each
+VERDICTS = {
+    "sinusoidal": "stable_sinusoidal_for_mu_ratio_above",
+    "doubling": "stable_period_doubling_for_mu_ratio_above",
+    "after": "stable_period_quadrupling_for_mu_ratio_above",
+}
+VERDICT_WORDS = {
+    "sinusoidal": ("stable sinusoidal", "no stable sinusoidal"),
+    "doubling": ("stable period doubling", "no stable period doubling"),
+    "after": ("stable branch after doubling", "none (jump)"),
+}
+
+
+def load_summary(p):
+    """A ``wrinkle path/multistability --json`` summary (BLAS may print to stdout first).
+    A missing or malformed file raises ValueError naming it."""
+    try:
+        t = Path(p).read_text()
+        return json.loads(t[t.index("{") :])
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{p}: not a readable run summary ({exc})") from None
+
+
+def run_point(path):
+    """``(mu_ratio, growth_ratio, width)`` from ``.../mu_ratio~M/growth_ratio~G/width~W.json``."""
+    try:
+        parts = dict(p.split("~") for p in Path(path).with_suffix("").parts[-3:])
+        return float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"])
+    except (ValueError, KeyError):
+        raise ValueError(f"{path}: not a .../mu_ratio~M/growth_ratio~G/width~W.json name") from None
+
+
+def mesh_level(q):
+    """The mesh level ``K`` of a check file: ``.../mesh~K.json`` or ``.../mesh~K/blocks~B.json``."""
+    m = re.search(r"mesh~(\d+)", str(q))
+    if m is None:
+        raise ValueError(f"{q}: no mesh~K in the file name")
+    return int(m.group(1))
+
+
+def num_str(x):
+    return f"{float(x):g}"
+
+
+def after_doubling(phases):
+    """A stable pattern follows a period-doubling interval (phase names, :mod:`wrinkle.phase`)."""
+    return any(
+        a == "period doubling" and b not in ("crease", "jump", "flat")
+        for a, b in zip(phases, phases[1:], strict=False)
+    )
+
+
+def observable_verdicts(summary):
+    """The three verdicts of one run from its observable path: a stable sinusoid, stable
+    period doubling, and a stable pattern after doubling."""
+    phases = [phase_of(o["pattern"]) for o in summary["observable_path"]]
+    return {
+        "sinusoidal": "sinusoidal" in phases,
+        "doubling": "period doubling" in phases,
+        "after": after_doubling(phases),
+    }
+
+
+def by_structure(pts):
+    """``[(mode, stable branch)]`` with the paper's name for the side-band mode where period
+    doubling loses stability (odd, at N -+ 1/2 waves of the N-wave wrinkle: the one-hump
+    modulation the paper calls period quadrupling; see NAMING); other names unchanged."""
+    out, first = [], None
+    for k, p in enumerate(pts):
+        mode = p["mode"]
+        if first is None and mode == "sinusoidal":
+            first = p["waves"]
+        after = k > 0 and pts[k - 1]["mode"] == "period-doubling"
+        side_band = first is not None and abs(abs(p["waves"] - first) - 0.5) < 1e-9
+        if mode == "anti-symmetric" and after and side_band:
+            mode = "period-quadrupling"
+        out.append((mode, bool(p["stable_branch"])))
+    return out
+
+
+def level_check_points(cfg):
+    """The level check's points ``[(mu_ratio, growth_ratio, meshes)]`` from the config."""
+    c = (cfg.get("accuracy_path", {}) or {}).get("level_check") or {}
+    return [
+        (float(p["mu_ratio"]), float(p["growth_ratio"]), p["meshes"]) for p in c.get("points", [])
+    ]
+
+
+def _check_width(cfg):
+    c = (cfg.get("accuracy_path", {}) or {}).get("level_check") or {}
+    return float(c.get("width_over_lcrw", 4))
+
+
+def level_evidence(check_jsons, paths, cfg):
+    """The level check: phase-diagram points explored again at other mesh levels. One dict
+    per point explored at the scene's mesh (``paths``) and at least one other level
+    (``check_jsons``, ``.../mu_ratio~M/growth_ratio~G/width~W/mesh~K.json``): the point, the
+    scene's level and, per level, the summary, its observable patterns, its three verdicts
+    (:func:`observable_verdicts`) and the bifurcation structure (:func:`by_structure`)."""
+    level = int(cfg.get("path", {}).get("mesh", 2))
+    w = _check_width(cfg)
+    out = []
+    for mu, rg, _ in level_check_points(cfg):
+        key = f"mu_ratio~{num_str(mu)}/growth_ratio~{num_str(rg)}/"
+        base = next((p for p in paths if key in p), None)
+        at = f"{key}width~{num_str(w)}/mesh~"  # (Fig 9's checks share the directory)
+        checks = [q for q in check_jsons if at in q]
+        if base is None or not checks:
+            continue
+        by = {}
+        for lev, p in [(level, base)] + [(mesh_level(q), q) for q in checks]:
+            d = load_summary(p)
+            by[lev] = {
+                "summary": d,
+                "patterns": [o["pattern"] for o in d["observable_path"]],
+                "structure": by_structure(
+                    [q for q in d["bifurcation_points"] if q.get("on_observable_path", True)]
+                ),
+                **observable_verdicts(d),
+            }
+        out.append({"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": level, "by_level": by})
+    return out
+
+
+def evidence_at(evidence, mu, rg):
+    """The level check's entry at ``(mu, rg)``, or None."""
+    return next(
+        (
+            e
+            for e in evidence or []
+            if np.isclose(e["point"]["mu_ratio"], mu) and np.isclose(e["point"]["growth_ratio"], rg)
+        ),
+        None,
+    )
+
+
+def check_id(mu, rg, lev):
+    return f"path.level_check.mu{mu:g}.rg{rg:g}.mesh{lev}"
+
+
+def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
+    """``({level: verdict}, evidence ids)`` of verdict ``kind`` at ``(mu, rg)``: the level
+    check's levels where it ran there, else the scene's run alone."""
+    e = evidence_at(evidence, mu, rg)
+    if e is None:
+        return {scene_level: scene_value}, []
+    by = e["by_level"]
+    return {k: by[k][kind] for k in by}, [
+        "#" + check_id(mu, rg, k) for k in sorted(by) if k != e["level"]
+    ]
+
+
+def describe_levels(levels, kind):
+    yes, no = VERDICT_WORDS[kind]
+    return ", ".join(f"level {k}: {yes if v else no}" for k, v in sorted(levels.items()))
+
+
+def c1_resolution(boundary, verdicts, mu_c1):
+    """How close (relative, in mu_f/mu_s at r_g = 1) to the c1 sign change an FE verdict on
+    the observable path cannot be trusted: the FE verdicts' bracket ``delta`` in r_g (where
+    they agree with c1), turned into mu_f/mu_s by the slope ``d ln r_c / d ln mu`` of the
+    c1 = 0 curve at ``mu_c1``. None without the c1 boundary or the FE verdicts."""
+    if boundary is None or verdicts is None or mu_c1 is None:
+        return None
+    m, rc = boundary.mu_ratio.values, boundary.growth_ratio_c1.values
+    ok = np.isfinite(rc) & (rc > 0)
+    if ok.sum() < 2:
+        return None
+    lm, lr = np.log(m[ok]), np.log(rc[ok])
+    slope = float(np.interp(np.log(mu_c1), lm, np.gradient(lr, lm)))
+    return float(verdicts.attrs["delta"]) / abs(slope) if slope else None
+
+
+def sequence_status(by_level, paper, scene_level, stop=None):
+    """``(status, why)`` of the B1, B2, ... structure ``[(mode, stable branch)]`` per level
+    against the paper's. The first point where the branch's stability differs decides, with
+    the levels that reach it (:func:`wrinkle.verify.report.by_verdict`); mode names that
+    differ are a label, listed in ``why``; the paper's points beyond our exploration's end
+    leave the claim ``not reproduced``."""
+    word = {True: "stable", False: "unstable"}
+    ours = by_level[scene_level]
+    n = min(len(ours), len(paper))
+    for k in range(n):
+        if ours[k][1] != paper[k][1]:
+            levels = {lev: s[k][1] for lev, s in by_level.items() if len(s) > k}
+            status = by_verdict(paper[k][1], levels)
+            return status, (
+                f"structure differs: the branch at B{k + 1} is {word[ours[k][1]]} (paper: "
+                f"{word[paper[k][1]]}); "
+                + ", ".join(f"level {lev}: {word[v]}" for lev, v in sorted(levels.items()))
+            )
+    why = []
+    names = ", ".join(
+        f"B{i + 1} {a} (paper: {b})"
+        for i, ((a, _), (b, _)) in enumerate(zip(ours[:n], paper[:n], strict=True))
+        if a != b
+    )
+    if names:
+        why.append(f"same stability structure; mode labels differ: {names}")
+    if len(ours) < len(paper):
+        beyond = f"B{n + 1}" + (f"-B{len(paper)}" if len(paper) > n + 1 else "")
+        why.append(f"the paper's {beyond} beyond our exploration's end (stop: {stop})")
+        return NOT_REPRODUCED, "; ".join(why)
+    return REPRODUCED, "; ".join(why)
+
+
+def _sequence_text(pts):
+    return " -> ".join(
+        f"{p['label']} {p['mode']} ({p['waves']:g} w, "
+        f"{'stable' if p['stable_branch'] else 'unstable'} branch"
+        f"{'' if p.get('on_observable_path', True) else ', unstable path'})"
+        for p in pts
+    )
+
+
+def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
+    """Uniform growth, L = 4 L_crw: per stiffness ratio, the three observable verdicts against
+    the paper's thresholds (decided over the levels the level check has there), the
+    bifurcation sequence and the crease pathway. ``mu_c1``: the c1 sign change at the scene's
+    nu; ``c1_res``: :func:`c1_resolution`; a sinusoidal verdict within it is unresolved."""
+    pu = pv["phase_uniform_growth"]
+    rows = []
+    for path in paths:
+        m, rg, w = run_point(path)
+        if rg != 1.0 or w != 4.0:
+            continue
+        d = load_summary(path)
+        pts = d["bifurcation_points"]
+        mine = observable_verdicts(d)
+        base = f"path.mu{m:g}"
+        for kind, key in VERDICTS.items():
+            claim = m > float(pu[key])
+            levels, ev = verdict_levels(evidence, m, 1.0, kind, scene_level, mine[kind])
+            status = by_verdict(claim, levels)
+            note = f"paper: above {pu[key]}; {describe_levels(levels, kind)}; stop: {d['stop']}"
+            if kind == "sinusoidal" and c1_res is not None and abs(m / mu_c1 - 1) <= c1_res:
+                status = UNRESOLVED
+                ev = ev + ["#c1.sign_change_scene_nu", "#fe.verdict.all"]
+                note = (
+                    f"{abs(m / mu_c1 - 1):.1%} from the c1 sign change {mu_c1:.5f}, within the "
+                    f"FE verdicts' resolution there ({c1_res:.1%}); " + note
+                )
+            label = (
+                "stable pattern after period doubling (paper: period quadrupling)"
+                if kind == "after"
+                else VERDICT_WORDS[kind][0]
+            )
+            rows.append(
+                Row(
+                    f"{base}.{kind}",
+                    f"observable path, mu_f/mu_s = {m:g}, L = 4 L_crw: {label}",
+                    "yes" if claim else "no",
+                    "yes" if mine[kind] else "no",
+                    status,
+                    runtime_s=d["runtime_s"],
+                    evidence=ev,
+                    note=note,
+                )
+            )
+        if m in PAPER_SEQUENCES:
+            paper = PAPER_SEQUENCES[m]
+            obs = [p for p in pts if p.get("on_observable_path", True)]
+            e = evidence_at(evidence, m, 1.0)
+            by = {scene_level: by_structure(obs)}
+            if e is not None:
+                by.update({k: v["structure"] for k, v in e["by_level"].items()})
+            status, why = sequence_status(by, paper, scene_level, d.get("stop"))
+            key = "mu_" + f"{m:g}".replace(".", "p")
+            rows.append(
+                Row(
+                    f"{base}.sequence",
+                    f"sequence of bifurcation points, mu_f/mu_s = {m:g}, L = 4 L_crw",
+                    " -> ".join(f"{a} ({'stable' if b else 'unstable'})" for a, b in paper),
+                    _sequence_text(pts),
+                    status,
+                    runtime_s=d["runtime_s"],
+                    evidence=["#" + check_id(m, 1.0, k) for k in sorted(by) if k != scene_level],
+                    note="; ".join(x for x in (why, f"paper: {pu.get(key, '')}", NAMING) if x),
+                )
+            )
+        rows.append(_crease_row(pu, d, m, base))
+    return rows
+
+
+def _crease_row(pu, d, m, base):
+    """The paper: a crease is always reached via an unstable path from a point with an
+    anti-symmetric eigenvector."""
+    pts = d["bifurcation_points"]
+    last = pts[-1] if pts else None
+    ok = bool(
+        d.get("crease")
+        and last is not None
+        and last["mode"] == "anti-symmetric"
+        and not last["stable_branch"]
+    )
+    why = "" if d.get("crease") else "no crease reached within the growth range / step budget; "
+    return Row(
+        f"{base}.crease",
+        f"crease pathway, mu_f/mu_s = {m:g}: crease via an unstable path from an "
+        "anti-symmetric point",
+        "yes",
+        "yes" if ok else "no",
+        REPRODUCED if ok else NOT_REPRODUCED,
+        runtime_s=d["runtime_s"],
+        note=f"{why}{pu['crease']}; stop: {d['stop']}; last point: "
+        + (f"{last['label']} {last['mode']}" if last else "none"),
+    )
+
+
+def path_accuracy_rows(ds, cfg):
+    """The path stage against the exact finite-model eigenvalue (B1) and against its finest
+    mesh / smallest step (B2), at the mesh level the scene's explorations use."""
+    level = int(cfg.get("path", {}).get("mesh", 2))
+    rows = []
+    lev, fac = ds.level.values, ds.ds_factor.values
+    sel = np.flatnonzero((lev == level) & np.isclose(fac, 1.0))
+    if sel.size == 0:
+        return rows
+    i = int(sel[0])
+    rt = float(ds.runtime.values[i])
+    where = (
+        f"mu_f/mu_s = {ds.attrs['mu_ratio']:g}, L = {ds.attrs['width_over_lcrw']:g} L_crw, "
+        f"mesh level {level}"
+    )
+    e1 = float(ds.rel_err_b1_exact.values[i])
+    rows.append(
+        Row(
+            "path.accuracy.b1",
+            f"path: B1 pinpointed by continuation vs exact finite-model eigenvalue ({where})",
+            0.0,
+            e1,
+            by_error(e1, 1e-3),
+            against="reference",
+            tol=1e-3,
+            error=e1,
+            runtime_s=rt,
+            note="relative; exact = finite-depth Stroh solution of the FE geometry",
+        )
+    )
+    if ds.sizes["point"] > 1:
+        e = float(ds.rel_err.values[i, 1])
+        rows.append(
+            Row(
+                "path.accuracy.b2",
+                f"path: B2 (period doubling) g_f vs finest mesh, smallest step ({where})",
+                0.0,
+                e,
+                by_error(e, 1e-2),
+                against="mesh",
+                tol=1e-2,
+                error=e,
+                runtime_s=rt,
+                note=f"relative; reference {ds.attrs['reference']}",
+            )
+        )
+    steps = np.flatnonzero(lev == lev.max())
+    if steps.size > 1:
+        spread = float(np.nanmax(np.abs(ds.rel_err.values[steps, :])))
+        rows.append(
+            Row(
+                "path.accuracy.steps",
+                "path: pinpointed g_f independent of the step size (finest mesh, all factors)",
+                0.0,
+                spread,
+                by_error(spread, 1e-6),
+                against="reference",
+                tol=1e-6,
+                error=spread,
+                note="pinpointing to 1e-10 relative makes the located points step-independent",
+            )
+        )
+    return rows
+
+
+def _jumps_alike(patterns):
+    return ["unstable: jump" if p == "crease" else p for p in patterns]
+
+
+def level_check_rows(evidence, cfg):
+    """The observable phase sequence of each level-check point at other mesh levels vs the
+    scene's (against ``mesh``): a finer level that agrees reproduces it, one that does not
+    leaves it unresolved; a coarser level that differs where a finer one agrees differs (the
+    coarse mesh is the outlier), unresolved without a finer one."""
+    w = _check_width(cfg)
+    rows = []
+    for ev in evidence:
+        c, level, by = ev["point"], ev["level"], ev["by_level"]
+
+        def same(k, by=by, level=level):
+            a, b = by[level]["patterns"], by[k]["patterns"]
+            n = min(len(a), len(b))
+            # the check runs stop where the observable path jumps (no crease pathway): a jump
+            # the scene's run followed to self-contact is the same observable
+            return _jumps_alike(a[:n]) == _jumps_alike(b[:n])
+
+        finer_agree = any(same(k) for k in by if k > level)
+        for lev in sorted(k for k in by if k != level):
+            ours, other = by[level]["patterns"], by[lev]["patterns"]
+            n = min(len(ours), len(other))
+            if same(lev):
+                status = REPRODUCED
+            elif lev > level:
+                status = UNRESOLVED
+            else:
+                status = DIFFERS if finer_agree else UNRESOLVED
+            rows.append(
+                Row(
+                    check_id(c["mu_ratio"], c["growth_ratio"], lev),
+                    f"path: observable phase sequence at mesh level {lev} vs level {level} "
+                    f"(mu_f/mu_s = {c['mu_ratio']:g}, r_g = {c['growth_ratio']:g}, "
+                    f"L = {w:g} L_crw)",
+                    " -> ".join(other[:n]),
+                    " -> ".join(ours[:n]),
+                    status,
+                    against="mesh",
+                    runtime_s=by[lev]["summary"].get("runtime_s", 0.0),
+                    note=("coarser mesh; " if lev < level else "")
+                    + "observable points g_f, "
+                    + _describe(by, level)
+                    + "; "
+                    + _describe(by, lev),
+                )
+            )
+    return rows
+
+
+def _describe(by, lev):
+    d = by[lev]["summary"]
+    gs = [p["g_f"] for p in d["bifurcation_points"] if p.get("on_observable_path", True)]
+    folds = "; ".join(
+        f"{p['label']} subcritical, fold at {p['fold_g_f']:.6f}, stable from "
+        f"{p['restabilises_g_f']:.6f}"
+        for p in d["bifurcation_points"]
+        if p.get("restabilises_g_f") is not None
+    )
+    return f"level {lev}: " + ", ".join(f"{g:.4f}" for g in gs) + (f" ({folds})" if folds else "")

@@ -1,0 +1,241 @@
+"""Rows of the phase diagrams: Fig 7(a) thresholds over mu_f/mu_s at uniform growth and
+Fig 8 over r_g, each decided point by point over the levels the level check has there."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wrinkle.verify.path import VERDICT_WORDS, after_doubling, describe_levels, verdict_levels
+from wrinkle.verify.report import (
+    REPRODUCED,
+    UNRESOLVED,
+    Row,
+    by_value,
+    by_verdict,
+    printed_tolerance,
+    worst,
+)
+
+#: phase-dataset phase name of each observable verdict
+PHASE_OF_VERDICT = {
+    "sinusoidal": "sinusoidal",
+    "doubling": "period doubling",
+    "after": "after doubling",
+}
+THRESHOLD_KEYS = {
+    "sinusoidal": "stable_sinusoidal_for_mu_ratio_above",
+    "doubling": "stable_period_doubling_for_mu_ratio_above",
+    "after": "stable_period_quadrupling_for_mu_ratio_above",
+}
+
+
+def has_phase(ds, i, phase):
+    """Phase ``phase`` observed in case ``i``; ``"after doubling"``: a stable pattern follows
+    period doubling."""
+    phases = [str(p) for p in ds.phase.values[i] if str(p)]
+    return after_doubling(phases) if phase == "after doubling" else phase in phases
+
+
+def fe_cases(ds, phase, mu=None, growth_ratio=None):
+    """``[(mu_ratio, growth_ratio, has phase)]`` of the FE cases (sorted), optionally at one
+    stiffness or growth ratio."""
+    out = []
+    for i in range(ds.sizes["case"]):
+        if str(ds.source.values[i]) != "FE":
+            continue
+        m, r = float(ds.mu_ratio[i]), float(ds.growth_ratio[i])
+        if mu is not None and not np.isclose(m, mu):
+            continue
+        if growth_ratio is not None and not np.isclose(r, growth_ratio):
+            continue
+        out.append((m, r, has_phase(ds, i, phase)))
+    return sorted(out)
+
+
+def onset_bracket(cases):
+    """``((largest mu without, smallest mu with), every larger ratio has it)``, or None."""
+    has = [h for _, _, h in cases]
+    if not any(has):
+        return None
+    first = has.index(True)
+    lo = cases[first - 1][0] if first > 0 else None
+    return (lo, cases[first][0]), all(has[first:])
+
+
+def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
+    """Per FE case: ``(mu, rg, status, levels)`` of the claim ``claim_of(mu, rg)``."""
+    out = []
+    for m, r, has in cases:
+        levels, _ = verdict_levels(evidence, m, r, kind, scene_level, has)
+        status = by_verdict(claim_of(m, r), levels)
+        if sin_unresolved is not None and sin_unresolved(m):
+            status = UNRESOLVED
+        out.append((m, r, status, levels))
+    return out
+
+
+def _point_evidence(points, kind, known, key):
+    ev = []
+    for m, r, status, levels in points:
+        if status == REPRODUCED:
+            continue
+        rid = key(m, r)
+        ev.append(
+            f"#{rid}"
+            if rid in known
+            else f"{key(m, r)}: {status} ({describe_levels(levels, kind)})"
+        )
+    return ev
+
+
+def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=(), c1=None):
+    """Fig 7(a): the stiffness ratios above which each stable pattern is observed at r_g = 1.
+    The claim "stable X above T" is decided at every computed ratio (above T: X stable; below:
+    not), over the levels the level check has there (:func:`by_verdict`); the row takes the
+    worst (:func:`wrinkle.verify.report.worst`). ``c1``: ``(mu_c1, error bar, resolution)``
+    of the c1 sign change, the sharper second method for the sinusoidal onset: its value
+    decides that row where the FE points outside the resolution agree with it."""
+    pu = pv["phase_uniform_growth"]
+    rows = []
+    for kind, phase in PHASE_OF_VERDICT.items():
+        paper = pu[THRESHOLD_KEYS[kind]]
+        cases = fe_cases(ds, phase, growth_ratio=1.0)
+        near = None
+        if kind == "sinusoidal" and c1 is not None and c1[2] is not None:
+            near = lambda m, c1=c1: abs(m / c1[0] - 1) <= c1[2]  # noqa: E731
+        points = _points(cases, lambda m, r, p=paper: m > p, kind, evidence, scene_level, near)
+        status = worst(s for *_, s, _ in points)
+        br = onset_bracket(cases)
+        if br is None:
+            ours = "never"
+        else:
+            (lo, hi), monotone = br
+            ours = f"in ({lo}, {hi}]" + ("" if monotone else ", not at every larger ratio")
+        ev = _point_evidence(points, kind, known, lambda m, r, k=kind: f"path.mu{m:g}.{k}")
+        note = "decided at every computed ratio: " + ", ".join(
+            f"{m:g} {s}" for m, _, s, _ in points
+        )
+        label = (
+            "a stable pattern after period doubling (paper: period quadrupling)"
+            if kind == "after"
+            else VERDICT_WORDS[kind][0]
+        )
+        row = Row(
+            f"phase.uniform.{kind}",
+            f"phase diagram (uniform): {label} appears above mu_f/mu_s",
+            paper,
+            ours,
+            status,
+            evidence=ev,
+            note=note,
+        )
+        if kind == "sinusoidal" and c1 is not None:
+            row = _sinusoidal_by_c1(row, paper, c1, cases, points)
+        rows.append(row)
+    return rows
+
+
+def _sinusoidal_by_c1(row, paper, c1, cases, points):
+    """The sinusoidal onset decided by the c1 sign change (value +- error bar against the
+    paper's printed digits) where every FE point outside the resolution agrees with it;
+    unresolved where one does not (the two methods disagree)."""
+    mu_c1, bar, res = c1
+    far = [(m, has) for m, _, has in cases if res is None or abs(m / mu_c1 - 1) > res]
+    agree = all(has == (m > mu_c1) for m, has in far)
+    tol = printed_tolerance(paper)
+    row.ours = f"{mu_c1:.5f} (c1 sign change; FE onset {row.ours})"
+    row.error, row.error_bar, row.tol = mu_c1 - paper, bar, tol
+    row.status = by_value(paper, mu_c1, tol, bar) if agree else UNRESOLVED
+    row.evidence = ["#c1.sign_change_scene_nu"] + row.evidence
+    row.note = (
+        f"FE points {'agree' if agree else 'disagree'} with the c1 sign change outside its "
+        f"resolution ({res:.1%}); "
+        if res is not None
+        else ""
+    ) + row.note
+    return row
+
+
+def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
+    """Fig 8: Biot kinks, the r_g range of a stable pattern after doubling at mu_f/mu_s = 10
+    and its absence at 2.5, and no stable period doubling at r_g = 0."""
+    pd = pv["phase_differential_growth"]
+    known = known or {}
+    rows = []
+    kinks = dict(
+        zip(ds.kink_mu_ratio.values.tolist(), ds.kink_growth_ratio.values.tolist(), strict=True)
+    )
+    for mu, key in ((10.0, "mu_10_biot_kink_growth_ratio"), (2.5, "mu_2p5_biot_kink_growth_ratio")):
+        if mu not in kinks:
+            continue
+        paper, ours = pd[key], float(kinks[mu])
+        same = known.get(f"critical.biot_threshold.mu{mu:g}")
+        bar = same.error_bar + abs(same.ours - ours) if same is not None else None
+        tol = printed_tolerance(paper)
+        rows.append(
+            Row(
+                f"phase.differential.kink.mu{mu:g}",
+                f"phase diagram (differential): Biot kink, mu_f/mu_s = {mu:g}",
+                paper,
+                ours,
+                by_value(paper, ours, tol, bar),
+                tol=tol,
+                error=ours - paper,
+                error_bar=bar,
+                evidence=[f"#critical.biot_threshold.mu{mu:g}"] if same is not None else [],
+                note="the Biot threshold (exact analysis); error bar: the critical-state row's "
+                "and the distance from it",
+            )
+        )
+
+    def key(m, r):
+        return f"phase.differential.mu{m:g}.rg{r:g}"
+
+    lo, hi = pd["mu_10_stable_quadrupling_growth_ratio_range"]
+    for mu, claim_of, label, paper in (
+        (
+            10.0,
+            lambda m, r: lo <= r <= hi,
+            "at mu_f/mu_s = 10, r_g in",
+            f"[{lo}, {hi}]",
+        ),
+        (2.5, lambda m, r: False, "at mu_f/mu_s = 2.5", "none"),
+    ):
+        cases = fe_cases(ds, "after doubling", mu=mu)
+        if not cases:
+            continue
+        points = _points(cases, claim_of, "after", evidence, scene_level)
+        got = [r for _, r, has in cases if has]
+        rows.append(
+            Row(
+                f"phase.differential.after.mu{mu:g}",
+                "phase diagram (differential): stable pattern after doubling (paper: "
+                f"quadrupling) {label}",
+                paper,
+                str(got) if got else "none",
+                worst(s for *_, s, _ in points),
+                evidence=_point_evidence(points, "after", (), key),
+                note="decided at every computed r_g: "
+                + ", ".join(f"{r:g} {s}" for _, r, s, _ in points),
+            )
+        )
+    for mu in (10.0, 2.5):
+        cases = fe_cases(ds, "period doubling", mu=mu, growth_ratio=0.0)
+        if not cases:
+            continue
+        ((m, r, has),) = cases
+        levels, ev = verdict_levels(evidence, m, r, "doubling", scene_level, has)
+        rows.append(
+            Row(
+                f"phase.differential.no_doubling_rg0.mu{mu:g}",
+                f"phase diagram (differential): no stable period doubling at r_g = 0, "
+                f"mu_f/mu_s = {mu:g}",
+                "none",
+                "present" if has else "none",
+                by_verdict(False, levels),
+                evidence=ev,
+                note=f"{describe_levels(levels, 'doubling')}; paper: disappears as r_g -> "
+                f"{pd['period_doubling_disappears_as_growth_ratio_to']}",
+            )
+        )
+    return rows

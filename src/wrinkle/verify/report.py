@@ -1,0 +1,361 @@
+"""The verification report's row model, its five statuses and the one place that decides them.
+
+A row compares one of our computed values with a reference and carries the computed evidence
+behind its status. Statuses (:data:`STATUSES`):
+
+- ``reproduced``: within the tolerance (for a paper number: half a unit of its last printed
+  digit, :func:`printed_tolerance`, unless a reason for a wider one is stated);
+- ``differs``: outside it, and our own error bar is smaller than the difference (for a
+  verdict: our two finest discretisations agree with each other against the reference);
+- ``unresolved``: our error bar straddles the decision (the two finest discretisations
+  disagree, or ours is within its resolution of the decision point);
+- ``not reproduced``: a claim we look for and do not find, where our evidence is not strong
+  enough for ``differs`` (one discretisation, or a search that cannot prove absence);
+- ``claim``: a quoted statement with nothing to compute (the only status that cannot fail).
+
+``against`` says what the reference is: ``paper`` (a finding where we differ), ``literature``
+(another publication's computed number: likewise a finding, not a defect), ``reference``
+(a closed form, an exact solution or a second method: a row there that is not
+``reproduced`` is a defect of ours, counted on the report's first line, and CI fails on one),
+or ``mesh`` (our own finer or coarser discretisation: the evidence for the paper rows).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from wrinkle.io import write_dataset, write_text
+
+REPRODUCED = "reproduced"
+DIFFERS = "differs"
+UNRESOLVED = "unresolved"
+NOT_REPRODUCED = "not reproduced"
+CLAIM = "claim"
+STATUSES = (REPRODUCED, DIFFERS, UNRESOLVED, NOT_REPRODUCED, CLAIM)
+AGAINST = ("paper", "literature", "reference", "mesh")
+
+STATUS_TEXT = {
+    REPRODUCED: "within the tolerance (a paper number: half a unit of its last printed digit "
+    "unless the row states a reason for a wider one)",
+    DIFFERS: "outside the tolerance, and our error bar (the evidence rows) is smaller than the "
+    "difference; for a verdict, our two finest discretisations agree against the reference",
+    UNRESOLVED: "our error bar straddles the decision (the two finest discretisations disagree, "
+    "or ours is within its resolution of the decision point)",
+    NOT_REPRODUCED: "a claim we look for and do not find, where our evidence is not strong enough "
+    "for `differs` (one discretisation, or a search that cannot prove absence)",
+    CLAIM: "a quoted statement with nothing to compute",
+}
+
+
+@dataclass
+class Row:
+    """One checked quantity. ``error`` is ours - reference (relative where the quantity says
+    so); ``error_bar`` is our own uncertainty of ``ours``; ``evidence`` lists row ids
+    (resolved to row numbers in the report) or ``"file: computed numbers"``."""
+
+    id: str
+    quantity: str
+    reference: object
+    ours: object
+    status: str
+    against: str = "paper"
+    tol: object = None
+    error: float | None = None
+    error_bar: float | None = None
+    evidence: list = field(default_factory=list)
+    note: str = ""
+    runtime_s: float = 0.0
+
+    def __post_init__(self):
+        if self.status not in STATUSES:
+            raise ValueError(f"row {self.id}: unknown status {self.status!r}")
+        if self.against not in AGAINST:
+            raise ValueError(f"row {self.id}: unknown reference kind {self.against!r}")
+
+    @property
+    def defect(self) -> bool:
+        """A row against a closed form, exact solution or second method that is not
+        reproduced: our code is wrong somewhere."""
+        return self.against == "reference" and self.status != REPRODUCED
+
+
+# --- the decisions -------------------------------------------------------------------------
+
+
+def by_value(reference, ours, tol, error_bar=None):
+    """Status of a number ``ours`` (+- ``error_bar``) against ``reference`` +- ``tol``:
+    reproduced when the whole interval ``ours +- error_bar`` lies within the tolerance, differs
+    when it lies wholly outside, unresolved when it straddles; without an error bar, outside
+    the tolerance is ``not reproduced``."""
+    diff = abs(float(ours) - float(reference))
+    if not math.isfinite(diff):
+        return NOT_REPRODUCED
+    if error_bar is None or not math.isfinite(error_bar):
+        return REPRODUCED if diff <= tol else NOT_REPRODUCED
+    if diff + error_bar <= tol:
+        return REPRODUCED
+    if diff - error_bar > tol:
+        return DIFFERS
+    return UNRESOLVED
+
+
+def by_error(error, tol):
+    """Status of a measured error against an exact reference (the error is the measurement):
+    reproduced within ``tol``, else differs."""
+    return REPRODUCED if error is not None and abs(float(error)) <= tol else DIFFERS
+
+
+def by_verdict(claim, levels, can_differ=True):
+    """Status of a yes/no ``claim`` against our verdicts ``{discretisation level: verdict}``
+    (``None``: that level has no verdict). The two finest levels with a verdict decide:
+    they disagree -> unresolved; they agree with the claim -> reproduced; they agree against
+    it -> differs (``not reproduced`` where ``can_differ`` is false: a search that does not
+    find a state cannot prove it absent). One level only: reproduced or not reproduced."""
+    known = sorted((k, v) for k, v in levels.items() if v is not None)
+    if not known:
+        return NOT_REPRODUCED
+    top = known[-1][1]
+    if len(known) >= 2 and known[-2][1] != top:
+        return UNRESOLVED
+    if bool(top) == bool(claim):
+        return REPRODUCED
+    return DIFFERS if len(known) >= 2 and can_differ else NOT_REPRODUCED
+
+
+#: status precedence when one claim is decided by several points: one confirmed
+#: counter-example falsifies it; a single-discretisation one only fails to reproduce it
+_WORST = (DIFFERS, NOT_REPRODUCED, UNRESOLVED, REPRODUCED)
+
+
+def worst(statuses):
+    """The status of a claim made of several points (:data:`_WORST` order)."""
+    s = set(statuses)
+    return next((x for x in _WORST if x in s), REPRODUCED)
+
+
+# --- the paper's numbers, with their printed digits ----------------------------------------
+
+
+class Printed(float):
+    """A float from the YAML that remembers how it was printed (``text``)."""
+
+    text: str
+
+    def __new__(cls, value, text):
+        obj = super().__new__(cls, value)
+        obj.text = text
+        return obj
+
+
+class _Loader(yaml.SafeLoader):
+    pass
+
+
+def _float(loader, node):
+    return Printed(loader.construct_yaml_float(node), node.value)
+
+
+def _int(loader, node):
+    v = loader.construct_yaml_int(node)
+    return Printed(v, node.value) if isinstance(v, int) and not isinstance(v, bool) else v
+
+
+_Loader.add_constructor("tag:yaml.org,2002:float", _float)
+_Loader.add_constructor("tag:yaml.org,2002:int", _int)
+
+
+def load_paper_values(path):
+    """The paper's numbers (``paper_values.yaml``); floats and ints keep their printed text.
+    A missing or malformed file raises ValueError naming it."""
+    p = Path(path)
+    try:
+        pv = yaml.load(p.read_text(), Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f"paper values {path}: cannot read ({exc})") from None
+    if not isinstance(pv, dict):
+        raise ValueError(f"paper values {path}: not a mapping")
+    return pv
+
+
+def printed_tolerance(value):
+    """Half a unit of the last printed digit of ``value`` (a :class:`Printed` or its text):
+    ``0.458`` -> 5e-4, ``16`` -> 0.5, ``1.5e-3`` -> 5e-5."""
+    text = value.text if isinstance(value, Printed) else str(value)
+    mant, _, exp = text.lower().partition("e")
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    return 0.5 * 10.0 ** (-decimals + (int(exp) if exp else 0))
+
+
+# --- writing -------------------------------------------------------------------------------
+
+
+def check_ids(rows):
+    """Every row id unique and every evidence id that names a row (no dot-free file
+    names) resolved; raises ValueError naming the first dangling one."""
+    ids = [r.id for r in rows]
+    dup = {i for i in ids if ids.count(i) > 1}
+    if dup:
+        raise ValueError(f"duplicate row ids: {sorted(dup)}")
+    known = set(ids)
+    for r in rows:
+        for e in r.evidence:
+            if e.startswith("#") and e[1:] not in known:
+                raise ValueError(f"row {r.id}: evidence {e} names no row")
+
+
+def _evidence_text(r, number):
+    out = []
+    for e in r.evidence:
+        out.append(f"#{number[e[1:]]}" if e.startswith("#") else e)
+    return "; ".join(out)
+
+
+def fmt(x):
+    if isinstance(x, bool | np.bool_):
+        return str(bool(x))
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            return "nan"
+        return f"{x:.6g}"
+    return str(x)
+
+
+def counts(rows):
+    """``{status: number of rows}`` over :data:`STATUSES`, and the number of defects."""
+    out = {s: sum(r.status == s for r in rows) for s in STATUSES}
+    out["defects"] = sum(r.defect for r in rows)
+    return out
+
+
+def count_line(rows):
+    c = counts(rows)
+    return (
+        f"{len(rows)} rows: "
+        + ", ".join(f"{c[s]} {s}" for s in STATUSES)
+        + (f"; {c['defects']} defects (a reference row not reproduced)")
+    )
+
+
+def _cell(x):
+    return fmt(x).replace("|", "/").replace("\n", " ")
+
+
+def _first_clause(text, limit=160):
+    head = str(text).split("; ")[0].strip()
+    return head if len(head) <= limit else head[: limit - 3].rstrip() + "..."
+
+
+def reviewer_summary(rows):
+    """Markdown lines: every row that is not ``reproduced`` (defects, then differs,
+    unresolved, not reproduced, claim), with its number in the full table and its evidence,
+    before the full table."""
+    number = {r.id: i for i, r in enumerate(rows, 1)}
+    order = {DIFFERS: 1, UNRESOLVED: 2, NOT_REPRODUCED: 3, CLAIM: 4}
+    picked = sorted(
+        (r for r in rows if r.status != REPRODUCED),
+        key=lambda r: (0 if r.defect else order[r.status], number[r.id]),
+    )
+    out = [
+        "",
+        "## For the reviewer: every row that is not reproduced",
+        "",
+        "| # | status | against | quantity | reference | ours | evidence |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in picked:
+        ev = _evidence_text(r, number) or _first_clause(r.note)
+        cells = (r.status, r.against, r.quantity, _cell(r.reference), _cell(r.ours), ev)
+        out.append(f"| {number[r.id]} | " + " | ".join(_cell(c) for c in cells) + " |")
+    if not picked:
+        out.append("| - | - | - | every row is reproduced | - | - | - |")
+    return out
+
+
+def markdown(rows, scene):
+    check_ids(rows)
+    number = {r.id: i for i, r in enumerate(rows, 1)}
+    lines = [f"# Verification report (scene `{scene}`)", "", count_line(rows) + ".", ""]
+    lines += ["Statuses:", ""] + [f"- `{s}`: {STATUS_TEXT[s]};" for s in STATUSES]
+    lines += [
+        "",
+        "`against`: `paper` (a difference is a finding), `literature` (another publication's "
+        "computed number: likewise), `reference` (closed form, exact solution or second "
+        "method: a row not reproduced is a defect of ours), `mesh` (our own other "
+        "discretisation). Evidence `#n` names row n.",
+    ]
+    lines += reviewer_summary(rows)
+    lines += [
+        "",
+        "## All rows",
+        "",
+        "| # | id | quantity | against | reference | ours | error | error bar | tol | status "
+        "| evidence | run time [s] | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for i, r in enumerate(rows, 1):
+        cells = (
+            r.id,
+            r.quantity,
+            r.against,
+            r.reference,
+            r.ours,
+            r.error,
+            r.error_bar,
+            r.tol,
+            r.status,
+            _evidence_text(r, number),
+            r.runtime_s,
+            r.note,
+        )
+        lines.append(f"| {i} | " + " | ".join(_cell(c) for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def dataset(rows):
+    """The rows as a CF-style netCDF dataset (strings as variable-length text)."""
+    number = {r.id: i for i, r in enumerate(rows, 1)}
+
+    def text(vals, long_name):
+        attrs = {"units": "1", "long_name": long_name}
+        return ("row",), np.array([fmt(v) for v in vals], dtype=object), attrs
+
+    def num(vals, units, long_name):
+        arr = [float(v) if isinstance(v, int | float) and v is not None else np.nan for v in vals]
+        return ("row",), np.array(arr), {"units": units, "long_name": long_name}
+
+    ds = xr.Dataset(
+        {
+            "id": text([r.id for r in rows], "row id"),
+            "quantity": text([r.quantity for r in rows], "checked quantity"),
+            "against": text([r.against for r in rows], "kind of reference: " + ", ".join(AGAINST)),
+            "reference": text([r.reference for r in rows], "paper or reference value"),
+            "ours": text([r.ours for r in rows], "our value"),
+            "error": num([r.error for r in rows], "1", "ours - reference"),
+            "error_bar": num([r.error_bar for r in rows], "1", "our error bar"),
+            "status": text([r.status for r in rows], "status: " + ", ".join(STATUSES)),
+            "evidence": text([_evidence_text(r, number) for r in rows], "evidence (#n: row n)"),
+            "runtime_s": num([r.runtime_s for r in rows], "s", "run time of the check"),
+        },
+        coords={
+            "row": ("row", np.arange(1, len(rows) + 1), {"units": "1", "long_name": "row number"})
+        },
+    )
+    ds.attrs.update({f"count_{s.replace(' ', '_')}": v for s, v in counts(rows).items()})
+    return ds
+
+
+def write(rows, out_md, out_nc, cfg):
+    """Both outputs, the markdown first built in memory (nothing partial is written)."""
+    md = markdown(rows, cfg.get("scene", "?"))
+    ds = dataset(rows)
+    write_text(md, out_md)
+    write_dataset(ds, out_nc, config=cfg)
+    return counts(rows)

@@ -1,0 +1,167 @@
+"""The report's row model and its one status decision (wrinkle.verify.report)."""
+
+import numpy as np
+import pytest
+
+from wrinkle.verify.report import (
+    CLAIM,
+    DIFFERS,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    STATUSES,
+    UNRESOLVED,
+    Printed,
+    Row,
+    by_error,
+    by_value,
+    by_verdict,
+    check_ids,
+    counts,
+    load_paper_values,
+    markdown,
+    printed_tolerance,
+    reviewer_summary,
+    worst,
+    write,
+)
+
+
+def test_tolerance_from_the_printed_digits(tmp_path):
+    p = tmp_path / "pv.yaml"
+    p.write_text("a: 0.4090\nb: 16\nc: 1.5e-3\nd: [2.065, 6.31]\n")
+    pv = load_paper_values(p)
+    assert pv["a"] == 0.409 and pv["a"].text == "0.4090"  # the trailing zero is a digit
+    assert printed_tolerance(pv["a"]) == pytest.approx(5e-5)
+    assert printed_tolerance(pv["b"]) == 0.5
+    assert printed_tolerance(pv["c"]) == pytest.approx(5e-5)
+    assert [printed_tolerance(x) for x in pv["d"]] == pytest.approx([5e-4, 5e-3])
+    assert printed_tolerance(Printed(0.458, "0.458")) == pytest.approx(5e-4)
+
+
+def test_a_missing_or_malformed_paper_values_file_names_it(tmp_path):
+    with pytest.raises(ValueError, match="nope.yaml"):
+        load_paper_values(tmp_path / "nope.yaml")
+    (tmp_path / "bad.yaml").write_text("a: [1, 2\n")
+    with pytest.raises(ValueError, match="bad.yaml"):
+        load_paper_values(tmp_path / "bad.yaml")
+
+
+def test_by_value_reaches_every_numeric_status():
+    assert by_value(2.065, 2.0651, 5e-4, 1e-6) == REPRODUCED
+    assert by_value(2.065, 2.0632, 5e-4, 1e-9) == DIFFERS  # the Biot threshold at 2.5
+    assert by_value(2.065, 2.0642, 5e-4, 1e-3) == UNRESOLVED  # the bar straddles the edge
+    assert by_value(2.065, 2.0632, 5e-4, None) == NOT_REPRODUCED  # no error bar
+    assert by_value(2.065, 2.0651, 5e-4, None) == REPRODUCED
+    assert by_value(2.065, float("nan"), 5e-4, 0.0) == NOT_REPRODUCED
+
+
+def test_by_verdict_the_two_finest_levels_decide():
+    assert by_verdict(True, {3: True}) == REPRODUCED
+    assert by_verdict(True, {3: False}) == NOT_REPRODUCED  # one level: not strong enough
+    assert by_verdict(True, {3: False, 4: False}) == DIFFERS
+    assert by_verdict(True, {3: False, 4: False}, can_differ=False) == NOT_REPRODUCED
+    assert by_verdict(True, {3: True, 4: False}) == UNRESOLVED
+    assert by_verdict(True, {2: True, 3: False, 4: False}) == DIFFERS  # level 2 does not count
+    assert by_verdict(True, {3: None, 4: True}) == REPRODUCED  # a level without a verdict
+    assert by_verdict(True, {}) == NOT_REPRODUCED
+
+
+def test_by_error_and_worst():
+    assert by_error(1e-5, 1e-4) == REPRODUCED and by_error(-2e-4, 1e-4) == DIFFERS
+    assert by_error(None, 1e-4) == DIFFERS
+    assert worst([REPRODUCED, UNRESOLVED, NOT_REPRODUCED]) == NOT_REPRODUCED
+    assert worst([REPRODUCED, UNRESOLVED, DIFFERS]) == DIFFERS
+    assert worst([REPRODUCED, UNRESOLVED]) == UNRESOLVED and worst([]) == REPRODUCED
+
+
+def test_a_row_refuses_an_unknown_status_or_reference():
+    with pytest.raises(ValueError, match="pass"):
+        Row("a", "q", 1, 1, "pass")
+    with pytest.raises(ValueError, match="closed form"):
+        Row("a", "q", 1, 1, REPRODUCED, against="closed form")
+
+
+def _rows():
+    return [
+        Row("a", "a reproduced", 1.0, 1.0, REPRODUCED),
+        Row("b", "b claim", "quoted", "-", CLAIM, note="quoted; more"),
+        Row("c", "c reference", 0.0, 3.0, DIFFERS, against="reference", note="x" * 300),
+        Row("d", "d differs", "yes", "no", DIFFERS, evidence=["#a", "file.json: 0.25"]),
+        Row("e", "e unresolved", 1.0, 1.1, UNRESOLVED),
+    ]
+
+
+def test_the_reviewer_summary_lists_every_row_not_reproduced_defects_first():
+    body = [
+        line for line in reviewer_summary(_rows()) if line.startswith("| ") and "---" not in line
+    ]
+    assert [line.split(" | ")[0] for line in body[1:]] == ["| 3", "| 4", "| 5", "| 2"]
+    assert "| #1; file.json: 0.25 |" in body[2]  # evidence ids resolved to row numbers
+    assert body[1].endswith("... |") and len(body[1]) < 260
+
+
+def test_counts_and_defects():
+    c = counts(_rows())
+    assert [c[s] for s in STATUSES] == [1, 2, 1, 0, 1] and c["defects"] == 1
+
+
+def test_dangling_or_duplicate_ids_are_refused():
+    rows = _rows()
+    rows[3].evidence.append("#zz")
+    with pytest.raises(ValueError, match="#zz"):
+        check_ids(rows)
+    with pytest.raises(ValueError, match="duplicate"):
+        check_ids(_rows() + [Row("a", "again", 1, 1, REPRODUCED)])
+
+
+def test_the_report_states_the_vocabulary_and_its_counts(tmp_path):
+    md = markdown(_rows(), "t")
+    assert (
+        "5 rows: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim; 1 defects" in md
+    )
+    for s in STATUSES:
+        assert f"- `{s}`:" in md
+    c = write(_rows(), tmp_path / "v.md", tmp_path / "v.nc", {"scene": "t"})
+    assert c["defects"] == 1
+    import xarray as xr
+
+    ds = xr.open_dataset(tmp_path / "v.nc")
+    assert list(ds.status.values) == [r.status for r in _rows()]
+    assert ds.attrs["count_differs"] == 2 and np.isnan(ds.error_bar.values[0])
+
+
+def test_nothing_is_written_when_a_row_is_broken(tmp_path):
+    rows = _rows()
+    rows[0].evidence.append("#missing")
+    with pytest.raises(ValueError):
+        write(rows, tmp_path / "v.md", tmp_path / "v.nc", {})
+    assert not list(tmp_path.iterdir())
+
+
+def test_the_readme_counts_come_from_the_report(tmp_path):
+    from wrinkle.verify.readme import count_block, replace_block
+    from wrinkle.verify.report import dataset
+
+    block = count_block(dataset(_rows()), "t")
+    assert (
+        "5 rows: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim; 1 defects"
+        in block
+    )
+    text = "a\n<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\nb\n"
+    new = replace_block(text, "t", block)
+    assert "old" not in new and block in new and new.endswith("b\n")
+    assert replace_block(new, "t", block) == new
+    with pytest.raises(ValueError, match="verification-counts:u"):
+        replace_block(text, "u", block)
+
+
+def test_readme_counts_check_fails_on_a_stale_block(tmp_path):
+    from wrinkle.cli import main
+
+    nc = tmp_path / "v.nc"
+    write(_rows(), tmp_path / "v.md", nc, {"scene": "t"})
+    readme = tmp_path / "R.md"
+    readme.write_text("<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\n")
+    assert main(["readme-counts", "--report", str(nc), "--readme", str(readme), "--check"]) == 1
+    assert main(["readme-counts", "--report", str(nc), "--readme", str(readme)]) == 0
+    assert main(["readme-counts", "--report", str(nc), "--readme", str(readme), "--check"]) == 0
