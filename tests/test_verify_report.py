@@ -165,3 +165,20 @@ def test_readme_counts_check_fails_on_a_stale_block(tmp_path):
     assert main(["readme-counts", "--report", str(nc), "--readme", str(readme), "--check"]) == 1
     assert main(["readme-counts", "--report", str(nc), "--readme", str(readme)]) == 0
     assert main(["readme-counts", "--report", str(nc), "--readme", str(readme), "--check"]) == 0
+
+
+def test_no_computed_result_is_typed_into_the_verify_package():
+    """The leading digits of results other stages compute (Biot thresholds, c1 sign change,
+    meeting point, Table 2 widths and points, path points) must not appear as literals."""
+    import re
+    from pathlib import Path
+
+    import wrinkle.verify
+
+    computed = ["2.0632", "6.0590", "1.7785", "1.7517", "5.3856", "0.57086", "67.539", "81.047"]
+    computed += ["104.23", "0.40850", "0.2493", "0.2416", "0.2571", "0.2474", "4.3775"]
+    src = Path(wrinkle.verify.__file__).parent
+    for f in src.glob("*.py"):
+        text = f.read_text()
+        for c in computed:
+            assert not re.search(rf"(?<![\d.]){re.escape(c)}", text), f"{f.name} types {c}"

@@ -28,8 +28,8 @@ ROOT_XTOL = 1e-10
 #: elements, depth): the c1 accuracy study's finest level
 FINE = wn.Resolution(p=10, n_film=3, n_sub=16, depth=50.0)
 
-#: C4 from the finite-amplitude energies must match Koiter's to this (relative): the
-#: amplitude fit's own truncation, measured 1e-6-1e-5 at the three points
+#: C4 from the finite-amplitude energies must match Koiter's to this (relative): room above
+#: the amplitude fit's own truncation (O(A^2) of the largest amplitude, 0.12^2 x 1e-2)
 C4_TOL = 1e-4
 
 
@@ -261,7 +261,8 @@ def transition_rows(quoted, tm, tr, bar, nu, verdicts=None, runtime_s=0.0):
             error=gap,
             tol=delta,
             evidence=[f"#fe.verdict.mu{m:g}", "#c1.meets_biot"],
-            note=f"FE branch (L = 0.5 L_crw) {'super' if fe_agrees else 'not super'} at "
+            note=f"FE branch (L = {verdicts.attrs.get('width_over_lcrw', '?')} L_crw) "
+            f"{'super' if fe_agrees else 'not super'} at "
             f"r_g = {lo:.4f} and {'sub' if fe_agrees else 'not sub'} at {hi:.4f} (+-{delta:.0%} "
             "of the c1 = 0 ratio): a meeting at the quoted ratio needs the Biot threshold "
             "inside that bracket",

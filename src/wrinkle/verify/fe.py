@@ -25,8 +25,9 @@ from wrinkle.verify.report import (
 #: flat to second order there): the error bar of our exact L_crw
 LOCATION_REL = math.sqrt(np.finfo(float).eps)
 
-#: FE against the exact finite-model value at the scene's default mesh (level 3): the
-#: accuracy study's level-3 error (4.6e-5) with room for the other Table-2 and Fig 3/4 models
+#: FE against the exact finite-model value at the scene's default mesh (level 3): four times
+#: the FE accuracy study's level-3 error bound of 5e-5 (README "Method (FE stage)"), room for
+#: the other Table-2 and Fig 3/4 models
 FE_REL_TOL = 2e-4
 
 
@@ -211,6 +212,7 @@ def verdict_rows(ver, boundary=None):
         else np.nan
     )
     delta = float(ver.attrs.get("delta", np.nan))
+    width = float(ver.attrs.get("width_over_lcrw", np.nan))
     n_below = n_above = 0
     for i, m in enumerate(ver.mu_ratio.values):
         lo, hi = int(ver.supercritical_lo.values[i]), int(ver.supercritical_hi.values[i])
@@ -220,7 +222,7 @@ def verdict_rows(ver, boundary=None):
         rows.append(
             Row(
                 f"fe.verdict.mu{m:g}",
-                f"FE verdict (L = 0.5 L_crw), mu_f/mu_s = {m:g}: super at r_g = "
+                f"FE verdict (L = {width:g} L_crw), mu_f/mu_s = {m:g}: super at r_g = "
                 f"{ver.growth_ratio_lo.values[i]:.4f}, sub at {ver.growth_ratio_hi.values[i]:.4f}",
                 "super / sub",
                 f"{'super' if lo else 'sub'} / {'super' if hi else 'sub'}",
