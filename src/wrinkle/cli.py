@@ -17,6 +17,8 @@ import time
 
 import numpy as np
 
+from wrinkle.options import QUANTITIES, converter
+
 log = logging.getLogger("wrinkle")
 
 
@@ -59,9 +61,14 @@ def dent_layout(text):
     return pos
 
 
-MU = _ranged("--mu-ratio", lo=0.0, lo_open=True)
-RG = _ranged("--growth-ratio", lo=0.0)
-NU = _ranged("--nu", lo=-1.0, hi=0.5, lo_open=True, hi_open=True)
+MU = converter("mu_ratio", "--mu-ratio")
+RG = converter("growth_ratio", "--growth-ratio")
+NU = converter("nu", "--nu")
+LEVEL = converter("mesh_level", "--mesh")
+
+
+def _opt(name, flag):
+    return converter(name, flag)
 
 
 def _range_spec(text):
@@ -73,16 +80,23 @@ def _range_spec(text):
         raise argparse.ArgumentTypeError(
             f"--kh must be start:stop:num (e.g. 0.01:3:200), got {text!r}"
         ) from None
-    if not (0 <= a < b and n >= 2):
-        raise argparse.ArgumentTypeError(f"--kh needs 0 <= start < stop and num >= 2, got {text}")
+    n_max = QUANTITIES["count"].hi
+    if not (math.isfinite(a) and math.isfinite(b) and 0 <= a < b and 2 <= n <= n_max):
+        raise argparse.ArgumentTypeError(
+            f"--kh needs finite 0 <= start < stop and 2 <= num <= {n_max:g}, got {text}"
+        )
     return np.linspace(a, b, n)
 
 
-def _floats(name, lo=None, lo_open=False):
-    conv = _ranged(name, lo=lo, lo_open=lo_open)
+def _floats(quantity, flag):
+    """Comma-separated values of one declared quantity (at least one)."""
+    conv = converter(quantity, flag)
 
     def parse(text):
-        return [conv(t) for t in text.split(",") if t.strip()]
+        out = [conv(t) for t in text.split(",") if t.strip()]
+        if not out:
+            raise argparse.ArgumentTypeError(f"{flag} needs at least one value, got {text!r}")
+        return out
 
     return parse
 
@@ -205,9 +219,22 @@ def cmd_landscape(args):
 
 
 def cmd_c1(args):
-    from wrinkle.analytic.weakly_nonlinear import c1_coefficient
+    """c1 of the sinusoidal branch at the local minimum; labelled with the globally critical
+    mode (above the Biot threshold c1 does not describe the first bifurcation) and flagged
+    where nu is closer to 1/2 than c1 resolves."""
+    from wrinkle.analytic.critical import critical_state
+    from wrinkle.analytic.weakly_nonlinear import NU_GAP_RESOLVED, c1_coefficient
 
     r = c1_coefficient(args.mu_ratio, args.growth_ratio, args.nu)
+    cs = critical_state(args.mu_ratio, args.growth_ratio, args.nu)
+    near = 1 - 2 * args.nu < NU_GAP_RESOLVED
+    if near:
+        log.warning(
+            "nu = %s: 1 - 2 nu < %g, closer to 1/2 than c1 is resolved (rounding of the "
+            "volumetric terms); c1 may be off by more than 1e-4 relative",
+            args.nu,
+            NU_GAP_RESOLVED,
+        )
     keys = (
         "mu_ratio",
         "growth_ratio",
@@ -223,7 +250,21 @@ def cmd_c1(args):
         "resolution",
         "runtime_s",
     )
-    return {k: getattr(r, k) for k in keys}
+    out = {k: getattr(r, k) for k in keys}
+    out["critical_mode"] = cs.mode
+    out["nu_beyond_resolved_limit"] = near
+    if cs.mode == "biot":
+        # the first bifurcation is the Biot mode: c1 is the sinusoidal branch's, not the
+        # bilayer's verdict
+        out["g_f_local"] = out.pop("g_f_cr")
+        out["supercritical_local"] = out.pop("supercritical")
+        out["g_f_cr"] = cs.g_f_cr
+        out["supercritical"] = None
+        out["note"] = (
+            f"above the Biot threshold: the Biot mode is critical at g_f = {cs.g_f_cr:.6g}, "
+            f"below the local minimum {r.g_f_cr:.6g}; c1 describes the sinusoidal branch there"
+        )
+    return out
 
 
 def cmd_c1_boundary(args):
@@ -721,16 +762,16 @@ def build_parser():
     s = verb("sweep-mu", cmd_sweep_mu, "critical states vs mu_f/mu_s -> netCDF (Fig 3 data)")
     s.add_argument("--growth-ratio", type=RG, default=1.0)
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=_ranged("--mu-min", lo=0, lo_open=True), required=True)
-    s.add_argument("--mu-max", type=_ranged("--mu-max", lo=0, lo_open=True), required=True)
-    s.add_argument("--num", type=int, required=True)
+    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), required=True)
+    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), required=True)
+    s.add_argument("--num", type=_opt("count", "--num"), required=True)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("sweep-growth", cmd_sweep_growth, "critical states vs g_s/g_f -> netCDF (Fig 4)")
     phys(s, growth=False)
-    s.add_argument("--rg-min", type=RG, default=0.0)
-    s.add_argument("--rg-max", type=RG, required=True)
-    s.add_argument("--num", type=int, required=True)
+    s.add_argument("--rg-min", type=_opt("growth_ratio", "--rg-min"), default=0.0)
+    s.add_argument("--rg-max", type=_opt("growth_ratio", "--rg-max"), required=True)
+    s.add_argument("--num", type=_opt("count", "--num"), required=True)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb(
@@ -739,19 +780,19 @@ def build_parser():
         "error against run time of the analytic stage -> netCDF",
     )
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=pos, default=1.5)
-    s.add_argument("--mu-max", type=pos, default=1000.0)
-    s.add_argument("--num", type=int, default=24)
+    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), default=1.5)
+    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), default=1000.0)
+    s.add_argument("--num", type=_opt("count", "--num"), default=24)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("landscape", cmd_landscape, "critical states on a (mu_f/mu_s, r_g) grid -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=pos, default=1.01)
-    s.add_argument("--mu-max", type=pos, default=100.0)
-    s.add_argument("--rg-min", type=RG, default=0.0)
-    s.add_argument("--rg-max", type=RG, default=10.0)
-    s.add_argument("--num", type=int, default=200)
-    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), default=1.01)
+    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), default=100.0)
+    s.add_argument("--rg-min", type=_opt("growth_ratio", "--rg-min"), default=0.0)
+    s.add_argument("--rg-max", type=_opt("growth_ratio", "--rg-max"), default=10.0)
+    s.add_argument("--num", type=_opt("count", "--num"), default=200)
+    s.add_argument("--workers", type=_opt("workers", "--workers"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("c1", cmd_c1, "weakly nonlinear coefficient c1 at the local minimum kh_f > 0")
@@ -764,14 +805,14 @@ def build_parser():
         "mu_f/mu_s where the c1 = 0 curve meets the Biot threshold",
     )
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--lo", type=pos, default=2.0, help="bracket in mu_f/mu_s")
-    s.add_argument("--hi", type=pos, default=30.0, help="bracket in mu_f/mu_s")
+    s.add_argument("--lo", type=_opt("mu_ratio", "--lo"), default=2.0, help="bracket in mu_f/mu_s")
+    s.add_argument("--hi", type=_opt("mu_ratio", "--hi"), default=30.0, help="bracket in mu_f/mu_s")
     s = verb("c1-curve", cmd_c1_curve, "Fig 6 data: c1 = 0 and Biot curves -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=pos, default=1.5)
-    s.add_argument("--mu-max", type=pos, default=50.0)
-    s.add_argument("--num", type=int, default=40)
-    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), default=1.5)
+    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), default=50.0)
+    s.add_argument("--num", type=_opt("count", "--num"), default=40)
+    s.add_argument("--workers", type=_opt("workers", "--workers"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb(
@@ -781,13 +822,13 @@ def build_parser():
     )
     s.add_argument(
         "--mu-ratios",
-        type=_floats("--mu-ratios", lo=0.0, lo_open=True),
+        type=_floats("mu_ratio", "--mu-ratios"),
         required=True,
         help="comma-separated mu_f/mu_s",
     )
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--delta", type=_ranged("--delta", lo=0.0, hi=0.5, lo_open=True), default=0.02)
-    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--delta", type=_opt("delta", "--delta"), default=0.02)
+    s.add_argument("--workers", type=_opt("workers", "--workers"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("accuracy-c1", cmd_accuracy_c1, "c1 error against resolution -> netCDF")
@@ -796,40 +837,58 @@ def build_parser():
     s.add_argument("--config")
     s = verb("fe-eigen", cmd_fe_eigen, "FE flat-path bifurcation points of a finite model")
     phys(s)
-    s.add_argument("--length", type=pos, required=True, help="model width L/h_f")
-    s.add_argument("--depth", type=pos, required=True, help="substrate depth h_s/h_f")
-    s.add_argument("--modes", type=int, default=5)
-    s.add_argument("--mesh", type=int, choices=range(5), default=None, help="mesh level 0-4")
+    s.add_argument("--length", type=_opt("length", "--length"), required=True, help="L/h_f")
+    s.add_argument("--depth", type=_opt("depth", "--depth"), required=True, help="h_s/h_f")
+    s.add_argument("--modes", type=_opt("modes", "--modes"), default=5)
+    s.add_argument("--mesh", type=LEVEL, default=None, help="mesh level 0-4")
     s = verb("fe-width", cmd_fe_width, "FE width minimisation: L_crw and the critical state")
     phys(s)
-    s.add_argument("--mesh", type=int, choices=range(5), default=None, help="mesh level 0-4")
+    s.add_argument("--mesh", type=LEVEL, default=None, help="mesh level 0-4")
     s.add_argument("--out", help="netCDF output (optional)")
     s.add_argument("--config")
     s = verb("table2", cmd_table2, "Table 2 (FE) beside the paper -> markdown + netCDF")
     s.add_argument("--paper-values", required=True)
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
-    s.add_argument("--mesh", type=int, choices=range(5), default=None)
+    s.add_argument(
+        "--depth-over-lcrw", type=_opt("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+    )
+    s.add_argument("--mesh", type=LEVEL, default=None)
     s.add_argument("--out-md", required=True)
     s.add_argument("--out-nc", required=True)
     s.add_argument("--config")
     s = verb("accuracy-fe", cmd_accuracy_fe, "FE eigenvalue error vs DOFs -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--levels", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    s.add_argument(
+        "--levels", type=_opt("mesh_level", "--levels"), nargs="+", default=[0, 1, 2, 3, 4]
+    )
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("path", cmd_path, "observable path with branch switching -> netCDF + summary")
     phys(s)
-    s.add_argument("--width-over-lcrw", type=pos, required=True)
-    s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
-    s.add_argument("--mesh", type=int, choices=range(5), default=None)
-    s.add_argument("--max-depth", type=int, default=6, help="bifurcation points to switch at")
+    s.add_argument(
+        "--width-over-lcrw", type=_opt("width_over_lcrw", "--width-over-lcrw"), required=True
+    )
+    s.add_argument(
+        "--depth-over-lcrw", type=_opt("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+    )
+    s.add_argument("--mesh", type=LEVEL, default=None)
+    s.add_argument(
+        "--max-depth",
+        type=_opt("max_depth", "--max-depth"),
+        default=6,
+        help="bifurcation points to switch at",
+    )
     s.add_argument(
         "--no-crease-pathway",
         action="store_true",
         help="stop where the observable path ends (do not follow the unstable pathway)",
     )
-    s.add_argument("--max-steps", type=int, default=150, help="step budget per branch")
+    s.add_argument(
+        "--max-steps",
+        type=_opt("max_steps", "--max-steps"),
+        default=150,
+        help="step budget per branch",
+    )
     s.add_argument(
         "--growth-max-factor",
         type=pos,
@@ -841,10 +900,12 @@ def build_parser():
     s.add_argument("--config")
     s = verb("accuracy-path", cmd_accuracy_path, "path-following error vs mesh and step size")
     phys(s)
-    s.add_argument("--width-over-lcrw", type=pos, default=2.0)
-    s.add_argument("--levels", type=int, nargs="+", default=[1, 2, 3])
+    s.add_argument(
+        "--width-over-lcrw", type=_opt("width_over_lcrw", "--width-over-lcrw"), default=2.0
+    )
+    s.add_argument("--levels", type=_opt("mesh_level", "--levels"), nargs="+", default=[1, 2, 3])
     s.add_argument("--ds-factors", type=pos, nargs="+", default=[0.5, 1.0, 2.0])
-    s.add_argument("--max-depth", type=int, default=2)
+    s.add_argument("--max-depth", type=_opt("max_depth", "--max-depth"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb(
@@ -853,12 +914,16 @@ def build_parser():
         "stable states off the observable path (imperfection-homotopy search) and modal nudging",
     )
     phys(s)
-    s.add_argument("--width-over-lcrw", type=pos, required=True)
-    s.add_argument("--depth-over-lcrw", type=pos, default=30.0)
-    s.add_argument("--mesh", type=int, choices=range(5), default=2)
+    s.add_argument(
+        "--width-over-lcrw", type=_opt("width_over_lcrw", "--width-over-lcrw"), required=True
+    )
+    s.add_argument(
+        "--depth-over-lcrw", type=_opt("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+    )
+    s.add_argument("--mesh", type=LEVEL, default=2)
     s.add_argument(
         "--blocks",
-        type=pos,
+        type=_opt("block", "--blocks"),
         nargs="+",
         default=[3, 4, 5, 6, 7],
         help="dent spacings (wavelengths) of the search's imperfection patterns",
@@ -871,10 +936,12 @@ def build_parser():
         help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
         "(repeatable)",
     )
-    s.add_argument("--delta", type=pos, default=0.01, help="dent traction / mu_s of the search")
+    s.add_argument(
+        "--delta", type=_opt("delta", "--delta"), default=0.01, help="dent traction / mu_s"
+    )
     s.add_argument(
         "--nudge",
-        type=pos,
+        type=_opt("delta", "--nudge"),
         nargs="*",
         default=[0.002, 0.005],
         help="dent tractions / mu_s of the nudging check",
@@ -886,8 +953,8 @@ def build_parser():
     s.add_argument("--c1")
     s.add_argument("--fe")
     s.add_argument("--path")
-    s.add_argument("--fe-level", type=int, default=3)
-    s.add_argument("--mesh", type=int, default=2, help="mesh level of the explorations")
+    s.add_argument("--fe-level", type=_opt("mesh_level", "--fe-level"), default=3)
+    s.add_argument("--mesh", type=LEVEL, default=2, help="mesh level of the explorations")
     s.add_argument("--benchmarks", required=True, help="the scene's benchmarks directory")
     s.add_argument("--scene", default="?")
     s.add_argument("--out-md", required=True)
@@ -1004,25 +1071,46 @@ def preflight(args) -> str | None:
     return None
 
 
-def main(argv=None):
+#: option pairs that must be ordered (``lo < hi``)
+ORDERED = (("mu_min", "mu_max"), ("rg_min", "rg_max"), ("lo", "hi"))
+
+
+def inconsistent(args) -> str | None:
+    """One line for options that are each valid but not together (a reversed range)."""
+    for lo, hi in ORDERED:
+        a, b = getattr(args, lo, None), getattr(args, hi, None)
+        if a is not None and b is not None and not a < b:
+            return f"--{lo.replace('_', '-')} ({a:g}) must be < --{hi.replace('_', '-')} ({b:g})"
+    return None
+
+
+def parse(argv=None):
+    """The checked arguments of ``argv``: a bad option, an unusable file or an inconsistent
+    pair gives one line and exit status 2 (SystemExit) before anything is computed."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    if why := preflight(args):
+    if why := preflight(args) or inconsistent(args):
         parser.exit(2, f"wrinkle {args.verb}: error: {why}\n")
+    return args
+
+
+def main(argv=None):
+    args = parse(argv)
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
         format="%(levelname)s %(name)s: %(message)s",
         stream=sys.stderr,
     )
-    for name in ("num", "workers"):
-        if getattr(args, name, 1) < 1:
-            parser.error(f"--{name} must be a positive integer, got {getattr(args, name)}")
     from wrinkle.analytic.critical import CriticalStateError
     from wrinkle.fe.eigen import EigenError
     from wrinkle.fe.linalg import FactorisationError
+    from wrinkle.options import InputError
 
     try:
         out = args.func(args)
+    except InputError as exc:
+        print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
+        return 2
     except (CriticalStateError, EigenError, FactorisationError, ValueError) as exc:
         print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
         return 1

@@ -4,26 +4,35 @@ type: object
 additionalProperties: false
 required: [scene, nu, paper_values, fig3, fig4, fig5, fig6, accuracy, fe, path, accuracy_path,
            multistability]
+# The number definitions (nu, mu_ratio, growth_ratio, mesh_level, count, ...) are generated from
+# wrinkle.options.QUANTITIES when the config is validated (wrinkle.config), the same
+# declarations the CLI's options use; the entries below are placeholders they replace.
 $defs:
-  positive: {type: number, exclusiveMinimum: 0}
+  nu: {type: number}
+  mu_ratio: {type: number}
+  growth_ratio: {type: number}
+  positive: {type: number}
+  mesh_level: {type: integer}
+  count: {type: integer}
+  max_depth: {type: integer}
+  max_steps: {type: integer}
+  width_over_lcrw: {type: number}
+  delta: {type: number}
+  block: {type: number}
   logrange:
     type: object
     additionalProperties: false
     required: [min, max, num]
     properties:
-      min: {$ref: "#/$defs/positive"}
-      max: {$ref: "#/$defs/positive"}
-      num: {type: integer, minimum: 2, maximum: 2000}
+      min: {$ref: "#/$defs/mu_ratio"}
+      max: {$ref: "#/$defs/mu_ratio"}
+      num: {$ref: "#/$defs/count"}
 properties:
   scene:
     type: string
     pattern: "^[A-Za-z0-9_-]+$"
     description: name of the scene; outputs go to results/<scene>/
-  nu:
-    type: number
-    exclusiveMinimum: -1
-    exclusiveMaximum: 0.5
-    description: Poisson ratio of film and substrate
+  nu: {$ref: "#/$defs/nu"}
   paper_values:
     type: string
     description: path of the paper's numbers (YAML) used by the verification report
@@ -32,7 +41,7 @@ properties:
     additionalProperties: false
     required: [growth_ratio, mu_ratio]
     properties:
-      growth_ratio: {type: number, minimum: 0}
+      growth_ratio: {$ref: "#/$defs/growth_ratio"}
       mu_ratio: {$ref: "#/$defs/logrange"}
   fig4:
     type: object
@@ -47,19 +56,19 @@ properties:
           additionalProperties: false
           required: [mu_ratio, growth_ratio_max, num]
           properties:
-            mu_ratio: {$ref: "#/$defs/positive"}
-            growth_ratio_max: {$ref: "#/$defs/positive"}
-            num: {type: integer, minimum: 2, maximum: 2000}
+            mu_ratio: {$ref: "#/$defs/mu_ratio"}
+            growth_ratio_max: {$ref: "#/$defs/growth_ratio"}
+            num: {$ref: "#/$defs/count"}
   fig5:
     type: object
     additionalProperties: false
     required: [mu_ratio, growth_ratios, kh]
     properties:
-      mu_ratio: {$ref: "#/$defs/positive"}
+      mu_ratio: {$ref: "#/$defs/mu_ratio"}
       growth_ratios:
         type: array
         minItems: 1
-        items: {type: number, minimum: 0}
+        items: {$ref: "#/$defs/growth_ratio"}
       kh:
         type: object
         additionalProperties: false
@@ -67,7 +76,7 @@ properties:
         properties:
           min: {type: number, minimum: 0}
           max: {$ref: "#/$defs/positive"}
-          num: {type: integer, minimum: 2, maximum: 100000}
+          num: {$ref: "#/$defs/count"}
   fig6:
     type: object
     additionalProperties: false
@@ -85,18 +94,18 @@ properties:
     additionalProperties: false
     required: [level, accuracy_levels, fig3_mu_ratios, fig4, fig6_mu_ratios]
     properties:
-      level: {type: integer, minimum: 0, maximum: 4, description: default FE mesh level}
+      level: {$ref: "#/$defs/mesh_level"}
       accuracy_levels:
         type: array
         minItems: 2
-        items: {type: integer, minimum: 0, maximum: 4}
+        items: {$ref: "#/$defs/mesh_level"}
       fig3_mu_ratios:
         type: array
-        items: {$ref: "#/$defs/positive"}
+        items: {$ref: "#/$defs/mu_ratio"}
       fig6_mu_ratios:
         type: array
         minItems: 1
-        items: {$ref: "#/$defs/positive"}
+        items: {$ref: "#/$defs/mu_ratio"}
         description: FE super/subcritical verdicts at (1 -+ 2%) of the analytic boundary
       fig4:
         type: array
@@ -105,10 +114,10 @@ properties:
           additionalProperties: false
           required: [mu_ratio, growth_ratios]
           properties:
-            mu_ratio: {$ref: "#/$defs/positive"}
+            mu_ratio: {$ref: "#/$defs/mu_ratio"}
             growth_ratios:
               type: array
-              items: {type: number, minimum: 0}
+              items: {$ref: "#/$defs/growth_ratio"}
   path:
     type: object
     additionalProperties: false
@@ -116,22 +125,22 @@ properties:
                differential]
     description: explorations (continuation + branch switching) for Figs 7 and 8
     properties:
-      mesh: {type: integer, minimum: 0, maximum: 4, description: FE mesh level of the runs}
-      max_steps: {type: integer, minimum: 1, maximum: 5000, description: steps per branch}
-      max_depth: {type: integer, minimum: 1, maximum: 20, description: bifurcation points}
-      width_over_lcrw: {$ref: "#/$defs/positive"}
+      mesh: {$ref: "#/$defs/mesh_level"}
+      max_steps: {$ref: "#/$defs/max_steps"}
+      max_depth: {$ref: "#/$defs/max_depth"}
+      width_over_lcrw: {$ref: "#/$defs/width_over_lcrw"}
       uniform:
         type: object
         additionalProperties: false
         required: [growth_ratio, mu_ratios]
         properties:
-          growth_ratio: {type: number, minimum: 0}
-          mu_ratios: {type: array, items: {$ref: "#/$defs/positive"}}
+          growth_ratio: {$ref: "#/$defs/growth_ratio"}
+          mu_ratios: {type: array, items: {$ref: "#/$defs/mu_ratio"}}
       fig7_paths:
         type: array
-        items: {$ref: "#/$defs/positive"}
+        items: {$ref: "#/$defs/mu_ratio"}
         description: stiffness ratios (among uniform.mu_ratios) whose paths Fig 7(b) shows
-      fig7_modes: {$ref: "#/$defs/positive"}
+      fig7_modes: {$ref: "#/$defs/mu_ratio"}
       differential:
         type: array
         items:
@@ -139,11 +148,11 @@ properties:
           additionalProperties: false
           required: [mu_ratio, growth_ratios, analytic_growth_ratios]
           properties:
-            mu_ratio: {$ref: "#/$defs/positive"}
-            growth_ratios: {type: array, items: {type: number, minimum: 0}}
+            mu_ratio: {$ref: "#/$defs/mu_ratio"}
+            growth_ratios: {type: array, items: {$ref: "#/$defs/growth_ratio"}}
             analytic_growth_ratios:
               type: array
-              items: {type: number, minimum: 0}
+              items: {$ref: "#/$defs/growth_ratio"}
               description: above the Biot kink (analytic data, as in the paper)
   accuracy_path:
     type: object
@@ -151,14 +160,14 @@ properties:
     required: [mu_ratio, growth_ratio, width_over_lcrw, max_depth, levels, ds_factors]
     description: error vs run time of the path-following stage
     properties:
-      mu_ratio: {$ref: "#/$defs/positive"}
-      growth_ratio: {type: number, minimum: 0}
-      width_over_lcrw: {$ref: "#/$defs/positive"}
-      max_depth: {type: integer, minimum: 1, maximum: 6}
+      mu_ratio: {$ref: "#/$defs/mu_ratio"}
+      growth_ratio: {$ref: "#/$defs/growth_ratio"}
+      width_over_lcrw: {$ref: "#/$defs/width_over_lcrw"}
+      max_depth: {$ref: "#/$defs/max_depth"}
       levels:
         type: array
         minItems: 2
-        items: {type: integer, minimum: 0, maximum: 4}
+        items: {$ref: "#/$defs/mesh_level"}
       ds_factors:
         type: array
         minItems: 1
@@ -171,8 +180,8 @@ properties:
             additionalProperties: false
             required: [width_over_lcrw, max_depth, points]
             properties:
-              width_over_lcrw: {$ref: "#/$defs/positive"}
-              max_depth: {type: integer, minimum: 1, maximum: 6}
+              width_over_lcrw: {$ref: "#/$defs/width_over_lcrw"}
+              max_depth: {$ref: "#/$defs/max_depth"}
               points:
                 type: array
                 minItems: 1
@@ -181,23 +190,23 @@ properties:
                   additionalProperties: false
                   required: [mu_ratio, growth_ratio, meshes]
                   properties:
-                    mu_ratio: {$ref: "#/$defs/positive"}
-                    growth_ratio: {type: number, minimum: 0}
+                    mu_ratio: {$ref: "#/$defs/mu_ratio"}
+                    growth_ratio: {$ref: "#/$defs/growth_ratio"}
                     meshes:
                       type: array
                       minItems: 1
-                      items: {type: integer, minimum: 0, maximum: 4}
+                      items: {$ref: "#/$defs/mesh_level"}
   multistability:
     type: object
     additionalProperties: false
     required: [mu_ratio, growth_ratio, widths, mesh, blocks, delta, nudge]
     description: Fig 9, stable states off the natural loading path and modal nudging
     properties:
-      mu_ratio: {$ref: "#/$defs/positive"}
-      growth_ratio: {type: number, minimum: 0}
-      widths: {type: array, items: {$ref: "#/$defs/positive"}}
-      mesh: {type: integer, minimum: 0, maximum: 4}
-      blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
+      mu_ratio: {$ref: "#/$defs/mu_ratio"}
+      growth_ratio: {$ref: "#/$defs/growth_ratio"}
+      widths: {type: array, items: {$ref: "#/$defs/width_over_lcrw"}}
+      mesh: {$ref: "#/$defs/mesh_level"}
+      blocks: {type: array, minItems: 1, items: {$ref: "#/$defs/block"}}
       layouts:
         type: array
         description: further dent layouts of the search (positions in wavelengths) for a width
@@ -206,13 +215,13 @@ properties:
           additionalProperties: false
           required: [width, dents]
           properties:
-            width: {$ref: "#/$defs/positive"}
+            width: {$ref: "#/$defs/width_over_lcrw"}
             dents: {type: array, minItems: 1, items: {type: number, minimum: 0}}
-      delta: {type: number, exclusiveMinimum: 0, maximum: 1}
-      nudge: {type: array, items: {$ref: "#/$defs/positive"}}
+      delta: {$ref: "#/$defs/delta"}
+      nudge: {type: array, items: {$ref: "#/$defs/delta"}}
       check_meshes:
         type: array
-        items: {type: integer, minimum: 0, maximum: 4}
+        items: {$ref: "#/$defs/mesh_level"}
         description: other mesh levels on which each width's loading path is explored again
           (rule path_level_check); a finer level must reproduce whether a stable pattern follows
           doubling, a coarser one is a comparison (info)
@@ -225,9 +234,9 @@ properties:
           additionalProperties: false
           required: [width, blocks, mesh]
           properties:
-            width: {$ref: "#/$defs/positive"}
-            blocks: {type: array, minItems: 1, items: {type: number, minimum: 1, maximum: 40}}
-            mesh: {type: integer, minimum: 0, maximum: 4}
+            width: {$ref: "#/$defs/width_over_lcrw"}
+            blocks: {type: array, minItems: 1, items: {$ref: "#/$defs/block"}}
+            mesh: {$ref: "#/$defs/mesh_level"}
             layouts:
               type: array
               items: {type: array, minItems: 1, items: {type: number, minimum: 0}}

@@ -65,6 +65,11 @@ class Resolution:
 
 DEFAULT_RES = Resolution()
 
+#: the closest approach to incompressibility c1 resolves: at mu_f/mu_s = 10, r_g = 1, c1 moves
+#: by 4e-5 (relative) from 1 - 2 nu = 1e-5 to 1e-6 and by 1.1e-3 at 1e-8, where the rounding of
+#: the volumetric terms (lambda/mu = 2 nu / (1 - 2 nu)) takes over
+NU_GAP_RESOLVED = 1e-6
+
 
 def _gll(p):
     """Gauss-Lobatto-Legendre nodes on [-1, 1]."""
@@ -400,8 +405,24 @@ def transition_point(nu=0.49, res: Resolution = DEFAULT_RES, bracket=(2.0, 30.0)
     growth ratio there. Below it the critical mode on the c1 = 0 boundary is sinusoidal."""
     from scipy.optimize import brentq
 
-    def h(m):
-        return math.log(c1_boundary(m, nu, res) / crit.biot_threshold(m, nu))
+    from wrinkle.options import InputError
 
-    m = brentq(h, *bracket, xtol=xtol, rtol=1e-10)
+    def h(m):
+        rc, rb = c1_boundary(m, nu, res), crit.biot_threshold(m, nu)
+        if rc is None or rb is None:
+            which = "c1 = 0 boundary" if rc is None else "Biot threshold"
+            raise InputError(
+                f"no {which} at mu_f/mu_s = {m:g} (nu = {nu:g}): the bracket {bracket} holds no "
+                "meeting point of the two curves"
+            )
+        return math.log(rc / rb)
+
+    lo, hi = bracket
+    h_lo, h_hi = h(lo), h(hi)
+    if h_lo * h_hi > 0:
+        raise InputError(
+            f"the c1 = 0 curve and the Biot threshold do not cross in mu_f/mu_s in [{lo:g}, "
+            f"{hi:g}] (log ratio {h_lo:.3g} and {h_hi:.3g} at the ends)"
+        )
+    m = brentq(h, lo, hi, xtol=xtol, rtol=1e-10)
     return m, c1_boundary(m, nu, res)

@@ -35,6 +35,11 @@ LEVELS = {
 }
 DEFAULT_LEVEL = 3  # first level with every Table-2 eigenvalue within 2e-4 of the exact reference
 
+#: the largest model built: about 11x the largest one a rule builds (Fig 9, L = 7 L_crw at
+#: level 4: 45k dofs); beyond it the factorisations' fill and time are outside what this
+#: project sizes for a 2-core, 24 GiB machine
+MAX_DOFS = 500_000
+
 
 @dataclass
 class Mesh:
@@ -93,8 +98,16 @@ def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL) -> Mesh:
     ye = np.concatenate(
         [substrate_rows(depth, h0, lv.grading), np.linspace(0.0, 1.0, lv.n_film + 1)[1:]]
     )
-    x, y = _cubic_nodes(xe), _cubic_nodes(ye)
     ny = ye.size - 1
+    dofs = 2 * (3 * nx + 1) * (3 * ny + 1)
+    if dofs > MAX_DOFS:
+        from wrinkle.options import InputError
+
+        raise InputError(
+            f"model too large: width {length:g} h_f, depth {depth:g} h_f at mesh level {level} "
+            f"give {dofs:.3g} dofs (limit {MAX_DOFS:.0e}): use a narrower model or a coarser level"
+        )
+    x, y = _cubic_nodes(xe), _cubic_nodes(ye)
     ex, ey = np.meshgrid(np.arange(nx), np.arange(ny))
     ex, ey = ex.ravel(), ey.ravel()
     i = np.arange(4)
