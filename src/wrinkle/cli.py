@@ -95,7 +95,7 @@ def _floats(quantity, flag):
     def parse(text):
         out = [conv(t) for t in text.split(",") if t.strip()]
         if not out:
-            raise argparse.ArgumentTypeError(f"{flag} needs at least one value, got {text!r}")
+            raise argparse.ArgumentTypeError(f"needs at least one value, got {text!r}")
         return out
 
     return parse
