@@ -179,7 +179,7 @@ def fe_rows(pv, table2=None, acc=None, width_files=()):
                 note="tolerance 0.5: pre-asymptotic levels on a graded mesh",
             )
         )
-    for path in width_files:
+    for path in dict.fromkeys(width_files):  # Figs 3 and 4 share some points
         ds = open_dataset(path)
         m, rg = ds.attrs["mu_ratio"], ds.attrs["growth_ratio"]
         e_g = float(ds.g_f_cr) / float(ds.g_f_cr_exact) - 1

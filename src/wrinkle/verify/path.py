@@ -162,9 +162,7 @@ def level_evidence(check_jsons, paths, cfg):
             by[lev] = {
                 "summary": d,
                 "patterns": [o["pattern"] for o in d["observable_path"]],
-                "structure": by_structure(
-                    [q for q in d["bifurcation_points"] if q.get("on_observable_path", True)]
-                ),
+                "structure": by_structure(d["bifurcation_points"]),
                 **observable_verdicts(d),
             }
         out.append({"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": level, "by_level": by})
@@ -308,9 +306,8 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
             )
         if m in PAPER_SEQUENCES:
             paper = PAPER_SEQUENCES[m]
-            obs = [p for p in pts if p.get("on_observable_path", True)]
             e = evidence_at(evidence, m, 1.0)
-            by = {scene_level: by_structure(obs)}
+            by = {scene_level: by_structure(pts)}
             if e is not None:
                 by.update({k: v["structure"] for k, v in e["by_level"].items()})
             status, why = sequence_status(by, paper, scene_level, d.get("stop"))
