@@ -1,6 +1,6 @@
 """Kill a running workflow with SIGKILL mid-job, then resume it with --rerun-incomplete.
 
-A copy of the workflow (Snakefile, workflow/, config/, reference/) runs in a temporary
+A copy of the workflow (workflow/, config/, reference/) runs in a temporary
 directory with a scene `resume` whose single target is one `path` run on a coarse mesh
 (mu_f/mu_s = 2, L = 2 L_crw, mesh 1: ~15 s). The whole process group (snakemake and the
 `wrinkle path` job it started) is killed once the job's log shows the first bifurcation point
@@ -41,7 +41,6 @@ def snakemake(*args):
 
 @pytest.fixture
 def workdir(tmp_path):
-    shutil.copy(ROOT / "Snakefile", tmp_path / "Snakefile")
     for d in ("workflow", "config", "reference"):
         shutil.copytree(ROOT / d, tmp_path / d)
     (tmp_path / "resume.yaml").write_text(SCENE)

@@ -1,6 +1,8 @@
 """Every workflow rule that runs something has a `log:` and a `benchmark:` directive."""
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -24,7 +26,7 @@ def rules_missing(path: Path) -> list[str]:
 
 
 def test_every_rule_has_log_and_benchmark():
-    files = [ROOT / "Snakefile", *sorted((ROOT / "workflow" / "rules").glob("*.smk"))]
+    files = [ROOT / "workflow" / "Snakefile", *sorted((ROOT / "workflow" / "rules").glob("*.smk"))]
     assert len(files) > 1
     missing = [line for f in files for line in rules_missing(f)]
     assert not missing, "\n".join(missing)
@@ -54,3 +56,18 @@ def test_quick_scene_runs_no_fig9_jobs():
     jobs = re.findall(r"^rule (\w+):", out.stdout + out.stderr, re.M)
     assert "verify" in jobs and "fig5" in jobs
     assert not {"multistability", "multistability_search_check", "path_level_check"} & set(jobs)
+
+
+def test_lint_is_clean_but_for_the_environment_note():
+    """`snakemake --lint` finds nothing but the conda/container note (environment-notes.md:
+    the workflow runs the pip-installed package)."""
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--lint", "-n"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    text = out.stdout + out.stderr
+    lints = {line.strip() for line in text.splitlines() if line.startswith("    * ")}
+    assert lints <= {"* Specify a conda environment or container for each rule.:"}, lints

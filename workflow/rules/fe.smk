@@ -1,26 +1,18 @@
 # Stage 3: the 16-node FE model: flat-path bifurcations (Table 2), width minimisation (FE
 # points of Figs 3 and 4) and the FE accuracy study.
 
-FE_FIG3 = [num(m) for m in config["fe"]["fig3_mu_ratios"]]
-FE_FIG4 = [(num(p["mu_ratio"]), num(r)) for p in config["fe"]["fig4"]
-           for r in p["growth_ratios"]]
-
-
-def fe_width_file(mu, rg):
-    return f"{R}/fe/width/mu_ratio~{mu}/growth_ratio~{rg}.nc"
-
 
 rule fe_width:
     output:
         f"{R}/fe/width/mu_ratio~{{mu}}/growth_ratio~{{rg}}.nc",
-    params:
-        nu=config["nu"],
-        level=config["fe"]["level"],
-        cfg=cfg_json("fe"),
     log:
         f"{R}/logs/fe_width/mu_ratio~{{mu}}/growth_ratio~{{rg}}.log",
     benchmark:
         f"{R}/benchmarks/fe_width/mu_ratio~{{mu}}/growth_ratio~{{rg}}.tsv"
+    params:
+        nu=config["nu"],
+        level=config["fe"]["level"],
+        cfg=cfg_json("fe"),
     shell:
         "wrinkle fe-width --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--nu {params.nu} --mesh {params.level} --out {output} --config {params.cfg:q} "
@@ -37,14 +29,14 @@ rule table2:
             category="Tables and verification",
         ),
         nc=f"{R}/fe/table2.nc",
-    params:
-        nu=config["nu"],
-        level=config["fe"]["level"],
-        cfg=cfg_json("fe"),
     log:
         f"{R}/logs/table2.log",
     benchmark:
         f"{R}/benchmarks/table2.tsv"
+    params:
+        nu=config["nu"],
+        level=config["fe"]["level"],
+        cfg=cfg_json("fe"),
     shell:
         "wrinkle table2 --paper-values {input.paper_values} --nu {params.nu} "
         "--mesh {params.level} --out-md {output.md} --out-nc {output.nc} "
@@ -54,14 +46,14 @@ rule table2:
 rule accuracy_fe_data:
     output:
         f"{R}/accuracy/fe_error_vs_runtime.nc",
-    params:
-        nu=config["nu"],
-        levels=" ".join(str(x) for x in config["fe"]["accuracy_levels"]),
-        cfg=cfg_json("fe"),
     log:
         f"{R}/logs/accuracy_fe.log",
     benchmark:
         f"{R}/benchmarks/accuracy_fe.tsv"
+    params:
+        nu=config["nu"],
+        levels=" ".join(str(x) for x in config["fe"]["accuracy_levels"]),
+        cfg=cfg_json("fe"),
     shell:
         "wrinkle accuracy-fe --nu {params.nu} --levels {params.levels} --out {output} "
         "--config {params.cfg:q} --json > {log} 2>&1"
@@ -77,11 +69,11 @@ rule accuracy_fe:
             caption="../report/accuracy_fe.rst",
             category="Accuracy studies",
         ),
-    params:
-        stem=f"{R}/accuracy/fe_error_vs_runtime",
     log:
         f"{R}/logs/accuracy_fe_plot.log",
     benchmark:
         f"{R}/benchmarks/accuracy_fe_plot.tsv"
+    params:
+        stem=stem,
     shell:
         "wrinkle plot accuracy-fe {input} --stem {params.stem} > {log} 2>&1"

@@ -3,28 +3,18 @@
 #   results/<scene>/path/mu_ratio~M/growth_ratio~G/width~W.{nc,json}
 # so `snakemake -c2 results/paper/path/mu_ratio~10/growth_ratio~1/width~4.json` reruns one.
 
-PATH_CFG = config["path"]
-W4 = num(PATH_CFG["width_over_lcrw"])
-UNIFORM_RG = num(PATH_CFG["uniform"]["growth_ratio"])
-UNIFORM = [num(m) for m in PATH_CFG["uniform"]["mu_ratios"]]
-DIFF = PATH_CFG["differential"]
-DIFF_RUNS = [(num(p["mu_ratio"]), num(r)) for p in DIFF for r in p["growth_ratios"]]
-DIFF_ANALYTIC = [f"{num(p['mu_ratio'])}:{num(r)}" for p in DIFF
-                 for r in p["analytic_growth_ratios"]]
-FIG7_PATHS = [num(m) for m in PATH_CFG["fig7_paths"]]
-FIG7_MODES = num(PATH_CFG["fig7_modes"])
-# runs listed for the verification report (uniform growth, L = 4 L_crw)
-PATH_RUNS = [(m, UNIFORM_RG, W4) for m in UNIFORM]
-
-
-def path_file(mu, rg, w, ext):
-    return f"{R}/path/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}.{ext}"
-
 
 rule path:
     output:
         nc=f"{R}/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.nc",
         json=f"{R}/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.json",
+    log:
+        f"{R}/logs/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.log",
+    benchmark:
+        f"{R}/benchmarks/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.tsv"
+    resources:
+        mem_mb=2500,
+        runtime=30,
     params:
         nu=config["nu"],
         mesh=PATH_CFG["mesh"],
@@ -33,16 +23,14 @@ rule path:
         # provenance: only what this run depends on (adding a parameter point elsewhere in
         # the config must not rerun the others)
         cfg=lambda wc: json.dumps(
-            {"scene": config["scene"], "nu": config["nu"],
-             "path": {k: PATH_CFG[k] for k in ("mesh", "max_steps", "max_depth")},
-             "point": dict(wc)}, sort_keys=True),
-    resources:
-        mem_mb=2500,
-        runtime=30,
-    log:
-        f"{R}/logs/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.log",
-    benchmark:
-        f"{R}/benchmarks/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.tsv"
+            {
+                "scene": config["scene"],
+                "nu": config["nu"],
+                "path": {k: PATH_CFG[k] for k in ("mesh", "max_steps", "max_depth")},
+                "point": dict(wc),
+            },
+            sort_keys=True,
+        ),
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {params.mesh} "
@@ -56,13 +44,13 @@ rule phase_uniform:
         [path_file(m, UNIFORM_RG, W4, "json") for m in UNIFORM],
     output:
         f"{R}/phase/uniform.nc",
-    params:
-        nu=config["nu"],
-        cfg=cfg_json("path"),
     log:
         f"{R}/logs/phase_uniform.log",
     benchmark:
         f"{R}/benchmarks/phase_uniform.tsv"
+    params:
+        nu=config["nu"],
+        cfg=cfg_json("path"),
     shell:
         "wrinkle phase {input} --nu {params.nu} --out {output} --config {params.cfg:q} "
         "--json > {log} 2>&1"
@@ -73,15 +61,15 @@ rule phase_differential:
         [path_file(m, r, W4, "json") for m, r in DIFF_RUNS],
     output:
         f"{R}/phase/differential.nc",
+    log:
+        f"{R}/logs/phase_differential.log",
+    benchmark:
+        f"{R}/benchmarks/phase_differential.tsv"
     params:
         nu=config["nu"],
         analytic=" ".join(DIFF_ANALYTIC),
         kinks=" ".join(num(p["mu_ratio"]) for p in DIFF),
         cfg=cfg_json("path"),
-    log:
-        f"{R}/logs/phase_differential.log",
-    benchmark:
-        f"{R}/benchmarks/phase_differential.tsv"
     shell:
         "wrinkle phase {input} --analytic {params.analytic} --kink-mu-ratios {params.kinks} "
         "--nu {params.nu} --out {output} --config {params.cfg:q} --json > {log} 2>&1"
@@ -94,12 +82,12 @@ rule fig7:
         modes=path_file(FIG7_MODES, UNIFORM_RG, W4, "nc"),
     output:
         multiext(f"{R}/figures/fig7", ".pdf", ".png"),
-    params:
-        stem=f"{R}/figures/fig7",
     log:
         f"{R}/logs/fig7.log",
     benchmark:
         f"{R}/benchmarks/fig7.tsv"
+    params:
+        stem=stem,
     shell:
         "wrinkle plot fig7 {input.phase} {input.paths} --modes {input.modes} "
         "--stem {params.stem} > {log} 2>&1"
@@ -110,12 +98,12 @@ rule fig8:
         rules.phase_differential.output,
     output:
         multiext(f"{R}/figures/fig8", ".pdf", ".png"),
-    params:
-        stem=f"{R}/figures/fig8",
     log:
         f"{R}/logs/fig8.log",
     benchmark:
         f"{R}/benchmarks/fig8.tsv"
+    params:
+        stem=stem,
     shell:
         "wrinkle plot fig8 {input} --stem {params.stem} > {log} 2>&1"
 
@@ -126,12 +114,12 @@ rule phase3d:
         rules.phase_differential.output,
     output:
         multiext(f"{R}/figures/phase3d", ".pdf", ".png"),
-    params:
-        stem=f"{R}/figures/phase3d",
     log:
         f"{R}/logs/phase3d.log",
     benchmark:
         f"{R}/benchmarks/phase3d.tsv"
+    params:
+        stem=stem,
     shell:
         "wrinkle plot phase3d {input} --stem {params.stem} > {log} 2>&1"
 
@@ -139,6 +127,10 @@ rule phase3d:
 rule accuracy_path_data:
     output:
         f"{R}/accuracy/path_error_vs_runtime.nc",
+    log:
+        f"{R}/logs/accuracy_path.log",
+    benchmark:
+        f"{R}/benchmarks/accuracy_path.tsv"
     params:
         a=config["accuracy_path"],
         levels=" ".join(str(x) for x in config["accuracy_path"]["levels"]),
@@ -146,13 +138,17 @@ rule accuracy_path_data:
         nu=config["nu"],
         # provenance: the study's own settings (not the level check's points)
         cfg=json.dumps(
-            {"scene": config["scene"], "nu": config["nu"],
-             "accuracy_path": {k: v for k, v in config["accuracy_path"].items()
-                               if k != "level_check"}}, sort_keys=True),
-    log:
-        f"{R}/logs/accuracy_path.log",
-    benchmark:
-        f"{R}/benchmarks/accuracy_path.tsv"
+            {
+                "scene": config["scene"],
+                "nu": config["nu"],
+                "accuracy_path": {
+                    k: v
+                    for k, v in config["accuracy_path"].items()
+                    if k != "level_check"
+                },
+            },
+            sort_keys=True,
+        ),
     shell:
         "wrinkle accuracy-path --mu-ratio {params.a[mu_ratio]} "
         "--growth-ratio {params.a[growth_ratio]} --width-over-lcrw {params.a[width_over_lcrw]} "
@@ -161,43 +157,34 @@ rule accuracy_path_data:
         "--config {params.cfg:q} --json > {log} 2>&1"
 
 
-LEVEL_CHECK = config["accuracy_path"].get("level_check")
-
-
-def level_check_files():
-    """The level check's explorations (one per point and mesh level), empty without one."""
-    if not LEVEL_CHECK:
-        return []
-    w = num(LEVEL_CHECK["width_over_lcrw"])
-    return [
-        f"{R}/accuracy/level_check/mu_ratio~{num(p['mu_ratio'])}/"
-        f"growth_ratio~{num(p['growth_ratio'])}/width~{w}/mesh~{k}.json"
-        for p in LEVEL_CHECK["points"]
-        for k in p["meshes"]
-    ]
-
-
 # One exploration of a phase-diagram point repeated on other meshes: is the observable phase
 # sequence (which the phase intervals rest on) the same as at the scene's mesh?
 rule path_level_check:
     output:
         nc=f"{R}/accuracy/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.nc",
         json=f"{R}/accuracy/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.json",
+    log:
+        f"{R}/logs/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.log",
+    benchmark:
+        f"{R}/benchmarks/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.tsv"
+    resources:
+        mem_mb=3000,
+        runtime=30,
     params:
         depth=(LEVEL_CHECK or {}).get("max_depth", 4),
         nu=config["nu"],
         # provenance: this point only (adding a point must not rerun the others)
         cfg=lambda wc: json.dumps(
-            {"scene": config["scene"], "nu": config["nu"],
-             "level_check": {"max_depth": (LEVEL_CHECK or {}).get("max_depth", 4),
-                             "point": dict(wc)}}, sort_keys=True),
-    resources:
-        mem_mb=3000,
-        runtime=30,
-    log:
-        f"{R}/logs/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.log",
-    benchmark:
-        f"{R}/benchmarks/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.tsv"
+            {
+                "scene": config["scene"],
+                "nu": config["nu"],
+                "level_check": {
+                    "max_depth": (LEVEL_CHECK or {}).get("max_depth", 4),
+                    "point": dict(wc),
+                },
+            },
+            sort_keys=True,
+        ),
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {wildcards.mesh} "
@@ -211,59 +198,30 @@ rule accuracy_path:
         rules.accuracy_path_data.output,
     output:
         multiext(f"{R}/accuracy/path_error_vs_runtime", ".pdf", ".png"),
-    params:
-        stem=f"{R}/accuracy/path_error_vs_runtime",
     log:
         f"{R}/logs/accuracy_path_plot.log",
     benchmark:
         f"{R}/benchmarks/accuracy_path_plot.tsv"
+    params:
+        stem=stem,
     shell:
         "wrinkle plot accuracy-path {input} --stem {params.stem} > {log} 2>&1"
-
-
-# Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
-MULTI = config["multistability"]
-MULTI_W = [num(w) for w in MULTI["widths"]]
-# what a search depends on (the checks on other meshes are separate jobs)
-MULTI_RUN = {k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_searches")}
-
-
-def multistability_search_check_files():
-    """Fig 9 searches repeated on another mesh for some dent spacings (rule below), for the
-    scene's Fig 9 widths only (a scene without Fig 9 runs none)."""
-    return [
-        f"{R}/accuracy/multistability_check/width~{num(c['width'])}/mesh~{c['mesh']}/"
-        f"blocks~{'-'.join(num(b) for b in c['blocks'])}.json"
-        for c in MULTI.get("check_searches", [])
-        if num(c["width"]) in MULTI_W
-    ]
-
-
-def multistability_check_files():
-    """Fig 9's loading paths explored again on other meshes (rule path_level_check)."""
-    mu, rg = num(MULTI["mu_ratio"]), num(MULTI["growth_ratio"])
-    return [
-        f"{R}/accuracy/level_check/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}/mesh~{k}.json"
-        for w in MULTI_W
-        for k in MULTI.get("check_meshes", [])
-    ]
-
-
-def search_check_layouts(wc):
-    """``--layout`` options of the search check ``wc`` (its config entry's ``layouts``)."""
-    return " ".join(
-        "--layout " + ",".join(num(x) for x in lay)
-        for c in MULTI.get("check_searches", [])
-        if num(c["width"]) == wc.w and c["mesh"] == int(wc.mesh)
-        and "-".join(num(b) for b in c["blocks"]) == wc.blocks
-        for lay in c.get("layouts", [])
-    )
 
 
 rule multistability:
     output:
         nc=f"{R}/multistability/width~{{w}}.nc",
         json=f"{R}/multistability/width~{{w}}.json",
+    log:
+        f"{R}/logs/multistability/width~{{w}}.log",
+    benchmark:
+        f"{R}/benchmarks/multistability/width~{{w}}.tsv"
+    # the longest jobs of the scene: start them first so that the explorations fill the other
+    # core instead of leaving a 20-min tail
+    priority: 10
+    resources:
+        mem_mb=4500,
+        runtime=90,
     params:
         m=MULTI_RUN,
         nudge=" ".join(num(d) for d in MULTI["nudge"]),
@@ -275,18 +233,14 @@ rule multistability:
         ),
         nu=config["nu"],
         cfg=lambda wc: json.dumps(
-            {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
-             "point": dict(wc)}, sort_keys=True),
-    # the longest jobs of the scene: start them first so that the explorations fill the other
-    # core instead of leaving a 20-min tail
-    priority: 10
-    resources:
-        mem_mb=4500,
-        runtime=90,
-    log:
-        f"{R}/logs/multistability/width~{{w}}.log",
-    benchmark:
-        f"{R}/benchmarks/multistability/width~{{w}}.tsv"
+            {
+                "scene": config["scene"],
+                "nu": config["nu"],
+                "multistability": MULTI_RUN,
+                "point": dict(wc),
+            },
+            sort_keys=True,
+        ),
     shell:
         "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
@@ -301,21 +255,28 @@ rule multistability_search_check:
     output:
         nc=f"{R}/accuracy/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.nc",
         json=f"{R}/accuracy/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.json",
+    log:
+        f"{R}/logs/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.log",
+    benchmark:
+        f"{R}/benchmarks/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.tsv"
+    resources:
+        mem_mb=4000,
+        runtime=60,
     params:
         m=MULTI_RUN,
         nu=config["nu"],
         blocks=lambda wc: wc.blocks.replace("-", " "),
         layouts=search_check_layouts,
         cfg=lambda wc: json.dumps(
-            {"scene": config["scene"], "nu": config["nu"], "multistability": MULTI_RUN,
-             "check": dict(wc), "check_layouts": search_check_layouts(wc)}, sort_keys=True),
-    resources:
-        mem_mb=4000,
-        runtime=60,
-    log:
-        f"{R}/logs/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.log",
-    benchmark:
-        f"{R}/benchmarks/multistability_check/width~{{w}}/mesh~{{mesh}}/blocks~{{blocks}}.tsv"
+            {
+                "scene": config["scene"],
+                "nu": config["nu"],
+                "multistability": MULTI_RUN,
+                "check": dict(wc),
+                "check_layouts": search_check_layouts(wc),
+            },
+            sort_keys=True,
+        ),
     shell:
         "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
@@ -329,11 +290,11 @@ rule fig9:
         [f"{R}/multistability/width~{w}.nc" for w in MULTI_W],
     output:
         multiext(f"{R}/figures/fig9", ".pdf", ".png"),
-    params:
-        stem=f"{R}/figures/fig9",
     log:
         f"{R}/logs/fig9.log",
     benchmark:
         f"{R}/benchmarks/fig9.tsv"
+    params:
+        stem=stem,
     shell:
         "wrinkle plot fig9 {input} --stem {params.stem} > {log} 2>&1"

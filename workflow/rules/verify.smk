@@ -23,7 +23,9 @@ rule verify:
         level_check=level_check_files(),
         multistability_check=multistability_check_files(),
         multistability_search_check=multistability_search_check_files(),
-        fe_width=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3]
+        fe_width=[
+            fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3
+        ]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         paper_values=config["paper_values"],
     output:
@@ -33,6 +35,10 @@ rule verify:
             category="Tables and verification",
         ),
         nc=f"{R}/verification.nc",
+    log:
+        f"{R}/logs/verify.log",
+    benchmark:
+        f"{R}/benchmarks/verify.tsv"
     params:
         cfg=cfg_json("path", "accuracy_path", "multistability"),
         fe_width=lambda wc, input: ",".join(input.fe_width),
@@ -45,7 +51,11 @@ rule verify:
             )
             if v
         )
-        + (" multistability=" + ",".join(input.multistability) if input.multistability else "")
+        + (
+            " multistability=" + ",".join(input.multistability)
+            if input.multistability
+            else ""
+        )
         + (" level_check=" + ",".join(input.level_check) if input.level_check else "")
         + "".join(
             f" {k}=" + ",".join(v)
@@ -55,10 +65,6 @@ rule verify:
             )
             if v
         ),
-    log:
-        f"{R}/logs/verify.log",
-    benchmark:
-        f"{R}/benchmarks/verify.tsv"
     shell:
         "wrinkle verify --paper-values {input.paper_values} "
         "--inputs accuracy_critical={input.accuracy_critical} c1_boundary={input.c1_boundary} "
@@ -84,16 +90,16 @@ rule summary:
     output:
         md=f"{R}/summary.md",
         fig=multiext(f"{R}/figures/summary", ".pdf", ".png"),
-    params:
-        stem=f"{R}/figures/summary",
-        bench=f"{R}/benchmarks",
-        level=config["fe"]["level"],
-        mesh=config["path"]["mesh"],
-        scene=config["scene"],
     log:
         f"{R}/logs/summary.log",
     benchmark:
         f"{R}/benchmarks/summary.tsv"
+    params:
+        stem=lambda wc, output: stem(wc, output.fig),
+        bench=f"{R}/benchmarks",
+        level=config["fe"]["level"],
+        mesh=config["path"]["mesh"],
+        scene=config["scene"],
     shell:
         "wrinkle summary --critical {input.critical} --c1 {input.c1} --fe {input.fe} "
         "--path {input.path} --fe-level {params.level} --mesh {params.mesh} "

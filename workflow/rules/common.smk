@@ -1,0 +1,140 @@
+# Helpers and the parameter lists the rules expand over, all from the config: one place,
+# no rules here (the rule files hold only rules).
+import json
+import os
+
+R = f"results/{config['scene']}"
+
+# One thread per job unless the caller says otherwise: `-c2` runs two jobs side by side, and
+# two jobs with two numba/BLAS threads each oversubscribe the two cores (measured: searches ran
+# at 58 % of a core). Rules that parallelise do it with worker processes (--workers {threads}).
+for _var in (
+    "NUMBA_NUM_THREADS",
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+):
+    os.environ.setdefault(_var, "1")
+
+
+def num(x):
+    """Wildcard spelling of a parameter value (2.5 -> '2.5', 10.0 -> '10'): the one canonical
+    format, which the wildcard constraints (workflow/Snakefile) enforce."""
+    return f"{float(x):g}"
+
+
+def cfg_json(*keys):
+    """The resolved config sections a rule depends on, as JSON for provenance."""
+    sub = {"scene": config["scene"], "nu": config["nu"]}
+    for k in keys:
+        sub[k] = config[k]
+    return json.dumps(sub, sort_keys=True)
+
+
+def stem(wc, output):
+    """A figure rule's output path without its extension (``--stem`` of ``wrinkle plot``)."""
+    return str(output[0]).rsplit(".", 1)[0]
+
+
+# --- from analytic.smk
+FIG4_MU = [num(p["mu_ratio"]) for p in config["fig4"]["panels"]]
+FIG5_MU = num(config["fig5"]["mu_ratio"])
+FIG5_RG = [num(r) for r in config["fig5"]["growth_ratios"]]
+
+
+def fig4_panel(wc):
+    for p in config["fig4"]["panels"]:
+        if num(p["mu_ratio"]) == wc.mu:
+            return p
+    raise ValueError(f"mu_ratio~{wc.mu} is not a fig4 panel of scene {config['scene']}")
+
+
+# --- from fe.smk
+FE_FIG3 = [num(m) for m in config["fe"]["fig3_mu_ratios"]]
+FE_FIG4 = [
+    (num(p["mu_ratio"]), num(r))
+    for p in config["fe"]["fig4"]
+    for r in p["growth_ratios"]
+]
+
+
+def fe_width_file(mu, rg):
+    return f"{R}/fe/width/mu_ratio~{mu}/growth_ratio~{rg}.nc"
+
+
+# --- from path.smk
+PATH_CFG = config["path"]
+W4 = num(PATH_CFG["width_over_lcrw"])
+UNIFORM_RG = num(PATH_CFG["uniform"]["growth_ratio"])
+UNIFORM = [num(m) for m in PATH_CFG["uniform"]["mu_ratios"]]
+DIFF = PATH_CFG["differential"]
+DIFF_RUNS = [(num(p["mu_ratio"]), num(r)) for p in DIFF for r in p["growth_ratios"]]
+DIFF_ANALYTIC = [
+    f"{num(p['mu_ratio'])}:{num(r)}" for p in DIFF for r in p["analytic_growth_ratios"]
+]
+FIG7_PATHS = [num(m) for m in PATH_CFG["fig7_paths"]]
+FIG7_MODES = num(PATH_CFG["fig7_modes"])
+# runs listed for the verification report (uniform growth, L = 4 L_crw)
+PATH_RUNS = [(m, UNIFORM_RG, W4) for m in UNIFORM]
+
+
+def path_file(mu, rg, w, ext):
+    return f"{R}/path/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}.{ext}"
+
+
+LEVEL_CHECK = config["accuracy_path"].get("level_check")
+
+
+def level_check_files():
+    """The level check's explorations (one per point and mesh level), empty without one."""
+    if not LEVEL_CHECK:
+        return []
+    w = num(LEVEL_CHECK["width_over_lcrw"])
+    return [
+        f"{R}/accuracy/level_check/mu_ratio~{num(p['mu_ratio'])}/"
+        f"growth_ratio~{num(p['growth_ratio'])}/width~{w}/mesh~{k}.json"
+        for p in LEVEL_CHECK["points"]
+        for k in p["meshes"]
+    ]
+
+
+# Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
+MULTI = config["multistability"]
+MULTI_W = [num(w) for w in MULTI["widths"]]
+# what a search depends on (the checks on other meshes are separate jobs)
+MULTI_RUN = {
+    k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_searches")
+}
+
+
+def multistability_search_check_files():
+    """Fig 9 searches repeated on another mesh for some dent spacings (rule below), for the
+    scene's Fig 9 widths only (a scene without Fig 9 runs none)."""
+    return [
+        f"{R}/accuracy/multistability_check/width~{num(c['width'])}/mesh~{c['mesh']}/"
+        f"blocks~{'-'.join(num(b) for b in c['blocks'])}.json"
+        for c in MULTI.get("check_searches", [])
+        if num(c["width"]) in MULTI_W
+    ]
+
+
+def multistability_check_files():
+    """Fig 9's loading paths explored again on other meshes (rule path_level_check)."""
+    mu, rg = num(MULTI["mu_ratio"]), num(MULTI["growth_ratio"])
+    return [
+        f"{R}/accuracy/level_check/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}/mesh~{k}.json"
+        for w in MULTI_W
+        for k in MULTI.get("check_meshes", [])
+    ]
+
+
+def search_check_layouts(wc):
+    """``--layout`` options of the search check ``wc`` (its config entry's ``layouts``)."""
+    return " ".join(
+        "--layout " + ",".join(num(x) for x in lay)
+        for c in MULTI.get("check_searches", [])
+        if num(c["width"]) == wc.w
+        and c["mesh"] == int(wc.mesh)
+        and "-".join(num(b) for b in c["blocks"]) == wc.blocks
+        for lay in c.get("layouts", [])
+    )
