@@ -1,10 +1,12 @@
 """netCDF output with units, long names and provenance; atomic writes.
 
-Every dataset written by :func:`write_dataset` carries the attributes ``wrinkle_version``,
-``git_commit``, ``config`` (the resolved configuration as JSON), ``runtime_s`` and
-``created``. Files are written to a temporary name in the target directory and moved into
-place with :func:`os.replace`, so an interrupted run never leaves a half-written file under
-the final name.
+Every dataset written by :func:`write_dataset` follows CF-1.11: the global attributes
+``Conventions``, ``title``, ``history``, ``source``, ``references`` and ``comment``, plus
+``wrinkle_version``, ``git_commit``, ``config`` (the resolved configuration as JSON),
+``runtime_s`` and ``created``; coordinates carry no ``_FillValue`` and ``flag_values`` have
+the data type of their variable. Files are written to a temporary name in the target
+directory and moved into place with :func:`os.replace`, so an interrupted run never leaves a
+half-written file under the final name.
 """
 
 from __future__ import annotations
@@ -17,9 +19,17 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from wrinkle import __version__
+
+CONVENTIONS = "CF-1.11"
+#: the paper this repository reproduces (no DOI or arXiv id is given in its source)
+REFERENCES = (
+    "Shen, Fu, Pirrera, Groh: Wrinkling of differentially growing bilayers with similar film "
+    "and substrate moduli"
+)
 
 
 def git_commit() -> str:
@@ -45,12 +55,18 @@ def git_commit() -> str:
 
 def provenance(config: dict | None = None, runtime_s: float | None = None) -> dict:
     """Provenance attributes for a dataset."""
+    commit = git_commit()
+    created = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     attrs = {
+        "Conventions": CONVENTIONS,
+        "source": f"wrinkle {__version__} (git {commit})",
+        "history": f"{created}: written by wrinkle {__version__} (git {commit})",
+        "references": REFERENCES,
+        "comment": "lengths in units of the reference film thickness h_f; moduli in mu_f",
         "wrinkle_version": __version__,
-        "git_commit": git_commit(),
+        "git_commit": commit,
         "config": json.dumps(config or {}, sort_keys=True, default=str),
-        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-        "conventions": "lengths in units of the reference film thickness h_f; moduli in mu_f",
+        "created": created,
     }
     if runtime_s is not None:
         attrs["runtime_s"] = float(runtime_s)
@@ -88,12 +104,17 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None):
 def write_dataset(ds: xr.Dataset, path, config=None, runtime_s=None) -> Path:
     """Write ``ds`` to netCDF atomically with provenance attributes."""
     ds = ds.copy()
+    ds.attrs.setdefault("title", "wrinkle output")
     ds.attrs.update(provenance(config, runtime_s))
     for name, var in ds.variables.items():
         if "units" not in var.attrs:
             raise ValueError(f"variable {name!r} lacks a 'units' attribute")
+        flags = var.attrs.get("flag_values")
+        if isinstance(flags, str):  # "0 1" -> values of the variable's own type
+            var.attrs["flag_values"] = np.array(flags.split(), dtype=var.dtype)
+    encoding = {name: {"_FillValue": None} for name in ds.coords}
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
     return Path(path)
 
 
