@@ -248,3 +248,11 @@ def test_fuzz_the_config_validator():
         c["fe"]["fig3_mu_ratios"].append(bad)
         with pytest.raises(ConfigError, match=r"fe.fig3_mu_ratios.\d+: must be a finite number"):
             validate_config(c, SCHEMA)
+
+
+def test_config_readme_is_generated_from_the_schema():
+    from wrinkle.config import config_reference
+
+    text = (ROOT / "config" / "README.md").read_text()
+    assert text == config_reference(SCHEMA), "run: python -m wrinkle.config > config/README.md"
+    assert "| `nu` | number in (-1, 0.5) | Poisson ratio of film and substrate |" in text

@@ -82,3 +82,93 @@ def validate_config(config: dict, schema_path) -> dict:
     if k["min"] >= k["max"]:
         raise ConfigError(f"fig5.kh: min ({k['min']}) must be < max ({k['max']})")
     return config
+
+
+def _type_text(node, defs):
+    """Type and range of a schema node (a ``$ref`` to a declared quantity gives its range)."""
+    if "$ref" in node:
+        name = node["$ref"].rsplit("/", 1)[-1]
+        from wrinkle.options import QUANTITIES
+
+        if name in QUANTITIES:
+            q = QUANTITIES[name]
+            return f"{q.kind} in {q.range_text()}"
+        return _type_text(defs[name], defs)
+    if "oneOf" in node:
+        return " or ".join(_type_text(n, defs) for n in node["oneOf"])
+    t = node.get("type", "")
+    if t == "array":
+        items = node.get("items", {})
+        ref = items.get("$ref", "").rsplit("/", 1)[-1]
+        if items.get("type") == "object" or defs.get(ref, {}).get("type") == "object":
+            return "list (entries below)"
+        return f"list of {_type_text(items, defs)}"
+    bounds = []
+    for key, op in (
+        ("minimum", ">="),
+        ("exclusiveMinimum", ">"),
+        ("maximum", "<="),
+        ("exclusiveMaximum", "<"),
+    ):
+        if key in node:
+            bounds.append(f"{op} {node[key]}")
+    return t + (f" ({', '.join(bounds)})" if bounds else "")
+
+
+def _describe(node, defs, path, out):
+    if "$ref" in node and node["$ref"].rsplit("/", 1)[-1] in defs:
+        target = defs[node["$ref"].rsplit("/", 1)[-1]]
+        if target.get("type") == "object":
+            node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    desc = " ".join(str(node.get("description", "")).split())
+    ref = node.get("$ref", "").rsplit("/", 1)[-1]
+    from wrinkle.options import QUANTITIES
+
+    item_ref = (node.get("items") or {}).get("$ref", "").rsplit("/", 1)[-1]
+    if not desc and ref in QUANTITIES:
+        desc = QUANTITIES[ref].help
+    elif not desc and ref == "logrange":
+        desc = "geometric range of mu_f/mu_s: min, max, number of points"
+    elif not desc and item_ref in QUANTITIES:
+        desc = f"values of {QUANTITIES[item_ref].help}"
+    if path:
+        kind = "section" if node.get("type") == "object" else _type_text(node, defs)
+        out.append(f"| `{path}` | {kind} | {desc} |")
+    for k, sub in (node.get("properties") or {}).items():
+        _describe(sub, defs, f"{path}.{k}" if path else k, out)
+    items = node.get("items")
+    if isinstance(items, dict) and (items.get("properties") or "$ref" in items):
+        ref = items.get("$ref", "").rsplit("/", 1)[-1]
+        if items.get("properties") or defs.get(ref, {}).get("type") == "object":
+            _describe(items, defs, f"{path}[]", out)
+    for alt in node.get("oneOf", []):
+        if alt.get("properties"):
+            _describe(alt, defs, path, out)
+
+
+def config_reference(schema_path) -> str:
+    """``config/README.md``: every config key with its type, range and description, generated
+    from the schema (and the declared ranges), so it cannot drift."""
+    schema = load_schema(schema_path)
+    rows = []
+    _describe(schema, schema.get("$defs", {}), "", rows)
+    head = [
+        "# Configuration",
+        "",
+        "`config/config.yaml` is the paper scene; `config/scenes/*.yaml` are merged over it",
+        "(`snakemake -c2 --configfile config/scenes/quick.yaml`). Copy one, edit it and pass it",
+        "with `--configfile`; it is validated before anything runs, and a bad value gives one",
+        "line naming the field. Generated from `workflow/schemas/config.schema.yaml` by",
+        "`python -m wrinkle.config > config/README.md` (a test checks it is current).",
+        "",
+        "| key | type | description |",
+        "|---|---|---|",
+    ]
+    return "\n".join(head + rows) + "\n"
+
+
+if __name__ == "__main__":
+    import sys
+
+    root = Path(__file__).resolve().parents[2]
+    sys.stdout.write(config_reference(root / "workflow" / "schemas" / "config.schema.yaml"))

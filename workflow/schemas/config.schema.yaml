@@ -38,6 +38,7 @@ properties:
     description: path of the paper's numbers (YAML) used by the verification report
   fig3:
     type: object
+    description: "Fig 3: eps_cr and L_crw/h_f vs mu_f/mu_s"
     additionalProperties: false
     required: [growth_ratio, mu_ratio]
     properties:
@@ -45,6 +46,7 @@ properties:
       mu_ratio: {$ref: "#/$defs/logrange"}
   fig4:
     type: object
+    description: "Fig 4: critical states vs g_s/g_f, one panel per stiffness ratio"
     additionalProperties: false
     required: [panels]
     properties:
@@ -61,6 +63,7 @@ properties:
             num: {$ref: "#/$defs/count"}
   fig5:
     type: object
+    description: "Fig 5: g_f(kh_f) at one stiffness ratio"
     additionalProperties: false
     required: [mu_ratio, growth_ratios, kh]
     properties:
@@ -79,18 +82,21 @@ properties:
           num: {$ref: "#/$defs/count"}
   fig6:
     type: object
+    description: "Fig 6: the c1 = 0 curve and the Biot threshold over mu_f/mu_s"
     additionalProperties: false
     required: [mu_ratio]
     properties:
       mu_ratio: {$ref: "#/$defs/logrange"}
   accuracy:
     type: object
+    description: asymptotic formulas against the exact solver over mu_f/mu_s
     additionalProperties: false
     required: [mu_ratio]
     properties:
       mu_ratio: {$ref: "#/$defs/logrange"}
   fe:
     type: object
+    description: "the 16-node FE model: Table 2, the FE points of Figs 3, 4 and 6, its accuracy study"
     additionalProperties: false
     required: [level, accuracy_levels, fig3_mu_ratios, fig4, fig6_mu_ratios]
     properties:
