@@ -256,3 +256,22 @@ def test_config_readme_is_generated_from_the_schema():
     text = (ROOT / "config" / "README.md").read_text()
     assert text == config_reference(SCHEMA), "run: python -m wrinkle.config > config/README.md"
     assert "| `nu` | number in (-1, 0.5) | Poisson ratio of film and substrate |" in text
+
+
+def test_version_help_and_quiet(capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--version"])
+    assert exc.value.code == 0 and "wrinkle 0." in capsys.readouterr().out
+    missing = [
+        f"{verb} {a.option_strings[0]}"
+        for verb, sp in _verbs().items()
+        for a in sp._actions
+        if a.option_strings and not a.help
+    ]
+    assert not missing, missing
+    assert cli.main(["-q", "critical", "--mu-ratio", "10", "--growth-ratio", "1"]) == 0
+    import logging
+
+    assert logging.getLogger().level == logging.WARNING
+    assert cli.main(["-v", "critical", "--mu-ratio", "10", "--growth-ratio", "1"]) == 0
+    assert logging.getLogger().level == logging.DEBUG

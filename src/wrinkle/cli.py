@@ -540,10 +540,7 @@ def cmd_path(args):
     from wrinkle.path.explore import explore, to_dataset
 
     loc, Lcrw, model, prob = _exploration_problem(args)
-    print(
-        f"model: L = {model.length:.4f} h_f, depth {model.depth:.1f} h_f, {model.ndof} dofs",
-        file=sys.stderr,
-    )
+    log.info("model: L = %.4f h_f, depth %.1f h_f, %d dofs", model.length, model.depth, model.ndof)
     if args.max_depth < 1 or args.max_steps < 1:
         raise SystemExit("wrinkle path: error: --max-depth and --max-steps must be >= 1")
     ex = explore(
@@ -557,16 +554,14 @@ def cmd_path(args):
     ds = to_dataset(ex, prob)
     ds.attrs.update(mesh_level=model.level, L_crw=Lcrw, g_f_cr_exact=loc.g_f)
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
-    print(
+    log.info(
         f"{'label':6s} {'g_f':>10s} {'eps_f':>8s} {'eps_s':>8s} {'kind':12s} {'mode':20s} "
-        f"{'waves':>5s} stable branch",
-        file=sys.stderr,
+        f"{'waves':>5s} stable branch"
     )
     for r in ex.points:
-        print(
+        log.info(
             f"{r.label:6s} {r.g_f:10.6f} {r.eps_f:8.5f} {r.eps_s:8.5f} {r.kind:12s} "
-            f"{r.mode:20s} {r.waves:5g} {r.stable_branch}",
-            file=sys.stderr,
+            f"{r.mode:20s} {r.waves:5g} {r.stable_branch}"
         )
     return {
         "bifurcation_points": [r.to_dict() for r in ex.points],
@@ -722,9 +717,71 @@ def cmd_readme_counts(args):
     return {"readme": args.readme, "scene": scene, "block": block}
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: the package version and the git commit (looked up only when asked)."""
+
+    def __init__(self, option_strings, dest, **kw):
+        super().__init__(option_strings, dest, nargs=0, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from wrinkle import __version__
+        from wrinkle.io import git_commit
+
+        print(f"wrinkle {__version__} (git {git_commit()})")
+        parser.exit(0)
+
+
+class _Elapsed(logging.Formatter):
+    """``2026-12-17 02:53:19 +12.3s INFO wrinkle.path.explore: ...``: time stamp and the time
+    since the command started, for the progress of long jobs."""
+
+    def format(self, record):
+        record.elapsed = f"+{record.relativeCreated / 1000:.1f}s"
+        return super().format(record)
+
+
+def _setup_logging(args):
+    level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(
+        _Elapsed("%(asctime)s %(elapsed)s %(levelname)s %(name)s: %(message)s", "%H:%M:%S")
+    )
+    root = logging.getLogger()
+    root.handlers[:] = [handler]
+    root.setLevel(level)
+
+
+#: help of the options that are not declared quantities (a declared one takes its help from
+#: wrinkle.options.QUANTITIES)
+HELP = {
+    "out": "output netCDF file",
+    "out_md": "output Markdown file",
+    "out_nc": "output netCDF file",
+    "stem": "output path without extension (PDF and PNG are written)",
+    "config": "the resolved config (JSON) stored as provenance",
+    "json": "JSON on stdout",
+    "paper_values": "the paper's numbers (reference/paper_values.yaml)",
+}
+
+
+def _fill_help(parser):
+    """Every option gets a help text and shows its default."""
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for sp in sub.choices.values():
+        sp.formatter_class = argparse.ArgumentDefaultsHelpFormatter
+        for a in sp._actions:
+            if a.help is None:
+                name = getattr(a.type, "__name__", "")
+                a.help = HELP.get(a.dest) or (
+                    QUANTITIES[name].help if name in QUANTITIES else a.dest.replace("_", " ")
+                )
+
+
 def build_parser():
     p = _Parser(prog="wrinkle", description=__doc__.splitlines()[0])
     p.add_argument("-v", "--verbose", action="store_true", help="debug logging on stderr")
+    p.add_argument("-q", "--quiet", action="store_true", help="warnings and errors only")
+    p.add_argument("--version", action=_VersionAction, help="version and git commit, then exit")
     sub = p.add_subparsers(dest="verb", required=True, parser_class=_Parser)
 
     def verb(name, func, help_):
@@ -1006,6 +1063,7 @@ def build_parser():
     s.add_argument("--report", required=True, help="results/<scene>/verification.nc")
     s.add_argument("--readme", default="README.md", help="file with the marked block")
     s.add_argument("--check", action="store_true", help="exit 1 if the block differs")
+    _fill_help(p)
     return p
 
 
@@ -1096,11 +1154,7 @@ def parse(argv=None):
 
 def main(argv=None):
     args = parse(argv)
-    logging.basicConfig(
-        level=logging.DEBUG if args.verbose else logging.INFO,
-        format="%(levelname)s %(name)s: %(message)s",
-        stream=sys.stderr,
-    )
+    _setup_logging(args)
     from wrinkle.analytic.critical import CriticalStateError
     from wrinkle.fe.eigen import EigenError
     from wrinkle.fe.linalg import FactorisationError

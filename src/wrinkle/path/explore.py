@@ -28,6 +28,7 @@ precursor).
 
 from __future__ import annotations
 
+import logging
 import math
 import sys
 import time
@@ -39,6 +40,8 @@ from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.continuation import Branch, Params, continuation, switch
 from wrinkle.phase import PERIOD_NAMES
 from wrinkle.prestate import nominal_strain
+
+logger = logging.getLogger(__name__)
 
 
 @dataclass
@@ -177,11 +180,7 @@ def explore(
     def progress(bid):
         def cb(i, pt):
             if log is not None and i % 5 == 0:
-                print(
-                    f"  branch {bid} step {i:4d}  g_f = {pt.p:.6f}  neg = {pt.negative}",
-                    file=log,
-                    flush=True,
-                )
+                logger.info(f"  branch {bid} step {i:4d}  g_f = {pt.p:.6f}  neg = {pt.negative}")
 
         return cb
 
@@ -236,12 +235,10 @@ def explore(
         if observable:
             out.observable.append((g_from, ev.p, pattern))
         if log is not None:
-            print(
+            logger.info(
                 f"{rec.label}: g_f = {ev.p:.6f} ({ev.kind}, {name}, {waves:g} waves, "
                 f"neg {ev.negative_before} -> {ev.negative_after}, "
-                f"{'observable path' if observable else 'unstable pathway'})",
-                file=log,
-                flush=True,
+                f"{'observable path' if observable else 'unstable pathway'})"
             )
         if ev.kind != "bifurcation" or len(out.points) >= max_depth:
             out.stop = "limit point" if ev.kind != "bifurcation" else "max depth"

@@ -26,6 +26,7 @@ the nudging result.
 
 from __future__ import annotations
 
+import logging
 import math
 import sys
 import time
@@ -38,6 +39,8 @@ from wrinkle.path.continuation import Params, continuation, correct
 from wrinkle.path.explore import explore, surface_amplitude
 from wrinkle.path.problem import Problem, factorise
 from wrinkle.phase import PERIOD_NAMES
+
+logger = logging.getLogger(__name__)
 
 
 def dent_pattern(n_waves, block, offset):
@@ -410,7 +413,7 @@ def imperfection_search(
         x_imp, br = load_imperfect(prob, F, delta, g_load, g_star)
         if x_imp is None:
             if log:
-                print(f"{shape}: the imperfect loading did not reach g* = {g_star:.5f}", file=log)
+                logger.info(f"{shape}: the imperfect loading did not reach g* = {g_star:.5f}")
             continue
         x0, fold = remove_imperfection(prob, F, delta, g_star, x_imp)
         f = Found(shape=shape, g=g_star, x=x_imp if x0 is None else x0, delta_fold=fold)
@@ -420,7 +423,7 @@ def imperfection_search(
             f.runtime_s = time.perf_counter() - t0
             finds.append(f)
             if log:
-                print(f"{shape}: no perfect state (homotopy ends at delta {fold:.3g})", file=log)
+                logger.info(f"{shape}: no perfect state (homotopy ends at delta {fold:.3g})")
             continue
         f.negative = factorise(prob.jacobian(x0, g_star)).negative
         w0 = surface_deflection(prob, x0, g_star)[1]
@@ -459,14 +462,12 @@ def imperfection_search(
         f.runtime_s = time.perf_counter() - t0
         finds.append(f)
         if log:
-            print(
+            logger.info(
                 f"{shape}: loading {'stable' if f.loaded_stable else 'unstable'}; perfect "
                 f"state neg {f.negative}, {'new' if f.new else 'same as ' + f.same_as}, "
                 f"{f.name} (dents {np.round(f.dents, 2).tolist()}), corr natural "
                 f"{f.corr_natural:.3f}, stable {f.g_from:.5f}-{f.g_to:.5f}, "
-                f"{f.runtime_s:.0f} s",
-                file=log,
-                flush=True,
+                f"{f.runtime_s:.0f} s"
             )
     return finds
 
@@ -509,11 +510,7 @@ def multistability(
     mid = stab[len(stab) // 2]
     out = Multistability(exploration=ex, g_star=mid.p, natural=mid.u)
     if log:
-        print(
-            f"search at g* = {mid.p:.6f} (stable stretch {stab[0].p:.5f}-{stab[-1].p:.5f})",
-            file=log,
-            flush=True,
-        )
+        logger.info(f"search at g* = {mid.p:.6f} (stable stretch {stab[0].p:.5f}-{stab[-1].p:.5f})")
     known = [("observable", mid.u)]
     for b in ex.branches:  # the half-wavelength-shifted sinusoid, where it reaches g*
         pts = b.branch.points
@@ -571,11 +568,9 @@ def multistability(
                 rec["lands"] = x0 is not None and same_pattern(prob, x0, f.x, f.g, 1e-3) is not None
             out.nudging.append(rec)
             if log:
-                print(
+                logger.info(
                     f"nudge {f.shape}, delta {d:g}: lands {rec['lands']}, corr target "
-                    f"{rec['corr_target']:.3f}, natural {rec['corr_natural']:.3f}",
-                    file=log,
-                    flush=True,
+                    f"{rec['corr_target']:.3f}, natural {rec['corr_natural']:.3f}"
                 )
             if rec["lands"]:  # sizes ascend: the smallest that lands is the answer
                 break
