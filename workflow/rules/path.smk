@@ -81,7 +81,10 @@ rule fig7:
         paths=[path_file(m, UNIFORM_RG, W4, "nc") for m in FIG7_PATHS],
         modes=path_file(FIG7_MODES, UNIFORM_RG, W4, "nc"),
     output:
-        multiext(f"{R}/figures/fig7", ".pdf", ".png"),
+        f"{R}/figures/fig7.pdf",
+        report(
+            f"{R}/figures/fig7.png", caption="../report/fig7.rst", category="Figures"
+        ),
     log:
         f"{R}/logs/fig7.log",
     benchmark:
@@ -97,7 +100,10 @@ rule fig8:
     input:
         rules.phase_differential.output,
     output:
-        multiext(f"{R}/figures/fig8", ".pdf", ".png"),
+        f"{R}/figures/fig8.pdf",
+        report(
+            f"{R}/figures/fig8.png", caption="../report/fig8.rst", category="Figures"
+        ),
     log:
         f"{R}/logs/fig8.log",
     benchmark:
@@ -113,7 +119,12 @@ rule phase3d:
         rules.phase_uniform.output,
         rules.phase_differential.output,
     output:
-        multiext(f"{R}/figures/phase3d", ".pdf", ".png"),
+        f"{R}/figures/phase3d.pdf",
+        report(
+            f"{R}/figures/phase3d.png",
+            caption="../report/phase3d.rst",
+            category="Figures",
+        ),
     log:
         f"{R}/logs/phase3d.log",
     benchmark:
@@ -197,7 +208,12 @@ rule accuracy_path:
     input:
         rules.accuracy_path_data.output,
     output:
-        multiext(f"{R}/accuracy/path_error_vs_runtime", ".pdf", ".png"),
+        f"{R}/accuracy/path_error_vs_runtime.pdf",
+        report(
+            f"{R}/accuracy/path_error_vs_runtime.png",
+            caption="../report/accuracy_path.rst",
+            category="Accuracy studies",
+        ),
     log:
         f"{R}/logs/accuracy_path_plot.log",
     benchmark:
@@ -289,7 +305,10 @@ rule fig9:
     input:
         [f"{R}/multistability/width~{w}.nc" for w in MULTI_W],
     output:
-        multiext(f"{R}/figures/fig9", ".pdf", ".png"),
+        f"{R}/figures/fig9.pdf",
+        report(
+            f"{R}/figures/fig9.png", caption="../report/fig9.rst", category="Figures"
+        ),
     log:
         f"{R}/logs/fig9.log",
     benchmark:

@@ -88,7 +88,11 @@ rule summary:
         + (rules.fig8.output if DIFF_RUNS else [])
         + (rules.fig9.output if MULTI_W else []),
     output:
-        md=f"{R}/summary.md",
+        md=report(
+            f"{R}/summary.md",
+            caption="../report/summary.rst",
+            category="Accuracy studies",
+        ),
         fig=multiext(f"{R}/figures/summary", ".pdf", ".png"),
     log:
         f"{R}/logs/summary.log",
