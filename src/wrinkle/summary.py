@@ -88,7 +88,7 @@ def stage_rows(critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree
         out.append(
             (
                 "asymptotic, first order",
-                "Eq. (eps first order)",
+                "first-order expansion of eps_cr in r_m",
                 float(np.max(err_1)),
                 "vs exact, max over the sweep",
                 float(np.median(critical.runtime_first)),
@@ -98,7 +98,7 @@ def stage_rows(critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree
         out.append(
             (
                 "asymptotic, higher order",
-                "Eq. (eps higher order)",
+                "higher-order expansion of eps_cr in r_m",
                 float(np.max(err_h)),
                 "vs exact, max over the sweep",
                 rt,
@@ -214,10 +214,9 @@ def write(stages, bench, out_md, scene):
     ]
     for _rule, job, sec, rss, _fig in sorted(bench, key=lambda r: -r[2]):
         lines.append(f"| {job} | {sec:.1f} | {rss:.0f} |")
-    Path(out_md).parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(str(out_md) + ".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(out_md)
+    from wrinkle.io import write_text
+
+    write_text("\n".join(lines) + "\n", out_md)
     return total
 
 
@@ -225,7 +224,7 @@ def plot(stages, stem):
     from wrinkle.io import save_figure
     from wrinkle.plots import new_figure
 
-    fig, ax = new_figure(width=5.2, height=3.8)
+    fig, ax = new_figure(width=6.4, height=5.2)
     a = ax[0, 0]
     for s in stages:
         t, e = (np.asarray(x, float) for x in s[5])
@@ -240,5 +239,6 @@ def plot(stages, stem):
         title="every stage: error vs cost (stars: the scene's settings)",
     )
     a.title.set_fontsize(8)
-    a.legend(fontsize=6, loc="lower left")
+    # outside the axes: inside it hid the stars of the cheapest stages
+    a.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     return save_figure(fig, stem)

@@ -177,10 +177,15 @@ def explore(
     out = Exploration()
     g_scale = g_end - g_start
 
+    # step lines on a terminal; in a job's log file only the bifurcation points (-v: both)
+    step_level = logging.INFO if sys.stderr.isatty() else logging.DEBUG
+
     def progress(bid):
         def cb(i, pt):
             if log is not None and i % 5 == 0:
-                logger.info(f"  branch {bid} step {i:4d}  g_f = {pt.p:.6f}  neg = {pt.negative}")
+                logger.log(
+                    step_level, f"  branch {bid} step {i:4d}  g_f = {pt.p:.6f}  neg = {pt.negative}"
+                )
 
         return cb
 

@@ -20,3 +20,17 @@ def new_figure(ncols=1, nrows=1, width=4.2, height=3.2, **kw):
         squeeze=False,
         **kw,
     )
+
+
+def panel_letters(axes):
+    """``(a)``, ``(b)``, ... in the upper left corner of each axes, row by row."""
+    for k, a in enumerate(axes.ravel() if hasattr(axes, "ravel") else axes):
+        a.text(
+            0.02,
+            0.97,
+            f"({chr(ord('a') + k)})",
+            transform=a.transAxes,
+            va="top",
+            fontsize=8,
+            fontweight="bold",
+        )

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import matplotlib.ticker
 import numpy as np
 
 from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure
+from wrinkle.plots import new_figure, panel_letters
 
 
 def plot(accuracy_nc, stem):
@@ -21,6 +22,12 @@ def plot(accuracy_nc, stem):
             mk = "os^v"[j % 4]
             a.loglog(ds.dofs.values[s][ok], e[ok], mk + "-", ms=3, label=f"B{j + 1}, ds x{f:g}")
             b.loglog(ds.runtime.values[s][ok], e[ok], mk + "-", ms=3)
+    # the reference itself has error 0, which a log axis cannot show: mark it at the bottom
+    ref = (ds.level.values == ds.level.values.max()) & np.isclose(fac, fac.min())
+    floor = np.nanmin(np.abs(ds.rel_err.values)[np.abs(ds.rel_err.values) > 0]) / 10
+    for axis, x in ((a, ds.dofs.values[ref]), (b, ds.runtime.values[ref])):
+        axis.loglog(x, np.full(x.shape, floor), "kv", ms=6, mfc="none")
+    a.plot([], [], "kv", mfc="none", label="reference (error 0, drawn at the bottom)")
     e1 = np.abs(ds.rel_err_b1_exact.values)
     a.loglog(ds.dofs.values, e1, "k+", ms=6, label="B1 vs exact (Stroh)")
     a.set(
@@ -31,5 +38,9 @@ def plot(accuracy_nc, stem):
     )
     a.title.set_fontsize(7)
     b.set(xlabel="exploration run time [s]", title="error vs cost")
+    for axis in (a, b):  # few, unrotated decades: the labels overlapped
+        axis.xaxis.set_major_locator(matplotlib.ticker.LogLocator(numticks=4))
+        axis.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     a.legend(fontsize=6)
+    panel_letters(ax)
     return save_figure(fig, stem)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure
+from wrinkle.plots import new_figure, panel_letters
 
 
 def plot(uniform_nc, stem, fe_nc=None):
@@ -26,4 +26,5 @@ def plot(uniform_nc, stem, fe_nc=None):
     b.set(xlabel=r"$\mu_f/\mu_s$", ylabel=r"$L_{crw}/h_f$", xscale="log", ylim=(0, None))
     a.legend(fontsize=7)
     fig.suptitle(rf"uniform growth ($r_g = 1$), $\nu = {ds.attrs['nu']}$", fontsize=9)
+    panel_letters(ax)
     return save_figure(fig, stem)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure
+from wrinkle.plots import new_figure, panel_letters
 
 
 def plot(growth_ncs, stem, fe_ncs=()):
@@ -19,7 +19,7 @@ def plot(growth_ncs, stem, fe_ncs=()):
             (r"$\varepsilon_f^{cr}$", r"$\varepsilon_s^{cr}$", r"$1/\bar L_{cr}$"),
             strict=True,
         ):
-            a.plot(r, ds[name], "k.-", ms=3)
+            a.plot(r, ds[name], "k.-", ms=3, label="exact (Stroh)")
             pts = [f for f in fes if f.attrs["mu_ratio"] == ds.attrs["mu_ratio"]]
             if pts:
                 rg = [f.attrs["growth_ratio"] for f in pts]
@@ -28,13 +28,15 @@ def plot(growth_ncs, stem, fe_ncs=()):
                     val = [ref / float(f.L_crw_over_hf) for f in pts]
                 else:
                     val = [float(f[name]) for f in pts]
-                a.plot(rg, val, "gs", mfc="none", ms=4, label="FE")
+                a.plot(rg, val, "gs", mfc="none", ms=4, label="FE (width minimisation)")
             if thr == thr:
-                a.axvline(thr, color="r", ls=":", lw=0.8)
+                a.axvline(thr, color="r", ls=":", lw=0.8, label="Biot threshold")
             a.set(xlabel=r"$g_s/g_f$", ylabel=lab)
         row[0].set_title(
             rf"$\mu_f/\mu_s = {ds.attrs['mu_ratio']:g}$, Biot at $r_g$ = {thr:.4g}",
             fontsize=8,
             loc="left",
         )
+    ax[0, 0].legend(fontsize=6, loc="best")
+    panel_letters(ax)
     return save_figure(fig, stem)

@@ -178,7 +178,7 @@ def plot_fig8(phase_nc, stem):
         a.axvline(kink, color="k", ls="--", lw=0.8)
         a.text(kink, 0.02 * g_max, f" Biot kink {kink:.4g}", fontsize=7, rotation=90, va="bottom")
         a.set_xlabel(r"$r_\mathrm{g} = g_\mathrm{s}/g_\mathrm{f}$")
-        a.set_title(f"mu_f/mu_s = {mu:g}", fontsize=8)
+        a.set_title(f"({chr(ord('a') + k)}) mu_f/mu_s = {mu:g}", fontsize=8)
     return save_figure(fig, stem)
 
 
