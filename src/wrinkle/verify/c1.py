@@ -15,10 +15,10 @@ from wrinkle.verify.report import (
     DIFFERS,
     UNRESOLVED,
     Row,
-    by_error,
-    by_value,
     by_verdict,
+    error_row,
     printed_tolerance,
+    value_row,
 )
 
 #: root tolerance of the c1 sign change in mu_f/mu_s
@@ -73,16 +73,14 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
     r_m, bar = 1 / lim, bar_mu / lim**2
     tol = printed_tolerance(wnl[0]["r_m"])
     rows.append(
-        Row(
+        value_row(
             "c1.sign_change_incompressible",
             wnl[0]["what"] + " [r_m = mu_s/mu_f, nu -> 0.5 extrapolated]",
             wnl[0]["r_m"],
             r_m,
-            by_value(wnl[0]["r_m"], r_m, tol, bar),
+            tol,
+            bar,
             against="literature",
-            tol=tol,
-            error=r_m - wnl[0]["r_m"],
-            error_bar=bar,
             runtime_s=t,
             note="mu_f/mu_s at nu = "
             + ", ".join(f"{v}: {m:.6f}" for v, m in zip(nus, mus, strict=True))
@@ -96,15 +94,13 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
     quoted = wnl[1]["mu_ratio_quoted"]
     tol = printed_tolerance(quoted)
     rows.append(
-        Row(
+        value_row(
             "c1.sign_change_scene_nu",
             f"c1 sign change, r_g = 1, nu = {nu:g} (the paper quotes {quoted})",
             quoted,
             m_nu,
-            by_value(quoted, m_nu, tol, bar),
-            tol=tol,
-            error=m_nu - quoted,
-            error_bar=bar,
+            tol,
+            bar,
             runtime_s=t,
             evidence=["#c1.sign_change_incompressible"],
             note=f"error bar: default vs fine resolution + root tolerance; the quoted value is "
@@ -121,16 +117,15 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
         )
         rel = (c4 - res.C4) / abs(res.C4)
         rows.append(
-            Row(
+            error_row(
                 f"c1.C4_second_method.mu{m:g}.rg{rg:g}",
                 f"C4 (quartic energy), mu_f/mu_s = {m}, r_g = {rg}: finite-amplitude "
                 "minimisation vs Koiter (relative)",
                 res.C4,
                 c4,
-                by_error(rel, C4_TOL),
+                rel,
+                C4_TOL,
                 against="reference",
-                tol=C4_TOL,
-                error=rel,
                 runtime_s=time.perf_counter() - t0,
                 note="independent path: only W, no second-order solve",
             )
@@ -141,15 +136,14 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
         e = float(np.max(accuracy.c1_rel_err.values[d]))
         tol = 1e-6
         rows.append(
-            Row(
+            error_row(
                 "c1.resolution",
                 "c1 at the default resolution vs finest (max rel. error over 4 points)",
                 0.0,
                 e,
-                by_error(e, tol),
+                e,
+                tol,
                 against="reference",
-                tol=tol,
-                error=e,
                 runtime_s=float(np.max(accuracy.runtime.values[d])),
                 note="tolerance: 6 significant digits, the digits the report prints",
             )
@@ -224,15 +218,13 @@ def transition_rows(quoted, tm, tr, bar, nu, verdicts=None, runtime_s=0.0):
     quoted ratio needs the Biot threshold inside that bracket."""
     tol = printed_tolerance(quoted)
     rows = [
-        Row(
+        value_row(
             "c1.meets_biot",
             "c1 = 0 curve meets the Biot threshold: mu_f/mu_s",
             quoted,
             tm,
-            by_value(quoted, tm, tol, bar),
-            tol=tol,
-            error=tm - quoted,
-            error_bar=bar,
+            tol,
+            bar,
             runtime_s=runtime_s,
             note=f"at r_g = {tr:.5f}; error bar: the meeting point at the fine resolution",
         )

@@ -13,10 +13,11 @@ from wrinkle.analytic import critical as crit
 from wrinkle.prestate import nominal_strain
 from wrinkle.verify.report import (
     Row,
-    by_error,
     by_value,
     by_verdict,
+    error_row,
     printed_tolerance,
+    value_row,
 )
 
 #: Roache's safety factor for an error estimated from two discretisations or fits: a check
@@ -69,15 +70,13 @@ def critical_state_rows(pv, nu):
             bar = abs(loose.eps_f_cr - cs.eps_f_cr) + crit.XTOL * cs.eps_f_cr
             tol = printed_tolerance(e["eps_cr"])
             rows.append(
-                Row(
+                value_row(
                     f"critical.eps_cr.mu{m:g}.rg{rg:g}",
                     what,
                     e["eps_cr"],
                     cs.eps_f_cr,
-                    by_value(e["eps_cr"], cs.eps_f_cr, tol, bar),
-                    tol=tol,
-                    error=cs.eps_f_cr - e["eps_cr"],
-                    error_bar=bar,
+                    tol,
+                    bar,
                     runtime_s=time.perf_counter() - t0,
                     note=f"mode {cs.mode}; error bar: change from a 1000x looser root tolerance",
                 )
@@ -140,15 +139,13 @@ def critical_state_rows(pv, nu):
             )
             tol = printed_tolerance(e["growth_ratio"])
             rows.append(
-                Row(
+                value_row(
                     f"critical.biot_threshold.mu{m:g}",
                     what + f", mu_f/mu_s = {m}",
                     e["growth_ratio"],
                     thr,
-                    by_value(e["growth_ratio"], thr, tol, bar),
-                    tol=tol,
-                    error=thr - e["growth_ratio"],
-                    error_bar=bar,
+                    tol,
+                    bar,
                     runtime_s=time.perf_counter() - t0,
                     note="error bar: change from a 1000x looser root tolerance, plus the tight one",
                 )
@@ -173,16 +170,15 @@ def limit_rows(nu):
     exact = biot_strain_exact()
     tol = printed_tolerance(BIOT_1963)
     rows.append(
-        Row(
+        error_row(
             "limit.biot_strain_incompressible",
             f"Biot strain, nu -> 0.5 (extrapolated in 1 - 2 nu) vs the incompressible root "
             f"(Biot 1963: {BIOT_1963})",
             exact,
             lim,
-            by_error(lim - exact, tol),
+            lim - exact,
+            tol,
             against="reference",
-            tol=tol,
-            error=lim - exact,
             error_bar=bar,
             runtime_s=t,
             note="nu = 0.499 / 0.4999 / 0.49999: "
@@ -195,15 +191,14 @@ def limit_rows(nu):
     spread = float((gs.max() - gs.min()) / gs.mean())
     tol = 1e4 * crit.XTOL
     rows.append(
-        Row(
+        error_row(
             "limit.homogeneous_flat_curve",
             "mu_f = mu_s, r_g = 1: relative spread of g_f(kh), kh in [1e-4, 50]",
             0.0,
             spread,
-            by_error(spread, tol),
+            spread,
+            tol,
             against="reference",
-            tol=tol,
-            error=spread,
             runtime_s=t,
             note="closed form: a homogeneous half-space has a kh-independent root; tolerance "
             "1e4 x the root tolerance (conditioning of the determinant at kh = 50)",
@@ -225,15 +220,14 @@ def limit_rows(nu):
     t = time.perf_counter() - t0
     g2_formula = asy.coef_g2(nu_i)
     rows.append(
-        Row(
+        error_row(
             "limit.g2_exact_solver",
             "kh_cr: coefficient of r_m, nu -> 0.5, exact solver vs the general-nu g2",
             g2_formula,
             g2,
-            by_error(g2 - g2_formula, SAFETY * bar),
+            g2 - g2_formula,
+            SAFETY * bar,
             against="reference",
-            tol=SAFETY * bar,
-            error=g2 - g2_formula,
             error_bar=bar,
             runtime_s=t,
             note=f"extrapolated in r_m^(1/3) from r_m = {rms[:3].tolist()}; error bar: the "
@@ -243,15 +237,13 @@ def limit_rows(nu):
     )
     printed = 3 / 20
     rows.append(
-        Row(
+        value_row(
             "limit.g2_printed_incompressible",
             "kh_cr: printed incompressible coefficient of r_m (Eq. app7: +3/20)",
             printed,
             g2,
-            by_value(printed, g2, 0.0, bar),
-            tol=0.0,
-            error=g2 - printed,
-            error_bar=bar,
+            0.0,
+            bar,
             evidence=["#limit.g2_exact_solver"],
             note="an exact fraction (tolerance 0); the nu -> 0.5 limit of the paper's own g2 "
             "is -27/20: Eq. app7's +3/20 is a typo",
@@ -278,29 +270,27 @@ def accuracy_rows(acc):
     for name, expect, tol in ORDERS:
         got = float(acc.attrs[name])
         rows.append(
-            Row(
+            error_row(
                 f"accuracy.{name}",
                 f"observed order of the {name[6:].replace('_', ' ')} (in r_m)",
                 expect,
                 got,
-                by_error(got - expect, tol),
+                got - expect,
+                tol,
                 against="reference",
-                tol=tol,
-                error=got - expect,
             )
         )
     best = float(np.nanmax(acc.solver_rel_err_g.values[-1]))
     tol = 1e4 * crit.XTOL
     rows.append(
-        Row(
+        error_row(
             "accuracy.exact_solver_default",
             "exact solver, default settings: max rel. error in g_f,cr vs the tightest",
             0.0,
             best,
-            by_error(best, tol),
+            best,
+            tol,
             against="reference",
-            tol=tol,
-            error=best,
             runtime_s=float(np.median(acc.solver_runtime.values[-1])),
             note="tolerance 1e4 x the root tolerance",
         )

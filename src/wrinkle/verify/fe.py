@@ -15,10 +15,10 @@ from wrinkle.verify.report import (
     NOT_REPRODUCED,
     REPRODUCED,
     Row,
-    by_error,
-    by_value,
     by_verdict,
+    error_row,
     printed_tolerance,
+    value_row,
 )
 
 #: the location of a smooth minimum is resolvable to sqrt(eps) relative (the function is
@@ -76,15 +76,13 @@ def _table2_width_rows(p, ds, i, sfx, where):
         bar = abs(ours - float(fx(gx[0])))  # the FE's own error, against the exact model
         tol = printed_tolerance(p[key])
         rows.append(
-            Row(
+            value_row(
                 f"{tag}.{key}",
                 f"Table 2, r_g = {rg}: {key} of the first point, FE ({where})",
                 p[key],
                 ours,
-                by_value(p[key], ours, tol, bar),
-                tol=tol,
-                error=ours - p[key],
-                error_bar=bar,
+                tol,
+                bar,
                 note=f"exact finite model {float(fx(gx[0])):.6f}; error bar: FE - exact",
             )
         )
@@ -108,15 +106,13 @@ def table2_rows(pv, ds):
         bar = LOCATION_REL * L
         tol = printed_tolerance(p["L_over_hf"])
         rows.append(
-            Row(
+            value_row(
                 f"fe.table2.rg{rg:g}.width",
                 f"Table 2, r_g = {rg}: model width L/h_f = 4 L_crw",
                 p["L_over_hf"],
                 L,
-                by_value(p["L_over_hf"], L, tol, bar),
-                tol=tol,
-                error=L - p["L_over_hf"],
-                error_bar=bar,
+                tol,
+                bar,
                 note=f"L_crw/h_f = {float(ds.L_crw_exact.values[i]):.5f} from the exact local "
                 f"minimum ({L / p['L_over_hf'] - 1:+.2%} from the paper's); error bar: the "
                 "location of a smooth minimum to sqrt(eps)",
@@ -132,16 +128,15 @@ def table2_rows(pv, ds):
     )
     err = float(np.abs(rel).max())
     rows.append(
-        Row(
+        error_row(
             "fe.table2.vs_exact",
             "FE flat-path points vs the exact finite-model Stroh value (Table-2 models, default "
             "mesh): max rel. error",
             0.0,
             err,
-            by_error(err, FE_REL_TOL),
+            err,
+            FE_REL_TOL,
             against="reference",
-            tol=FE_REL_TOL,
-            error=err,
             note=f"{rel.size} points on both widths",
         )
     )
@@ -166,15 +161,14 @@ def fe_rows(pv, table2=None, acc=None, width_files=()):
     if acc is not None:
         rate = float(acc.attrs["rate_vs_dofs"])
         rows.append(
-            Row(
+            error_row(
                 "fe.accuracy.rate",
                 "FE eigenvalue error: observed rate in DOFs (bicubic: h^6 = DOFs^-3)",
                 3.0,
                 rate,
-                by_error(rate - 3.0, 0.5),
+                rate - 3.0,
+                0.5,
                 against="reference",
-                tol=0.5,
-                error=rate - 3.0,
                 runtime_s=float(acc.runtime.values.sum()),
                 note="tolerance 0.5: pre-asymptotic levels on a graded mesh",
             )
@@ -185,16 +179,15 @@ def fe_rows(pv, table2=None, acc=None, width_files=()):
         e_g = float(ds.g_f_cr) / float(ds.g_f_cr_exact) - 1
         e_l = float(ds.L_crw_over_hf) / float(ds.L_crw_exact) - 1
         rows.append(
-            Row(
+            error_row(
                 f"fe.width.mu{m:g}.rg{rg:g}",
                 f"FE width minimisation, mu_f/mu_s = {m:g}, r_g = {rg:g}: g_f,cr "
                 "(FE - exact)/exact",
                 0.0,
                 e_g,
-                by_error(e_g, FE_REL_TOL),
+                e_g,
+                FE_REL_TOL,
                 against="reference",
-                tol=FE_REL_TOL,
-                error=e_g,
                 runtime_s=ds.attrs["runtime_s"],
                 note=f"L_crw FE/exact - 1 = {e_l:.1e}",
             )
@@ -275,15 +268,14 @@ def locking_row(nu_lock=0.499):
     g_ref = modal_growths(8, 4 * L, 30 * L, 10.0, 1.0, nu_lock)[0]
     g, _ = locate(model, 8, g_ref)
     err = g / g_ref - 1
-    return Row(
+    return error_row(
         "fe.locking",
         f"no locking at nu = {nu_lock}: FE vs exact, mu_f/mu_s = 10, L = 4 L_crw, 4 waves",
         0.0,
         err,
-        by_error(err, 1e-3),
+        err,
+        1e-3,
         against="reference",
-        tol=1e-3,
-        error=err,
         runtime_s=time.perf_counter() - t0,
         note="a locking element would be off by O(1); 1e-3 is 5x the compressible models' error",
     )

@@ -17,8 +17,8 @@ from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
     Row,
-    by_error,
     by_verdict,
+    error_row,
 )
 
 #: the uniform-growth sequences of paper Sec. 5.1 (paper_values.yaml phase_uniform_growth,
@@ -370,15 +370,14 @@ def path_accuracy_rows(ds, cfg):
     )
     e1 = float(ds.rel_err_b1_exact.values[i])
     rows.append(
-        Row(
+        error_row(
             "path.accuracy.b1",
             f"path: B1 pinpointed by continuation vs exact finite-model eigenvalue ({where})",
             0.0,
             e1,
-            by_error(e1, 1e-3),
+            e1,
+            1e-3,
             against="reference",
-            tol=1e-3,
-            error=e1,
             runtime_s=rt,
             note="relative; exact = finite-depth Stroh solution of the FE geometry",
         )
@@ -386,15 +385,14 @@ def path_accuracy_rows(ds, cfg):
     if ds.sizes["point"] > 1:
         e = float(ds.rel_err.values[i, 1])
         rows.append(
-            Row(
+            error_row(
                 "path.accuracy.b2",
                 f"path: B2 (period doubling) g_f vs finest mesh, smallest step ({where})",
                 0.0,
                 e,
-                by_error(e, 1e-2),
+                e,
+                1e-2,
                 against="mesh",
-                tol=1e-2,
-                error=e,
                 runtime_s=rt,
                 note=f"relative; reference {ds.attrs['reference']}",
             )
@@ -403,15 +401,14 @@ def path_accuracy_rows(ds, cfg):
     if steps.size > 1:
         spread = float(np.nanmax(np.abs(ds.rel_err.values[steps, :])))
         rows.append(
-            Row(
+            error_row(
                 "path.accuracy.steps",
                 "path: pinpointed g_f independent of the step size (finest mesh, all factors)",
                 0.0,
                 spread,
-                by_error(spread, 1e-6),
+                spread,
+                1e-6,
                 against="reference",
-                tol=1e-6,
-                error=spread,
                 note="pinpointing to 1e-10 relative makes the located points step-independent",
             )
         )

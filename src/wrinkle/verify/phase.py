@@ -13,6 +13,7 @@ from wrinkle.verify.report import (
     by_value,
     by_verdict,
     printed_tolerance,
+    value_row,
     worst,
 )
 
@@ -173,15 +174,13 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
         bar = same.error_bar + abs(same.ours - ours) if same is not None else None
         tol = printed_tolerance(paper)
         rows.append(
-            Row(
+            value_row(
                 f"phase.differential.kink.mu{mu:g}",
                 f"phase diagram (differential): Biot kink, mu_f/mu_s = {mu:g}",
                 paper,
                 ours,
-                by_value(paper, ours, tol, bar),
-                tol=tol,
-                error=ours - paper,
-                error_bar=bar,
+                tol,
+                bar,
                 evidence=[f"#critical.biot_threshold.mu{mu:g}"] if same is not None else [],
                 note="the Biot threshold (exact analysis); error bar: the critical-state row's "
                 "and the distance from it",

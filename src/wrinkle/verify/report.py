@@ -128,6 +128,27 @@ def by_verdict(claim, levels, can_differ=True):
     return DIFFERS if len(known) >= 2 and can_differ else NOT_REPRODUCED
 
 
+def value_row(id, quantity, reference, ours, tol, error_bar=None, **kw):
+    """A number against a reference number: status :func:`by_value`, ``error`` = ours -
+    reference."""
+    return Row(
+        id,
+        quantity,
+        reference,
+        ours,
+        by_value(reference, ours, tol, error_bar),
+        tol=tol,
+        error=float(ours) - float(reference),
+        error_bar=error_bar,
+        **kw,
+    )
+
+
+def error_row(id, quantity, reference, ours, error, tol, **kw):
+    """A measured error against an exact reference: status :func:`by_error`."""
+    return Row(id, quantity, reference, ours, by_error(error, tol), tol=tol, error=error, **kw)
+
+
 #: status precedence when one claim is decided by several points: one confirmed
 #: counter-example falsifies it; a single-discretisation one only fails to reproduce it
 _WORST = (DIFFERS, NOT_REPRODUCED, UNRESOLVED, REPRODUCED)
