@@ -17,10 +17,10 @@ import math
 import time
 
 from wrinkle.analytic.critical import local_minimum
+from wrinkle.continuation.engine import Params, continuation, switch
 from wrinkle.fe.linalg import factorise
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.continuation import Params, continuation, switch
 from wrinkle.path.explore import explore
 
 COUNT = [0]
@@ -34,12 +34,8 @@ def _counting(f):
     return wrapped
 
 
-import wrinkle.path.problem as _problem  # noqa: E402
-
-_problem.factorise = _counting(_problem.factorise)
-import wrinkle.path.continuation as _cont  # noqa: E402
-
-_cont.factorise = _problem.factorise
+# every factorisation of the engine goes through the problem's factorise()
+BilayerProblem.factorise = _counting(BilayerProblem.factorise)
 
 
 def unit_cost(model, u, g, n=5):

@@ -8,10 +8,10 @@ import pytest
 from wrinkle.analytic.critical import local_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.analytic.weakly_nonlinear import c1_coefficient
+from wrinkle.continuation.engine import Params, continuation, switch
 from wrinkle.fe.eigen import locate
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.continuation import Params, continuation, switch
 
 NU = 0.49
 

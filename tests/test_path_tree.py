@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 import pytest
-from test_path import pitchfork
+from test_continuation import pitchfork
 
+from wrinkle.continuation.engine import Params, continuation, same_state, switch
+from wrinkle.continuation.problem import FunctionProblem
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem, self_contact
-from wrinkle.path.continuation import Params, continuation, same_state, switch
-from wrinkle.path.problem import FunctionProblem
 
 
 class Mirrored(FunctionProblem):

@@ -1156,6 +1156,7 @@ def main(argv=None):
     args = parse(argv)
     _setup_logging(args)
     from wrinkle.analytic.critical import CriticalStateError
+    from wrinkle.continuation.problem import SolveError
     from wrinkle.fe.eigen import EigenError
     from wrinkle.fe.linalg import FactorisationError
     from wrinkle.options import InputError
@@ -1165,7 +1166,7 @@ def main(argv=None):
     except InputError as exc:
         print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
         return 2
-    except (CriticalStateError, EigenError, FactorisationError, ValueError) as exc:
+    except (CriticalStateError, EigenError, FactorisationError, SolveError, ValueError) as exc:
         print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
         return 1
     _emit(out, getattr(args, "json", False))

@@ -1,5 +1,7 @@
-"""Path following, independent of the bilayer: it sees a residual, a Jacobian and a parameter.
-
-:mod:`wrinkle.path.problem` (the problem interface), :mod:`wrinkle.path.continuation`
-(pseudo-arclength with inertia-based event detection, pinpointing and branch switching).
+"""The bilayer's explorations on the continuation engine (:mod:`wrinkle.continuation`):
+:mod:`~wrinkle.path.bilayer` (the FE model as a continuation problem, the adapter that turns
+the FE model's failures into the engine's ``SolveError``), :mod:`~wrinkle.path.explore`
+(observable path and branch tree), :mod:`~wrinkle.path.search` (stable states off the path,
+nudging), :mod:`~wrinkle.path.verdict` (super/subcritical from the FE), and
+:mod:`~wrinkle.path.accuracy`.
 """

@@ -1,4 +1,4 @@
-"""The FE bilayer as a continuation :class:`~wrinkle.path.problem.Problem` in ``(u, g_f)``.
+"""The FE bilayer as a continuation :class:`~wrinkle.continuation.problem.Problem` in ``(u, g_f)``.
 
 Unknowns are scaled, ``x = u/S`` with ``S`` the flat-state displacement per unit growth. The
 arclength metric weighs the horizontal displacements ``u1`` (zero on the flat path, of the
@@ -19,9 +19,10 @@ import math
 
 import numpy as np
 
+from wrinkle.continuation.problem import Factorised, Problem, SolveError
 from wrinkle.fe.linalg import FactorisationError
+from wrinkle.fe.linalg import factorise as fe_factorise
 from wrinkle.fe.model import BilayerModel
-from wrinkle.path.problem import Problem
 from wrinkle.rounding import residual_level
 
 
@@ -39,6 +40,15 @@ class BilayerProblem(Problem):
         self._last_tangent = None  # |K| of a nearby point sets the residual's rounding level
         self._mirror = _mirror_map(model)
         self.weights = _arclength_weights(model, self.S, self.A_REF)
+
+    def factorise(self, J):
+        """The sparse tangent by the FE model's ``L D L^T`` with inertia (PARDISO, else
+        SuperLU); its failures reach the engine as :class:`SolveError`."""
+        try:
+            f = fe_factorise(J)
+        except FactorisationError as exc:
+            raise SolveError(str(exc)) from exc
+        return Factorised(solve=f.solve, negative=f.negative)
 
     def mirror(self, x):
         """The mirror image ``X1 -> L - X1`` of the state ``x``."""
@@ -73,7 +83,7 @@ class BilayerProblem(Problem):
     def jacobian(self, x, g):
         out = self._evaluate(x, g, True)
         if not out["min_det_F"] > 0:  # the kernels skip inverted points: K would be garbage
-            raise FactorisationError(f"element inversion (det F = {out['min_det_F']:.3g})")
+            raise SolveError(f"element inversion (det F = {out['min_det_F']:.3g})")
         self._last_tangent = out["tangent"]
         return out["tangent"] * self.S
 

@@ -36,8 +36,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wrinkle.continuation.engine import Branch, Params, continuation, switch
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.continuation import Branch, Params, continuation, switch
 from wrinkle.phase import PERIOD_NAMES
 from wrinkle.prestate import nominal_strain
 

@@ -34,10 +34,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wrinkle.continuation.engine import Params, continuation, correct
+from wrinkle.continuation.problem import Problem
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.continuation import Params, continuation, correct
 from wrinkle.path.explore import explore, surface_amplitude
-from wrinkle.path.problem import Problem, factorise
 from wrinkle.phase import PERIOD_NAMES
 
 logger = logging.getLogger(__name__)
@@ -127,6 +127,9 @@ class Imperfect(Problem):
 
     def jacobian(self, x, p):
         return self.prob.jacobian(x, self._args(p)[0])
+
+    def factorise(self, J):
+        return self.prob.factorise(J)
 
     def dp(self, x, p):
         return self.prob.dp(x, p) if self.parameter == "g" else -self.F
@@ -425,7 +428,7 @@ def imperfection_search(
             if log:
                 logger.info(f"{shape}: no perfect state (homotopy ends at delta {fold:.3g})")
             continue
-        f.negative = factorise(prob.jacobian(x0, g_star)).negative
+        f.negative = prob.factorise(prob.jacobian(x0, g_star)).negative
         w0 = surface_deflection(prob, x0, g_star)[1]
         f.corr_loaded = correlation(surface_deflection(prob, x_imp, g_star)[1], w0)
         f.corr_natural = correlation(w0, w_nat) if w_nat is not None else math.nan

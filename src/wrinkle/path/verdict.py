@@ -15,10 +15,10 @@ import time
 import numpy as np
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.continuation.engine import Params, continuation, switch
 from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.continuation import Params, continuation, switch
 
 
 def fe_verdict(

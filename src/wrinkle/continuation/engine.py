@@ -27,9 +27,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from wrinkle.fe.linalg import FactorisationError
-from wrinkle.path.problem import Problem, factorise
-from wrinkle.rounding import EPS
+from wrinkle.continuation.problem import Problem, SolveError
+
+EPS = float(np.finfo(float).eps)  # the engine depends on numpy and scipy only
 
 
 @dataclass
@@ -103,7 +103,7 @@ def _tdot(problem, s, t):
 
 def tangent(problem: Problem, u, p, prev=None, fac=None, rp=None):
     """Unit tangent ``(t_u, t_p)`` of the branch at ``(u, p)``, oriented like ``prev``."""
-    fac = fac or factorise(problem.jacobian(u, p))
+    fac = fac or problem.factorise(problem.jacobian(u, p))
     b = fac.solve(problem.dp(u, p) if rp is None else rp)
     tu, tp = -b, 1.0
     n = _norm(problem, tu, tp)
@@ -118,7 +118,7 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
     element inverted during the iteration) rejects the step instead of aborting."""
     try:
         return _correct(problem, u, p, t, prm, anchor, fac0, rp0, reuse)
-    except (FactorisationError, FloatingPointError, np.linalg.LinAlgError):
+    except (SolveError, FloatingPointError, np.linalg.LinAlgError):
         return None
 
 
@@ -178,7 +178,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         if nr <= r_tol and abs(N) <= n_tol:
             if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
                 return u, p, n_fact, fac, rp0 if chord else Rp
-            return u, p, n_fact, factorise(problem.jacobian(u, p)), None
+            return u, p, n_fact, problem.factorise(problem.jacobian(u, p)), None
         if chord and (nr > 0.5 * prev or it >= 6):
             # slow chord contraction: full Newton from here on, from the previous iterate if
             # the chord step made things worse
@@ -194,7 +194,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         if chord:
             b = b0
         else:
-            fac = factorise(J)
+            fac = problem.factorise(J)
             b = fac.solve(Rp)
             rp0, u_ref, p_ref = Rp, u, p
             n_fact += 1
@@ -210,7 +210,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         if chord and nr * min(rho, 0.5) <= r_tol:
             try:  # predicted to converge here: assemble everything once
                 problem.jacobian(u, p)
-            except FactorisationError:
+            except SolveError:
                 pass  # (an inverted element at this iterate: the next iterations decide)
     return None
 
@@ -244,7 +244,12 @@ def _at(problem, a: Point, l, prm):
 
 def _solved(problem, l, pt: Point, fac):
     """``pt`` (at arclength ``l`` on the step) as an ``_at`` tuple, factorised if needed."""
-    return l, pt.u, pt.p, fac if fac is not None else factorise(problem.jacobian(pt.u, pt.p))
+    return (
+        l,
+        pt.u,
+        pt.p,
+        fac if fac is not None else problem.factorise(problem.jacobian(pt.u, pt.p)),
+    )
 
 
 def pinpoint_all(problem, a: Point, b: Point, ds, prm: Params, until=None, facs=(None, None)):
@@ -369,7 +374,7 @@ def continuation(
     if t0 is not None:  # a converged point with a known direction (e.g. after switching):
         # re-correcting at fixed p could fall back onto another branch at the same p
         u, p = np.asarray(u0, float), float(p0)
-        fac = factorise(problem.jacobian(u, p))
+        fac = problem.factorise(problem.jacobian(u, p))
         t = t0 / math.sqrt(_tdot(problem, t0, t0))
     else:
         out = correct(problem, np.asarray(u0, float), p0, np.append(np.zeros(len(u0)), 1.0), prm)

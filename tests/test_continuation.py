@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from wrinkle.path.continuation import Params, continuation, switch
-from wrinkle.path.problem import FunctionProblem
+from wrinkle.continuation.engine import Params, continuation, switch
+from wrinkle.continuation.problem import FunctionProblem
 
 ALPHA, BETA, K = 0.5, 1.0, 2.0
 SLOPE = BETA - 2 * ALPHA**2 / K  # post-buckling p = 1 + SLOPE x^2

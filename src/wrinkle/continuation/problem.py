@@ -10,9 +10,16 @@ import numpy as np
 import scipy.sparse as sp
 
 
+class SolveError(RuntimeError):
+    """A Jacobian the problem cannot factorise, or a state it cannot evaluate (the engine
+    rejects the step). A problem's adapter raises it for its own failures (the FE model's:
+    :mod:`wrinkle.path.bilayer`)."""
+
+
 class Problem:
     """Subclass and implement :meth:`residual` and :meth:`jacobian`; :meth:`dp` defaults to a
-    central difference."""
+    central difference, :meth:`factorise` to the dense symmetric eigen-decomposition (a
+    problem with a sparse Jacobian supplies its own ``L D L^T`` with inertia)."""
 
     dp_step = 1e-7
     #: diagonal weights of the arclength metric ``<a, b> = sum_i w_i a_i b_i`` (None: 1)
@@ -42,6 +49,11 @@ class Problem:
         """Hook for stop criteria (e.g. element inversion); return a message to stop."""
         return None
 
+    def factorise(self, J) -> Factorised:
+        """``J`` factorised with its inertia (:class:`Factorised`); raise :class:`SolveError`
+        where that fails."""
+        return factorise(J)
+
 
 @dataclass
 class Factorised:
@@ -65,11 +77,12 @@ class Factorised:
 
 
 def factorise(J) -> Factorised:
+    """A dense symmetric ``J`` by its eigen-decomposition (inertia, near-null vectors, a
+    pseudo-inverse at an exactly singular point)."""
     if sp.issparse(J):
-        from wrinkle.fe.linalg import factorise as sparse_factorise
-
-        f = sparse_factorise(J)
-        return Factorised(solve=f.solve, negative=f.negative)
+        raise SolveError(
+            "a sparse Jacobian needs the problem's own factorise() (an L D L^T with inertia)"
+        )
     J = np.asarray(J, float)
     w, V = np.linalg.eigh(0.5 * (J + J.T))
     neg = int(np.sum(w < 0))
