@@ -1157,9 +1157,9 @@ def main(argv=None):
     _setup_logging(args)
     from wrinkle.analytic.critical import CriticalStateError
     from wrinkle.continuation.problem import SolveError
+    from wrinkle.errors import InputError
     from wrinkle.fe.eigen import EigenError
     from wrinkle.fe.linalg import FactorisationError
-    from wrinkle.options import InputError
 
     try:
         out = args.func(args)

@@ -15,11 +15,6 @@ from dataclasses import dataclass
 from wrinkle.fe.mesh import LEVELS
 
 
-class InputError(ValueError):
-    """A value the library refuses before computing (a model too large, a bracket without a
-    root): the CLI gives its one line and exit status 2, as for a bad option."""
-
-
 @dataclass(frozen=True)
 class Quantity:
     """A number with a range: ``kind`` ``"number"`` or ``"integer"``; bounds ``lo``/``hi``

@@ -405,7 +405,7 @@ def transition_point(nu=0.49, res: Resolution = DEFAULT_RES, bracket=(2.0, 30.0)
     growth ratio there. Below it the critical mode on the c1 = 0 boundary is sinusoidal."""
     from scipy.optimize import brentq
 
-    from wrinkle.options import InputError
+    from wrinkle.errors import InputError
 
     def h(m):
         rc, rb = c1_boundary(m, nu, res), crit.biot_threshold(m, nu)

@@ -101,7 +101,7 @@ def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL) -> Mesh:
     ny = ye.size - 1
     dofs = 2 * (3 * nx + 1) * (3 * ny + 1)
     if dofs > MAX_DOFS:
-        from wrinkle.options import InputError
+        from wrinkle.errors import InputError
 
         raise InputError(
             f"model too large: width {length:g} h_f, depth {depth:g} h_f at mesh level {level} "
