@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from wrinkle.analytic import weakly_nonlinear as W
-from wrinkle.sweeps import c1_boundary_curve
+from wrinkle.analytic.studies import c1_boundary_curve
 
 
 def bench_point():

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from wrinkle.analytic import critical as C
-from wrinkle.sweeps import landscape
+from wrinkle.analytic.studies import landscape
 
 
 def bench_point(n_mu=20, rgs=(0.0, 0.5, 1.0, 2.0, 4.0)):

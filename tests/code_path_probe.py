@@ -14,8 +14,8 @@ from pathlib import Path
 import yaml
 
 from wrinkle.fe import pardiso
+from wrinkle.fe.studies import table2
 from wrinkle.fe.width import fe_width
-from wrinkle.sweeps import table2
 
 ROOT = Path(__file__).resolve().parents[1]
 LEVEL = 3

@@ -1,9 +1,11 @@
 """wrinkle: reproduction of 'Wrinkling of differentially growing bilayers with similar film
 and substrate moduli' (Shen, Fu, Pirrera, Groh).
 
-Layers: :mod:`wrinkle.material` (the material law), :mod:`wrinkle.prestate`,
-:mod:`wrinkle.analytic` (Stroh condition, critical states, asymptotics), :mod:`wrinkle.sweeps`
-(parameter studies -> xarray), :mod:`wrinkle.io` (netCDF with provenance, atomic writes),
+Layers, bottom up: :mod:`wrinkle.material` (the material law), :mod:`wrinkle.prestate`,
+:mod:`wrinkle.io` (netCDF with provenance, atomic writes), :mod:`wrinkle.continuation` (the
+generic engine); :mod:`wrinkle.analytic` (Stroh condition, critical states, asymptotics, c1)
+and :mod:`wrinkle.fe` (the FE model); :mod:`wrinkle.path` (explorations on the engine); each
+stage's parameter studies beside it (``analytic.studies``, ``fe.studies``, ``path.studies``);
 :mod:`wrinkle.plots`, :mod:`wrinkle.verify`, :mod:`wrinkle.cli`.
 """
 

@@ -167,27 +167,27 @@ def cmd_asymptotic(args):
 
 
 def cmd_curve(args):
-    from wrinkle import sweeps
+    from wrinkle.analytic import studies
 
-    ds = sweeps.kh_curve(args.mu_ratio, args.growth_ratio, args.kh, args.nu)
+    ds = studies.kh_curve(args.mu_ratio, args.growth_ratio, args.kh, args.nu)
     _save(ds, args)
     return {"out": args.out, "points": int(ds.sizes["kh"]), "runtime_s": ds.attrs["runtime_s"]}
 
 
 def cmd_sweep_mu(args):
-    from wrinkle import sweeps
+    from wrinkle.analytic import studies
 
     mus = np.geomspace(args.mu_min, args.mu_max, args.num)
-    ds = sweeps.critical_vs_mu_ratio(mus, args.growth_ratio, args.nu)
+    ds = studies.critical_vs_mu_ratio(mus, args.growth_ratio, args.nu)
     _save(ds, args)
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
 
 def cmd_sweep_growth(args):
-    from wrinkle import sweeps
+    from wrinkle.analytic import studies
 
     rgs = np.linspace(args.rg_min, args.rg_max, args.num)
-    ds = sweeps.critical_vs_growth_ratio(args.mu_ratio, rgs, args.nu)
+    ds = studies.critical_vs_growth_ratio(args.mu_ratio, rgs, args.nu)
     _save(ds, args)
     return {
         "out": args.out,
@@ -197,18 +197,19 @@ def cmd_sweep_growth(args):
 
 
 def cmd_accuracy_critical(args):
-    from wrinkle import io, sweeps
+    from wrinkle import io
+    from wrinkle.analytic import studies
 
     t = time.perf_counter()
-    ds = sweeps.critical_accuracy(np.geomspace(args.mu_min, args.mu_max, args.num), args.nu)
+    ds = studies.critical_accuracy(np.geomspace(args.mu_min, args.mu_max, args.num), args.nu)
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
     return {"out": args.out, **{k: v for k, v in ds.attrs.items() if k.startswith("order")}}
 
 
 def cmd_landscape(args):
-    from wrinkle import sweeps
+    from wrinkle.analytic import studies
 
-    ds = sweeps.landscape(
+    ds = studies.landscape(
         np.geomspace(args.mu_min, args.mu_max, args.num),
         np.linspace(args.rg_min, args.rg_max, args.num),
         args.nu,
@@ -289,9 +290,9 @@ def cmd_transition_point(args):
 
 
 def cmd_c1_curve(args):
-    from wrinkle import sweeps
+    from wrinkle.analytic import studies
 
-    ds = sweeps.c1_boundary_curve(
+    ds = studies.c1_boundary_curve(
         np.geomspace(args.mu_min, args.mu_max, args.num), args.nu, workers=args.workers
     )
     _save(ds, args)
@@ -302,9 +303,9 @@ def cmd_c1_curve(args):
 
 
 def cmd_fe_verdicts(args):
-    from wrinkle import sweeps
+    from wrinkle.path import studies
 
-    ds = sweeps.fe_verdicts(args.mu_ratios, args.nu, args.delta, args.workers)
+    ds = studies.fe_verdicts(args.mu_ratios, args.nu, args.delta, args.workers)
     _save(ds, args)
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
@@ -333,10 +334,11 @@ def c1_table(ds):
 
 
 def cmd_accuracy_c1(args):
-    from wrinkle import io, sweeps
+    from wrinkle import io
+    from wrinkle.analytic import studies
 
     t = time.perf_counter()
-    ds = sweeps.c1_accuracy(nu=args.nu)
+    ds = studies.c1_accuracy(nu=args.nu)
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
     io.write_text(c1_table(ds), str(args.out).rsplit(".", 1)[0] + ".md")
     return {"out": args.out, "runtime_s": time.perf_counter() - t}
@@ -351,9 +353,9 @@ def cmd_fe_eigen(args):
 
 
 def cmd_fe_width(args):
-    from wrinkle import sweeps
+    from wrinkle.fe import studies
 
-    ds = sweeps.fe_width_point(args.mu_ratio, args.growth_ratio, args.nu, args.mesh)
+    ds = studies.fe_width_point(args.mu_ratio, args.growth_ratio, args.nu, args.mesh)
     if args.out:
         _save(ds, args)
     out = {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu}
@@ -363,13 +365,14 @@ def cmd_fe_width(args):
 
 
 def cmd_table2(args):
-    from wrinkle import io, sweeps
+    from wrinkle import io
+    from wrinkle.fe import studies
     from wrinkle.verify.report import load_paper_values
 
     pv = load_paper_values(args.paper_values)
     paper = pv["table2"]
     t = time.perf_counter()
-    ds = sweeps.table2(
+    ds = studies.table2(
         2.5,
         [r["growth_ratio"] for r in paper],
         [r["L_over_hf"] for r in paper],
@@ -416,10 +419,11 @@ def table2_markdown(ds, paper_rows):
 
 
 def cmd_accuracy_fe(args):
-    from wrinkle import io, sweeps
+    from wrinkle import io
+    from wrinkle.fe import studies
 
     t = time.perf_counter()
-    ds = sweeps.fe_accuracy(nu=args.nu, levels=tuple(args.levels))
+    ds = studies.fe_accuracy(nu=args.nu, levels=tuple(args.levels))
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
     return {
         "out": args.out,
