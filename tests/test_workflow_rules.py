@@ -71,3 +71,11 @@ def test_lint_is_clean_but_for_the_environment_note():
     text = out.stdout + out.stderr
     lints = {line.strip() for line in text.splitlines() if line.startswith("    * ")}
     assert lints <= {"* Specify a conda environment or container for each rule.:"}, lints
+
+
+def test_the_readme_package_map_is_generated_from_the_code():
+    from wrinkle.layout import END, START, package_map
+
+    text = (ROOT / "README.md").read_text()
+    block = text[text.index(START) + len(START) + 1 : text.index(END)]
+    assert block == package_map(), "run: python -m wrinkle.layout --write README.md"
