@@ -696,3 +696,13 @@ def test_a_bad_report_input_names_the_file_and_its_rule(tmp_path):
         bad_json.parent.mkdir(parents=True)
         bad_json.write_text("{oops")
         verify.build(pv, [f"paths={bad_json}"], {})
+
+
+def test_the_literature_sign_change_is_checked_by_two_methods():
+    from wrinkle.verify.c1 import literature_sign_row
+
+    # the measured case: C4 = +6.2e-5 (Koiter) and +6.4e-5 (finite amplitude) at 1.75300
+    assert literature_sign_row(1.753, 0.49999, 6.22e-5, 6.45e-5, 1.75175).status == DIFFERS
+    # the two methods disagree by more than C4 itself, or on its sign: unresolved
+    assert literature_sign_row(1.753, 0.49999, 1e-6, 4e-6, 1.75175).status == UNRESOLVED
+    assert literature_sign_row(1.753, 0.49999, 1e-5, -1e-5, 1.75175).status == UNRESOLVED

@@ -60,6 +60,30 @@ def _incompressible_limit(nus=(0.49, 0.499, 0.4999, 0.49999)):
     return nus, mus, lim3, abs(lim3 - lim2)
 
 
+def literature_sign_row(m_lit, nu_lit, c4_koiter, c4_direct, m_root, runtime_s=0.0):
+    """Is the literature's sign change a sign change of this model? ``C4`` at ``m_lit`` by
+    Koiter and by the finite-amplitude energies (two methods; their difference is the error
+    bar): both away from zero by more than it -> ``differs`` (the literature value is not
+    where C4, and so c1, changes sign here); else ``unresolved``."""
+    bar = abs(c4_koiter - c4_direct)
+    away = min(abs(c4_koiter), abs(c4_direct)) > bar and c4_koiter * c4_direct > 0
+    return Row(
+        "c1.C4_at_literature_sign_change",
+        f"C4 at the literature's sign change mu_f/mu_s = {m_lit:.5f}, r_g = 1, nu = {nu_lit}: "
+        "Koiter and finite-amplitude energies",
+        "0 (c1 changes sign there)",
+        f"Koiter {c4_koiter:+.4e}, finite-amplitude {c4_direct:+.4e}",
+        DIFFERS if away else UNRESOLVED,
+        against="literature",
+        error=c4_direct,
+        error_bar=bar,
+        runtime_s=runtime_s,
+        note=f"our sign change at this nu: {m_root:.6f}; from nu = {nu_lit} to 1/2 the trend "
+        "moves it by the difference between this value and the extrapolated limit (row "
+        "c1.sign_change_incompressible)",
+    )
+
+
 def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
     """Rows of the weakly nonlinear stage. ``boundary``: the c1 = 0 curve (stage output);
     ``accuracy``: the c1 accuracy study; ``verdicts``: the FE super/subcritical verdicts, the
@@ -87,6 +111,16 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
             + f"; limit {lim:.6f} (linear in 1 - 2 nu; error bar: from the two closest)",
         )
     )
+    # 1b. the second method at the literature's value, as close to nu = 1/2 as c1 resolves
+    t0 = time.perf_counter()
+    nu_lit = nus[-1]
+    m_lit = 1 / float(wnl[0]["r_m"])
+    res = wn.c1_coefficient(m_lit, 1.0, nu_lit)
+    c4, _ = fa.direct_C4(
+        m_lit, 1.0, nu_lit, res.kh_cr, res.g_f_cr, amplitudes=(0.03, 0.06, 0.09, 0.12), nh=4
+    )
+    rows.append(literature_sign_row(m_lit, nu_lit, res.C4, c4, mus[-1], time.perf_counter() - t0))
+    rows[0].evidence.append("#c1.C4_at_literature_sign_change")
     # 2. the scene's nu, with its error bar (two resolutions and the root tolerance)
     t0 = time.perf_counter()
     m_nu, bar = c1_sign_change_with_bar(nu)
