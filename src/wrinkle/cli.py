@@ -27,27 +27,6 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _ranged(name, lo=None, hi=None, lo_open=False, hi_open=False):
-    def conv(text):
-        try:
-            x = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        bad = not math.isfinite(x)
-        if lo is not None:
-            bad |= x <= lo if lo_open else x < lo
-        if hi is not None:
-            bad |= x >= hi if hi_open else x > hi
-        if bad:
-            lb = "(" if lo_open else "["
-            rb = ")" if hi_open else "]"
-            rng = f"{lb}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{rb}"
-            raise argparse.ArgumentTypeError(f"{name} must lie in {rng}, got {text}")
-        return x
-
-    return conv
-
-
 def dent_layout(text):
     """``--layout 0,4,7``: dent positions in wavelengths (finite, >= 0)."""
     try:
@@ -65,10 +44,6 @@ MU = converter("mu_ratio", "--mu-ratio")
 RG = converter("growth_ratio", "--growth-ratio")
 NU = converter("nu", "--nu")
 LEVEL = converter("mesh_level", "--mesh")
-
-
-def _opt(name, flag):
-    return converter(name, flag)
 
 
 def _range_spec(text):
@@ -819,20 +794,20 @@ def build_parser():
     s.add_argument("--out", required=True)
     s.add_argument("--config", help="resolved config (JSON) stored as provenance")
 
-    pos = _ranged("value", lo=0.0, lo_open=True)
+    pos = converter("positive", "value")
     s = verb("sweep-mu", cmd_sweep_mu, "critical states vs mu_f/mu_s -> netCDF (Fig 3 data)")
     s.add_argument("--growth-ratio", type=RG, default=1.0)
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), required=True)
-    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), required=True)
-    s.add_argument("--num", type=_opt("count", "--num"), required=True)
+    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), required=True)
+    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), required=True)
+    s.add_argument("--num", type=converter("count", "--num"), required=True)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("sweep-growth", cmd_sweep_growth, "critical states vs g_s/g_f -> netCDF (Fig 4)")
     phys(s, growth=False)
-    s.add_argument("--rg-min", type=_opt("growth_ratio", "--rg-min"), default=0.0)
-    s.add_argument("--rg-max", type=_opt("growth_ratio", "--rg-max"), required=True)
-    s.add_argument("--num", type=_opt("count", "--num"), required=True)
+    s.add_argument("--rg-min", type=converter("growth_ratio", "--rg-min"), default=0.0)
+    s.add_argument("--rg-max", type=converter("growth_ratio", "--rg-max"), required=True)
+    s.add_argument("--num", type=converter("count", "--num"), required=True)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb(
@@ -841,19 +816,19 @@ def build_parser():
         "error against run time of the analytic stage -> netCDF",
     )
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), default=1.5)
-    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), default=1000.0)
-    s.add_argument("--num", type=_opt("count", "--num"), default=24)
+    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), default=1.5)
+    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), default=1000.0)
+    s.add_argument("--num", type=converter("count", "--num"), default=24)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("landscape", cmd_landscape, "critical states on a (mu_f/mu_s, r_g) grid -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), default=1.01)
-    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), default=100.0)
-    s.add_argument("--rg-min", type=_opt("growth_ratio", "--rg-min"), default=0.0)
-    s.add_argument("--rg-max", type=_opt("growth_ratio", "--rg-max"), default=10.0)
-    s.add_argument("--num", type=_opt("count", "--num"), default=200)
-    s.add_argument("--workers", type=_opt("workers", "--workers"), default=2)
+    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), default=1.01)
+    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), default=100.0)
+    s.add_argument("--rg-min", type=converter("growth_ratio", "--rg-min"), default=0.0)
+    s.add_argument("--rg-max", type=converter("growth_ratio", "--rg-max"), default=10.0)
+    s.add_argument("--num", type=converter("count", "--num"), default=200)
+    s.add_argument("--workers", type=converter("workers", "--workers"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("c1", cmd_c1, "weakly nonlinear coefficient c1 at the local minimum kh_f > 0")
@@ -866,14 +841,18 @@ def build_parser():
         "mu_f/mu_s where the c1 = 0 curve meets the Biot threshold",
     )
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--lo", type=_opt("mu_ratio", "--lo"), default=2.0, help="bracket in mu_f/mu_s")
-    s.add_argument("--hi", type=_opt("mu_ratio", "--hi"), default=30.0, help="bracket in mu_f/mu_s")
+    s.add_argument(
+        "--lo", type=converter("mu_ratio", "--lo"), default=2.0, help="bracket in mu_f/mu_s"
+    )
+    s.add_argument(
+        "--hi", type=converter("mu_ratio", "--hi"), default=30.0, help="bracket in mu_f/mu_s"
+    )
     s = verb("c1-curve", cmd_c1_curve, "Fig 6 data: c1 = 0 and Biot curves -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=_opt("mu_ratio", "--mu-min"), default=1.5)
-    s.add_argument("--mu-max", type=_opt("mu_ratio", "--mu-max"), default=50.0)
-    s.add_argument("--num", type=_opt("count", "--num"), default=40)
-    s.add_argument("--workers", type=_opt("workers", "--workers"), default=2)
+    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), default=1.5)
+    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), default=50.0)
+    s.add_argument("--num", type=converter("count", "--num"), default=40)
+    s.add_argument("--workers", type=converter("workers", "--workers"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb(
@@ -888,8 +867,8 @@ def build_parser():
         help="comma-separated mu_f/mu_s",
     )
     s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--delta", type=_opt("delta", "--delta"), default=0.02)
-    s.add_argument("--workers", type=_opt("workers", "--workers"), default=2)
+    s.add_argument("--delta", type=converter("delta", "--delta"), default=0.02)
+    s.add_argument("--workers", type=converter("workers", "--workers"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("accuracy-c1", cmd_accuracy_c1, "c1 error against resolution -> netCDF")
@@ -898,9 +877,9 @@ def build_parser():
     s.add_argument("--config")
     s = verb("fe-eigen", cmd_fe_eigen, "FE flat-path bifurcation points of a finite model")
     phys(s)
-    s.add_argument("--length", type=_opt("length", "--length"), required=True, help="L/h_f")
-    s.add_argument("--depth", type=_opt("depth", "--depth"), required=True, help="h_s/h_f")
-    s.add_argument("--modes", type=_opt("modes", "--modes"), default=5)
+    s.add_argument("--length", type=converter("length", "--length"), required=True, help="L/h_f")
+    s.add_argument("--depth", type=converter("depth", "--depth"), required=True, help="h_s/h_f")
+    s.add_argument("--modes", type=converter("modes", "--modes"), default=5)
     s.add_argument("--mesh", type=LEVEL, default=None, help="mesh level 0-4")
     s = verb("fe-width", cmd_fe_width, "FE width minimisation: L_crw and the critical state")
     phys(s)
@@ -911,7 +890,7 @@ def build_parser():
     s.add_argument("--paper-values", required=True)
     s.add_argument("--nu", type=NU, default=0.49)
     s.add_argument(
-        "--depth-over-lcrw", type=_opt("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
     )
     s.add_argument("--mesh", type=LEVEL, default=None)
     s.add_argument("--out-md", required=True)
@@ -920,22 +899,22 @@ def build_parser():
     s = verb("accuracy-fe", cmd_accuracy_fe, "FE eigenvalue error vs DOFs -> netCDF")
     s.add_argument("--nu", type=NU, default=0.49)
     s.add_argument(
-        "--levels", type=_opt("mesh_level", "--levels"), nargs="+", default=[0, 1, 2, 3, 4]
+        "--levels", type=converter("mesh_level", "--levels"), nargs="+", default=[0, 1, 2, 3, 4]
     )
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb("path", cmd_path, "observable path with branch switching -> netCDF + summary")
     phys(s)
     s.add_argument(
-        "--width-over-lcrw", type=_opt("width_over_lcrw", "--width-over-lcrw"), required=True
+        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), required=True
     )
     s.add_argument(
-        "--depth-over-lcrw", type=_opt("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
     )
     s.add_argument("--mesh", type=LEVEL, default=None)
     s.add_argument(
         "--max-depth",
-        type=_opt("max_depth", "--max-depth"),
+        type=converter("max_depth", "--max-depth"),
         default=6,
         help="bifurcation points to switch at",
     )
@@ -946,7 +925,7 @@ def build_parser():
     )
     s.add_argument(
         "--max-steps",
-        type=_opt("max_steps", "--max-steps"),
+        type=converter("max_steps", "--max-steps"),
         default=150,
         help="step budget per branch",
     )
@@ -962,11 +941,13 @@ def build_parser():
     s = verb("accuracy-path", cmd_accuracy_path, "path-following error vs mesh and step size")
     phys(s)
     s.add_argument(
-        "--width-over-lcrw", type=_opt("width_over_lcrw", "--width-over-lcrw"), default=2.0
+        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), default=2.0
     )
-    s.add_argument("--levels", type=_opt("mesh_level", "--levels"), nargs="+", default=[1, 2, 3])
+    s.add_argument(
+        "--levels", type=converter("mesh_level", "--levels"), nargs="+", default=[1, 2, 3]
+    )
     s.add_argument("--ds-factors", type=pos, nargs="+", default=[0.5, 1.0, 2.0])
-    s.add_argument("--max-depth", type=_opt("max_depth", "--max-depth"), default=2)
+    s.add_argument("--max-depth", type=converter("max_depth", "--max-depth"), default=2)
     s.add_argument("--out", required=True)
     s.add_argument("--config")
     s = verb(
@@ -976,15 +957,15 @@ def build_parser():
     )
     phys(s)
     s.add_argument(
-        "--width-over-lcrw", type=_opt("width_over_lcrw", "--width-over-lcrw"), required=True
+        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), required=True
     )
     s.add_argument(
-        "--depth-over-lcrw", type=_opt("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
     )
     s.add_argument("--mesh", type=LEVEL, default=2)
     s.add_argument(
         "--blocks",
-        type=_opt("block", "--blocks"),
+        type=converter("block", "--blocks"),
         nargs="+",
         default=[3, 4, 5, 6, 7],
         help="dent spacings (wavelengths) of the search's imperfection patterns",
@@ -998,11 +979,11 @@ def build_parser():
         "(repeatable)",
     )
     s.add_argument(
-        "--delta", type=_opt("delta", "--delta"), default=0.01, help="dent traction / mu_s"
+        "--delta", type=converter("delta", "--delta"), default=0.01, help="dent traction / mu_s"
     )
     s.add_argument(
         "--nudge",
-        type=_opt("delta", "--nudge"),
+        type=converter("delta", "--nudge"),
         nargs="*",
         default=[0.002, 0.005],
         help="dent tractions / mu_s of the nudging check",
@@ -1014,7 +995,7 @@ def build_parser():
     s.add_argument("--c1")
     s.add_argument("--fe")
     s.add_argument("--path")
-    s.add_argument("--fe-level", type=_opt("mesh_level", "--fe-level"), default=3)
+    s.add_argument("--fe-level", type=converter("mesh_level", "--fe-level"), default=3)
     s.add_argument("--mesh", type=LEVEL, default=2, help="mesh level of the explorations")
     s.add_argument("--benchmarks", required=True, help="the scene's benchmarks directory")
     s.add_argument("--scene", default="?")
