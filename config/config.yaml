@@ -59,6 +59,13 @@ accuracy_path:                # path-following error vs mesh level and step size
       - {mu_ratio: 10.0, growth_ratio: 0.5, meshes: [4]}
       - {mu_ratio: 10.0, growth_ratio: 2.5, meshes: [4]}
       - {mu_ratio: 2.75, growth_ratio: 1.0, meshes: [4]}
+bloch:                        # infinite bilayer: Bloch-Floquet stability of the periodic wrinkle
+  points:                     # (mu_f/mu_s, r_g): B2 with its refinement study + the map g_f(q)
+    - {mu_ratio: 2.5, growth_ratio: 1.0}
+    - {mu_ratio: 10.0, growth_ratio: 1.0}
+    - {mu_ratio: 50.0, growth_ratio: 1.0}
+    - {mu_ratio: 10.0, growth_ratio: 2.5}
+  q_points: 16                # q/k = j/32, j = 1..16 (32: benchmarks/bench_bloch.py)
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

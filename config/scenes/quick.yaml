@@ -34,6 +34,10 @@ accuracy_path:                # one wave: B1 sinusoidal, B2 period doubling
   levels: [1, 2]
   ds_factors: [1.0, 2.0]
   level_check: null          # paper scene only
+bloch:                        # one point, a coarse q grid
+  points:
+    - {mu_ratio: 10.0, growth_ratio: 1.0}
+  q_points: 4
 multistability:               # paper scene only
   widths: []
   check_meshes: []

@@ -598,6 +598,10 @@ def cmd_plot(args):
             out = single[args.figure](args.inputs[0], args.stem)
     elif args.figure == "fig4":
         out = fig4.plot(args.inputs, args.stem, args.fe)
+    elif args.figure == "bloch":
+        from wrinkle.plots import bloch
+
+        out = bloch.plot(args.inputs, args.stem)
     elif args.figure == "fig9":
         from wrinkle.plots import fig9
 
@@ -638,6 +642,43 @@ def cmd_phase(args):
         "phases": sorted({str(p) for p in ds.phase.values.ravel() if p}),
         "out": args.out,
     }
+
+
+def cmd_bloch(args):
+    """Period doubling of the infinite bilayer's periodic wrinkle (B2) with its refinement
+    study, and the Bloch stability map over ``q/k`` in ``(0, 1/2]``."""
+    from wrinkle.bloch.convergence import analyse
+    from wrinkle.bloch.dataset import to_dataset
+
+    a = analyse(args.mu_ratio, args.growth_ratio, args.nu, q_points=args.q_points)
+    if args.out:
+        io_ds = to_dataset(a)
+        _save(io_ds, args, runtime_s=a.runtime_s)
+    keys = (
+        "mu_ratio",
+        "growth_ratio",
+        "nu",
+        "g_f_cr",
+        "g_f_cr_exact",
+        "kh_cr",
+        "period_doubling_g_f",
+        "period_doubling_centre",
+        "period_doubling_g_f_classes",
+        "period_doubling_amplitude",
+        "first_instability_g_f",
+        "first_instability_q_over_k",
+        "first_instability_mode",
+        "error_estimate",
+        "converged",
+        "resolution",
+        "runtime_s",
+    )
+    d = a.to_dict()
+    out = {k: d[k] for k in keys}
+    out["families"] = d["families"]
+    if args.out:
+        out["out"] = args.out
+    return out
 
 
 def cmd_summary(args):
@@ -903,6 +944,16 @@ def build_parser():
     )
     s.add_argument("--out", required=True)
     s.add_argument("--config")
+    s = verb(
+        "bloch",
+        cmd_bloch,
+        "Bloch-Floquet stability of the infinite bilayer's periodic wrinkle: period doubling B2 "
+        "with its refinement study, the stability boundary g_f(q) (-> netCDF with --out)",
+    )
+    phys(s)
+    s.add_argument("--q-points", type=converter("q_points", "--q-points"), default=32)
+    s.add_argument("--out", default=None)
+    s.add_argument("--config")
     s = verb("path", cmd_path, "observable path with branch switching -> netCDF + summary")
     phys(s)
     s.add_argument(
@@ -1024,6 +1075,7 @@ def build_parser():
             "fig8",
             "fig9",
             "phase3d",
+            "bloch",
             "accuracy-critical",
             "accuracy-c1",
             "accuracy-fe",
@@ -1141,6 +1193,7 @@ def main(argv=None):
     args = parse(argv)
     _setup_logging(args)
     from wrinkle.analytic.critical import CriticalStateError
+    from wrinkle.bloch.wrinkle import BlochError
     from wrinkle.continuation.problem import SolveError
     from wrinkle.errors import InputError
     from wrinkle.fe.eigen import EigenError
@@ -1151,7 +1204,14 @@ def main(argv=None):
     except InputError as exc:
         print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
         return 2
-    except (CriticalStateError, EigenError, FactorisationError, SolveError, ValueError) as exc:
+    except (
+        BlochError,
+        CriticalStateError,
+        EigenError,
+        FactorisationError,
+        SolveError,
+        ValueError,
+    ) as exc:
         print(f"wrinkle {args.verb}: error: {exc}", file=sys.stderr)
         return 1
     _emit(out, getattr(args, "json", False))

@@ -73,6 +73,7 @@ QUANTITIES = {
     "mesh_level": Quantity("integer", 0, MAX_LEVEL, help="FE mesh level (fe.mesh.LEVELS)"),
     "count": Quantity("integer", 2, 100_000, help="number of points of a sweep"),
     "workers": Quantity("integer", 1, 64, help="worker processes"),
+    "q_points": Quantity("integer", 1, 256, help="Bloch numbers q/k = j/(2n), j = 1..n"),
     "modes": Quantity("integer", 1, 50, help="flat-path bifurcation points to locate"),
     "max_depth": Quantity("integer", 1, 20, help="bifurcation points to switch at"),
     "max_steps": Quantity("integer", 1, 100_000, help="continuation steps per branch"),

@@ -101,6 +101,10 @@ def level_check_files():
 # Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
 MULTI = config["multistability"]
 MULTI_W = [num(w) for w in MULTI["widths"]]
+BLOCH_FILES = [
+    f"{R}/bloch/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}.nc"
+    for p in config["bloch"]["points"]
+]
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {
     k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_searches")

@@ -14,6 +14,7 @@ $defs:
   positive: {type: number}
   mesh_level: {type: integer}
   count: {type: integer}
+  q_points: {type: integer}
   max_depth: {type: integer}
   max_steps: {type: integer}
   width_over_lcrw: {type: number}
@@ -202,6 +203,23 @@ properties:
                       type: array
                       minItems: 1
                       items: {$ref: "#/$defs/mesh_level"}
+  bloch:
+    type: object
+    additionalProperties: false
+    required: [points, q_points]
+    description: the Bloch-Floquet reference of the infinite bilayer (rule bloch_point, figure
+      bloch); an empty list of points leaves it out of the scene
+    properties:
+      points:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [mu_ratio, growth_ratio]
+          properties:
+            mu_ratio: {$ref: "#/$defs/mu_ratio"}
+            growth_ratio: {$ref: "#/$defs/growth_ratio"}
+      q_points: {$ref: "#/$defs/q_points"}
   multistability:
     type: object
     additionalProperties: false

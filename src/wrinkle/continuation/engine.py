@@ -491,8 +491,10 @@ def switch(
     eps = eps or 10 * prm.ds
     cands = list(ev.null_vectors)
     told = ev.old_tangent
-    if told is not None and problem.inner(told[:-1], told[:-1]) > 1e-24:
-        # predictor orthogonal (arclength metric) to the old branch's tangent
+    if told is not None and problem.inner(told[:-1], told[:-1]) > 1e-12:
+        # predictor orthogonal (arclength metric) to the old branch's tangent (a unit
+        # tangent: below 1e-12 its u-part is rounding, e.g. a flat path whose growth
+        # displacement the metric does not weigh)
         tu = told[:-1] / math.sqrt(problem.inner(told[:-1], told[:-1]))
         cands = [c - problem.inner(c, tu) * tu for c in cands]
         cands = [c / math.sqrt(problem.inner(c, c)) for c in cands]

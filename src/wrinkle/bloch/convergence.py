@@ -1,0 +1,234 @@
+r"""Refinement of the Bloch reference and the analysis behind ``wrinkle bloch``.
+
+The period-doubling growth B2 is computed at a reference resolution and again with each of
+three resolutions coarsened on its own (harmonics ``N`` in X1, degree ``p`` of the X2
+elements, depth ``q_min H``), each family three members with the reference as the finest. Per
+family: the differences ``d1 = x1 - x0``, ``d2 = x2 - x1``, the contraction ``rho = d2/d1``,
+the observed algebraic order ``log|d1/d2| / log(r2/r1)`` in the family's parameter ``r``, the
+Aitken extrapolation ``x2 - d2^2/(d2 - d1)`` (for ``0 < rho < 1``, the geometric convergence
+of a spectral/p family) and an error bar ``3 |x2 - x_extrapolated|`` (the safety factor of
+Roache's grid convergence index for an order not confirmed by a fourth member); outside the
+asymptotic range (``rho`` outside ``(0, 1)``) the bar is ``max(|d1|, |d2|)``. The reference's
+relative error estimate is the sum of the three bars over ``x2``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from wrinkle.bloch.cell import Cell, Resolution
+from wrinkle.bloch.wrinkle import (
+    BlochError,
+    WrinkleBranch,
+    mode_name,
+    period_doubling,
+    q_grid,
+    stability_map,
+)
+
+#: the reference resolution: B2 converged to < 1e-4 relative at the issue's points (see the
+#: README's Bloch section and ``results/<scene>/bloch/*.nc``)
+REFERENCE = Resolution(harmonics=12, degree=6, film_elements=2, substrate_elements=10, depth=20.0)
+
+#: each family coarsens one resolution of the reference (the last member is the reference)
+FAMILIES = {
+    "harmonics": (8, 10, 12),
+    "degree": (4, 5, 6),
+    "depth": (12.0, 16.0, 20.0),
+}
+#: the map's resolution: a complex Bloch block has ``2 (2N + 1)`` functions per node, so its
+#: banded Cholesky costs ``~ N^3``; the map runs coarser than the B2 reference, and its error
+#: is measured where both exist (the column q = k/2 against the converged B2)
+MAP_REFERENCE = Resolution(
+    harmonics=8, degree=5, film_elements=2, substrate_elements=10, depth=20.0
+)
+
+
+TOLERANCE = 1e-4  # the issue's convergence target for B2 (relative)
+SAFETY = 3.0  # factor on the extrapolation's correction (as the GCI's for an unconfirmed order)
+
+
+def _member(ref: Resolution, family: str, value) -> Resolution:
+    return replace(ref, **{family: value})
+
+
+@dataclass
+class FamilyResult:
+    family: str
+    values: tuple
+    g_f: list
+    dofs: list
+    runtime_s: list
+    ratio: float
+    observed_order: float
+    extrapolated: float
+    error_bar: float  # absolute
+    asymptotic: bool
+
+    def to_dict(self):
+        return self.__dict__.copy()
+
+
+def study_family(family, values, g_f, dofs, runtime) -> FamilyResult:
+    """Aitken extrapolation and error bar of one three-member family (coarse to fine)."""
+    x0, x1, x2 = g_f
+    d1, d2 = x1 - x0, x2 - x1
+    rho = d2 / d1 if d1 != 0 else math.nan
+    r1, r2 = float(values[1]), float(values[2])
+    order = math.log(abs(d1 / d2)) / math.log(r2 / r1) if d1 and d2 else math.inf
+    asymptotic = bool(0.0 < rho < 1.0)
+    if asymptotic:
+        ext = x2 - d2 * d2 / (d2 - d1)
+        bar = SAFETY * abs(x2 - ext)
+    else:
+        ext = x2
+        bar = max(abs(d1), abs(d2))
+    return FamilyResult(
+        family,
+        tuple(values),
+        list(g_f),
+        list(dofs),
+        list(runtime),
+        rho,
+        order,
+        ext,
+        bar,
+        asymptotic,
+    )
+
+
+def _cell(mu_ratio, growth_ratio, nu, kh, res, q_min):
+    return Cell(mu_ratio, growth_ratio, nu, kh, res, q_min=q_min)
+
+
+def _dofs(cell: Cell) -> int:
+    return (cell.n_nodes - 1) * (2 * cell.res.harmonics + 1)
+
+
+@dataclass
+class BlochAnalysis:
+    """Everything ``wrinkle bloch`` reports (lengths in h_f)."""
+
+    mu_ratio: float
+    growth_ratio: float
+    nu: float
+    kh_cr: float
+    g_f_cr_exact: float
+    g_f_cr: float  # the reference cell's discrete B1
+    period_doubling_g_f: float
+    period_doubling_centre: str
+    period_doubling_g_f_classes: dict
+    period_doubling_amplitude: float
+    error_estimate: float
+    converged: bool
+    families: list
+    resolution: dict
+    first_instability_g_f: float | None = None
+    first_instability_q_over_k: float | None = None
+    first_instability_mode: str | None = None
+    map_error_at_half: float | None = None  # the map's q = k/2 boundary against B2, relative
+    map: object = field(repr=False, default=None)
+    runtime_s: float = 0.0
+
+    def to_dict(self):
+        out = {k: v for k, v in self.__dict__.items() if k not in ("map", "families")}
+        out["families"] = [f.to_dict() for f in self.families]
+        return out
+
+
+def analyse(
+    mu_ratio,
+    growth_ratio,
+    nu=0.49,
+    q_points=32,
+    reference: Resolution = REFERENCE,
+    families=FAMILIES,
+    g_end_factor=1.5,
+    map_reference: Resolution = MAP_REFERENCE,
+):
+    """B2 with its refinement study and (``q_points > 0``) the stability map to
+    ``g_end_factor`` times B2 on ``q/k = j / (2 q_points)``."""
+    from wrinkle.analytic.critical import sinusoidal_minimum  # the wave number only
+
+    t0 = time.perf_counter()
+    loc, _ = sinusoidal_minimum(mu_ratio, growth_ratio, nu, purpose="the periodic wrinkle")
+    kh, g_exact = loc.kh, loc.g_f
+    ref_cell = _cell(mu_ratio, growth_ratio, nu, kh, reference, 0.5 * kh)
+    tr = time.perf_counter()
+    ref = period_doubling(ref_cell, g_exact)
+    ref_time = time.perf_counter() - tr
+    centre = ref.centre
+    results = []
+    for fam, values in families.items():
+        if values[-1] != getattr(reference, fam):
+            raise ValueError(f"family {fam!r} must end at the reference's {fam}")
+        xs, dofs, times = [], [], []
+        for v in values[:-1]:
+            cell = _cell(mu_ratio, growth_ratio, nu, kh, _member(reference, fam, v), 0.5 * kh)
+            tm = time.perf_counter()
+            r = period_doubling(cell, g_exact, centres=(centre,))
+            times.append(time.perf_counter() - tm)
+            xs.append(r.classes[centre].g_f)
+            dofs.append(_dofs(cell))
+        xs.append(ref.classes[centre].g_f)
+        dofs.append(_dofs(ref_cell))
+        times.append(ref_time)
+        results.append(study_family(fam, values, xs, dofs, times))
+    b2 = ref.g_f
+    err = sum(f.error_bar for f in results) / b2
+    out = BlochAnalysis(
+        mu_ratio=float(mu_ratio),
+        growth_ratio=float(growth_ratio),
+        nu=float(nu),
+        kh_cr=float(kh),
+        g_f_cr_exact=float(g_exact),
+        g_f_cr=ref.g_f_cr,
+        period_doubling_g_f=b2,
+        period_doubling_centre=centre,
+        period_doubling_g_f_classes={c: x.g_f for c, x in ref.classes.items()},
+        period_doubling_amplitude=ref.classes[centre].amplitude,
+        error_estimate=err,
+        converged=bool(err < TOLERANCE),
+        families=results,
+        resolution=reference.to_dict(),
+    )
+    if q_points:
+        qk = q_grid(q_points)
+        out.map = bloch_map(
+            mu_ratio, growth_ratio, nu, kh, g_exact, qk, g_end_factor * b2, reference
+        )
+        bg = out.map.boundary_g_f.copy()
+        if math.isclose(qk[-1], 0.5):
+            bg[-1] = b2  # the pinpointed class crossing (the map's column is its check)
+        if np.any(np.isfinite(bg)):
+            j = int(np.nanargmin(bg))
+            out.first_instability_g_f = float(bg[j])
+            out.first_instability_q_over_k = float(qk[j])
+            out.first_instability_mode = mode_name(qk[j], centre if j == len(qk) - 1 else None)
+    out.runtime_s = time.perf_counter() - t0
+    return out
+
+
+def map_resolution(reference: Resolution, kh: float, q_min: float) -> Resolution:
+    """``reference`` with one more substrate element per halving of ``q_min`` below ``k/2``
+    (the depth ``reference.depth / q_min`` grows, the interface element does not)."""
+    extra = max(0, int(math.ceil(math.log2(0.5 * kh / q_min))))
+    return replace(reference, substrate_elements=reference.substrate_elements + extra)
+
+
+def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, reference=REFERENCE):
+    """The stability map on a cell deep enough for the smallest ``q``."""
+    q_min = float(np.min(q_over_k)) * kh
+    cell = _cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
+    branch = WrinkleBranch(cell, g_guess)
+    smap = stability_map(branch, q_over_k, g_end, refine=False)
+    smap.cell = cell
+    smap.branch = branch
+    return smap
+
+
+__all__ = ["BlochError", "FAMILIES", "REFERENCE", "analyse", "bloch_map", "study_family"]

@@ -1,0 +1,512 @@
+r"""The periodic sinusoidal wrinkle of the infinite bilayer and its Bloch-Floquet stability.
+
+*Branch.* In the wrinkle's symmetry class (u1 odd, u2 even about a crest) the equilibrium
+``R(U, g_f) = dE/dU = 0`` of one wavelength is a continuation problem
+(:class:`WrinkleProblem`) for the engine of :mod:`wrinkle.continuation`: the flat path is
+followed from below the critical growth, its first bifurcation (B1, the cell's discrete
+critical growth: the exact Stroh value to the cell's resolution) switched onto, and the
+wrinkled branch followed in ``g_f`` with the crest at ``X1 = 0`` (``U2^1(h_f) > 0``).
+
+*Stability.* A perturbation ``exp(i q X1) w(X1, X2)`` with ``w`` k-periodic sees the Hessian
+block ``H(q)`` (:meth:`~wrinkle.bloch.cell.Cell.bloch_basis`); the wrinkle is stable when every
+block with ``0 < q <= k/2`` is positive definite. ``H(q) = H_0 + q H_1 + q^2 H_2`` exactly (the
+X1-derivative of a basis function is ``i (n k + q)`` times it), so one state costs three
+assemblies and one banded Hermitian eigenvalue per ``q``. At ``q = k/2`` the block splits into
+two real classes (:meth:`~wrinkle.bloch.cell.Cell.doubling_basis`): centred on a crest or on a
+trough; the lower crossing is the infinite bilayer's period doubling B2. Each crossing
+``lambda_min(q) = 0`` is pinpointed by Brent's method along the arclength step that brackets
+it (the equilibrium re-corrected at every iterate).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import cho_solve_banded, cholesky_banded, eig_banded, eigvals_banded
+from scipy.linalg.lapack import dgbtrf, dgbtrs
+from scipy.optimize import brentq
+from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
+
+from wrinkle.bloch.band import ldl, ldl_solve
+from wrinkle.bloch.cell import Basis, Cell, Resolution
+from wrinkle.continuation.engine import Params, continuation, correct, switch
+from wrinkle.continuation.problem import Factorised, Problem, SolveError
+from wrinkle.rounding import EPS
+
+
+class BlochError(RuntimeError):
+    """The wrinkle branch or a stability crossing could not be computed (message says why)."""
+
+
+def smallest_eigenvalue(ab) -> float:
+    """Smallest eigenvalue of a Hermitian matrix in upper band storage (LAPACK ``?hbevx``)."""
+    return float(eigvals_banded(ab, lower=False, select="i", select_range=(0, 0))[0])
+
+
+class LowestEigenvalue:
+    """``lambda_min`` of a sequence of nearby Hermitian band matrices (along a branch, over
+    ``q``): Lanczos on ``(H - sigma)^-1`` with ``sigma`` below the previous value, checked by
+    a Cholesky factorisation (which exists only if ``sigma < lambda_min``), warm-started
+    from the previous eigenvector (the first call shifts from 0). Where this fails, the
+    banded eigensolver decides. Converged to ``tol`` relative in ``1 / (lambda - sigma)``."""
+
+    def __init__(self, tol=1e-12):
+        self.tol = tol
+        self.value = None
+        self.vector = None
+
+    def __call__(self, ab) -> float:
+        u = ab.shape[0] - 1
+        scale = float(np.max(np.abs(ab[u])))
+        # sigma just below the previous value (a distant shift slows Lanczos where the lowest
+        # eigenvalues cluster, as near q = 0); without one, just below 0 (the question is the
+        # sign); widened until the Cholesky test passes
+        ref = 0.0 if self.value is None else self.value
+        delta = max(0.5 * abs(ref), 1e-10 * scale)
+        sigma = ref - delta
+        shifted = ab.copy()
+        for _ in range(24):
+            shifted[u] = ab[u] - sigma
+            try:
+                cb = cholesky_banded(shifted, lower=False)
+                break
+            except np.linalg.LinAlgError:
+                delta *= 4.0
+                sigma = ref - delta
+        else:
+            return self._direct(ab)
+        n = ab.shape[1]
+        op = LinearOperator(
+            (n, n), matvec=lambda x: cho_solve_banded((cb, False), x), dtype=ab.dtype
+        )
+        v0 = self.vector if self.vector is not None and len(self.vector) == n else None
+        try:
+            theta, vec = eigsh(op, k=1, which="LA", v0=v0, tol=self.tol, ncv=min(n, 20))
+        except ArpackNoConvergence:
+            return self._direct(ab)
+        self.value = float(sigma + 1.0 / theta[0].real)
+        self.vector = vec[:, 0]
+        return self.value
+
+    def _direct(self, ab):
+        w, v = eig_banded(ab, lower=False, select="i", select_range=(0, 0))
+        self.value, self.vector = float(w[0]), v[:, 0]
+        return self.value
+
+
+def _general_band(ab):
+    """Symmetric upper band -> LAPACK general band storage with ``kl = ku = u`` (and the ``kl``
+    extra rows ``gbtrf`` fills)."""
+    u1, n = ab.shape
+    u = u1 - 1
+    G = np.zeros((3 * u + 1, n))
+    G[u : 2 * u + 1] = ab
+    for d in range(1, u + 1):
+        G[2 * u + d, : n - d] = ab[u - d, d:]
+    return G, u
+
+
+def factorise_band(ab) -> Factorised:
+    """``U^T D U`` of a real symmetric band matrix (:func:`wrinkle.bloch.band.ldl`): the
+    solve and the inertia (negative pivots). Where a pivot falls below its rounding level
+    (no pivoting), LU with partial pivoting solves and the banded eigensolver counts."""
+    W, d, ok = ldl(ab)
+    if ok:
+        return Factorised(
+            solve=lambda b: ldl_solve(W, d, np.asarray(b, float)), negative=int(np.sum(d < 0))
+        )
+    G, u = _general_band(ab)
+    lu, piv, info = dgbtrf(G, u, u)
+    if info != 0:
+        raise SolveError(f"the banded tangent is singular (LAPACK gbtrf info {info})")
+    # a vanishing pivot: the matrix is singular to rounding here; count the eigenvalues below
+    # a shift at its rounding level (the count at an exactly singular point is a convention)
+    shifted = ab.copy()
+    shifted[-1] -= 64 * EPS * np.max(np.abs(ab[-1]))
+    _, d2, ok2 = ldl(shifted)
+    if ok2:
+        neg = int(np.sum(d2 < 0))
+    else:
+        neg = len(eigvals_banded(ab, lower=False, select="v", select_range=(-np.inf, 0.0)))
+
+    def solve(b):
+        x, info2 = dgbtrs(lu, u, u, np.asarray(b, float), piv)
+        if info2 != 0:
+            raise SolveError(f"banded solve failed (LAPACK gbtrs info {info2})")
+        return x
+
+    return Factorised(solve=solve, negative=neg)
+
+
+class WrinkleProblem(Problem):
+    """The cell's equilibrium in the symmetric class as a continuation problem in
+    ``(U, g_f)``: the residual, its banded Jacobian and ``dR/dg_f`` (analytic)."""
+
+    def __init__(self, cell: Cell):
+        self.cell = cell
+        self.basis = cell.symmetric_basis()
+        self.weights = cell.weights(self.basis)
+        self._cache = None
+
+    def _state(self, u, p):
+        c = self._cache
+        if c is not None and c[1] == p and np.array_equal(c[0], u):
+            return c[2]
+        F = self.cell.deformation(u, self.basis)
+        W, P, A = self.cell.material(F, p)
+        st = {"F": F, "W": W, "P": P, "A": A}
+        self._cache = (u.copy(), p, st)
+        return st
+
+    def residual(self, u, p):
+        return self.cell.gradient(self._state(u, p)["P"], self.basis)
+
+    def jacobian(self, u, p):
+        st = self._state(u, p)
+        if not np.all(np.isfinite(st["W"])):
+            raise SolveError("a material point inverted (det F <= 0)")
+        return self.cell.hessian_band(st["A"], self.basis)
+
+    def dp(self, u, p):
+        st = self._state(u, p)
+        dP = self.cell.growth_derivative(st["F"], st["P"], st["A"], p)
+        return self.cell.gradient(dP, self.basis)
+
+    def residual_floor(self, u, p):
+        st = self._state(u, p)
+        b = self.basis
+        absb = Basis(b.comp, np.abs(b.T), np.abs(b.D), b.order, "abs")
+        return EPS * float(np.linalg.norm(self.cell.gradient(np.abs(st["P"]), absb, True)))
+
+    def factorise(self, J):
+        return factorise_band(J)
+
+    def energy(self, u, p):
+        return self.cell.energy(self._state(u, p)["W"])
+
+    def amplitude(self, u) -> float:
+        """``U2^1`` at the film surface (units h_f): the wrinkle's first-harmonic deflection."""
+        nb = self.basis.size
+        j = int(np.flatnonzero((self.basis.comp == 1) & (self.basis.order == 1))[0])
+        return float(u.reshape(-1, nb)[-1, j])
+
+    def shift_half_period(self, u):
+        """The same wrinkle moved by half a period (crest <-> trough): harmonic ``n`` times
+        ``(-1)^n``."""
+        s = np.where(self.basis.order % 2 == 0, 1.0, -1.0)
+        return (u.reshape(-1, self.basis.size) * s).ravel()
+
+    # --- stability blocks -----------------------------------------------------------------
+    def doubling_eigenvalue(self, u, p, centre, solver=None):
+        """Smallest eigenvalue of the period-doubling block of one class at ``(u, p)``
+        (``solver``: a :class:`LowestEigenvalue` warm from a nearby state)."""
+        A = self._state(u, p)["A"]
+        ab = self.cell.hessian_band(A, self._doubling_basis(centre))
+        return (solver or smallest_eigenvalue)(ab)
+
+    def _doubling_basis(self, centre):
+        cache = self.__dict__.setdefault("_bases", {})
+        if centre not in cache:
+            cache[centre] = self.cell.doubling_basis(centre)
+        return cache[centre]
+
+    def bloch_blocks(self, u, p):
+        """``(H_0, H_1, H_2)`` with ``H(q) = H_0 + q H_1 + q^2 H_2`` (band storage)."""
+        A = self._state(u, p)["A"]
+        k = self.cell.kh
+        H0 = self.cell.hessian_band(A, self.cell.bloch_basis(0.0))
+        Hp = self.cell.hessian_band(A, self.cell.bloch_basis(k))
+        Hm = self.cell.hessian_band(A, self.cell.bloch_basis(-k))
+        return H0, (Hp - Hm) / (2 * k), (Hp + Hm - 2 * H0) / (2 * k * k)
+
+    def bloch_eigenvalues(self, u, p, qs, solvers=None):
+        """``lambda_min(H(q))`` for every ``q`` in ``qs`` (``solvers``: one
+        :class:`LowestEigenvalue` per ``q``, warm from a nearby state)."""
+        H0, H1, H2 = self.bloch_blocks(u, p)
+        solvers = solvers or [smallest_eigenvalue] * len(qs)
+        return np.array([f(H0 + q * H1 + q * q * H2) for q, f in zip(qs, solvers, strict=True)])
+
+
+@dataclass
+class BranchPoint:
+    u: np.ndarray = field(repr=False)
+    g_f: float
+    tangent: np.ndarray = field(repr=False)
+    amplitude: float
+    negative: int  # negative eigenvalues within the symmetric class (the q = 0 even block)
+
+
+@dataclass
+class Crossing:
+    """A stability crossing on the branch: growth, surface amplitude, branch point index."""
+
+    g_f: float
+    amplitude: float
+    index: int
+    u: np.ndarray = field(repr=False, default=None)
+
+
+def _step_length(problem, a: BranchPoint, b: BranchPoint) -> float:
+    """Arclength coordinate of ``b`` on the step from ``a`` (its projection on ``a``'s
+    tangent, as the engine's predictor-corrector places it)."""
+    t = a.tangent
+    return problem.inner(t[:-1], b.u - a.u) + float(t[-1] * (b.g_f - a.g_f))
+
+
+class WrinkleBranch:
+    """The wrinkled branch of one cell from B1 onwards, extended on demand."""
+
+    def __init__(self, cell: Cell, g_guess: float, prm: Params | None = None):
+        self.cell = cell
+        self.problem = WrinkleProblem(cell)
+        self.prm = prm or Params(
+            ds=0.05, ds_max=0.3, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12
+        )
+        t0 = time.perf_counter()
+        self.b1_g, self.points = self._start(g_guess)
+        self.runtime = time.perf_counter() - t0
+        self.stop = ""
+
+    def _start(self, g_guess):
+        pb = self.problem
+        n = pb.basis.size * (self.cell.n_nodes - 1)
+        flat_prm = Params(
+            **{
+                **self.prm.__dict__,
+                "stop_at_bifurcation": True,
+                "p_max": 2.0 * g_guess,
+                "max_steps": 200,
+            }
+        )
+        flat = continuation(pb, np.zeros(n), 0.85 * g_guess, flat_prm)
+        events = [e for e in flat.events if e.kind == "bifurcation"]
+        if not events:
+            raise BlochError(f"no bifurcation of the flat cell below g_f = {2 * g_guess:.4g}")
+        ev = events[0]
+        kids = switch(
+            pb, ev, Params(**{**self.prm.__dict__, "detect": False}), eps=0.02, max_steps=1
+        )
+        if not kids:
+            raise BlochError(f"could not switch onto the wrinkled branch at g_f = {ev.p:.6g}")
+        pt = kids[0].points[-1]
+        u, t = pt.u, pt.tangent
+        if pb.amplitude(u) < 0:  # the crest at X1 = 0: the half-period shifted copy
+            u = pb.shift_half_period(u)
+            t = np.append(pb.shift_half_period(t[:-1]), t[-1])
+        return float(ev.p), [self._point(u, pt.p, t, pt.negative)]
+
+    def _point(self, u, g, t, negative):
+        return BranchPoint(u, float(g), t, self.problem.amplitude(u), int(negative))
+
+    def extend(self, steps=8):
+        """Continue the branch by up to ``steps`` accepted steps (without the engine's own
+        event detection: the Bloch blocks are evaluated here)."""
+        last = self.points[-1]
+        ds = self.prm.ds
+        if len(self.points) > 1:  # resume with the last accepted step length
+            ds = min(self.prm.ds_max, 1.5 * _step_length(self.problem, self.points[-2], last))
+        prm = Params(**{**self.prm.__dict__, "detect": False, "max_steps": steps, "ds": ds})
+        t0 = time.perf_counter()
+        br = continuation(self.problem, last.u, last.g_f, prm, t0=last.tangent)
+        self.runtime += time.perf_counter() - t0
+        self.stop = br.stop
+        new = [self._point(p.u, p.p, p.tangent, p.negative) for p in br.points[1:]]
+        if not new:
+            raise BlochError(f"the wrinkled branch stops at g_f = {last.g_f:.6g} ({br.stop})")
+        self.points.extend(new)
+        return new
+
+    def state_at(self, i, l):
+        """The equilibrium at arclength ``l`` on the step from point ``i``: ``(u, g_f)``."""
+        a = self.points[i]
+        up = a.u + l * a.tangent[:-1]
+        pp = a.g_f + l * a.tangent[-1]
+        out = correct(self.problem, up, pp, a.tangent, self.prm, anchor=(up, pp), reuse=False)
+        if out is None:
+            raise BlochError(f"corrector failed near g_f = {pp:.6g}")
+        return out[0], out[1]
+
+    def crossing(self, i, f_lo, f_hi, test, xtol=1e-11):
+        """Pinpoint ``test(u, g) = 0`` on the step ``i -> i+1`` (Brent on arclength)."""
+        a, b = self.points[i], self.points[i + 1]
+        lb = _step_length(self.problem, a, b)
+        cache = {}
+
+        def f(l):
+            if l == 0.0:
+                return f_lo
+            if l == lb:
+                return f_hi
+            u, g = self.state_at(i, l)
+            cache[l] = (u, g)
+            return test(u, g)
+
+        l_star = brentq(f, 0.0, lb, xtol=xtol * max(1.0, abs(lb)), rtol=4 * EPS, maxiter=100)
+        u, g = cache.get(l_star) or self.state_at(i, l_star)
+        return Crossing(float(g), self.problem.amplitude(u), i, u)
+
+
+@dataclass
+class DoublingResult:
+    g_f_cr: float
+    kh: float
+    classes: dict  # centre -> Crossing
+    branch: WrinkleBranch = field(repr=False)
+    lambdas: dict = field(repr=False, default_factory=dict)  # centre -> per branch point
+    runtime_s: float = 0.0
+
+    @property
+    def g_f(self) -> float:
+        return min(c.g_f for c in self.classes.values())
+
+    @property
+    def centre(self) -> str:
+        return min(self.classes, key=lambda k: self.classes[k].g_f)
+
+
+def period_doubling(
+    cell: Cell, g_guess: float, g_max_factor=5.0, branch=None, centres=("crest", "trough")
+) -> DoublingResult:
+    """The period-doubling crossings of the classes ``centres`` on the wrinkled branch (with
+    both, B2 is the lower).
+
+    Raises :class:`BlochError` if a class has not lost stability by ``g_max_factor`` times
+    B1 or the branch ends first."""
+    CENTRES = tuple(centres)
+    t0 = time.perf_counter()
+    br = branch or WrinkleBranch(cell, g_guess)
+    pb = br.problem
+    solver = {c: LowestEigenvalue() for c in CENTRES}
+    lam = {
+        c: [pb.doubling_eigenvalue(br.points[0].u, br.points[0].g_f, c, solver[c])] for c in CENTRES
+    }
+    found = {}
+    i = 0
+    while len(found) < len(CENTRES):
+        while i + 1 >= len(br.points):
+            if br.points[-1].g_f > g_max_factor * br.b1_g:
+                missing = [c for c in CENTRES if c not in found]
+                raise BlochError(
+                    f"no period doubling ({', '.join(missing)}) up to g_f = "
+                    f"{br.points[-1].g_f:.5g} ({g_max_factor} x B1)"
+                )
+            br.extend()
+        for c in CENTRES:
+            if len(lam[c]) < i + 2:
+                p1 = br.points[i + 1]
+                lam[c].append(pb.doubling_eigenvalue(p1.u, p1.g_f, c, solver[c]))
+        for c in CENTRES:
+            if c in found:
+                continue
+            lo, hi = lam[c][i], lam[c][i + 1]
+            if lo > 0 >= hi:
+                found[c] = br.crossing(
+                    i, lo, hi, lambda u, g, c=c: pb.doubling_eigenvalue(u, g, c, solver[c])
+                )
+            elif i == 0 and lo <= 0:
+                found[c] = Crossing(br.b1_g, 0.0, 0, br.points[0].u)  # unstable from B1
+        i += 1
+    return DoublingResult(
+        g_f_cr=br.b1_g,
+        kh=cell.kh,
+        classes=found,
+        branch=br,
+        lambdas=lam,
+        runtime_s=time.perf_counter() - t0,
+    )
+
+
+@dataclass
+class StabilityMap:
+    """``lambda_min(q, g_f)`` along the branch and the stability boundary ``g_f(q)``."""
+
+    q_over_k: np.ndarray
+    g_f: np.ndarray  # branch points
+    amplitude: np.ndarray
+    lambda_min: np.ndarray  # (point, q)
+    boundary_g_f: np.ndarray  # per q: first loss of stability (nan: none on the branch)
+    boundary_amplitude: np.ndarray
+    runtime_s: float
+
+
+def q_grid(n: int) -> np.ndarray:
+    """``n`` Bloch numbers ``q/k`` in ``(0, 1/2]``: ``j / (2n)``, ``j = 1..n``."""
+    return np.arange(1, n + 1) / (2.0 * n)
+
+
+def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) -> StabilityMap:
+    """Extend ``branch`` to ``g_end`` and evaluate every Bloch block at every point; the
+    boundary of each ``q`` is pinpointed on its bracketing step (``refine``) or interpolated
+    linearly in arclength."""
+    t0 = time.perf_counter()
+    pb = branch.problem
+    while branch.points[-1].g_f < g_end:
+        branch.extend()
+    qs = np.asarray(q_over_k, float) * branch.cell.kh
+    solvers = [LowestEigenvalue(tol=1e-10) for _ in qs]
+    first = LowestEigenvalue(tol=1e-10)  # the first point: warm from q to q
+    p0 = branch.points[0]
+    H0, H1, H2 = pb.bloch_blocks(p0.u, p0.g_f)
+    for q, f in zip(qs[::-1], solvers[::-1], strict=True):
+        first(H0 + q * H1 + q * q * H2)
+        f.value, f.vector = first.value, first.vector
+    lam = np.array([pb.bloch_eigenvalues(p.u, p.g_f, qs, solvers) for p in branch.points])
+    bg = np.full(len(qs), np.nan)
+    ba = np.full(len(qs), np.nan)
+    for j, q in enumerate(qs):
+        col = lam[:, j]
+        if col[0] <= 0:
+            bg[j], ba[j] = branch.points[0].g_f, branch.points[0].amplitude
+            continue
+        idx = np.flatnonzero((col[:-1] > 0) & (col[1:] <= 0))
+        if not idx.size:
+            continue
+        i = int(idx[0])
+        if refine:
+            warm = LowestEigenvalue()
+
+            def test(u, g, q=q, f=warm):
+                H0, H1, H2 = pb.bloch_blocks(u, g)
+                return f(H0 + q * H1 + q * q * H2)
+
+            c = branch.crossing(i, col[i], col[i + 1], test, xtol=1e-9)
+            bg[j], ba[j] = c.g_f, c.amplitude
+        else:
+            s = col[i] / (col[i] - col[i + 1])
+            a, b = branch.points[i], branch.points[i + 1]
+            bg[j] = a.g_f + s * (b.g_f - a.g_f)
+            ba[j] = a.amplitude + s * (b.amplitude - a.amplitude)
+    pts = branch.points
+    return StabilityMap(
+        q_over_k=np.asarray(q_over_k, float),
+        g_f=np.array([p.g_f for p in pts]),
+        amplitude=np.array([p.amplitude for p in pts]),
+        lambda_min=lam,
+        boundary_g_f=bg,
+        boundary_amplitude=ba,
+        runtime_s=time.perf_counter() - t0,
+    )
+
+
+def mode_name(q_over_k: float, centre: str | None = None) -> str:
+    """The instability named by its Bloch number: period doubling (1/2, with its class),
+    n-tupling (1/n), otherwise the ratio."""
+    names = {2: "period doubling", 3: "period tripling", 4: "period quadrupling"}
+    for n, name in names.items():
+        if math.isclose(q_over_k, 1.0 / n, rel_tol=1e-9):
+            return f"{name} ({centre}-centred)" if n == 2 and centre else name
+    return f"Bloch q/k = {q_over_k:.4g}"
+
+
+__all__ = [
+    "BlochError",
+    "Cell",
+    "Resolution",
+    "WrinkleBranch",
+    "WrinkleProblem",
+    "period_doubling",
+    "stability_map",
+]

@@ -1,0 +1,213 @@
+"""The Bloch-Floquet reference (wrinkle.bloch): discretisation, forms, and the physics checks
+that do not depend on it (the exact flat-state critical growth, the translation mode, two
+bases of the same period-doubling block, the exact q-dependence of a Bloch block)."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bloch.band import ldl, ldl_solve, matvec
+from wrinkle.bloch.cell import Cell, Resolution, gauss_lobatto_nodes, lagrange_basis
+from wrinkle.bloch.convergence import study_family
+from wrinkle.bloch.wrinkle import (
+    LowestEigenvalue,
+    WrinkleBranch,
+    WrinkleProblem,
+    period_doubling,
+    smallest_eigenvalue,
+)
+
+COARSE = Resolution(harmonics=4, degree=3, film_elements=2, substrate_elements=6, depth=16.0)
+
+
+def dense(ab):
+    """Full matrix of an upper band."""
+    u, n = ab.shape[0] - 1, ab.shape[1]
+    K = np.zeros((n, n), dtype=ab.dtype)
+    for r in range(u + 1):
+        s = u - r
+        idx = np.arange(s, n)
+        K[idx - s, idx] = ab[r, s:]
+    return np.triu(K) + np.triu(K, 1).conj().T
+
+
+@pytest.fixture(scope="module")
+def point():
+    loc, _ = sinusoidal_minimum(10.0, 1.0, 0.49)
+    return loc
+
+
+@pytest.fixture(scope="module")
+def branch(point):
+    cell = Cell(10.0, 1.0, 0.49, point.kh, COARSE, q_min=0.5 * point.kh)
+    br = WrinkleBranch(cell, point.g_f)
+    br.extend(6)
+    return br
+
+
+def test_lagrange_basis_interpolates_polynomials_of_its_degree():
+    p = 6
+    nodes = gauss_lobatto_nodes(p)
+    x = np.linspace(-0.97, 0.95, 11)
+    L, dL = lagrange_basis(nodes, x)
+    f = lambda t: 3 * t**6 - t**3 + 0.5  # noqa: E731
+    df = lambda t: 18 * t**5 - 3 * t**2  # noqa: E731
+    assert np.allclose(L @ f(nodes), f(x), atol=1e-13)
+    assert np.allclose(dL @ f(nodes), df(x), atol=1e-11)
+    assert np.allclose(L.sum(axis=1), 1.0, atol=1e-14)
+
+
+def test_band_ldl_gives_the_inertia_and_solves():
+    rng = np.random.default_rng(3)
+    n, u = 120, 9
+    ab = rng.standard_normal((u + 1, n))
+    ab[u] += np.linspace(-4.0, 12.0, n)
+    K = dense(ab)
+    Ut, d, ok = ldl(ab)
+    assert ok
+    assert int(np.sum(d < 0)) == int(np.sum(np.linalg.eigvalsh(K) < 0))
+    x = rng.standard_normal(n)
+    assert np.allclose(matvec(ab, x), K @ x, atol=1e-12)
+    assert np.allclose(ldl_solve(Ut, d, K @ x), x, atol=1e-9)
+
+
+def test_tangent_and_growth_derivative_match_finite_differences(point):
+    cell = Cell(10.0, 1.0, 0.49, point.kh, COARSE, q_min=0.5 * point.kh)
+    pb = WrinkleProblem(cell)
+    n = pb.basis.size * (cell.n_nodes - 1)
+    rng = np.random.default_rng(0)
+    u, g, h = 1e-3 * rng.standard_normal(n), 0.15, 1e-6
+    v = rng.standard_normal(n)
+    J = dense(pb.jacobian(u, g))
+    fd = (pb.residual(u + h * v, g) - pb.residual(u - h * v, g)) / (2 * h)
+    assert np.linalg.norm(J @ v - fd) <= 1e-6 * np.linalg.norm(fd)
+    fd_g = (pb.residual(u, g + h) - pb.residual(u, g - h)) / (2 * h)
+    assert np.linalg.norm(pb.dp(u, g) - fd_g) <= 1e-7 * np.linalg.norm(fd_g)
+
+
+def test_flat_cell_bifurcates_at_the_exact_critical_growth(branch, point):
+    """The Stroh (exact) critical growth is an independent value: the cell's B1 converges to
+    it with the degree in X2 (1.3e-4 at p = 3, 1e-7 at p = 6 with 10 substrate elements)."""
+    fine = Resolution(harmonics=2, degree=6, film_elements=2, substrate_elements=10, depth=16.0)
+    cell = Cell(10.0, 1.0, 0.49, point.kh, fine, q_min=0.5 * point.kh)
+    b1_fine = WrinkleBranch(cell, point.g_f).b1_g
+    coarse_err = abs(branch.b1_g / point.g_f - 1)
+    fine_err = abs(b1_fine / point.g_f - 1)
+    assert coarse_err < 2e-4
+    assert fine_err < 1e-6 and fine_err < coarse_err / 100
+
+
+def test_wrinkle_is_supercritical_and_has_its_crest_at_the_origin(branch, point):
+    p = branch.points
+    assert all(b.amplitude > a.amplitude > 0 for a, b in zip(p[:-1], p[1:], strict=True))
+    assert all(x.g_f > point.g_f for x in p[1:])  # mu_f/mu_s = 10: c1 > 0
+
+
+def test_half_period_shift_is_an_equilibrium(branch):
+    pb, pt = branch.problem, branch.points[-1]
+    r = pb.residual(pb.shift_half_period(pt.u), pt.g_f)
+    assert np.linalg.norm(r) <= 1e-8 * max(1.0, np.linalg.norm(pb.dp(pt.u, pt.g_f)))
+
+
+def test_translation_is_the_zero_mode_of_the_q0_block(branch):
+    """The wrinkle can slide along X1: H(0) is singular on the branch (but not on the flat
+    state, where the clamped bottom holds every k-periodic field)."""
+    pb, pt = branch.problem, branch.points[-1]
+    H0, _, _ = pb.bloch_blocks(pt.u, pt.g_f)
+    scale = np.max(np.abs(H0[-1]))
+    lam0 = smallest_eigenvalue(H0)
+    lam_q = smallest_eigenvalue(pb.bloch_blocks(pt.u, pt.g_f)[0])
+    assert abs(lam0) <= 1e-9 * scale
+    assert lam_q == lam0
+    assert pb.bloch_eigenvalues(pt.u, pt.g_f, [0.25 * branch.cell.kh])[0] > 1e3 * abs(lam0)
+
+
+def test_bloch_block_is_exactly_quadratic_in_q(branch):
+    pb, pt = branch.problem, branch.points[-1]
+    cell = branch.cell
+    H0, H1, H2 = pb.bloch_blocks(pt.u, pt.g_f)
+    q = 0.3 * cell.kh
+    direct = cell.hessian_band(pb._state(pt.u, pt.g_f)["A"], cell.bloch_basis(q))
+    assert np.allclose(H0 + q * H1 + q * q * H2, direct, atol=1e-11 * np.max(np.abs(direct)))
+
+
+def test_complex_half_block_holds_both_real_doubling_classes(branch):
+    """At q = k/2 the complex Bloch block on the frequencies +-(m + 1/2) k, m <= N, spans the
+    same fields as the two real classes together: the lowest eigenvalues agree to rounding
+    (the complex basis functions have twice the mean square of a sine, hence the factor 2)."""
+    pb, pt = branch.problem, branch.points[-1]
+    cell = branch.cell
+    N = cell.res.harmonics
+    A = pb._state(pt.u, pt.g_f)["A"]
+    lam_c = smallest_eigenvalue(cell.hessian_band(A, cell.bloch_basis(0.5 * cell.kh, -N - 1)))
+    classes = [pb.doubling_eigenvalue(pt.u, pt.g_f, c) for c in ("crest", "trough")]
+    assert lam_c == pytest.approx(2 * min(classes), rel=1e-9)
+
+
+def test_warm_lowest_eigenvalue_equals_the_banded_eigensolver(branch):
+    pb = branch.problem
+    f = LowestEigenvalue()
+    for pt in branch.points[1:]:
+        A = pb._state(pt.u, pt.g_f)["A"]
+        ab = branch.cell.hessian_band(A, branch.cell.doubling_basis("trough"))
+        assert f(ab) == pytest.approx(smallest_eigenvalue(ab), rel=1e-9, abs=1e-13)
+
+
+def test_period_doubling_of_mu10_is_trough_centred_and_above_b1(point):
+    res = Resolution(harmonics=6, degree=4, film_elements=2, substrate_elements=8, depth=16.0)
+    cell = Cell(10.0, 1.0, 0.49, point.kh, res, q_min=0.5 * point.kh)
+    r = period_doubling(cell, point.g_f)
+    assert r.centre == "trough"
+    # the reference resolution's value is 0.228805 +- 2e-5 (README's Bloch table); this
+    # cell is within its harmonics family's coarsest member's distance (0.3 %)
+    assert r.g_f == pytest.approx(0.228805, rel=5e-3)
+    assert r.classes["crest"].g_f > 1.5 * r.g_f
+
+
+def test_aitken_family_recovers_a_geometric_limit():
+    xs = [1.0 + 0.5**k for k in (3, 4, 5)]
+    f = study_family("harmonics", (6, 8, 10), xs, [1, 2, 3], [0.1, 0.2, 0.3])
+    assert f.asymptotic and f.ratio == pytest.approx(0.5)
+    assert f.extrapolated == pytest.approx(1.0, abs=1e-14)
+    assert f.error_bar == pytest.approx(3 * 0.5**5)
+    g = study_family("depth", (1, 2, 3), [1.0, 1.1, 1.0], [1, 1, 1], [0, 0, 0])
+    assert not g.asymptotic and g.error_bar == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize(
+    "argv, field",
+    [
+        (["--mu-ratio", "10", "--growth-ratio", "1", "--q-points", "0"], "--q-points"),
+        (["--mu-ratio", "-1", "--growth-ratio", "1"], "--mu-ratio"),
+        (["--mu-ratio", "10", "--growth-ratio", "1", "--nu", "0.5"], "--nu"),
+    ],
+)
+def test_bloch_cli_refuses_bad_input_in_one_line(argv, field):
+    r = subprocess.run(
+        [sys.executable, "-m", "wrinkle.cli", "bloch", *argv, "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and field in lines[0] and "Traceback" not in r.stderr
+
+
+def test_bloch_without_a_wrinkle_fails_with_a_specific_message():
+    """mu_f = mu_s, r_g = 1: a homogeneous half-space has no preferred wavelength."""
+    r = subprocess.run(
+        [sys.executable, "-m", "wrinkle.cli", "bloch", "--mu-ratio", "1", "--growth-ratio", "1"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 1
+    assert "Traceback" not in r.stderr and "local minimum" in r.stderr
+    assert math.isfinite(1.0)
