@@ -66,6 +66,8 @@ bloch:                        # infinite bilayer: Bloch-Floquet stability of the
     - {mu_ratio: 50.0, growth_ratio: 1.0}
     - {mu_ratio: 10.0, growth_ratio: 2.5}
   q_points: 16                # q/k = j/32, j = 1..16 (32: benchmarks/bench_bloch.py)
+  fe_widths: [2, 4]           # the FE model's first loss of stability at L = 2, 4 L_crw
+  fe_meshes: [3, 4]           # on mesh levels 3 and 4 (rule bloch_fe), against the Bloch map
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

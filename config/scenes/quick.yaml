@@ -38,6 +38,8 @@ bloch:                        # one point, a coarse q grid
   points:
     - {mu_ratio: 10.0, growth_ratio: 1.0}
   q_points: 4
+  fe_widths: []               # paper scene only
+  fe_meshes: []
 multistability:               # paper scene only
   widths: []
   check_meshes: []

@@ -101,9 +101,14 @@ def level_check_files():
 # Fig 9: stable states off the natural loading path and modal nudging (Sec. 5.3).
 MULTI = config["multistability"]
 MULTI_W = [num(w) for w in MULTI["widths"]]
-BLOCH_FILES = [
-    f"{R}/bloch/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}.nc"
-    for p in config["bloch"]["points"]
+BLOCH = config["bloch"]
+BLOCH_POINTS = [(num(p["mu_ratio"]), num(p["growth_ratio"])) for p in BLOCH["points"]]
+BLOCH_FILES = [f"{R}/bloch/mu_ratio~{m}/growth_ratio~{r}.nc" for m, r in BLOCH_POINTS]
+BLOCH_FE_FILES = [
+    f"{R}/bloch/fe/mu_ratio~{m}/growth_ratio~{r}/width~{num(w)}/mesh~{k}.json"
+    for m, r in BLOCH_POINTS
+    for w in BLOCH.get("fe_widths", [])
+    for k in BLOCH.get("fe_meshes", [])
 ]
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {

@@ -27,6 +27,8 @@ rule verify:
             fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3
         ]
         + [fe_width_file(m, r) for m, r in FE_FIG4],
+        bloch=BLOCH_FILES,
+        bloch_fe=BLOCH_FE_FILES,
         paper_values=config["paper_values"],
     output:
         md=report(
@@ -62,6 +64,8 @@ rule verify:
             for k, v in (
                 ("multistability_check", input.multistability_check),
                 ("multistability_search_check", input.multistability_search_check),
+                ("bloch", input.bloch),
+                ("bloch_fe", input.bloch_fe),
             )
             if v
         ),

@@ -220,6 +220,15 @@ properties:
             mu_ratio: {$ref: "#/$defs/mu_ratio"}
             growth_ratio: {$ref: "#/$defs/growth_ratio"}
       q_points: {$ref: "#/$defs/q_points"}
+      fe_widths:
+        type: array
+        description: widths L / L_crw at which the FE model's first loss of stability is
+          compared with the Bloch map (rule bloch_fe)
+        items: {$ref: "#/$defs/width_over_lcrw"}
+      fe_meshes:
+        type: array
+        description: FE mesh levels of that comparison (the two finest give the FE error bar)
+        items: {$ref: "#/$defs/mesh_level"}
   multistability:
     type: object
     additionalProperties: false

@@ -27,8 +27,10 @@ from wrinkle.bloch.wrinkle import (
     mode_name,
     period_doubling,
     q_grid,
+    small_amplitude_c1,
     stability_map,
 )
+from wrinkle.continuation.engine import Params
 
 #: the reference resolution: B2 converged to < 1e-4 relative at the issue's points (see the
 #: README's Bloch section and ``results/<scene>/bloch/*.nc``)
@@ -44,7 +46,7 @@ FAMILIES = {
 #: banded Cholesky costs ``~ N^3``; the map runs coarser than the B2 reference, and its error
 #: is measured where both exist (the column q = k/2 against the converged B2)
 MAP_REFERENCE = Resolution(
-    harmonics=8, degree=5, film_elements=2, substrate_elements=10, depth=20.0
+    harmonics=8, degree=5, film_elements=2, substrate_elements=10, depth=12.0
 )
 
 
@@ -131,6 +133,11 @@ class BlochAnalysis:
     first_instability_q_over_k: float | None = None
     first_instability_mode: str | None = None
     map_error_at_half: float | None = None  # the map's q = k/2 boundary against B2, relative
+    quadrupling_g_f: float | None = None  # the map's boundary at q = k/4 (if on the grid)
+    side_band_g_f: float | None = None  # the map's boundary at its smallest q
+    side_band_q_over_k: float | None = None
+    c1_branch: float | None = None  # (g_f - g_f,cr)/A_s^2 as A_s -> 0 on the branch
+    c1_branch_spread: float | None = None
     map: object = field(repr=False, default=None)
     runtime_s: float = 0.0
 
@@ -199,32 +206,59 @@ def analyse(
     if q_points:
         qk = q_grid(q_points)
         out.map = bloch_map(
-            mu_ratio, growth_ratio, nu, kh, g_exact, qk, g_end_factor * b2, reference
+            mu_ratio, growth_ratio, nu, kh, g_exact, qk, g_end_factor * b2, map_reference
         )
-        bg = out.map.boundary_g_f.copy()
+        mb = out.map.boundary_g_f
+        bg = mb.copy()
         if math.isclose(qk[-1], 0.5):
             bg[-1] = b2  # the pinpointed class crossing (the map's column is its check)
+            if np.isfinite(mb[-1]):
+                out.map_error_at_half = float(mb[-1] / b2 - 1)
+        for j, x in enumerate(qk):
+            if math.isclose(x, 0.25):
+                out.quadrupling_g_f = _finite(mb[j])
+        out.side_band_q_over_k = float(qk[0])
+        out.side_band_g_f = _finite(mb[0])
         if np.any(np.isfinite(bg)):
             j = int(np.nanargmin(bg))
             out.first_instability_g_f = float(bg[j])
             out.first_instability_q_over_k = float(qk[j])
             out.first_instability_mode = mode_name(qk[j], centre if j == len(qk) - 1 else None)
+    out.c1_branch, out.c1_branch_spread = small_amplitude_c1(ref_cell, g_exact)
     out.runtime_s = time.perf_counter() - t0
     return out
 
 
+def _finite(x):
+    return float(x) if np.isfinite(x) else None
+
+
 def map_resolution(reference: Resolution, kh: float, q_min: float) -> Resolution:
-    """``reference`` with one more substrate element per halving of ``q_min`` below ``k/2``
-    (the depth ``reference.depth / q_min`` grows, the interface element does not)."""
-    extra = max(0, int(math.ceil(math.log2(0.5 * kh / q_min))))
-    return replace(reference, substrate_elements=reference.substrate_elements + extra)
+    """``reference`` with as many substrate elements as keep the reference B2 cell's
+    geometric grading ratio down to the deeper ``reference.depth / q_min``: the interface
+    region is resolved as in the B2 cell, the extra elements go below it."""
+    top = 1.0 / reference.film_elements
+    d0 = reference.depth / (0.5 * kh)
+    n0 = reference.substrate_elements
+    if n0 * top >= d0:
+        return reference
+    lo, hi = 1.0 + 1e-12, 4.0
+    for _ in range(200):  # the B2 cell's ratio: top (r^n0 - 1)/(r - 1) = d0
+        r = 0.5 * (lo + hi)
+        lo, hi = (r, hi) if top * (r**n0 - 1) / (r - 1) < d0 else (lo, r)
+    d = reference.depth / q_min
+    n = max(n0, int(math.ceil(math.log(1 + d * (r - 1) / top) / math.log(r))))
+    return replace(reference, substrate_elements=n)
 
 
-def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, reference=REFERENCE):
-    """The stability map on a cell deep enough for the smallest ``q``."""
+def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, reference=None):
+    """The stability map on a cell deep enough for the smallest ``q`` (default resolution
+    :data:`MAP_REFERENCE`)."""
+    reference = reference or MAP_REFERENCE
     q_min = float(np.min(q_over_k)) * kh
     cell = _cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
-    branch = WrinkleBranch(cell, g_guess)
+    prm = Params(ds=0.05, ds_max=0.45, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
+    branch = WrinkleBranch(cell, g_guess, prm)  # the map samples the branch: longer steps
     smap = stability_map(branch, q_over_k, g_end, refine=False)
     smap.cell = cell
     smap.branch = branch

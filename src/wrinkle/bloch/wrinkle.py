@@ -444,10 +444,10 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) ->
     t0 = time.perf_counter()
     pb = branch.problem
     while branch.points[-1].g_f < g_end:
-        branch.extend()
+        branch.extend(steps=2)
     qs = np.asarray(q_over_k, float) * branch.cell.kh
-    solvers = [LowestEigenvalue(tol=1e-10) for _ in qs]
-    first = LowestEigenvalue(tol=1e-10)  # the first point: warm from q to q
+    solvers = [LowestEigenvalue(tol=1e-9) for _ in qs]
+    first = LowestEigenvalue(tol=1e-9)  # the first point: warm from q to q
     p0 = branch.points[0]
     H0, H1, H2 = pb.bloch_blocks(p0.u, p0.g_f)
     for q, f in zip(qs[::-1], solvers[::-1], strict=True):
@@ -489,6 +489,21 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) ->
         boundary_amplitude=ba,
         runtime_s=time.perf_counter() - t0,
     )
+
+
+def small_amplitude_c1(cell: Cell, g_guess: float, steps=8, ds_max=0.05):
+    """``c1`` of the branch itself: ``(g_f - g_f,cr) / A_s^2 = c1 + c2 A_s^2 + c3 A_s^4`` fitted
+    to the first ``steps`` points (``A_s <~ 0.3``), linear and quadratic in ``A_s^2``.
+    Returns ``(c1, spread of the two fits)``: the fully nonlinear equilibria checked against
+    the Koiter coefficient of :mod:`wrinkle.analytic.weakly_nonlinear` (another code, another
+    expansion; the normalisation is the same, ``u2(X1, h_f) = A_s cos k X1``)."""
+    prm = Params(ds=0.02, ds_max=ds_max, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
+    br = WrinkleBranch(cell, g_guess, prm)
+    br.extend(steps)
+    A = np.array([p.amplitude for p in br.points])
+    y = (np.array([p.g_f for p in br.points]) - br.b1_g) / A**2
+    fits = [float(np.polyfit(A**2, y, deg)[-1]) for deg in (1, 2)]
+    return fits[1], abs(fits[1] - fits[0])
 
 
 def mode_name(q_over_k: float, centre: str | None = None) -> str:

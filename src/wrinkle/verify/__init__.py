@@ -50,6 +50,8 @@ INPUT_RULES = {
     "multistability": "multistability",
     "multistability_check": "path_level_check",
     "multistability_search_check": "multistability_search_check",
+    "bloch": "bloch_point",
+    "bloch_fe": "bloch_fe",
 }
 
 
@@ -84,8 +86,8 @@ def _open(files, key):
 
 def build(paper_values_path, inputs, cfg):
     """All rows of the scene's report (a list of :class:`Row`)."""
+    from wrinkle.verify import bloch, critical, fe, multistability, path, phase
     from wrinkle.verify import c1 as c1_rows
-    from wrinkle.verify import critical, fe, multistability, path, phase
 
     pv = load_paper_values(paper_values_path)
     nu = float(cfg.get("nu", 0.49))
@@ -137,4 +139,9 @@ def build(paper_values_path, inputs, cfg):
             int(ms_cfg.get("mesh", scene_level)),
             files.get("multistability_search_check", []),
         )
+    for p in files.get("bloch", []):
+        _open({"bloch": [p]}, "bloch")  # unreadable: one line naming the file and the rule
+        rows += bloch.point_rows(p, nu)
+    if files.get("bloch") and files.get("bloch_fe"):
+        rows += bloch.fe_rows(files["bloch"], files["bloch_fe"])
     return rows

@@ -1,0 +1,57 @@
+"""The FE model's period doubling B2 under mesh refinement, against the Bloch reference (run on
+demand; the table is in the README's Bloch section).
+
+    python benchmarks/bench_fe_b2.py 10 1 1 L3 L4 L5 L6
+
+Arguments: mu_f/mu_s, r_g, width L / L_crw (L = 1 admits q = k/2 with sliding ends, the
+cheapest model with the doubling mode), then mesh names: L3, L4 are the project's levels 3
+and 4; L5 (16 elements per wavelength, 3 film rows) and L6 (22, 4) are finer.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.fe.mesh import LEVELS, MeshLevel
+from wrinkle.fe.model import BilayerModel
+from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.explore import explore
+
+MESHES = {
+    "L3": LEVELS[3],
+    "L4": LEVELS[4],
+    "L5": MeshLevel(per_wave=16, n_film=3, h0_per_wave=0.035, grading=1.13),
+    "L6": MeshLevel(per_wave=22, n_film=4, h0_per_wave=0.025, grading=1.1),
+}
+
+
+def main(mu, rg, width, names, nu=0.49):
+    loc, lcrw = sinusoidal_minimum(mu, rg, nu)
+    for name in names:
+        model = BilayerModel(mu, rg, width * lcrw, 30 * lcrw, lcrw, nu, MESHES[name])
+        t = time.perf_counter()
+        ex = explore(
+            BilayerProblem(model),
+            0.8 * loc.g_f,
+            3 * loc.g_f,
+            max_depth=2,
+            max_steps=150,
+            crease_pathway=False,
+        )
+        pts = [
+            {"label": r.label, "g_f": r.g_f, "mode": r.mode, "waves": r.waves} for r in ex.points
+        ]
+        row = {
+            "mesh": name,
+            "dofs": model.ndof,
+            "runtime_s": time.perf_counter() - t,
+            "points": pts,
+        }
+        print(json.dumps(row), flush=True)
+
+
+if __name__ == "__main__":
+    main(float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), sys.argv[4:])

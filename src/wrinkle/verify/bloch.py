@@ -1,0 +1,197 @@
+"""Rows of the Bloch-Floquet reference (the infinite bilayer's periodic wrinkle): its B1
+against the exact critical growth, its small-amplitude branch against the Koiter ``c1``, the
+convergence of B2, the map against B2, and the FE model's first loss of stability at
+``L = n L_crw`` against the infinite bilayer's at the Bloch numbers that width admits."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from wrinkle.analytic import weakly_nonlinear as wn
+from wrinkle.io import open_dataset
+from wrinkle.verify.report import Row, error_row, value_row
+
+#: the cell's B1 against the exact (Stroh) critical growth: the reference resolution's X2
+#: discretisation error is 2e-10 relative at mu_f/mu_s = 10 (README, Bloch section)
+B1_TOL = 1e-8
+#: the branch's c1 against Koiter's: both converge to < 1e-6; the bound leaves the fit's
+#: truncation (O(A_s^4) at A_s <~ 0.3) room
+C1_TOL = 1e-4
+#: B2's refinement target (the issue's 1e-4 relative)
+B2_TOL = 1e-4
+#: the map runs at a coarser resolution than B2: its q = k/2 boundary within this of B2
+MAP_TOL = 2e-3
+
+
+def _info(path):
+    ds = open_dataset(path)
+    return json.loads(ds.attrs["bloch"]), ds
+
+
+def _point_id(info):
+    return f"mu{info['mu_ratio']:g}.rg{info['growth_ratio']:g}"
+
+
+def _label(info):
+    return f"mu_f/mu_s = {info['mu_ratio']:g}, r_g = {info['growth_ratio']:g}"
+
+
+def point_rows(path, nu) -> list[Row]:
+    """The rows of one Bloch point that need nothing else."""
+    info, ds = _info(path)
+    pid, lab = _point_id(info), _label(info)
+    src = Path(path).name
+    g, g_ex = info["g_f_cr"], info["g_f_cr_exact"]
+    rows = [
+        error_row(
+            f"bloch.{pid}.b1",
+            f"Bloch cell: flat-path bifurcation B1 against the exact critical growth ({lab})",
+            g_ex,
+            g,
+            (g - g_ex) / g_ex,
+            B1_TOL,
+            against="reference",
+            evidence=[f"{src}: cell B1 {g:.12g}, Stroh {g_ex:.12g}"],
+            note="relative error; the same material law, another discretisation and solver",
+        )
+    ]
+    c1_k = wn.c1_coefficient(info["mu_ratio"], info["growth_ratio"], nu).c1
+    c1_b, spread = info.get("c1_branch"), info.get("c1_branch_spread")
+    if c1_b is not None:
+        rows.append(
+            value_row(
+                f"bloch.{pid}.c1",
+                f"Bloch branch: (g_f - g_f,cr)/A_s^2 as A_s -> 0 against the Koiter c1 ({lab})",
+                c1_k,
+                c1_b,
+                C1_TOL * abs(c1_k),
+                spread,
+                against="reference",
+                evidence=[f"{src}: fit linear/quadratic in A_s^2 spread {spread:.2g}"],
+                note="the fully nonlinear equilibria of the cell against the weakly nonlinear "
+                "expansion (wrinkle.analytic.weakly_nonlinear)",
+            )
+        )
+    fams = ", ".join(
+        f"{f}: {b:.2g}" for f, b in zip(ds.family.values, ds.family_error_bar.values, strict=True)
+    )
+    rows.append(
+        error_row(
+            f"bloch.{pid}.b2_refinement",
+            f"Bloch period doubling B2: relative error estimate of the reference ({lab})",
+            B2_TOL,
+            info["period_doubling_g_f"],
+            info["error_estimate"],
+            B2_TOL,
+            against="mesh",
+            evidence=[f"{src}: error bars per family (absolute): {fams}"],
+            note="sum of the three families' bars (harmonics, degree, depth; Aitken x 3)",
+        )
+    )
+    err = info.get("map_error_at_half")
+    if err is not None:
+        rows.append(
+            error_row(
+                f"bloch.{pid}.map",
+                f"Bloch map: its q = k/2 boundary against B2 ({lab})",
+                info["period_doubling_g_f"],
+                info["period_doubling_g_f"] * (1 + err),
+                err,
+                MAP_TOL,
+                against="mesh",
+                evidence=[f"{src}: map resolution {info.get('resolution')}"],
+                note="the map's coarser resolution; the figure's accuracy",
+            )
+        )
+    return rows
+
+
+def _admitted(qk, n):
+    """Indices of the grid's Bloch numbers ``m / (2n)``, ``m = 1..n`` (a width ``n L_crw`` with
+    sliding ends)."""
+    out = []
+    for m in range(1, int(n) + 1):
+        j = np.flatnonzero(np.isclose(qk, m / (2.0 * n)))
+        if j.size:
+            out.append(int(j[0]))
+    return out
+
+
+def _fe_first_loss(path):
+    """The FE observable path's first loss of stability after B1: ``(g_f, mode, waves)``."""
+    d = json.loads(Path(path).read_text())
+    pts = [b for b in d["bifurcation_points"] if b["label"] != "B1" and b["on_observable_path"]]
+    if not pts:
+        return None
+    b = min(pts, key=lambda b: b["g_f"])
+    return b["g_f"], b["mode"], b["waves"], d["mesh_level"]
+
+
+def fe_rows(bloch_paths, fe_paths) -> list[Row]:
+    """FE first loss of stability at ``L = n L_crw`` (finest mesh, its change from the next
+    coarser as the error bar) against the Bloch boundary's minimum over the admitted ``q``."""
+    by_point = {}
+    for p in fe_paths:
+        parts = dict(x.split("~") for x in Path(p).with_suffix("").parts if "~" in x)
+        key = (float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"]))
+        by_point.setdefault(key, []).append(p)
+    rows = []
+    for bp in bloch_paths:
+        info, ds = _info(bp)
+        pid, lab = _point_id(info), _label(info)
+        qk = ds.q_over_k.values if "q_over_k" in ds else np.array([])
+        bg = ds.boundary_g_f.values.copy() if "boundary_g_f" in ds else np.array([])
+        for (m, r, w), paths in sorted(by_point.items()):
+            if not (math.isclose(m, info["mu_ratio"]) and math.isclose(r, info["growth_ratio"])):
+                continue
+            idx = _admitted(qk, w)
+            if not idx:
+                continue
+            vals = bg[idx].copy()
+            half = [i for i, j in enumerate(idx) if math.isclose(qk[j], 0.5)]
+            for i in half:  # q = k/2: the converged B2 of the lower class
+                vals[i] = info["period_doubling_g_f"]
+            if not np.any(np.isfinite(vals)):
+                continue
+            i_min = int(np.nanargmin(vals))
+            ref = float(vals[i_min])
+            q_ref = float(qk[idx[i_min]])
+            ref_bar = (
+                info["error_estimate"] * ref
+                if i_min in half
+                else abs(info.get("map_error_at_half") or MAP_TOL) * ref
+            )
+            fe = sorted(
+                (x for x in (_fe_first_loss(p) for p in paths) if x is not None),
+                key=lambda x: x[3],
+            )
+            if not fe:
+                continue
+            g_fe, mode, waves, level = fe[-1]
+            bar = abs(fe[-1][0] - fe[-2][0]) if len(fe) >= 2 else None
+            ladder = "; ".join(f"level {x[3]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in fe)
+            rows.append(
+                value_row(
+                    f"bloch.{pid}.fe.w{w:g}",
+                    f"FE first loss of stability after B1 at L = {w:g} L_crw against the infinite "
+                    f"bilayer's at the admitted q ({lab})",
+                    ref,
+                    g_fe,
+                    ref_bar,
+                    bar,
+                    against="reference",
+                    evidence=[
+                        f"FE {ladder}",
+                        f"Bloch: min over q/k = m/{2 * w:g} at q/k = {q_ref:.4g} "
+                        f"(+- {ref_bar:.2g})",
+                    ],
+                    note="FE error bar: its change from the next coarser level; where FE and "
+                    "Bloch differ by more than both, the FE post-critical number is not "
+                    "converged at its finest level (the convergence issue)",
+                )
+            )
+    return rows

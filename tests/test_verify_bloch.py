@@ -1,0 +1,83 @@
+"""Verification rows of the Bloch reference (wrinkle.verify.bloch) on a coarse analysis: the
+rows can fail (a coarse cell's B1 is outside its 1e-8 tolerance) and the FE comparison takes
+the admitted Bloch numbers, the converged B2 at q = k/2 and the FE level ladder."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from wrinkle.bloch.cell import Resolution
+from wrinkle.bloch.convergence import analyse
+from wrinkle.bloch.dataset import to_dataset
+from wrinkle.io import write_dataset
+from wrinkle.verify import bloch as vb
+from wrinkle.verify.report import DIFFERS, REPRODUCED, by_value
+
+REF = Resolution(harmonics=4, degree=4, film_elements=2, substrate_elements=6, depth=16.0)
+FAMILIES = {"harmonics": (2, 3, 4), "degree": (2, 3, 4), "depth": (10.0, 13.0, 16.0)}
+
+
+@pytest.fixture(scope="module")
+def coarse(tmp_path_factory):
+    a = analyse(10.0, 1.0, 0.49, q_points=2, reference=REF, families=FAMILIES, map_reference=REF)
+    path = tmp_path_factory.mktemp("bloch") / "mu_ratio~10" / "growth_ratio~1.nc"
+    path.parent.mkdir(parents=True)
+    write_dataset(to_dataset(a), path, config={}, runtime_s=a.runtime_s)
+    return a, path
+
+
+def test_point_rows_decide_by_their_tolerances(coarse):
+    a, path = coarse
+    rows = {r.id: r for r in vb.point_rows(path, 0.49)}
+    b1 = rows["bloch.mu10.rg1.b1"]
+    assert b1.against == "reference"
+    assert b1.error == pytest.approx(a.g_f_cr / a.g_f_cr_exact - 1, rel=1e-12)
+    # this coarse cell's B1 is ~1e-5 off the exact value: the row must say so
+    assert abs(b1.error) > vb.B1_TOL and b1.status == DIFFERS
+    c1 = rows["bloch.mu10.rg1.c1"]
+    assert c1.status == by_value(c1.reference, c1.ours, c1.tol, c1.error_bar)
+    ref = rows["bloch.mu10.rg1.b2_refinement"]
+    assert ref.error == pytest.approx(a.error_estimate)
+    assert (ref.status == REPRODUCED) == (a.error_estimate <= vb.B2_TOL)
+    assert "bloch.mu10.rg1.map" in rows
+
+
+def _fe(tmp_path, width, ladder):
+    out = []
+    for level, g in ladder:
+        p = tmp_path / "mu_ratio~10" / "growth_ratio~1" / f"width~{width}" / f"mesh~{level}.json"
+        p.parent.mkdir(parents=True, exist_ok=True)
+        pts = [
+            {
+                "label": "B1",
+                "g_f": 0.119,
+                "mode": "sinusoidal",
+                "waves": 1.0,
+                "on_observable_path": True,
+            },
+            {
+                "label": "B2",
+                "g_f": g,
+                "mode": "period-doubling",
+                "waves": 0.5,
+                "on_observable_path": True,
+            },
+        ]
+        p.write_text(json.dumps({"bifurcation_points": pts, "mesh_level": level}))
+        out.append(str(p))
+    return out
+
+
+def test_fe_rows_compare_the_finest_level_with_the_admitted_minimum(coarse, tmp_path):
+    a, path = coarse
+    b2 = a.period_doubling_g_f
+    close = _fe(tmp_path / "a", 1, [(3, b2 * (1 + 2e-7)), (4, b2 * (1 + 1e-7))])
+    (row,) = vb.fe_rows([path], close)
+    assert row.reference == pytest.approx(b2) and row.ours == pytest.approx(b2 * (1 + 1e-7))
+    assert row.error_bar == pytest.approx(1e-7 * b2)
+    assert row.status == by_value(row.reference, row.ours, row.tol, row.error_bar)
+    far = _fe(tmp_path / "b", 1, [(3, b2 * 1.31), (4, b2 * 1.3)])
+    (row,) = vb.fe_rows([path], far)
+    assert row.status == DIFFERS and row.defect  # a finding the report must show
