@@ -211,3 +211,14 @@ def test_bloch_without_a_wrinkle_fails_with_a_specific_message():
     assert r.returncode == 1
     assert "Traceback" not in r.stderr and "local minimum" in r.stderr
     assert math.isfinite(1.0)
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.3, 0.4999])
+@pytest.mark.parametrize("mu_ratio", [1.5, 50.0])
+def test_b1_of_the_cell_at_extreme_poisson_and_stiffness_ratios(nu, mu_ratio):
+    """Stiff and extreme cases: nu from 0 to 1/2 - 1e-4, mu_f/mu_s near 1 and large; the flat
+    cell's B1 against the exact critical growth at the same moderate resolution."""
+    loc, _ = sinusoidal_minimum(mu_ratio, 1.0, nu)
+    res = Resolution(harmonics=2, degree=6, film_elements=2, substrate_elements=10, depth=16.0)
+    cell = Cell(mu_ratio, 1.0, nu, loc.kh, res, q_min=0.5 * loc.kh)
+    assert WrinkleBranch(cell, loc.g_f).b1_g == pytest.approx(loc.g_f, rel=1e-6)

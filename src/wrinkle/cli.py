@@ -664,6 +664,7 @@ def cmd_bloch(args):
         "period_doubling_g_f",
         "period_doubling_centre",
         "period_doubling_g_f_classes",
+        "period_doubling_stable_to",
         "period_doubling_amplitude",
         "first_instability_g_f",
         "first_instability_q_over_k",

@@ -124,6 +124,7 @@ class BlochAnalysis:
     period_doubling_g_f: float
     period_doubling_centre: str
     period_doubling_g_f_classes: dict
+    period_doubling_stable_to: dict  # a class without a crossing: the g_f it stays stable to
     period_doubling_amplitude: float
     error_estimate: float
     converged: bool
@@ -197,6 +198,7 @@ def analyse(
         period_doubling_g_f=b2,
         period_doubling_centre=centre,
         period_doubling_g_f_classes={c: x.g_f for c, x in ref.classes.items()},
+        period_doubling_stable_to=ref.stable_to,
         period_doubling_amplitude=ref.classes[centre].amplitude,
         error_estimate=err,
         converged=bool(err < TOLERANCE),

@@ -71,7 +71,7 @@ class LowestEigenvalue:
         for _ in range(24):
             shifted[u] = ab[u] - sigma
             try:
-                cb = cholesky_banded(shifted, lower=False)
+                cb = cholesky_banded(shifted, lower=False, check_finite=False)
                 break
             except np.linalg.LinAlgError:
                 delta *= 4.0
@@ -80,7 +80,9 @@ class LowestEigenvalue:
             return self._direct(ab)
         n = ab.shape[1]
         op = LinearOperator(
-            (n, n), matvec=lambda x: cho_solve_banded((cb, False), x), dtype=ab.dtype
+            (n, n),
+            matvec=lambda x: cho_solve_banded((cb, False), x, check_finite=False),
+            dtype=ab.dtype,
         )
         v0 = self.vector if self.vector is not None and len(self.vector) == n else None
         try:
@@ -357,6 +359,7 @@ class DoublingResult:
     branch: WrinkleBranch = field(repr=False)
     lambdas: dict = field(repr=False, default_factory=dict)  # centre -> per branch point
     runtime_s: float = 0.0
+    stable_to: dict = field(default_factory=dict)  # centre -> g_f reached without a crossing
 
     @property
     def g_f(self) -> float:
@@ -368,13 +371,14 @@ class DoublingResult:
 
 
 def period_doubling(
-    cell: Cell, g_guess: float, g_max_factor=5.0, branch=None, centres=("crest", "trough")
+    cell: Cell, g_guess: float, g_max=None, branch=None, centres=("crest", "trough")
 ) -> DoublingResult:
     """The period-doubling crossings of the classes ``centres`` on the wrinkled branch (with
     both, B2 is the lower).
 
-    Raises :class:`BlochError` if a class has not lost stability by ``g_max_factor`` times
-    B1 or the branch ends first."""
+    Raises :class:`BlochError` if a class has not lost stability by ``g_max`` (default
+    ``max(4 g_f(B1), 0.6)``: growth beyond 60 % with the wrinkle still stable is outside this
+    model's range) or the branch ends first."""
     CENTRES = tuple(centres)
     t0 = time.perf_counter()
     br = branch or WrinkleBranch(cell, g_guess)
@@ -384,16 +388,28 @@ def period_doubling(
         c: [pb.doubling_eigenvalue(br.points[0].u, br.points[0].g_f, c, solver[c])] for c in CENTRES
     }
     found = {}
+    reached = None  # where the search ended with a class still stable
     i = 0
-    while len(found) < len(CENTRES):
+    while len(found) < len(CENTRES) and reached is None:
         while i + 1 >= len(br.points):
-            if br.points[-1].g_f > g_max_factor * br.b1_g:
-                missing = [c for c in CENTRES if c not in found]
-                raise BlochError(
-                    f"no period doubling ({', '.join(missing)}) up to g_f = "
-                    f"{br.points[-1].g_f:.5g} ({g_max_factor} x B1)"
-                )
-            br.extend()
+            limit = g_max if g_max is not None else max(4.0 * br.b1_g, 0.6)
+            stop = None
+            if br.points[-1].g_f > limit:
+                stop = f"the limit {limit:.3g}"
+            else:
+                try:
+                    br.extend()
+                except BlochError as exc:
+                    stop = str(exc)
+            if stop is not None:
+                if not found:  # nothing to report
+                    raise BlochError(
+                        f"no period doubling up to g_f = {br.points[-1].g_f:.5g} ({stop})"
+                    )
+                reached = (br.points[-1].g_f, stop)
+                break
+        if reached is not None:
+            break
         for c in CENTRES:
             if len(lam[c]) < i + 2:
                 p1 = br.points[i + 1]
@@ -416,6 +432,7 @@ def period_doubling(
         branch=br,
         lambdas=lam,
         runtime_s=time.perf_counter() - t0,
+        stable_to={c: reached[0] for c in CENTRES if c not in found} if reached else {},
     )
 
 

@@ -496,8 +496,15 @@ def switch(
         # tangent: below 1e-12 its u-part is rounding, e.g. a flat path whose growth
         # displacement the metric does not weigh)
         tu = told[:-1] / math.sqrt(problem.inner(told[:-1], told[:-1]))
-        cands = [c - problem.inner(c, tu) * tu for c in cands]
-        cands = [c / math.sqrt(problem.inner(c, c)) for c in cands]
+        out = []
+        for c in cands:
+            d = c - problem.inner(c, tu) * tu
+            # a candidate mostly along the old tangent's u-part keeps its direction: that
+            # u-part is then rounding amplified along the null vector (a flat path whose
+            # displacement the metric does not weigh, next to the singular point), not a
+            # direction of the old branch
+            out.append(c if problem.inner(d, d) < 0.25 * problem.inner(c, c) else d)
+        cands = [c / math.sqrt(problem.inner(c, c)) for c in out]
     for j in range(1, len(cands)):  # orthonormal in the arclength metric
         for i in range(j):
             cands[j] = cands[j] - problem.inner(cands[j], cands[i]) * cands[i]
