@@ -24,6 +24,7 @@ from wrinkle.bloch.cell import Cell, Resolution
 from wrinkle.bloch.wrinkle import (
     BlochError,
     WrinkleBranch,
+    bloch_crossing,
     mode_name,
     period_doubling,
     q_grid,
@@ -137,6 +138,9 @@ class BlochAnalysis:
     quadrupling_g_f: float | None = None  # the map's boundary at q = k/4 (if on the grid)
     side_band_g_f: float | None = None  # the map's boundary at its smallest q
     side_band_q_over_k: float | None = None
+    map_resolution: dict | None = None
+    #: boundaries pinpointed at the reference resolution on B2's branch: {q/k: g_f or None}
+    refined_boundary: dict = field(default_factory=dict)
     c1_branch: float | None = None  # (g_f - g_f,cr)/A_s^2 as A_s -> 0 on the branch
     c1_branch_spread: float | None = None
     map: object = field(repr=False, default=None)
@@ -157,6 +161,7 @@ def analyse(
     families=FAMILIES,
     g_end_factor=1.5,
     map_reference: Resolution = MAP_REFERENCE,
+    refined_q=(0.25,),
 ):
     """B2 with its refinement study and (``q_points > 0``) the stability map to
     ``g_end_factor`` times B2 on ``q/k = j / (2 q_points)``."""
@@ -210,6 +215,7 @@ def analyse(
         out.map = bloch_map(
             mu_ratio, growth_ratio, nu, kh, g_exact, qk, g_end_factor * b2, map_reference
         )
+        out.map_resolution = out.map.cell.res.to_dict()
         mb = out.map.boundary_g_f
         bg = mb.copy()
         if math.isclose(qk[-1], 0.5):
@@ -226,6 +232,9 @@ def analyse(
             out.first_instability_g_f = float(bg[j])
             out.first_instability_q_over_k = float(qk[j])
             out.first_instability_mode = mode_name(qk[j], centre if j == len(qk) - 1 else None)
+    for x in refined_q:  # e.g. the quadrupling, the FE widths' lowest threshold where not B2
+        c = bloch_crossing(ref.branch, x * kh)
+        out.refined_boundary[float(x)] = None if c is None else c.g_f
     out.c1_branch, out.c1_branch_spread = small_amplitude_c1(ref_cell, g_exact)
     out.runtime_s = time.perf_counter() - t0
     return out

@@ -519,8 +519,30 @@ def small_amplitude_c1(cell: Cell, g_guess: float, steps=8, ds_max=0.05):
     br.extend(steps)
     A = np.array([p.amplitude for p in br.points])
     y = (np.array([p.g_f for p in br.points]) - br.b1_g) / A**2
-    fits = [float(np.polyfit(A**2, y, deg)[-1]) for deg in (1, 2)]
+    fits = [float(np.polyfit(A**2, y, deg)[-1]) for deg in (2, 3)]
     return fits[1], abs(fits[1] - fits[0])
+
+
+def bloch_crossing(branch: WrinkleBranch, q: float):
+    """The first loss of positive definiteness of the Bloch block ``q`` along the points the
+    branch has (warm Lanczos point to point, Brent on the bracketing step), or ``None``."""
+    pb = branch.problem
+    f = LowestEigenvalue()
+
+    def test(u, g):
+        H0, H1, H2 = pb.bloch_blocks(u, g)
+        return f(H0 + q * H1 + q * q * H2)
+
+    prev = test(branch.points[0].u, branch.points[0].g_f)
+    if prev <= 0:
+        return Crossing(branch.b1_g, 0.0, 0, branch.points[0].u)
+    for i in range(len(branch.points) - 1):
+        p1 = branch.points[i + 1]
+        val = test(p1.u, p1.g_f)
+        if val <= 0:
+            return branch.crossing(i, prev, val, test)
+        prev = val
+    return None
 
 
 def mode_name(q_over_k: float, centre: str | None = None) -> str:

@@ -103,7 +103,7 @@ def point_rows(path, nu) -> list[Row]:
                 err,
                 MAP_TOL,
                 against="mesh",
-                evidence=[f"{src}: map resolution {info.get('resolution')}"],
+                evidence=[f"{src}: map resolution {info.get('map_resolution')}"],
                 note="the map's coarser resolution; the figure's accuracy",
             )
         )
@@ -152,17 +152,24 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
             if not idx:
                 continue
             vals = bg[idx].copy()
-            half = [i for i, j in enumerate(idx) if math.isclose(qk[j], 0.5)]
-            for i in half:  # q = k/2: the converged B2 of the lower class
-                vals[i] = info["period_doubling_g_f"]
+            exact = np.zeros(len(idx), bool)  # pinpointed at the reference resolution
+            refined = {float(k): v for k, v in (info.get("refined_boundary") or {}).items()}
+            for i, j in enumerate(idx):
+                if math.isclose(qk[j], 0.5):  # q = k/2: the converged B2 of the lower class
+                    vals[i], exact[i] = info["period_doubling_g_f"], True
+                for x, v in refined.items():
+                    if math.isclose(x, qk[j]) and v is not None:
+                        vals[i], exact[i] = float(v), True
             if not np.any(np.isfinite(vals)):
                 continue
             i_min = int(np.nanargmin(vals))
             ref = float(vals[i_min])
             q_ref = float(qk[idx[i_min]])
+            # the reference resolution's bar is B2's refinement estimate (same cell, same
+            # branch); a map value carries the map's error at q = k/2
             ref_bar = (
                 info["error_estimate"] * ref
-                if i_min in half
+                if exact[i_min]
                 else abs(info.get("map_error_at_half") or MAP_TOL) * ref
             )
             fe = sorted(
