@@ -268,7 +268,7 @@ def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, referenc
     reference = reference or MAP_REFERENCE
     q_min = float(np.min(q_over_k)) * kh
     cell = _cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
-    prm = Params(ds=0.05, ds_max=0.45, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
+    prm = Params(ds=0.05, ds_max=0.25, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
     branch = WrinkleBranch(cell, g_guess, prm)  # the map samples the branch: longer steps
     smap = stability_map(branch, q_over_k, g_end, refine=False)
     smap.cell = cell

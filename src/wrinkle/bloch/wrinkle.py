@@ -25,6 +25,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 from scipy.linalg import cho_solve_banded, cholesky_banded, eig_banded, eigvals_banded
 from scipy.linalg.lapack import dgbtrf, dgbtrs
 from scipy.optimize import brentq
@@ -456,8 +457,9 @@ def q_grid(n: int) -> np.ndarray:
 
 def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) -> StabilityMap:
     """Extend ``branch`` to ``g_end`` and evaluate every Bloch block at every point; the
-    boundary of each ``q`` is pinpointed on its bracketing step (``refine``) or interpolated
-    linearly in arclength."""
+    boundary of each ``q`` is pinpointed on its bracketing step (``refine``) or the root of a
+    cubic spline of ``lambda_min`` in arclength (with ``g_f`` and the amplitude splined
+    alike)."""
     t0 = time.perf_counter()
     pb = branch.problem
     while branch.points[-1].g_f < g_end:
@@ -473,6 +475,10 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) ->
     lam = np.array([pb.bloch_eigenvalues(p.u, p.g_f, qs, solvers) for p in branch.points])
     bg = np.full(len(qs), np.nan)
     ba = np.full(len(qs), np.nan)
+    pts = branch.points
+    steps = [_step_length(pb, a, b) for a, b in zip(pts[:-1], pts[1:], strict=True)]
+    g_pts = np.array([p.g_f for p in pts])
+    a_pts = np.array([p.amplitude for p in pts])
     for j, q in enumerate(qs):
         col = lam[:, j]
         if col[0] <= 0:
@@ -491,11 +497,12 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) ->
 
             c = branch.crossing(i, col[i], col[i + 1], test, xtol=1e-9)
             bg[j], ba[j] = c.g_f, c.amplitude
-        else:
-            s = col[i] / (col[i] - col[i + 1])
-            a, b = branch.points[i], branch.points[i + 1]
-            bg[j] = a.g_f + s * (b.g_f - a.g_f)
-            ba[j] = a.amplitude + s * (b.amplitude - a.amplitude)
+        else:  # cubic splines in arclength through every point (lambda is smooth there)
+            arc = np.concatenate([[0.0], np.cumsum(steps)])
+            lam_s = CubicSpline(arc, col)
+            s_star = brentq(lam_s, arc[i], arc[i + 1], xtol=1e-14)
+            bg[j] = float(CubicSpline(arc, g_pts)(s_star))
+            ba[j] = float(CubicSpline(arc, a_pts)(s_star))
     pts = branch.points
     return StabilityMap(
         q_over_k=np.asarray(q_over_k, float),

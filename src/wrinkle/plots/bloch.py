@@ -56,6 +56,7 @@ def plot(bloch_ncs, stem):
         ylabel=r"$g_f / g_{f,cr}$ at loss of stability",
         xlim=(0, 0.5),
     )
+    a.set_yscale("log")
     a.set_title(r"first loss of stability against $e^{iqX_1}$ (filled: B2)", fontsize=8)
     a.legend(fontsize=6, ncol=2)
     b.axhline(1e-4, color="0.5", lw=0.8)

@@ -23,8 +23,10 @@ B1_TOL = 1e-8
 C1_TOL = 1e-4
 #: B2's refinement target (the issue's 1e-4 relative)
 B2_TOL = 1e-4
-#: the map runs at a coarser resolution than B2: its q = k/2 boundary within this of B2
-MAP_TOL = 2e-3
+#: the map runs at a coarser resolution than B2 (N = 8, p = 5: the harmonics family's N = 8
+#: member is 2.4e-4 off at mu_f/mu_s = 10) and splines lambda_min between its branch points
+#: (4e-4 there with 0.25 arclength steps): its q = k/2 boundary within this of B2
+MAP_TOL = 1e-3
 
 
 def _info(path):
