@@ -42,7 +42,7 @@ def ldl(ab):
     Ut = np.zeros((n, u + 1))  # row j: U[j - u .. j - 1, j], then the diagonal slot
     Ud = np.zeros((n, u + 1))  # the same rows times d[k]
     d = np.zeros(n)
-    tol = 64.0 * 2.220446049250313e-16
+    tol = 64.0 * EPS  # a module constant: numba freezes it at compile time
     for j in range(n):
         for r in range(u + 1):
             Ut[j, r] = ab[r, j]  # K[j - u + r, j]: overwritten by U[k, j] below
@@ -102,4 +102,4 @@ def matvec(ab, x):
     return y
 
 
-__all__ = ["EPS", "assemble", "ldl", "ldl_solve", "matvec"]
+__all__ = ["assemble", "ldl", "ldl_solve", "matvec"]
