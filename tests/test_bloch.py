@@ -4,7 +4,6 @@ bases of the same period-doubling block, the exact q-dependence of a Bloch block
 
 from __future__ import annotations
 
-import math
 import subprocess
 import sys
 
@@ -122,9 +121,7 @@ def test_translation_is_the_zero_mode_of_the_q0_block(branch):
     H0, _, _ = pb.bloch_blocks(pt.u, pt.g_f)
     scale = np.max(np.abs(H0[-1]))
     lam0 = smallest_eigenvalue(H0)
-    lam_q = smallest_eigenvalue(pb.bloch_blocks(pt.u, pt.g_f)[0])
     assert abs(lam0) <= 1e-9 * scale
-    assert lam_q == lam0
     assert pb.bloch_eigenvalues(pt.u, pt.g_f, [0.25 * branch.cell.kh])[0] > 1e3 * abs(lam0)
 
 
@@ -210,7 +207,6 @@ def test_bloch_without_a_wrinkle_fails_with_a_specific_message():
     )
     assert r.returncode == 1
     assert "Traceback" not in r.stderr and "local minimum" in r.stderr
-    assert math.isfinite(1.0)
 
 
 @pytest.mark.parametrize("nu", [0.0, 0.3, 0.4999])

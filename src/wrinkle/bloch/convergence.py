@@ -104,10 +104,6 @@ def study_family(family, values, g_f, dofs, runtime) -> FamilyResult:
     )
 
 
-def _cell(mu_ratio, growth_ratio, nu, kh, res, q_min):
-    return Cell(mu_ratio, growth_ratio, nu, kh, res, q_min=q_min)
-
-
 def _dofs(cell: Cell) -> int:
     return (cell.n_nodes - 1) * (2 * cell.res.harmonics + 1)
 
@@ -170,7 +166,7 @@ def analyse(
     t0 = time.perf_counter()
     loc, _ = sinusoidal_minimum(mu_ratio, growth_ratio, nu, purpose="the periodic wrinkle")
     kh, g_exact = loc.kh, loc.g_f
-    ref_cell = _cell(mu_ratio, growth_ratio, nu, kh, reference, 0.5 * kh)
+    ref_cell = Cell(mu_ratio, growth_ratio, nu, kh, reference, 0.5 * kh)
     tr = time.perf_counter()
     ref = period_doubling(ref_cell, g_exact)
     ref_time = time.perf_counter() - tr
@@ -181,7 +177,7 @@ def analyse(
             raise ValueError(f"family {fam!r} must end at the reference's {fam}")
         xs, dofs, times = [], [], []
         for v in values[:-1]:
-            cell = _cell(mu_ratio, growth_ratio, nu, kh, _member(reference, fam, v), 0.5 * kh)
+            cell = Cell(mu_ratio, growth_ratio, nu, kh, _member(reference, fam, v), 0.5 * kh)
             tm = time.perf_counter()
             r = period_doubling(cell, g_exact, centres=(centre,))
             times.append(time.perf_counter() - tm)
@@ -215,7 +211,7 @@ def analyse(
         out.map = bloch_map(
             mu_ratio, growth_ratio, nu, kh, g_exact, qk, g_end_factor * b2, map_reference
         )
-        out.map_resolution = out.map.cell.res.to_dict()
+        out.map_resolution = out.map.branch.cell.res.to_dict()
         mb = out.map.boundary_g_f
         bg = mb.copy()
         if math.isclose(qk[-1], 0.5):
@@ -267,13 +263,10 @@ def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, referenc
     :data:`MAP_REFERENCE`)."""
     reference = reference or MAP_REFERENCE
     q_min = float(np.min(q_over_k)) * kh
-    cell = _cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
+    cell = Cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
     prm = Params(ds=0.05, ds_max=0.25, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
     branch = WrinkleBranch(cell, g_guess, prm)  # the map samples the branch: longer steps
-    smap = stability_map(branch, q_over_k, g_end, refine=False)
-    smap.cell = cell
-    smap.branch = branch
-    return smap
+    return stability_map(branch, q_over_k, g_end, refine=False)
 
 
 __all__ = ["BlochError", "FAMILIES", "REFERENCE", "analyse", "bloch_map", "study_family"]

@@ -380,18 +380,18 @@ def period_doubling(
     Raises :class:`BlochError` if a class has not lost stability by ``g_max`` (default
     ``max(4 g_f(B1), 0.6)``: growth beyond 60 % with the wrinkle still stable is outside this
     model's range) or the branch ends first."""
-    CENTRES = tuple(centres)
+    centres = tuple(centres)
     t0 = time.perf_counter()
     br = branch or WrinkleBranch(cell, g_guess)
     pb = br.problem
-    solver = {c: LowestEigenvalue() for c in CENTRES}
+    solver = {c: LowestEigenvalue() for c in centres}
     lam = {
-        c: [pb.doubling_eigenvalue(br.points[0].u, br.points[0].g_f, c, solver[c])] for c in CENTRES
+        c: [pb.doubling_eigenvalue(br.points[0].u, br.points[0].g_f, c, solver[c])] for c in centres
     }
     found = {}
     reached = None  # where the search ended with a class still stable
     i = 0
-    while len(found) < len(CENTRES) and reached is None:
+    while len(found) < len(centres) and reached is None:
         while i + 1 >= len(br.points):
             limit = g_max if g_max is not None else max(4.0 * br.b1_g, 0.6)
             stop = None
@@ -411,11 +411,11 @@ def period_doubling(
                 break
         if reached is not None:
             break
-        for c in CENTRES:
+        for c in centres:
             if len(lam[c]) < i + 2:
                 p1 = br.points[i + 1]
                 lam[c].append(pb.doubling_eigenvalue(p1.u, p1.g_f, c, solver[c]))
-        for c in CENTRES:
+        for c in centres:
             if c in found:
                 continue
             lo, hi = lam[c][i], lam[c][i + 1]
@@ -433,7 +433,7 @@ def period_doubling(
         branch=br,
         lambdas=lam,
         runtime_s=time.perf_counter() - t0,
-        stable_to={c: reached[0] for c in CENTRES if c not in found} if reached else {},
+        stable_to={c: reached[0] for c in centres if c not in found} if reached else {},
     )
 
 
@@ -448,6 +448,7 @@ class StabilityMap:
     boundary_g_f: np.ndarray  # per q: first loss of stability (nan: none on the branch)
     boundary_amplitude: np.ndarray
     runtime_s: float
+    branch: WrinkleBranch = field(repr=False, default=None)
 
 
 def q_grid(n: int) -> np.ndarray:
@@ -489,13 +490,7 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) ->
             continue
         i = int(idx[0])
         if refine:
-            warm = LowestEigenvalue()
-
-            def test(u, g, q=q, f=warm):
-                H0, H1, H2 = pb.bloch_blocks(u, g)
-                return f(H0 + q * H1 + q * q * H2)
-
-            c = branch.crossing(i, col[i], col[i + 1], test, xtol=1e-9)
+            c = branch.crossing(i, col[i], col[i + 1], bloch_test(pb, q), xtol=1e-9)
             bg[j], ba[j] = c.g_f, c.amplitude
         else:  # cubic splines in arclength through every point (lambda is smooth there)
             arc = np.concatenate([[0.0], np.cumsum(steps)])
@@ -512,6 +507,7 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) ->
         boundary_g_f=bg,
         boundary_amplitude=ba,
         runtime_s=time.perf_counter() - t0,
+        branch=branch,
     )
 
 
@@ -530,15 +526,21 @@ def small_amplitude_c1(cell: Cell, g_guess: float, steps=8, ds_max=0.05):
     return fits[1], abs(fits[1] - fits[0])
 
 
-def bloch_crossing(branch: WrinkleBranch, q: float):
-    """The first loss of positive definiteness of the Bloch block ``q`` along the points the
-    branch has (warm Lanczos point to point, Brent on the bracketing step), or ``None``."""
-    pb = branch.problem
+def bloch_test(problem: WrinkleProblem, q: float):
+    """``(u, g) -> lambda_min(H(q))`` at the state, warm from the previous call."""
     f = LowestEigenvalue()
 
     def test(u, g):
-        H0, H1, H2 = pb.bloch_blocks(u, g)
+        H0, H1, H2 = problem.bloch_blocks(u, g)
         return f(H0 + q * H1 + q * q * H2)
+
+    return test
+
+
+def bloch_crossing(branch: WrinkleBranch, q: float):
+    """The first loss of positive definiteness of the Bloch block ``q`` along the points the
+    branch has (warm Lanczos point to point, Brent on the bracketing step), or ``None``."""
+    test = bloch_test(branch.problem, q)
 
     prev = test(branch.points[0].u, branch.points[0].g_f)
     if prev <= 0:
