@@ -6,7 +6,8 @@
    ``wrinkle bloch``): the wrinkled branch from the flat cell to the lower class's crossing.
 2. Both classes' crossings (B2 and the other copy's period doubling).
 3. The stability map of one point: the branch from B1 to 1.5 x g_f(B2), 32 Bloch numbers, at
-   the map's resolution.
+   the map's resolution (converged: within 1e-4 of the extrapolated B2) and, for comparison,
+   at the B2 reference's; each with its q = k/2 boundary against B2.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import time
 
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.bloch.cell import Cell, Resolution
-from wrinkle.bloch.convergence import REFERENCE, bloch_map
+from wrinkle.bloch.convergence import MAP_REFERENCE, REFERENCE, bloch_map
 from wrinkle.bloch.wrinkle import period_doubling, q_grid
 
 
@@ -36,11 +37,13 @@ def main(mu=10.0, rg=1.0, nu=0.49):
     out["b2"] = alone.g_f
     out["both_classes_s"] = both.runtime_s
     out["classes"] = {c: x.g_f for c, x in both.classes.items()}
-    t = time.perf_counter()
-    m = bloch_map(mu, rg, nu, loc.kh, loc.g_f, q_grid(32), 1.5 * alone.g_f)
-    out["map_32q_s"] = time.perf_counter() - t
-    out["map_points"] = len(m.g_f)
-    out["map_b2_relative_error"] = float(m.boundary_g_f[-1] / alone.g_f - 1)
+    for name, res in (("map", MAP_REFERENCE), ("map_at_reference", REFERENCE)):
+        t = time.perf_counter()
+        m = bloch_map(mu, rg, nu, loc.kh, loc.g_f, q_grid(32), 1.5 * alone.g_f, res)
+        out[f"{name}_32q_s"] = time.perf_counter() - t
+        out[f"{name}_resolution"] = m.branch.cell.res.to_dict()
+        out[f"{name}_points"] = len(m.g_f)
+        out[f"{name}_b2_relative_error"] = float(m.boundary_g_f[-1] / alone.g_f - 1)
     return out
 
 

@@ -11,14 +11,18 @@ import numpy as np
 import pytest
 
 from wrinkle.analytic.critical import sinusoidal_minimum
-from wrinkle.bloch.band import ldl, ldl_solve, matvec
-from wrinkle.bloch.cell import Cell, Resolution, gauss_lobatto_nodes, lagrange_basis
+from wrinkle.bloch.band import ldl, ldl_solve, matvec, quadratic_band
+from wrinkle.bloch.cell import Basis, Cell, Resolution, gauss_lobatto_nodes, lagrange_basis
 from wrinkle.bloch.convergence import study_family
+from wrinkle.continuation.engine import Params
 from wrinkle.bloch.wrinkle import (
     LowestEigenvalue,
     WrinkleBranch,
     WrinkleProblem,
+    bloch_crossing,
+    factorise_band,
     period_doubling,
+    stability_map,
     smallest_eigenvalue,
 )
 
@@ -74,6 +78,29 @@ def test_band_ldl_gives_the_inertia_and_solves():
     x = rng.standard_normal(n)
     assert np.allclose(matvec(ab, x), K @ x, atol=1e-12)
     assert np.allclose(ldl_solve(Ut, d, K @ x), x, atol=1e-9)
+
+
+@pytest.mark.parametrize("shift", [0.0, 5.0, 20.0])
+def test_factorise_band_counts_and_solves_definite_and_indefinite(shift):
+    """Cholesky where the matrix is definite, ``U^T D U`` where it is not: the same inertia
+    as the dense eigenvalues, the same solution."""
+    rng = np.random.default_rng(5)
+    n, u = 150, 11
+    ab = 0.3 * rng.standard_normal((u + 1, n))
+    ab[u] = np.linspace(-4.0, 12.0, n) + shift
+    K = dense(ab)
+    f = factorise_band(ab)
+    assert f.negative == int(np.sum(np.linalg.eigvalsh(K) < 0))
+    x = rng.standard_normal(n)
+    assert np.allclose(f.solve(K @ x), x, atol=1e-8)
+
+
+def test_quadratic_band_combines_into_a_column_major_array():
+    rng = np.random.default_rng(7)
+    H0, H1, H2 = rng.standard_normal((3, 6, 40))
+    out = np.empty((6, 40), order="F")
+    quadratic_band(H0, H1, H2, 0.37, out)
+    assert np.allclose(out, H0 + 0.37 * H1 + 0.37**2 * H2, rtol=1e-15, atol=1e-15)
 
 
 def test_tangent_and_growth_derivative_match_finite_differences(point):
@@ -134,6 +161,31 @@ def test_bloch_block_is_exactly_quadratic_in_q(branch):
     assert np.allclose(H0 + q * H1 + q * q * H2, direct, atol=1e-11 * np.max(np.abs(direct)))
 
 
+def test_bloch_block_is_real_by_the_reflection_symmetry(branch):
+    """With ``i`` on the u1 functions every entry of the Bloch block is real (the wrinkle's
+    reflection times complex conjugation commutes with the Hessian): the full complex form
+    on the same functions has an imaginary part at rounding, the same real part, and the
+    plain exponential basis (a unitary change of basis) the same spectrum."""
+    pb, pt = branch.problem, branch.points[-1]
+    cell = branch.cell
+    A = pb._state(pt.u, pt.g_f)["A"]
+    for q in (0.07, 0.25, 0.5):
+        b = cell.bloch_basis(q * cell.kh)
+        assert b.real_form and not b.complex
+        full = Basis(b.comp, b.T, b.D, b.order, "full")
+        H, Hc = cell.hessian_band(A, b), cell.hessian_band(A, full)
+        scale = np.max(np.abs(Hc))
+        assert H.dtype == float and Hc.dtype == complex
+        assert np.max(np.abs(Hc.imag)) <= 1e-14 * scale
+        assert np.max(np.abs(Hc.real - H)) <= 1e-14 * scale
+        s = np.where(b.comp == 0, -1j, 1.0)[:, None]  # back to exp(i m X1) on u1
+        plain = Basis(b.comp, b.T * s, b.D * s, b.order, "plain")
+        Hp = cell.hessian_band(A, plain)
+        assert np.max(np.abs(Hp.imag)) > 1e-6 * scale  # the plain basis is not real
+        lam = np.linalg.eigvalsh(dense(H))[:3]
+        assert np.allclose(np.linalg.eigvalsh(dense(Hp))[:3], lam, rtol=1e-10, atol=1e-12 * scale)
+
+
 def test_complex_half_block_holds_both_real_doubling_classes(branch):
     """At q = k/2 the complex Bloch block on the frequencies +-(m + 1/2) k, m <= N, spans the
     same fields as the two real classes together: the lowest eigenvalues agree to rounding
@@ -154,6 +206,21 @@ def test_warm_lowest_eigenvalue_equals_the_banded_eigensolver(branch):
         A = pb._state(pt.u, pt.g_f)["A"]
         ab = branch.cell.hessian_band(A, branch.cell.doubling_basis("trough"))
         assert f(ab) == pytest.approx(smallest_eigenvalue(ab), rel=1e-9, abs=1e-13)
+
+
+def test_map_boundary_converges_to_the_pinpointed_crossings(point):
+    """The map's boundary (a polynomial through the bracketing step's end and interior
+    values) against Brent's pinpointing on the same branch: at q = k/4 (a complex block)
+    and q = k/2 (the lower of the two real classes), closer with more interior points."""
+    cell = Cell(10.0, 1.0, 0.49, point.kh, COARSE, q_min=0.25 * point.kh)
+    prm = Params(ds=0.05, ds_max=0.25, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
+    br = WrinkleBranch(cell, point.g_f, prm)
+    b2 = period_doubling(cell, point.g_f, branch=br)
+    maps = {n: stability_map(br, [0.25, 0.5], 1.8 * b2.g_f, interior=n) for n in (1, 4)}
+    quarter = bloch_crossing(br, 0.25 * cell.kh).g_f
+    for j, ref in ((0, quarter), (1, b2.g_f)):
+        errs = {n: abs(m.boundary_g_f[j] / ref - 1) for n, m in maps.items()}
+        assert errs[4] < 1e-7 and errs[4] < errs[1]
 
 
 def test_period_doubling_of_mu10_is_trough_centred_and_above_b1(point):

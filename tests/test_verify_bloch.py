@@ -21,7 +21,16 @@ FAMILIES = {"harmonics": (2, 3, 4), "degree": (2, 3, 4), "depth": (10.0, 13.0, 1
 
 @pytest.fixture(scope="module")
 def coarse(tmp_path_factory):
-    a = analyse(10.0, 1.0, 0.49, q_points=2, reference=REF, families=FAMILIES, map_reference=REF)
+    a = analyse(
+        10.0,
+        1.0,
+        0.49,
+        q_points=2,
+        reference=REF,
+        families=FAMILIES,
+        map_reference=REF,
+        g_end_factor=1.8,  # the map reaches the q = k/4 crossing (1.59 B2 here)
+    )
     path = tmp_path_factory.mktemp("bloch") / "mu_ratio~10" / "growth_ratio~1.nc"
     path.parent.mkdir(parents=True)
     write_dataset(to_dataset(a), path, config={}, runtime_s=a.runtime_s)
@@ -41,7 +50,10 @@ def test_point_rows_decide_by_their_tolerances(coarse):
     ref = rows["bloch.mu10.rg1.b2_refinement"]
     assert ref.error == pytest.approx(a.error_estimate)
     assert (ref.status == REPRODUCED) == (a.error_estimate <= vb.B2_TOL)
-    assert "bloch.mu10.rg1.map" in rows
+    half, quarter = rows["bloch.mu10.rg1.map"], rows["bloch.mu10.rg1.map.q0.25"]
+    assert half.error == pytest.approx(a.map_error_at_half)
+    assert quarter.error == pytest.approx(a.map_error_refined[0.25])
+    assert quarter.reference == pytest.approx(a.refined_boundary[0.25])
 
 
 def _fe(tmp_path, width, ladder):

@@ -673,6 +673,7 @@ def cmd_bloch(args):
         "side_band_g_f",
         "side_band_q_over_k",
         "map_error_at_half",
+        "map_error_refined",
         "map_resolution",
         "refined_boundary",
         "c1_branch",

@@ -90,6 +90,16 @@ def ldl_solve(Ut, d, b):
     return x
 
 
+@njit(cache=True)
+def quadratic_band(H0, H1, H2, q, out):
+    """``out = H0 + q H1 + q^2 H2`` elementwise in one pass (``out`` in any layout, e.g.
+    the column-major one LAPACK factorises without a copy)."""
+    for j in range(H0.shape[1]):
+        for r in range(H0.shape[0]):
+            out[r, j] = H0[r, j] + q * (H1[r, j] + q * H2[r, j])
+    return out
+
+
 def matvec(ab, x):
     """``K x`` from the upper band (a check of the storage; not in a hot path)."""
     u = ab.shape[0] - 1
@@ -102,4 +112,4 @@ def matvec(ab, x):
     return y
 
 
-__all__ = ["assemble", "ldl", "ldl_solve", "matvec"]
+__all__ = ["assemble", "ldl", "ldl_solve", "matvec", "quadratic_band"]

@@ -117,15 +117,18 @@ def substrate_breaks(depth: float, n: int, top: float) -> np.ndarray:
 class Basis:
     """A trigonometric basis on one period: component ``comp[b]`` (0: u1, 1: u2), values
     ``T[b, t]`` and X1-derivatives ``D[b, t]`` at the cell's quadrature angles, and the
-    harmonic order ``order[b]`` (units of ``k``) that names it."""
+    harmonic order ``order[b]`` (units of ``k``) that names it. ``real_form``: complex
+    functions on which every Hessian the cell forms is real (the real part is all that is
+    computed, and the band is real)."""
 
-    def __init__(self, comp, T, D, order, name):
+    def __init__(self, comp, T, D, order, name, real_form=False):
         self.comp = np.asarray(comp, int)
         self.T, self.D = np.asarray(T), np.asarray(D)
         self.order = np.asarray(order, float)
         self.name = name
         self.size = len(self.comp)
-        self.complex = np.iscomplexobj(self.T) or np.iscomplexobj(self.D)
+        self.real_form = bool(real_form)
+        self.complex = (np.iscomplexobj(self.T) or np.iscomplexobj(self.D)) and not real_form
         if np.any(np.diff(self.comp) < 0):
             raise ValueError("a basis lists its u1 functions before its u2 functions")
 
@@ -203,19 +206,28 @@ class Cell:
         return Basis(comp, T, D, np.concatenate([n1, n2]), "symmetric")
 
     def bloch_basis(self, q: float, lowest=None) -> Basis:
-        """The Bloch block at wave number ``q``: ``exp(i (n k + q) X1)``, ``lowest <= n <= N``
-        (default ``-N``), both components (the factor ``exp(i q X1)`` cancels in every
-        Hermitian form and is dropped from the values; it stays in the derivatives)."""
+        r"""The Bloch block at wave number ``q``: ``u1 = i exp(i (n k + q) X1)``, ``u2 =
+        exp(i (n k + q) X1)``, ``lowest <= n <= N`` (default ``-N``); the factor ``exp(i q
+        X1)`` cancels in every Hermitian form and is dropped from the values (it stays in the
+        derivatives).
+
+        The factor ``i`` on u1 makes the block real symmetric: the wrinkle is symmetric under
+        the reflection ``R: X1 -> -X1, u1 -> -u1``, so the Hessian commutes with the
+        antiunitary ``T w = R conj(w)``, which maps ``exp(i m X1)`` to itself and a
+        coefficient pair ``(c1, c2)`` to ``(-conj(c1), conj(c2))``; the basis functions are
+        fixed by ``T`` and every entry ``<phi_a, H phi_b>`` is real. A real symmetric band
+        costs a quarter of a Hermitian one to factorise."""
         N, k, th = self.res.harmonics, self.kh, self.theta
         n = np.arange(-N if lowest is None else lowest, N + 1)
         E = np.exp(1j * np.outer(n, th))
         D = 1j * (n * k + q)[:, None] * E
         return Basis(
             [0] * len(n) + [1] * len(n),
-            np.concatenate([E, E]),
-            np.concatenate([D, D]),
+            np.concatenate([1j * E, E]),
+            np.concatenate([1j * D, D]),
             np.concatenate([n + q / k, n + q / k]),
             f"bloch q/k={q / k:.6g}",
+            real_form=True,
         )
 
     def doubling_basis(self, centre: str) -> Basis:
@@ -300,22 +312,28 @@ class Cell:
         dtype = complex if basis.complex else float
         Ke = np.zeros((self.n_el, na, nb, na, nb), dtype=dtype)
         vals = (basis.D, basis.T)  # derivative index 0 (d/dX1) pairs with N, 1 with N'
-        for i in (0, 1):
-            for j in (0, 1):
-                NN = self._shape_products(i, j)  # (e, a*c, q)
-                for c in (0, 1):
-                    sc = basis.block(c)
-                    Sl = np.conj(vals[i][sc])  # (bc, t)
-                    for d in (0, 1):
-                        sd = basis.block(d)
-                        Sr = vals[j][sd]  # (bd, t)
-                        a = A[..., 2 * c + i, 2 * d + j]  # (e, q, t)
-                        C = np.matmul(Sl[None, None] * a[:, :, None, :], Sr.T[None, None]) / M
-                        nc, ndd = C.shape[2], C.shape[3]
-                        blk = np.matmul(NN, C.reshape(self.n_el, nq, nc * ndd))
-                        Ke[:, :, sc, :, sd] += blk.reshape(self.n_el, na, na, nc, ndd).transpose(
-                            0, 1, 3, 2, 4
-                        )
+        # the block of (component c, derivative i) against (d, j) is the Hermitian transpose
+        # of (d, j) against (c, i): each unordered pair is formed once
+        slots = [(c, i) for c in (0, 1) for i in (0, 1)]
+        for x, (c, i) in enumerate(slots):
+            sc = basis.block(c)
+            Sl = vals[i][sc]  # (bc, t)
+            for d, j in slots[x:]:
+                NN = self._shape_products(i, j)  # (e, a*a', q)
+                sd = basis.block(d)
+                Sr = vals[j][sd]  # (bd, t)
+                a = A[..., 2 * c + i, 2 * d + j][:, :, None, :]  # (e, q, 1, t)
+                if basis.real_form:  # Re(conj(Sl) a Sr)
+                    C = np.matmul(Sl.real * a, Sr.real.T) + np.matmul(Sl.imag * a, Sr.imag.T)
+                else:
+                    C = np.matmul(np.conj(Sl) * a, Sr.T)
+                C /= M
+                nc, ndd = C.shape[2], C.shape[3]
+                blk = np.matmul(NN, C.reshape(self.n_el, nq, nc * ndd))
+                blk = blk.reshape(self.n_el, na, na, nc, ndd).transpose(0, 1, 3, 2, 4)
+                Ke[:, :, sc, :, sd] += blk
+                if (d, j) != (c, i):
+                    Ke[:, :, sd, :, sc] += np.conj(blk.transpose(0, 3, 4, 1, 2))
         m = na * nb
         Ke = Ke.reshape(self.n_el, m, m)
         u = m - 1

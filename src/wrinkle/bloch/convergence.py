@@ -43,11 +43,14 @@ FAMILIES = {
     "degree": (4, 5, 6),
     "depth": (12.0, 16.0, 20.0),
 }
-#: the map's resolution: a complex Bloch block has ``2 (2N + 1)`` functions per node, so its
-#: banded Cholesky costs ``~ N^3``; the map runs coarser than the B2 reference, and its error
-#: is measured where both exist (the column q = k/2 against the converged B2)
+#: the map's resolution: the coarsest member of the families within 1e-4 of the
+#: extrapolated B2 at every point of the paper scene (harmonics 10 is the largest error,
+#: 2.8e-5 at mu_f/mu_s = 10; degree 6 and depth 12 add < 1e-6); a Bloch block has
+#: ``2 (2N + 1)`` functions per node and its banded Cholesky costs ``~ N^3``, so the map
+#: does not run at the reference's N = 12. Its error is measured where both exist: the
+#: columns q = k/2 (against B2) and q = k/4 (against the pinpointed crossing).
 MAP_REFERENCE = Resolution(
-    harmonics=8, degree=5, film_elements=2, substrate_elements=10, depth=12.0
+    harmonics=10, degree=6, film_elements=2, substrate_elements=10, depth=12.0
 )
 
 
@@ -131,6 +134,7 @@ class BlochAnalysis:
     first_instability_q_over_k: float | None = None
     first_instability_mode: str | None = None
     map_error_at_half: float | None = None  # the map's q = k/2 boundary against B2, relative
+    map_error_refined: dict = field(default_factory=dict)  # q/k -> against the pinpointed
     quadrupling_g_f: float | None = None  # the map's boundary at q = k/4 (if on the grid)
     side_band_g_f: float | None = None  # the map's boundary at its smallest q
     side_band_q_over_k: float | None = None
@@ -231,6 +235,9 @@ def analyse(
     for x in refined_q:  # e.g. the quadrupling, the FE widths' lowest threshold where not B2
         c = bloch_crossing(ref.branch, x * kh)
         out.refined_boundary[float(x)] = None if c is None else c.g_f
+        j = np.flatnonzero(np.isclose(out.map.q_over_k, x)) if out.map is not None else []
+        if c is not None and len(j) and np.isfinite(out.map.boundary_g_f[j[0]]):
+            out.map_error_refined[float(x)] = float(out.map.boundary_g_f[j[0]] / c.g_f - 1)
     out.c1_branch, out.c1_branch_spread = small_amplitude_c1(ref_cell, g_exact)
     out.runtime_s = time.perf_counter() - t0
     return out
@@ -266,7 +273,7 @@ def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, referenc
     cell = Cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
     prm = Params(ds=0.05, ds_max=0.25, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
     branch = WrinkleBranch(cell, g_guess, prm)  # the map samples the branch: longer steps
-    return stability_map(branch, q_over_k, g_end, refine=False)
+    return stability_map(branch, q_over_k, g_end)
 
 
 __all__ = ["BlochError", "FAMILIES", "REFERENCE", "analyse", "bloch_map", "study_family"]

@@ -25,13 +25,12 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicSpline
-from scipy.linalg import cho_solve_banded, cholesky_banded, eig_banded, eigvals_banded
-from scipy.linalg.lapack import dgbtrf, dgbtrs
+from scipy.linalg import eig_banded, eigvals_banded, get_lapack_funcs
+from scipy.linalg.lapack import dgbtrf, dgbtrs, dpbtrf, dpbtrs
 from scipy.optimize import brentq
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
-from wrinkle.bloch.band import ldl, ldl_solve
+from wrinkle.bloch.band import ldl, ldl_solve, quadratic_band
 from wrinkle.bloch.cell import Basis, Cell, Resolution
 from wrinkle.continuation.engine import Params, continuation, correct, switch
 from wrinkle.continuation.problem import Factorised, Problem, SolveError
@@ -47,57 +46,74 @@ def smallest_eigenvalue(ab) -> float:
     return float(eigvals_banded(ab, lower=False, select="i", select_range=(0, 0))[0])
 
 
-class LowestEigenvalue:
-    """``lambda_min`` of a sequence of nearby Hermitian band matrices (along a branch, over
-    ``q``): Lanczos on ``(H - sigma)^-1`` with ``sigma`` below the previous value, checked by
-    a Cholesky factorisation (which exists only if ``sigma < lambda_min``), warm-started
-    from the previous eigenvector (the first call shifts from 0). Where this fails, the
-    banded eigensolver decides. Converged to ``tol`` relative in ``1 / (lambda - sigma)``."""
+#: Lanczos vectors of :class:`LowestEigenvalue` (6 measured fastest on the 32-q map: fewer
+#: restarts than 4, fewer solves than 8 or 12)
+LANCZOS_VECTORS = 6
 
-    def __init__(self, tol=1e-12):
+
+class LowestEigenvalue:
+    """``lambda_min`` of a sequence of nearby symmetric (or Hermitian) band matrices (along a
+    branch, over ``q``): Lanczos on ``(H - sigma)^-1`` with ``sigma`` below the value
+    extrapolated from the previous two, checked by a Cholesky factorisation (which exists
+    only if ``sigma < lambda_min``), warm-started from the previous eigenvector (the first
+    call shifts from 0). Where this fails, the banded eigensolver decides. Converged to
+    ``tol`` relative in ``1 / (lambda - sigma)``; ``ncv`` Lanczos vectors (with ``sigma``
+    close, ``1 / (lambda - sigma)`` is well separated and a short basis converges in one
+    pass)."""
+
+    def __init__(self, tol=1e-12, ncv=LANCZOS_VECTORS):
         self.tol = tol
+        self.ncv = ncv
         self.value = None
+        self.previous = None
         self.vector = None
 
     def __call__(self, ab) -> float:
         u = ab.shape[0] - 1
         scale = float(np.max(np.abs(ab[u])))
-        # sigma just below the previous value (a distant shift slows Lanczos where the lowest
-        # eigenvalues cluster, as near q = 0); without one, just below 0 (the question is the
-        # sign); widened until the Cholesky test passes
-        ref = 0.0 if self.value is None else self.value
-        delta = max(0.5 * abs(ref), 1e-10 * scale)
+        # sigma just below the value expected from the last two (a distant shift slows
+        # Lanczos where the lowest eigenvalues cluster, as near q = 0); without one, just
+        # below 0 (the question is the sign); widened until the Cholesky test passes
+        ref, change = (0.0, 0.0) if self.value is None else (self.value, 0.0)
+        if self.previous is not None:
+            change = abs(self.value - self.previous)
+            ref = min(ref, 2.0 * self.value - self.previous)
+        delta = max(0.5 * abs(ref), 0.5 * change, 1e-10 * scale)
         sigma = ref - delta
-        shifted = ab.copy()
+        pbtrf, pbtrs = get_lapack_funcs(("pbtrf", "pbtrs"), (ab,))
         for _ in range(24):
-            shifted[u] = ab[u] - sigma
-            try:
-                cb = cholesky_banded(shifted, lower=False, check_finite=False)
+            cb = np.array(ab, order="F")  # column-major: LAPACK factorises it in place
+            cb[u] -= sigma
+            cb, info = pbtrf(cb, lower=0, overwrite_ab=1)
+            if info == 0:
                 break
-            except np.linalg.LinAlgError:
-                delta *= 4.0
-                sigma = ref - delta
+            delta *= 4.0
+            sigma = ref - delta
         else:
             return self._direct(ab)
         n = ab.shape[1]
-        op = LinearOperator(
-            (n, n),
-            matvec=lambda x: cho_solve_banded((cb, False), x, check_finite=False),
-            dtype=ab.dtype,
-        )
+        op = LinearOperator((n, n), matvec=lambda x: pbtrs(cb, x, lower=0)[0], dtype=ab.dtype)
         v0 = self.vector if self.vector is not None and len(self.vector) == n else None
         try:
-            theta, vec = eigsh(op, k=1, which="LA", v0=v0, tol=self.tol, ncv=min(n, 20))
+            theta, vec = eigsh(op, k=1, which="LA", v0=v0, tol=self.tol, ncv=min(n, self.ncv))
         except ArpackNoConvergence:
             return self._direct(ab)
-        self.value = float(sigma + 1.0 / theta[0].real)
-        self.vector = vec[:, 0]
-        return self.value
+        return self._set(float(sigma + 1.0 / theta[0].real), vec[:, 0])
+
+    def _set(self, value, vector):
+        self.previous, self.value, self.vector = self.value, value, vector
+        return value
 
     def _direct(self, ab):
         w, v = eig_banded(ab, lower=False, select="i", select_range=(0, 0))
-        self.value, self.vector = float(w[0]), v[:, 0]
-        return self.value
+        return self._set(float(w[0]), v[:, 0])
+
+
+def _cholesky_solve(cb, b):
+    x, info = dpbtrs(cb, np.asarray(b, float), lower=0)
+    if info != 0:
+        raise SolveError(f"banded Cholesky solve failed (LAPACK pbtrs info {info})")
+    return x
 
 
 def _general_band(ab):
@@ -113,9 +129,17 @@ def _general_band(ab):
 
 
 def factorise_band(ab) -> Factorised:
-    """``U^T D U`` of a real symmetric band matrix (:func:`wrinkle.bloch.band.ldl`): the
-    solve and the inertia (negative pivots). Where a pivot falls below its rounding level
-    (no pivoting), LU with partial pivoting solves and the banded eigensolver counts."""
+    """The solve and the inertia of a real symmetric band matrix: LAPACK's banded Cholesky
+    where it exists with every pivot ``d_j = L_jj^2`` above the rounding level of its column
+    (no negative eigenvalue; the column's scale ``K_jj + sum_k L_jk^2 = 2 K_jj - d_j``), else
+    ``U^T D U`` (:func:`wrinkle.bloch.band.ldl`, the negative pivots). Where a pivot of that
+    falls below its rounding level (no pivoting), LU with partial pivoting solves and the
+    banded eigensolver counts."""
+    cb, info = dpbtrf(ab, lower=0)
+    if info == 0:
+        d = cb[-1] ** 2
+        if np.all(d > 64 * EPS * (2 * ab[-1] - d)):
+            return Factorised(solve=lambda b: _cholesky_solve(cb, b), negative=0)
     W, d, ok = ldl(ab)
     if ok:
         return Factorised(
@@ -228,9 +252,12 @@ class WrinkleProblem(Problem):
     def bloch_eigenvalues(self, u, p, qs, solvers=None):
         """``lambda_min(H(q))`` for every ``q`` in ``qs`` (``solvers``: one
         :class:`LowestEigenvalue` per ``q``, warm from a nearby state)."""
-        H0, H1, H2 = self.bloch_blocks(u, p)
+        H0, H1, H2 = (np.asfortranarray(H) for H in self.bloch_blocks(u, p))
         solvers = solvers or [smallest_eigenvalue] * len(qs)
-        return np.array([f(H0 + q * H1 + q * q * H2) for q, f in zip(qs, solvers, strict=True)])
+        H = np.empty_like(H0, order="F")
+        return np.array(
+            [f(quadratic_band(H0, H1, H2, q, H)) for q, f in zip(qs, solvers, strict=True)]
+        )
 
 
 @dataclass
@@ -456,51 +483,98 @@ def q_grid(n: int) -> np.ndarray:
     return np.arange(1, n + 1) / (2.0 * n)
 
 
-def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, refine=True) -> StabilityMap:
-    """Extend ``branch`` to ``g_end`` and evaluate every Bloch block at every point; the
-    boundary of each ``q`` is pinpointed on its bracketing step (``refine``) or the root of a
-    cubic spline of ``lambda_min`` in arclength (with ``g_f`` and the amplitude splined
-    alike)."""
+def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, interior=2) -> StabilityMap:
+    """Extend ``branch`` to ``g_end``, evaluate every Bloch block at every point, and find
+    the stability boundary ``g_f(q)``: the first step on which ``lambda_min(q)`` changes
+    sign gets ``interior`` more equilibria (at equal arclength fractions, shared by every
+    ``q`` whose sign changes there), and the root is that of the polynomial through the
+    step's ``interior + 2`` values in arclength (``g_f`` and the amplitude interpolated
+    alike). The interpolant is local: ``lambda_min`` has kinks where two eigenvalues cross
+    (a spline through the whole branch feels them on neighbouring steps).
+
+    At ``q = k/2`` the block splits into the two real period-doubling classes, whose lowest
+    eigenvalues cross each other along the branch; each class is rooted on its own (the
+    column holds ``2 min`` of the two, the complex block's normalisation)."""
     t0 = time.perf_counter()
     pb = branch.problem
     while branch.points[-1].g_f < g_end:
         branch.extend(steps=2)
-    qs = np.asarray(q_over_k, float) * branch.cell.kh
+    q_over_k = np.asarray(q_over_k, float)
+    half = np.isclose(q_over_k, 0.5, rtol=0, atol=1e-12)
+    qs = q_over_k[~half] * branch.cell.kh
     solvers = [LowestEigenvalue(tol=1e-9) for _ in qs]
     first = LowestEigenvalue(tol=1e-9)  # the first point: warm from q to q
-    p0 = branch.points[0]
-    H0, H1, H2 = pb.bloch_blocks(p0.u, p0.g_f)
+    pts = branch.points
+    lam = np.empty((len(pts), len(q_over_k)))
+    H0, H1, H2 = pb.bloch_blocks(pts[0].u, pts[0].g_f)
+    first_values = []
     for q, f in zip(qs[::-1], solvers[::-1], strict=True):
-        first(H0 + q * H1 + q * q * H2)
+        first_values.append(first(H0 + q * H1 + q * q * H2))
         f.value, f.vector = first.value, first.vector
-    lam = np.array([pb.bloch_eigenvalues(p.u, p.g_f, qs, solvers) for p in branch.points])
-    bg = np.full(len(qs), np.nan)
-    ba = np.full(len(qs), np.nan)
-    pts = branch.points
-    steps = [_step_length(pb, a, b) for a, b in zip(pts[:-1], pts[1:], strict=True)]
-    g_pts = np.array([p.g_f for p in pts])
-    a_pts = np.array([p.amplitude for p in pts])
-    for j, q in enumerate(qs):
-        col = lam[:, j]
-        if col[0] <= 0:
-            bg[j], ba[j] = branch.points[0].g_f, branch.points[0].amplitude
-            continue
+    lam[0, ~half] = first_values[::-1]
+    centres = ("crest", "trough") if half.any() else ()
+    class_solvers = {c: LowestEigenvalue(tol=1e-9) for c in centres}
+    lam_class = {c: np.empty(len(pts)) for c in centres}
+    for i, p in enumerate(pts):
+        if i:
+            lam[i, ~half] = pb.bloch_eigenvalues(p.u, p.g_f, qs, solvers)
+        for c in centres:
+            lam_class[c][i] = pb.doubling_eigenvalue(p.u, p.g_f, c, class_solvers[c])
+        if centres:
+            lam[i, half] = 2.0 * min(lam_class[c][i] for c in centres)
+    # the columns to root: every q off k/2, and each class at k/2
+    columns = [
+        (lam[:, j], q, solvers[n])
+        for n, (j, q) in enumerate(zip(np.flatnonzero(~half), qs, strict=True))
+    ]
+    columns += [(lam_class[c], c, class_solvers[c]) for c in centres]
+    step_of = []
+    for col, _, _ in columns:
         idx = np.flatnonzero((col[:-1] > 0) & (col[1:] <= 0))
-        if not idx.size:
-            continue
-        i = int(idx[0])
-        if refine:
-            c = branch.crossing(i, col[i], col[i + 1], bloch_test(pb, q), xtol=1e-9)
-            bg[j], ba[j] = c.g_f, c.amplitude
-        else:  # cubic splines in arclength through every point (lambda is smooth there)
-            arc = np.concatenate([[0.0], np.cumsum(steps)])
-            lam_s = CubicSpline(arc, col)
-            s_star = brentq(lam_s, arc[i], arc[i + 1], xtol=1e-14)
-            bg[j] = float(CubicSpline(arc, g_pts)(s_star))
-            ba[j] = float(CubicSpline(arc, a_pts)(s_star))
-    pts = branch.points
+        step_of.append(-1 if col[0] <= 0 else (int(idx[0]) if idx.size else None))
+    roots = [None] * len(columns)
+    for i in sorted({s for s in step_of if s is not None and s >= 0}):
+        a, b = pts[i], pts[i + 1]
+        lb = _step_length(pb, a, b)
+        ls = lb * np.arange(interior + 2) / (interior + 1)
+        states = [(a.u, a.g_f)] + [branch.state_at(i, l) for l in ls[1:-1]] + [(b.u, b.g_f)]
+        g_loc = np.array([g for _, g in states])
+        a_loc = np.array([pb.amplitude(u) for u, _ in states])
+        here = [n for n, s in enumerate(step_of) if s == i]
+        vals = {n: [columns[n][0][i]] for n in here}
+        for u, g in states[1:-1]:
+            blocks = None
+            for n in here:
+                col, key, f = columns[n]
+                f.value, f.previous = col[i + 1], None  # a shift below the whole step
+                if isinstance(key, str):
+                    vals[n].append(pb.doubling_eigenvalue(u, g, key, f))
+                    continue
+                blocks = blocks or pb.bloch_blocks(u, g)
+                vals[n].append(f(blocks[0] + key * blocks[1] + key * key * blocks[2]))
+        for n in here:
+            y = np.array(vals[n] + [columns[n][0][i + 1]])
+            poly = np.polynomial.Polynomial.fit(ls, y, len(ls) - 1)
+            l_star = brentq(poly, 0.0, lb, xtol=1e-14 * max(1.0, lb))
+            g_poly = np.polynomial.Polynomial.fit(ls, g_loc, len(ls) - 1)
+            a_poly = np.polynomial.Polynomial.fit(ls, a_loc, len(ls) - 1)
+            roots[n] = (float(g_poly(l_star)), float(a_poly(l_star)))
+    loss = [
+        (pts[0].g_f, pts[0].amplitude)
+        if s == -1
+        else (roots[n] if s is not None else (np.nan, np.nan))
+        for n, s in enumerate(step_of)
+    ]
+    bg = np.full(len(q_over_k), np.nan)
+    ba = np.full(len(q_over_k), np.nan)
+    off = np.flatnonzero(~half)
+    for n, j in enumerate(off):
+        bg[j], ba[j] = loss[n]
+    if centres:
+        g_half, a_half = min(loss[len(off) :], key=lambda x: np.inf if np.isnan(x[0]) else x[0])
+        bg[half], ba[half] = g_half, a_half
     return StabilityMap(
-        q_over_k=np.asarray(q_over_k, float),
+        q_over_k=q_over_k,
         g_f=np.array([p.g_f for p in pts]),
         amplitude=np.array([p.amplitude for p in pts]),
         lambda_min=lam,

@@ -23,10 +23,11 @@ B1_TOL = 1e-8
 C1_TOL = 1e-4
 #: B2's refinement target (the issue's 1e-4 relative)
 B2_TOL = 1e-4
-#: the map runs at a coarser resolution than B2 (N = 8, p = 5: the harmonics family's N = 8
-#: member is 2.4e-4 off at mu_f/mu_s = 10) and splines lambda_min between its branch points
-#: (4e-4 there with 0.25 arclength steps): its q = k/2 boundary within this of B2
-MAP_TOL = 1e-3
+#: the map's resolution is converged to B2's target (the coarsest family member within 1e-4
+#: of the extrapolated B2, :data:`wrinkle.bloch.convergence.MAP_REFERENCE`) and its
+#: boundary is the root of a local interpolant on a refined step: its columns q = k/2 and
+#: q = k/4 within this of the pinpointed reference values
+MAP_TOL = 1e-4
 
 
 def _info(path):
@@ -95,18 +96,22 @@ def point_rows(path, nu) -> list[Row]:
         )
     )
     err = info.get("map_error_at_half")
-    if err is not None:
+    checks = [("", 0.5, info["period_doubling_g_f"], err, "B2")] if err is not None else []
+    for x, e in (info.get("map_error_refined") or {}).items():
+        ref = (info.get("refined_boundary") or {}).get(x)
+        checks.append((f".q{float(x):g}", float(x), ref, e, "the pinpointed crossing"))
+    for suffix, x, ref, e, what in checks:
         rows.append(
             error_row(
-                f"bloch.{pid}.map",
-                f"Bloch map: its q = k/2 boundary against B2 ({lab})",
-                info["period_doubling_g_f"],
-                info["period_doubling_g_f"] * (1 + err),
-                err,
+                f"bloch.{pid}.map{suffix}",
+                f"Bloch map: its q/k = {x:g} boundary against {what} ({lab})",
+                ref,
+                ref * (1 + e),
+                e,
                 MAP_TOL,
                 against="mesh",
                 evidence=[f"{src}: map resolution {info.get('map_resolution')}"],
-                note="the map's coarser resolution; the figure's accuracy",
+                note="the map's resolution and its local interpolation; the figure's accuracy",
             )
         )
     return rows
