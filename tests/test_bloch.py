@@ -14,7 +14,6 @@ from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.bloch.band import ldl, ldl_solve, matvec, quadratic_band
 from wrinkle.bloch.cell import Basis, Cell, Resolution, gauss_lobatto_nodes, lagrange_basis
 from wrinkle.bloch.convergence import study_family
-from wrinkle.continuation.engine import Params
 from wrinkle.bloch.wrinkle import (
     LowestEigenvalue,
     WrinkleBranch,
@@ -22,9 +21,10 @@ from wrinkle.bloch.wrinkle import (
     bloch_crossing,
     factorise_band,
     period_doubling,
-    stability_map,
     smallest_eigenvalue,
+    stability_map,
 )
+from wrinkle.continuation.engine import Params
 
 COARSE = Resolution(harmonics=4, degree=3, film_elements=2, substrate_elements=6, depth=16.0)
 
@@ -159,6 +159,33 @@ def test_bloch_block_is_exactly_quadratic_in_q(branch):
     q = 0.3 * cell.kh
     direct = cell.hessian_band(pb._state(pt.u, pt.g_f)["A"], cell.bloch_basis(q))
     assert np.allclose(H0 + q * H1 + q * q * H2, direct, atol=1e-11 * np.max(np.abs(direct)))
+
+
+def test_hessian_from_fourier_coefficients_equals_the_quadrature_sum(branch):
+    """The Hessian formed from the tangent moduli's discrete Fourier coefficients and the
+    one summed over the quadrature angles: the same numbers to rounding, on every basis."""
+    pb, pt = branch.problem, branch.points[-1]
+    cell = branch.cell
+    A = pb._state(pt.u, pt.g_f)["A"]
+    bases = [
+        cell.symmetric_basis(),
+        cell.doubling_basis("crest"),
+        cell.doubling_basis("trough"),
+        cell.bloch_basis(0.3 * cell.kh),
+    ]
+    for b in bases:
+        Hq = cell.hessian_band(A, b, quadrature=True)
+        Ahat = np.fft.ifft(A, axis=2)
+        for c, i, d, j in [(0, 0, 0, 0), (0, 0, 1, 1), (1, 1, 0, 1), (1, 0, 1, 1)]:
+            G = cell._fourier_products(Ahat, b, c, i, d, j)
+            vals = (b.D, b.T)
+            Sl, Sr = vals[i][b.block(c)], vals[j][b.block(d)]
+            a = A[..., 2 * c + i, 2 * d + j]
+            ref = np.einsum("bt,eqt,ct->eqbc", np.conj(Sl), a, Sr) / len(cell.theta)
+            assert np.max(np.abs(G - (ref if b.complex else ref.real))) <= 1e-13 * np.max(
+                np.abs(ref)
+            ), b.name
+        assert np.max(np.abs(cell.hessian_band(A, b) - Hq)) <= 1e-13 * np.max(np.abs(Hq))
 
 
 def test_bloch_block_is_real_by_the_reflection_symmetry(branch):

@@ -121,13 +121,14 @@ class Basis:
     functions on which every Hessian the cell forms is real (the real part is all that is
     computed, and the band is real)."""
 
-    def __init__(self, comp, T, D, order, name, real_form=False):
+    def __init__(self, comp, T, D, order, name, real_form=False, fourier=None):
         self.comp = np.asarray(comp, int)
         self.T, self.D = np.asarray(T), np.asarray(D)
         self.order = np.asarray(order, float)
         self.name = name
         self.size = len(self.comp)
         self.real_form = bool(real_form)
+        self.fourier = fourier  # (alpha, beta, m): see :func:`trigonometric_basis`
         self.complex = (np.iscomplexobj(self.T) or np.iscomplexobj(self.D)) and not real_form
         if np.any(np.diff(self.comp) < 0):
             raise ValueError("a basis lists its u1 functions before its u2 functions")
@@ -136,6 +137,32 @@ class Basis:
         """The contiguous range of the basis functions of component ``c``."""
         idx = np.flatnonzero(self.comp == c)
         return slice(int(idx[0]), int(idx[-1]) + 1) if idx.size else slice(0, 0)
+
+
+def trigonometric_basis(comp, alpha, m, k, q, theta, order, name, real=False, real_form=False):
+    """A basis given by its exponentials: function ``b`` is ``sum_s alpha[b, s] exp(i m[b, s]
+    theta)`` (``theta = k X1``; the frequencies ``m`` of one basis differ by integers), its
+    X1-derivative ``sum_s beta[b, s] exp(...)`` with ``beta = i (m k + q) alpha`` (``q``: the
+    dropped Bloch factor ``exp(i q X1)``). ``real``: the functions are real (their values'
+    imaginary parts are rounding and are dropped). The coefficients let
+    :meth:`Cell.hessian_band` form every entry from the Fourier coefficients of the tangent
+    moduli instead of a sum over the quadrature angles."""
+    alpha = np.asarray(alpha, complex)
+    m = np.asarray(m, float)
+    beta = 1j * (m * k + q) * alpha
+    E = np.exp(1j * m[..., None] * theta)  # (b, s, t)
+    T, D = np.einsum("bs,bst->bt", alpha, E), np.einsum("bs,bst->bt", beta, E)
+    if real:
+        T, D = T.real.copy(), D.real.copy()
+    return Basis(comp, T, D, order, name, real_form, fourier=(alpha, beta, m))
+
+
+def _sin_cos(n, c):
+    """``sin(n theta)`` (``c = "sin"``) or ``cos(n theta)`` as two exponentials each."""
+    n = np.asarray(n, float)
+    one = np.ones_like(n)
+    a = np.stack([one / 2j, -one / 2j] if c == "sin" else [one / 2, one / 2], axis=1)
+    return a, np.stack([n, -n], axis=1)
 
 
 class Cell:
@@ -192,18 +219,21 @@ class Cell:
     def symmetric_basis(self) -> Basis:
         """The wrinkle's class: ``u1 = sum_{n>=1} sin(n theta)``, ``u2 = sum_{n>=0} cos(n
         theta)`` (u1 odd, u2 even about the crest ``X1 = 0``)."""
-        N, k, th = self.res.harmonics, self.kh, self.theta
-        n1 = np.arange(1, N + 1)
-        n2 = np.arange(0, N + 1)
-        T = np.concatenate([np.sin(np.outer(n1, th)), np.cos(np.outer(n2, th))])
-        D = np.concatenate(
-            [
-                n1[:, None] * k * np.cos(np.outer(n1, th)),
-                -n2[:, None] * k * np.sin(np.outer(n2, th)),
-            ]
-        )
+        N = self.res.harmonics
+        n1, n2 = np.arange(1, N + 1), np.arange(0, N + 1)
+        (a1, m1), (a2, m2) = _sin_cos(n1, "sin"), _sin_cos(n2, "cos")
         comp = [0] * len(n1) + [1] * len(n2)
-        return Basis(comp, T, D, np.concatenate([n1, n2]), "symmetric")
+        return trigonometric_basis(
+            comp,
+            np.concatenate([a1, a2]),
+            np.concatenate([m1, m2]),
+            self.kh,
+            0.0,
+            self.theta,
+            np.concatenate([n1, n2]),
+            "symmetric",
+            real=True,
+        )
 
     def bloch_basis(self, q: float, lowest=None) -> Basis:
         r"""The Bloch block at wave number ``q``: ``u1 = i exp(i (n k + q) X1)``, ``u2 =
@@ -217,14 +247,16 @@ class Cell:
         coefficient pair ``(c1, c2)`` to ``(-conj(c1), conj(c2))``; the basis functions are
         fixed by ``T`` and every entry ``<phi_a, H phi_b>`` is real. A real symmetric band
         costs a quarter of a Hermitian one to factorise."""
-        N, k, th = self.res.harmonics, self.kh, self.theta
+        N, k = self.res.harmonics, self.kh
         n = np.arange(-N if lowest is None else lowest, N + 1)
-        E = np.exp(1j * np.outer(n, th))
-        D = 1j * (n * k + q)[:, None] * E
-        return Basis(
+        alpha = np.concatenate([np.full(len(n), 1j), np.ones(len(n))])[:, None]
+        return trigonometric_basis(
             [0] * len(n) + [1] * len(n),
-            np.concatenate([1j * E, E]),
-            np.concatenate([1j * D, D]),
+            alpha,
+            np.concatenate([n, n])[:, None],
+            k,
+            q,
+            self.theta,
             np.concatenate([n + q / k, n + q / k]),
             f"bloch q/k={q / k:.6g}",
             real_form=True,
@@ -234,17 +266,22 @@ class Cell:
         """Period doubling (``q = k/2``) in one symmetry class, real: ``"crest"``: u2 even and
         u1 odd about the crest ``X1 = 0`` (``u1 ~ sin((m + 1/2) theta)``, ``u2 ~ cos``);
         ``"trough"``: about the trough ``X1 = pi / k`` (``u1 ~ cos``, ``u2 ~ sin``)."""
-        N, k, th = self.res.harmonics, self.kh, self.theta
-        m = np.arange(N + 1) + 0.5
-        s, c = np.sin(np.outer(m, th)), np.cos(np.outer(m, th))
-        mk = (m * k)[:, None]
-        if centre == "crest":
-            T, D = np.concatenate([s, c]), np.concatenate([mk * c, -mk * s])
-        elif centre == "trough":
-            T, D = np.concatenate([c, s]), np.concatenate([-mk * s, mk * c])
-        else:
+        m = np.arange(self.res.harmonics + 1) + 0.5
+        if centre not in ("crest", "trough"):
             raise ValueError(f"centre must be 'crest' or 'trough', got {centre!r}")
-        return Basis([0] * len(m) + [1] * len(m), T, D, np.concatenate([m, m]), centre)
+        kinds = ("sin", "cos") if centre == "crest" else ("cos", "sin")
+        (a1, m1), (a2, m2) = (_sin_cos(m, c) for c in kinds)
+        return trigonometric_basis(
+            [0] * len(m) + [1] * len(m),
+            np.concatenate([a1, a2]),
+            np.concatenate([m1, m2]),
+            self.kh,
+            0.0,
+            self.theta,
+            np.concatenate([m, m]),
+            centre,
+            real=True,
+        )
 
     # --- fields ---------------------------------------------------------------------------
     def nodal(self, U_free: np.ndarray, basis: Basis) -> np.ndarray:
@@ -302,38 +339,57 @@ class Cell:
         """``E = < int Wbar dX2 >`` per unit width."""
         return float(np.sum(W.mean(axis=2) * self.wq))
 
-    def hessian_band(self, A, basis: Basis) -> np.ndarray:
+    def hessian_band(self, A, basis: Basis, quadrature=False) -> np.ndarray:
         """Upper band storage ``ab[u + i - j, j] = H[i, j]`` (``i <= j``) of the Hessian on
-        the free dofs, ``u = (p + 1) n_b - 1``."""
+        the free dofs, ``u = (p + 1) n_b - 1``.
+
+        The X1 half of an entry is the mean over the angles ``theta_t`` of ``conj(phi_b)
+        A phi_b'``; for a basis of exponentials (:func:`trigonometric_basis`) that is a sum of
+        the discrete Fourier coefficients ``Ahat[n] = mean_t A(theta_t) exp(i n theta_t)`` at
+        ``n = m_b' - m_b`` (mod the number of angles, exactly the same sum), used for bases
+        of single exponentials; ``quadrature`` forms it from the values (the check of the
+        first)."""
         M = len(self.theta)
         nb = basis.size
         na = self.N.shape[2]
         nq = self.N.shape[1]
         dtype = complex if basis.complex else float
-        Ke = np.zeros((self.n_el, na, nb, na, nb), dtype=dtype)
         vals = (basis.D, basis.T)  # derivative index 0 (d/dX1) pairs with N, 1 with N'
-        # the block of (component c, derivative i) against (d, j) is the Hermitian transpose
-        # of (d, j) against (c, i): each unordered pair is formed once
-        slots = [(c, i) for c in (0, 1) for i in (0, 1)]
-        for x, (c, i) in enumerate(slots):
-            sc = basis.block(c)
-            Sl = vals[i][sc]  # (bc, t)
-            for d, j in slots[x:]:
-                NN = self._shape_products(i, j)  # (e, a*a', q)
-                sd = basis.block(d)
-                Sr = vals[j][sd]  # (bd, t)
-                a = A[..., 2 * c + i, 2 * d + j][:, :, None, :]  # (e, q, 1, t)
-                if basis.real_form:  # Re(conj(Sl) a Sr)
-                    C = np.matmul(Sl.real * a, Sr.real.T) + np.matmul(Sl.imag * a, Sr.imag.T)
-                else:
-                    C = np.matmul(np.conj(Sl) * a, Sr.T)
-                C /= M
-                nc, ndd = C.shape[2], C.shape[3]
-                blk = np.matmul(NN, C.reshape(self.n_el, nq, nc * ndd))
-                blk = blk.reshape(self.n_el, na, na, nc, ndd).transpose(0, 1, 3, 2, 4)
-                Ke[:, :, sc, :, sd] += blk
-                if (d, j) != (c, i):
-                    Ke[:, :, sd, :, sc] += np.conj(blk.transpose(0, 3, 4, 1, 2))
+        # the coefficient sum is the cheaper where each function is one exponential (Bloch
+        # blocks: 25 % faster than the angle sum at N = 10); sines and cosines (two each)
+        # make it the dearer (35 % slower), so real bases sum over the angles
+        fourier = basis.fourier is not None and basis.fourier[2].shape[1] == 1
+        Ahat = np.fft.ifft(A, axis=2) if fourier and not quadrature else None
+
+        def products(c, i, d, j):  # (e, q, b in c, b' in d)
+            if Ahat is not None:
+                return self._fourier_products(Ahat, basis, c, i, d, j)
+            Sl, Sr = vals[i][basis.block(c)], vals[j][basis.block(d)]
+            a = A[..., 2 * c + i, 2 * d + j][:, :, None, :]  # (e, q, 1, t)
+            if basis.real_form:  # Re(conj(Sl) a Sr)
+                C = np.matmul(Sl.real * a, Sr.real.T) + np.matmul(Sl.imag * a, Sr.imag.T)
+            else:
+                C = np.matmul(np.conj(Sl) * a, Sr.T)
+            return C / M
+
+        # X1 halves G_ij[e, q, b, b'] for the derivative pairs (0, 0), (1, 1), (0, 1); in
+        # G_ii the block (c, d) = (1, 0) is the Hermitian transpose of (0, 1), and the pair
+        # (1, 0) adds the Hermitian transpose of the element matrix of (0, 1)
+        K = {}
+        for i, j in ((0, 0), (1, 1), (0, 1)):
+            G = np.zeros((self.n_el, nq, nb, nb), dtype=dtype)
+            for c in (0, 1):
+                for d in (0, 1):
+                    sc, sd = basis.block(c), basis.block(d)
+                    if i == j and (c, d) == (1, 0):
+                        G[:, :, sc, sd] = np.conj(G[:, :, sd, sc].transpose(0, 1, 3, 2))
+                    else:
+                        G[:, :, sc, sd] = products(c, i, d, j)
+            K[i, j] = np.matmul(self._shape_products(i, j), G.reshape(self.n_el, nq, nb * nb))
+        shape = (self.n_el, na, na, nb, nb)
+        Kd = (K[0, 0] + K[1, 1]).reshape(shape)
+        Kx = K[0, 1].reshape(shape)
+        Ke = (Kd + Kx).transpose(0, 1, 3, 2, 4) + np.conj(Kx.transpose(0, 2, 4, 1, 3))
         m = na * nb
         Ke = Ke.reshape(self.n_el, m, m)
         u = m - 1
@@ -345,6 +401,28 @@ class Cell:
         j = np.arange(nb, n_full)[None, :]
         ab[(j - u + r) < nb] = 0.0  # couplings to the clamped node
         return ab
+
+    def _fourier_products(self, Ahat, basis: Basis, c, i, d, j):
+        """``mean_t conj(V_i[b]) A[2c+i, 2d+j] V_j[b']`` for ``b`` in component ``c``, ``b'``
+        in ``d`` (``V_0``: the X1-derivatives, ``V_1``: the values) from ``Ahat``, shape
+        ``(e, q, b, b')``."""
+        alpha, beta, m = basis.fourier
+        coef = (beta, alpha)
+        sc, sd = basis.block(c), basis.block(d)
+        M = Ahat.shape[2]
+        key = (c, i, d, j)
+        cache = basis.__dict__.setdefault("_fourier", {})
+        if key not in cache:
+            ml, mr = m[sc].ravel(), m[sd].ravel()  # (b s)
+            n = np.rint(mr[None, :] - ml[:, None]).astype(int) % M
+            w = np.conj(coef[i][sc]).ravel()[:, None] * coef[j][sd].ravel()[None, :]
+            cache[key] = (n, w)
+        n, w = cache[key]
+        G = Ahat[:, :, :, 2 * c + i, 2 * d + j][:, :, n] * w  # (e, q, b s, b' s')
+        e, nq = G.shape[:2]
+        S = m.shape[1]
+        G = G.reshape(e, nq, sc.stop - sc.start, S, sd.stop - sd.start, S).sum(axis=(3, 5))
+        return G if basis.complex else G.real
 
     def _shape_products(self, i, j):
         """``w_q Ntilde_i[a](q) Ntilde_j[c](q)`` as ``(e, a*c, q)`` (``Ntilde_0 = N``,
