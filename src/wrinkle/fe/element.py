@@ -1,6 +1,10 @@
-"""The 16-node bicubic Lagrange quadrilateral (4x4 nodes) and its 4x4 Gauss rule.
+"""Tensor-product Lagrange quadrilaterals of degree ``p`` (``(p + 1)^2`` nodes) and their
+``(p + 1) x (p + 1)`` Gauss rule; ``p = 3`` is the project's 16-node bicubic element.
 
-Local node ``a = i + 4 j`` sits at ``(xi_i, eta_j)``, ``xi, eta in {-1, -1/3, 1/3, 1}``.
+Local node ``a = i + (p + 1) j`` sits at ``(xi_i, eta_j)``, equispaced in ``[-1, 1]``. On a
+rectangle the stiffness integrand ``dN_a/dX A dN_b/dX`` is a polynomial of degree ``2p`` in
+each direction times the moduli: the ``p + 1``-point Gauss rule (exact to degree ``2p + 1``)
+integrates its polynomial part exactly.
 
 >>> import numpy as np
 >>> N, dN, w = reference_element()
@@ -12,39 +16,56 @@ from __future__ import annotations
 
 import numpy as np
 
-NODES_1D = np.array([-1.0, -1.0 / 3.0, 1.0 / 3.0, 1.0])
+#: the degrees the kernels are tested for (patch, tangent, flat state, inertia)
+DEGREES = (2, 3, 4, 5, 6)
+DEFAULT_DEGREE = 3
 
 
-def lagrange_1d(x):
-    """Values and derivatives of the four cubic Lagrange polynomials at points ``x``."""
-    x = np.atleast_1d(x)
-    L = np.ones((x.size, 4))
-    dL = np.zeros((x.size, 4))
-    for i, xi in enumerate(NODES_1D):
-        others = [xj for j, xj in enumerate(NODES_1D) if j != i]
-        den = np.prod([xi - xj for xj in others])
-        L[:, i] = np.prod([x - xj for xj in others], axis=0) / den
-        for m in range(3):
-            rest = [others[r] for r in range(3) if r != m]
-            dL[:, i] += np.prod([x - xj for xj in rest], axis=0) / den
+def check_degree(p) -> int:
+    """``p`` as an int, or ``ValueError`` naming the supported range."""
+    if int(p) != p or not DEGREES[0] <= p <= DEGREES[-1]:
+        raise ValueError(
+            f"element degree must be an integer in {DEGREES[0]}..{DEGREES[-1]}, got {p}"
+        )
+    return int(p)
+
+
+def nodes_1d(p=DEFAULT_DEGREE) -> np.ndarray:
+    """The ``p + 1`` equispaced nodes of the 1-D element in ``[-1, 1]``."""
+    p = check_degree(p)
+    return np.array([(2 * i - p) / p for i in range(p + 1)])
+
+
+NODES_1D = nodes_1d(3)
+
+
+def lagrange_1d(x, p=DEFAULT_DEGREE):
+    """Values and derivatives of the ``p + 1`` Lagrange polynomials of degree ``p`` at ``x``."""
+    nodes = nodes_1d(p)
+    x = np.atleast_1d(np.asarray(x, float))
+    n = nodes.size
+    L = np.ones((x.size, n))
+    dL = np.zeros((x.size, n))
+    for i, xi in enumerate(nodes):
+        others = np.delete(nodes, i)
+        den = np.prod(xi - others)
+        L[:, i] = np.prod(x[:, None] - others[None, :], axis=1) / den
+        for m in range(n - 1):
+            rest = np.delete(others, m)
+            dL[:, i] += np.prod(x[:, None] - rest[None, :], axis=1) / den
     return L, dL
 
 
-def reference_element():
-    """``N[q, a]``, ``dN[q, a, (dxi, deta)]`` at the 16 Gauss points and weights ``w[q]``."""
-    g, wg = np.polynomial.legendre.leggauss(4)
-    L, dL = lagrange_1d(g)
-    N = np.zeros((16, 16))
-    dN = np.zeros((16, 16, 2))
-    w = np.zeros(16)
-    for qj in range(4):
-        for qi in range(4):
-            q = qi + 4 * qj
-            w[q] = wg[qi] * wg[qj]
-            for j in range(4):
-                for i in range(4):
-                    a = i + 4 * j
-                    N[q, a] = L[qi, i] * L[qj, j]
-                    dN[q, a, 0] = dL[qi, i] * L[qj, j]
-                    dN[q, a, 1] = L[qi, i] * dL[qj, j]
-    return N, dN, w
+def reference_element(p=DEFAULT_DEGREE):
+    """``N[q, a]``, ``dN[q, a, (dxi, deta)]`` at the ``(p + 1)^2`` Gauss points and the
+    weights ``w[q]`` (point ``q = qi + (p + 1) qj``)."""
+    p = check_degree(p)
+    n = p + 1
+    g, wg = np.polynomial.legendre.leggauss(n)
+    L, dL = lagrange_1d(g, p)
+    # outer products over (qj, qi) x (j, i): index q = qi + n qj, a = i + n j
+    N = np.einsum("yj,xi->yxji", L, L).reshape(n * n, n * n)
+    dxi = np.einsum("yj,xi->yxji", L, dL).reshape(n * n, n * n)
+    deta = np.einsum("yj,xi->yxji", dL, L).reshape(n * n, n * n)
+    w = np.outer(wg, wg).ravel()  # w[qi + n qj] = wg[qi] wg[qj]
+    return N, np.stack([dxi, deta], axis=2), w

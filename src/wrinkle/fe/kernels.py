@@ -1,13 +1,14 @@
 """numba kernels: element energy, residual and tangent of the grown bilayer (total Lagrangian).
 
-At each of the 16 Gauss points of a rectangular element ``F = I + grad u`` and the material
-law of :mod:`wrinkle.material` (``Wbar``, ``dWbar/dF``, ``d2Wbar/dF2`` with the growth of the
-element's layer) give::
+At each Gauss point of a rectangular element of ``n_a = (p + 1)^2`` nodes ``F = I + grad u``
+and the material law of :mod:`wrinkle.material` (``Wbar``, ``dWbar/dF``, ``d2Wbar/dF2`` with
+the growth of the element's layer) give::
 
     E_e = sum_q w_q |J| Wbar(F),   r_ai = sum_q w_q |J| P_iA dN_a/dX_A,
     K_aibj = sum_q w_q |J| dN_a/dX_A A_iAjB dN_b/dX_B
 
-Element dof ``2 a + i`` (node ``a``, component ``i``). Elements run in parallel (prange); the
+Element dof ``2 a + i`` (node ``a``, component ``i``); the node count comes from the shape
+arrays, so one compiled kernel serves every degree. Elements run in parallel (prange); the
 result blocks are scattered into the CSR data by :func:`scatter_add`.
 """
 
@@ -23,7 +24,7 @@ from wrinkle.material import energy_grown, moduli_grown, piola_grown
 def _gradients(dNr, hx, hy):
     g = np.empty(dNr.shape)
     for q in range(dNr.shape[0]):
-        for a in range(16):
+        for a in range(dNr.shape[1]):
             g[q, a, 0] = dNr[q, a, 0] * 2.0 / hx
             g[q, a, 1] = dNr[q, a, 1] * 2.0 / hy
     return g
@@ -32,7 +33,7 @@ def _gradients(dNr, hx, hy):
 @njit(cache=True)
 def _deformation(dN, ue, q):
     F = np.eye(2)
-    for a in range(16):
+    for a in range(dN.shape[1]):
         for i in range(2):
             F[i, 0] += ue[a, i] * dN[q, a, 0]
             F[i, 1] += ue[a, i] * dN[q, a, 1]
@@ -41,14 +42,16 @@ def _deformation(dN, ue, q):
 
 @njit(cache=True, parallel=True)
 def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
-    """Energy ``(n_el,)``, residual ``(n_el, 32)``, tangent ``(n_el, 32, 32)`` and ``dR/dg``
-    at fixed ``u`` per unit layer growth ``(n_el, 32)`` (both if want_k; multiply the latter
-    by the layer's growth factor), and the minimum ``det F`` over the Gauss points."""
+    """Energy ``(n_el,)``, residual ``(n_el, 2 n_a)``, tangent ``(n_el, 2 n_a, 2 n_a)`` and
+    ``dR/dg`` at fixed ``u`` per unit layer growth ``(n_el, 2 n_a)`` (both if want_k; multiply
+    the latter by the layer's growth factor), and the minimum ``det F`` over the Gauss
+    points."""
     n_el = u_el.shape[0]
+    na = dNr.shape[1]
     E = np.zeros(n_el)
-    R = np.zeros((n_el, 32))
-    K = np.zeros((n_el, 32, 32)) if want_k else np.zeros((1, 1, 1))
-    Rg = np.zeros((n_el, 32)) if want_k else np.zeros((1, 1))
+    R = np.zeros((n_el, 2 * na))
+    K = np.zeros((n_el, 2 * na, 2 * na)) if want_k else np.zeros((1, 1, 1))
+    Rg = np.zeros((n_el, 2 * na)) if want_k else np.zeros((1, 1))
     jmin = np.full(n_el, np.inf)
     for e in prange(n_el):
         dN = _gradients(dNr, hx[e], hy[e])
@@ -64,7 +67,7 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
                 continue
             E[e] += wt * energy_grown(F, g, mu, lam)
             P = piola_grown(F, g, mu, lam)
-            for a in range(16):
+            for a in range(na):
                 for i in range(2):
                     R[e, 2 * a + i] += wt * (P[i, 0] * dN[q, a, 0] + P[i, 1] * dN[q, a, 1])
             if want_k:
@@ -77,10 +80,10 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
                         for j in range(2):
                             for bb in range(2):
                                 d -= A[i, aa, j, bb] * F[j, bb] / s
-                        for n in range(16):
+                        for n in range(na):
                             Rg[e, 2 * n + i] += wt * d * dN[q, n, aa]
                 # contract with the material index of the test function first
-                for a in range(16):
+                for a in range(na):
                     for i in range(2):
                         c0 = np.zeros((2, 2))
                         for j in range(2):
@@ -88,7 +91,7 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
                                 c0[j, B] = wt * (
                                     A[i, 0, j, B] * dN[q, a, 0] + A[i, 1, j, B] * dN[q, a, 1]
                                 )
-                        for b in range(16):
+                        for b in range(na):
                             for j in range(2):
                                 K[e, 2 * a + i, 2 * b + j] += (
                                     c0[j, 0] * dN[q, b, 0] + c0[j, 1] * dN[q, b, 1]
@@ -123,7 +126,8 @@ def element_dr_dg(u_el, hx, hy, g_el, gfac_el, mu_el, lam_el, dNr, wq):
     """``dR/dg_f`` per element at fixed ``u``: with ``Pbar = (1+g) P(F/(1+g))``,
     ``dPbar/dg = P(Fe) - A(Fe) : Fe`` and ``g = gfac g_f`` in each layer."""
     n_el = u_el.shape[0]
-    R = np.zeros((n_el, 32))
+    na = dNr.shape[1]
+    R = np.zeros((n_el, 2 * na))
     for e in prange(n_el):
         dN = _gradients(dNr, hx[e], hy[e])
         detj = 0.25 * hx[e] * hy[e]
@@ -141,6 +145,6 @@ def element_dr_dg(u_el, hx, hy, g_el, gfac_el, mu_el, lam_el, dNr, wq):
                     for j in range(2):
                         for b in range(2):
                             d -= A[i, a, j, b] * Fe[j, b]
-                    for n in range(16):
+                    for n in range(na):
                         R[e, 2 * n + i] += wt * d * dN[q, n, a]
     return R

@@ -1,4 +1,5 @@
-"""Structured, graded mesh of 16-node quadrilaterals for the bilayer (lengths in h_f).
+"""Structured, graded mesh of Lagrange quadrilaterals of degree ``p`` (``(p + 1)^2`` nodes,
+default the 16-node bicubic) for the bilayer (lengths in h_f).
 
 Width ``L`` (X1 in [0, L]), film ``0 < X2 < 1``, substrate ``-D < X2 < 0``. Element columns
 are uniform in X1; the film has ``n_film`` uniform rows; the substrate rows grow geometrically
@@ -12,6 +13,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from wrinkle.fe.element import DEFAULT_DEGREE, check_degree
 
 
 @dataclass(frozen=True)
@@ -43,9 +46,9 @@ MAX_DOFS = 500_000
 
 @dataclass
 class Mesh:
-    x: np.ndarray  # node columns (3 nx + 1)
-    y: np.ndarray  # node rows (3 ny + 1), bottom first
-    conn: np.ndarray  # (n_el, 16) node numbers
+    x: np.ndarray  # node columns (p nx + 1)
+    y: np.ndarray  # node rows (p ny + 1), bottom first
+    conn: np.ndarray  # (n_el, (p + 1)^2) node numbers
     film: np.ndarray  # (n_el,) bool
     hx: np.ndarray  # (n_el,) element widths
     hy: np.ndarray  # (n_el,) element heights
@@ -63,11 +66,11 @@ class Mesh:
         return iy * self.x.size + ix
 
 
-def _cubic_nodes(edges):
-    """Element edges -> node coordinates with two equispaced interior nodes per element."""
+def _element_nodes(edges, p):
+    """Element edges -> node coordinates with ``p - 1`` equispaced interior nodes each."""
     pts = [edges[0]]
     for a, b in zip(edges[:-1], edges[1:], strict=True):
-        pts += [a + (b - a) / 3, a + 2 * (b - a) / 3, b]
+        pts += [a + k * (b - a) / p for k in range(1, p)] + [b]
     return np.array(pts)
 
 
@@ -86,9 +89,11 @@ def substrate_rows(depth, h0, q):
     return np.array(edges[::-1])
 
 
-def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL) -> Mesh:
+def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL, degree=DEFAULT_DEGREE) -> Mesh:
     """Mesh for a model of width ``length`` and substrate depth ``depth``, resolving waves of
-    length ``wavelength`` (all in h_f) at density ``level`` (see :data:`LEVELS`)."""
+    length ``wavelength`` (all in h_f) at density ``level`` (see :data:`LEVELS`) with
+    elements of degree ``degree``."""
+    p = check_degree(degree)
     if not (length > 0 and depth > 0 and wavelength > 0):
         raise ValueError("length, depth and wavelength must be positive")
     lv = LEVELS[level] if isinstance(level, int) else level
@@ -99,7 +104,7 @@ def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL) -> Mesh:
         [substrate_rows(depth, h0, lv.grading), np.linspace(0.0, 1.0, lv.n_film + 1)[1:]]
     )
     ny = ye.size - 1
-    dofs = 2 * (3 * nx + 1) * (3 * ny + 1)
+    dofs = 2 * (p * nx + 1) * (p * ny + 1)
     if dofs > MAX_DOFS:
         from wrinkle.errors import InputError
 
@@ -107,13 +112,13 @@ def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL) -> Mesh:
             f"model too large: width {length:g} h_f, depth {depth:g} h_f at mesh level {level} "
             f"give {dofs:.3g} dofs (limit {MAX_DOFS:.0e}): use a narrower model or a coarser level"
         )
-    x, y = _cubic_nodes(xe), _cubic_nodes(ye)
+    x, y = _element_nodes(xe, p), _element_nodes(ye, p)
     ex, ey = np.meshgrid(np.arange(nx), np.arange(ny))
     ex, ey = ex.ravel(), ey.ravel()
-    i = np.arange(4)
-    ix = 3 * ex[:, None, None] + i[None, None, :]
-    iy = 3 * ey[:, None, None] + i[None, :, None]
-    conn = (iy * x.size + ix).reshape(-1, 16)  # local a = i + 4 j
+    i = np.arange(p + 1)
+    ix = p * ex[:, None, None] + i[None, None, :]
+    iy = p * ey[:, None, None] + i[None, :, None]
+    conn = (iy * x.size + ix).reshape(-1, (p + 1) ** 2)  # local a = i + (p + 1) j
     film = ye[ey] >= 0.0
     return Mesh(
         x=x,

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from wrinkle.fe.element import reference_element
+from wrinkle.fe.element import DEFAULT_DEGREE, check_degree, reference_element
 from wrinkle.fe.kernels import element_blocks, element_dr_dg, scatter_add, scatter_vec
 from wrinkle.fe.mesh import DEFAULT_LEVEL, bilayer_mesh
 from wrinkle.material import lame_lambda
@@ -24,7 +24,15 @@ from wrinkle.prestate import vertical_elastic_stretch
 
 class BilayerModel:
     def __init__(
-        self, mu_ratio, growth_ratio, length, depth, wavelength=None, nu=0.49, level=DEFAULT_LEVEL
+        self,
+        mu_ratio,
+        growth_ratio,
+        length,
+        depth,
+        wavelength=None,
+        nu=0.49,
+        level=DEFAULT_LEVEL,
+        degree=DEFAULT_DEGREE,
     ):
         if not mu_ratio > 0:
             raise ValueError(f"mu_ratio must be positive, got {mu_ratio}")
@@ -33,14 +41,15 @@ class BilayerModel:
         self.mu_ratio, self.growth_ratio, self.nu = float(mu_ratio), float(growth_ratio), nu
         self.length, self.depth = float(length), float(depth)
         self.level = level
+        self.degree = check_degree(degree)
         self.wavelength = float(wavelength or length)
-        self.mesh = bilayer_mesh(length, depth, wavelength or length, level)
+        self.mesh = bilayer_mesh(length, depth, wavelength or length, level, self.degree)
         m = self.mesh
         self.r_m = 1.0 / mu_ratio
         self.mu_el = np.where(m.film, 1.0, self.r_m)
         self.lam_el = np.where(m.film, lame_lambda(1.0, nu), lame_lambda(self.r_m, nu))
         self.gfac_el = np.where(m.film, 1.0, growth_ratio)  # g_el = gfac * g_f
-        _, self.dNr, self.wq = reference_element()
+        _, self.dNr, self.wq = reference_element(self.degree)
         # dofs: 2 per node; constrained -> -1
         X = m.coords()
         nn = m.n_nodes
@@ -51,22 +60,22 @@ class BilayerModel:
         num[~fixed] = np.arange(int((~fixed).sum()))
         self.node_dof = num
         self.ndof = int((~fixed).sum())
-        self.el_dofs = num[m.conn].reshape(len(m.conn), 32)
+        self.el_dofs = num[m.conn].reshape(len(m.conn), 2 * m.conn.shape[1])
         self.X = X
         self._pattern()
 
     # --- sparsity pattern ----------------------------------------------------------------
     def _pattern(self):
         d = self.el_dofs
-        n_el = d.shape[0]
-        rows = np.repeat(d, 32, axis=1).ravel()
-        cols = np.tile(d, (1, 32)).ravel()
+        n_el, nd = d.shape
+        rows = np.repeat(d, nd, axis=1).ravel()
+        cols = np.tile(d, (1, nd)).ravel()
         ok = (rows >= 0) & (cols >= 0)
         key = rows[ok] * self.ndof + cols[ok]
         uniq, inv = np.unique(key, return_inverse=True)
         pos = -np.ones(rows.size, np.int64)
         pos[ok] = inv
-        self.pos = pos.reshape(n_el, 32, 32)
+        self.pos = pos.reshape(n_el, nd, nd)
         r, c = np.divmod(uniq, self.ndof)
         self._shape = (self.ndof, self.ndof)
         self._coo = (r, c)
@@ -84,7 +93,7 @@ class BilayerModel:
 
     def _element_fields(self, u):
         U = self.full_displacement(u)
-        return np.ascontiguousarray(U[self.mesh.conn])  # (n_el, 16, 2)
+        return np.ascontiguousarray(U[self.mesh.conn])  # (n_el, n_a, 2)
 
     def evaluate(self, u, g_f, want_k=True):
         m = self.mesh
