@@ -111,7 +111,12 @@ def point_rows(path, nu) -> list[Row]:
                 MAP_TOL,
                 against="mesh",
                 evidence=[f"{src}: map resolution {info.get('map_resolution')}"],
-                note="the map's resolution and its local interpolation; the figure's accuracy",
+                note=(
+                    "the map's resolution and its local interpolation (the figure's accuracy);"
+                    " the pinpointed value is at the B2 reference's resolution, converged for"
+                    " B2: a boundary far above B2 converges more slowly in the harmonics"
+                    " (benchmarks/bench_bloch_harmonics.py)"
+                ),
             )
         )
     return rows
