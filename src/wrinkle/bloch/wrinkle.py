@@ -14,7 +14,8 @@ X1-derivative of a basis function is ``i (n k + q)`` times it), so one state cos
 assemblies and one banded eigenvalue per ``q``; with ``i`` on the u1 functions the block is
 real symmetric (the wrinkle's reflection times complex conjugation commutes with it). At
 ``q = k/2`` the block splits into two real classes
-(:meth:`~wrinkle.bloch.cell.Cell.doubling_basis`): centred on a crest or on a trough; the lower crossing is the infinite bilayer's period doubling B2. Each crossing
+(:meth:`~wrinkle.bloch.cell.Cell.doubling_basis`): centred on a crest or on a trough; the
+lower crossing is the infinite bilayer's period doubling B2. Each crossing
 ``lambda_min(q) = 0`` is pinpointed by Brent's method along the arclength step that brackets
 it (the equilibrium re-corrected at every iterate).
 """
