@@ -5,7 +5,9 @@ demand; the table is in the README's Bloch section).
 
 Arguments: mu_f/mu_s, r_g, width L / L_crw (L = 1 admits q = k/2 with sliding ends, the
 cheapest model with the doubling mode), then mesh names: L3, L4 are the project's levels 3
-and 4; L5 (16 elements per wavelength, 3 film rows) and L6 (22, 4) are finer.
+and 4; L5 (16 elements per wavelength, 3 film rows) and L6 (22, 4) are finer; L0-L2 the
+coarser levels. A suffix ``pN`` sets the element degree (default 3, the 16-node element):
+``L2p5`` is level 2 with quintic elements.
 """
 
 from __future__ import annotations
@@ -21,6 +23,9 @@ from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import explore
 
 MESHES = {
+    "L0": LEVELS[0],
+    "L1": LEVELS[1],
+    "L2": LEVELS[2],
     "L3": LEVELS[3],
     "L4": LEVELS[4],
     "L5": MeshLevel(per_wave=16, n_film=3, h0_per_wave=0.035, grading=1.13),
@@ -31,7 +36,10 @@ MESHES = {
 def main(mu, rg, width, names, nu=0.49):
     loc, lcrw = sinusoidal_minimum(mu, rg, nu)
     for name in names:
-        model = BilayerModel(mu, rg, width * lcrw, 30 * lcrw, lcrw, nu, MESHES[name])
+        mesh, _, degree = name.partition("p")
+        model = BilayerModel(
+            mu, rg, width * lcrw, 30 * lcrw, lcrw, nu, MESHES[mesh], degree=int(degree or 3)
+        )
         t = time.perf_counter()
         ex = explore(
             BilayerProblem(model),
@@ -46,6 +54,7 @@ def main(mu, rg, width, names, nu=0.49):
         ]
         row = {
             "mesh": name,
+            "degree": model.degree,
             "dofs": model.ndof,
             "runtime_s": time.perf_counter() - t,
             "points": pts,

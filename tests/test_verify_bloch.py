@@ -57,9 +57,12 @@ def test_point_rows_decide_by_their_tolerances(coarse):
 
 
 def _fe(tmp_path, width, ladder):
+    """FE summaries of ``(mesh, g_f)``: mesh ``L`` (16-node) or ``(L, p)``."""
     out = []
-    for level, g in ladder:
-        p = tmp_path / "mu_ratio~10" / "growth_ratio~1" / f"width~{width}" / f"mesh~{level}.json"
+    for mesh, g in ladder:
+        level, degree = mesh if isinstance(mesh, tuple) else (mesh, 3)
+        name = f"{level}p{degree}" if degree != 3 else f"{level}"
+        p = tmp_path / "mu_ratio~10" / "growth_ratio~1" / f"width~{width}" / f"mesh~{name}.json"
         p.parent.mkdir(parents=True, exist_ok=True)
         pts = [
             {
@@ -77,7 +80,8 @@ def _fe(tmp_path, width, ladder):
                 "on_observable_path": True,
             },
         ]
-        p.write_text(json.dumps({"bifurcation_points": pts, "mesh_level": level}))
+        doc = {"bifurcation_points": pts, "mesh_level": level, "element_degree": degree}
+        p.write_text(json.dumps(doc))
         out.append(str(p))
     return out
 
@@ -93,3 +97,18 @@ def test_fe_rows_compare_the_finest_level_with_the_admitted_minimum(coarse, tmp_
     far = _fe(tmp_path / "b", 1, [(3, b2 * 1.31), (4, b2 * 1.3)])
     (row,) = vb.fe_rows([path], far)
     assert row.status == DIFFERS and row.defect  # a finding the report must show
+
+
+def test_fe_rows_take_the_p_family_extrapolation_where_it_exists(coarse, tmp_path):
+    """Level 3 with p = 3, 4, 5 (geometric differences 8e-3, 8e-4): the row's value is the
+    Aitken limit b2 (1 + 1e-3 ... ), its bar 3x the correction; the level-4 16-node member is
+    evidence, not the value."""
+    a, path = coarse
+    b2 = a.period_doubling_g_f
+    g = [b2 * (1 + 1e-3 + 8e-3 / 0.9), b2 * (1 + 1e-3 + 8e-4 / 0.9), b2 * (1 + 1e-3 + 8e-5 / 0.9)]
+    files = _fe(tmp_path, 1, [(3, g[0]), ((3, 4), g[1]), ((3, 5), g[2]), (4, b2 * 1.004)])
+    (row,) = vb.fe_rows([path], files)
+    assert row.ours == pytest.approx(b2 * (1 + 1e-3), rel=1e-12)
+    assert row.error_bar == pytest.approx(3 * (g[2] - b2 * (1 + 1e-3)), rel=1e-9)
+    assert row.status == by_value(row.reference, row.ours, row.tol, row.error_bar)
+    assert "p-family on level 3" in row.evidence[0]

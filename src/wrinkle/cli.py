@@ -433,6 +433,7 @@ def _exploration_problem(args):
     """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` / ``--depth-over-lcrw``
     / ``--mesh`` (default level if None), L_crw from the exact local minimum."""
     from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.fe.element import DEFAULT_DEGREE
     from wrinkle.fe.mesh import DEFAULT_LEVEL
     from wrinkle.fe.model import BilayerModel
     from wrinkle.path.bilayer import BilayerProblem
@@ -446,6 +447,7 @@ def _exploration_problem(args):
         Lcrw,
         args.nu,
         DEFAULT_LEVEL if args.mesh is None else args.mesh,
+        degree=getattr(args, "degree", None) or DEFAULT_DEGREE,
     )
     return loc, Lcrw, model, BilayerProblem(model)
 
@@ -531,7 +533,9 @@ def cmd_path(args):
         crease_pathway=not args.no_crease_pathway,
     )
     ds = to_dataset(ex, prob)
-    ds.attrs.update(mesh_level=model.level, L_crw=Lcrw, g_f_cr_exact=loc.g_f)
+    ds.attrs.update(
+        mesh_level=model.level, element_degree=model.degree, L_crw=Lcrw, g_f_cr_exact=loc.g_f
+    )
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
     log.info(
         f"{'label':6s} {'g_f':>10s} {'eps_f':>8s} {'eps_s':>8s} {'kind':12s} {'mode':20s} "
@@ -565,6 +569,7 @@ def cmd_path(args):
         ],
         "dofs": model.ndof,
         "mesh_level": model.level,
+        "element_degree": model.degree,
         "L_crw_over_hf": Lcrw,
         "runtime_s": ex.runtime_s,
     }
@@ -973,6 +978,12 @@ def build_parser():
         "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
     )
     s.add_argument("--mesh", type=LEVEL, default=None)
+    s.add_argument(
+        "--degree",
+        type=converter("element_degree", "--degree"),
+        default=None,
+        help="FE element degree p (default 3, the 16-node element)",
+    )
     s.add_argument(
         "--max-depth",
         type=converter("max_depth", "--max-depth"),

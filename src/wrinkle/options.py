@@ -12,6 +12,7 @@ import argparse
 import math
 from dataclasses import dataclass
 
+from wrinkle.fe.element import DEGREES
 from wrinkle.fe.mesh import LEVELS
 
 
@@ -71,6 +72,9 @@ QUANTITIES = {
     "growth_ratio": Quantity("number", 0.0, 1e3, False, False, "growth ratio g_s/g_f"),
     "positive": Quantity("number", 0.0, None, True, False, "a positive number"),
     "mesh_level": Quantity("integer", 0, MAX_LEVEL, help="FE mesh level (fe.mesh.LEVELS)"),
+    "element_degree": Quantity(
+        "integer", DEGREES[0], DEGREES[-1], help="FE element degree p (fe.element.DEGREES)"
+    ),
     "count": Quantity("integer", 2, 100_000, help="number of points of a sweep"),
     "workers": Quantity("integer", 1, 64, help="worker processes"),
     "q_points": Quantity("integer", 1, 256, help="Bloch numbers q/k = j/(2n), j = 1..n"),

@@ -39,18 +39,24 @@ rule bloch_fe:
         f"{R}/logs/bloch_fe/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.log",
     benchmark:
         f"{R}/benchmarks/bloch_fe/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.tsv"
+    wildcard_constraints:
+        mesh=r"\d+(p\d+)?",
     resources:
         mem_mb=2500,
         runtime=20,
     params:
         nu=config["nu"],
+        # mesh "L" (level L, the 16-node element) or "LpN" (level L, degree N)
+        level=lambda wc: wc.mesh.partition("p")[0],
+        degree=lambda wc: wc.mesh.partition("p")[2] or 3,
         cfg=lambda wc: json.dumps(
             {"scene": config["scene"], "nu": config["nu"], "point": dict(wc)},
             sort_keys=True,
         ),
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
-        "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {wildcards.mesh} "
+        "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {params.level} "
+        "--degree {params.degree} "
         "--max-depth 2 --no-crease-pathway --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 

@@ -104,11 +104,22 @@ MULTI_W = [num(w) for w in MULTI["widths"]]
 BLOCH = config["bloch"]
 BLOCH_POINTS = [(num(p["mu_ratio"]), num(p["growth_ratio"])) for p in BLOCH["points"]]
 BLOCH_FILES = [f"{R}/bloch/mu_ratio~{m}/growth_ratio~{r}.nc" for m, r in BLOCH_POINTS]
-BLOCH_FE_FILES = [
-    f"{R}/bloch/fe/mu_ratio~{m}/growth_ratio~{r}/width~{num(w)}/mesh~{k}.json"
-    for m, r in BLOCH_POINTS
+# the FE first loss: an h-ladder of 16-node meshes ("3", "4") at every width, and a p-family
+# on the coarsest of them ("3p4", "3p5") at the widths fe_degree_widths
+BLOCH_FE_MESHES = {
+    num(w): [str(k) for k in BLOCH.get("fe_meshes", [])]
+    + (
+        [f"{min(BLOCH['fe_meshes'])}p{p}" for p in BLOCH.get("fe_degrees", [])]
+        if BLOCH.get("fe_meshes") and w in BLOCH.get("fe_degree_widths", [])
+        else []
+    )
     for w in BLOCH.get("fe_widths", [])
-    for k in BLOCH.get("fe_meshes", [])
+}
+BLOCH_FE_FILES = [
+    f"{R}/bloch/fe/mu_ratio~{m}/growth_ratio~{r}/width~{w}/mesh~{k}.json"
+    for m, r in BLOCH_POINTS
+    for w, meshes in BLOCH_FE_MESHES.items()
+    for k in meshes
 ]
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {

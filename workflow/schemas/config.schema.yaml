@@ -13,6 +13,7 @@ $defs:
   growth_ratio: {type: number}
   positive: {type: number}
   mesh_level: {type: integer}
+  element_degree: {type: integer}
   count: {type: integer}
   q_points: {type: integer}
   max_depth: {type: integer}
@@ -229,6 +230,15 @@ properties:
         type: array
         description: FE mesh levels of that comparison (the two finest give the FE error bar)
         items: {$ref: "#/$defs/mesh_level"}
+      fe_degrees:
+        type: array
+        description: element degrees beside p = 3 on the coarsest of fe_meshes (a p-family with
+          its extrapolation and error bar), at the widths fe_degree_widths
+        items: {$ref: "#/$defs/element_degree"}
+      fe_degree_widths:
+        type: array
+        description: the widths (of fe_widths) that get the p-family
+        items: {$ref: "#/$defs/width_over_lcrw"}
   multistability:
     type: object
     additionalProperties: false

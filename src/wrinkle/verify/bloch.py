@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.analytic import weakly_nonlinear as wn
+from wrinkle.bloch.convergence import study_family
 from wrinkle.io import open_dataset
 from wrinkle.verify.report import Row, error_row, value_row
 
@@ -134,18 +135,46 @@ def _admitted(qk, n):
 
 
 def _fe_first_loss(path):
-    """The FE observable path's first loss of stability after B1: ``(g_f, mode, waves)``."""
+    """The FE observable path's first loss of stability after B1: ``(g_f, mode, waves, mesh
+    level, element degree)``."""
     d = json.loads(Path(path).read_text())
     pts = [b for b in d["bifurcation_points"] if b["label"] != "B1" and b["on_observable_path"]]
     if not pts:
         return None
     b = min(pts, key=lambda b: b["g_f"])
-    return b["g_f"], b["mode"], b["waves"], d["mesh_level"]
+    return b["g_f"], b["mode"], b["waves"], d["mesh_level"], d.get("element_degree", 3)
+
+
+def _fe_estimate(fe):
+    """``(value, error bar, finest member, evidence)`` of the FE first loss: the p-family on
+    the coarsest 16-node level where it has three degrees (Aitken, bar 3x its correction as
+    for the Bloch families; the larger change where the differences do not contract), else the
+    finest level of the 16-node ladder with its change from the next coarser level."""
+    ladder = sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
+    text = "; ".join(f"level {x[3]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in ladder)
+    if ladder:
+        level = ladder[0][3]
+        fam = sorted((x for x in fe if x[3] == level), key=lambda x: x[4])
+        if len(fam) >= 3:
+            fam = fam[-3:]
+            r = study_family("degree", [x[4] for x in fam], [x[0] for x in fam], [0] * 3, [0] * 3)
+            members = "; ".join(f"p = {x[4]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in fam)
+            evidence = [
+                f"FE p-family on level {level}: {members}; contraction {r.ratio:.3g}, "
+                f"extrapolated {r.extrapolated:.6g} +- {r.error_bar:.2g}",
+                f"FE 16-node ladder: {text}",
+            ]
+            return r.extrapolated, r.error_bar, fam[-1], evidence
+    if not ladder:
+        return None
+    bar = abs(ladder[-1][0] - ladder[-2][0]) if len(ladder) >= 2 else None
+    return ladder[-1][0], bar, ladder[-1], [f"FE {text}"]
 
 
 def fe_rows(bloch_paths, fe_paths) -> list[Row]:
-    """FE first loss of stability at ``L = n L_crw`` (finest mesh, its change from the next
-    coarser as the error bar) against the Bloch boundary's minimum over the admitted ``q``."""
+    """FE first loss of stability at ``L = n L_crw`` (:func:`_fe_estimate`: the p-family's
+    extrapolation, else the finest mesh with its change from the next coarser as the error
+    bar) against the Bloch boundary's minimum over the admitted ``q``."""
     by_point = {}
     for p in fe_paths:
         parts = dict(x.split("~") for x in Path(p).with_suffix("").parts if "~" in x)
@@ -184,15 +213,11 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                 if exact[i_min]
                 else abs(info.get("map_error_at_half") or MAP_TOL) * ref
             )
-            fe = sorted(
-                (x for x in (_fe_first_loss(p) for p in paths) if x is not None),
-                key=lambda x: x[3],
-            )
-            if not fe:
+            fe = [x for x in (_fe_first_loss(p) for p in paths) if x is not None]
+            est = _fe_estimate(fe)
+            if est is None:
                 continue
-            g_fe, mode, waves, level = fe[-1]
-            bar = abs(fe[-1][0] - fe[-2][0]) if len(fe) >= 2 else None
-            ladder = "; ".join(f"level {x[3]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in fe)
+            g_fe, bar, _, fe_evidence = est
             rows.append(
                 value_row(
                     f"bloch.{pid}.fe.w{w:g}",
@@ -203,14 +228,15 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                     ref_bar,
                     bar,
                     against="reference",
-                    evidence=[
-                        f"FE {ladder}",
+                    evidence=fe_evidence
+                    + [
                         f"Bloch: min over q/k = m/{2 * w:g} at q/k = {q_ref:.4g} "
                         f"(+- {ref_bar:.2g})",
                     ],
-                    note="FE error bar: its change from the next coarser level; where FE and "
-                    "Bloch differ by more than both, the FE post-critical number is not "
-                    "converged at its finest level (the convergence issue)",
+                    note="FE value and error bar: the p-family's extrapolation where it exists, "
+                    "else the finest level and its change from the next coarser one; where FE "
+                    "and Bloch differ by more than both, the FE post-critical number is not "
+                    "converged (the convergence issue)",
                 )
             )
     return rows
