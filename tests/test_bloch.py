@@ -81,14 +81,24 @@ def test_band_ldl_gives_the_inertia_and_solves():
 
 
 @pytest.mark.parametrize("shift", [0.0, 5.0, 20.0])
-def test_factorise_band_counts_and_solves_definite_and_indefinite(shift):
-    """Cholesky where the matrix is definite, ``U^T D U`` where it is not: the same inertia
-    as the dense eigenvalues, the same solution."""
+def test_factorise_band_counts_and_solves_definite_and_indefinite(shift, monkeypatch):
+    """Cholesky where the matrix is definite (``U^T D U`` is then never called), ``U^T D U``
+    where it is not: the same inertia as the dense eigenvalues, the same solution."""
+    import wrinkle.bloch.wrinkle as bw
+
     rng = np.random.default_rng(5)
     n, u = 150, 11
     ab = 0.3 * rng.standard_normal((u + 1, n))
     ab[u] = np.linspace(-4.0, 12.0, n) + shift
     K = dense(ab)
+    definite = bool(np.all(np.linalg.eigvalsh(K) > 0))
+    assert definite == (shift == 20.0)
+    if definite:
+
+        def no_ldl(_):
+            raise AssertionError("a definite matrix must not need U^T D U")
+
+        monkeypatch.setattr(bw, "ldl", no_ldl)
     f = factorise_band(ab)
     assert f.negative == int(np.sum(np.linalg.eigvalsh(K) < 0))
     x = rng.standard_normal(n)

@@ -37,10 +37,17 @@ def test_reference_element_interpolates_its_degree_and_integrates_2p_plus_1(p):
     np.testing.assert_allclose(
         dN[:, :, 0] @ f, p * xq ** (p - 1) * yq ** (p - 1) + 0.3 * yq, atol=1e-10
     )
-    # the Gauss rule: exact for x^(2p+1) y^(2p) (odd: 0) and x^(2p) y^(2p)
-    exact = (2.0 / (2 * p + 1)) ** 2
-    assert w @ (xq ** (2 * p) * yq ** (2 * p)) == pytest.approx(exact, rel=1e-13)
-    assert abs(w @ (xq ** (2 * p + 1) * yq ** (2 * p))) < 1e-14
+
+    # the Gauss rule: exact for every polynomial of degree 2p + 1 in each direction, not for
+    # 2p + 2 (shifted monomials, so the odd part does not vanish by symmetry)
+    def integral(deg):
+        return ((1.3) ** (deg + 1) - (-0.7) ** (deg + 1)) / (deg + 1)
+
+    for deg in (2 * p, 2 * p + 1):
+        f2 = (xq + 0.3) ** deg * (yq + 0.3) ** (2 * p + 1)
+        assert w @ f2 == pytest.approx(integral(deg) * integral(2 * p + 1), rel=1e-12)
+    f2 = (xq + 0.3) ** (2 * p + 2) * (yq + 0.3) ** (2 * p + 1)
+    assert abs(w @ f2 / (integral(2 * p + 2) * integral(2 * p + 1)) - 1) > 1e-6
     L, dL = lagrange_1d(x1, p)
     np.testing.assert_allclose(L, np.eye(n), atol=1e-13)
 

@@ -59,7 +59,9 @@ def test_point_rows_decide_by_their_tolerances(coarse):
 def _fe(tmp_path, width, ladder):
     """FE summaries of ``(mesh, g_f)``: mesh ``L`` (16-node) or ``(L, p)``."""
     out = []
-    for mesh, g in ladder:
+    for entry in ladder:
+        mesh, g = entry[:2]
+        mode = entry[2] if len(entry) > 2 else "period-doubling"
         level, degree = mesh if isinstance(mesh, tuple) else (mesh, 3)
         name = f"{level}p{degree}" if degree != 3 else f"{level}"
         p = tmp_path / "mu_ratio~10" / "growth_ratio~1" / f"width~{width}" / f"mesh~{name}.json"
@@ -75,7 +77,7 @@ def _fe(tmp_path, width, ladder):
             {
                 "label": "B2",
                 "g_f": g,
-                "mode": "period-doubling",
+                "mode": mode,
                 "waves": 0.5,
                 "on_observable_path": True,
             },
@@ -112,3 +114,16 @@ def test_fe_rows_take_the_p_family_extrapolation_where_it_exists(coarse, tmp_pat
     assert row.error_bar == pytest.approx(3 * (g[2] - b2 * (1 + 1e-3)), rel=1e-9)
     assert row.status == by_value(row.reference, row.ours, row.tol, row.error_bar)
     assert "p-family on level 3" in row.evidence[0]
+
+
+def test_fe_rows_refuse_a_p_family_whose_members_found_different_instabilities(coarse, tmp_path):
+    a, path = coarse
+    b2 = a.period_doubling_g_f
+    files = _fe(
+        tmp_path,
+        1,
+        [(3, b2 * 1.01), ((3, 4), b2 * 1.001, "period-quadrupling"), ((3, 5), b2), (4, b2 * 1.004)],
+    )
+    (row,) = vb.fe_rows([path], files)
+    assert row.ours == pytest.approx(b2 * 1.004)  # the 16-node ladder's finest level
+    assert any("different instabilities" in e for e in row.evidence)

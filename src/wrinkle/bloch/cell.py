@@ -17,8 +17,10 @@ Hessian of the energy on a basis ``{phi_b}`` at the state ``F(X1, X2)``::
     H[(a,b), (a',b')] = < int conj(G_(a,b))_alpha A_alpha,beta G_(a',b')_beta dX2 >
 
 (``A = d2Wbar/dF2``, ``G`` the gradient of one basis field) is assembled into LAPACK upper band
-storage (nodes outermost, so the band width is ``(p + 1) n_b - 1``): it is complex Hermitian
-for the Bloch basis ``exp(i (n k + q) X1)`` and real for sine/cosine bases. Products of two
+storage (nodes outermost, so the band width is ``(p + 1) n_b - 1``): it is real symmetric for
+the sine/cosine bases and for the Bloch basis (``i exp(i (n k + q) X1)`` on u1,
+``exp(i (n k + q) X1)`` on u2; :meth:`Cell.bloch_basis` says why), Hermitian on a general
+complex basis. Products of two
 basis functions are ``k``-periodic for every basis used here (integer or half-integer
 harmonics of ``k``), so the one-period rule integrates every form exactly up to the
 non-polynomial part of ``A``.

@@ -44,7 +44,8 @@ class BlochError(RuntimeError):
 
 
 def smallest_eigenvalue(ab) -> float:
-    """Smallest eigenvalue of a Hermitian matrix in upper band storage (LAPACK ``?hbevx``)."""
+    """Smallest eigenvalue of a symmetric (or Hermitian) matrix in upper band storage (LAPACK
+    ``?sbevx`` / ``?hbevx``)."""
     return float(eigvals_banded(ab, lower=False, select="i", select_range=(0, 0))[0])
 
 
@@ -496,7 +497,8 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, interior=2) -> 
 
     At ``q = k/2`` the block splits into the two real period-doubling classes, whose lowest
     eigenvalues cross each other along the branch; each class is rooted on its own (the
-    column holds ``2 min`` of the two, the complex block's normalisation)."""
+    column holds ``2 min`` of the two: an exponential basis function has twice the mean
+    square of a sine)."""
     t0 = time.perf_counter()
     pb = branch.problem
     while branch.points[-1].g_f < g_end:
@@ -557,7 +559,13 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, interior=2) -> 
         for n in here:
             y = np.array(vals[n] + [columns[n][0][i + 1]])
             poly = np.polynomial.Polynomial.fit(ls, y, len(ls) - 1)
-            l_star = brentq(poly, 0.0, lb, xtol=1e-14 * max(1.0, lb))
+            # the first sub-interval whose values change sign (a dip inside the step comes
+            # first); a value of exactly zero is the root
+            k = int(np.flatnonzero((y[:-1] > 0) & (y[1:] <= 0))[0])
+            if y[k + 1] == 0.0 or poly(ls[k + 1]) >= 0.0:
+                l_star = float(ls[k + 1])
+            else:
+                l_star = brentq(poly, ls[k], ls[k + 1], xtol=1e-14 * max(1.0, lb))
             g_poly = np.polynomial.Polynomial.fit(ls, g_loc, len(ls) - 1)
             a_poly = np.polynomial.Polynomial.fit(ls, a_loc, len(ls) - 1)
             roots[n] = (float(g_poly(l_star)), float(a_poly(l_star)))

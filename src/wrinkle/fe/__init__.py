@@ -1,1 +1,2 @@
-"""Finite-element bilayer model: 16-node plane-strain quadrilaterals with growth."""
+"""Finite-element bilayer model: plane-strain Lagrange quadrilaterals of degree p (default the
+16-node bicubic) with growth."""

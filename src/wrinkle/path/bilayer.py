@@ -143,10 +143,10 @@ def _mirror_map(model: BilayerModel):
 def self_contact(model: BilayerModel, u, gap=0.0):
     """``None``, or a message if the deformed free surface touches itself (the crease).
 
-    The surface is the polyline through the top nodes (3 segments per cubic element). Contact
-    is a crossing of two non-adjacent segments, or a surface point pushed through a sliding
-    end (it then meets its mirror image across the end wall). ``gap`` (units of h_f) also
-    counts near-touching non-adjacent nodes as contact.
+    The surface is the polyline through the top nodes (``p`` segments per element of degree
+    ``p``). Contact is a crossing of two non-adjacent segments, or a surface point pushed
+    through a sliding end (it then meets its mirror image across the end wall). ``gap``
+    (units of h_f) also counts near-touching non-adjacent nodes as contact.
     """
     U = model.full_displacement(u)
     top = model.top_nodes()

@@ -96,10 +96,18 @@ def point_rows(path, nu) -> list[Row]:
             note="sum of the three families' bars (harmonics, degree, depth; Aitken x 3)",
         )
     )
-    err = info.get("map_error_at_half")
-    checks = [("", 0.5, info["period_doubling_g_f"], err, "B2")] if err is not None else []
-    for x, e in (info.get("map_error_refined") or {}).items():
-        ref = (info.get("refined_boundary") or {}).get(x)
+    # a pinpointed crossing inside the map's range that the map misses is a failed row (error
+    # None: differs), not a missing one
+    g_map = float(np.max(ds.g_f.values)) if "g_f" in ds and ds.g_f.size else None
+    qk = ds.q_over_k.values if "q_over_k" in ds else np.array([])
+    checks = []
+    if g_map is not None and np.any(np.isclose(qk, 0.5)):
+        checks.append(("", 0.5, info["period_doubling_g_f"], info.get("map_error_at_half"), "B2"))
+    refined_errors = info.get("map_error_refined") or {}
+    for x, ref in (info.get("refined_boundary") or {}).items():
+        if ref is None or g_map is None or ref > g_map or not np.any(np.isclose(qk, float(x))):
+            continue  # no crossing, or beyond the map's end, or not on its grid
+        e = refined_errors.get(x)
         checks.append((f".q{float(x):g}", float(x), ref, e, "the pinpointed crossing"))
     for suffix, x, ref, e, what in checks:
         rows.append(
@@ -107,7 +115,7 @@ def point_rows(path, nu) -> list[Row]:
                 f"bloch.{pid}.map{suffix}",
                 f"Bloch map: its q/k = {x:g} boundary against {what} ({lab})",
                 ref,
-                ref * (1 + e),
+                ref * (1 + e) if e is not None else float("nan"),
                 e,
                 MAP_TOL,
                 against="mesh",
@@ -147,28 +155,34 @@ def _fe_first_loss(path):
 
 def _fe_estimate(fe):
     """``(value, error bar, finest member, evidence)`` of the FE first loss: the p-family on
-    the coarsest 16-node level where it has three degrees (Aitken, bar 3x its correction as
-    for the Bloch families; the larger change where the differences do not contract), else the
-    finest level of the 16-node ladder with its change from the next coarser level."""
+    the coarsest 16-node level where it has three degrees that found the same instability
+    (mode and waves; Aitken, bar 3x its correction as for the Bloch families, the larger
+    change where the differences do not contract), else the finest level of the 16-node
+    ladder with its change from the next coarser level (the evidence says why)."""
     ladder = sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
     text = "; ".join(f"level {x[3]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in ladder)
+    why = []
     if ladder:
         level = ladder[0][3]
-        fam = sorted((x for x in fe if x[3] == level), key=lambda x: x[4])
-        if len(fam) >= 3:
-            fam = fam[-3:]
+        by_degree = {x[4]: x for x in fe if x[3] == level}  # one member per degree
+        fam = [by_degree[p] for p in sorted(by_degree)][-3:]
+        members = "; ".join(f"p = {x[4]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in fam)
+        if len(fam) >= 3 and len({(x[1], x[2]) for x in fam}) == 1:
             r = study_family("degree", [x[4] for x in fam], [x[0] for x in fam], [0] * 3, [0] * 3)
-            members = "; ".join(f"p = {x[4]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in fam)
             evidence = [
                 f"FE p-family on level {level}: {members}; contraction {r.ratio:.3g}, "
                 f"extrapolated {r.extrapolated:.6g} +- {r.error_bar:.2g}",
                 f"FE 16-node ladder: {text}",
             ]
             return r.extrapolated, r.error_bar, fam[-1], evidence
+        if len(fam) >= 3:
+            why = [f"p-family not used, its members found different instabilities: {members}"]
+        elif len(fam) == 2:
+            why = [f"p-family not used, two degrees only: {members}"]
     if not ladder:
         return None
     bar = abs(ladder[-1][0] - ladder[-2][0]) if len(ladder) >= 2 else None
-    return ladder[-1][0], bar, ladder[-1], [f"FE {text}"]
+    return ladder[-1][0], bar, ladder[-1], [f"FE {text}"] + why
 
 
 def fe_rows(bloch_paths, fe_paths) -> list[Row]:
@@ -206,13 +220,19 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
             i_min = int(np.nanargmin(vals))
             ref = float(vals[i_min])
             q_ref = float(qk[idx[i_min]])
-            # the reference resolution's bar is B2's refinement estimate (same cell, same
-            # branch); a map value carries the map's error at q = k/2
-            ref_bar = (
-                info["error_estimate"] * ref
-                if exact[i_min]
-                else abs(info.get("map_error_at_half") or MAP_TOL) * ref
-            )
+            # the reference resolution's bar: B2's refinement estimate at q = k/2 (same cell,
+            # same branch); a pinpointed q != k/2 has no family of its own, so the larger of
+            # that and its distance from the map's (coarser) value; a map value carries the
+            # map's error at q = k/2
+            refined_err = {
+                float(k): v for k, v in (info.get("map_error_refined") or {}).items()
+            }.get(q_ref)
+            if exact[i_min] and math.isclose(q_ref, 0.5):
+                ref_bar = info["error_estimate"] * ref
+            elif exact[i_min]:
+                ref_bar = max(info["error_estimate"], abs(refined_err or 0.0)) * ref
+            else:
+                ref_bar = abs(info.get("map_error_at_half") or MAP_TOL) * ref
             fe = [x for x in (_fe_first_loss(p) for p in paths) if x is not None]
             est = _fe_estimate(fe)
             if est is None:
