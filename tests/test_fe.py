@@ -72,22 +72,6 @@ def test_newton_from_zero_converges_quadratically_to_flat_state():
     assert max(rates) > 1.8  # quadratic once close
 
 
-def test_tangent_and_residual_are_derivatives():
-    m = small_model(rg=2.0)
-    rng = np.random.default_rng(0)
-    g = 0.15
-    u = m.flat_state(g) + 1e-2 * rng.standard_normal(m.ndof)
-    d = rng.standard_normal(m.ndof)
-    h = 1e-6
-    out = m.evaluate(u, g)
-    fd_r = (m.residual(u + h * d, g) - m.residual(u - h * d, g)) / (2 * h)
-    assert np.abs(out["tangent"] @ d - fd_r).max() < 1e-7 * np.abs(fd_r).max()
-    fd_e = (m.energy(u + h * d, g) - m.energy(u - h * d, g)) / (2 * h)
-    assert out["residual"] @ d == pytest.approx(fd_e, rel=1e-7)
-    K = out["tangent"]
-    assert abs(K - K.T).max() < 1e-12 * abs(K).max()
-
-
 def test_growth_derivative_of_residual():
     m = small_model(rg=2.0)
     rng = np.random.default_rng(2)

@@ -120,6 +120,8 @@ def test_flat_state_is_exact_equilibrium_for_every_degree(p):
 
 @pytest.mark.parametrize("p", DEGREES)
 def test_tangent_residual_and_growth_derivative_are_derivatives(p):
+    """The 16-node element's derivative test (p = 3: the same model and tolerances) for every
+    degree, with the analytic ``dR/dg``."""
     m = model(p, rg=2.0)
     rng = np.random.default_rng(p)
     g = 0.15

@@ -234,22 +234,23 @@ class WrinkleProblem(Problem):
         """Smallest eigenvalue of the period-doubling block of one class at ``(u, p)``
         (``solver``: a :class:`LowestEigenvalue` warm from a nearby state)."""
         A = self._state(u, p)["A"]
-        ab = self.cell.hessian_band(A, self._doubling_basis(centre))
+        ab = self.cell.hessian_band(A, self._basis(centre))
         return (solver or smallest_eigenvalue)(ab)
 
-    def _doubling_basis(self, centre):
+    def _basis(self, key):
+        """The stability bases, built once per problem (with their Fourier-product caches):
+        a doubling class by its centre, a Bloch block by its ``q``."""
         cache = self.__dict__.setdefault("_bases", {})
-        if centre not in cache:
-            cache[centre] = self.cell.doubling_basis(centre)
-        return cache[centre]
+        if key not in cache:
+            cell = self.cell
+            cache[key] = cell.doubling_basis(key) if isinstance(key, str) else cell.bloch_basis(key)
+        return cache[key]
 
     def bloch_blocks(self, u, p):
         """``(H_0, H_1, H_2)`` with ``H(q) = H_0 + q H_1 + q^2 H_2`` (band storage)."""
         A = self._state(u, p)["A"]
         k = self.cell.kh
-        H0 = self.cell.hessian_band(A, self.cell.bloch_basis(0.0))
-        Hp = self.cell.hessian_band(A, self.cell.bloch_basis(k))
-        Hm = self.cell.hessian_band(A, self.cell.bloch_basis(-k))
+        H0, Hp, Hm = (self.cell.hessian_band(A, self._basis(q)) for q in (0.0, k, -k))
         return H0, (Hp - Hm) / (2 * k), (Hp + Hm - 2 * H0) / (2 * k * k)
 
     def bloch_eigenvalues(self, u, p, qs, solvers=None):
