@@ -2,6 +2,7 @@
 
     python benchmarks/bench_path.py          # step overheads (about 1 min)
     python benchmarks/bench_path.py --full   # + one full exploration (about 3-5 min)
+    python benchmarks/bench_path.py --level 4 --chord none   # finer mesh, plain chord
 
 Model: mu_f/mu_s = 10, r_g = 1, L = 4 L_crw, depth 30 L_crw, mesh level 2 (a phase-diagram
 point). Yardstick of the issue: the cost of an accepted pseudo-arclength step should exceed
@@ -46,17 +47,22 @@ def unit_cost(model, u, g, n=5):
     return (time.perf_counter() - t) / n
 
 
-def main(full=False):
+def main(full=False, level=2, chord="broyden"):
     loc = local_minimum(10.0, 1.0)
     Lc = 2 * math.pi / loc.kh
-    model = BilayerModel(10.0, 1.0, 4 * Lc, 30 * Lc, Lc, level=2)
+    model = BilayerModel(10.0, 1.0, 4 * Lc, 30 * Lc, Lc, level=level)
     prob = BilayerProblem(model)
     g0 = 0.5 * loc.g_f
-    out = {"dofs": model.ndof}
+    out = {"dofs": model.ndof, "level": level, "chord_update": chord}
     out["assembly_plus_factorisation_s"] = unit = unit_cost(model, model.flat_state(g0), g0)
     # flat path
     prm = Params(
-        ds=0.02 * loc.g_f, ds_max=0.02 * loc.g_f, p_max=0.95 * loc.g_f, max_steps=20, detect=False
+        ds=0.02 * loc.g_f,
+        ds_max=0.02 * loc.g_f,
+        p_max=0.95 * loc.g_f,
+        max_steps=20,
+        detect=False,
+        chord_update=chord,
     )
     t = time.perf_counter()
     br = continuation(prob, prob.to_x(model.flat_state(g0)), g0, prm)
@@ -70,11 +76,19 @@ def main(full=False):
         p_max=1.2 * loc.g_f,
         max_steps=40,
         stop_at_instability=True,
+        chord_update=chord,
     )
     br = continuation(prob, prob.to_x(model.flat_state(0.9 * loc.g_f)), 0.9 * loc.g_f, prm)
     ev = br.events[0]
     per = abs(prob.surface_amplitude(ev.u + ev.null_vectors[0], ev.p, 4.0))
-    sub = Params(ds=0.05 / per, ds_max=0.05 / per, ds_min=1e-12, max_steps=20, detect=False)
+    sub = Params(
+        ds=0.05 / per,
+        ds_max=0.05 / per,
+        ds_min=1e-12,
+        max_steps=20,
+        detect=False,
+        chord_update=chord,
+    )
     kid = switch(prob, ev, sub, eps=0.02 / per, max_steps=3, first_only=True)[0]
     start = kid.points[-1]
     unit_w = unit_cost(model, prob.to_u(start.u), start.p)
@@ -104,4 +118,12 @@ def main(full=False):
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--full", action="store_true", help="also time one full exploration")
-    print(json.dumps(main(ap.parse_args().full), indent=2))
+    ap.add_argument("--level", type=int, default=2, help="mesh level (default 2)")
+    ap.add_argument(
+        "--chord",
+        choices=("broyden", "none"),
+        default="broyden",
+        help="the corrector's update of the previous factorisation (default broyden)",
+    )
+    a = ap.parse_args()
+    print(json.dumps(main(a.full, a.level, a.chord), indent=2))

@@ -141,3 +141,69 @@ def test_crossing_at_the_end_of_a_step():
     assert ev.p == pytest.approx(1.5 - 1e-8, abs=1e-11)
     assert (ev.negative_before, ev.negative_after) == (0, 1)  # the end's inertia
     assert sum(e.negative_after - e.negative_before for e in br.events) == 2
+
+
+def _stiffening_mode_problem(n=20, k=0.05, beta=4.0, gam=0.5, seed=3):
+    """``E = 1/2 u.A u + 1/2 beta x^2 y^2 + gam x^2 y - p x`` with ``x = phi.u``, ``y =
+    psi.u`` and ``A = diag(1, k, 1..3)`` in a random orthonormal basis ``(phi, psi, ...)``:
+    the branch is ``y = -gam x^2 / (k + beta x^2)``, ``p = x + beta x y^2 + 2 gam x y``, the
+    others zero. Along it ``J_yy = k + beta x^2`` grows from the soft ``k`` by a factor ~80,
+    so chord iterations on the previous point's factorisation contract poorly (the change is
+    nearly of rank one, which Broyden's updates learn)."""
+    rng = np.random.default_rng(seed)
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    phi, psi = Q[:, 0], Q[:, 1]
+    A = Q @ np.diag(np.r_[1.0, k, np.linspace(1.0, 3.0, n - 2)]) @ Q.T
+
+    def R(u, p):
+        x, y = phi @ u, psi @ u
+        fx = beta * x * y**2 + 2 * gam * x * y - p
+        return A @ u + fx * phi + (beta * x**2 * y + gam * x**2) * psi
+
+    def J(u, p):
+        x, y = phi @ u, psi @ u
+        pp, ps = np.outer(phi, phi), np.outer(phi, psi)
+        return (
+            A
+            + (beta * y**2 + 2 * gam * y) * pp
+            + (2 * beta * x * y + 2 * gam * x) * (ps + ps.T)
+            + beta * x**2 * np.outer(psi, psi)
+        )
+
+    prob = FunctionProblem(R, J, lambda u, p: -phi)
+    count = [0]
+    base = prob.factorise
+
+    def factorise(M):
+        count[0] += 1
+        return base(M)
+
+    prob.factorise = factorise
+    branch = {"k": k, "beta": beta, "gam": gam}
+    return prob, phi, psi, branch, count
+
+
+@pytest.mark.parametrize("update", ["broyden", "none"])
+def test_broyden_updates_the_chord_along_a_stiffening_mode(update):
+    prob, phi, psi, b, count = _stiffening_mode_problem()
+    prm = Params(ds=0.1, ds_max=0.1, max_steps=15, detect=False, chord_update=update)
+    br = continuation(prob, np.zeros(len(phi)), 0.0, prm)
+    assert len(br.points) - 1 == 15
+    assert float(phi @ br.points[-1].u) > 0.6  # through the stiffening (x ~ sqrt(k / beta))
+    for pt in br.points:
+        x, y = float(phi @ pt.u), float(psi @ pt.u)
+        assert np.linalg.norm(pt.u - x * phi - y * psi) <= 1e-9
+        assert y == pytest.approx(-b["gam"] * x**2 / (b["k"] + b["beta"] * x**2), abs=1e-8)
+        p = x + b["beta"] * x * y**2 + 2 * b["gam"] * x * y
+        assert pt.p == pytest.approx(p, abs=1e-8)
+    per_step = (count[0] - 1) / 15  # (one factorisation at the start point)
+    if update == "broyden":  # one factorisation per step, at the converged point, mostly
+        assert per_step <= 1.2
+    else:  # the plain chord stalls and full Newton takes over
+        assert per_step >= 1.8
+
+
+def test_chord_update_is_checked():
+    prob, phi, *_ = _stiffening_mode_problem()
+    with pytest.raises(ValueError, match="chord_update"):
+        continuation(prob, np.zeros(len(phi)), 0.0, Params(max_steps=2, chord_update="bfgs"))

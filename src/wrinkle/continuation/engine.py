@@ -54,6 +54,15 @@ class Params:
     stop_at_instability: bool = False  # end the branch once a stable branch turns unstable
     stop_at_bifurcation: bool = False  # end the branch at its first bifurcation point that
     # adds a negative eigenvalue (where the count drops the branch restabilises: recorded only)
+    chord_update: str = "broyden"  # "broyden": the previous point's factorisation with
+    # Broyden's rank-one updates (one solve per iteration); "none": plain chord iterations
+    broyden_maxit: int = 14  # quasi-Newton iterations before full Newton takes over
+    broyden_growth: float = 10.0  # full Newton once |R| exceeds this times its best value
+    # (Broyden's iterates are not monotone; the best one is where full Newton starts)
+
+    def __post_init__(self):
+        if self.chord_update not in ("broyden", "none"):
+            raise ValueError(f"chord_update must be 'broyden' or 'none', not {self.chord_update!r}")
 
 
 @dataclass
@@ -122,16 +131,20 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
         return None
 
 
-def _stop_tolerances(problem: Problem, u, p, r_tol, nr):
+def _stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None):
     """The corrector's stop on ``|R|`` and on the arclength condition ``|N|``, neither below
     what the arithmetic resolves: ``|R| <= max(r_tol, 2 floor)`` with the problem's rounding
     level of ``R`` (asked for only once ``|R|`` is within 1e4 of ``r_tol``), and
     ``|N| <= max(1e-12, 16 eps (|u| + |p|))`` (the update ``u + a - dp b`` rounds each entry by
-    ``eps |u|``)."""
+    ``eps |u|``). ``floor``: the rounding level if already known (one corrector's iterates
+    lie within a fraction of a step of each other, so it asks once). Returns ``(r_tol, n_tol,
+    floor)``."""
     if r_tol < nr <= 1e4 * r_tol:
-        r_tol = max(r_tol, 2.0 * problem.residual_floor(u, p))
+        if floor is None:
+            floor = problem.residual_floor(u, p)
+        r_tol = max(r_tol, 2.0 * floor)
     n_tol = max(1e-12, 16 * EPS * (math.sqrt(problem.inner(u, u)) + abs(p)))
-    return r_tol, n_tol
+    return r_tol, n_tol, floor
 
 
 def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=None, reuse=True):
@@ -139,14 +152,24 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
     with normal ``t``. Returns ``(u, p, iterations, factorisation)`` or ``None``.
 
     With ``fac0`` and ``rp0`` (factorisation and ``dR/dp`` at the previous point) the first
-    iterations are chord (modified Newton) iterations reusing both: one residual and one
-    solve each. When the observed contraction predicts convergence at the next iterate, the
-    tangent is assembled there first (for a problem that caches evaluations, such as the FE
-    bilayer, that one assembly also gives the residual and ``dR/dp``), so a step costs one
-    tangent assembly and one factorisation, at the converged point, where they also give the
-    inertia and the tangent. If the chord iterations stall (or a chord step increases the
-    residual: then from the iterate before it), full Newton takes over; if the converged
-    point lies within ``1e-7`` (arclength metric) of the last factorisation's point, that
+    iterations reuse both, one residual and one solve each: quasi-Newton iterations on the
+    bordered system ``F = (R, N)`` whose inverse Jacobian starts from ``H_0``, the block
+    elimination on ``fac0`` (the chord), and takes Broyden's rank-one update
+    ``H_{k+1} = (I + w_k s_k^T) H_k``, ``w_k = (s_k - H_k y_k) / <s_k, H_k y_k>`` after each
+    step ``s_k`` (``prm.chord_update = "broyden"``; in Kelley's product form, with
+    ``H_k y_k = H_k F_{k+1} + s_k``, an iteration applies ``H_0`` once); ``"none"``: plain
+    chord iterations. Inner products in the arclength metric. A wrinkled branch changes its
+    stiffness mostly along one soft mode between steps, where the plain chord contracts
+    poorly and the rank-one updates learn the change. When the observed contraction predicts
+    convergence at the next iterate, the tangent is assembled there first (for a problem
+    that caches evaluations, such as the FE bilayer, that one assembly also gives the
+    residual and ``dR/dp``), so a step costs one tangent assembly and one factorisation, at
+    the converged point, where they also give the inertia and the tangent. If the
+    quasi-Newton iterations stall (plain chord: contraction above 0.5, or 6 iterations;
+    Broyden: a residual above ``prm.broyden_growth`` times the best one,
+    ``prm.broyden_maxit`` iterations, or a degenerate update), full Newton takes over from
+    the best iterate; if the converged point
+    lies within ``1e-7`` (arclength metric) of the last factorisation's point, that
     factorisation is returned (``reuse``) instead of a new one: its inertia and tangent are
     those of the converged point up to an eigenvalue crossing in that distance, which the
     next step's inertia would reveal.
@@ -155,16 +178,25 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
     tu, tp = t[:-1], t[-1]
     u, p = u.copy(), float(p)
     chord = fac0 is not None
+    broyden = chord and prm.chord_update == "broyden"
     fac = fac0
-    b0 = None
+    b0 = den0 = None
     if chord:
         rp0 = problem.dp(u, p) if rp0 is None else rp0
         b0 = fac0.solve(rp0)
+        den0 = tp - problem.inner(tu, b0)
+        if den0 == 0 or not np.isfinite(den0):
+            return None
+    floor = None  # the problem's rounding level of R, asked once
+    memory = []  # Broyden's (s_j, w_j)
+    s_last = None
     prev = np.inf
     n_fact = 0  # fresh factorisations in this corrector (the step-size control counts them)
     u_ref = p_ref = None  # where the last fresh factorisation was made
+    best = None  # the quasi-Newton iterate with the smallest residual (u, p, R, N, |R|)
     last = None  # the previous iterate (u, p, R, N)
-    for it in range(prm.newton_maxit + 6):
+    budget = prm.newton_maxit + (max(6, prm.broyden_maxit) if broyden else 6)
+    for it in range(budget):
         if not chord:
             J = problem.jacobian(u, p)  # first: R and dR/dp may come with it
         R = problem.residual(u, p)
@@ -174,37 +206,55 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
-        r_tol, n_tol = _stop_tolerances(problem, u, p, prm.newton_tol * scale, nr)
+        r_tol, n_tol, floor = _stop_tolerances(problem, u, p, prm.newton_tol * scale, nr, floor)
         if nr <= r_tol and abs(N) <= n_tol:
             if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
                 return u, p, n_fact, fac, rp0 if chord else Rp
             return u, p, n_fact, problem.factorise(problem.jacobian(u, p)), None
-        if chord and (nr > 0.5 * prev or it >= 6):
+        step = None
+        to_newton = False
+        if broyden:
+            if best is None or nr < best[4]:
+                best = (u, p, R, N, nr)
+            if nr <= prm.broyden_growth * best[4] and it < prm.broyden_maxit:
+                step = _broyden_step(problem, fac0, b0, den0, tu, R, N, memory, s_last)
+            if step is None:  # stalled or degenerate: full Newton from the best iterate
+                u, p, R, N, nr = best
+                prev = nr
+                to_newton = True
+        elif chord and (nr > 0.5 * prev or it >= 6):
             # slow chord contraction: full Newton from here on, from the previous iterate if
             # the chord step made things worse
             if nr > prev and last is not None:
                 u, p, R, N = last
                 nr = prev
-            chord = False
+            to_newton = True
+        if to_newton:
+            chord = broyden = False
             J = problem.jacobian(u, p)
             Rp = problem.dp(u, p)
         rho = nr / prev if np.isfinite(prev) else 0.1
         prev = nr
         last = (u, p, R, N)
-        if chord:
-            b = b0
+        if step is not None:
+            s_last = step
+            u = u + step[:-1]
+            p = p + float(step[-1])
         else:
-            fac = problem.factorise(J)
-            b = fac.solve(Rp)
-            rp0, u_ref, p_ref = Rp, u, p
-            n_fact += 1
-        a = fac.solve(-R)
-        den = tp - problem.inner(tu, b)
-        if den == 0 or not np.isfinite(den):
-            return None
-        dp = (-N - problem.inner(tu, a)) / den
-        u = u + a - dp * b
-        p = p + dp
+            if chord:
+                b = b0
+            else:
+                fac = problem.factorise(J)
+                b = fac.solve(Rp)
+                rp0, u_ref, p_ref = Rp, u, p
+                n_fact += 1
+            a = fac.solve(-R)
+            den = tp - problem.inner(tu, b)
+            if den == 0 or not np.isfinite(den):
+                return None
+            dp = (-N - problem.inner(tu, a)) / den
+            u = u + a - dp * b
+            p = p + dp
         if not (np.all(np.isfinite(u)) and np.isfinite(p)):
             return None
         if chord and nr * min(rho, 0.5) <= r_tol:
@@ -213,6 +263,29 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
             except SolveError:
                 pass  # (an inverted element at this iterate: the next iterations decide)
     return None
+
+
+def _broyden_step(problem, fac0, b0, den0, tu, R, N, memory, s_last):
+    """The next quasi-Newton step ``s_{k+1} = -H_{k+1} F_{k+1}`` (see :func:`_correct`),
+    appending ``w_k`` to ``memory``; ``None`` where the update degenerates.
+
+    ``H_0 F`` by block elimination: ``a = J_0^-1 R``, ``z_p = (N - <t_u, a>) / (t_p - <t_u,
+    b_0>)``, ``z_u = a - z_p b_0`` with ``b_0 = J_0^-1 R_p``. Then ``z = H_k F_{k+1}`` through
+    the stored factors, ``w_k = -z / (<s_k, z> + |s_k|^2)`` and ``s_{k+1} = -z |s_k|^2 /
+    (<s_k, z> + |s_k|^2)``."""
+    a = fac0.solve(R)
+    zp = (N - problem.inner(tu, a)) / den0
+    z = np.append(a - zp * b0, zp)
+    for s_j, w_j in memory:
+        z += w_j * _tdot(problem, s_j, z)
+    if s_last is None:
+        return -z
+    ss = _tdot(problem, s_last, s_last)
+    den = _tdot(problem, s_last, z) + ss
+    if not (abs(den) > 1e-8 * ss and np.isfinite(den)):
+        return None
+    memory.append((s_last, -z / den))
+    return -z * (ss / den)
 
 
 def _step(problem, pt: Point, ds, prm, fac0=None):
