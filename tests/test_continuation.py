@@ -183,13 +183,22 @@ def _stiffening_mode_problem(n=20, k=0.05, beta=4.0, gam=0.5, seed=3):
     return prob, phi, psi, branch, count
 
 
-@pytest.mark.parametrize("update", ["broyden", "none"])
-def test_broyden_updates_the_chord_along_a_stiffening_mode(update):
+@pytest.mark.parametrize(
+    "update, maxit", [("broyden", 14), ("none", 14), ("broyden", 2)], ids=["broyden", "none", "2"]
+)
+def test_broyden_updates_the_chord_along_a_stiffening_mode(update, maxit):
+    """The same branch (closed form) with the Broyden-updated chord, the plain chord, and
+    Broyden cut off after 2 iterations (full Newton then); in a weighted arclength metric (the
+    updates' inner product)."""
     prob, phi, psi, b, count = _stiffening_mode_problem()
-    prm = Params(ds=0.1, ds_max=0.1, max_steps=15, detect=False, chord_update=update)
+    prob.weights = np.random.default_rng(7).uniform(0.5, 2.0, len(phi))
+    prm = Params(
+        ds=0.1, ds_max=0.1, max_steps=15, detect=False, chord_update=update, broyden_maxit=maxit
+    )
     br = continuation(prob, np.zeros(len(phi)), 0.0, prm)
     assert len(br.points) - 1 == 15
-    assert float(phi @ br.points[-1].u) > 0.6  # through the stiffening (x ~ sqrt(k / beta))
+    # through the stiffening (J_yy doubles at x = sqrt(k / beta)), whatever the weights
+    assert float(phi @ br.points[-1].u) > 4 * np.sqrt(b["k"] / b["beta"])
     for pt in br.points:
         x, y = float(phi @ pt.u), float(psi @ pt.u)
         assert np.linalg.norm(pt.u - x * phi - y * psi) <= 1e-9
@@ -197,13 +206,12 @@ def test_broyden_updates_the_chord_along_a_stiffening_mode(update):
         p = x + b["beta"] * x * y**2 + 2 * b["gam"] * x * y
         assert pt.p == pytest.approx(p, abs=1e-8)
     per_step = (count[0] - 1) / 15  # (one factorisation at the start point)
-    if update == "broyden":  # one factorisation per step, at the converged point, mostly
+    if update == "broyden" and maxit > 2:  # one factorisation per step, at the point, mostly
         assert per_step <= 1.2
-    else:  # the plain chord stalls and full Newton takes over
+    else:  # the plain chord stalls, or Broyden is cut off: full Newton takes over
         assert per_step >= 1.8
 
 
 def test_chord_update_is_checked():
-    prob, phi, *_ = _stiffening_mode_problem()
-    with pytest.raises(ValueError, match="chord_update"):
-        continuation(prob, np.zeros(len(phi)), 0.0, Params(max_steps=2, chord_update="bfgs"))
+    with pytest.raises(ValueError, match="chord_update must be 'broyden' or 'none'"):
+        Params(chord_update="bfgs")

@@ -105,6 +105,17 @@ def _norm(problem, u, p):
     return math.sqrt(problem.inner(u, u) + p * p)
 
 
+def _near(problem, u, p, u_ref, p_ref, tol=1e-7):
+    """``(u, p)`` within ``tol`` of ``(u_ref, p_ref)`` in the arclength metric and, relative
+    to ``|u|``, in the Euclidean norm: a metric may not weigh every dof (a Bloch cell's weights
+    are 0 on its X1-uniform functions), and a factorisation reused for a point must be of the
+    same state in all of them."""
+    du = u - u_ref
+    return _norm(problem, du, p - p_ref) <= tol and float(np.linalg.norm(du)) <= tol * max(
+        1.0, float(np.linalg.norm(u))
+    )
+
+
 def _tdot(problem, s, t):
     """Arclength inner product of two tangents ``(t_u, t_p)``."""
     return problem.inner(s[:-1], t[:-1]) + float(s[-1] * t[-1])
@@ -167,12 +178,13 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
     the converged point, where they also give the inertia and the tangent. If the
     quasi-Newton iterations stall (plain chord: contraction above 0.5, or 6 iterations;
     Broyden: a residual above ``prm.broyden_growth`` times the best one,
-    ``prm.broyden_maxit`` iterations, or a degenerate update), full Newton takes over from
-    the best iterate; if the converged point
-    lies within ``1e-7`` (arclength metric) of the last factorisation's point, that
-    factorisation is returned (``reuse``) instead of a new one: its inertia and tangent are
-    those of the converged point up to an eigenvalue crossing in that distance, which the
-    next step's inertia would reveal.
+    ``prm.broyden_maxit`` iterations, an update with ``|<s_k, H_k y_k>| < 0.1 |s_k|^2``, or an
+    iterate the problem cannot evaluate), full Newton takes over from the best iterate; if
+    the converged point lies within ``1e-7`` (arclength metric, and relative to ``|u|`` in
+    the Euclidean norm) of the last factorisation's point, that factorisation is returned
+    (``reuse``) instead of a new one: its inertia and tangent are those of the converged
+    point up to an eigenvalue crossing in that distance, which the next step's inertia would
+    reveal.
     Returns ``(u, p, fresh factorisations made, factorisation, dR/dp or None)``."""
     up, pp = (u.copy(), p) if anchor is None else anchor
     tu, tp = t[:-1], t[-1]
@@ -194,6 +206,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
     n_fact = 0  # fresh factorisations in this corrector (the step-size control counts them)
     u_ref = p_ref = None  # where the last fresh factorisation was made
     best = None  # the quasi-Newton iterate with the smallest residual (u, p, R, N, |R|)
+    restart = False  # a quasi-Newton iterate could not be evaluated: Newton from the best
     last = None  # the previous iterate (u, p, R, N)
     budget = prm.newton_maxit + (max(6, prm.broyden_maxit) if broyden else 6)
     for it in range(budget):
@@ -201,14 +214,17 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
             J = problem.jacobian(u, p)  # first: R and dR/dp may come with it
         R = problem.residual(u, p)
         if not np.all(np.isfinite(R)):  # e.g. an element inverted: reject, never factorise NaN
-            return None
+            if not (broyden and best is not None):
+                return None
+            u, p, R = best[0], best[1], best[2]  # (a quasi-Newton iterate: Newton from the best)
+            restart = True
         Rp = rp0 if chord else problem.dp(u, p)
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
         r_tol, n_tol, floor = _stop_tolerances(problem, u, p, prm.newton_tol * scale, nr, floor)
         if nr <= r_tol and abs(N) <= n_tol:
-            if reuse and u_ref is not None and _norm(problem, u - u_ref, p - p_ref) <= 1e-7:
+            if reuse and u_ref is not None and _near(problem, u, p, u_ref, p_ref):
                 return u, p, n_fact, fac, rp0 if chord else Rp
             return u, p, n_fact, problem.factorise(problem.jacobian(u, p)), None
         step = None
@@ -216,7 +232,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         if broyden:
             if best is None or nr < best[4]:
                 best = (u, p, R, N, nr)
-            if nr <= prm.broyden_growth * best[4] and it < prm.broyden_maxit:
+            if not restart and nr <= prm.broyden_growth * best[4] and it < prm.broyden_maxit:
                 step = _broyden_step(problem, fac0, b0, den0, tu, R, N, memory, s_last)
             if step is None:  # stalled or degenerate: full Newton from the best iterate
                 u, p, R, N, nr = best
@@ -256,7 +272,10 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
             u = u + a - dp * b
             p = p + dp
         if not (np.all(np.isfinite(u)) and np.isfinite(p)):
-            return None
+            if step is None or best is None:
+                return None
+            u, p = best[0], best[1]
+            restart = True
         if chord and nr * min(rho, 0.5) <= r_tol:
             try:  # predicted to converge here: assemble everything once
                 problem.jacobian(u, p)
@@ -282,8 +301,8 @@ def _broyden_step(problem, fac0, b0, den0, tu, R, N, memory, s_last):
         return -z
     ss = _tdot(problem, s_last, s_last)
     den = _tdot(problem, s_last, z) + ss
-    if not (abs(den) > 1e-8 * ss and np.isfinite(den)):
-        return None
+    if not (abs(den) > 0.1 * ss and np.isfinite(den)):  # |<s_k, H_k y_k>| small: the
+        return None  # update would blow the step up (a negative one is a valid update)
     memory.append((s_last, -z / den))
     return -z * (ss / den)
 
@@ -542,6 +561,17 @@ def same_state(problem: Problem, u, v, tol=1e-6):
     return None
 
 
+def _rounding_part(problem: Problem, t) -> float:
+    """The squared metric norm below which the u-part of a unit tangent ``t`` is rounding:
+    ``1e-12 max(1, w_max |t_u|^2)``. A tangent that lives on dofs the metric weighs little
+    or not at all (``w_max |t_u|^2 >> 1``) leaks a relative error of its solve (rounding,
+    or a factorisation reused from a point 1e-7 away) into the weighted dofs in proportion
+    to its Euclidean size."""
+    w = problem.weights
+    w_max = 1.0 if w is None else float(np.max(w))
+    return 1e-12 * max(1.0, w_max * float(t[:-1] @ t[:-1]))
+
+
 def switch(
     problem: Problem,
     ev: Event,
@@ -564,10 +594,10 @@ def switch(
     eps = eps or 10 * prm.ds
     cands = list(ev.null_vectors)
     told = ev.old_tangent
-    if told is not None and problem.inner(told[:-1], told[:-1]) > 1e-12:
-        # predictor orthogonal (arclength metric) to the old branch's tangent (a unit
-        # tangent: below 1e-12 its u-part is rounding, e.g. a flat path whose growth
-        # displacement the metric does not weigh)
+    if told is not None and problem.inner(told[:-1], told[:-1]) > _rounding_part(problem, told):
+        # predictor orthogonal (arclength metric) to the old branch's tangent (unless its
+        # u-part in the metric is rounding, e.g. a flat path whose growth displacement the
+        # metric does not weigh)
         tu = told[:-1] / math.sqrt(problem.inner(told[:-1], told[:-1]))
         out = []
         for c in cands:
