@@ -32,6 +32,7 @@ from wrinkle.bloch.wrinkle import (
     stability_map,
 )
 from wrinkle.continuation.engine import Params
+from wrinkle.refinement import SAFETY, FamilyResult, study_family  # noqa: F401 (re-exported)
 
 #: the reference resolution: B2 converged to < 1e-4 relative at the issue's points (see the
 #: README's Bloch section and ``results/<scene>/bloch/*.nc``)
@@ -55,56 +56,10 @@ MAP_REFERENCE = Resolution(
 
 
 TOLERANCE = 1e-4  # the issue's convergence target for B2 (relative)
-SAFETY = 3.0  # factor on the extrapolation's correction (as the GCI's for an unconfirmed order)
 
 
 def _member(ref: Resolution, family: str, value) -> Resolution:
     return replace(ref, **{family: value})
-
-
-@dataclass
-class FamilyResult:
-    family: str
-    values: tuple
-    g_f: list
-    dofs: list
-    runtime_s: list
-    ratio: float
-    observed_order: float
-    extrapolated: float
-    error_bar: float  # absolute
-    asymptotic: bool
-
-    def to_dict(self):
-        return self.__dict__.copy()
-
-
-def study_family(family, values, g_f, dofs, runtime) -> FamilyResult:
-    """Aitken extrapolation and error bar of one three-member family (coarse to fine)."""
-    x0, x1, x2 = g_f
-    d1, d2 = x1 - x0, x2 - x1
-    rho = d2 / d1 if d1 != 0 else math.nan
-    r1, r2 = float(values[1]), float(values[2])
-    order = math.log(abs(d1 / d2)) / math.log(r2 / r1) if d1 and d2 else math.inf
-    asymptotic = bool(0.0 < rho < 1.0)
-    if asymptotic:
-        ext = x2 - d2 * d2 / (d2 - d1)
-        bar = SAFETY * abs(x2 - ext)
-    else:
-        ext = x2
-        bar = max(abs(d1), abs(d2))
-    return FamilyResult(
-        family,
-        tuple(values),
-        list(g_f),
-        list(dofs),
-        list(runtime),
-        rho,
-        order,
-        ext,
-        bar,
-        asymptotic,
-    )
 
 
 def _dofs(cell: Cell) -> int:
