@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 from wrinkle.options import QUANTITIES, converter
+from wrinkle.path.convergence import FAMILIES
 
 log = logging.getLogger("wrinkle")
 
@@ -516,6 +517,33 @@ def cmd_multistability(args):
     }
 
 
+def cmd_convergence(args):
+    from wrinkle import io
+    from wrinkle.path.convergence import Point, study, to_dataset
+
+    point = Point(
+        args.mu_ratio,
+        args.growth_ratio,
+        args.width_over_lcrw,
+        args.nu,
+        args.depth_over_lcrw,
+        args.max_depth,
+    )
+    res = study(point, args.family, workers=args.workers)
+    if args.out:
+        io.write_dataset(
+            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
+        )
+    for p in res["points"]:
+        ext = p["g_f_extrapolated"]
+        log.info(
+            f"{p['name']:4s} {'/'.join(str(m) for m in p['mode']):48s} "
+            + " ".join("-" if x is None else f"{x:.6f}" for x in p["g_f"])
+            + ("" if ext is None else f"  -> {ext:.6f} +- {p['error_bar']:.1e}")
+        )
+    return res
+
+
 def cmd_path(args):
     from wrinkle import io
     from wrinkle.path.explore import explore, to_dataset
@@ -1009,6 +1037,35 @@ def build_parser():
     )
     s.add_argument("--growth-max", type=pos, default=0.45, help="see --growth-max-factor")
     s.add_argument("--out", required=True)
+    s.add_argument("--config")
+    s = verb(
+        "convergence",
+        cmd_convergence,
+        "a refinement family of the FE discretisation: every observable bifurcation point "
+        "extrapolated with its error bar, every branch's verdict (unresolved where the two "
+        "finest members differ)",
+    )
+    phys(s)
+    s.add_argument(
+        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), required=True
+    )
+    s.add_argument(
+        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
+    )
+    s.add_argument(
+        "--family",
+        choices=tuple(FAMILIES),
+        default="p",
+        help="; ".join(f"{k}: {v[0]}" for k, v in FAMILIES.items()),
+    )
+    s.add_argument(
+        "--max-depth",
+        type=converter("max_depth", "--max-depth"),
+        default=3,
+        help="observable bifurcation points to switch at",
+    )
+    s.add_argument("--workers", type=converter("workers", "--workers"), default=1)
+    s.add_argument("--out", default=None, help="netCDF output (optional)")
     s.add_argument("--config")
     s = verb("accuracy-path", cmd_accuracy_path, "path-following error vs mesh and step size")
     phys(s)

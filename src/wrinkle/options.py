@@ -111,5 +111,13 @@ def converter(name, flag):
 
 
 def schema_defs() -> dict:
-    """The ``$defs`` of the config schema generated from the declarations."""
-    return {name: q.schema() for name, q in QUANTITIES.items()}
+    """The ``$defs`` of the config schema generated from the declarations (and the names of
+    the FE refinement families, :data:`wrinkle.path.convergence.FAMILIES`)."""
+    from wrinkle.path.convergence import FAMILIES
+
+    defs = {name: q.schema() for name, q in QUANTITIES.items()}
+    defs["refinement_family"] = {
+        "enum": list(FAMILIES),
+        "description": "FE refinement family (wrinkle convergence --family)",
+    }
+    return defs

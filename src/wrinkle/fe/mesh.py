@@ -20,12 +20,19 @@ from wrinkle.fe.element import DEFAULT_DEGREE, check_degree
 @dataclass(frozen=True)
 class MeshLevel:
     """Density knob: elements per wavelength in X1, film rows, first substrate row as a
-    fraction of the wavelength, substrate grading ratio."""
+    fraction of the wavelength, substrate grading ratio; the first substrate row is at most
+    ``h0_max`` (in h_f; None: one film row, ``1 / n_film``)."""
 
     per_wave: float
     n_film: int
     h0_per_wave: float
     grading: float
+    h0_max: float | None = None
+
+    def first_substrate_row(self, wavelength):
+        """The first substrate row's height (h_f) for waves of length ``wavelength``."""
+        cap = 1.0 / self.n_film if self.h0_max is None else self.h0_max
+        return min(self.h0_per_wave * wavelength, cap)
 
 
 #: mesh levels of the convergence study (the default is chosen from it, see README)
@@ -99,7 +106,7 @@ def bilayer_mesh(length, depth, wavelength, level=DEFAULT_LEVEL, degree=DEFAULT_
     lv = LEVELS[level] if isinstance(level, int) else level
     nx = max(2, math.ceil(lv.per_wave * length / wavelength))
     xe = np.linspace(0.0, length, nx + 1)
-    h0 = min(lv.h0_per_wave * wavelength, 1.0 / lv.n_film)
+    h0 = lv.first_substrate_row(wavelength)
     ye = np.concatenate(
         [substrate_rows(depth, h0, lv.grading), np.linspace(0.0, 1.0, lv.n_film + 1)[1:]]
     )

@@ -1,0 +1,381 @@
+"""Refinement families of the FE discretisation at one bilayer point (``wrinkle convergence``).
+
+A family refines one resolution of the plane-strain model and keeps the others (see
+:data:`FAMILIES`): the element degree ``p`` on one mesh, the mesh level (all densities
+together), the film's element rows, the elements per wavelength, or the substrate's grading
+(first row and growth ratio). Each member explores the observable path (:func:`explore`, no
+crease pathway). Per bifurcation point of that path (``B1``, ``B2``, ..., matched by label):
+``g_f`` per member with its dofs and run time, the eigenmode each member named and whether they
+agree, and, where the three members found the same mode, the family's extrapolated value,
+relative error bar, observed order and contraction (:func:`wrinkle.refinement.study_family`).
+Per branch the point leads onto: the stability verdict per member (a stable child, or none) and
+the verdict that counts, the two finest members' where they agree, else ``unresolved``. A
+subcritical child's fold and restabilisation growths are studied like the points.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass, replace
+
+from wrinkle.fe.mesh import LEVELS, MeshLevel
+from wrinkle.refinement import study_family
+
+#: where ``g_f_extrapolated`` is reported the members must name the same mode
+UNRESOLVED = "unresolved"
+
+
+@dataclass(frozen=True)
+class Member:
+    """One discretisation: a mesh density, an element degree, and the family's refinement
+    parameter at it (the abscissa of the observed order)."""
+
+    label: str
+    level: MeshLevel
+    degree: int
+    value: float
+
+    def to_dict(self):
+        return {
+            "label": self.label,
+            "mesh_level": next((k for k, v in LEVELS.items() if v == self.level), None),
+            "degree": self.degree,
+            "value": self.value,
+            "per_wave": self.level.per_wave,
+            "film_rows": self.level.n_film,
+            "first_substrate_row_per_wave": self.level.h0_per_wave,
+            "grading": self.level.grading,
+        }
+
+
+def _on_level3(**changes) -> MeshLevel:
+    return replace(LEVELS[3], **changes)
+
+
+def _family(what, members):
+    return what, tuple(Member(*m) for m in members)
+
+
+#: name -> (what it refines, members coarse to fine). The separated families refine one
+#: density of level 3 at p = 4 by a factor 2 per member (so the Aitken value is Richardson's
+#: with the observed order); their middle member is level 3 at p = 4 (the first substrate
+#: row fixed at level 3's 0.5 h_f for L_crw >= 7.2 h_f, which holds at every point of the
+#: scenes), which is also the p family's middle member.
+FAMILIES = {
+    "p": _family(
+        "element degree p = 3, 4, 5 on mesh level 3",
+        [("3p3", LEVELS[3], 3, 3), ("3p4", LEVELS[3], 4, 4), ("3p5", LEVELS[3], 5, 5)],
+    ),
+    "h": _family(
+        "mesh levels 2, 3, 4 (all densities together), p = 3",
+        [(f"{lv}p3", LEVELS[lv], 3, LEVELS[lv].per_wave) for lv in (2, 3, 4)],
+    ),
+    "film": _family(
+        "film element rows 1, 2, 4 (first substrate row 0.5 h_f, level 3 otherwise), p = 4",
+        [(f"film{n}", _on_level3(n_film=n, h0_max=0.5), 4, n) for n in (1, 2, 4)],
+    ),
+    "wave": _family(
+        "elements per wavelength 4, 8, 16 (level 3 otherwise), p = 4",
+        [(f"wave{n}", _on_level3(per_wave=n), 4, n) for n in (4, 8, 16)],
+    ),
+    "depth": _family(
+        "substrate rows: first row 1, 0.5, 0.25 h_f growing by 1.5625, 1.25, 1.118 "
+        "(about twice the rows per member; level 3 otherwise), p = 4",
+        [
+            (f"rows{i}", _on_level3(h0_per_wave=1.0, h0_max=h0, grading=q), 4, 1.0 / h0)
+            for i, (h0, q) in enumerate(((1.0, 1.25**2), (0.5, 1.25), (0.25, 1.25**0.5)))
+        ],
+    ),
+}
+
+
+def family(name):
+    """``(description, members)`` of a family name (a one-line refusal for an unknown one)."""
+    try:
+        return FAMILIES[name]
+    except KeyError:
+        raise ValueError(
+            f"--family: unknown refinement family {name!r} (known: {', '.join(FAMILIES)})"
+        ) from None
+
+
+@dataclass(frozen=True)
+class Point:
+    """The bilayer point and the exploration settings a study runs at (lengths in L_crw)."""
+
+    mu_ratio: float
+    growth_ratio: float
+    width_over_lcrw: float
+    nu: float = 0.49
+    depth_over_lcrw: float = 30.0
+    max_depth: int = 3  # observable bifurcation points switched at
+    growth_max_factor: float = 3.0  # the exploration ends at max(factor g_f,cr, growth_max)
+    growth_max: float = 0.45
+
+
+def run_member(point: Point, member: Member) -> dict:
+    """One member's observable path: its points and their branches' verdicts, dofs, time."""
+    from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.fe.model import BilayerModel
+    from wrinkle.path.bilayer import BilayerProblem
+    from wrinkle.path.explore import explore
+
+    loc, Lc = sinusoidal_minimum(point.mu_ratio, point.growth_ratio, point.nu, "L_crw")
+    model = BilayerModel(
+        point.mu_ratio,
+        point.growth_ratio,
+        point.width_over_lcrw * Lc,
+        point.depth_over_lcrw * Lc,
+        Lc,
+        point.nu,
+        member.level,
+        degree=member.degree,
+    )
+    t0 = time.perf_counter()
+    ex = explore(
+        BilayerProblem(model),
+        0.8 * loc.g_f,
+        max(point.growth_max_factor * loc.g_f, point.growth_max),
+        max_depth=point.max_depth,
+        crease_pathway=False,
+        log=None,
+    )
+    return {
+        "dofs": model.ndof,
+        "runtime_s": time.perf_counter() - t0,
+        "stop": ex.stop,
+        "observable_path": [
+            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
+        ],
+        "points": [
+            {
+                "name": r.label,
+                "g_f": r.g_f,
+                "mode": r.mode,
+                "waves": r.waves,
+                "kind": r.kind,
+                "stable_branch": r.stable_branch,
+                "fold_g_f": r.fold_g_f,
+                "restabilises_g_f": r.restabilises_g_f,
+            }
+            for r in ex.points
+            if r.on_observable_path
+        ],
+    }
+
+
+def _run(args):
+    return run_member(*args)
+
+
+def _finite(x):
+    """JSON has no inf/NaN: None for a non-finite number."""
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def _quantity(name, values, members, runs, key):
+    """Extrapolation of one quantity over the members (None where a member lacks it)."""
+    xs = [None if v is None else v.get(key) for v in values]
+    out = {
+        "g_f": xs,
+        "dofs": [r["dofs"] for r in runs],
+        "runtime_s": [r["runtime_s"] for r in runs],
+    }
+    if len(xs) == 3 and all(x is not None and math.isfinite(x) for x in xs):
+        f = study_family(name, [m.value for m in members], xs, out["dofs"], out["runtime_s"])
+        out.update(
+            g_f_extrapolated=_finite(f.extrapolated),
+            error_bar=_finite(f.error_bar / abs(f.extrapolated)),
+            observed_order=_finite(f.observed_order),
+            contraction=_finite(f.ratio),
+            asymptotic=f.asymptotic,
+        )
+    else:
+        out.update(
+            g_f_extrapolated=None,
+            error_bar=None,
+            observed_order=None,
+            contraction=None,
+            asymptotic=False,
+        )
+    return out
+
+
+def _verdict(flags, modes):
+    """The verdict that counts: the two finest members' where they reached the point, named
+    the same mode there and agree on the branch's stability; else ``unresolved``."""
+    if len(flags) < 2 or None in flags[-2:] or None in modes[-2:] or modes[-2] != modes[-1]:
+        return UNRESOLVED
+    a, b = flags[-2:]
+    return UNRESOLVED if a != b else ("stable" if b else "unstable")
+
+
+def study(point: Point, family_name="p", workers=1, members=None) -> dict:
+    """Every observable point's ``g_f`` over the family's members, extrapolated with its error
+    bar, and every branch's verdict (see the module docstring); ``members`` overrides the
+    family's (a test's coarse family). JSON-ready."""
+    what, fam = family(family_name) if members is None else ("given members", tuple(members))
+    jobs = [(point, m) for m in fam]
+    t0 = time.perf_counter()
+    if workers > 1:
+        from wrinkle.datasets import single_threaded_pool
+
+        os.environ["NUMBA_NUM_THREADS"] = "1"  # read by the spawned workers' numba
+        with single_threaded_pool(min(workers, len(jobs))) as ex:
+            runs = list(ex.map(_run, jobs))
+    else:
+        runs = [run_member(*j) for j in jobs]
+    names = []
+    for r in runs:
+        for p in r["points"]:
+            if p["name"] not in names:
+                names.append(p["name"])
+    points, branches, folds = [], [], []
+    for name in names:
+        per = [next((p for p in r["points"] if p["name"] == name), None) for r in runs]
+        modes = [None if p is None else (p["mode"], p["waves"]) for p in per]
+        agrees = None not in modes and len(set(modes)) == 1
+        q = _quantity(name, per, fam, runs, "g_f")
+        if not agrees:  # different instabilities: nothing to extrapolate
+            q.update(g_f_extrapolated=None, error_bar=None, observed_order=None, contraction=None)
+            q["asymptotic"] = False
+        points.append(
+            {
+                "name": name,
+                "mode": [None if m is None else m[0] for m in modes],
+                "waves": [None if m is None else m[1] for m in modes],
+                "mode_agrees": agrees,
+                **q,
+            }
+        )
+        stable = [None if p is None else p["stable_branch"] for p in per]
+        branches.append({"origin": name, "stable": stable, "verdict": _verdict(stable, modes)})
+        for key in ("fold_g_f", "restabilises_g_f"):  # of the same child in every member
+            if agrees and any(p[key] is not None for p in per):
+                folds.append(
+                    {"origin": name, "quantity": key, **_quantity(name, per, fam, runs, key)}
+                )
+    return {
+        "mu_ratio": point.mu_ratio,
+        "growth_ratio": point.growth_ratio,
+        "nu": point.nu,
+        "width_over_lcrw": point.width_over_lcrw,
+        "depth_over_lcrw": point.depth_over_lcrw,
+        "family": family_name if members is None else "custom",
+        "refines": what,
+        "members": [
+            {
+                **m.to_dict(),
+                "dofs": r["dofs"],
+                "runtime_s": r["runtime_s"],
+                "stop": r["stop"],
+                "observable_path": r["observable_path"],
+            }
+            for m, r in zip(fam, runs, strict=True)
+        ],
+        "points": points,
+        "branches": branches,
+        "folds": folds,
+        "runtime_s": time.perf_counter() - t0,
+    }
+
+
+def to_dataset(res: dict):
+    """The study as a CF-style dataset over ``(point, member)``."""
+    import numpy as np
+    import xarray as xr
+
+    from wrinkle.datasets import variable
+
+    def num(x):
+        return np.nan if x is None else float(x)
+
+    pts = res["points"]
+    labels = [m["label"] for m in res["members"]]
+    n = len(labels)
+    g = np.array([[num(x) for x in p["g_f"]] for p in pts], float).reshape(len(pts), n)
+    stable = np.array(
+        [[-1 if s is None else int(s) for s in b["stable"]] for b in res["branches"]], np.int8
+    ).reshape(len(pts), n)
+    modes = np.array([[str(m) for m in p["mode"]] for p in pts], dtype=object).reshape(len(pts), n)
+    ds = xr.Dataset(
+        {
+            "g_f": variable(("point", "member"), g, "1", "pinpointed film growth g_f"),
+            "mode": variable(("point", "member"), modes, "1", "eigenmode named by the member"),
+            "g_f_extrapolated": variable(
+                ("point",), [num(p["g_f_extrapolated"]) for p in pts], "1", "extrapolated g_f"
+            ),
+            "error_bar": variable(
+                ("point",), [num(p["error_bar"]) for p in pts], "1", "relative error bar of g_f"
+            ),
+            "observed_order": variable(
+                ("point",),
+                [num(p["observed_order"]) for p in pts],
+                "1",
+                "observed order in the family's refinement parameter",
+            ),
+            "mode_agrees": variable(
+                ("point",),
+                np.array([int(p["mode_agrees"]) for p in pts], np.int8),
+                "1",
+                "every member named the same mode",
+                flag_values="0 1",
+                flag_meanings="no yes",
+            ),
+            "stable_branch": variable(
+                ("point", "member"),
+                stable,
+                "1",
+                "stability of the branch born at the point",
+                flag_values="-1 0 1",
+                flag_meanings="not_reached unstable stable",
+            ),
+            "contraction": variable(
+                ("point",),
+                [num(p["contraction"]) for p in pts],
+                "1",
+                "contraction d2/d1 of the differences between members",
+            ),
+            "asymptotic": variable(
+                ("point",),
+                np.array([int(p["asymptotic"]) for p in pts], np.int8),
+                "1",
+                "family in its asymptotic range (0 < contraction < 1)",
+                flag_values="0 1",
+                flag_meanings="no yes",
+            ),
+            "verdict": variable(
+                ("point",),
+                [b["verdict"] for b in res["branches"]],
+                "1",
+                "stability verdict of the two finest members (unresolved where they differ)",
+            ),
+            "dofs": variable(("member",), [m["dofs"] for m in res["members"]], "1", "dofs"),
+            "runtime": variable(
+                ("member",), [m["runtime_s"] for m in res["members"]], "s", "exploration run time"
+            ),
+            "refinement_value": variable(
+                ("member",), [m["value"] for m in res["members"]], "1", "refinement parameter"
+            ),
+            "element_degree": variable(
+                ("member",), [m["degree"] for m in res["members"]], "1", "FE element degree p"
+            ),
+        },
+        coords={
+            "point": ("point", [p["name"] for p in pts], {"long_name": "bifurcation point"}),
+            "member": ("member", labels, {"long_name": "discretisation"}),
+        },
+    )
+    ds.attrs.update(
+        title=f"FE refinement family {res['family']!r} at one bilayer point",
+        family=res["family"],
+        refines=res["refines"],
+        mu_ratio=res["mu_ratio"],
+        growth_ratio=res["growth_ratio"],
+        nu=res["nu"],
+        width_over_lcrw=res["width_over_lcrw"],
+        depth_over_lcrw=res["depth_over_lcrw"],
+    )
+    return ds

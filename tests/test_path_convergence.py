@@ -1,0 +1,155 @@
+"""Refinement families of the FE discretisation (``wrinkle convergence``)."""
+
+import json
+
+import pytest
+
+from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.analytic.finite_depth import modal_growths
+from wrinkle.fe.mesh import LEVELS, bilayer_mesh
+from wrinkle.path import convergence as cv
+
+
+def test_b1_of_a_p_family_brackets_the_exact_finite_model():
+    """B1 of a coarse p family (level 0, p = 2, 3, 4): the extrapolated value and its bar
+    contain the exact finite-depth eigenvalue of the same model; the members converge to it."""
+    point = cv.Point(10.0, 1.0, 1.0, max_depth=1, growth_max_factor=1.6, growth_max=0.0)
+    members = [cv.Member(f"0p{p}", LEVELS[0], p, p) for p in (2, 3, 4)]
+    res = cv.study(point, members=members)
+    b1 = res["points"][0]
+    assert b1["name"] == "B1" and b1["mode_agrees"] and b1["mode"][0] == "sinusoidal"
+    loc, Lc = sinusoidal_minimum(10.0, 1.0)
+    exact = modal_growths(2, Lc, 30 * Lc, 10.0, 1.0)[0]
+    err = [abs(g / exact - 1) for g in b1["g_f"]]
+    assert err[0] > 20 * err[1] > 20 * 20 * err[2]  # exponential in p
+    assert b1["asymptotic"] and 0 < b1["contraction"] < 0.2
+    assert abs(b1["g_f_extrapolated"] / exact - 1) <= b1["error_bar"]
+    assert b1["error_bar"] < 1e-3
+    # max_depth = 1: B1 ends the exploration unswitched, so no member has a verdict on it
+    assert res["branches"][0] == {"origin": "B1", "stable": [None] * 3, "verdict": "unresolved"}
+    assert [m["degree"] for m in res["members"]] == [2, 3, 4]
+    assert res["members"][0]["dofs"] < res["members"][2]["dofs"]
+    json.dumps(res)  # JSON-ready
+    ds = cv.to_dataset(res)
+    assert ds["g_f"].shape == (1, 3) and ds["g_f"].attrs["units"] == "1"
+
+
+def _fake_run(table):
+    """``run_member`` returning the given points per member label."""
+
+    def run(point, member):
+        return {
+            "dofs": 10,
+            "runtime_s": 0.1,
+            "stop": "test",
+            "observable_path": [],
+            "points": table[member.label],
+        }
+
+    return run
+
+
+def _pt(name, g, mode="period-doubling", stable=True, waves=1.0):
+    return {
+        "name": name,
+        "g_f": g,
+        "mode": mode,
+        "waves": waves,
+        "kind": "bifurcation",
+        "stable_branch": stable,
+        "fold_g_f": None,
+        "restabilises_g_f": None,
+    }
+
+
+def test_verdicts_and_modes_decide_what_is_extrapolated(monkeypatch):
+    members = [cv.Member(n, LEVELS[3], 3, v) for n, v in (("a", 1), ("b", 2), ("c", 4))]
+    table = {
+        "a": [_pt("B1", 1.0), _pt("B2", 2.0, stable=True)],
+        "b": [_pt("B1", 0.9), _pt("B2", 2.1, mode="period-tripling", stable=False)],
+        "c": [_pt("B1", 0.85), _pt("B2", 2.05, stable=True)],
+    }
+    monkeypatch.setattr(cv, "run_member", _fake_run(table))
+    res = cv.study(cv.Point(10.0, 1.0, 2.0), members=members)
+    b1, b2 = res["points"]
+    # B1: geometric with rho = 0.5 -> Aitken 0.8, bar 3 x 0.05 relative to 0.8; order 1
+    assert b1["g_f_extrapolated"] == pytest.approx(0.8)
+    assert b1["error_bar"] == pytest.approx(3 * 0.05 / 0.8)
+    assert b1["observed_order"] == pytest.approx(1.0)
+    assert res["branches"][0]["verdict"] == "stable"
+    # B2: the members found different instabilities, and the two finest disagree on the branch
+    assert not b2["mode_agrees"] and b2["g_f_extrapolated"] is None and b2["error_bar"] is None
+    assert res["branches"][1]["verdict"] == "unresolved"
+    # a point the finest member did not reach is not extrapolated and its verdict unresolved
+    table["c"] = table["c"][:1]
+    res = cv.study(cv.Point(10.0, 1.0, 2.0), members=members)
+    assert res["points"][1]["g_f"][2] is None and res["points"][1]["g_f_extrapolated"] is None
+    assert res["branches"][1]["verdict"] == "unresolved"
+
+
+@pytest.mark.parametrize("wavelength", [9.8, 17.2])  # L_crw at mu_f/mu_s = 2.5 and 50
+def test_families_refine_one_resolution_each(wavelength):
+    """On the meshes actually built (the first substrate row is capped): per family, which of
+    columns, film rows, substrate rows (count and first row) change; the separated families
+    by a factor 2 per member, with level 3 at p = 4 in the middle."""
+
+    def features(m):
+        me = bilayer_mesh(4 * wavelength, 30 * wavelength, wavelength, m.level, m.degree)
+        ye, xe = me.y[:: m.degree], me.x[:: m.degree]
+        return {
+            "columns": len(xe) - 1,
+            "film": int((ye > 0).sum()),
+            "substrate": (int((ye < 0).sum()), round(float(ye[ye < 0].max()), 9)),
+        }
+
+    base = features(cv.Member("3p4", LEVELS[3], 4, 4))
+    expect = {"p": set(), "h": {"columns", "film", "substrate"}}
+    expect.update(film={"film"}, wave={"columns"}, depth={"substrate"})
+    for name, (what, members) in cv.FAMILIES.items():
+        assert len(members) == 3 and what
+        vals = [m.value for m in members]
+        assert vals == sorted(vals) and len(set(vals)) == 3, name
+        f = [features(m) for m in members]
+        changed = {k for k in f[0] if len({str(x[k]) for x in f}) > 1}
+        assert changed == expect[name], name
+        degrees = [m.degree for m in members]
+        if name == "p":
+            assert degrees == [3, 4, 5]
+        elif name == "h":
+            assert degrees == [3, 3, 3]
+        else:
+            assert degrees == [4, 4, 4] and f[1] == base, name
+            assert vals[1] / vals[0] == vals[2] / vals[1] == 2.0
+    assert cv.FAMILIES["film"][1][2].level.n_film == 4
+
+
+def test_an_unknown_family_is_one_line():
+    with pytest.raises(ValueError, match="--family: unknown refinement family 'q'"):
+        cv.family("q")
+
+
+def test_a_verdict_needs_the_same_mode_and_folds_are_extrapolated(monkeypatch):
+    members = [cv.Member(n, LEVELS[3], 4, v) for n, v in (("a", 1), ("b", 2), ("c", 4))]
+
+    def child(g, fold, mode="anti-symmetric"):
+        p = _pt("B2", g, mode=mode, stable=False)
+        p.update(fold_g_f=fold, restabilises_g_f=fold + 1e-4)
+        return p
+
+    table = {
+        "a": [_pt("B1", 1.0), child(2.0, 1.9)],
+        "b": [_pt("B1", 0.9), child(2.1, 1.8)],
+        "c": [_pt("B1", 0.85), child(2.05, 1.75)],
+    }
+    monkeypatch.setattr(cv, "run_member", _fake_run(table))
+    res = cv.study(cv.Point(10.0, 1.0, 2.0), members=members)
+    assert res["branches"][1]["verdict"] == "unstable"
+    folds = {f["quantity"]: f for f in res["folds"]}
+    assert set(folds) == {"fold_g_f", "restabilises_g_f"}
+    assert folds["fold_g_f"]["g_f_extrapolated"] == pytest.approx(1.7)  # rho = 0.5
+    # same stability flags, but the finest member found another instability: unresolved,
+    # and nothing of that child extrapolated
+    table["c"][1]["mode"] = "period-tripling"
+    res = cv.study(cv.Point(10.0, 1.0, 2.0), members=members)
+    assert res["branches"][1]["verdict"] == "unresolved" and res["folds"] == []
+    assert res["branches"][0]["verdict"] == "stable"
