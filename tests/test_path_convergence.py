@@ -153,3 +153,61 @@ def test_a_verdict_needs_the_same_mode_and_folds_are_extrapolated(monkeypatch):
     res = cv.study(cv.Point(10.0, 1.0, 2.0), members=members)
     assert res["branches"][1]["verdict"] == "unresolved" and res["folds"] == []
     assert res["branches"][0]["verdict"] == "stable"
+
+
+def _summary(tmp_path, paths, b2):
+    """A p-family summary at (3.5, 1, L = 4) whose members' observable paths are ``paths``
+    (pattern lists) and whose B2 ``g_f`` are ``b2``, as ``wrinkle convergence --json`` writes."""
+    members = [cv.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
+    res = {
+        "family": "p",
+        "mu_ratio": 3.5,
+        "growth_ratio": 1.0,
+        "width_over_lcrw": 4.0,
+        "members": [
+            {
+                **m.to_dict(),
+                "dofs": 100,
+                "runtime_s": 1.0,
+                "observable_path": [{"pattern": q} for q in pats],
+            }
+            for m, pats in zip(members, paths, strict=True)
+        ],
+    }
+    q = cv._quantity("B2", [{"g_f": g} for g in b2], members, res["members"], "g_f")
+    res["points"] = [{"name": "B2", "mode": ["period-doubling"] * 3, **q}]
+    stable = ["period-doubling" in p for p in paths]
+    res["branches"] = [
+        {"origin": "B2", "stable": stable, "verdict": cv._verdict(stable, [("pd", 1)] * 3)}
+    ]
+    f = tmp_path / "family~p.json"
+    f.write_text(json.dumps(res))
+    return f
+
+
+def test_the_p_family_decides_the_reports_verdicts_at_its_point(tmp_path):
+    """The report's layer: the p family's members join the level check's levels as
+    ``(degree, level)`` keys, its two finest decide (p = 4 and 5 on level 3), and its rows
+    put the scene's value against the extrapolated one with the family's bar."""
+    from wrinkle.verify import path as vp
+    from wrinkle.verify.report import DIFFERS, REPRODUCED, UNRESOLVED, by_verdict
+
+    sin, pd = "sinusoidal", "period-doubling"
+    f = _summary(tmp_path, [[sin], [sin, pd], [sin, pd]], [0.30, 0.29, 0.2875])
+    ev = vp.convergence_evidence([f])
+    levels, ids = vp.verdict_levels(ev, 3.5, 1.0, "doubling", 3, False)
+    assert levels == {(3, 3): False, (4, 3): True, (5, 3): True}
+    assert ids == ["#path.convergence.mu3.5.rg1.w4.p"]
+    assert by_verdict(True, levels) == REPRODUCED and by_verdict(False, levels) == DIFFERS
+    assert vp.describe_levels(levels, "doubling").startswith("level 3: ")
+    assert "level 3 p = 5: " in vp.describe_levels(levels, "doubling")
+    rows = {r.id: r for r in vp.convergence_rows(ev, [], 3)}
+    b2 = rows["path.convergence.mu3.5.rg1.w4.p.B2"]
+    # rho = 0.25: Aitken 0.2875 - 0.0025^2 / (-0.0025 + 0.01) = 0.286667, bar 3 x 0.000833
+    assert b2.error == pytest.approx((0.30 - 0.286667) / 0.286667, rel=1e-4)
+    assert b2.status == DIFFERS  # 4.7 % from the extrapolated value: beyond 1 % and the bar
+    assert rows["path.convergence.mu3.5.rg1.w4.p.B2.branch"].status == UNRESOLVED  # no scene
+    # the two finest members disagree: the verdict there is unresolved
+    f = _summary(tmp_path, [[sin, pd], [sin, pd], [sin]], [0.30, 0.29, 0.2875])
+    levels, _ = vp.verdict_levels(vp.convergence_evidence([f]), 3.5, 1.0, "doubling", 3, True)
+    assert by_verdict(True, levels) == UNRESOLVED

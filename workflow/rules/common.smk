@@ -121,6 +121,20 @@ BLOCH_FE_FILES = [
     for w, meshes in BLOCH_FE_MESHES.items()
     for k in meshes
 ]
+# FE refinement families at decisive points (target `convergence`, not in `all`)
+CONV = config.get("convergence", {"points": [], "families": []})
+CONV_FILES = [
+    f"{R}/convergence/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}/"
+    f"width~{num(p['width'])}/family~{f}.nc"
+    for p in CONV["points"]
+    for f in CONV["families"]
+]
+# with `in_report` the p families feed the verification report (and so the default target)
+CONV_REPORT = (
+    [f[: -len(".nc")] + ".json" for f in CONV_FILES if f.endswith("family~p.nc")]
+    if CONV.get("in_report")
+    else []
+)
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {
     k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_searches")

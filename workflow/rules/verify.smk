@@ -29,6 +29,7 @@ rule verify:
         + [fe_width_file(m, r) for m, r in FE_FIG4],
         bloch=BLOCH_FILES,
         bloch_fe=BLOCH_FE_FILES,
+        convergence=CONV_REPORT,
         paper_values=config["paper_values"],
     output:
         md=report(
@@ -66,6 +67,7 @@ rule verify:
                 ("multistability_search_check", input.multistability_search_check),
                 ("bloch", input.bloch),
                 ("bloch_fe", input.bloch_fe),
+                ("convergence", input.convergence),
             )
             if v
         ),

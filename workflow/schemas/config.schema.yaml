@@ -21,6 +21,7 @@ $defs:
   width_over_lcrw: {type: number}
   delta: {type: number}
   block: {type: number}
+  refinement_family: {type: string}
   logrange:
     type: object
     additionalProperties: false
@@ -239,6 +240,32 @@ properties:
         type: array
         description: the widths (of fe_widths) that get the p-family
         items: {$ref: "#/$defs/width_over_lcrw"}
+  convergence:
+    type: object
+    additionalProperties: false
+    required: [points, families]
+    description: FE refinement families at decisive points (rule convergence_point, target
+      convergence; not in the default target)
+    properties:
+      points:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [mu_ratio, growth_ratio, width]
+          properties:
+            mu_ratio: {$ref: "#/$defs/mu_ratio"}
+            growth_ratio: {$ref: "#/$defs/growth_ratio"}
+            width: {$ref: "#/$defs/width_over_lcrw"}
+      families:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/refinement_family"}
+      max_depth: {$ref: "#/$defs/max_depth"}
+      in_report:
+        type: boolean
+        description: the p families feed the verification report (their two finest members
+          decide the verdicts at their points), so the default target builds them
   multistability:
     type: object
     additionalProperties: false

@@ -52,6 +52,7 @@ INPUT_RULES = {
     "multistability_search_check": "multistability_search_check",
     "bloch": "bloch_point",
     "bloch_fe": "bloch_fe",
+    "convergence": "convergence_point",
 }
 
 
@@ -112,6 +113,9 @@ def build(paper_values_path, inputs, cfg):
     checks = files.get("level_check", [])
     evidence = path.level_evidence(checks, paths, cfg) if checks and paths else []
     rows += path.level_check_rows(evidence, cfg)
+    # the p family at decisive points: its two finest members decide the verdicts there
+    evidence += path.convergence_evidence(files.get("convergence", []))
+    rows += path.convergence_rows(evidence, paths, scene_level)
     c1 = None
     if has_c1:
         mu_c1, bar = c1_rows.c1_sign_change_with_bar(nu)

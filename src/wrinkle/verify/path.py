@@ -17,6 +17,7 @@ from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
     Row,
+    by_value,
     by_verdict,
     error_row,
 )
@@ -169,16 +170,49 @@ def level_evidence(check_jsons, paths, cfg):
     return out
 
 
+def _at(e, mu, rg):
+    return np.isclose(e["point"]["mu_ratio"], mu) and np.isclose(e["point"]["growth_ratio"], rg)
+
+
 def evidence_at(evidence, mu, rg):
     """The level check's entry at ``(mu, rg)``, or None."""
-    return next(
-        (
-            e
-            for e in evidence or []
-            if np.isclose(e["point"]["mu_ratio"], mu) and np.isclose(e["point"]["growth_ratio"], rg)
-        ),
-        None,
-    )
+    return next((e for e in evidence or [] if "by_level" in e and _at(e, mu, rg)), None)
+
+
+def convergence_at(evidence, mu, rg):
+    """The p family's entry at ``(mu, rg)`` (:func:`convergence_evidence`), or None."""
+    return next((e for e in evidence or [] if "members" in e and _at(e, mu, rg)), None)
+
+
+def convergence_id(mu, rg, w, family="p"):
+    return f"path.convergence.mu{mu:g}.rg{rg:g}.w{w:g}.{family}"
+
+
+def convergence_evidence(files, width=4.0):
+    """The ``wrinkle convergence --family p`` summaries at ``L = width L_crw`` as evidence
+    entries: the point, and per member its discretisation key ``(degree, mesh level)`` (the
+    keys sort as the members' accuracy: level 3 at p = 4 is finer than level 4 at p = 3) with
+    the three observable verdicts of its observable path (:func:`observable_verdicts`)."""
+    out = []
+    for f in files:
+        d = load_summary(f)
+        if d.get("family") != "p" or not np.isclose(d["width_over_lcrw"], width):
+            continue
+        members = {}
+        for m in d["members"]:
+            if m.get("mesh_level") is None:
+                raise ValueError(f"{f}: member {m['label']} is not on a mesh level")
+            key = (int(m["degree"]), int(m["mesh_level"]))
+            members[key] = observable_verdicts({"observable_path": m["observable_path"]})
+        out.append(
+            {
+                "point": {"mu_ratio": d["mu_ratio"], "growth_ratio": d["growth_ratio"]},
+                "width": float(d["width_over_lcrw"]),
+                "members": members,
+                "summary": d,
+            }
+        )
+    return out
 
 
 def check_id(mu, rg, lev):
@@ -186,20 +220,35 @@ def check_id(mu, rg, lev):
 
 
 def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
-    """``({level: verdict}, evidence ids)`` of verdict ``kind`` at ``(mu, rg)``: the level
-    check's levels where it ran there, else the scene's run alone."""
+    """``({(degree, level): verdict}, evidence ids)`` of verdict ``kind`` at ``(mu, rg)``: the
+    level check's levels (16-node elements, degree 3) where it ran there, else the scene's run
+    alone, and the p family's members where it ran there (:func:`convergence_evidence`; it
+    replaces the scene's own discretisation, level 3 at p = 3, by its member there). The keys
+    sort coarse to fine, so :func:`wrinkle.verify.report.by_verdict` takes the two finest."""
     e = evidence_at(evidence, mu, rg)
     if e is None:
-        return {scene_level: scene_value}, []
-    by = e["by_level"]
-    return {k: by[k][kind] for k in by}, [
-        "#" + check_id(mu, rg, k) for k in sorted(by) if k != e["level"]
-    ]
+        levels, ids = {(3, scene_level): scene_value}, []
+    else:
+        by = e["by_level"]
+        levels = {(3, k): by[k][kind] for k in by}
+        ids = ["#" + check_id(mu, rg, k) for k in sorted(by) if k != e["level"]]
+    c = convergence_at(evidence, mu, rg)
+    if c is not None:
+        levels.update({k: v[kind] for k, v in c["members"].items()})
+        ids.append("#" + convergence_id(mu, rg, c["width"]))
+    return levels, ids
+
+
+def describe_discretisation(key):
+    degree, level = key
+    return f"level {level}" + ("" if degree == 3 else f" p = {degree}")
 
 
 def describe_levels(levels, kind):
     yes, no = VERDICT_WORDS[kind]
-    return ", ".join(f"level {k}: {yes if v else no}" for k, v in sorted(levels.items()))
+    return ", ".join(
+        f"{describe_discretisation(k)}: {yes if v else no}" for k, v in sorted(levels.items())
+    )
 
 
 def c1_resolution(boundary, verdicts, mu_c1):
@@ -353,6 +402,106 @@ def _crease_row(pu, d, m, base):
     )
 
 
+#: the scene's discretisation against the p family's converged value: as the path accuracy
+#: study's B2 row (relative)
+CONVERGENCE_TOL = 1e-2
+
+
+def convergence_rows(evidence, paths, scene_level):
+    """Per p-family point (:func:`convergence_evidence`) and observable bifurcation point: the
+    scene's ``g_f`` (its own exploration, level ``scene_level`` at p = 3, else the family's
+    p = 3 member) against the family's extrapolated value +- error bar (tolerance
+    :data:`CONVERGENCE_TOL`; unresolved where the members found different instabilities),
+    and the stability of the branch born there: the scene's verdict against the two finest
+    members' (:func:`wrinkle.verify.report.by_verdict`). Against ``mesh``."""
+    word = {True: "stable", False: "unstable", None: "not reached"}
+    rows = []
+    for c in (e for e in evidence if "members" in e):
+        d, pt = c["summary"], c["point"]
+        mu, rg, w = pt["mu_ratio"], pt["growth_ratio"], c["width"]
+        base = convergence_id(mu, rg, w)
+        scene = next((p for p in paths if run_point(p) == (float(mu), float(rg), float(w))), None)
+        own = (
+            {q["label"]: q for q in load_summary(scene)["bifurcation_points"]}
+            if scene is not None
+            else {}
+        )
+        labels = [m["label"] for m in d["members"]]
+        where = f"mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw"
+        rt = sum(m["runtime_s"] for m in d["members"])
+        for q in d["points"]:
+            name = q["name"]
+            mine = own.get(name)
+            if mine is not None and mine["mode"] == q["mode"][0]:
+                ref, ref_src = mine["g_f"], f"the scene's level {scene_level}"
+            else:
+                ref, ref_src = q["g_f"][0], "the family's p = 3 member"
+            members = "; ".join(
+                f"{lab}: {'-' if g is None else f'{g:.6f}'} ({mo})"
+                for lab, g, mo in zip(labels, q["g_f"], q["mode"], strict=True)
+            )
+            ext, bar = q["g_f_extrapolated"], q["error_bar"]
+            if ext is None or ref is None:
+                status, ours, err, ebar = UNRESOLVED, "not extrapolated", None, None
+                why = "the members did not all find this instability with the same mode"
+            else:
+                ebar = bar * abs(ext)
+                status = by_value(ref, ext, CONVERGENCE_TOL * abs(ext), ebar)
+                ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
+                why = (
+                    f"contraction {q['contraction']:.3g}, observed order in p "
+                    f"{q['observed_order']:.3g}"
+                    if q["contraction"] is not None and q["observed_order"] is not None
+                    else "outside the asymptotic range: bar = the larger member difference"
+                )
+            rows.append(
+                Row(
+                    f"{base}.{name}",
+                    f"FE p family (p = 3, 4, 5 on level 3), {where}: {name} g_f against {ref_src}",
+                    "-" if ref is None else f"{ref:.6f}",
+                    ours,
+                    status,
+                    against="mesh",
+                    tol=CONVERGENCE_TOL,
+                    error=err,
+                    error_bar=None if ebar is None else bar,
+                    runtime_s=rt,
+                    note=f"relative; {members}; {why}",
+                )
+            )
+            keys = ((m["degree"], m["mesh_level"]) for m in d["members"])
+            flags = dict(zip(keys, _stable(q, d), strict=True))
+            mine_v = None if mine is None else bool(mine["stable_branch"])
+            verdict = next(b["verdict"] for b in d["branches"] if b["origin"] == name)
+            status = (
+                UNRESOLVED
+                if verdict == "unresolved" or mine_v is None
+                else by_verdict(mine_v, flags)
+            )
+            rows.append(
+                Row(
+                    f"{base}.{name}.branch",
+                    f"FE p family (p = 3, 4, 5 on level 3), {where}: stability of the branch "
+                    f"born at {name}, against the scene's level {scene_level}",
+                    word[mine_v],
+                    verdict,
+                    status,
+                    against="mesh",
+                    runtime_s=rt,
+                    note=", ".join(
+                        f"{lab}: {word[f]}" for lab, f in zip(labels, _stable(q, d), strict=True)
+                    )
+                    + "; the two finest members decide (the same mode and the same verdict)",
+                )
+            )
+    return rows
+
+
+def _stable(q, d):
+    b = next(b for b in d["branches"] if b["origin"] == q["name"])
+    return b["stable"]
+
+
 def path_accuracy_rows(ds, cfg):
     """The path stage against the exact finite-model eigenvalue (B1) and against its finest
     mesh / smallest step (B2), at the mesh level the scene's explorations use."""
@@ -426,7 +575,7 @@ def level_check_rows(evidence, cfg):
     coarse mesh is the outlier), unresolved without a finer one."""
     w = _check_width(cfg)
     rows = []
-    for ev in evidence:
+    for ev in (e for e in evidence if "by_level" in e):
         c, level, by = ev["point"], ev["level"], ev["by_level"]
 
         def same(k, by=by, level=level):
