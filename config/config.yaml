@@ -70,14 +70,15 @@ bloch:                        # infinite bilayer: Bloch-Floquet stability of the
   fe_meshes: [3, 4]           # on mesh levels 3 and 4 (rule bloch_fe), against the Bloch map
   fe_degrees: [4, 5]          # and level 3 with elements of degree 4, 5 (the p-family 3, 4, 5)
   fe_degree_widths: [2]       # at L = 2 L_crw (admits q = k/2 and k/4)
-convergence:                  # `snakemake -c2 convergence` (not in the default target): FE
-  points:                     # refinement families at Fig 7's decisive points (wrinkle convergence)
+convergence:                  # FE refinement families (`snakemake -c2 convergence`: all of them)
+  points:                     # at Fig 7's decisive points (wrinkle convergence)
     - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # stable period doubling: (2.75, 3.5]
     - {mu_ratio: 3.5, growth_ratio: 1.0, width: 4}    # stable after doubling: (3.5, 5]
     - {mu_ratio: 5.0, growth_ratio: 1.0, width: 4}
   families: [p]               # p = 3, 4, 5 on level 3 (also: h, film, wave, depth)
   max_depth: 3                # observable bifurcation points switched at
-  in_report: false            # true: the p families decide the report's verdicts there
+  in_report: true             # the p families (in the default target) decide the report's
+                              # verdicts there
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

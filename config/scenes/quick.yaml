@@ -44,3 +44,5 @@ multistability:               # paper scene only
   widths: []
   check_meshes: []
   check_searches: []
+convergence:                  # paper scene only
+  points: []

@@ -38,6 +38,7 @@ FIGURE_OF_RULE = {
     "phase3d": "3-D phase diagram",
     "multistability": "Fig 9",
     "fig9": "Fig 9",
+    "convergence": "Fig 7 (p families at the decisive points)",
     "verify": "verification report",
     "summary": "this summary",
 }

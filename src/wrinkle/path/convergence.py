@@ -223,8 +223,8 @@ def study(point: Point, family_name="p", workers=1, members=None) -> dict:
         from wrinkle.datasets import single_threaded_pool
 
         os.environ["NUMBA_NUM_THREADS"] = "1"  # read by the spawned workers' numba
-        with single_threaded_pool(min(workers, len(jobs))) as ex:
-            runs = list(ex.map(_run, jobs))
+        with single_threaded_pool(min(workers, len(jobs))) as ex:  # the finest (longest) first
+            runs = list(ex.map(_run, jobs[::-1]))[::-1]
     else:
         runs = [run_member(*j) for j in jobs]
     names = []
