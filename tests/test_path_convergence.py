@@ -7,10 +7,11 @@ import pytest
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.fe.mesh import LEVELS, bilayer_mesh
+from wrinkle.io import write_dataset
 from wrinkle.path import convergence as cv
 
 
-def test_b1_of_a_p_family_brackets_the_exact_finite_model():
+def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
     """B1 of a coarse p family (level 0, p = 2, 3, 4): the extrapolated value and its bar
     contain the exact finite-depth eigenvalue of the same model; the members converge to it."""
     point = cv.Point(10.0, 1.0, 1.0, max_depth=1, growth_max_factor=1.6, growth_max=0.0)
@@ -32,6 +33,7 @@ def test_b1_of_a_p_family_brackets_the_exact_finite_model():
     json.dumps(res)  # JSON-ready
     ds = cv.to_dataset(res)
     assert ds["g_f"].shape == (1, 3) and ds["g_f"].attrs["units"] == "1"
+    write_dataset(ds, tmp_path / "family~p.nc", runtime_s=res["runtime_s"])  # CF-checked
 
 
 def _fake_run(table):

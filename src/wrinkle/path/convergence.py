@@ -364,8 +364,12 @@ def to_dataset(res: dict):
             ),
         },
         coords={
-            "point": ("point", [p["name"] for p in pts], {"long_name": "bifurcation point"}),
-            "member": ("member", labels, {"long_name": "discretisation"}),
+            "point": (
+                "point",
+                [p["name"] for p in pts],
+                {"long_name": "bifurcation point", "units": "1"},
+            ),
+            "member": ("member", labels, {"long_name": "discretisation", "units": "1"}),
         },
     )
     ds.attrs.update(
