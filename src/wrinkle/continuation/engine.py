@@ -142,7 +142,7 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
         return None
 
 
-def _stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None):
+def stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None):
     """The corrector's stop on ``|R|`` and on the arclength condition ``|N|``, neither below
     what the arithmetic resolves: ``|R| <= max(r_tol, 2 floor)`` with the problem's rounding
     level of ``R`` (asked for only once ``|R|`` is within 1e4 of ``r_tol``), and
@@ -222,7 +222,7 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
-        r_tol, n_tol, floor = _stop_tolerances(problem, u, p, prm.newton_tol * scale, nr, floor)
+        r_tol, n_tol, floor = stop_tolerances(problem, u, p, prm.newton_tol * scale, nr, floor)
         if nr <= r_tol and abs(N) <= n_tol:
             if reuse and u_ref is not None and _near(problem, u, p, u_ref, p_ref):
                 return u, p, n_fact, fac, rp0 if chord else Rp

@@ -1,0 +1,180 @@
+r"""Deflated Newton: further solutions of ``R(u, p) = 0`` at fixed ``p`` from one initial guess.
+
+After Farrell, Birkisson & Funke (SIAM J. Sci. Comput. 37, 2015), the method of ``defcon``:
+known solutions ``u_k`` are made repellent by Newton's method on the deflated residual
+
+    G(u) = M(u) R(u),    M(u) = prod_k (d_k(u)^-q + sigma),
+
+``d_k(u) = min_S |u - S u_k|`` in the arclength metric (:meth:`Problem.inner`) over the
+symmetry images ``S u_k`` of each known solution (the identity, the mirror map, the
+half-period shift, ...: symmetric copies count as known). ``G`` has the roots of ``R`` except
+the known ones (``M -> inf`` there, faster than ``R -> 0`` for ``q >= 1``), and ``sigma > 0``
+keeps ``G ~ sigma^n R`` far from them, so that Newton does not converge to infinity. The
+shift sets the range of the repulsion: ``sigma`` about ``d^-q`` at the typical distance
+between solutions (a larger one leaves solutions unfound: the closed-form tests).
+
+Newton's step on ``G`` needs ``J_G = M (J + R g^T)`` with ``g = grad log M``; by the
+Sherman-Morrison formula on the one factorisation of ``J`` per iteration (no dense matrix),
+with ``a = J^-1 R``,
+
+    delta = -(J + R g^T)^-1 R = -a / (1 + g.a),
+
+the undeflated Newton step scaled by ``1 / (1 + g.a)``, and (metric weights ``W``)
+
+    g = sum_k -q d_k^(-q-2) W (u - S u_k) / (d_k^-q + sigma).
+
+Safeguards: a step is limited to ``max_step`` (arclength metric) and halved where the problem
+cannot evaluate the new state or its residual is not finite; the iteration stops, converged,
+when ``|R|`` (the undeflated residual: ``G`` also vanishes at infinity) meets the corrector's
+stop (:func:`~wrinkle.continuation.engine.stop_tolerances`: the tolerance floored at the
+problem's rounding level) away from the known solutions (within ``1e-6 |u|`` of one: a
+failure), and fails when it leaves ``max_norm`` or the budget is spent.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wrinkle.continuation.engine import stop_tolerances
+from wrinkle.continuation.problem import Problem, SolveError
+
+
+@dataclass
+class Deflation:
+    """The deflation operator of the known solutions ``known`` (see the module docstring):
+    ``power`` is ``q``, ``shift`` is ``sigma``, ``images(u)`` the symmetric copies of a
+    known solution (its own first; default: itself only)."""
+
+    problem: Problem
+    known: list = field(default_factory=list)
+    power: float = 2.0
+    shift: float = 1.0
+    images: object = None
+
+    def add(self, u):
+        self.known.append(np.array(u, float))
+
+    def _copies(self, v):
+        return [v] if self.images is None else list(self.images(v))
+
+    def _nearest(self, u):
+        """Per known solution: ``(d_k, u - S u_k)`` of its nearest symmetric copy."""
+        out = []
+        for v in self.known:
+            best = None
+            for c in self._copies(v):
+                e = u - c
+                d = math.sqrt(max(self.problem.inner(e, e), 0.0))
+                if best is None or d < best[0]:
+                    best = (d, e)
+            out.append(best)
+        return out
+
+    def distance(self, u) -> float:
+        """The metric distance of ``u`` to the nearest known solution or copy (inf if none)."""
+        return min((d for d, _ in self._nearest(u)), default=math.inf)
+
+    def factor(self, u) -> float:
+        """``M(u)``."""
+        m = 1.0
+        for d, _ in self._nearest(u):
+            m *= (d**-self.power if d > 0 else math.inf) + self.shift
+        return m
+
+    def log_gradient(self, u) -> np.ndarray:
+        """``g = grad log M(u)`` (Euclidean gradient; the metric weights inside)."""
+        q, s = self.power, self.shift
+        w = self.problem.weights
+        g = np.zeros_like(u, dtype=float)
+        for d, e in self._nearest(u):
+            if d == 0:
+                raise SolveError("deflated Newton at a known solution (M is infinite there)")
+            we = e if w is None else w * e
+            g -= q * d ** (-q - 2) / (d**-q + s) * we
+        return g
+
+
+@dataclass
+class DeflatedResult:
+    u: np.ndarray | None  # the solution, or None
+    converged: bool
+    iterations: int
+    factorisations: int
+    reason: str  # why it stopped
+    residual: float = math.nan  # |R| at the last iterate
+    distance: float = math.nan  # metric distance to the nearest known solution
+
+
+def deflated_newton(
+    problem: Problem,
+    u0,
+    p: float,
+    deflation: Deflation,
+    tol: float = 1e-10,
+    maxit: int = 60,
+    max_step: float = math.inf,
+    max_norm: float = math.inf,
+) -> DeflatedResult:
+    """Newton on the deflated residual at fixed ``p`` from ``u0`` (module docstring): one
+    factorisation of ``J`` and one solve per iteration. ``tol``: ``|R|`` relative to
+    ``max(1, |R_p|)`` at ``u0`` (as the corrector's), floored at the problem's rounding level."""
+    u = np.array(u0, float)
+    floor = None
+    scale = max(1.0, float(np.linalg.norm(problem.dp(u, p))))
+    n_fact = 0
+    nr = math.nan
+    for it in range(maxit + 1):
+        R = problem.residual(u, p)
+        nr = float(np.linalg.norm(R))
+        if not math.isfinite(nr):
+            return DeflatedResult(None, False, it, n_fact, "non-finite residual", nr)
+        r_tol, _, floor = stop_tolerances(problem, u, p, tol * scale, nr, floor)
+        if nr <= r_tol:
+            dist = deflation.distance(u)
+            if dist <= 1e-6 * max(1.0, math.sqrt(max(problem.inner(u, u), 0.0))):
+                return DeflatedResult(None, False, it, n_fact, "a known solution", nr, dist)
+            return DeflatedResult(u, True, it, n_fact, "converged", nr, dist)
+        if it == maxit:
+            break
+        fac = problem.factorise(problem.jacobian(u, p))
+        n_fact += 1
+        a = fac.solve(R)
+        den = 1.0 + float(deflation.log_gradient(u) @ a) if deflation.known else 1.0
+        if den == 0 or not math.isfinite(den):
+            return DeflatedResult(None, False, it, n_fact, "singular deflated Jacobian", nr)
+        step = -a / den
+        size = math.sqrt(max(problem.inner(step, step), 0.0))
+        lam = min(1.0, max_step / size) if size > 0 else 1.0
+        for _ in range(12):  # halve where the new state cannot be evaluated
+            trial = u + lam * step
+            try:
+                if np.all(np.isfinite(problem.residual(trial, p))):
+                    break
+            except SolveError:
+                pass
+            lam *= 0.5
+        else:
+            return DeflatedResult(None, False, it, n_fact, "no evaluable step", nr)
+        u = trial
+        if math.sqrt(max(problem.inner(u, u), 0.0)) > max_norm:
+            return DeflatedResult(None, False, it + 1, n_fact, "left max_norm", nr)
+    return DeflatedResult(None, False, maxit, n_fact, "iteration budget", nr)
+
+
+def all_solutions(problem: Problem, guesses, p: float, deflation: Deflation, max_new=20, **kw):
+    """Every solution deflated Newton finds from ``guesses`` at ``p``: from each guess in
+    turn, search, deflate what it found, search again from the same guess, until a search
+    fails (or ``max_new`` solutions are new). Returns ``[DeflatedResult]`` of the new ones,
+    in the order found; ``deflation`` ends up holding them too."""
+    found = []
+    for g in guesses:
+        while len(found) < max_new:
+            res = deflated_newton(problem, g, p, deflation, **kw)
+            if not res.converged:
+                break
+            found.append(res)
+            deflation.add(res.u)
+    return found
