@@ -75,8 +75,11 @@ convergence:                  # FE refinement families (`snakemake -c2 convergen
     - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # stable period doubling: (2.75, 3.5]
     - {mu_ratio: 3.5, growth_ratio: 1.0, width: 4}    # stable after doubling: (3.5, 5]
     - {mu_ratio: 5.0, growth_ratio: 1.0, width: 4}
+    - {mu_ratio: 10.0, growth_ratio: 0.0, width: 4}   # Fig 8: after doubling from r_g (0, 0.5]
+    - {mu_ratio: 10.0, growth_ratio: 2.0, width: 4}   # ... to (2, 2.5]
+    - {mu_ratio: 10.0, growth_ratio: 2.5, width: 4}
   families: [p]               # p = 3, 4, 5 on level 3 (also: h, film, wave, depth)
-  max_depth: 3                # observable bifurcation points switched at
+  max_depth: 4                # observable bifurcation points switched at (B3: after doubling)
   in_report: true             # the p families (in the default target) decide the report's
                               # verdicts there
 multistability:               # Fig 9: stable states off the loading path + modal nudging

@@ -204,6 +204,8 @@ def test_the_p_family_decides_the_reports_verdicts_at_its_point(tmp_path):
     assert vp.describe_levels(levels, "doubling").startswith("level 3: ")
     assert "level 3 p = 5: " in vp.describe_levels(levels, "doubling")
     rows = {r.id: r for r in vp.convergence_rows(ev, [], 3)}
+    assert all(i[1:] in rows for i in ids)  # the evidence a verdict row cites is a row
+    assert rows["path.convergence.mu3.5.rg1.w4.p"].status == UNRESOLVED  # no scene run
     b2 = rows["path.convergence.mu3.5.rg1.w4.p.B2"]
     # rho = 0.25: Aitken 0.2875 - 0.0025^2 / (-0.0025 + 0.01) = 0.286667, bar 3 x 0.000833
     assert b2.error == pytest.approx((0.30 - 0.286667) / 0.286667, rel=1e-4)
@@ -213,3 +215,23 @@ def test_the_p_family_decides_the_reports_verdicts_at_its_point(tmp_path):
     f = _summary(tmp_path, [[sin, pd], [sin, pd], [sin]], [0.30, 0.29, 0.2875])
     levels, _ = vp.verdict_levels(vp.convergence_evidence([f]), 3.5, 1.0, "doubling", 3, True)
     assert by_verdict(True, levels) == UNRESOLVED
+
+
+@pytest.mark.parametrize(
+    "scene_path, status",
+    [(["sinusoidal", "period-doubling"], "reproduced"), (["sinusoidal"], "differs")],
+)
+def test_the_scenes_verdicts_against_the_p_familys_finest(tmp_path, scene_path, status):
+    from wrinkle.verify import path as vp
+
+    sin, pd = "sinusoidal", "period-doubling"
+    f = _summary(tmp_path, [[sin], [sin, pd], [sin, pd]], [0.30, 0.29, 0.2875])
+    run = tmp_path / "path" / "mu_ratio~3.5" / "growth_ratio~1" / "width~4.json"
+    run.parent.mkdir(parents=True)
+    run.write_text(
+        json.dumps(
+            {"observable_path": [{"pattern": q} for q in scene_path], "bifurcation_points": []}
+        )
+    )
+    rows = {r.id: r for r in vp.convergence_rows(vp.convergence_evidence([f]), [str(run)], 3)}
+    assert rows["path.convergence.mu3.5.rg1.w4.p"].status == status

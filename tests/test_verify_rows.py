@@ -570,7 +570,7 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
     assert sept.status == NOT_REPRODUCED and sept.ours == "no"
     assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept.note
     assert "dents every 7 at 3.5 (neg 1 at g*)" in sept.note
-    assert "blocks 9+5 (stable 0.1547-0.1828)" in rows["multistability.L7.search"].ours
+    assert "blocks 9+5 (homotopy, stable 0.1547-0.1828)" in rows["multistability.L7.search"].ours
     assert rows["multistability.L7.search"].status == CLAIM
     # the paper's "adjacent quadrupling + tripling blocks": one dent at 4 / 3 wavelengths
     s2.update(pattern="blocks 4+3", stable_pattern="blocks 4+3", shape="dents every 7 at 3.5")
@@ -706,3 +706,30 @@ def test_the_literature_sign_change_is_checked_by_two_methods():
     # the two methods disagree by more than C4 itself, or on its sign: unresolved
     assert literature_sign_row(1.753, 0.49999, 1e-6, 4e-6, 1.75175).status == UNRESOLVED
     assert literature_sign_row(1.753, 0.49999, 1e-5, -1e-5, 1.75175).status == UNRESOLVED
+
+
+def test_fig9_rows_take_the_union_of_both_searches_with_each_states_method(tmp_path):
+    """A state found by deflation (no dent layout) counts for the pattern rows like a
+    homotopy find, says its method in the search row, and is not read as a dent layout."""
+    from wrinkle.verify.multistability import multistability_rows
+
+    s1 = _state("dents every 7 at 3.5", "period-septupling", 1)
+    s2 = {
+        **_state(
+            "deflation, g_f = 0.15500, from the observable state + mode 2",
+            "blocks 4+3",
+            0,
+            "blocks 4+3",
+            g=(0.1540, 0.1700),
+        ),
+        "method": "deflation",
+    }
+    off = [{**s2, "stable_at_g_star": True}]
+    rows = {
+        r.id: r
+        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
+    }
+    assert rows["multistability.L7.blocks_4+3"].ours == "yes"
+    search = rows["multistability.L7.search"]
+    assert "blocks 4+3 (deflation, stable 0.1540-0.1700)" in search.ours
+    assert "1 dent patterns, 1 states found by deflation" in search.quantity

@@ -482,6 +482,7 @@ def cmd_multistability(args):
         "search": [
             {
                 "shape": f.shape,
+                "method": f.method,
                 "negative": f.negative,
                 "new": f.new,
                 "same_as": f.same_as,
@@ -499,6 +500,7 @@ def cmd_multistability(args):
         "stable_off_observable_path": [
             {
                 "shape": f.shape,
+                "method": f.method,
                 "g_f_from": f.g_from,
                 "g_f_to": f.g_to,
                 "pattern": f.stable_pattern,
@@ -508,6 +510,7 @@ def cmd_multistability(args):
             if f.new and f.stable_pattern
         ],
         "nudging": res.nudging,
+        "homotopy_runtime_s": res.homotopy_runtime_s,
         "observable_stable_patterns": [
             {"label": p.label, "pattern": p.mode, "g_f_from": p.g_f}
             for p in ex.points

@@ -23,8 +23,10 @@ the undeflated Newton step scaled by ``1 / (1 + g.a)``, and (metric weights ``W`
 
     g = sum_k -q d_k^(-q-2) W (u - S u_k) / (d_k^-q + sigma).
 
-Safeguards: a step is limited to ``max_step`` (arclength metric) and halved where the problem
-cannot evaluate the new state or its residual is not finite; the iteration stops, converged,
+Safeguards: a step is limited to ``max_step`` (arclength metric) and halved until the new
+state is one the problem can evaluate (a finite residual that ``Problem.check`` accepts: no
+inverted element); no monotone line search on ``|G|`` (it blocks the escape from a deflated
+root: the closed-form tests then miss roots); the iteration stops, converged,
 when ``|R|`` (the undeflated residual: ``G`` also vanishes at infinity) meets the corrector's
 stop (:func:`~wrinkle.continuation.engine.stop_tolerances`: the tolerance floored at the
 problem's rounding level) away from the known solutions (within ``1e-6 |u|`` of one: a
@@ -127,7 +129,10 @@ def deflated_newton(
     n_fact = 0
     nr = math.nan
     for it in range(maxit + 1):
-        R = problem.residual(u, p)
+        try:
+            R = problem.residual(u, p)
+        except SolveError as exc:
+            return DeflatedResult(None, False, it, n_fact, f"cannot evaluate: {exc}", nr)
         nr = float(np.linalg.norm(R))
         if not math.isfinite(nr):
             return DeflatedResult(None, False, it, n_fact, "non-finite residual", nr)
@@ -139,7 +144,10 @@ def deflated_newton(
             return DeflatedResult(u, True, it, n_fact, "converged", nr, dist)
         if it == maxit:
             break
-        fac = problem.factorise(problem.jacobian(u, p))
+        try:
+            fac = problem.factorise(problem.jacobian(u, p))
+        except SolveError as exc:
+            return DeflatedResult(None, False, it, n_fact, f"cannot factorise: {exc}", nr)
         n_fact += 1
         a = fac.solve(R)
         den = 1.0 + float(deflation.log_gradient(u) @ a) if deflation.known else 1.0
@@ -148,13 +156,10 @@ def deflated_newton(
         step = -a / den
         size = math.sqrt(max(problem.inner(step, step), 0.0))
         lam = min(1.0, max_step / size) if size > 0 else 1.0
-        for _ in range(12):  # halve where the new state cannot be evaluated
+        for _ in range(24):  # halve until the problem can evaluate the new state
             trial = u + lam * step
-            try:
-                if np.all(np.isfinite(problem.residual(trial, p))):
-                    break
-            except SolveError:
-                pass
+            if _evaluable(problem, trial, p):
+                break
             lam *= 0.5
         else:
             return DeflatedResult(None, False, it, n_fact, "no evaluable step", nr)
@@ -162,6 +167,14 @@ def deflated_newton(
         if math.sqrt(max(problem.inner(u, u), 0.0)) > max_norm:
             return DeflatedResult(None, False, it + 1, n_fact, "left max_norm", nr)
     return DeflatedResult(None, False, maxit, n_fact, "iteration budget", nr)
+
+
+def _evaluable(problem, u, p):
+    """A finite residual at ``u`` that ``Problem.check`` accepts (e.g. no inverted element)."""
+    try:
+        return bool(np.all(np.isfinite(problem.residual(u, p)))) and not problem.check(u, p)
+    except SolveError:
+        return False
 
 
 def all_solutions(problem: Problem, guesses, p: float, deflation: Deflation, max_new=20, **kw):

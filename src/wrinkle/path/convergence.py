@@ -383,3 +383,47 @@ def to_dataset(res: dict):
         depth_over_lcrw=res["depth_over_lcrw"],
     )
     return ds
+
+
+def markdown_table(summaries) -> str:
+    """The README's table of ``wrinkle convergence --json`` summaries: per point and
+    observable bifurcation point, ``g_f`` and mode per member, the extrapolated value with
+    its relative bar, and the verdict of the branch born there."""
+    head = None
+    lines = []
+    for d in summaries:
+        labels = [m["label"] for m in d["members"]]
+        if head is None:
+            head = (
+                "| mu_f/mu_s, r_g, L/L_crw | point | "
+                + " | ".join(labels)
+                + " | extrapolated +- bar | branch: "
+                + ", ".join(labels)
+                + " -> verdict |"
+            )
+            lines += [head, "|" + "---|" * (len(labels) + 4)]
+        where = f"{d['mu_ratio']:g}, {d['growth_ratio']:g}, {d['width_over_lcrw']:g}"
+        word = {True: "stable", False: "unstable", None: "-"}
+        for q, b in zip(d["points"], d["branches"], strict=True):
+            cells = [
+                "-" if g is None else f"{g:.5f} {m}"
+                for g, m in zip(q["g_f"], q["mode"], strict=True)
+            ]
+            ext = (
+                "not extrapolated (modes differ)"
+                if q["g_f_extrapolated"] is None
+                else f"{q['g_f_extrapolated']:.5f} +- {q['error_bar']:.1e}"
+            )
+            flags = ", ".join(word[s] for s in b["stable"])
+            lines.append(
+                f"| {where} | {q['name']} | " + " | ".join(cells) + f" | {ext} | "
+                f"{flags} -> {b['verdict']} |"
+            )
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # python -m wrinkle.path.convergence results/paper/convergence/**/*.json
+    import json
+    import sys
+
+    print(markdown_table([json.load(open(f)) for f in sorted(sys.argv[1:])]))

@@ -261,6 +261,8 @@ class Found:
     loaded_stable: bool = False  # the imperfect loading path stable throughout
     stable_elsewhere: bool = False  # unstable at g*, stable on a stretch of its branch
     stable_pattern: str = ""  # pattern on the stable stretch (new states only)
+    method: str = "homotopy"  # what found it: "homotopy" (imperfection) or "deflation"
+    stretch_states: list = field(default_factory=list, repr=False)  # (g, x) on the stretch
 
     @property
     def name(self):
@@ -383,6 +385,55 @@ def restabilised(prob: BilayerProblem, x, g, g_min, g_max, max_steps=25):
     return []
 
 
+def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w_nat=None):
+    """Fill ``f`` from a state ``x0`` of the perfect bilayer at ``f.g``: its inertia, dents and
+    pattern, the known state it equals (``known``: ``(label, x)``, a new state is appended),
+    and for a new state its stable stretch in ``g_f`` within ``g_range`` or, unstable at
+    ``f.g``, the stretch where its branch restabilises (unless that is the observable path's,
+    ``on_path(x, g)``); the deformed surface."""
+    m = prob.model
+    wl = m.wavelength
+    g_star = f.g
+    g_lo, g_hi = g_range
+    f.x = x0
+    f.negative = prob.factorise(prob.jacobian(x0, g_star)).negative
+    w0 = surface_deflection(prob, x0, g_star)[1]
+    f.corr_natural = correlation(w0, w_nat) if w_nat is not None else math.nan
+    f.dents, f.blocks = dents(prob, x0, g_star, wl)
+    for label, xk in known:
+        rel = same_pattern(prob, x0, xk, g_star)
+        if rel:
+            f.same_as = label if rel == "identical" else f"mirror of {label}"
+            break
+    f.new = not f.same_as
+    if f.new:
+        known.append((f.shape, x0))
+        if f.negative == 0:
+            lo, hi, ends, pts = stable_stretch(prob, x0, g_star, g_lo, g_hi)
+            f.g_from, f.g_to, f.ends = lo, hi, ends
+            f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
+            f.stretch_states = [(p.p, p.u) for p in pts]
+            f.stable_pattern = f.name
+        else:  # unstable at g*: does its branch restabilise nearby?
+            pts = restabilised(prob, x0, g_star, g_lo, g_hi)
+            mid = pts[len(pts) // 2] if pts else None
+            if mid is not None and on_path is not None and on_path(mid.u, mid.p):
+                f.same_as = "observable (where its branch is stable)"
+                f.new, pts = False, []
+            if pts:
+                f.g_from, f.g_to = pts[0].p, pts[-1].p
+                f.ends = ("restabilised", "")
+                f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
+                f.stretch_states = [(p.p, p.u) for p in pts]
+                f.stable_elsewhere = True
+                mid = pts[len(pts) // 2]
+                f.stable_pattern = block_name(dents(prob, mid.u, mid.p, wl)[1])
+    U = m.full_displacement(prob.to_u(x0))
+    top = m.top_nodes()
+    f.surface = (m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1])
+    return f
+
+
 def imperfection_search(
     prob: BilayerProblem,
     g_star,
@@ -428,40 +479,10 @@ def imperfection_search(
             if log:
                 logger.info(f"{shape}: no perfect state (homotopy ends at delta {fold:.3g})")
             continue
-        f.negative = prob.factorise(prob.jacobian(x0, g_star)).negative
-        w0 = surface_deflection(prob, x0, g_star)[1]
-        f.corr_loaded = correlation(surface_deflection(prob, x_imp, g_star)[1], w0)
-        f.corr_natural = correlation(w0, w_nat) if w_nat is not None else math.nan
-        f.dents, f.blocks = dents(prob, x0, g_star, wl)
-        for label, xk in known:
-            rel = same_pattern(prob, x0, xk, g_star)
-            if rel:
-                f.same_as = label if rel == "identical" else f"mirror of {label}"
-                break
-        f.new = not f.same_as
-        if f.new:
-            known.append((shape, x0))
-            if f.negative == 0:
-                lo, hi, ends, pts = stable_stretch(prob, x0, g_star, g_lo, g_hi)
-                f.g_from, f.g_to, f.ends = lo, hi, ends
-                f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
-                f.stable_pattern = f.name
-            else:  # unstable at g*: does its branch restabilise nearby?
-                pts = restabilised(prob, x0, g_star, g_lo, g_hi)
-                mid = pts[len(pts) // 2] if pts else None
-                if mid is not None and on_path is not None and on_path(mid.u, mid.p):
-                    f.same_as = "observable (where its branch is stable)"
-                    f.new, pts = False, []
-                if pts:
-                    f.g_from, f.g_to = pts[0].p, pts[-1].p
-                    f.ends = ("restabilised", "")
-                    f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
-                    f.stable_elsewhere = True
-                    mid = pts[len(pts) // 2]
-                    f.stable_pattern = block_name(dents(prob, mid.u, mid.p, wl)[1])
-        U = m.full_displacement(prob.to_u(x0))
-        top = m.top_nodes()
-        f.surface = (m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1])
+        f.corr_loaded = correlation(
+            surface_deflection(prob, x_imp, g_star)[1], surface_deflection(prob, x0, g_star)[1]
+        )
+        classify(prob, f, x0, known, (g_lo, g_hi), on_path, w_nat)
         f.runtime_s = time.perf_counter() - t0
         finds.append(f)
         if log:
@@ -483,6 +504,7 @@ class Multistability:
     finds: list = field(default_factory=list)  # Found
     nudging: list = field(default_factory=list)  # dict per (find, delta)
     runtime_s: float = 0.0
+    homotopy_runtime_s: float = math.nan  # the imperfection-homotopy search's share
 
 
 def multistability(
@@ -514,6 +536,7 @@ def multistability(
     out = Multistability(exploration=ex, g_star=mid.p, natural=mid.u)
     if log:
         logger.info(f"search at g* = {mid.p:.6f} (stable stretch {stab[0].p:.5f}-{stab[-1].p:.5f})")
+
     known = [("observable", mid.u)]
     for b in ex.branches:  # the half-wavelength-shifted sinusoid, where it reaches g*
         pts = b.branch.points
@@ -535,6 +558,7 @@ def multistability(
         y = correct(prob, near.u, g, _e_p(near.u), Params(newton_maxit=25))
         return y is not None and same_pattern(prob, x, y[0], g, 1e-3) is not None
 
+    t_h = time.perf_counter()
     out.finds = imperfection_search(
         prob,
         mid.p,
@@ -547,9 +571,10 @@ def multistability(
         on_path=on_path,
         layouts=layouts,
     )
+    out.homotopy_runtime_s = time.perf_counter() - t_h
     w_n = surface_deflection(prob, mid.u, mid.p)[1]
     for f in out.finds:
-        if not (f.new and f.negative == 0):
+        if not (f.new and f.negative == 0) or f.method != "homotopy":  # (needs the dents)
             continue
         F = dent_load(prob, f.dents_imposed)
         w_t = surface_deflection(prob, f.x, f.g)[1]
@@ -607,6 +632,7 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
 
     ds = ds.assign(
         find_shape=v(("find",), s(f.shape for f in F), "1", "imperfection (dent pattern)"),
+        find_method=v(("find",), s(f.method for f in F), "1", "search that found it"),
         find_dents_imposed=v(
             ("find",), s(f.dents_imposed for f in F), "1", "imperfection dents / wavelength"
         ),

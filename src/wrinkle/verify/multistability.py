@@ -46,6 +46,11 @@ def aimed_at(shape, width):
     return block_name([2 * pos[0], *np.diff(pos), 2 * (width - pos[-1])])
 
 
+def by_homotopy(f):
+    """A search state found by the imperfection homotopy (a dent layout), not by deflation."""
+    return f.get("method", "homotopy") == "homotopy"
+
+
 def aimed_outcomes(d, name, width):
     """What the search states from the dent layouts aimed at ``name`` turned into."""
     return [
@@ -57,7 +62,7 @@ def aimed_outcomes(d, name, width):
             + (f", same as {f['same_as']})" if f["same_as"] else ")")
         )
         for f in d.get("search", [])
-        if aimed_at(f["shape"], width) == name
+        if by_homotopy(f) and aimed_at(f["shape"], width) == name
     ]
 
 
@@ -125,6 +130,14 @@ def search_verdict(name, c):
     return verdict, notes
 
 
+def _searches(srch):
+    n_h = sum(by_homotopy(f) for f in srch)
+    parts = [f"{n_h} dent patterns"] if n_h else []
+    if len(srch) > n_h:
+        parts.append(f"{len(srch) - n_h} states found by deflation")
+    return ", ".join(parts)
+
+
 def _w_id(w):
     return f"multistability.L{w:g}"
 
@@ -179,7 +192,11 @@ def pattern_levels(name, d, w, mesh, path_levels, search_checks):
             if k != mesh and one_hump(c, n):
                 levels[k] = True
                 notes.append(f"level {k}: stable one-hump branch on the loading path")
-    aims = {f["shape"] for f in d.get("search", []) if aimed_at(f["shape"], w) == name}
+    aims = {
+        f["shape"]
+        for f in d.get("search", [])
+        if by_homotopy(f) and aimed_at(f["shape"], w) == name
+    }
     for q in search_checks:
         k, c = mesh_level(q), load_summary(q)
         verdict, v_notes = search_verdict(name, c)
@@ -281,10 +298,11 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                 Row(
                     f"{_w_id(w)}.search",
                     f"multistability search, L = {w:g} L_crw: stable states off the natural "
-                    f"path at g* = {d['g_star']:.4f} ({len(srch)} dent patterns)",
+                    f"path at g* = {d['g_star']:.4f} ({_searches(srch)})",
                     "found by exploring the branch tree (paper)",
                     ", ".join(
-                        f"{f['stable_pattern']} (stable {f['g_f_from']:.4f}-{f['g_f_to']:.4f})"
+                        f"{f['stable_pattern']} ({f.get('method', 'homotopy')}, stable "
+                        f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f})"
                         for f in new
                     )
                     or "none",

@@ -19,7 +19,9 @@ from wrinkle.verify.report import (
     Row,
     by_value,
     by_verdict,
+    decided,
     error_row,
+    yes_no,
 )
 
 #: the uniform-growth sequences of paper Sec. 5.1 (paper_values.yaml phase_uniform_growth,
@@ -222,8 +224,8 @@ def check_id(mu, rg, lev):
 def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
     """``({(degree, level): verdict}, evidence ids)`` of verdict ``kind`` at ``(mu, rg)``: the
     level check's levels (16-node elements, degree 3) where it ran there, else the scene's run
-    alone, and the p family's members where it ran there (:func:`convergence_evidence`; it
-    replaces the scene's own discretisation, level 3 at p = 3, by its member there). The keys
+    alone, and the p family's members where it ran there (:func:`convergence_evidence`; its
+    p = 3 member on the scene's level is the scene's run, which explores deeper). The keys
     sort coarse to fine, so :func:`wrinkle.verify.report.by_verdict` takes the two finest."""
     e = evidence_at(evidence, mu, rg)
     if e is None:
@@ -234,7 +236,8 @@ def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
         ids = ["#" + check_id(mu, rg, k) for k in sorted(by) if k != e["level"]]
     c = convergence_at(evidence, mu, rg)
     if c is not None:
-        levels.update({k: v[kind] for k, v in c["members"].items()})
+        for k, v in c["members"].items():  # the scene's own run where it is the same mesh
+            levels.setdefault(k, v[kind])
         ids.append("#" + convergence_id(mu, rg, c["width"]))
     return levels, ids
 
@@ -346,7 +349,7 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
                     f"{base}.{kind}",
                     f"observable path, mu_f/mu_s = {m:g}, L = 4 L_crw: {label}",
                     "yes" if claim else "no",
-                    "yes" if mine[kind] else "no",
+                    yes_no(decided(levels)),
                     status,
                     runtime_s=d["runtime_s"],
                     evidence=ev,
@@ -429,6 +432,7 @@ def convergence_rows(evidence, paths, scene_level):
         labels = [m["label"] for m in d["members"]]
         where = f"mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw"
         rt = sum(m["runtime_s"] for m in d["members"])
+        rows.append(_family_verdicts_row(base, where, c, scene, scene_level, rt))
         for q in d["points"]:
             name = q["name"]
             mine = own.get(name)
@@ -495,6 +499,44 @@ def convergence_rows(evidence, paths, scene_level):
                 )
             )
     return rows
+
+
+def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
+    """The three observable verdicts (stable sinusoid, stable doubling, a stable pattern after
+    doubling) of the scene's run against the p family's two finest members: reproduced where
+    they agree with the scene on all three, differs where they agree with each other against
+    it, unresolved where they disagree (against ``mesh``)."""
+    keys = sorted(c["members"])
+    fine = [c["members"][k] for k in keys[-2:]]
+    kinds = ("sinusoidal", "doubling", "after")
+
+    said = {
+        "sinusoidal": ("stable sinusoid", "no stable sinusoid"),
+        "doubling": ("stable doubling", "no stable doubling"),
+        "after": ("stable after doubling", "nothing stable after doubling"),
+    }
+
+    def words(v):
+        return ", ".join(said[k][0 if v[k] else 1] for k in kinds)
+
+    mine = observable_verdicts(load_summary(scene)) if scene is not None else None
+    if len(fine) < 2 or any(fine[0][k] != fine[1][k] for k in kinds):
+        status = UNRESOLVED
+    elif mine is None:
+        status = UNRESOLVED
+    else:
+        status = REPRODUCED if all(mine[k] == fine[1][k] for k in kinds) else DIFFERS
+    return Row(
+        base,
+        f"FE p family (p = 3, 4, 5 on level 3), {where}: the observable verdicts of the "
+        f"scene's level {scene_level} against the two finest members",
+        "-" if mine is None else words(mine),
+        words(fine[-1]),
+        status,
+        against="mesh",
+        runtime_s=runtime_s,
+        note="; ".join(f"{describe_discretisation(k)}: {words(c['members'][k])}" for k in keys),
+    )
 
 
 def _stable(q, d):

@@ -12,6 +12,7 @@ from wrinkle.verify.report import (
     Row,
     by_value,
     by_verdict,
+    decided,
     printed_tolerance,
     value_row,
     worst,
@@ -75,6 +76,22 @@ def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
     return out
 
 
+def _decided_cases(cases, points):
+    """``cases`` with each point's verdict replaced by the one that decides it
+    (:func:`~wrinkle.verify.report.decided` over its levels; the scene's where unresolved)."""
+    out = []
+    for (m, r, has), (*_, levels) in zip(cases, points, strict=True):
+        v = decided(levels)
+        out.append((m, r, has if v is None else v))
+    return out
+
+
+def _unresolved_at(points, name):
+    """``"; unresolved at ..."`` for the points whose finest discretisations disagree."""
+    bad = [name(m, r) for m, r, _, levels in points if decided(levels) is None]
+    return f"; unresolved at {', '.join(bad)}" if bad else ""
+
+
 def _point_evidence(points, kind, known, key):
     ev = []
     for m, r, status, levels in points:
@@ -106,12 +123,15 @@ def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=(), c1=None):
             near = lambda m, c1=c1: abs(m / c1[0] - 1) <= c1[2]  # noqa: E731
         points = _points(cases, lambda m, r, p=paper: m > p, kind, evidence, scene_level, near)
         status = worst(s for *_, s, _ in points)
-        br = onset_bracket(cases)
+        # the onset on the verdicts that decide each point (the finest discretisations'),
+        # the scene's own where they disagree (listed as unresolved)
+        br = onset_bracket(_decided_cases(cases, points))
         if br is None:
             ours = "never"
         else:
             (lo, hi), monotone = br
             ours = f"in ({lo}, {hi}]" + ("" if monotone else ", not at every larger ratio")
+        ours += _unresolved_at(points, lambda m, r: f"{m:g}")
         ev = _point_evidence(points, kind, known, lambda m, r, k=kind: f"path.mu{m:g}.{k}")
         note = "decided at every computed ratio: " + ", ".join(
             f"{m:g} {s}" for m, _, s, _ in points
@@ -204,14 +224,14 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
         if not cases:
             continue
         points = _points(cases, claim_of, "after", evidence, scene_level)
-        got = [r for _, r, has in cases if has]
+        got = [r for _, r, has in _decided_cases(cases, points) if has]
         rows.append(
             Row(
                 f"phase.differential.after.mu{mu:g}",
                 "phase diagram (differential): stable pattern after doubling (paper: "
                 f"quadrupling) {label}",
                 paper,
-                str(got) if got else "none",
+                (str(got) if got else "none") + _unresolved_at(points, lambda m, r: f"r_g {r:g}"),
                 worst(s for *_, s, _ in points),
                 evidence=_point_evidence(points, "after", (), key),
                 note="decided at every computed r_g: "
@@ -230,7 +250,7 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
                 f"phase diagram (differential): no stable period doubling at r_g = 0, "
                 f"mu_f/mu_s = {mu:g}",
                 "none",
-                "present" if has else "none",
+                {None: "unresolved", True: "present", False: "none"}[decided(levels)],
                 by_verdict(False, levels),
                 evidence=ev,
                 note=f"{describe_levels(levels, 'doubling')}; paper: disappears as r_g -> "

@@ -128,6 +128,21 @@ def by_verdict(claim, levels, can_differ=True):
     return DIFFERS if len(known) >= 2 and can_differ else NOT_REPRODUCED
 
 
+def decided(levels):
+    """Our verdict from ``{discretisation: verdict}`` as :func:`by_verdict` decides it: the
+    finest discretisation's where the two finest with a verdict agree (or only one has one),
+    ``None`` where they disagree or none has one (unresolved)."""
+    known = sorted((k, v) for k, v in levels.items() if v is not None)
+    if not known or (len(known) >= 2 and bool(known[-2][1]) != bool(known[-1][1])):
+        return None
+    return bool(known[-1][1])
+
+
+def yes_no(verdict):
+    """``"yes"``, ``"no"`` or ``"unresolved"`` (None) for a row's cell."""
+    return "unresolved" if verdict is None else ("yes" if verdict else "no")
+
+
 def value_row(id, quantity, reference, ours, tol, error_bar=None, **kw):
     """A number against a reference number: status :func:`by_value`, ``error`` = ours -
     reference."""
