@@ -596,13 +596,22 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, interior=2) -> 
     )
 
 
+#: the branch points' residual tolerance for the c1 fit (floored at the rounding level): near
+#: B1 the soft mode magnifies a residual r into an amplitude error ~ r / lambda_min, and
+#: (g - g_cr) / A_s^2 at A_s ~ 0.02 needs g to ~1e-11; the 1e-11 of the branch does not give
+#: that once the corrector stops at the tolerance (Broyden) instead of below it (full Newton)
+NEWTON_TOL_C1 = 1e-13
+
+
 def small_amplitude_c1(cell: Cell, g_guess: float, steps=8, ds_max=0.05):
     """``c1`` of the branch itself: ``(g_f - g_f,cr) / A_s^2 = c1 + c2 A_s^2 + c3 A_s^4`` fitted
     to the first ``steps`` points (``A_s <~ 0.3``), linear and quadratic in ``A_s^2``.
     Returns ``(c1, spread of the two fits)``: the fully nonlinear equilibria checked against
     the Koiter coefficient of :mod:`wrinkle.analytic.weakly_nonlinear` (another code, another
     expansion; the normalisation is the same, ``u2(X1, h_f) = A_s cos k X1``)."""
-    prm = Params(ds=0.02, ds_max=ds_max, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
+    prm = Params(
+        ds=0.02, ds_max=ds_max, corrector_ratio=0.3, newton_tol=NEWTON_TOL_C1, pin_tol=1e-12
+    )
     br = WrinkleBranch(cell, g_guess, prm)
     br.extend(steps)
     A = np.array([p.amplitude for p in br.points])
