@@ -599,8 +599,11 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, interior=2) -> 
 #: the branch points' residual tolerance for the c1 fit (floored at the rounding level): near
 #: B1 the soft mode magnifies a residual r into an amplitude error ~ r / lambda_min, and
 #: (g - g_cr) / A_s^2 at A_s ~ 0.02 needs g to ~1e-11; the 1e-11 of the branch does not give
-#: that once the corrector stops at the tolerance (Broyden) instead of below it (full Newton)
-NEWTON_TOL_C1 = 1e-13
+#: that once the corrector stops at the tolerance (Broyden) instead of below it (full Newton).
+#: 1e-12 is reachable at the reference resolution at every point of the paper scene; 1e-13 is
+#: not at mu_f/mu_s = 2.5 (the residual's rounding floor is asked only within 1e4 of the
+#: tolerance, so no equilibrium is found at the flat start)
+NEWTON_TOL_C1 = 1e-12
 
 
 def small_amplitude_c1(cell: Cell, g_guess: float, steps=8, ds_max=0.05):
