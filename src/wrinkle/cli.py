@@ -433,24 +433,19 @@ def cmd_accuracy_path(args):
 def _exploration_problem(args):
     """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` / ``--depth-over-lcrw``
     / ``--mesh`` (default level if None), L_crw from the exact local minimum."""
-    from wrinkle.analytic.critical import sinusoidal_minimum
     from wrinkle.fe.element import DEFAULT_DEGREE
     from wrinkle.fe.mesh import DEFAULT_LEVEL
-    from wrinkle.fe.model import BilayerModel
-    from wrinkle.path.bilayer import BilayerProblem
+    from wrinkle.path.bilayer import exploration_problem
 
-    loc, Lcrw = sinusoidal_minimum(args.mu_ratio, args.growth_ratio, args.nu, "L_crw")
-    model = BilayerModel(
+    return exploration_problem(
         args.mu_ratio,
         args.growth_ratio,
-        args.width_over_lcrw * Lcrw,
-        args.depth_over_lcrw * Lcrw,
-        Lcrw,
+        args.width_over_lcrw,
+        args.depth_over_lcrw,
         args.nu,
         DEFAULT_LEVEL if args.mesh is None else args.mesh,
-        degree=getattr(args, "degree", None) or DEFAULT_DEGREE,
+        getattr(args, "degree", None) or DEFAULT_DEGREE,
     )
-    return loc, Lcrw, model, BilayerProblem(model)
 
 
 def cmd_multistability(args):

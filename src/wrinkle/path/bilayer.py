@@ -110,6 +110,28 @@ class BilayerProblem(Problem):
         return float((w @ c) / (c @ c))
 
 
+def exploration_problem(
+    mu_ratio, growth_ratio, width_over_lcrw, depth_over_lcrw, nu, level, degree
+):
+    """``(local minimum, L_crw, model, problem)`` of a model ``width_over_lcrw`` by
+    ``depth_over_lcrw`` critical wavelengths, ``L_crw`` from the exact local minimum; the
+    explorations' model (``wrinkle path``, ``multistability``, ``convergence``)."""
+    from wrinkle.analytic.critical import sinusoidal_minimum
+
+    loc, Lc = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "L_crw")
+    model = BilayerModel(
+        mu_ratio,
+        growth_ratio,
+        width_over_lcrw * Lc,
+        depth_over_lcrw * Lc,
+        Lc,
+        nu,
+        level,
+        degree=degree,
+    )
+    return loc, Lc, model, BilayerProblem(model)
+
+
 def _arclength_weights(model: BilayerModel, S, a_ref):
     """``w = 1`` on ``u2`` dofs, ``w1`` on ``u1`` dofs with ``w1 |u1_A|^2 / S^2 = 1`` for the
     ``u1`` field of a wrinkle of surface amplitude ``a_ref`` (``sin(k X1) e^{k X2}`` decay

@@ -117,25 +117,21 @@ class Point:
 
 def run_member(point: Point, member: Member) -> dict:
     """One member's observable path: its points and their branches' verdicts, dofs, time."""
-    from wrinkle.analytic.critical import sinusoidal_minimum
-    from wrinkle.fe.model import BilayerModel
-    from wrinkle.path.bilayer import BilayerProblem
+    from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.explore import explore
 
-    loc, Lc = sinusoidal_minimum(point.mu_ratio, point.growth_ratio, point.nu, "L_crw")
-    model = BilayerModel(
+    loc, _, model, prob = exploration_problem(
         point.mu_ratio,
         point.growth_ratio,
-        point.width_over_lcrw * Lc,
-        point.depth_over_lcrw * Lc,
-        Lc,
+        point.width_over_lcrw,
+        point.depth_over_lcrw,
         point.nu,
         member.level,
-        degree=member.degree,
+        member.degree,
     )
     t0 = time.perf_counter()
     ex = explore(
-        BilayerProblem(model),
+        prob,
         0.8 * loc.g_f,
         max(point.growth_max_factor * loc.g_f, point.growth_max),
         max_depth=point.max_depth,
