@@ -14,10 +14,11 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
-from wrinkle.options import QUANTITIES, converter
+from wrinkle.options import QUANTITIES, converter, option
 from wrinkle.path.convergence import FAMILIES
 
 log = logging.getLogger("wrinkle")
@@ -39,12 +40,6 @@ def dent_layout(text):
     if not all(math.isfinite(p) and p >= 0 for p in pos):
         raise argparse.ArgumentTypeError(f"--layout positions must be finite and >= 0, got {text}")
     return pos
-
-
-MU = converter("mu_ratio", "--mu-ratio")
-RG = converter("growth_ratio", "--growth-ratio")
-NU = converter("nu", "--nu")
-LEVEL = converter("mesh_level", "--mesh")
 
 
 def _range_spec(text):
@@ -115,13 +110,80 @@ def vars_config(args):
     }
 
 
+# --- the verbs' options -----------------------------------------------------------------------
+# Each verb is declared by :func:`verb` above the function that runs it (its name, help and
+# options); :func:`build_parser` assembles the parser from these declarations. An option typed
+# by a declared quantity (wrinkle.options.QUANTITIES) takes its converter and range from there.
+
+MU_RATIO = option("--mu-ratio", "mu_ratio", required=True, help="mu_f/mu_s (> 0)")
+GROWTH_RATIO = option("--growth-ratio", "growth_ratio", required=True, help="g_s/g_f (>= 0)")
+NU = option("--nu", "nu", default=0.49, help="Poisson ratio in (-1, 0.5)")
+#: the bilayer of a verb that computes one point (mu_f/mu_s, g_s/g_f, nu)
+BILAYER = (MU_RATIO, GROWTH_RATIO, NU)
+OUT = option("--out", required=True)
+OUT_OPTIONAL = option("--out", default=None, help="netCDF output (optional)")
+CONFIG = option("--config")
+WIDTH = option("--width-over-lcrw", "width_over_lcrw", required=True)
+DEPTH = option("--depth-over-lcrw", "depth_over_lcrw", default=30.0)
+MESH = option("--mesh", "mesh_level", default=None, help="mesh level 0-4")
+WORKERS = option("--workers", "workers", default=2)
+MAX_DEPTH = option("--max-depth", "max_depth")
+MU_MIN = option("--mu-min", "mu_ratio")
+MU_MAX = option("--mu-max", "mu_ratio")
+RG_MIN = option("--rg-min", "growth_ratio")
+RG_MAX = option("--rg-max", "growth_ratio")
+NUM = option("--num", "count")
+PAPER_VALUES = option("--paper-values", required=True)
+OUT_MD = option("--out-md", required=True)
+OUT_NC = option("--out-nc", required=True)
+STEM = option("--stem", required=True)
+LEVELS = option("--levels", "mesh_level", nargs="+")
+
+
+@dataclass(frozen=True)
+class Verb:
+    """A verb of the command line: its name, help, options and the function that runs it."""
+
+    name: str
+    help: str
+    options: tuple
+    run: object
+
+
+#: the declared verbs, in the order of ``wrinkle --help``
+VERBS: dict[str, Verb] = {}
+
+
+def verb(name, help_, *options):
+    """Declare the decorated function as verb ``name`` with ``options`` (each an
+    :class:`~wrinkle.options.Option`, or a tuple of them)."""
+    flat = []
+    for o in options:
+        flat.extend(o if isinstance(o, tuple) else (o,))
+
+    def register(run):
+        if name in VERBS:
+            raise ValueError(f"verb {name!r} declared twice")
+        VERBS[name] = Verb(name, help_, tuple(flat), run)
+        return run
+
+    return register
+
+
 # --- verbs ----------------------------------------------------------------------------------
+@verb("critical", "exact critical state of the infinite bilayer", BILAYER)
 def cmd_critical(args):
     from wrinkle.analytic.critical import critical_state
 
     return _clean(critical_state(args.mu_ratio, args.growth_ratio, args.nu).to_dict())
 
 
+@verb(
+    "biot-threshold",
+    "growth ratio at which the Biot mode becomes critical (null if none in [0, 50])",
+    MU_RATIO,
+    NU,
+)
 def cmd_biot_threshold(args):
     from wrinkle.analytic.critical import biot_threshold
 
@@ -135,6 +197,12 @@ def cmd_biot_threshold(args):
     }
 
 
+@verb(
+    "asymptotic",
+    "asymptotic critical state (paper Sec. 2.2)",
+    BILAYER,
+    option("--order", choices=("first", "higher"), default="higher"),
+)
 def cmd_asymptotic(args):
     from wrinkle.analytic.asymptotic import critical_asymptotic
 
@@ -142,6 +210,14 @@ def cmd_asymptotic(args):
     return {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu, **out}
 
 
+@verb(
+    "curve",
+    "g_f(kh_f) on a kh grid -> netCDF (Fig 5 data)",
+    BILAYER,
+    option("--kh", type=_range_spec, default=np.linspace(0.01, 3, 200), help="start:stop:num"),
+    OUT,
+    CONFIG.but(help="resolved config (JSON) stored as provenance"),
+)
 def cmd_curve(args):
     from wrinkle.analytic import studies
 
@@ -150,6 +226,17 @@ def cmd_curve(args):
     return {"out": args.out, "points": int(ds.sizes["kh"]), "runtime_s": ds.attrs["runtime_s"]}
 
 
+@verb(
+    "sweep-mu",
+    "critical states vs mu_f/mu_s -> netCDF (Fig 3 data)",
+    GROWTH_RATIO.but(required=False, default=1.0, help=None),
+    NU.but(help=None),
+    MU_MIN.but(required=True),
+    MU_MAX.but(required=True),
+    NUM.but(required=True),
+    OUT,
+    CONFIG,
+)
 def cmd_sweep_mu(args):
     from wrinkle.analytic import studies
 
@@ -159,6 +246,17 @@ def cmd_sweep_mu(args):
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
 
+@verb(
+    "sweep-growth",
+    "critical states vs g_s/g_f -> netCDF (Fig 4)",
+    MU_RATIO,
+    NU,
+    RG_MIN.but(default=0.0),
+    RG_MAX.but(required=True),
+    NUM.but(required=True),
+    OUT,
+    CONFIG,
+)
 def cmd_sweep_growth(args):
     from wrinkle.analytic import studies
 
@@ -172,6 +270,16 @@ def cmd_sweep_growth(args):
     }
 
 
+@verb(
+    "accuracy-critical",
+    "error against run time of the analytic stage -> netCDF",
+    NU.but(help=None),
+    MU_MIN.but(default=1.5),
+    MU_MAX.but(default=1000.0),
+    NUM.but(default=24),
+    OUT,
+    CONFIG,
+)
 def cmd_accuracy_critical(args):
     from wrinkle import io
     from wrinkle.analytic import studies
@@ -182,6 +290,19 @@ def cmd_accuracy_critical(args):
     return {"out": args.out, **{k: v for k, v in ds.attrs.items() if k.startswith("order")}}
 
 
+@verb(
+    "landscape",
+    "critical states on a (mu_f/mu_s, r_g) grid -> netCDF",
+    NU.but(help=None),
+    MU_MIN.but(default=1.01),
+    MU_MAX.but(default=100.0),
+    RG_MIN.but(default=0.0),
+    RG_MAX.but(default=10.0),
+    NUM.but(default=200),
+    WORKERS,
+    OUT,
+    CONFIG,
+)
 def cmd_landscape(args):
     from wrinkle.analytic import studies
 
@@ -195,6 +316,7 @@ def cmd_landscape(args):
     return {"out": args.out, "points": args.num**2, "runtime_s": ds.attrs["runtime_s"]}
 
 
+@verb("c1", "weakly nonlinear coefficient c1 at the local minimum kh_f > 0", BILAYER)
 def cmd_c1(args):
     """c1 of the sinusoidal branch at the local minimum; labelled with the globally critical
     mode (above the Biot threshold c1 does not describe the first bifurcation) and flagged
@@ -244,6 +366,7 @@ def cmd_c1(args):
     return out
 
 
+@verb("c1-boundary", "growth ratio where c1 = 0 (null if none)", MU_RATIO, NU)
 def cmd_c1_boundary(args):
     from wrinkle.analytic.weakly_nonlinear import c1_boundary
 
@@ -257,6 +380,13 @@ def cmd_c1_boundary(args):
     }
 
 
+@verb(
+    "transition-point",
+    "mu_f/mu_s where the c1 = 0 curve meets the Biot threshold",
+    NU.but(help=None),
+    option("--lo", "mu_ratio", default=2.0, help="bracket in mu_f/mu_s"),
+    option("--hi", "mu_ratio", default=30.0, help="bracket in mu_f/mu_s"),
+)
 def cmd_transition_point(args):
     from wrinkle.analytic.weakly_nonlinear import transition_point
 
@@ -265,6 +395,17 @@ def cmd_transition_point(args):
     return {"nu": args.nu, "mu_ratio": m, "growth_ratio": r, "runtime_s": time.perf_counter() - t}
 
 
+@verb(
+    "c1-curve",
+    "Fig 6 data: c1 = 0 and Biot curves -> netCDF",
+    NU.but(help=None),
+    MU_MIN.but(default=1.5),
+    MU_MAX.but(default=50.0),
+    NUM.but(default=40),
+    WORKERS,
+    OUT,
+    CONFIG,
+)
 def cmd_c1_curve(args):
     from wrinkle.analytic import studies
 
@@ -278,6 +419,21 @@ def cmd_c1_curve(args):
     return out
 
 
+@verb(
+    "fe-verdicts",
+    "FE super/subcritical verdicts around the c1 = 0 boundary -> netCDF (Fig 6)",
+    option(
+        "--mu-ratios",
+        type=_floats("mu_ratio", "--mu-ratios"),
+        required=True,
+        help="comma-separated mu_f/mu_s",
+    ),
+    NU.but(help=None),
+    option("--delta", "delta", default=0.02),
+    WORKERS,
+    OUT,
+    CONFIG,
+)
 def cmd_fe_verdicts(args):
     from wrinkle.path import studies
 
@@ -309,6 +465,7 @@ def c1_table(ds):
     return "\n".join(lines) + "\n"
 
 
+@verb("accuracy-c1", "c1 error against resolution -> netCDF", NU.but(help=None), OUT, CONFIG)
 def cmd_accuracy_c1(args):
     from wrinkle import io
     from wrinkle.analytic import studies
@@ -320,6 +477,15 @@ def cmd_accuracy_c1(args):
     return {"out": args.out, "runtime_s": time.perf_counter() - t}
 
 
+@verb(
+    "fe-eigen",
+    "FE flat-path bifurcation points of a finite model",
+    BILAYER,
+    option("--length", "length", required=True, help="L/h_f"),
+    option("--depth", "depth", required=True, help="h_s/h_f"),
+    option("--modes", "modes", default=5),
+    MESH,
+)
 def cmd_fe_eigen(args):
     from wrinkle.fe.eigen import fe_eigen
 
@@ -328,6 +494,14 @@ def cmd_fe_eigen(args):
     )
 
 
+@verb(
+    "fe-width",
+    "FE width minimisation: L_crw and the critical state",
+    BILAYER,
+    MESH,
+    OUT_OPTIONAL,
+    CONFIG,
+)
 def cmd_fe_width(args):
     from wrinkle.fe import studies
 
@@ -340,6 +514,17 @@ def cmd_fe_width(args):
     return out
 
 
+@verb(
+    "table2",
+    "Table 2 (FE) beside the paper -> markdown + netCDF",
+    PAPER_VALUES,
+    NU.but(help=None),
+    DEPTH,
+    MESH.but(help=None),
+    OUT_MD,
+    OUT_NC,
+    CONFIG,
+)
 def cmd_table2(args):
     from wrinkle import io
     from wrinkle.fe import studies
@@ -394,6 +579,14 @@ def table2_markdown(ds, paper_rows):
     return "\n".join(lines) + "\n"
 
 
+@verb(
+    "accuracy-fe",
+    "FE eigenvalue error vs DOFs -> netCDF",
+    NU.but(help=None),
+    LEVELS.but(default=[0, 1, 2, 3, 4]),
+    OUT,
+    CONFIG,
+)
 def cmd_accuracy_fe(args):
     from wrinkle import io
     from wrinkle.fe import studies
@@ -408,6 +601,17 @@ def cmd_accuracy_fe(args):
     }
 
 
+@verb(
+    "accuracy-path",
+    "path-following error vs mesh and step size",
+    BILAYER,
+    WIDTH.but(required=False, default=2.0),
+    LEVELS.but(default=[1, 2, 3]),
+    option("--ds-factors", "positive", nargs="+", default=[0.5, 1.0, 2.0]),
+    MAX_DEPTH.but(default=2),
+    OUT,
+    CONFIG,
+)
 def cmd_accuracy_path(args):
     from wrinkle.path.accuracy import path_accuracy
 
@@ -448,6 +652,39 @@ def _exploration_problem(args):
     )
 
 
+@verb(
+    "multistability",
+    "stable states off the observable path (imperfection-homotopy search) and modal nudging",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    MESH.but(default=2, help=None),
+    option(
+        "--blocks",
+        "block",
+        nargs="+",
+        default=[3, 4, 5, 6, 7],
+        help="dent spacings (wavelengths) of the search's imperfection patterns",
+    ),
+    option(
+        "--layout",
+        type=dent_layout,
+        action="append",
+        default=[],
+        help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
+        "(repeatable)",
+    ),
+    option("--delta", "delta", default=0.01, help="dent traction / mu_s"),
+    option(
+        "--nudge",
+        "delta",
+        nargs="*",
+        default=[0.002, 0.005],
+        help="dent tractions / mu_s of the nudging check",
+    ),
+    OUT,
+    CONFIG,
+)
 def cmd_multistability(args):
     from wrinkle.path.search import dent_patterns, multistability, multistability_dataset
 
@@ -515,6 +752,25 @@ def cmd_multistability(args):
     }
 
 
+@verb(
+    "convergence",
+    "a refinement family of the FE discretisation: every observable bifurcation point "
+    "extrapolated with its error bar, every branch's verdict (unresolved where the two "
+    "finest members differ)",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    option(
+        "--family",
+        choices=tuple(FAMILIES),
+        default="p",
+        help="; ".join(f"{k}: {v[0]}" for k, v in FAMILIES.items()),
+    ),
+    MAX_DEPTH.but(default=3, help="observable bifurcation points to switch at"),
+    WORKERS.but(default=1),
+    OUT_OPTIONAL,
+    CONFIG,
+)
 def cmd_convergence(args):
     from wrinkle import io
     from wrinkle.path.convergence import Point, study, to_dataset
@@ -542,6 +798,36 @@ def cmd_convergence(args):
     return res
 
 
+@verb(
+    "path",
+    "observable path with branch switching -> netCDF + summary",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    MESH.but(help=None),
+    option(
+        "--degree",
+        "element_degree",
+        default=None,
+        help="FE element degree p (default 3, the 16-node element)",
+    ),
+    MAX_DEPTH.but(default=6, help="bifurcation points to switch at"),
+    option(
+        "--no-crease-pathway",
+        action="store_true",
+        help="stop where the observable path ends (do not follow the unstable pathway)",
+    ),
+    option("--max-steps", "max_steps", default=150, help="step budget per branch"),
+    option(
+        "--growth-max-factor",
+        "positive",
+        default=3.0,
+        help="stop at g_f = max(factor * g_f,cr, --growth-max)",
+    ),
+    option("--growth-max", "positive", default=0.45, help="see --growth-max-factor"),
+    OUT,
+    CONFIG,
+)
 def cmd_path(args):
     from wrinkle import io
     from wrinkle.path.explore import explore, to_dataset
@@ -601,6 +887,32 @@ def cmd_path(args):
     }
 
 
+FIGURES = (
+    "fig3",
+    "fig4",
+    "fig5",
+    "fig6",
+    "fig7",
+    "fig8",
+    "fig9",
+    "phase3d",
+    "bloch",
+    "accuracy-critical",
+    "accuracy-c1",
+    "accuracy-fe",
+    "accuracy-path",
+)
+
+
+@verb(
+    "plot",
+    "draw a figure (PDF + PNG) from netCDF inputs",
+    option("figure", choices=FIGURES),
+    option("--modes", help="fig7: exploration whose eigenmodes form panel (c)"),
+    option("inputs", nargs="+"),
+    option("--fe", nargs="*", default=[], help="FE point files (Figs 3, 4)"),
+    STEM.but(help="output path without extension"),
+)
 def cmd_plot(args):
     from wrinkle.plots import (
         accuracy,
@@ -651,6 +963,22 @@ def cmd_plot(args):
     return {"figures": [str(p) for p in out]}
 
 
+@verb(
+    "phase",
+    "phase intervals from explorations -> netCDF",
+    option("inputs", nargs="+", help="JSON summaries of `wrinkle path`"),
+    option("--analytic", nargs="*", default=[], help="MU:RG points above the Biot threshold"),
+    option(
+        "--kink-mu-ratios",
+        "mu_ratio",
+        nargs="*",
+        default=[],
+        help="store their Biot thresholds",
+    ),
+    NU.but(help=None),
+    OUT,
+    CONFIG,
+)
 def cmd_phase(args):
     from wrinkle.phase import phase_dataset
 
@@ -675,6 +1003,15 @@ def cmd_phase(args):
     }
 
 
+@verb(
+    "bloch",
+    "Bloch-Floquet stability of the infinite bilayer's periodic wrinkle: period doubling B2 "
+    "with its refinement study, the stability boundary g_f(q) (-> netCDF with --out)",
+    BILAYER,
+    option("--q-points", "q_points", default=32),
+    OUT_OPTIONAL.but(help=None),
+    CONFIG,
+)
 def cmd_bloch(args):
     """Period doubling of the infinite bilayer's periodic wrinkle (B2) with its refinement
     study, and the Bloch stability map over ``q/k`` in ``(0, 1/2]``."""
@@ -722,6 +1059,20 @@ def cmd_bloch(args):
     return out
 
 
+@verb(
+    "summary",
+    "study summary: error vs run time per stage, cost per figure",
+    option("--critical"),
+    option("--c1"),
+    option("--fe"),
+    option("--path"),
+    option("--fe-level", "mesh_level", default=3),
+    MESH.but(default=2, help="mesh level of the explorations"),
+    option("--benchmarks", required=True, help="the scene's benchmarks directory"),
+    option("--scene", default="?"),
+    OUT_MD,
+    STEM,
+)
 def cmd_summary(args):
     from wrinkle import summary
     from wrinkle.io import open_dataset
@@ -748,6 +1099,15 @@ def cmd_summary(args):
     }
 
 
+@verb(
+    "verify",
+    "verification report (markdown + netCDF)",
+    PAPER_VALUES,
+    option("--inputs", nargs="+", required=True, help="netCDF results, key=path"),
+    OUT_MD,
+    OUT_NC,
+    CONFIG,
+)
 def cmd_verify(args):
     from wrinkle import verify
 
@@ -758,6 +1118,13 @@ def cmd_verify(args):
     return {"rows": len(rows), "counts": c, "defects": defects, "out": args.out_md}
 
 
+@verb(
+    "readme-counts",
+    "write a report's status counts into the README block of its scene (or --check it)",
+    option("--report", required=True, help="results/<scene>/verification.nc"),
+    option("--readme", default="README.md", help="file with the marked block"),
+    option("--check", action="store_true", help="exit 1 if the block differs"),
+)
 def cmd_readme_counts(args):
     from wrinkle import io
     from wrinkle.verify.readme import count_block, replace_block
@@ -839,343 +1206,18 @@ def _fill_help(parser):
 
 
 def build_parser():
+    """The parser of every declared verb (:data:`VERBS`), each with ``--json``."""
     p = _Parser(prog="wrinkle", description=__doc__.splitlines()[0])
     p.add_argument("-v", "--verbose", action="store_true", help="debug logging on stderr")
     p.add_argument("-q", "--quiet", action="store_true", help="warnings and errors only")
     p.add_argument("--version", action=_VersionAction, help="version and git commit, then exit")
     sub = p.add_subparsers(dest="verb", required=True, parser_class=_Parser)
-
-    def verb(name, func, help_):
-        s = sub.add_parser(name, help=help_, description=help_)
-        s.set_defaults(func=func)
+    for v in VERBS.values():
+        s = sub.add_parser(v.name, help=v.help, description=v.help)
+        s.set_defaults(func=v.run)
         s.add_argument("--json", action="store_true", help="JSON on stdout")
-        return s
-
-    def phys(s, growth=True):
-        s.add_argument("--mu-ratio", type=MU, required=True, help="mu_f/mu_s (> 0)")
-        if growth:
-            s.add_argument("--growth-ratio", type=RG, required=True, help="g_s/g_f (>= 0)")
-        s.add_argument("--nu", type=NU, default=0.49, help="Poisson ratio in (-1, 0.5)")
-
-    s = verb("critical", cmd_critical, "exact critical state of the infinite bilayer")
-    phys(s)
-    s = verb(
-        "biot-threshold",
-        cmd_biot_threshold,
-        "growth ratio at which the Biot mode becomes critical (null if none in [0, 50])",
-    )
-    phys(s, growth=False)
-    s = verb("asymptotic", cmd_asymptotic, "asymptotic critical state (paper Sec. 2.2)")
-    phys(s)
-    s.add_argument("--order", choices=("first", "higher"), default="higher")
-    s = verb("curve", cmd_curve, "g_f(kh_f) on a kh grid -> netCDF (Fig 5 data)")
-    phys(s)
-    s.add_argument(
-        "--kh", type=_range_spec, default=np.linspace(0.01, 3, 200), help="start:stop:num"
-    )
-    s.add_argument("--out", required=True)
-    s.add_argument("--config", help="resolved config (JSON) stored as provenance")
-
-    pos = converter("positive", "value")
-    s = verb("sweep-mu", cmd_sweep_mu, "critical states vs mu_f/mu_s -> netCDF (Fig 3 data)")
-    s.add_argument("--growth-ratio", type=RG, default=1.0)
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), required=True)
-    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), required=True)
-    s.add_argument("--num", type=converter("count", "--num"), required=True)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("sweep-growth", cmd_sweep_growth, "critical states vs g_s/g_f -> netCDF (Fig 4)")
-    phys(s, growth=False)
-    s.add_argument("--rg-min", type=converter("growth_ratio", "--rg-min"), default=0.0)
-    s.add_argument("--rg-max", type=converter("growth_ratio", "--rg-max"), required=True)
-    s.add_argument("--num", type=converter("count", "--num"), required=True)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb(
-        "accuracy-critical",
-        cmd_accuracy_critical,
-        "error against run time of the analytic stage -> netCDF",
-    )
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), default=1.5)
-    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), default=1000.0)
-    s.add_argument("--num", type=converter("count", "--num"), default=24)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("landscape", cmd_landscape, "critical states on a (mu_f/mu_s, r_g) grid -> netCDF")
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), default=1.01)
-    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), default=100.0)
-    s.add_argument("--rg-min", type=converter("growth_ratio", "--rg-min"), default=0.0)
-    s.add_argument("--rg-max", type=converter("growth_ratio", "--rg-max"), default=10.0)
-    s.add_argument("--num", type=converter("count", "--num"), default=200)
-    s.add_argument("--workers", type=converter("workers", "--workers"), default=2)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("c1", cmd_c1, "weakly nonlinear coefficient c1 at the local minimum kh_f > 0")
-    phys(s)
-    s = verb("c1-boundary", cmd_c1_boundary, "growth ratio where c1 = 0 (null if none)")
-    phys(s, growth=False)
-    s = verb(
-        "transition-point",
-        cmd_transition_point,
-        "mu_f/mu_s where the c1 = 0 curve meets the Biot threshold",
-    )
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument(
-        "--lo", type=converter("mu_ratio", "--lo"), default=2.0, help="bracket in mu_f/mu_s"
-    )
-    s.add_argument(
-        "--hi", type=converter("mu_ratio", "--hi"), default=30.0, help="bracket in mu_f/mu_s"
-    )
-    s = verb("c1-curve", cmd_c1_curve, "Fig 6 data: c1 = 0 and Biot curves -> netCDF")
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--mu-min", type=converter("mu_ratio", "--mu-min"), default=1.5)
-    s.add_argument("--mu-max", type=converter("mu_ratio", "--mu-max"), default=50.0)
-    s.add_argument("--num", type=converter("count", "--num"), default=40)
-    s.add_argument("--workers", type=converter("workers", "--workers"), default=2)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb(
-        "fe-verdicts",
-        cmd_fe_verdicts,
-        "FE super/subcritical verdicts around the c1 = 0 boundary -> netCDF (Fig 6)",
-    )
-    s.add_argument(
-        "--mu-ratios",
-        type=_floats("mu_ratio", "--mu-ratios"),
-        required=True,
-        help="comma-separated mu_f/mu_s",
-    )
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--delta", type=converter("delta", "--delta"), default=0.02)
-    s.add_argument("--workers", type=converter("workers", "--workers"), default=2)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("accuracy-c1", cmd_accuracy_c1, "c1 error against resolution -> netCDF")
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("fe-eigen", cmd_fe_eigen, "FE flat-path bifurcation points of a finite model")
-    phys(s)
-    s.add_argument("--length", type=converter("length", "--length"), required=True, help="L/h_f")
-    s.add_argument("--depth", type=converter("depth", "--depth"), required=True, help="h_s/h_f")
-    s.add_argument("--modes", type=converter("modes", "--modes"), default=5)
-    s.add_argument("--mesh", type=LEVEL, default=None, help="mesh level 0-4")
-    s = verb("fe-width", cmd_fe_width, "FE width minimisation: L_crw and the critical state")
-    phys(s)
-    s.add_argument("--mesh", type=LEVEL, default=None, help="mesh level 0-4")
-    s.add_argument("--out", help="netCDF output (optional)")
-    s.add_argument("--config")
-    s = verb("table2", cmd_table2, "Table 2 (FE) beside the paper -> markdown + netCDF")
-    s.add_argument("--paper-values", required=True)
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument(
-        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
-    )
-    s.add_argument("--mesh", type=LEVEL, default=None)
-    s.add_argument("--out-md", required=True)
-    s.add_argument("--out-nc", required=True)
-    s.add_argument("--config")
-    s = verb("accuracy-fe", cmd_accuracy_fe, "FE eigenvalue error vs DOFs -> netCDF")
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument(
-        "--levels", type=converter("mesh_level", "--levels"), nargs="+", default=[0, 1, 2, 3, 4]
-    )
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb(
-        "bloch",
-        cmd_bloch,
-        "Bloch-Floquet stability of the infinite bilayer's periodic wrinkle: period doubling B2 "
-        "with its refinement study, the stability boundary g_f(q) (-> netCDF with --out)",
-    )
-    phys(s)
-    s.add_argument("--q-points", type=converter("q_points", "--q-points"), default=32)
-    s.add_argument("--out", default=None)
-    s.add_argument("--config")
-    s = verb("path", cmd_path, "observable path with branch switching -> netCDF + summary")
-    phys(s)
-    s.add_argument(
-        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), required=True
-    )
-    s.add_argument(
-        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
-    )
-    s.add_argument("--mesh", type=LEVEL, default=None)
-    s.add_argument(
-        "--degree",
-        type=converter("element_degree", "--degree"),
-        default=None,
-        help="FE element degree p (default 3, the 16-node element)",
-    )
-    s.add_argument(
-        "--max-depth",
-        type=converter("max_depth", "--max-depth"),
-        default=6,
-        help="bifurcation points to switch at",
-    )
-    s.add_argument(
-        "--no-crease-pathway",
-        action="store_true",
-        help="stop where the observable path ends (do not follow the unstable pathway)",
-    )
-    s.add_argument(
-        "--max-steps",
-        type=converter("max_steps", "--max-steps"),
-        default=150,
-        help="step budget per branch",
-    )
-    s.add_argument(
-        "--growth-max-factor",
-        type=pos,
-        default=3.0,
-        help="stop at g_f = max(factor * g_f,cr, --growth-max)",
-    )
-    s.add_argument("--growth-max", type=pos, default=0.45, help="see --growth-max-factor")
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb(
-        "convergence",
-        cmd_convergence,
-        "a refinement family of the FE discretisation: every observable bifurcation point "
-        "extrapolated with its error bar, every branch's verdict (unresolved where the two "
-        "finest members differ)",
-    )
-    phys(s)
-    s.add_argument(
-        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), required=True
-    )
-    s.add_argument(
-        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
-    )
-    s.add_argument(
-        "--family",
-        choices=tuple(FAMILIES),
-        default="p",
-        help="; ".join(f"{k}: {v[0]}" for k, v in FAMILIES.items()),
-    )
-    s.add_argument(
-        "--max-depth",
-        type=converter("max_depth", "--max-depth"),
-        default=3,
-        help="observable bifurcation points to switch at",
-    )
-    s.add_argument("--workers", type=converter("workers", "--workers"), default=1)
-    s.add_argument("--out", default=None, help="netCDF output (optional)")
-    s.add_argument("--config")
-    s = verb("accuracy-path", cmd_accuracy_path, "path-following error vs mesh and step size")
-    phys(s)
-    s.add_argument(
-        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), default=2.0
-    )
-    s.add_argument(
-        "--levels", type=converter("mesh_level", "--levels"), nargs="+", default=[1, 2, 3]
-    )
-    s.add_argument("--ds-factors", type=pos, nargs="+", default=[0.5, 1.0, 2.0])
-    s.add_argument("--max-depth", type=converter("max_depth", "--max-depth"), default=2)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb(
-        "multistability",
-        cmd_multistability,
-        "stable states off the observable path (imperfection-homotopy search) and modal nudging",
-    )
-    phys(s)
-    s.add_argument(
-        "--width-over-lcrw", type=converter("width_over_lcrw", "--width-over-lcrw"), required=True
-    )
-    s.add_argument(
-        "--depth-over-lcrw", type=converter("depth_over_lcrw", "--depth-over-lcrw"), default=30.0
-    )
-    s.add_argument("--mesh", type=LEVEL, default=2)
-    s.add_argument(
-        "--blocks",
-        type=converter("block", "--blocks"),
-        nargs="+",
-        default=[3, 4, 5, 6, 7],
-        help="dent spacings (wavelengths) of the search's imperfection patterns",
-    )
-    s.add_argument(
-        "--layout",
-        type=dent_layout,
-        action="append",
-        default=[],
-        help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
-        "(repeatable)",
-    )
-    s.add_argument(
-        "--delta", type=converter("delta", "--delta"), default=0.01, help="dent traction / mu_s"
-    )
-    s.add_argument(
-        "--nudge",
-        type=converter("delta", "--nudge"),
-        nargs="*",
-        default=[0.002, 0.005],
-        help="dent tractions / mu_s of the nudging check",
-    )
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("summary", cmd_summary, "study summary: error vs run time per stage, cost per figure")
-    s.add_argument("--critical")
-    s.add_argument("--c1")
-    s.add_argument("--fe")
-    s.add_argument("--path")
-    s.add_argument("--fe-level", type=converter("mesh_level", "--fe-level"), default=3)
-    s.add_argument("--mesh", type=LEVEL, default=2, help="mesh level of the explorations")
-    s.add_argument("--benchmarks", required=True, help="the scene's benchmarks directory")
-    s.add_argument("--scene", default="?")
-    s.add_argument("--out-md", required=True)
-    s.add_argument("--stem", required=True)
-    s = verb("phase", cmd_phase, "phase intervals from explorations -> netCDF")
-    s.add_argument("inputs", nargs="+", help="JSON summaries of `wrinkle path`")
-    s.add_argument(
-        "--analytic", nargs="*", default=[], help="MU:RG points above the Biot threshold"
-    )
-    s.add_argument(
-        "--kink-mu-ratios", type=MU, nargs="*", default=[], help="store their Biot thresholds"
-    )
-    s.add_argument("--nu", type=NU, default=0.49)
-    s.add_argument("--out", required=True)
-    s.add_argument("--config")
-    s = verb("plot", cmd_plot, "draw a figure (PDF + PNG) from netCDF inputs")
-    s.add_argument(
-        "figure",
-        choices=(
-            "fig3",
-            "fig4",
-            "fig5",
-            "fig6",
-            "fig7",
-            "fig8",
-            "fig9",
-            "phase3d",
-            "bloch",
-            "accuracy-critical",
-            "accuracy-c1",
-            "accuracy-fe",
-            "accuracy-path",
-        ),
-    )
-    s.add_argument("--modes", help="fig7: exploration whose eigenmodes form panel (c)")
-    s.add_argument("inputs", nargs="+")
-    s.add_argument("--fe", nargs="*", default=[], help="FE point files (Figs 3, 4)")
-    s.add_argument("--stem", required=True, help="output path without extension")
-    s = verb("verify", cmd_verify, "verification report (markdown + netCDF)")
-    s.add_argument("--paper-values", required=True)
-    s.add_argument("--inputs", nargs="+", required=True, help="netCDF results, key=path")
-    s.add_argument("--out-md", required=True)
-    s.add_argument("--out-nc", required=True)
-    s.add_argument("--config")
-    s = verb(
-        "readme-counts",
-        cmd_readme_counts,
-        "write a report's status counts into the README block of its scene (or --check it)",
-    )
-    s.add_argument("--report", required=True, help="results/<scene>/verification.nc")
-    s.add_argument("--readme", default="README.md", help="file with the marked block")
-    s.add_argument("--check", action="store_true", help="exit 1 if the block differs")
+        for o in v.options:
+            o.add_to(s)
     _fill_help(p)
     return p
 

@@ -110,6 +110,34 @@ def converter(name, flag):
     return conv
 
 
+@dataclass(frozen=True)
+class Option:
+    """One command-line argument, declared once: its ``flag`` (``--mu-ratio``, or a positional
+    name), the declared quantity that types and range-checks it (None: a string, or the
+    ``type`` among the argparse keywords ``kw``)."""
+
+    flag: str
+    quantity: str | None = None
+    kw: tuple = ()
+
+    def but(self, **kw) -> Option:
+        """The same option with some argparse keywords replaced (``required=False, ...``)."""
+        return Option(self.flag, self.quantity, tuple({**dict(self.kw), **kw}.items()))
+
+    def add_to(self, parser) -> None:
+        kw = dict(self.kw)
+        if self.quantity is not None:
+            kw["type"] = converter(self.quantity, self.flag)
+        parser.add_argument(self.flag, **kw)
+
+
+def option(flag, quantity=None, **kw) -> Option:
+    """``option("--mesh", "mesh_level", default=None)``: see :class:`Option`."""
+    if quantity is not None and quantity not in QUANTITIES:
+        raise KeyError(f"{flag}: no declared quantity {quantity!r}")
+    return Option(flag, quantity, tuple(kw.items()))
+
+
 def schema_defs() -> dict:
     """The ``$defs`` of the config schema generated from the declarations (and the names of
     the FE refinement families, :data:`wrinkle.path.convergence.FAMILIES`)."""
