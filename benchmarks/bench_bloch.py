@@ -17,21 +17,22 @@ import sys
 import time
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.cell import Cell, Resolution
 from wrinkle.bloch.convergence import MAP_REFERENCE, REFERENCE, bloch_map
 from wrinkle.bloch.wrinkle import period_doubling, q_grid
 
 
 def main(mu=10.0, rg=1.0, nu=0.49):
-    loc, _ = sinusoidal_minimum(mu, rg, nu)
-    warm = Cell(mu, rg, nu, loc.kh, Resolution(harmonics=2, degree=2), 0.5 * loc.kh)
+    loc, _ = sinusoidal_minimum(Bilayer(mu, rg, nu))
+    warm = Cell(Bilayer(mu, rg, nu), loc.kh, Resolution(harmonics=2, degree=2), 0.5 * loc.kh)
     period_doubling(warm, loc.g_f)  # JIT warm-up
     out = {"mu_ratio": mu, "growth_ratio": rg}
-    cell = Cell(mu, rg, nu, loc.kh, REFERENCE, q_min=0.5 * loc.kh)
+    cell = Cell(Bilayer(mu, rg, nu), loc.kh, REFERENCE, q_min=0.5 * loc.kh)
     both = period_doubling(cell, loc.g_f)
     t = time.perf_counter()
     alone = period_doubling(
-        Cell(mu, rg, nu, loc.kh, REFERENCE, 0.5 * loc.kh), loc.g_f, centres=(both.centre,)
+        Cell(Bilayer(mu, rg, nu), loc.kh, REFERENCE, 0.5 * loc.kh), loc.g_f, centres=(both.centre,)
     )
     out["b2_alone_s"] = time.perf_counter() - t
     out["b2"] = alone.g_f
@@ -39,7 +40,7 @@ def main(mu=10.0, rg=1.0, nu=0.49):
     out["classes"] = {c: x.g_f for c, x in both.classes.items()}
     for name, res in (("map", MAP_REFERENCE), ("map_at_reference", REFERENCE)):
         t = time.perf_counter()
-        m = bloch_map(mu, rg, nu, loc.kh, loc.g_f, q_grid(32), 1.5 * alone.g_f, res)
+        m = bloch_map(Bilayer(mu, rg, nu), loc.kh, loc.g_f, q_grid(32), 1.5 * alone.g_f, res)
         out[f"{name}_32q_s"] = time.perf_counter() - t
         out[f"{name}_resolution"] = m.branch.cell.res.to_dict()
         out[f"{name}_points"] = len(m.g_f)

@@ -18,17 +18,18 @@ import time
 from dataclasses import replace
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.cell import Cell
 from wrinkle.bloch.convergence import REFERENCE, map_resolution
 from wrinkle.bloch.wrinkle import WrinkleBranch, bloch_crossing, bloch_test
 
 
 def crossing(mu, q_over_k, N, depth_q, nu=0.49, rg=1.0):
-    loc, _ = sinusoidal_minimum(mu, rg, nu)
+    loc, _ = sinusoidal_minimum(Bilayer(mu, rg, nu))
     q_min = depth_q * loc.kh
     res = map_resolution(replace(REFERENCE, harmonics=N), loc.kh, q_min)
     t = time.perf_counter()
-    br = WrinkleBranch(Cell(mu, rg, nu, loc.kh, res, q_min), loc.g_f)
+    br = WrinkleBranch(Cell(Bilayer(mu, rg, nu), loc.kh, res, q_min), loc.g_f)
     test = bloch_test(br.problem, q_over_k * loc.kh)
     while test(br.points[-1].u, br.points[-1].g_f) > 0 and br.points[-1].g_f < 4 * loc.g_f:
         br.extend(2)  # until the block is indefinite at the branch's end

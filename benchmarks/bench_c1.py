@@ -15,15 +15,16 @@ import numpy as np
 
 from wrinkle.analytic import weakly_nonlinear as W
 from wrinkle.analytic.studies import c1_boundary_curve
+from wrinkle.bilayer import Bilayer
 
 
 def bench_point():
-    W.c1_coefficient(10.0, 1.0)  # JIT warm-up
+    W.c1_coefficient(Bilayer(10.0, 1.0))  # JIT warm-up
     ts = []
     for m in (1.5, 2.5, 10.0, 50.0):
         for r in (0.0, 0.5, 1.0):
             t = time.perf_counter()
-            W.c1_coefficient(m, r)
+            W.c1_coefficient(Bilayer(m, r))
             ts.append(time.perf_counter() - t)
     return {
         "points": len(ts),

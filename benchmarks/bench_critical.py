@@ -19,16 +19,17 @@ import numpy as np
 
 from wrinkle.analytic import critical as C
 from wrinkle.analytic.studies import landscape
+from wrinkle.bilayer import Bilayer
 
 
 def bench_point(n_mu=20, rgs=(0.0, 0.5, 1.0, 2.0, 4.0)):
-    C.critical_state(10.0, 1.0)  # JIT warm-up / cache load
+    C.critical_state(Bilayer(10.0, 1.0))  # JIT warm-up / cache load
     ts = []
     for m in np.geomspace(1.5, 1000, n_mu):
         for r in rgs:
             t = time.perf_counter()
             try:
-                C.critical_state(m, r)
+                C.critical_state(Bilayer(m, r))
             except C.CriticalStateError:
                 continue
             ts.append(time.perf_counter() - t)

@@ -20,6 +20,7 @@ import time
 
 import numpy as np
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.eigen import fe_eigen
 from wrinkle.fe.model import BilayerModel
 
@@ -27,10 +28,10 @@ TABLE2 = [(2.065, 67.4701), (2.15, 81.4774), (2.2, 104.1449)]
 
 
 def bench_table2():
-    fe_eigen(10.0, 1.0, 11.4, 30.0, level=0)  # JIT warm-up
+    fe_eigen(Bilayer(10.0, 1.0), 11.4, 30.0, level=0)  # JIT warm-up
     out = []
     for rg, L in TABLE2:
-        r = fe_eigen(2.5, rg, L, 7.5 * L)
+        r = fe_eigen(Bilayer(2.5, rg), L, 7.5 * L)
         err = max(m["g_f"] / m["g_ref"] - 1 for m in r["modes"])
         out.append(
             {
@@ -47,7 +48,7 @@ def bench_table2():
 
 def _model():
     rg, L = TABLE2[0]
-    return BilayerModel(2.5, rg, L, 7.5 * L, L / 4)
+    return BilayerModel(Bilayer(2.5, rg), L, 7.5 * L, L / 4)
 
 
 def bench_ours(model, g=0.4, repeat=5):

@@ -17,6 +17,7 @@ import sys
 import time
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, MeshLevel
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
@@ -34,11 +35,16 @@ MESHES = {
 
 
 def main(mu, rg, width, names, nu=0.49):
-    loc, lcrw = sinusoidal_minimum(mu, rg, nu)
+    loc, lcrw = sinusoidal_minimum(Bilayer(mu, rg, nu))
     for name in names:
         mesh, _, degree = name.partition("p")
         model = BilayerModel(
-            mu, rg, width * lcrw, 30 * lcrw, lcrw, nu, MESHES[mesh], degree=int(degree or 3)
+            Bilayer(mu, rg, nu),
+            width * lcrw,
+            30 * lcrw,
+            lcrw,
+            MESHES[mesh],
+            degree=int(degree or 3),
         )
         t = time.perf_counter()
         ex = explore(

@@ -19,6 +19,7 @@ import sys
 import time
 
 from wrinkle.analytic.critical import local_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.eigen import EigenError, flat_bifurcations
 from wrinkle.fe.element import DEGREES
 from wrinkle.fe.mesh import LEVELS, MeshLevel
@@ -34,7 +35,7 @@ TARGET = 1e-6
 def b1(mu, L, p, level, nu=0.49):
     """One member; a mesh too coarse to hold the mode is a row without an error."""
     t = time.perf_counter()
-    m = BilayerModel(mu, 1.0, L, 30 * L, L, nu, level, degree=p)
+    m = BilayerModel(Bilayer(mu, 1.0, nu), L, 30 * L, L, level, degree=p)
     try:
         (pt,) = flat_bifurcations(m, 1)
     except EigenError as exc:
@@ -43,7 +44,7 @@ def b1(mu, L, p, level, nu=0.49):
 
 
 def main(mu=10.0):
-    loc = local_minimum(mu, 1.0, 0.49)
+    loc = local_minimum(Bilayer(mu, 1.0, 0.49))
     L = 2 * math.pi / loc.kh
     b1(mu, L, 3, 0)  # JIT warm-up
     levels = {str(k): v for k, v in LEVELS.items()} | FINER

@@ -18,6 +18,7 @@ import math
 import time
 
 from wrinkle.analytic.critical import local_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.continuation.engine import Params, continuation, switch
 from wrinkle.fe.linalg import factorise
 from wrinkle.fe.model import BilayerModel
@@ -48,9 +49,9 @@ def unit_cost(model, u, g, n=5):
 
 
 def main(full=False, level=2, chord="broyden"):
-    loc = local_minimum(10.0, 1.0)
+    loc = local_minimum(Bilayer(10.0, 1.0))
     Lc = 2 * math.pi / loc.kh
-    model = BilayerModel(10.0, 1.0, 4 * Lc, 30 * Lc, Lc, level=level)
+    model = BilayerModel(Bilayer(10.0, 1.0), 4 * Lc, 30 * Lc, Lc, level=level)
     prob = BilayerProblem(model)
     g0 = 0.5 * loc.g_f
     out = {"dofs": model.ndof, "level": level, "chord_update": chord}

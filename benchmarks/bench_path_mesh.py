@@ -15,6 +15,7 @@ import sys
 import time
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, MeshLevel
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
@@ -38,11 +39,11 @@ def main(argv=None):
     ap.add_argument("--width", type=float, default=2.0, help="L / L_crw")
     ap.add_argument("--out", default=None)
     args = ap.parse_args(argv)
-    loc, Lc = sinusoidal_minimum(10.0, 1.0, 0.49, "bench_path_mesh")
+    loc, Lc = sinusoidal_minimum(Bilayer(10.0, 1.0, 0.49), "bench_path_mesh")
     lines = ["variant\tper_wave\tn_film\tgrading\tdofs\tB1\tB2\tB2_mode\truntime_s"]
     print(lines[0], flush=True)
     for name, lv in VARIANTS.items():
-        model = BilayerModel(10.0, 1.0, args.width * Lc, 30 * Lc, Lc, 0.49, lv)
+        model = BilayerModel(Bilayer(10.0, 1.0, 0.49), args.width * Lc, 30 * Lc, Lc, lv)
         t0 = time.perf_counter()
         ex = explore(
             BilayerProblem(model), 0.8 * loc.g_f, 3 * loc.g_f, 2, log=None, crease_pathway=False

@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe import pardiso
 from wrinkle.fe.linalg import superlu
 from wrinkle.fe.model import BilayerModel
@@ -34,10 +35,10 @@ def _median_time(f, n=5):
 
 
 def main(levels=(2, 3, 4), g=0.2):
-    loc, Lcrw = sinusoidal_minimum(10.0, 1.0, 0.49, "L_crw")
+    loc, Lcrw = sinusoidal_minimum(Bilayer(10.0, 1.0, 0.49), "L_crw")
     rows = []
     for level in levels:
-        model = BilayerModel(10.0, 1.0, 4 * Lcrw, 30 * Lcrw, Lcrw, 0.49, level)
+        model = BilayerModel(Bilayer(10.0, 1.0, 0.49), 4 * Lcrw, 30 * Lcrw, Lcrw, level)
         prob = BilayerProblem(model)
         J = prob.jacobian(prob.to_x(model.flat_state(g)), g)
         b = np.random.default_rng(0).standard_normal(J.shape[0])

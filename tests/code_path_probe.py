@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe import pardiso
 from wrinkle.fe.studies import table2
 from wrinkle.fe.width import fe_width
@@ -25,7 +26,7 @@ def main():
     pv = yaml.safe_load((ROOT / "reference" / "paper_values.yaml").read_text())
     rows = pv["table2"]
     ds = table2(2.5, [r["growth_ratio"] for r in rows], [r["L_over_hf"] for r in rows], 0.49, LEVEL)
-    w = fe_width(50.0, 20.0, 0.49, LEVEL)
+    w = fe_width(Bilayer(50.0, 20.0, 0.49), LEVEL)
     json.dump(
         {
             "solver": "pardiso" if pardiso.available() else "superlu",

@@ -5,6 +5,7 @@ import pytest
 
 from wrinkle.analytic import asymptotic as A
 from wrinkle.analytic import critical as C
+from wrinkle.bilayer import Bilayer
 from wrinkle.prestate import nominal_strain
 
 NUS = [0.0, 0.3, 0.45, 0.49]
@@ -36,7 +37,7 @@ def test_printed_incompressible_kh_coefficient_is_inconsistent():
     grid = np.geomspace(1e-4, 30, 60)
     vals = []
     for rm in (1e-4, 3e-4):
-        loc = C.local_minimum(1 / rm, 1.0, nu, kh_grid=grid)
+        loc = C.local_minimum(Bilayer(1 / rm, 1.0, nu), kh_grid=grid)
         vals.append((loc.kh - A.coef_g1(nu) * rm ** (1 / 3)) / rm)
     assert vals[0] == pytest.approx(A.coef_g2(nu), abs=0.03)
     assert abs(vals[0] - 3 / 20) > 1.4
@@ -49,7 +50,7 @@ def test_higher_order_converges_to_exact(rg):
     err_g, err_k = [], []
     rms = np.array([1e-2, 1e-3, 1e-4])
     for rm in rms:
-        loc = C.local_minimum(1 / rm, rg, nu, kh_grid=grid)
+        loc = C.local_minimum(Bilayer(1 / rm, rg, nu), kh_grid=grid)
         if rg == 1.0:
             err_g.append(abs(A.uniform_eps_cr(rm, nu) - nominal_strain(loc.g_f)))
         else:
@@ -60,14 +61,14 @@ def test_higher_order_converges_to_exact(rg):
     assert slope_g == pytest.approx(2.0, abs=0.15)  # O(r_m^2) remainder
     assert slope_k > 1.5  # O(r_m^(5/3)) remainder
     # first order is worse everywhere
-    e1 = abs(A.kh_cr(1e-2, nu, "first", rg) - C.local_minimum(100, rg, nu).kh)
+    e1 = abs(A.kh_cr(1e-2, nu, "first", rg) - C.local_minimum(Bilayer(100, rg, nu)).kh)
     assert e1 > 5 * err_k[0]
 
 
 def test_cli_dict_and_bad_input():
-    out = A.critical_asymptotic(10.0, 1.0, 0.49, "first")
+    out = A.critical_asymptotic(Bilayer(10.0, 1.0, 0.49), "first")
     assert out["eps_f_cr"] == pytest.approx(A.coef_C(0.49) * 0.1 ** (2 / 3))
     with pytest.raises(ValueError, match="order"):
-        A.critical_asymptotic(10.0, 1.0, 0.49, "third")
+        A.critical_asymptotic(Bilayer(10.0, 1.0, 0.49), "third")
     with pytest.raises(ValueError, match="mu_ratio"):
-        A.critical_asymptotic(-1.0, 1.0)
+        A.critical_asymptotic(Bilayer(-1.0, 1.0))

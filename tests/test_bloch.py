@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.band import ldl, ldl_solve, matvec, quadratic_band
 from wrinkle.bloch.cell import Basis, Cell, Resolution, gauss_lobatto_nodes, lagrange_basis
 from wrinkle.bloch.convergence import study_family
@@ -42,13 +43,13 @@ def dense(ab):
 
 @pytest.fixture(scope="module")
 def point():
-    loc, _ = sinusoidal_minimum(10.0, 1.0, 0.49)
+    loc, _ = sinusoidal_minimum(Bilayer(10.0, 1.0, 0.49))
     return loc
 
 
 @pytest.fixture(scope="module")
 def branch(point):
-    cell = Cell(10.0, 1.0, 0.49, point.kh, COARSE, q_min=0.5 * point.kh)
+    cell = Cell(Bilayer(10.0, 1.0, 0.49), point.kh, COARSE, q_min=0.5 * point.kh)
     br = WrinkleBranch(cell, point.g_f)
     br.extend(6)
     return br
@@ -114,7 +115,7 @@ def test_quadratic_band_combines_into_a_column_major_array():
 
 
 def test_tangent_and_growth_derivative_match_finite_differences(point):
-    cell = Cell(10.0, 1.0, 0.49, point.kh, COARSE, q_min=0.5 * point.kh)
+    cell = Cell(Bilayer(10.0, 1.0, 0.49), point.kh, COARSE, q_min=0.5 * point.kh)
     pb = WrinkleProblem(cell)
     n = pb.basis.size * (cell.n_nodes - 1)
     rng = np.random.default_rng(0)
@@ -131,7 +132,7 @@ def test_flat_cell_bifurcates_at_the_exact_critical_growth(branch, point):
     """The Stroh (exact) critical growth is an independent value: the cell's B1 converges to
     it with the degree in X2 (1.3e-4 at p = 3, 1e-7 at p = 6 with 10 substrate elements)."""
     fine = Resolution(harmonics=2, degree=6, film_elements=2, substrate_elements=10, depth=16.0)
-    cell = Cell(10.0, 1.0, 0.49, point.kh, fine, q_min=0.5 * point.kh)
+    cell = Cell(Bilayer(10.0, 1.0, 0.49), point.kh, fine, q_min=0.5 * point.kh)
     b1_fine = WrinkleBranch(cell, point.g_f).b1_g
     coarse_err = abs(branch.b1_g / point.g_f - 1)
     fine_err = abs(b1_fine / point.g_f - 1)
@@ -249,7 +250,7 @@ def test_map_boundary_converges_to_the_pinpointed_crossings(point):
     """The map's boundary (a polynomial through the bracketing step's end and interior
     values) against Brent's pinpointing on the same branch: at q = k/4 (a complex block)
     and q = k/2 (the lower of the two real classes), closer with more interior points."""
-    cell = Cell(10.0, 1.0, 0.49, point.kh, COARSE, q_min=0.25 * point.kh)
+    cell = Cell(Bilayer(10.0, 1.0, 0.49), point.kh, COARSE, q_min=0.25 * point.kh)
     prm = Params(ds=0.05, ds_max=0.25, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
     br = WrinkleBranch(cell, point.g_f, prm)
     b2 = period_doubling(cell, point.g_f, branch=br)
@@ -262,7 +263,7 @@ def test_map_boundary_converges_to_the_pinpointed_crossings(point):
 
 def test_period_doubling_of_mu10_is_trough_centred_and_above_b1(point):
     res = Resolution(harmonics=6, degree=4, film_elements=2, substrate_elements=8, depth=16.0)
-    cell = Cell(10.0, 1.0, 0.49, point.kh, res, q_min=0.5 * point.kh)
+    cell = Cell(Bilayer(10.0, 1.0, 0.49), point.kh, res, q_min=0.5 * point.kh)
     r = period_doubling(cell, point.g_f)
     assert r.centre == "trough"
     # the reference resolution's value is 0.228805 +- 2e-5 (README's Bloch table); this
@@ -318,7 +319,7 @@ def test_bloch_without_a_wrinkle_fails_with_a_specific_message():
 def test_b1_of_the_cell_at_extreme_poisson_and_stiffness_ratios(nu, mu_ratio):
     """Stiff and extreme cases: nu from 0 to 1/2 - 1e-4, mu_f/mu_s near 1 and large; the flat
     cell's B1 against the exact critical growth at the same moderate resolution."""
-    loc, _ = sinusoidal_minimum(mu_ratio, 1.0, nu)
+    loc, _ = sinusoidal_minimum(Bilayer(mu_ratio, 1.0, nu))
     res = Resolution(harmonics=2, degree=6, film_elements=2, substrate_elements=10, depth=16.0)
-    cell = Cell(mu_ratio, 1.0, nu, loc.kh, res, q_min=0.5 * loc.kh)
+    cell = Cell(Bilayer(mu_ratio, 1.0, nu), loc.kh, res, q_min=0.5 * loc.kh)
     assert WrinkleBranch(cell, loc.g_f).b1_g == pytest.approx(loc.g_f, rel=1e-6)

@@ -8,6 +8,7 @@ import scipy.sparse as sp
 
 from wrinkle.analytic.critical import local_minimum, lowest_root
 from wrinkle.analytic.finite_depth import flat_path_spectrum, modal_growths
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe import pardiso
 from wrinkle.fe.eigen import flat_bifurcations, locate
 from wrinkle.fe.element import reference_element
@@ -21,7 +22,7 @@ NU = 0.49
 
 
 def small_model(mu=10.0, rg=1.0, nu=NU, level=0, L=11.4, D=30.0, wavelength=None):
-    return BilayerModel(mu, rg, L, D, wavelength or L, nu, level)
+    return BilayerModel(Bilayer(mu, rg, nu), L, D, wavelength or L, level)
 
 
 def test_reference_element():
@@ -115,12 +116,12 @@ def test_pardiso_solves_like_superlu_and_refuses_a_singular_matrix():
 
 
 def test_finite_depth_reference_tends_to_half_space():
-    loc = local_minimum(10.0, 1.0, NU)
+    loc = local_minimum(Bilayer(10.0, 1.0, NU))
     L = 2 * math.pi / loc.kh
-    g = modal_growths(2, L, 200 * L, 10.0, 1.0, NU)[0]
-    assert g == pytest.approx(lowest_root(loc.kh, 10.0, 1.0, NU), rel=1e-12)
+    g = modal_growths(2, L, 200 * L, Bilayer(10.0, 1.0, NU))[0]
+    assert g == pytest.approx(lowest_root(loc.kh, Bilayer(10.0, 1.0, NU)), rel=1e-12)
     # a shallow substrate stiffens the model
-    assert modal_growths(2, L, 0.5 * L, 10.0, 1.0, NU)[0] > g
+    assert modal_growths(2, L, 0.5 * L, Bilayer(10.0, 1.0, NU))[0] > g
 
 
 def test_fe_eigenvalues_converge_from_above():
@@ -137,34 +138,34 @@ def test_fe_eigenvalues_converge_from_above():
 def test_table2_first_row(paper_values):
     row = paper_values["table2"][0]
     L = row["L_over_hf"]
-    m = BilayerModel(2.5, row["growth_ratio"], L, 7.5 * L, L / 4, NU)
+    m = BilayerModel(Bilayer(2.5, row["growth_ratio"], NU), L, 7.5 * L, L / 4)
     modes = flat_bifurcations(m, 5)
     ours = [p.waves for p in modes]
     assert sorted(ours[1:3]) == [3.5, 4.5] and ours[0] == 4 and ours[3:] == [3, 5]
     assert modes[0].g_f == pytest.approx(row["g_f_cr"], abs=0.002)
     assert max(p.g_f / p.g_ref - 1 for p in modes) < 2e-4
-    ref = flat_path_spectrum(L, 7.5 * L, 2.5, row["growth_ratio"], NU, 5)
+    ref = flat_path_spectrum(L, 7.5 * L, Bilayer(2.5, row["growth_ratio"], NU), 5)
     assert [n / 2 for _, n in ref][0] == 4
 
 
 def test_no_locking_near_incompressibility():
     nu = 0.499
-    loc = local_minimum(10.0, 1.0, nu)
+    loc = local_minimum(Bilayer(10.0, 1.0, nu))
     L = 2 * math.pi / loc.kh
-    m = BilayerModel(10.0, 1.0, 4 * L, 30 * L, L, nu)
-    g_ref = modal_growths(8, 4 * L, 30 * L, 10.0, 1.0, nu)[0]
+    m = BilayerModel(Bilayer(10.0, 1.0, nu), 4 * L, 30 * L, L)
+    g_ref = modal_growths(8, 4 * L, 30 * L, Bilayer(10.0, 1.0, nu))[0]
     g, _ = locate(m, 8, g_ref)
     assert 0 < g / g_ref - 1 < 1e-3
 
 
 def test_width_minimisation_recovers_exact_critical_state():
-    out = fe_width(10.0, 1.0, NU)
+    out = fe_width(Bilayer(10.0, 1.0, NU))
     assert out["L_crw_over_hf"] == pytest.approx(out["L_crw_exact"], rel=1e-3)
     assert 0 < out["g_f_cr"] / out["g_f_cr_exact"] - 1 < 2e-4
 
 
 def test_bad_model_input():
     with pytest.raises(ValueError, match="mu_ratio"):
-        BilayerModel(-1.0, 1.0, 10.0, 10.0)
+        BilayerModel(Bilayer(-1.0, 1.0), 10.0, 10.0)
     with pytest.raises(ValueError, match="positive"):
         bilayer_mesh(-1.0, 10.0, 1.0)

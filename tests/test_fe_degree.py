@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.eigen import flat_bifurcations
 from wrinkle.fe.element import DEGREES, check_degree, lagrange_1d, nodes_1d, reference_element
 from wrinkle.fe.kernels import element_blocks
@@ -18,7 +19,7 @@ NU = 0.49
 
 
 def model(p, mu=10.0, rg=1.0, nu=NU, level=0):
-    return BilayerModel(mu, rg, 11.4, 30.0, 11.4, nu, level, degree=p)
+    return BilayerModel(Bilayer(mu, rg, nu), 11.4, 30.0, 11.4, level, degree=p)
 
 
 @pytest.mark.parametrize("p", DEGREES)
@@ -63,7 +64,7 @@ def test_unsupported_degree_is_refused_by_name(bad):
     with pytest.raises(ValueError, match="element degree"):
         check_degree(bad)
     with pytest.raises(ValueError, match="element degree"):
-        BilayerModel(10.0, 1.0, 10.0, 10.0, degree=bad)
+        BilayerModel(Bilayer(10.0, 1.0), 10.0, 10.0, degree=bad)
 
 
 @pytest.mark.parametrize("p", DEGREES)
@@ -83,7 +84,7 @@ def test_patch_test_affine_field_is_interior_equilibrium(p):
     """One material (mu_f = mu_s, equal growth) and an affine displacement on every node (no
     boundary conditions: the element kernel assembled by hand): uniform stress, so the nodal
     residual vanishes off the boundary, and ``det F`` is that of the affine gradient."""
-    m = BilayerModel(1.0, 1.0, 7.0, 5.0, 7.0, NU, 0, degree=p)
+    m = BilayerModel(Bilayer(1.0, 1.0, NU), 7.0, 5.0, 7.0, 0, degree=p)
     G = np.array([[0.02, -0.01], [0.015, -0.03]])
     U = m.X @ G.T
     mesh = m.mesh

@@ -9,6 +9,7 @@ import pytest
 
 import wrinkle.fe.eigen as eigen
 from wrinkle.analytic.finite_depth import modal_growths
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.eigen import EigenError, bracket_root
 from wrinkle.fe.model import BilayerModel
 from wrinkle.fe.width import stencil_minimiser
@@ -20,7 +21,9 @@ HARD = (50.0, 20.0, 20.208961551305773)
 
 def _hard_model(level=3):
     mu, rg, L = HARD
-    return BilayerModel(mu, rg, L, 30 * L, L, NU, level), modal_growths(2, L, 30 * L, mu, rg, NU)[0]
+    return BilayerModel(Bilayer(mu, rg, NU), L, 30 * L, L, level), modal_growths(
+        2, L, 30 * L, Bilayer(mu, rg, NU)
+    )[0]
 
 
 def test_root_is_bracketed_by_an_inertia_step_and_resolved_to_its_noise():
@@ -150,10 +153,10 @@ def test_stiff_and_extreme_cases_are_bracketed_and_resolved(mu, rg, nu, L_factor
     1e-8 relative (measured 3e-13 to 2.3e-9, the largest at mu_f/mu_s = 1000)."""
     from wrinkle.analytic.critical import local_minimum
 
-    loc = local_minimum(mu, rg, nu)
+    loc = local_minimum(Bilayer(mu, rg, nu))
     L = L_factor * 2 * math.pi / loc.kh
-    model = BilayerModel(mu, rg, L, 30 * L, L, nu, level)
-    g_ref = modal_growths(2, L, 30 * L, mu, rg, nu)[0]
+    model = BilayerModel(Bilayer(mu, rg, nu), L, 30 * L, L, level)
+    g_ref = modal_growths(2, L, 30 * L, Bilayer(mu, rg, nu))[0]
     r = bracket_root(model, 2, g_ref)
     lo, hi = r.bracket
     assert eigen.inertia(model, lo) < eigen.inertia(model, hi)
@@ -167,8 +170,8 @@ def test_a_mode_the_mesh_cannot_resolve_is_an_error_not_a_far_root():
     the secant walked to g_f = 13.3, 16x the exact value, and returned it)."""
     from wrinkle.analytic.critical import local_minimum
 
-    L = 0.125 * 2 * math.pi / local_minimum(10.0, 1.0, NU).kh
-    model = BilayerModel(10.0, 1.0, L, 30 * L, L, NU, 1)
-    g_ref = modal_growths(2, L, 30 * L, 10.0, 1.0, NU)[0]
+    L = 0.125 * 2 * math.pi / local_minimum(Bilayer(10.0, 1.0, NU)).kh
+    model = BilayerModel(Bilayer(10.0, 1.0, NU), L, 30 * L, L, 1)
+    g_ref = modal_growths(2, L, 30 * L, Bilayer(10.0, 1.0, NU))[0]
     with pytest.raises(EigenError, match=r"no FE root of the n = 2 mode within \[0.9, 1.5\]"):
         bracket_root(model, 2, g_ref)

@@ -8,6 +8,7 @@ import pytest
 from wrinkle.analytic.critical import local_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.analytic.weakly_nonlinear import c1_coefficient
+from wrinkle.bilayer import Bilayer
 from wrinkle.continuation.engine import Params, continuation, switch
 from wrinkle.fe.eigen import locate
 from wrinkle.fe.model import BilayerModel
@@ -17,9 +18,9 @@ NU = 0.49
 
 
 def one_wave(mu_ratio, rg=1.0):
-    loc = local_minimum(mu_ratio, rg, NU)
+    loc = local_minimum(Bilayer(mu_ratio, rg, NU))
     L = 2 * math.pi / loc.kh
-    return BilayerModel(mu_ratio, rg, L, 30 * L, L, NU), loc
+    return BilayerModel(Bilayer(mu_ratio, rg, NU), L, 30 * L, L), loc
 
 
 @pytest.mark.parametrize("mu_ratio", [10.0, 1.5])
@@ -30,10 +31,10 @@ def test_b1_and_amplitude_against_c1(mu_ratio):
     prm = Params(ds=0.05 * loc.g_f, ds_max=0.1 * loc.g_f, p_max=1.1 * loc.g_f, max_steps=40)
     br = continuation(prob, prob.to_x(model.flat_state(g0)), g0, prm)
     b1 = next(e for e in br.events if e.kind == "bifurcation")
-    g_ref = modal_growths(2, model.length, model.depth, mu_ratio, 1.0, NU)[0]
+    g_ref = modal_growths(2, model.length, model.depth, Bilayer(mu_ratio, 1.0, NU))[0]
     g_fe, _ = locate(model, 2, g_ref)
     assert b1.p == pytest.approx(g_fe, rel=1e-6)  # engine == fe-eigen
-    c1 = c1_coefficient(mu_ratio, 1.0, NU).c1
+    c1 = c1_coefficient(Bilayer(mu_ratio, 1.0, NU)).c1
     # follow the bifurcated branch a little and fit A_s^2 = (g - g_c)/c1
     # step sizes in the scaled unknowns: surface amplitude per unit of the null vector
     per = abs(prob.surface_amplitude(b1.u + b1.null_vectors[0], b1.p, 1.0))
@@ -99,8 +100,8 @@ def test_observable_path_does_not_depend_on_the_eigenvector_sign(monkeypatch):
     import wrinkle.path.explore as ex_mod
     from wrinkle.analytic.critical import sinusoidal_minimum
 
-    loc, Lc = sinusoidal_minimum(10.0, 1.0, NU, "test")
-    model = BilayerModel(10.0, 1.0, 2 * Lc, 30 * Lc, Lc, NU, 1)
+    loc, Lc = sinusoidal_minimum(Bilayer(10.0, 1.0, NU), "test")
+    model = BilayerModel(Bilayer(10.0, 1.0, NU), 2 * Lc, 30 * Lc, Lc, 1)
     prob = BilayerProblem(model)
 
     def run():

@@ -6,6 +6,7 @@ import pytest
 
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, bilayer_mesh
 from wrinkle.io import write_dataset
 from wrinkle.path import convergence as cv
@@ -19,8 +20,8 @@ def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
     res = cv.study(point, members=members)
     b1 = res["points"][0]
     assert b1["name"] == "B1" and b1["mode_agrees"] and b1["mode"][0] == "sinusoidal"
-    loc, Lc = sinusoidal_minimum(10.0, 1.0)
-    exact = modal_growths(2, Lc, 30 * Lc, 10.0, 1.0)[0]
+    loc, Lc = sinusoidal_minimum(Bilayer(10.0, 1.0))
+    exact = modal_growths(2, Lc, 30 * Lc, Bilayer(10.0, 1.0))[0]
     err = [abs(g / exact - 1) for g in b1["g_f"]]
     assert err[0] > 20 * err[1] > 20 * 20 * err[2]  # exponential in p
     assert b1["asymptotic"] and 0 < b1["contraction"] < 0.2

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from test_continuation import pitchfork
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.continuation.engine import Params, continuation, same_state, switch
 from wrinkle.continuation.problem import FunctionProblem
 from wrinkle.fe.model import BilayerModel
@@ -59,7 +60,7 @@ def test_transcritical_children_are_not_merged():
 
 @pytest.fixture(scope="module")
 def small_model():
-    return BilayerModel(10.0, 1.0, length=20.0, depth=60.0, wavelength=10.0, level=1)
+    return BilayerModel(Bilayer(10.0, 1.0), length=20.0, depth=60.0, wavelength=10.0, level=1)
 
 
 def test_bilayer_mirror_is_a_symmetry(small_model):

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.search import (
@@ -75,7 +76,7 @@ def test_half_wavelength_blocks_are_not_rounded_to_integers():
 @pytest.fixture(scope="module")
 def small():
     return BilayerProblem(
-        BilayerModel(10.0, 1.0, length=20.0, depth=60.0, wavelength=10.0, level=1)
+        BilayerModel(Bilayer(10.0, 1.0), length=20.0, depth=60.0, wavelength=10.0, level=1)
     )
 
 

@@ -8,6 +8,7 @@ import json
 
 import pytest
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.cell import Resolution
 from wrinkle.bloch.convergence import analyse
 from wrinkle.bloch.dataset import to_dataset
@@ -22,14 +23,12 @@ FAMILIES = {"harmonics": (2, 3, 4), "degree": (2, 3, 4), "depth": (10.0, 13.0, 1
 @pytest.fixture(scope="module")
 def coarse(tmp_path_factory):
     a = analyse(
-        10.0,
-        1.0,
-        0.49,
+        Bilayer(10.0, 1.0, 0.49),
         q_points=2,
         reference=REF,
         families=FAMILIES,
         map_reference=REF,
-        g_end_factor=1.8,  # the map reaches the q = k/4 crossing (1.59 B2 here)
+        g_end_factor=1.8,
     )
     path = tmp_path_factory.mktemp("bloch") / "mu_ratio~10" / "growth_ratio~1.nc"
     path.parent.mkdir(parents=True)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.options import QUANTITIES, converter, option
 from wrinkle.path.convergence import FAMILIES
 
@@ -106,7 +107,7 @@ def vars_config(args):
     return {
         k: v
         for k, v in vars(args).items()
-        if k not in ("func", "json", "verbose") and not callable(v)
+        if k not in ("func", "json", "verbose", "bilayer") and not callable(v)
     }
 
 
@@ -175,7 +176,7 @@ def verb(name, help_, *options):
 def cmd_critical(args):
     from wrinkle.analytic.critical import critical_state
 
-    return _clean(critical_state(args.mu_ratio, args.growth_ratio, args.nu).to_dict())
+    return _clean(critical_state(args.bilayer).to_dict())
 
 
 @verb(
@@ -206,7 +207,7 @@ def cmd_biot_threshold(args):
 def cmd_asymptotic(args):
     from wrinkle.analytic.asymptotic import critical_asymptotic
 
-    out = critical_asymptotic(args.mu_ratio, args.growth_ratio, args.nu, args.order)
+    out = critical_asymptotic(args.bilayer, args.order)
     return {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu, **out}
 
 
@@ -221,7 +222,7 @@ def cmd_asymptotic(args):
 def cmd_curve(args):
     from wrinkle.analytic import studies
 
-    ds = studies.kh_curve(args.mu_ratio, args.growth_ratio, args.kh, args.nu)
+    ds = studies.kh_curve(args.bilayer, args.kh)
     _save(ds, args)
     return {"out": args.out, "points": int(ds.sizes["kh"]), "runtime_s": ds.attrs["runtime_s"]}
 
@@ -324,8 +325,8 @@ def cmd_c1(args):
     from wrinkle.analytic.critical import critical_state
     from wrinkle.analytic.weakly_nonlinear import NU_GAP_RESOLVED, c1_coefficient
 
-    r = c1_coefficient(args.mu_ratio, args.growth_ratio, args.nu)
-    cs = critical_state(args.mu_ratio, args.growth_ratio, args.nu)
+    r = c1_coefficient(args.bilayer)
+    cs = critical_state(args.bilayer)
     near = 1 - 2 * args.nu < NU_GAP_RESOLVED
     if near:
         log.warning(
@@ -490,7 +491,11 @@ def cmd_fe_eigen(args):
     from wrinkle.fe.eigen import fe_eigen
 
     return fe_eigen(
-        args.mu_ratio, args.growth_ratio, args.length, args.depth, args.nu, args.modes, args.mesh
+        args.bilayer,
+        args.length,
+        args.depth,
+        args.modes,
+        args.mesh,
     )
 
 
@@ -505,7 +510,7 @@ def cmd_fe_eigen(args):
 def cmd_fe_width(args):
     from wrinkle.fe import studies
 
-    ds = studies.fe_width_point(args.mu_ratio, args.growth_ratio, args.nu, args.mesh)
+    ds = studies.fe_width_point(args.bilayer, args.mesh)
     if args.out:
         _save(ds, args)
     out = {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu}
@@ -592,7 +597,7 @@ def cmd_accuracy_fe(args):
     from wrinkle.fe import studies
 
     t = time.perf_counter()
-    ds = studies.fe_accuracy(nu=args.nu, levels=tuple(args.levels))
+    ds = studies.fe_accuracy(studies.FE_ACCURACY_BILAYER.but(nu=args.nu), levels=tuple(args.levels))
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=time.perf_counter() - t)
     return {
         "out": args.out,
@@ -617,12 +622,10 @@ def cmd_accuracy_path(args):
 
     t = time.perf_counter()
     ds = path_accuracy(
-        args.mu_ratio,
-        args.growth_ratio,
+        args.bilayer,
         args.width_over_lcrw,
         tuple(args.levels),
         tuple(args.ds_factors),
-        args.nu,
         args.max_depth,
     )
     _save(ds, args, runtime_s=time.perf_counter() - t)
@@ -642,11 +645,9 @@ def _exploration_problem(args):
     from wrinkle.path.bilayer import exploration_problem
 
     return exploration_problem(
-        args.mu_ratio,
-        args.growth_ratio,
+        args.bilayer,
         args.width_over_lcrw,
         args.depth_over_lcrw,
-        args.nu,
         DEFAULT_LEVEL if args.mesh is None else args.mesh,
         getattr(args, "degree", None) or DEFAULT_DEGREE,
     )
@@ -1018,7 +1019,7 @@ def cmd_bloch(args):
     from wrinkle.bloch.convergence import analyse
     from wrinkle.bloch.dataset import to_dataset
 
-    a = analyse(args.mu_ratio, args.growth_ratio, args.nu, q_points=args.q_points)
+    a = analyse(args.bilayer, q_points=args.q_points)
     if args.out:
         io_ds = to_dataset(a)
         _save(io_ds, args, runtime_s=a.runtime_s)
@@ -1304,6 +1305,9 @@ def parse(argv=None):
     args = parser.parse_args(argv)
     if why := preflight(args) or inconsistent(args):
         parser.exit(2, f"wrinkle {args.verb}: error: {why}\n")
+    if all(hasattr(args, k) for k in ("mu_ratio", "growth_ratio", "nu")):
+        # the one bilayer object the verb passes down (its values already range-checked)
+        args.bilayer = Bilayer(args.mu_ratio, args.growth_ratio, args.nu)
     return args
 
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.prestate import growth_from_strain, nominal_strain
 
 
@@ -145,27 +146,27 @@ def incompressible_kh_cr(r_m, order="higher"):
     return t
 
 
-def critical_asymptotic(mu_ratio, growth_ratio, nu=0.49, order="higher"):
+def critical_asymptotic(bilayer: Bilayer, order="higher"):
     """Asymptotic ``eps_f_cr`` and ``kh_cr`` (the CLI's ``asymptotic`` verb).
 
     For ``growth_ratio == 1`` the strain expansion (uniform growth) is used; otherwise the
     ``g_f`` expansion, converted with ``eps = g/(1+g)``. ``formula`` names which.
     """
-    if not mu_ratio > 0:
-        raise ValueError(f"mu_ratio must be positive, got {mu_ratio}")
-    if not growth_ratio >= 0:
-        raise ValueError(f"growth_ratio must be >= 0, got {growth_ratio}")
-    r_m = 1.0 / mu_ratio
-    if growth_ratio == 1.0:
-        eps = uniform_eps_cr(r_m, nu, order)
+    if not bilayer.mu_ratio > 0:
+        raise ValueError(f"mu_ratio must be positive, got {bilayer.mu_ratio}")
+    if not bilayer.growth_ratio >= 0:
+        raise ValueError(f"growth_ratio must be >= 0, got {bilayer.growth_ratio}")
+    r_m = 1.0 / bilayer.mu_ratio
+    if bilayer.growth_ratio == 1.0:
+        eps = uniform_eps_cr(r_m, bilayer.nu, order)
         formula = "eps_cr expansion (uniform growth)"
     else:
-        eps = nominal_strain(diff_g_f_cr(r_m, growth_ratio, nu, order))
+        eps = nominal_strain(diff_g_f_cr(r_m, bilayer.growth_ratio, bilayer.nu, order))
         formula = "g_f,cr expansion (differential growth)"
     return {
         "eps_f_cr": eps,
         "g_f_cr": growth_from_strain(eps),
-        "kh_cr": kh_cr(r_m, nu, order, growth_ratio),
+        "kh_cr": kh_cr(r_m, bilayer.nu, order, bilayer.growth_ratio),
         "formula": formula,
         "order": order,
     }

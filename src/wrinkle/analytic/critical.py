@@ -21,6 +21,7 @@ import numpy as np
 from numba import njit
 
 from wrinkle.analytic.stroh import bifurcation_det, biot_det
+from wrinkle.bilayer import Bilayer
 from wrinkle.material import lame_lambda
 from wrinkle.prestate import nominal_strain
 
@@ -261,46 +262,30 @@ def _golden_min(r_m, r_g, lf, ls, a, b, g_guess, g_lo, g_hi, ratio, xtol, ktol):
     return x, fx
 
 
-def _check_params(mu_ratio: float, growth_ratio: float, nu: float) -> None:
-    if not (np.isfinite(mu_ratio) and mu_ratio > 0):
-        raise ValueError(f"mu_ratio (mu_f/mu_s) must be a positive number, got {mu_ratio}")
-    if not (np.isfinite(growth_ratio) and growth_ratio >= 0):
-        raise ValueError(f"growth_ratio (g_s/g_f) must be >= 0, got {growth_ratio}")
-    if not (-1.0 < nu < 0.5):
-        raise ValueError(f"nu must lie in (-1, 0.5), got {nu}")
-
-
-def _lames(mu_ratio: float, nu: float) -> tuple[float, float, float]:
-    r_m = 1.0 / mu_ratio
-    return r_m, lame_lambda(1.0, nu), lame_lambda(r_m, nu)
-
-
-def bifurcation_condition(g_f, kh, mu_ratio, growth_ratio, nu=0.49):
+def bifurcation_condition(g_f, kh, bilayer: Bilayer):
     """``f(g_f, r_m, r_g, kh_f)`` (dimensionless determinant; sign > 0 or < 0 in the stable
     state depending on the parameters; its zeros are the bifurcation points)."""
-    r_m, lf, ls = _lames(mu_ratio, nu)
-    return bifurcation_det(float(g_f), float(kh), r_m, float(growth_ratio), lf, ls)
+    r_m, lf, ls = bilayer.r_m, bilayer.lam_f, bilayer.lam_s
+    return bifurcation_det(float(g_f), float(kh), r_m, bilayer.growth_ratio, lf, ls)
 
 
-def lowest_root(kh, mu_ratio, growth_ratio, nu=0.49, *, ratio=SCAN_RATIO, xtol=XTOL):
+def lowest_root(kh, bilayer: Bilayer, *, ratio=SCAN_RATIO, xtol=XTOL):
     """``g_f(kh_f)``: the lowest bifurcation growth at wavenumber ``kh_f`` (NaN if none below
     ``G_HI``). Raises :class:`CriticalStateError` if a layer loses ellipticity first."""
-    _check_params(mu_ratio, growth_ratio, nu)
-    r_m, lf, ls = _lames(mu_ratio, nu)
-    g = _lowest_root(float(kh), r_m, float(growth_ratio), lf, ls, G_LO, G_HI, ratio, xtol)
+    r_m, lf, ls = bilayer.r_m, bilayer.lam_f, bilayer.lam_s
+    g = _lowest_root(float(kh), r_m, bilayer.growth_ratio, lf, ls, G_LO, G_HI, ratio, xtol)
     if g == -1.0:
         raise CriticalStateError(f"a layer loses strong ellipticity before bifurcation at kh={kh}")
     return g
 
 
-def curve(khs, mu_ratio, growth_ratio, nu=0.49, *, ratio=SCAN_RATIO, xtol=XTOL):
+def curve(khs, bilayer: Bilayer, *, ratio=SCAN_RATIO, xtol=XTOL):
     """``g_f`` on an array of ``kh_f`` (lowest root at each; root-tracked along the array)."""
-    _check_params(mu_ratio, growth_ratio, nu)
-    r_m, lf, ls = _lames(mu_ratio, nu)
+    r_m, lf, ls = bilayer.r_m, bilayer.lam_f, bilayer.lam_s
     khs = np.ascontiguousarray(khs, dtype=float)
     if np.any(khs < 0):
         raise ValueError("kh values must be >= 0")
-    out = _curve(khs, r_m, float(growth_ratio), lf, ls, G_LO, G_HI, ratio, xtol)
+    out = _curve(khs, r_m, bilayer.growth_ratio, lf, ls, G_LO, G_HI, ratio, xtol)
     if np.any(out == -1.0):
         raise CriticalStateError("a layer loses strong ellipticity before bifurcation")
     return out
@@ -349,28 +334,25 @@ class LocalMinimum:
     kh: float
 
 
-def local_minimum(
-    mu_ratio, growth_ratio, nu=0.49, *, kh_grid=None, ratio=SCAN_RATIO, xtol=XTOL, kh_tol=KH_TOL
-):
+def local_minimum(bilayer: Bilayer, *, kh_grid=None, ratio=SCAN_RATIO, xtol=XTOL, kh_tol=KH_TOL):
     """Lowest interior local minimum of ``g_f(kh_f)`` on ``kh_f > 0``, or ``None``.
 
     A coarse log grid locates the candidates; Brent's minimiser refines each to ``kh_tol``
     (``g_f`` then converges quadratically, to round-off).
     """
-    _check_params(mu_ratio, growth_ratio, nu)
-    r_m, lf, ls = _lames(mu_ratio, nu)
+    r_m, lf, ls = bilayer.r_m, bilayer.lam_f, bilayer.lam_s
     if kh_grid is None:
         kh_grid = np.geomspace(KH_MIN, KH_MAX, KH_POINTS)
-    g = curve(kh_grid, mu_ratio, growth_ratio, nu, ratio=ratio, xtol=xtol)
+    g = curve(kh_grid, bilayer, ratio=ratio, xtol=xtol)
     best = None
-    g_inf = biot_growth_substrate(nu)  # film-surface limit of g_f(kh) as kh -> inf
+    g_inf = biot_growth_substrate(bilayer.nu)  # film-surface limit of g_f(kh) as kh -> inf
     for j in range(1, len(kh_grid) - 1):
         if not (np.isfinite(g[j - 1]) and np.isfinite(g[j]) and np.isfinite(g[j + 1])):
             continue
         if g[j] < g[j - 1] and g[j] <= g[j + 1]:
             kh, gm = _golden_min(
                 r_m,
-                float(growth_ratio),
+                bilayer.growth_ratio,
                 lf,
                 ls,
                 kh_grid[j - 1],
@@ -392,14 +374,14 @@ def local_minimum(
     return best
 
 
-def sinusoidal_minimum(mu_ratio, growth_ratio, nu=0.49, purpose="this analysis"):
+def sinusoidal_minimum(bilayer: Bilayer, purpose="this analysis"):
     """The local minimum and ``L_crw = 2 pi / kh`` (in h_f); a specific
     :class:`CriticalStateError` if ``g_f(kh)`` has no local minimum at ``kh_f > 0``."""
-    loc = local_minimum(mu_ratio, growth_ratio, nu)
+    loc = local_minimum(bilayer)
     if loc is None:
         raise CriticalStateError(
-            f"no local minimum of g_f(kh) at kh_f > 0 for mu_ratio={mu_ratio}, "
-            f"growth_ratio={growth_ratio}: no sinusoidal critical state for {purpose}"
+            f"no local minimum of g_f(kh) at kh_f > 0 for mu_ratio={bilayer.mu_ratio}, "
+            f"growth_ratio={bilayer.growth_ratio}: no sinusoidal critical state for {purpose}"
         )
     return loc, 2.0 * math.pi / loc.kh
 
@@ -426,24 +408,25 @@ class CriticalState:
         return asdict(self)
 
 
-def critical_state(mu_ratio, growth_ratio, nu=0.49, **kw) -> CriticalState:
+def critical_state(bilayer: Bilayer, **kw) -> CriticalState:
     """Global minimum of ``g_f(kh_f)`` over ``[0, inf)``: the local minimum (sinusoidal mode,
     ``L_crw = 2 pi / kh``) or the ``kh_f = 0`` Biot value, whichever is lower."""
     t0 = time.perf_counter()
-    loc = local_minimum(mu_ratio, growth_ratio, nu, **kw)
-    g_b = biot_growth(growth_ratio, nu)
+    loc = local_minimum(bilayer, **kw)
+    g_b = biot_growth(bilayer.growth_ratio, bilayer.nu)
     # kh -> inf: g_f(kh) tends to the film's own surface (Biot) instability g_B(nu); it can
     # only be critical if r_g < 1 and no sinusoidal minimum exists.
-    g_inf = biot_growth_substrate(nu)
+    g_inf = biot_growth_substrate(bilayer.nu)
     lowest = min(x for x in (None if loc is None else loc.g_f, g_b, np.inf) if x is not None)
     if g_inf < lowest:
         raise CriticalStateError(
-            f"for mu_ratio={mu_ratio}, growth_ratio={growth_ratio} the infimum of g_f(kh) is the "
+            f"for mu_ratio={bilayer.mu_ratio}, growth_ratio={bilayer.growth_ratio} the infimum "
+            "of g_f(kh) is the "
             f"film-surface mode at kh_f -> inf (g_f = {g_inf:.6g}); not a wrinkling state"
         )
     if loc is None and g_b is None:
         raise CriticalStateError(
-            f"no bifurcation below g_f = {G_HI} for mu_ratio={mu_ratio}, growth_ratio=0"
+            f"no bifurcation below g_f = {G_HI} for mu_ratio={bilayer.mu_ratio}, growth_ratio=0"
         )
     # a local minimum within round-off of the Biot value is the flat curve of a homogeneous
     # half-space (mu_f = mu_s, r_g = 1): no preferred wavelength, report the Biot mode
@@ -452,13 +435,13 @@ def critical_state(mu_ratio, growth_ratio, nu=0.49, **kw) -> CriticalState:
     else:
         g_cr, kh_cr, mode = g_b, 0.0, "biot"
     return CriticalState(
-        mu_ratio=float(mu_ratio),
-        growth_ratio=float(growth_ratio),
-        nu=float(nu),
+        mu_ratio=bilayer.mu_ratio,
+        growth_ratio=bilayer.growth_ratio,
+        nu=bilayer.nu,
         g_f_cr=float(g_cr),
         kh_cr=float(kh_cr),
         eps_f_cr=float(nominal_strain(g_cr)),
-        eps_s_cr=float(nominal_strain(growth_ratio * g_cr)),
+        eps_s_cr=float(nominal_strain(bilayer.growth_ratio * g_cr)),
         mode=mode,
         g_f_local=None if loc is None else loc.g_f,
         kh_local=None if loc is None else loc.kh,
@@ -476,7 +459,7 @@ def biot_threshold(mu_ratio, nu=0.49, r_max=50.0, xtol=1e-12):
     g_b0 = biot_growth_substrate(nu)
 
     def h(rg):
-        loc = local_minimum(mu_ratio, rg, nu)
+        loc = local_minimum(Bilayer(mu_ratio, rg, nu))
         if loc is None:
             return 1.0  # no sinusoidal minimum: Biot is critical
         return math.log(loc.g_f / (g_b0 / rg))

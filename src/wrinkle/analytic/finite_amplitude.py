@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from wrinkle.analytic.weakly_nonlinear import BilayerStrip, _critical_mode
+from wrinkle.bilayer import Bilayer
 from wrinkle.material import grown_batch
 from wrinkle.prestate import vertical_elastic_stretch
 from wrinkle.rounding import residual_level
@@ -116,16 +117,14 @@ class NonlinearStrip:
         raise RuntimeError(f"finite-amplitude Newton did not converge (amplitude {amplitude})")
 
 
-def direct_C4(
-    mu_ratio, growth_ratio, nu, kh, g_guess, res=None, amplitudes=(0.01, 0.02, 0.03), nh=3
-):
+def direct_C4(bilayer: Bilayer, kh, g_guess, res=None, amplitudes=(0.01, 0.02, 0.03), nh=3):
     """``C4`` from finite-amplitude energies, Richardson-extrapolated in ``A_s^2``.
 
     Returns ``(C4, E/A^4 per amplitude)``.
     """
     from wrinkle.analytic.weakly_nonlinear import DEFAULT_RES
 
-    strip = BilayerStrip(mu_ratio, growth_ratio, nu, kh, res or DEFAULT_RES)
+    strip = BilayerStrip(bilayer, kh, res or DEFAULT_RES)
     g_c, V = _critical_mode(strip, g_guess)
     nl = NonlinearStrip(strip, g_c, nh=nh)
     ratios = []

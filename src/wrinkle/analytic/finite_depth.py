@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from wrinkle.analytic.stroh import finite_depth_det
+from wrinkle.bilayer import Bilayer
 from wrinkle.material import lame_lambda
 
 
@@ -47,23 +48,21 @@ def _roots(kh, kd, r_m, r_g, lf, ls, g_hi, ratio, nmax, out):
     return found
 
 
-def modal_growths(
-    n, length, depth, mu_ratio, growth_ratio, nu=0.49, nroots=1, g_hi=5.0, ratio=1.02
-):
+def modal_growths(n, length, depth, bilayer: Bilayer, nroots=1, g_hi=5.0, ratio=1.02):
     """Lowest ``nroots`` bifurcation growths ``g_f`` of mode ``n`` (half-waves over ``length``,
     lengths in ``h_f``), substrate depth ``depth``. NaN where fewer roots exist below g_hi."""
     if n < 1:
         raise ValueError("n (number of half-waves) must be >= 1")
-    r_m = 1.0 / mu_ratio
+    r_m = 1.0 / bilayer.mu_ratio
     k = n * math.pi / length
     out = np.full(nroots, np.nan)
     _roots(
         k,
         k * depth,
         r_m,
-        float(growth_ratio),
-        lame_lambda(1.0, nu),
-        lame_lambda(r_m, nu),
+        bilayer.growth_ratio,
+        lame_lambda(1.0, bilayer.nu),
+        lame_lambda(r_m, bilayer.nu),
         g_hi,
         ratio,
         nroots,
@@ -72,16 +71,14 @@ def modal_growths(
     return out
 
 
-def flat_path_spectrum(
-    length, depth, mu_ratio, growth_ratio, nu=0.49, count=5, n_max=None, nroots=2
-):
+def flat_path_spectrum(length, depth, bilayer: Bilayer, count=5, n_max=None, nroots=2):
     """The first ``count`` exact flat-path bifurcation points of the finite model, sorted by
     ``g_f``: list of ``(g_f, n)`` with ``waves = n/2``."""
     if n_max is None:
         n_max = max(12, int(4 * length / 2 / math.pi * 1.5) + 10)
     pts = []
     for n in range(1, n_max + 1):
-        for g in modal_growths(n, length, depth, mu_ratio, growth_ratio, nu, nroots):
+        for g in modal_growths(n, length, depth, bilayer, nroots):
             if np.isfinite(g):
                 pts.append((float(g), n))
     pts.sort()

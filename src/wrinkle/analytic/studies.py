@@ -15,6 +15,7 @@ import xarray as xr
 
 from wrinkle.analytic import asymptotic as asy
 from wrinkle.analytic import critical as crit
+from wrinkle.bilayer import Bilayer
 from wrinkle.datasets import (
     MODE_CODES,
     optional,
@@ -29,10 +30,10 @@ def critical_vs_mu_ratio(mu_ratios, growth_ratio=1.0, nu=0.49) -> xr.Dataset:
     """Exact and asymptotic critical states over ``mu_f/mu_s`` (Fig 3 data)."""
     t0 = time.perf_counter()
     mu_ratios = np.asarray(mu_ratios, dtype=float)
-    states = [crit.critical_state(m, growth_ratio, nu) for m in mu_ratios]
+    states = [crit.critical_state(Bilayer(m, growth_ratio, nu)) for m in mu_ratios]
     v = states_to_vars("mu_ratio", states)
     for order in ("first", "higher"):
-        a = [asy.critical_asymptotic(m, growth_ratio, nu, order) for m in mu_ratios]
+        a = [asy.critical_asymptotic(Bilayer(m, growth_ratio, nu), order) for m in mu_ratios]
         v[f"eps_cr_asym_{order}"] = variable(
             ("mu_ratio",),
             [x["eps_f_cr"] for x in a],
@@ -73,9 +74,9 @@ def critical_vs_growth_ratio(mu_ratio, growth_ratios, nu=0.49) -> xr.Dataset:
     growth_ratios = np.asarray(growth_ratios, dtype=float)
     if thr is not None and growth_ratios.min() < thr < growth_ratios.max():
         growth_ratios = np.unique(np.append(growth_ratios, thr))  # place the kink exactly
-    states = [crit.critical_state(mu_ratio, r, nu) for r in growth_ratios]
+    states = [crit.critical_state(Bilayer(mu_ratio, r, nu)) for r in growth_ratios]
     v = states_to_vars("growth_ratio", states)
-    ref = crit.critical_state(mu_ratio, 0.0, nu).L_crw_over_hf
+    ref = crit.critical_state(Bilayer(mu_ratio, 0.0, nu)).L_crw_over_hf
     inv = [0.0 if s.mode == "biot" else ref / s.L_crw_over_hf for s in states]
     v["inv_Lbar"] = variable(
         ("growth_ratio",), inv, "1", "1/Lbar = L_crw(r_g=0)/L_crw of the critical mode (0 = Biot)"
@@ -101,13 +102,13 @@ def critical_vs_growth_ratio(mu_ratio, growth_ratios, nu=0.49) -> xr.Dataset:
     return ds
 
 
-def kh_curve(mu_ratio, growth_ratio, khs, nu=0.49) -> xr.Dataset:
+def kh_curve(bilayer: Bilayer, khs) -> xr.Dataset:
     """``g_f(kh_f)`` (lowest root) on ``khs`` with the local minimum and Biot value (Fig 5)."""
     t0 = time.perf_counter()
     khs = np.asarray(khs, dtype=float)
-    g = crit.curve(khs, mu_ratio, growth_ratio, nu)
-    loc = crit.local_minimum(mu_ratio, growth_ratio, nu)
-    gb = crit.biot_growth(growth_ratio, nu)
+    g = crit.curve(khs, bilayer)
+    loc = crit.local_minimum(bilayer)
+    gb = crit.biot_growth(bilayer.growth_ratio, bilayer.nu)
     ds = xr.Dataset(
         {
             "g_f": variable(("kh",), g, "1", "lowest bifurcation film growth factor g_f(kh_f)"),
@@ -131,9 +132,9 @@ def kh_curve(mu_ratio, growth_ratio, khs, nu=0.49) -> xr.Dataset:
         coords={"kh": ("kh", khs, {"units": "1", "long_name": "wavenumber k h_f"})},
     )
     ds.attrs.update(
-        mu_ratio=float(mu_ratio),
-        growth_ratio=float(growth_ratio),
-        nu=float(nu),
+        mu_ratio=bilayer.mu_ratio,
+        growth_ratio=bilayer.growth_ratio,
+        nu=bilayer.nu,
         title="g_f versus kh_f",
     )
     ds.attrs["runtime_s"] = time.perf_counter() - t0
@@ -161,12 +162,12 @@ def critical_accuracy(mu_ratios, nu=0.49) -> xr.Dataset:
     exact, t_exact = [], []
     e1, eh, k1, kh1, t1, th = [], [], [], [], [], []
     for m in mu_ratios:
-        s, t = _timed(crit.local_minimum, m, 1.0, nu)
+        s, t = _timed(crit.local_minimum, Bilayer(m, 1.0, nu))
         e = nominal_strain(s.g_f)
         exact.append(e)
         t_exact.append(t)
-        a1, ta1 = _timed(asy.critical_asymptotic, m, 1.0, nu, "first", repeat=20)
-        ah, tah = _timed(asy.critical_asymptotic, m, 1.0, nu, "higher", repeat=20)
+        a1, ta1 = _timed(asy.critical_asymptotic, Bilayer(m, 1.0, nu), "first", repeat=20)
+        ah, tah = _timed(asy.critical_asymptotic, Bilayer(m, 1.0, nu), "higher", repeat=20)
         e1.append(abs(a1["eps_f_cr"] - e))
         eh.append(abs(ah["eps_f_cr"] - e))
         k1.append(abs(a1["kh_cr"] - s.kh))
@@ -187,7 +188,9 @@ def critical_accuracy(mu_ratios, nu=0.49) -> xr.Dataset:
     ]
     ref_pts = [(2.5, 1.0), (10.0, 1.0), (50.0, 1.0), (10.0, 3.0)]
     refs = [
-        crit.local_minimum(m, r, nu, xtol=1e-15, kh_tol=3e-10, kh_grid=np.geomspace(1e-3, 30, 48))
+        crit.local_minimum(
+            Bilayer(m, r, nu), xtol=1e-15, kh_tol=3e-10, kh_grid=np.geomspace(1e-3, 30, 48)
+        )
         for m, r in ref_pts
     ]
     err_g = np.zeros((len(settings), len(ref_pts)))
@@ -197,7 +200,7 @@ def critical_accuracy(mu_ratios, nu=0.49) -> xr.Dataset:
         for j, (m, r) in enumerate(ref_pts):
             grid = np.geomspace(crit.KH_MIN, crit.KH_MAX, npts)
             s, t = _timed(
-                crit.local_minimum, m, r, nu, xtol=xt, kh_tol=kt, ratio=ratio, kh_grid=grid
+                crit.local_minimum, Bilayer(m, r, nu), xtol=xt, kh_tol=kt, ratio=ratio, kh_grid=grid
             )
             err_g[i, j] = abs(s.g_f - refs[j].g_f) / refs[j].g_f
             err_k[i, j] = abs(s.kh - refs[j].kh) / refs[j].kh
@@ -254,7 +257,7 @@ def _landscape_row(args):
     out = np.full((len(growth_ratios), 3), np.nan)
     for j, r in enumerate(growth_ratios):
         try:
-            s = crit.critical_state(mu_ratio, r, nu)
+            s = crit.critical_state(Bilayer(mu_ratio, r, nu))
             out[j] = (s.g_f_cr, s.kh_cr, MODE_CODES[s.mode])
         except crit.CriticalStateError:
             pass
@@ -397,11 +400,11 @@ def c1_accuracy(
     rt = np.zeros_like(c1)
     gex = np.zeros(len(points))
     for j, (m, r) in enumerate(points):
-        loc = crit.local_minimum(m, r, nu)
+        loc = crit.local_minimum(Bilayer(m, r, nu))
         gex[j] = loc.g_f
         for i, (p, nf, ns, depth) in enumerate(levels):
             res = wn.Resolution(p=p, n_film=nf, n_sub=ns, depth=depth)
-            out, t = _timed(wn.c1_coefficient, m, r, nu, res, kh=loc.kh, check_tol=0.05)
+            out, t = _timed(wn.c1_coefficient, Bilayer(m, r, nu), res, kh=loc.kh, check_tol=0.05)
             c1[i, j], g[i, j], rt[i, j] = out.c1, out.g_f_cr_discrete, t
     ref = c1[-1]
     dofs = [2 * ((nf + ns) * p + 1) for (p, nf, ns, _) in levels]

@@ -36,7 +36,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from wrinkle.analytic import critical as crit
-from wrinkle.material import lame_lambda, moduli, moduli3_grown, moduli4_grown
+from wrinkle.bilayer import Bilayer
+from wrinkle.material import moduli, moduli3_grown, moduli4_grown
 from wrinkle.prestate import vertical_elastic_stretch
 from wrinkle.rounding import EPS, quadratic_form_level
 
@@ -105,9 +106,10 @@ def _mesh(kh, res: Resolution):
 class BilayerStrip:
     """One period of the bilayer discretised in X2; forms of harmonic ``n`` fields."""
 
-    def __init__(self, mu_ratio, growth_ratio, nu, kh, res: Resolution = DEFAULT_RES):
-        self.r_m, self.r_g, self.nu, self.kh, self.res = 1.0 / mu_ratio, growth_ratio, nu, kh, res
-        self.lam_f, self.lam_s = lame_lambda(1.0, nu), lame_lambda(self.r_m, nu)
+    def __init__(self, bilayer: Bilayer, kh, res: Resolution = DEFAULT_RES):
+        self.bilayer, self.kh, self.res = bilayer, kh, res
+        self.r_m, self.r_g, self.nu = bilayer.r_m, bilayer.growth_ratio, bilayer.nu
+        self.lam_f, self.lam_s = bilayer.lam_f, bilayer.lam_s
         ends, self.is_film = _mesh(kh, res)
         p = res.p
         nq = 2 * p + 2
@@ -305,17 +307,16 @@ def koiter(strip: BilayerStrip, g_c, V):
 
 
 def c1_coefficient(
-    mu_ratio, growth_ratio, nu=0.49, res: Resolution = DEFAULT_RES, kh=None, check_tol=1e-3
+    bilayer: Bilayer, res: Resolution = DEFAULT_RES, kh=None, check_tol=1e-3
 ) -> C1Result:
     """``c1`` at the local minimum ``kh_f > 0`` of ``g_f(kh_f)`` (also when Biot is global)."""
     t0 = time.perf_counter()
-    crit._check_params(mu_ratio, growth_ratio, nu)
     if kh is None:
-        loc, _ = crit.sinusoidal_minimum(mu_ratio, growth_ratio, nu, "c1")
+        loc, _ = crit.sinusoidal_minimum(bilayer, "c1")
         kh, g_exact = loc.kh, loc.g_f
     else:
-        g_exact = crit.lowest_root(kh, mu_ratio, growth_ratio, nu)
-    strip = BilayerStrip(mu_ratio, growth_ratio, nu, kh, res)
+        g_exact = crit.lowest_root(kh, bilayer)
+    strip = BilayerStrip(bilayer, kh, res)
     g_h, V = _critical_mode(strip, g_exact)
     if abs(g_h - g_exact) > check_tol * g_exact:
         raise crit.CriticalStateError(
@@ -327,9 +328,9 @@ def c1_coefficient(
         raise crit.CriticalStateError(f"E2'[v,v] = {dE2:g} >= 0: the mode is not load-softening")
     c1 = -4.0 * C4 / dE2
     return C1Result(
-        mu_ratio=float(mu_ratio),
-        growth_ratio=float(growth_ratio),
-        nu=float(nu),
+        mu_ratio=bilayer.mu_ratio,
+        growth_ratio=bilayer.growth_ratio,
+        nu=bilayer.nu,
         c1=float(c1),
         g_f_cr=float(g_exact),
         g_f_cr_discrete=float(g_h),
@@ -346,17 +347,17 @@ def c1_coefficient(
 def local_minimum_limit(mu_ratio, nu=0.49, r_max=50.0, tol=1e-6):
     """Growth ratio at which the local minimum of ``g_f(kh)`` (followed up from ``r_g = 0``)
     first disappears, or ``r_max``. ``None`` if there is none even at ``r_g = 0``."""
-    if crit.local_minimum(mu_ratio, 0.0, nu) is None:
+    if crit.local_minimum(Bilayer(mu_ratio, 0.0, nu)) is None:
         return None
     lo, r = 0.0, 0.5
-    while r < r_max and crit.local_minimum(mu_ratio, r, nu) is not None:
+    while r < r_max and crit.local_minimum(Bilayer(mu_ratio, r, nu)) is not None:
         lo, r = r, r * 1.5
     hi = min(r, r_max)
-    if hi == r_max and crit.local_minimum(mu_ratio, r_max, nu) is not None:
+    if hi == r_max and crit.local_minimum(Bilayer(mu_ratio, r_max, nu)) is not None:
         return r_max
     while hi - lo > tol * max(1.0, hi):
         mid = 0.5 * (lo + hi)
-        if crit.local_minimum(mu_ratio, mid, nu) is not None:
+        if crit.local_minimum(Bilayer(mu_ratio, mid, nu)) is not None:
             lo = mid
         else:
             hi = mid
@@ -373,7 +374,7 @@ def c1_boundary(mu_ratio, nu=0.49, res: Resolution = DEFAULT_RES, r_max=50.0, xt
         return None
 
     def f(r):
-        return c1_coefficient(mu_ratio, r, nu, res).c1
+        return c1_coefficient(Bilayer(mu_ratio, r, nu), res).c1
 
     f0 = f(0.0)
     if f0 <= 0:

@@ -32,6 +32,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.band import assemble
 from wrinkle.material import grown_batch, lame_lambda
 
@@ -171,13 +172,14 @@ class Cell:
     """One wavelength ``2 pi / kh`` of the bilayer (mu_f = 1, mu_s = 1/mu_ratio) discretised
     in X2; the wave number ``q_min`` fixes the depth (``Resolution.depth / q_min``)."""
 
-    def __init__(self, mu_ratio, growth_ratio, nu, kh, res: Resolution = Resolution(), q_min=None):
+    def __init__(self, bilayer: Bilayer, kh, res: Resolution = Resolution(), q_min=None):
         if not kh > 0:
             raise ValueError("the periodic wrinkle needs a wave number kh > 0")
+        self.bilayer = bilayer
         self.mu_ratio, self.growth_ratio, self.nu, self.kh, self.res = (
-            float(mu_ratio),
-            float(growth_ratio),
-            float(nu),
+            bilayer.mu_ratio,
+            bilayer.growth_ratio,
+            bilayer.nu,
             float(kh),
             res,
         )

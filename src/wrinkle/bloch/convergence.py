@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.cell import Cell, Resolution
 from wrinkle.bloch.wrinkle import (
     BlochError,
@@ -108,9 +109,7 @@ class BlochAnalysis:
 
 
 def analyse(
-    mu_ratio,
-    growth_ratio,
-    nu=0.49,
+    bilayer: Bilayer,
     q_points=32,
     reference: Resolution = REFERENCE,
     families=FAMILIES,
@@ -123,9 +122,9 @@ def analyse(
     from wrinkle.analytic.critical import sinusoidal_minimum  # the wave number only
 
     t0 = time.perf_counter()
-    loc, _ = sinusoidal_minimum(mu_ratio, growth_ratio, nu, purpose="the periodic wrinkle")
+    loc, _ = sinusoidal_minimum(bilayer, purpose="the periodic wrinkle")
     kh, g_exact = loc.kh, loc.g_f
-    ref_cell = Cell(mu_ratio, growth_ratio, nu, kh, reference, 0.5 * kh)
+    ref_cell = Cell(bilayer, kh, reference, 0.5 * kh)
     tr = time.perf_counter()
     ref = period_doubling(ref_cell, g_exact)
     ref_time = time.perf_counter() - tr
@@ -136,7 +135,7 @@ def analyse(
             raise ValueError(f"family {fam!r} must end at the reference's {fam}")
         xs, dofs, times = [], [], []
         for v in values[:-1]:
-            cell = Cell(mu_ratio, growth_ratio, nu, kh, _member(reference, fam, v), 0.5 * kh)
+            cell = Cell(bilayer, kh, _member(reference, fam, v), 0.5 * kh)
             tm = time.perf_counter()
             r = period_doubling(cell, g_exact, centres=(centre,))
             times.append(time.perf_counter() - tm)
@@ -149,9 +148,9 @@ def analyse(
     b2 = ref.g_f
     err = sum(f.error_bar for f in results) / b2
     out = BlochAnalysis(
-        mu_ratio=float(mu_ratio),
-        growth_ratio=float(growth_ratio),
-        nu=float(nu),
+        mu_ratio=bilayer.mu_ratio,
+        growth_ratio=bilayer.growth_ratio,
+        nu=bilayer.nu,
         kh_cr=float(kh),
         g_f_cr_exact=float(g_exact),
         g_f_cr=ref.g_f_cr,
@@ -167,9 +166,7 @@ def analyse(
     )
     if q_points:
         qk = q_grid(q_points)
-        out.map = bloch_map(
-            mu_ratio, growth_ratio, nu, kh, g_exact, qk, g_end_factor * b2, map_reference
-        )
+        out.map = bloch_map(bilayer, kh, g_exact, qk, g_end_factor * b2, map_reference)
         out.map_resolution = out.map.branch.cell.res.to_dict()
         mb = out.map.boundary_g_f
         bg = mb.copy()
@@ -220,12 +217,12 @@ def map_resolution(reference: Resolution, kh: float, q_min: float) -> Resolution
     return replace(reference, substrate_elements=n)
 
 
-def bloch_map(mu_ratio, growth_ratio, nu, kh, g_guess, q_over_k, g_end, reference=None):
+def bloch_map(bilayer: Bilayer, kh, g_guess, q_over_k, g_end, reference=None):
     """The stability map on a cell deep enough for the smallest ``q`` (default resolution
     :data:`MAP_REFERENCE`)."""
     reference = reference or MAP_REFERENCE
     q_min = float(np.min(q_over_k)) * kh
-    cell = Cell(mu_ratio, growth_ratio, nu, kh, map_resolution(reference, kh, q_min), q_min)
+    cell = Cell(bilayer, kh, map_resolution(reference, kh, q_min), q_min)
     prm = Params(ds=0.05, ds_max=0.25, corrector_ratio=0.3, newton_tol=1e-11, pin_tol=1e-12)
     branch = WrinkleBranch(cell, g_guess, prm)  # the map samples the branch: longer steps
     return stability_map(branch, q_over_k, g_end)

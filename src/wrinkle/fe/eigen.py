@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wrinkle.analytic.finite_depth import flat_path_spectrum
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.linalg import factorise
 from wrinkle.fe.model import BilayerModel
 from wrinkle.prestate import nominal_strain
@@ -260,7 +261,10 @@ def inertia(model: BilayerModel, g):
 def flat_bifurcations(model: BilayerModel, count=5, check=True):
     """The first ``count`` bifurcation points of the flat path, sorted by ``g_f``."""
     ref = flat_path_spectrum(
-        model.length, model.depth, model.mu_ratio, model.growth_ratio, model.nu, count=count + 3
+        model.length,
+        model.depth,
+        model.bilayer,
+        count=count + 3,
     )
     modes = []
     for g_ref, n in ref:
@@ -293,30 +297,24 @@ def flat_bifurcations(model: BilayerModel, count=5, check=True):
     return modes
 
 
-def fe_eigen(mu_ratio, growth_ratio, length, depth, nu=0.49, modes=5, level=None, wavelength=None):
+def fe_eigen(bilayer: Bilayer, length, depth, modes=5, level=None, wavelength=None):
     """CLI-level driver: model, first ``modes`` flat-path points, dofs and run time."""
     from wrinkle.analytic.critical import local_minimum
     from wrinkle.fe.mesh import DEFAULT_LEVEL
 
     t0 = time.perf_counter()
     if wavelength is None:
-        loc = local_minimum(mu_ratio, growth_ratio, nu)
+        loc = local_minimum(bilayer)
         wavelength = 2 * math.pi / loc.kh if loc is not None else length / 4
         wavelength = min(wavelength, length)
     model = BilayerModel(
-        mu_ratio,
-        growth_ratio,
-        length,
-        depth,
-        wavelength,
-        nu,
-        DEFAULT_LEVEL if level is None else level,
+        bilayer, length, depth, wavelength, DEFAULT_LEVEL if level is None else level
     )
     pts = flat_bifurcations(model, modes)
     return {
-        "mu_ratio": mu_ratio,
-        "growth_ratio": growth_ratio,
-        "nu": nu,
+        "mu_ratio": bilayer.mu_ratio,
+        "growth_ratio": bilayer.growth_ratio,
+        "nu": bilayer.nu,
         "length": length,
         "depth": depth,
         "modes": [p.to_dict() for p in pts],

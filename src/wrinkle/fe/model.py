@@ -4,7 +4,8 @@ Boundary conditions: ``u1 = 0`` at ``X1 = 0, L`` (sliding ends), ``u2 = 0`` at t
 Film growth ``g_f``, substrate ``r_g g_f``. Unknowns are the free dofs only; the sparse pattern
 of the tangent is computed once and the numba kernels fill its data array.
 
->>> m = BilayerModel(10.0, 1.0, length=11.4, depth=30.0, wavelength=11.4, level=0)
+>>> from wrinkle.bilayer import Bilayer
+>>> m = BilayerModel(Bilayer(10.0, 1.0), length=11.4, depth=30.0, wavelength=11.4, level=0)
 >>> u0 = m.flat_state(0.1)
 >>> bool(abs(m.residual(u0, 0.1)).max() < 1e-10)
 True
@@ -15,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.element import DEFAULT_DEGREE, check_degree, reference_element
 from wrinkle.fe.kernels import element_blocks, element_dr_dg, scatter_add, scatter_vec
 from wrinkle.fe.mesh import DEFAULT_LEVEL, bilayer_mesh
@@ -25,30 +27,29 @@ from wrinkle.prestate import vertical_elastic_stretch
 class BilayerModel:
     def __init__(
         self,
-        mu_ratio,
-        growth_ratio,
+        bilayer: Bilayer,
         length,
         depth,
         wavelength=None,
-        nu=0.49,
         level=DEFAULT_LEVEL,
         degree=DEFAULT_DEGREE,
     ):
-        if not mu_ratio > 0:
-            raise ValueError(f"mu_ratio must be positive, got {mu_ratio}")
-        if not growth_ratio >= 0:
-            raise ValueError(f"growth_ratio must be >= 0, got {growth_ratio}")
-        self.mu_ratio, self.growth_ratio, self.nu = float(mu_ratio), float(growth_ratio), nu
+        self.bilayer = bilayer
+        self.mu_ratio, self.growth_ratio, self.nu = (
+            bilayer.mu_ratio,
+            bilayer.growth_ratio,
+            bilayer.nu,
+        )
         self.length, self.depth = float(length), float(depth)
         self.level = level
         self.degree = check_degree(degree)
         self.wavelength = float(wavelength or length)
         self.mesh = bilayer_mesh(length, depth, wavelength or length, level, self.degree)
         m = self.mesh
-        self.r_m = 1.0 / mu_ratio
+        self.r_m = bilayer.r_m
         self.mu_el = np.where(m.film, 1.0, self.r_m)
-        self.lam_el = np.where(m.film, lame_lambda(1.0, nu), lame_lambda(self.r_m, nu))
-        self.gfac_el = np.where(m.film, 1.0, growth_ratio)  # g_el = gfac * g_f
+        self.lam_el = np.where(m.film, bilayer.lam_f, bilayer.lam_s)
+        self.gfac_el = np.where(m.film, 1.0, bilayer.growth_ratio)  # g_el = gfac * g_f
         _, self.dNr, self.wq = reference_element(self.degree)
         # dofs: 2 per node; constrained -> -1
         X = m.coords()

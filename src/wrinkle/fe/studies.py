@@ -8,6 +8,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.datasets import (
     variable,
 )
@@ -15,12 +16,12 @@ from wrinkle.prestate import nominal_strain
 
 
 # --- FE stage --------------------------------------------------------------------------------
-def fe_width_point(mu_ratio, growth_ratio, nu=0.49, level=None) -> xr.Dataset:
+def fe_width_point(bilayer: Bilayer, level=None) -> xr.Dataset:
     """One FE width-minimisation result (a Fig 3 triangle or Fig 4 square)."""
     from wrinkle.fe.mesh import DEFAULT_LEVEL
     from wrinkle.fe.width import fe_width
 
-    r = fe_width(mu_ratio, growth_ratio, nu, DEFAULT_LEVEL if level is None else level)
+    r = fe_width(bilayer, DEFAULT_LEVEL if level is None else level)
     names = {
         "L_crw_over_hf": "FE critical wavelength (minimising width / 1 wave)",
         "L_crw_error": "error bound of the minimiser: stencils h and 2h + rounding (fe.width)",
@@ -36,9 +37,9 @@ def fe_width_point(mu_ratio, growth_ratio, nu=0.49, level=None) -> xr.Dataset:
         {k: ((), float(r[k]), {"units": "1", "long_name": v}) for k, v in names.items()}
     )
     ds.attrs.update(
-        mu_ratio=float(mu_ratio),
-        growth_ratio=float(growth_ratio),
-        nu=float(nu),
+        mu_ratio=bilayer.mu_ratio,
+        growth_ratio=bilayer.growth_ratio,
+        nu=bilayer.nu,
         level=int(r["level"]),
         dofs=int(r["dofs"]),
         evaluations=r["evaluations"],
@@ -48,10 +49,10 @@ def fe_width_point(mu_ratio, growth_ratio, nu=0.49, level=None) -> xr.Dataset:
     return ds
 
 
-def _flat_path_points(mu_ratio, growth_ratio, L, depth, nu, count, level):
+def _flat_path_points(bilayer: Bilayer, L, depth, count, level):
     from wrinkle.fe.eigen import fe_eigen
 
-    out = fe_eigen(mu_ratio, growth_ratio, L, depth, nu, count, level)
+    out = fe_eigen(bilayer, L, depth, count, level)
     m = out["modes"]
     return (
         [x["g_f"] for x in m],
@@ -79,13 +80,13 @@ def table2(
     dofs = {"ours": [], "paper": []}
     l_crw = []
     for i, rg in enumerate(growth_ratios):
-        loc = local_minimum(mu_ratio, rg, nu)
+        loc = local_minimum(Bilayer(mu_ratio, rg, nu))
         if loc is None:
             raise ValueError(f"table2: no local minimum at mu_ratio={mu_ratio}, r_g={rg}")
         l_crw.append(2 * np.pi / loc.kh)
         for w, L in (("ours", 4 * l_crw[-1]), ("paper", float(paper_widths[i]))):
             g, gr, wv, t, nd = _flat_path_points(
-                mu_ratio, rg, L, depth_over_lcrw * L / 4, nu, count, level
+                Bilayer(mu_ratio, rg, nu), L, depth_over_lcrw * L / 4, count, level
             )
             out[w]["g"][i], out[w]["gr"][i], out[w]["waves"][i] = g, gr, wv
             rt[w].append(t)
@@ -141,12 +142,14 @@ def table2(
     return ds
 
 
+#: the bilayer of the FE accuracy study (Table 2's mu_f/mu_s = 2.5 at r_g = 2.065)
+FE_ACCURACY_BILAYER = Bilayer(2.5, 2.065)
+
+
 def fe_accuracy(
-    mu_ratio=2.5,
-    growth_ratio=2.065,
+    bilayer: Bilayer = FE_ACCURACY_BILAYER,
     L=67.4701,
     depth_over_L=7.5,
-    nu=0.49,
     levels=(0, 1, 2, 3, 4),
     count=5,
 ) -> xr.Dataset:
@@ -160,13 +163,13 @@ def fe_accuracy(
     from wrinkle.fe.model import BilayerModel
 
     D = depth_over_L * L
-    ref = flat_path_spectrum(L, D, mu_ratio, growth_ratio, nu, count=count)
-    wl = 2 * _m.pi / local_minimum(mu_ratio, growth_ratio, nu).kh
+    ref = flat_path_spectrum(L, D, bilayer, count=count)
+    wl = 2 * _m.pi / local_minimum(bilayer).kh
     err = np.zeros((len(levels), len(ref)))
     rt, dofs = [], []
     for i, lv in enumerate(levels):
         t = time.perf_counter()
-        model = BilayerModel(mu_ratio, growth_ratio, L, D, wl, nu, lv)
+        model = BilayerModel(bilayer, L, D, wl, lv)
         for j, (g_ref, n) in enumerate(ref):
             err[i, j] = locate(model, n, g_ref)[0] / g_ref - 1
         rt.append(time.perf_counter() - t)
@@ -193,9 +196,9 @@ def fe_accuracy(
     e = np.log(np.abs(err).max(axis=1))
     ds.attrs.update(
         rate_vs_dofs=float(-np.polyfit(lo[-3:], e[-3:], 1)[0]),
-        nu=float(nu),
-        mu_ratio=mu_ratio,
-        growth_ratio=growth_ratio,
+        nu=bilayer.nu,
+        mu_ratio=bilayer.mu_ratio,
+        growth_ratio=bilayer.growth_ratio,
         L_over_hf=L,
         title="FE flat-path eigenvalues: error against DOFs and run time",
     )

@@ -30,6 +30,7 @@ from scipy.optimize import minimize_scalar
 
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.eigen import bracket_root
 from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.fe.model import BilayerModel
@@ -43,18 +44,18 @@ class WidthError(RuntimeError):
     pass
 
 
-def one_wave_root(mu_ratio, growth_ratio, L, nu=0.49, level=DEFAULT_LEVEL):
+def one_wave_root(bilayer: Bilayer, L, level=DEFAULT_LEVEL):
     """The located one-wave flat-path point of a width-``L`` model (:class:`FlatRoot`), the
     exact finite-model value and the model's dofs."""
     depth = DEPTH_PER_WIDTH * L
-    model = BilayerModel(mu_ratio, growth_ratio, L, depth, L, nu, level)
-    g_ref = modal_growths(2, L, depth, mu_ratio, growth_ratio, nu)[0]
+    model = BilayerModel(bilayer, L, depth, L, level)
+    g_ref = modal_growths(2, L, depth, bilayer)[0]
     return bracket_root(model, 2, g_ref), g_ref, model.ndof
 
 
-def one_wave_growth(mu_ratio, growth_ratio, L, nu=0.49, level=DEFAULT_LEVEL):
+def one_wave_growth(bilayer: Bilayer, L, level=DEFAULT_LEVEL):
     """FE bifurcation growth of the one-wave mode of a width-``L`` model."""
-    root, g_ref, ndof = one_wave_root(mu_ratio, growth_ratio, L, nu, level)
+    root, g_ref, ndof = one_wave_root(bilayer, L, level)
     return root.g, g_ref, ndof
 
 
@@ -108,14 +109,14 @@ def stencil_minimiser(f, x0, h, recentre=2):
     return x0 * (1 + fine), x0 * (abs(fine - coarse) + noise_fine)
 
 
-def fe_width(mu_ratio, growth_ratio, nu=0.49, level=DEFAULT_LEVEL, xatol=1e-3):
+def fe_width(bilayer: Bilayer, level=DEFAULT_LEVEL, xatol=1e-3):
     t0 = time.perf_counter()
-    loc, L0 = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "width minimisation")
+    loc, L0 = sinusoidal_minimum(bilayer, "width minimisation")
     cache = {}
 
     def f(s):
         if s not in cache:
-            cache[s] = one_wave_root(mu_ratio, growth_ratio, s * L0, nu, level)
+            cache[s] = one_wave_root(bilayer, s * L0, level)
         return cache[s][0].g
 
     def g_and_noise(s):
@@ -124,19 +125,19 @@ def fe_width(mu_ratio, growth_ratio, nu=0.49, level=DEFAULT_LEVEL, xatol=1e-3):
 
     res = minimize_scalar(f, bounds=(0.85, 1.2), method="bounded", options={"xatol": xatol})
     s_cr, s_err = stencil_minimiser(g_and_noise, res.x, STENCIL_STEP)
-    root, g_ref, ndof = one_wave_root(mu_ratio, growth_ratio, s_cr * L0, nu, level)
+    root, g_ref, ndof = one_wave_root(bilayer, s_cr * L0, level)
     g = root.g
     return {
-        "mu_ratio": mu_ratio,
-        "growth_ratio": growth_ratio,
-        "nu": nu,
+        "mu_ratio": bilayer.mu_ratio,
+        "growth_ratio": bilayer.growth_ratio,
+        "nu": bilayer.nu,
         "L_crw_over_hf": s_cr * L0,
         "L_crw_error": s_err * L0,
         "L_crw_brent": res.x * L0,
         "g_f_cr": g,
         "g_f_cr_noise": root.noise,
         "eps_f_cr": nominal_strain(g),
-        "eps_s_cr": nominal_strain(growth_ratio * g),
+        "eps_s_cr": nominal_strain(bilayer.growth_ratio * g),
         "L_crw_exact": L0,
         "g_f_cr_exact": loc.g_f,
         "evaluations": len(cache) + 1,

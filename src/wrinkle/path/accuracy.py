@@ -15,15 +15,16 @@ import numpy as np
 
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import explore, surface_amplitude
 
 
-def one_run(mu_ratio, growth_ratio, width, level, ds_factor, nu=0.49, max_depth=2):
+def one_run(bilayer: Bilayer, width, level, ds_factor, max_depth=2):
     """``(g_f of the observable points, amplitude at the last followed point, run time, dofs)``."""
-    loc, Lc = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "the path accuracy study")
-    model = BilayerModel(mu_ratio, growth_ratio, width * Lc, 30 * Lc, Lc, nu, level)
+    loc, Lc = sinusoidal_minimum(bilayer, "the path accuracy study")
+    model = BilayerModel(bilayer, width * Lc, 30 * Lc, Lc, level)
     prob = BilayerProblem(model)
     t0 = time.perf_counter()
     ex = explore(
@@ -41,13 +42,15 @@ def one_run(mu_ratio, growth_ratio, width, level, ds_factor, nu=0.49, max_depth=
     return g, surface_amplitude(prob, last.u, last.p), rt, model.ndof, model
 
 
+#: the bilayer of the path-following accuracy study
+PATH_ACCURACY_BILAYER = Bilayer(10.0, 1.0)
+
+
 def path_accuracy(
-    mu_ratio=10.0,
-    growth_ratio=1.0,
+    bilayer: Bilayer = PATH_ACCURACY_BILAYER,
     width=2.0,
     levels=(1, 2, 3),
     ds_factors=(0.5, 1.0, 2.0),
-    nu=0.49,
     max_depth=2,
 ):
     """Dataset over ``setting`` (mesh level x step factor) with the pinpointed growths of the
@@ -57,9 +60,9 @@ def path_accuracy(
     rows = []
     for lev in levels:
         for f in ds_factors:
-            g, amp, rt, dofs, model = one_run(mu_ratio, growth_ratio, width, lev, f, nu, max_depth)
+            g, amp, rt, dofs, model = one_run(bilayer, width, lev, f, max_depth)
             n_b1 = int(round(2 * width))  # B1 has `width` waves: k = n pi / L with n = 2 width
-            g1_exact = modal_growths(n_b1, model.length, model.depth, mu_ratio, growth_ratio, nu)[0]
+            g1_exact = modal_growths(n_b1, model.length, model.depth, bilayer)[0]
             rows.append((lev, f, dofs, rt, g + [np.nan] * (max_depth - len(g)), amp, g1_exact))
     fine = [r for r in rows if r[0] == max(levels)]
     ref = min(fine, key=lambda r: r[1])
@@ -87,8 +90,8 @@ def path_accuracy(
         },
         attrs={
             "title": "path-following: pinpointed growth vs mesh level and step size",
-            "mu_ratio": mu_ratio,
-            "growth_ratio": growth_ratio,
+            "mu_ratio": bilayer.mu_ratio,
+            "growth_ratio": bilayer.growth_ratio,
             "width_over_lcrw": width,
             "reference": f"level {ref[0]}, ds factor {ref[1]:g}",
             "b1_waves": width,

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.continuation.problem import Factorised, Problem, SolveError
 from wrinkle.fe.linalg import FactorisationError
 from wrinkle.fe.linalg import factorise as fe_factorise
@@ -110,24 +111,15 @@ class BilayerProblem(Problem):
         return float((w @ c) / (c @ c))
 
 
-def exploration_problem(
-    mu_ratio, growth_ratio, width_over_lcrw, depth_over_lcrw, nu, level, degree
-):
+def exploration_problem(bilayer: Bilayer, width_over_lcrw, depth_over_lcrw, level, degree):
     """``(local minimum, L_crw, model, problem)`` of a model ``width_over_lcrw`` by
     ``depth_over_lcrw`` critical wavelengths, ``L_crw`` from the exact local minimum; the
     explorations' model (``wrinkle path``, ``multistability``, ``convergence``)."""
     from wrinkle.analytic.critical import sinusoidal_minimum
 
-    loc, Lc = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "L_crw")
+    loc, Lc = sinusoidal_minimum(bilayer, "L_crw")
     model = BilayerModel(
-        mu_ratio,
-        growth_ratio,
-        width_over_lcrw * Lc,
-        depth_over_lcrw * Lc,
-        Lc,
-        nu,
-        level,
-        degree=degree,
+        bilayer, width_over_lcrw * Lc, depth_over_lcrw * Lc, Lc, level, degree=degree
     )
     return loc, Lc, model, BilayerProblem(model)
 

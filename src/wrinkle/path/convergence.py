@@ -20,6 +20,7 @@ import os
 import time
 from dataclasses import dataclass, replace
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, MeshLevel
 from wrinkle.refinement import study_family
 
@@ -114,6 +115,10 @@ class Point:
     growth_max_factor: float = 3.0  # the exploration ends at max(factor g_f,cr, growth_max)
     growth_max: float = 0.45
 
+    @property
+    def bilayer(self) -> Bilayer:
+        return Bilayer(self.mu_ratio, self.growth_ratio, self.nu)
+
 
 def run_member(point: Point, member: Member) -> dict:
     """One member's observable path: its points and their branches' verdicts, dofs, time."""
@@ -121,11 +126,9 @@ def run_member(point: Point, member: Member) -> dict:
     from wrinkle.path.explore import explore
 
     loc, _, model, prob = exploration_problem(
-        point.mu_ratio,
-        point.growth_ratio,
+        point.bilayer,
         point.width_over_lcrw,
         point.depth_over_lcrw,
-        point.nu,
         member.level,
         member.degree,
     )

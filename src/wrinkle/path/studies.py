@@ -8,6 +8,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.datasets import (
     single_threaded_pool,
     variable,
@@ -20,8 +21,8 @@ def _verdict_pair(args):
 
     m, nu, delta = args
     rc = wn.c1_boundary(m, nu)
-    lo = fe_verdict(m, rc * (1 - delta), nu)
-    hi = fe_verdict(m, rc * (1 + delta), nu)
+    lo = fe_verdict(Bilayer(m, rc * (1 - delta), nu))
+    hi = fe_verdict(Bilayer(m, rc * (1 + delta), nu))
     return rc, lo, hi
 
 

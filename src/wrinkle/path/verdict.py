@@ -15,6 +15,7 @@ import time
 import numpy as np
 
 from wrinkle.analytic.critical import sinusoidal_minimum
+from wrinkle.bilayer import Bilayer
 from wrinkle.continuation.engine import Params, continuation, switch
 from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.fe.model import BilayerModel
@@ -22,9 +23,7 @@ from wrinkle.path.bilayer import BilayerProblem
 
 
 def fe_verdict(
-    mu_ratio,
-    growth_ratio,
-    nu=0.49,
+    bilayer: Bilayer,
     width_over_lcrw=0.5,
     depth_over_lcrw=30.0,
     level=DEFAULT_LEVEL,
@@ -32,9 +31,9 @@ def fe_verdict(
     steps=5,
 ):
     t0 = time.perf_counter()
-    loc, Lcrw = sinusoidal_minimum(mu_ratio, growth_ratio, nu, "the FE verdict")
+    loc, Lcrw = sinusoidal_minimum(bilayer, "the FE verdict")
     L = width_over_lcrw * Lcrw
-    model = BilayerModel(mu_ratio, growth_ratio, L, depth_over_lcrw * Lcrw, Lcrw, nu, level)
+    model = BilayerModel(bilayer, L, depth_over_lcrw * Lcrw, Lcrw, level)
     prob = BilayerProblem(model)
     g0 = 0.8 * loc.g_f
     br = continuation(
@@ -63,8 +62,8 @@ def fe_verdict(
     dg = np.array([pt.p for pt in kid.points]) - b1.p
     c1_fe = float(np.polyfit(A**2, dg, 1)[0])
     return {
-        "mu_ratio": mu_ratio,
-        "growth_ratio": growth_ratio,
+        "mu_ratio": bilayer.mu_ratio,
+        "growth_ratio": bilayer.growth_ratio,
         "g_f_b1": b1.p,
         "g_f_exact_halfspace": loc.g_f,
         "c1_fe": c1_fe,

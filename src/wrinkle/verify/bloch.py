@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.analytic import weakly_nonlinear as wn
+from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.convergence import study_family
 from wrinkle.io import open_dataset
 from wrinkle.verify.report import Row, error_row, value_row
@@ -63,7 +64,7 @@ def point_rows(path, nu) -> list[Row]:
             note="relative error; the same material law, another discretisation and solver",
         )
     ]
-    c1_k = wn.c1_coefficient(info["mu_ratio"], info["growth_ratio"], nu).c1
+    c1_k = wn.c1_coefficient(Bilayer(info["mu_ratio"], info["growth_ratio"], nu)).c1
     c1_b, spread = info.get("c1_branch"), info.get("c1_branch_spread")
     if c1_b is not None:
         rows.append(

@@ -11,6 +11,7 @@ import numpy as np
 from wrinkle.analytic import critical as crit
 from wrinkle.analytic import finite_amplitude as fa
 from wrinkle.analytic import weakly_nonlinear as wn
+from wrinkle.bilayer import Bilayer
 from wrinkle.verify.report import (
     DIFFERS,
     UNRESOLVED,
@@ -39,7 +40,9 @@ def c1_sign_change(nu, res=None, bracket=(1.5, 2.2)):
     from scipy.optimize import brentq
 
     res = res or wn.DEFAULT_RES
-    return brentq(lambda m: wn.c1_coefficient(m, 1.0, nu, res).c1, *bracket, xtol=ROOT_XTOL)
+    return brentq(
+        lambda m: wn.c1_coefficient(Bilayer(m, 1.0, nu), res).c1, *bracket, xtol=ROOT_XTOL
+    )
 
 
 @functools.lru_cache(maxsize=16)
@@ -115,9 +118,13 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
     t0 = time.perf_counter()
     nu_lit = nus[-1]
     m_lit = 1 / float(wnl[0]["r_m"])
-    res = wn.c1_coefficient(m_lit, 1.0, nu_lit)
+    res = wn.c1_coefficient(Bilayer(m_lit, 1.0, nu_lit))
     c4, _ = fa.direct_C4(
-        m_lit, 1.0, nu_lit, res.kh_cr, res.g_f_cr, amplitudes=(0.03, 0.06, 0.09, 0.12), nh=4
+        Bilayer(m_lit, 1.0, nu_lit),
+        res.kh_cr,
+        res.g_f_cr,
+        amplitudes=(0.03, 0.06, 0.09, 0.12),
+        nh=4,
     )
     rows.append(literature_sign_row(m_lit, nu_lit, res.C4, c4, mus[-1], time.perf_counter() - t0))
     rows[0].evidence.append("#c1.C4_at_literature_sign_change")
@@ -145,9 +152,9 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
     # 3. the second method for C4 (and so the sign of c1): finite-amplitude energies
     for m, rg in ((10.0, 1.0), (2.5, 1.0), (1.75, 1.0)):
         t0 = time.perf_counter()
-        res = wn.c1_coefficient(m, rg, nu)
+        res = wn.c1_coefficient(Bilayer(m, rg, nu))
         c4, _ = fa.direct_C4(
-            m, rg, nu, res.kh_cr, res.g_f_cr, amplitudes=(0.03, 0.06, 0.09, 0.12), nh=4
+            Bilayer(m, rg, nu), res.kh_cr, res.g_f_cr, amplitudes=(0.03, 0.06, 0.09, 0.12), nh=4
         )
         rel = (c4 - res.C4) / abs(res.C4)
         rows.append(

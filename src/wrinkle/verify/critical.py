@@ -10,6 +10,7 @@ from scipy.optimize import minimize_scalar
 
 from wrinkle.analytic import asymptotic as asy
 from wrinkle.analytic import critical as crit
+from wrinkle.bilayer import Bilayer
 from wrinkle.prestate import nominal_strain
 from wrinkle.verify.report import (
     Row,
@@ -65,8 +66,10 @@ def critical_state_rows(pv, nu):
         if "eps_cr" in e:
             m, rg = e["mu_ratio"], e["growth_ratio"]
             t0 = time.perf_counter()
-            cs = crit.critical_state(m, rg, nu)
-            loose = crit.critical_state(m, rg, nu, xtol=1e3 * crit.XTOL, kh_tol=1e3 * crit.KH_TOL)
+            cs = crit.critical_state(Bilayer(m, rg, nu))
+            loose = crit.critical_state(
+                Bilayer(m, rg, nu), xtol=1e3 * crit.XTOL, kh_tol=1e3 * crit.KH_TOL
+            )
             bar = abs(loose.eps_f_cr - cs.eps_f_cr) + crit.XTOL * cs.eps_f_cr
             tol = printed_tolerance(e["eps_cr"])
             rows.append(
@@ -86,7 +89,7 @@ def critical_state_rows(pv, nu):
             xatol = 1e-4
 
             def minus_kh(m, rg=rg):
-                return -crit.local_minimum(m, rg, nu).kh  # max kh = min L_crw
+                return -crit.local_minimum(Bilayer(m, rg, nu)).kh  # max kh = min L_crw
 
             res, t = _timed(
                 minimize_scalar,
@@ -116,7 +119,7 @@ def critical_state_rows(pv, nu):
             for rg, claim in [(r, True) for r in e["local_minimum_exists_at_growth_ratio"]] + [
                 (r, False) for r in e["no_local_minimum_at_growth_ratio"]
             ]:
-                loc, t = _timed(crit.local_minimum, m, rg, nu)
+                loc, t = _timed(crit.local_minimum, Bilayer(m, rg, nu))
                 rows.append(
                     Row(
                         f"critical.local_minimum.mu{m:g}.rg{rg:g}",
@@ -187,7 +190,7 @@ def limit_rows(nu):
         )
     )
     khs = np.geomspace(1e-4, 50, 40)
-    gs, t = _timed(crit.curve, khs, 1.0, 1.0, nu)
+    gs, t = _timed(crit.curve, khs, Bilayer(1.0, 1.0, nu))
     spread = float((gs.max() - gs.min()) / gs.mean())
     tol = 1e4 * crit.XTOL
     rows.append(
@@ -210,7 +213,7 @@ def limit_rows(nu):
     t0 = time.perf_counter()
     fit = []
     for rm in rms:
-        loc = crit.local_minimum(1 / rm, 1.0, nu_i, kh_grid=np.geomspace(1e-4, 30, 60))
+        loc = crit.local_minimum(Bilayer(1 / rm, 1.0, nu_i), kh_grid=np.geomspace(1e-4, 30, 60))
         fit.append((loc.kh - asy.coef_g1(nu_i) * rm ** (1 / 3)) / rm)
     # (kh - g1 r_m^(1/3))/r_m = g2 + g3 r_m^(1/3) + ...: extrapolate in r_m^(1/3) to 0
     x = rms ** (1 / 3)

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from wrinkle.bilayer import Bilayer
 from wrinkle.io import open_dataset
 from wrinkle.verify.report import (
     DIFFERS,
@@ -262,10 +263,10 @@ def locking_row(nu_lock=0.499):
     from wrinkle.fe.model import BilayerModel
 
     t0 = time.perf_counter()
-    loc = crit.local_minimum(10.0, 1.0, nu_lock)
+    loc = crit.local_minimum(Bilayer(10.0, 1.0, nu_lock))
     L = 2 * math.pi / loc.kh
-    model = BilayerModel(10.0, 1.0, 4 * L, 30 * L, L, nu_lock)
-    g_ref = modal_growths(8, 4 * L, 30 * L, 10.0, 1.0, nu_lock)[0]
+    model = BilayerModel(Bilayer(10.0, 1.0, nu_lock), 4 * L, 30 * L, L)
+    g_ref = modal_growths(8, 4 * L, 30 * L, Bilayer(10.0, 1.0, nu_lock))[0]
     g, _ = locate(model, 8, g_ref)
     err = g / g_ref - 1
     return error_row(
