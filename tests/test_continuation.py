@@ -215,3 +215,31 @@ def test_broyden_updates_the_chord_along_a_stiffening_mode(update, maxit):
 def test_chord_update_is_checked():
     with pytest.raises(ValueError, match="chord_update must be 'broyden' or 'none'"):
         Params(chord_update="bfgs")
+
+
+class _NoisyLine(FunctionProblem):
+    """``R = u - p`` plus a rounding-like perturbation of size 1e-7 that no Newton step
+    removes, with that level declared as the problem's residual floor."""
+
+    LEVEL = 1e-7
+
+    def __init__(self):
+        def R(u, p):
+            x = u[0]
+            return [x - p + self.LEVEL * math.sin(1e9 * x)]
+
+        super().__init__(R, lambda u, p: np.array([[1.0]]), lambda u, p: [-1.0])
+
+    def residual_floor(self, u, p):
+        return self.LEVEL
+
+
+def test_a_tolerance_far_below_the_rounding_level_stops_at_the_level():
+    """newton_tol 1e-15 lies 1e8 below what R resolves (more than the 1e4 window in which
+    the floor is asked before Newton stalls): the corrector stops at the declared level
+    instead of failing, on every step."""
+    prob = _NoisyLine()
+    br = continuation(prob, [0.0], 0.0, Params(ds=0.1, p_max=1.0, newton_tol=1e-15))
+    assert br.points[-1].p >= 1.0 - 1e-9  # reached the end, not stopped at the start
+    for pt in br.points:
+        assert abs(pt.u[0] - pt.p) <= 4 * _NoisyLine.LEVEL

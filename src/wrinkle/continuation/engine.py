@@ -142,15 +142,17 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
         return None
 
 
-def stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None):
+def stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None, stalled=False):
     """The corrector's stop on ``|R|`` and on the arclength condition ``|N|``, neither below
     what the arithmetic resolves: ``|R| <= max(r_tol, 2 floor)`` with the problem's rounding
-    level of ``R`` (asked for only once ``|R|`` is within 1e4 of ``r_tol``), and
+    level of ``R`` (asked for once ``|R|`` is within 1e4 of ``r_tol``, or once Newton has
+    stalled, ``stalled``: its residual no longer halves, so that a tolerance far below the
+    rounding level stops there instead of failing), and
     ``|N| <= max(1e-12, 16 eps (|u| + |p|))`` (the update ``u + a - dp b`` rounds each entry by
     ``eps |u|``). ``floor``: the rounding level if already known (one corrector's iterates
     lie within a fraction of a step of each other, so it asks once). Returns ``(r_tol, n_tol,
     floor)``."""
-    if r_tol < nr <= 1e4 * r_tol:
+    if r_tol < nr and (nr <= 1e4 * r_tol or stalled):
         if floor is None:
             floor = problem.residual_floor(u, p)
         r_tol = max(r_tol, 2.0 * floor)
@@ -222,7 +224,10 @@ def _correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0
         N = problem.inner(tu, u - up) + float(tp * (p - pp))
         scale = max(1.0, float(np.linalg.norm(Rp)))
         nr = float(np.linalg.norm(R))
-        r_tol, n_tol, floor = stop_tolerances(problem, u, p, prm.newton_tol * scale, nr, floor)
+        stalled = not chord and nr > 0.5 * prev  # full Newton no longer contracting
+        r_tol, n_tol, floor = stop_tolerances(
+            problem, u, p, prm.newton_tol * scale, nr, floor, stalled
+        )
         if nr <= r_tol and abs(N) <= n_tol:
             if reuse and u_ref is not None and _near(problem, u, p, u_ref, p_ref):
                 return u, p, n_fact, fac, rp0 if chord else Rp
