@@ -5,7 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from wrinkle.continuation.deflation import Deflation, all_solutions, deflated_newton
+from wrinkle.continuation.deflation import (
+    Deflation,
+    all_solutions,
+    deflated_continuation,
+    deflated_newton,
+    soft_mode_guesses,
+)
 from wrinkle.continuation.problem import FunctionProblem
 
 
@@ -105,3 +111,98 @@ def test_a_search_that_would_return_to_a_known_root_fails():
     res = deflated_newton(prob, root + 1e-9, 0.0, Deflation(prob, known=[root]), maxit=3)
     assert not res.converged and res.u is None
     assert math.isfinite(res.residual)
+
+
+def _isola():
+    """``R = (u - p) ((u - 3)^2 + (p - 1)^2 - 1/4)``: the line ``u = p`` (stable) and,
+    disconnected from it, the circle ``u = 3 +- sqrt(1/4 - (p - 1)^2)`` for ``|p - 1| <=
+    1/2``, its upper half stable (``dR/du > 0``), its lower half unstable."""
+
+    def R(u, p):
+        return [(u[0] - p) * ((u[0] - 3) ** 2 + (p - 1) ** 2 - 0.25)]
+
+    def J(u, p):
+        x = u[0]
+        return np.array([[((x - 3) ** 2 + (p - 1) ** 2 - 0.25) + (x - p) * 2 * (x - 3)]])
+
+    return FunctionProblem(R, J)
+
+
+@pytest.mark.parametrize("shift", [1.0, 0.1])
+def test_deflated_continuation_finds_the_disconnected_branch(shift):
+    """From the line alone: the isola's two halves found by deflated searches from the
+    line's states, each continued over its whole range, with the right inertia; the stable
+    half's stretch is (0.5, 1.5) to within one step of the grid."""
+    prob = _isola()
+    ps = np.linspace(0.0, 2.0, 41)
+    out = deflated_continuation(prob, ps, [np.array([0.3])], shift=shift, max_norm=50.0)
+    branches = out.branches
+    assert len(branches) == 3
+    line = branches[0]
+    assert [s.method for s in line] == ["start"] + ["continued"] * 40
+    assert all(abs(s.u[0] - s.p) <= 1e-9 and s.negative == 0 for s in line)
+    halves = [b for b in branches.values() if b is not line]
+    assert {b[0].method for b in halves} == {"deflation"}
+    for b in halves:
+        assert all(s.method == "continued" for s in b[1:])
+        ps_b = [s.p for s in b]
+        assert min(ps_b) <= 0.55 + 1e-12 and max(ps_b) >= 1.45 - 1e-12  # the whole isola
+        assert np.allclose(np.diff(ps_b), 0.05)  # found once, then continued every step
+        for s in b:
+            r = math.sqrt(max(0.25 - (s.p - 1) ** 2, 0.0))
+            upper = s.u[0] >= 3.0
+            if r > 0.05:  # away from the folds (double roots: Newton converges linearly)
+                assert s.u[0] == pytest.approx(3.0 + (r if upper else -r), abs=1e-9)
+                assert s.negative == (0 if upper else 1)
+            else:
+                assert s.u[0] == pytest.approx(3.0 + (r if upper else -r), abs=1e-4)
+    stretches = out.stable_stretches()
+    (upper,) = [b for b in halves if b[len(b) // 2].u[0] > 3.0]
+    lo, hi = stretches[upper[0].branch]
+    assert 0.5 - 1e-12 <= lo <= 0.55 + 1e-12 and 1.45 - 1e-12 <= hi <= 1.5 + 1e-12
+
+
+def _pitchfork():
+    """``E = (1 - p) x^2 / 2 + y^2 + x^2 y / 2 + x^4 / 4``: the trivial state and, for
+    ``p > 1``, the buckled pair ``x = +-sqrt((p - 1) / 0.75)``, ``y = -x^2 / 4``,
+    mirror images under ``x -> -x``."""
+
+    def R(u, p):
+        x, y = u
+        return [(1 - p) * x + x * y + x**3, 2.0 * y + 0.5 * x * x]
+
+    def J(u, p):
+        x, y = u
+        return np.array([[1 - p + y + 3 * x * x, x], [x, 2.0]])
+
+    return FunctionProblem(R, J)
+
+
+@pytest.mark.parametrize(("images", "n_buckled"), [(None, 2), ("mirror", 1)])
+def test_mirror_copies_count_as_one_state(images, n_buckled):
+    prob = _pitchfork()
+
+    def mirror(u):
+        return [u, np.array([-u[0], u[1]])]
+
+    out = deflated_continuation(
+        prob,
+        np.linspace(0.8, 1.6, 17),
+        [np.array([0.01, 0.0])],
+        images=mirror if images else None,
+        guesses=soft_mode_guesses(prob, 0.2),  # the trivial state cannot break the symmetry
+        shift=0.1,
+        max_norm=20.0,
+    )
+    branches = list(out.branches.values())
+    buckled = [b for b in branches if abs(b[-1].u[0]) > 1e-6]
+    assert len(branches) == 1 + n_buckled and len(buckled) == n_buckled
+    for b in buckled:
+        assert b[0].method == "deflation" and b[0].p > 1.0
+        for s in b:
+            x, y = s.u
+            assert s.p == pytest.approx(1 + 0.75 * x * x, abs=1e-9)  # slope 1 - 1/4
+            assert y == pytest.approx(-x * x / 4, abs=1e-9)
+            assert s.negative == 0  # supercritical: the buckled states are stable
+    trivial = branches[0]
+    assert all(s.negative == (1 if s.p > 1 + 1e-9 else 0) for s in trivial)

@@ -127,7 +127,7 @@ def deflated_newton(
     floor = None
     scale = max(1.0, float(np.linalg.norm(problem.dp(u, p))))
     n_fact = 0
-    nr = math.nan
+    nr = prev = math.nan
     for it in range(maxit + 1):
         try:
             R = problem.residual(u, p)
@@ -136,7 +136,8 @@ def deflated_newton(
         nr = float(np.linalg.norm(R))
         if not math.isfinite(nr):
             return DeflatedResult(None, False, it, n_fact, "non-finite residual", nr)
-        r_tol, _, floor = stop_tolerances(problem, u, p, tol * scale, nr, floor)
+        r_tol, _, floor = stop_tolerances(problem, u, p, tol * scale, nr, floor, nr > 0.5 * prev)
+        prev = nr
         if nr <= r_tol:
             dist = deflation.distance(u)
             if dist <= 1e-6 * max(1.0, math.sqrt(max(problem.inner(u, u), 0.0))):
@@ -191,3 +192,140 @@ def all_solutions(problem: Problem, guesses, p: float, deflation: Deflation, max
             found.append(res)
             deflation.add(res.u)
     return found
+
+
+@dataclass
+class DeflatedState:
+    """One solution of deflated continuation at ``p``: its inertia (``negative`` eigenvalues
+    of ``J``; 0: stable), the branch it belongs to and how it was found there: ``"start"``,
+    ``"continued"`` from the branch's state at the previous ``p``, or ``"deflation"`` (a new
+    branch, found by a deflated search)."""
+
+    p: float
+    u: np.ndarray
+    negative: int
+    branch: int
+    method: str
+    residual: float
+
+
+@dataclass
+class DeflatedContinuation:
+    """Every state found, per parameter value (``steps[i]`` at ``p_values[i]``), and per
+    branch (``branches[id]``: its states in order of ``p``)."""
+
+    p_values: list
+    steps: list
+    factorisations: int = 0
+    searches: int = 0
+
+    @property
+    def branches(self) -> dict:
+        out = {}
+        for states in self.steps:
+            for s in states:
+                out.setdefault(s.branch, []).append(s)
+        return out
+
+    def stable_stretches(self) -> dict:
+        """Per branch: ``(p_first, p_last)`` of its stable states, on the grid of ``p`` (the
+        ends to within one grid step; a branch with none is left out)."""
+        out = {}
+        for b, states in self.branches.items():
+            ps = [s.p for s in states if s.negative == 0]
+            if ps:
+                out[b] = (min(ps), max(ps))
+        return out
+
+
+def deflated_continuation(
+    problem: Problem,
+    p_values,
+    starts,
+    *,
+    images=None,
+    power: float = 2.0,
+    shift: float = 1.0,
+    guesses=None,
+    max_new: int = 10,
+    **newton,
+) -> DeflatedContinuation:
+    """Deflated continuation (Farrell, Beentjes & Birkisson 2016; ``defcon``) over the
+    parameter values ``p_values``: every branch is followed from one value to the next by a
+    Newton solve deflated of the solutions already found at the new value (so that two
+    branches cannot land on one solution), then deflated searches from each previous state
+    (and from ``guesses(p, states)``, e.g. perturbations along soft eigenvectors) look for
+    new solutions at the new value: each one starts a new branch. ``starts``: initial
+    guesses at ``p_values[0]``. ``images``: the symmetric copies of a state (its own first),
+    which count as the same solution. Newton settings (``tol``, ``maxit``, ``max_step``,
+    ``max_norm``) as :func:`deflated_newton`. A branch that no Newton solve continues ends
+    (at a fold, or where it leaves the evaluable states).
+
+    Cost: per value of ``p`` one deflated Newton per branch plus one search per previous
+    state, each an iteration of one factorisation; the inertia of every state one more."""
+    out = DeflatedContinuation(list(map(float, p_values)), [])
+    next_id = 0
+    prev: list[DeflatedState] = []
+
+    def inertia(u, p):
+        out.factorisations += 1
+        return problem.factorise(problem.jacobian(u, p)).negative
+
+    for i, p in enumerate(out.p_values):
+        defl = Deflation(problem, power=power, shift=shift, images=images)
+        states: list[DeflatedState] = []
+
+        def keep(res, branch, method, p=p, defl=defl, states=states):
+            defl.add(res.u)
+            states.append(DeflatedState(p, res.u, inertia(res.u, p), branch, method, res.residual))
+
+        if i == 0:
+            for u0 in starts:
+                res = deflated_newton(problem, np.asarray(u0, float), p, defl, **newton)
+                out.factorisations += res.factorisations
+                if res.converged:
+                    keep(res, next_id, "start")
+                    next_id += 1
+        else:
+            for s in prev:  # continue every branch, deflating what is already found here
+                res = deflated_newton(problem, s.u, p, defl, **newton)
+                out.factorisations += res.factorisations
+                if res.converged:
+                    keep(res, s.branch, "continued")
+        seeds = [s.u for s in (prev if i else states)]
+        if guesses is not None:
+            seeds += list(guesses(p, prev if i else states))
+        for g in seeds:  # deflated searches for new branches
+            for _ in range(max_new):
+                if defl.known and defl.distance(g) == 0.0:
+                    break  # the guess is a known solution: M is infinite there
+                out.searches += 1
+                res = deflated_newton(problem, g, p, defl, **newton)
+                out.factorisations += res.factorisations
+                if not res.converged:
+                    break
+                keep(res, next_id, "deflation")
+                next_id += 1
+        out.steps.append(states)
+        prev = states
+    return out
+
+
+def soft_mode_guesses(problem: Problem, amplitude: float, modes: int = 1):
+    """``guesses`` for :func:`deflated_continuation`: each state moved by ``+- amplitude``
+    (arclength metric) along its ``modes`` softest eigenvectors (the factorisation's
+    near-null space by inverse iteration). A deflated search from a symmetric state stays in
+    its symmetry class; these seeds leave it along the modes that lose stability first."""
+
+    def guesses(p, states):
+        out = []
+        for s in states:
+            fac = problem.factorise(problem.jacobian(s.u, p))
+            V = np.asarray(fac.nulls(modes, len(s.u)))
+            for j in range(V.shape[1]):
+                v = V[:, j]
+                v = v / math.sqrt(max(problem.inner(v, v), 1e-300))
+                out += [s.u + amplitude * v, s.u - amplitude * v]
+        return out
+
+    return guesses
