@@ -207,6 +207,7 @@ class DeflatedState:
     branch: int
     method: str
     residual: float
+    dudp: np.ndarray | None = None  # the branch's slope -J^-1 dR/dp (None where singular)
 
 
 @dataclass
@@ -258,8 +259,11 @@ def deflated_continuation(
     new solutions at the new value: each one starts a new branch. ``starts``: initial
     guesses at ``p_values[0]``. ``images``: the symmetric copies of a state (its own first),
     which count as the same solution. Newton settings (``tol``, ``maxit``, ``max_step``,
-    ``max_norm``) as :func:`deflated_newton`. A branch that no Newton solve continues ends
-    (at a fold, or where it leaves the evaluable states).
+    ``max_norm``) as :func:`deflated_newton`. A branch is continued from the tangent
+    predictor ``u + dp du/dp`` (``du/dp = -J^-1 dR/dp`` from the factorisation that gives its
+    inertia; the predictor's step capped at ``max_step``), else from its state at the
+    previous value; one that no Newton solve continues ends (at a fold, or where it leaves
+    the evaluable states).
 
     Cost: per value of ``p`` one deflated Newton per branch plus one search per previous
     state, each an iteration of one factorisation; the inertia of every state one more."""
@@ -267,9 +271,22 @@ def deflated_continuation(
     next_id = 0
     prev: list[DeflatedState] = []
 
-    def inertia(u, p):
+    cap = newton.get("max_step", math.inf)
+
+    def inertia_and_slope(u, p):
         out.factorisations += 1
-        return problem.factorise(problem.jacobian(u, p)).negative
+        fac = problem.factorise(problem.jacobian(u, p))
+        dudp = None if fac.singular else -fac.solve(problem.dp(u, p))
+        if dudp is not None and not np.all(np.isfinite(dudp)):
+            dudp = None
+        return fac.negative, dudp
+
+    def predict(s, p):
+        if s.dudp is None:
+            return s.u
+        step = (p - s.p) * s.dudp
+        size = math.sqrt(max(problem.inner(step, step), 0.0))
+        return s.u + (step if size <= cap else step * (cap / size))
 
     for i, p in enumerate(out.p_values):
         defl = Deflation(problem, power=power, shift=shift, images=images)
@@ -277,7 +294,8 @@ def deflated_continuation(
 
         def keep(res, branch, method, p=p, defl=defl, states=states):
             defl.add(res.u)
-            states.append(DeflatedState(p, res.u, inertia(res.u, p), branch, method, res.residual))
+            neg, dudp = inertia_and_slope(res.u, p)
+            states.append(DeflatedState(p, res.u, neg, branch, method, res.residual, dudp))
 
         if i == 0:
             for u0 in starts:
@@ -288,8 +306,12 @@ def deflated_continuation(
                     next_id += 1
         else:
             for s in prev:  # continue every branch, deflating what is already found here
-                res = deflated_newton(problem, s.u, p, defl, **newton)
+                guess = predict(s, p)
+                res = deflated_newton(problem, guess, p, defl, **newton)
                 out.factorisations += res.factorisations
+                if not res.converged and guess is not s.u:  # (past a fold the slope misleads)
+                    res = deflated_newton(problem, s.u, p, defl, **newton)
+                    out.factorisations += res.factorisations
                 if res.converged:
                     keep(res, s.branch, "continued")
         seeds = [s.u for s in (prev if i else states)]
