@@ -219,6 +219,7 @@ class DeflatedContinuation:
     steps: list
     factorisations: int = 0
     searches: int = 0
+    ends: dict = field(default_factory=dict)  # branch -> (p, why its continuation failed)
 
     @property
     def branches(self) -> dict:
@@ -314,6 +315,8 @@ def deflated_continuation(
                     out.factorisations += res.factorisations
                 if res.converged:
                     keep(res, s.branch, "continued")
+                else:
+                    out.ends[s.branch] = (p, res.reason)
         seeds = [s.u for s in (prev if i else states)]
         if guesses is not None:
             seeds += list(guesses(p, prev if i else states))
