@@ -1,0 +1,44 @@
+"""The CLI is assembled from declarations: each verb beside its run function, each option
+named after a declared quantity typed by that quantity's converter."""
+
+import argparse
+
+from wrinkle import cli
+from wrinkle.options import QUANTITIES
+
+
+def _verbs():
+    p = cli.build_parser()
+    sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
+    return sub.choices
+
+
+def test_every_declared_verb_is_in_the_parser_with_its_run_function():
+    verbs = _verbs()
+    assert list(verbs) == list(cli.VERBS)
+    for name, v in cli.VERBS.items():
+        assert verbs[name].get_default("func") is v.run
+        assert v.run.__name__ == "cmd_" + name.replace("-", "_")
+
+
+#: options that share a quantity's name but are not that quantity (a file)
+NOT_THE_QUANTITY = {("plot", "modes")}  # fig7's exploration file, not a count of modes
+
+
+def test_an_option_named_after_a_quantity_is_typed_by_it():
+    typed = 0
+    for name, sp in _verbs().items():
+        for a in sp._actions:
+            if a.dest in QUANTITIES and (name, a.dest) not in NOT_THE_QUANTITY:
+                assert getattr(a.type, "__name__", None) == a.dest, (name, a.dest)
+                typed += 1
+    assert typed >= 40  # mu_ratio, growth_ratio, nu, ... across the verbs
+
+
+def test_the_bilayer_options_are_declared_once():
+    for v in cli.VERBS.values():
+        flags = [o.flag for o in v.options]
+        assert len(flags) == len(set(flags)), v.name
+        if "--mu-ratio" in flags and "--growth-ratio" in flags:
+            mu = next(o for o in v.options if o.flag == "--mu-ratio")
+            assert mu is cli.MU_RATIO
