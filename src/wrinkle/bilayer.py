@@ -63,6 +63,3 @@ class Bilayer:
 
     def as_dict(self) -> dict:
         return {"mu_ratio": self.mu_ratio, "growth_ratio": self.growth_ratio, "nu": self.nu}
-
-    def __str__(self) -> str:
-        return f"mu_f/mu_s = {self.mu_ratio:g}, r_g = {self.growth_ratio:g}, nu = {self.nu:g}"

@@ -118,7 +118,7 @@ def vars_config(args):
 
 MU_RATIO = option("--mu-ratio", "mu_ratio", required=True, help="mu_f/mu_s (> 0)")
 GROWTH_RATIO = option("--growth-ratio", "growth_ratio", required=True, help="g_s/g_f (>= 0)")
-NU = option("--nu", "nu", default=0.49, help="Poisson ratio in (-1, 0.5)")
+NU = option("--nu", "nu", default=0.49)  # help: the declared quantity's
 #: the bilayer of a verb that computes one point (mu_f/mu_s, g_s/g_f, nu)
 BILAYER = (MU_RATIO, GROWTH_RATIO, NU)
 OUT = option("--out", required=True)
@@ -231,7 +231,7 @@ def cmd_curve(args):
     "sweep-mu",
     "critical states vs mu_f/mu_s -> netCDF (Fig 3 data)",
     GROWTH_RATIO.but(required=False, default=1.0, help=None),
-    NU.but(help=None),
+    NU,
     MU_MIN.but(required=True),
     MU_MAX.but(required=True),
     NUM.but(required=True),
@@ -274,7 +274,7 @@ def cmd_sweep_growth(args):
 @verb(
     "accuracy-critical",
     "error against run time of the analytic stage -> netCDF",
-    NU.but(help=None),
+    NU,
     MU_MIN.but(default=1.5),
     MU_MAX.but(default=1000.0),
     NUM.but(default=24),
@@ -294,7 +294,7 @@ def cmd_accuracy_critical(args):
 @verb(
     "landscape",
     "critical states on a (mu_f/mu_s, r_g) grid -> netCDF",
-    NU.but(help=None),
+    NU,
     MU_MIN.but(default=1.01),
     MU_MAX.but(default=100.0),
     RG_MIN.but(default=0.0),
@@ -384,7 +384,7 @@ def cmd_c1_boundary(args):
 @verb(
     "transition-point",
     "mu_f/mu_s where the c1 = 0 curve meets the Biot threshold",
-    NU.but(help=None),
+    NU,
     option("--lo", "mu_ratio", default=2.0, help="bracket in mu_f/mu_s"),
     option("--hi", "mu_ratio", default=30.0, help="bracket in mu_f/mu_s"),
 )
@@ -399,7 +399,7 @@ def cmd_transition_point(args):
 @verb(
     "c1-curve",
     "Fig 6 data: c1 = 0 and Biot curves -> netCDF",
-    NU.but(help=None),
+    NU,
     MU_MIN.but(default=1.5),
     MU_MAX.but(default=50.0),
     NUM.but(default=40),
@@ -429,7 +429,7 @@ def cmd_c1_curve(args):
         required=True,
         help="comma-separated mu_f/mu_s",
     ),
-    NU.but(help=None),
+    NU,
     option("--delta", "delta", default=0.02),
     WORKERS,
     OUT,
@@ -466,7 +466,7 @@ def c1_table(ds):
     return "\n".join(lines) + "\n"
 
 
-@verb("accuracy-c1", "c1 error against resolution -> netCDF", NU.but(help=None), OUT, CONFIG)
+@verb("accuracy-c1", "c1 error against resolution -> netCDF", NU, OUT, CONFIG)
 def cmd_accuracy_c1(args):
     from wrinkle import io
     from wrinkle.analytic import studies
@@ -523,7 +523,7 @@ def cmd_fe_width(args):
     "table2",
     "Table 2 (FE) beside the paper -> markdown + netCDF",
     PAPER_VALUES,
-    NU.but(help=None),
+    NU,
     DEPTH,
     MESH.but(help=None),
     OUT_MD,
@@ -587,7 +587,7 @@ def table2_markdown(ds, paper_rows):
 @verb(
     "accuracy-fe",
     "FE eigenvalue error vs DOFs -> netCDF",
-    NU.but(help=None),
+    NU,
     LEVELS.but(default=[0, 1, 2, 3, 4]),
     OUT,
     CONFIG,
@@ -976,7 +976,7 @@ def cmd_plot(args):
         default=[],
         help="store their Biot thresholds",
     ),
-    NU.but(help=None),
+    NU,
     OUT,
     CONFIG,
 )

@@ -35,11 +35,6 @@ class BilayerModel:
         degree=DEFAULT_DEGREE,
     ):
         self.bilayer = bilayer
-        self.mu_ratio, self.growth_ratio, self.nu = (
-            bilayer.mu_ratio,
-            bilayer.growth_ratio,
-            bilayer.nu,
-        )
         self.length, self.depth = float(length), float(depth)
         self.level = level
         self.degree = check_degree(degree)
@@ -64,6 +59,18 @@ class BilayerModel:
         self.el_dofs = num[m.conn].reshape(len(m.conn), 2 * m.conn.shape[1])
         self.X = X
         self._pattern()
+
+    @property
+    def mu_ratio(self):
+        return self.bilayer.mu_ratio
+
+    @property
+    def growth_ratio(self):
+        return self.bilayer.growth_ratio
+
+    @property
+    def nu(self):
+        return self.bilayer.nu
 
     # --- sparsity pattern ----------------------------------------------------------------
     def _pattern(self):
