@@ -88,6 +88,9 @@ multistability:               # Fig 9: stable states off the loading path + moda
   widths: [5, 6, 7]           # L / L_crw
   mesh: 4                     # the finest level: off-path stability changes from level 3 to 4
                               # (README "Fig 9"); level 2 gets the verdict after doubling wrong
+  method: both                # search: homotopy (dent layouts), deflation (none), both side by side
+  deflation_at: [0.5]         # deflated searches at g* (fractions of the last stable stretch)
+  deflation_modes: 4          # seeds: the observable state +- along its 4 softest eigenvectors
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
   layouts:                    # search: further dent layouts (positions in wavelengths) per width
     - {width: 7, dents: [0, 4, 7]}   # the paper's adjacent quadrupling + tripling blocks
@@ -96,6 +99,7 @@ multistability:               # Fig 9: stable states off the loading path + moda
                               # first that lands; landing is not monotone in the size)
   check_meshes: [3]           # each width's loading path again on level 3 (rule path_level_check;
                               # a coarser level is a comparison, "info"; a finer one must agree)
+  check_deflation: [3]        # each width's deflated search again on level 3
   check_searches:             # on level 3: the dent layouts aimed at the paper's quintupling,
     - {width: 5, blocks: [5], mesh: 3}                        # septupling and 4 + 3 blocks
     - {width: 7, blocks: [7], mesh: 3, layouts: [[0, 4, 7]]}

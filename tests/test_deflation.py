@@ -206,3 +206,17 @@ def test_mirror_copies_count_as_one_state(images, n_buckled):
             assert s.negative == 0  # supercritical: the buckled states are stable
     trivial = branches[0]
     assert all(s.negative == (1 if s.p > 1 + 1e-9 else 0) for s in trivial)
+
+
+def test_a_search_that_leaves_max_distance_stops_there():
+    """From (0.3, 0.7, 0) the undeflated Newton ends on (1, 2, 1), 1.8 away, its first iterate
+    (1.82, 3.21, ...) overshooting beyond 3: a search allowed only 0.5 (or 3) from its guess
+    stops there with "left max_distance" and no state; allowed 10, it converges."""
+    prob = _quadrics()
+    guess = np.array([0.3, 0.7, 0.0])
+    free = deflated_newton(prob, guess, 0.0, Deflation(prob))
+    assert free.converged and _key(free.u) == (1, 2, 1)
+    near = deflated_newton(prob, guess, 0.0, Deflation(prob), max_distance=0.5)
+    assert not near.converged and near.reason == "left max_distance" and near.u is None
+    assert not deflated_newton(prob, guess, 0.0, Deflation(prob), max_distance=3.0).converged
+    assert deflated_newton(prob, guess, 0.0, Deflation(prob), max_distance=10.0).converged

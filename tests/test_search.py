@@ -105,3 +105,52 @@ def test_removing_the_imperfection_returns_the_flat_state(small):
     x0, fold = remove_imperfection(small, F, 0.01, g, x_imp)
     assert fold is None
     assert np.linalg.norm(x0 - x_flat) < 1e-8 * np.linalg.norm(x_flat)
+
+
+@pytest.fixture(scope="module")
+def two_wave_path(small):
+    """The 2-wavelength model's exploration to B2: the observable wrinkle and, from the
+    branch switching at B1, its half-wavelength-shifted copy."""
+    from wrinkle.path.explore import explore
+
+    ex = explore(small, 0.05, 0.3, max_depth=2, log=None, crease_pathway=False)
+    return {b.role: b.branch for b in ex.branches}
+
+
+def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small, two_wave_path):
+    """Deflated Newton from the observable wrinkle (deflated, with its mirror image) finds the
+    half-wavelength-shifted wrinkle, a stable state the exploration reaches only by branch
+    switching at B1; every state it returns is an equilibrium with its own inertia and none
+    is known. With the shifted wrinkle deflated too, it is not returned again."""
+    from wrinkle.path.search import deflation_search, same_pattern
+
+    obs = [p for p in two_wave_path["observable"].points if p.stable]
+    mid = obs[len(obs) // 2]
+    g = mid.p
+    shifted = min(two_wave_path["shifted copy"].points, key=lambda p: abs(p.p - g))
+    assert abs(shifted.p - g) < 0.02  # the copy is traced over the same growths
+
+    def search(known):
+        return deflation_search(
+            small, [g], lambda _: known, (0.05, 0.3), modes=2, amplitudes=(0.5,), shifts=(1.0,)
+        )
+
+    def is_shifted(f):
+        from wrinkle.continuation.engine import Params, correct
+
+        y = correct(small, shifted.u, g, np.append(np.zeros(len(shifted.u)), 1.0), Params())[0]
+        return same_pattern(small, f.x, y, g, 1e-4) is not None
+
+    finds = search([("observable", mid.u)])
+    scale = max(1.0, float(np.linalg.norm(small.dp(mid.u, g))))
+    for f in finds:
+        assert f.method == "deflation" and f.new and f.g == g
+        assert np.linalg.norm(small.residual(f.x, g)) <= 1e-9 * scale
+        assert f.negative == small.factorise(small.jacobian(f.x, g)).negative
+        assert same_pattern(small, f.x, mid.u, g, 1e-4) is None  # not the deflated state
+    hit = [f for f in finds if is_shifted(f)]
+    assert len(hit) == 1 and hit[0].negative == 0
+
+    y = hit[0].x
+    again = search([("observable", mid.u), ("shifted", y)])
+    assert not any(is_shifted(f) for f in again)

@@ -733,3 +733,42 @@ def test_fig9_rows_take_the_union_of_both_searches_with_each_states_method(tmp_p
     search = rows["multistability.L7.search"]
     assert "blocks 4+3 (deflation, stable 0.1540-0.1700)" in search.ours
     assert "1 dent patterns, 1 states found by deflation" in search.quantity
+
+
+def test_fig9_search_row_names_both_methods_and_the_coarser_deflated_search(tmp_path):
+    """A state both searches found says so; a deflation state is looked up in the deflated
+    search repeated on level 3 (found there, or not), and the row carries both searches'
+    costs."""
+    from wrinkle.verify.multistability import multistability_rows
+
+    both = {
+        **_state("dents at 0, 4, 7", "blocks 4+3", 0, "blocks 4+3", g=(0.1540, 0.1700)),
+        "method": "homotopy",
+        "also_found_by": "deflation",
+    }
+    d14 = {
+        **_state("deflation, g_f = 0.15447, ...", "period-14-tupling", 0, "period-14-tupling"),
+        "g_f_from": 0.1537,
+        "g_f_to": 0.1554,
+        "method": "deflation",
+    }
+    d9 = {**d14, "stable_pattern": "blocks 9+5", "pattern": "blocks 9+5", "g_f_from": 0.1545}
+    off = [{**s, "stable_at_g_star": True} for s in (both, d14, d9)]
+    run = _fig9_run(tmp_path, 7, PTS, [both, d14, d9], off)
+    d = json.loads(open(run).read())
+    d.update(homotopy_runtime_s=1200.0, deflation_runtime_s=400.0, deflation_searches=33)
+    d["deflation_factorisations"] = 1965
+    open(run, "w").write(json.dumps(d))
+    chk = tmp_path / "width~7" / "mesh~3"
+    chk.mkdir(parents=True)
+    (chk / "deflation.json").write_text(
+        json.dumps({**d, "search": [d14], "stable_off_observable_path": [off[1]]})
+    )
+    rows = multistability_rows(PV9, [run], mesh=4, search_checks=[str(chk / "deflation.json")])
+    search = {r.id: r for r in rows}["multistability.L7.search"]
+    assert "blocks 4+3 (homotopy + deflation, stable 0.1540-0.1700)" in search.ours
+    assert "period-14-tupling (deflation, stable 0.1537-0.1554; level 3: also found)" in search.ours
+    assert "blocks 9+5 (deflation, stable 0.1545-0.1554; level 3: not found)" in search.ours
+    assert "homotopy 1200 s, deflation 400 s (33 deflated searches, 1965 factorisations)" in (
+        search.note
+    )

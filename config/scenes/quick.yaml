@@ -44,5 +44,6 @@ multistability:               # paper scene only
   widths: []
   check_meshes: []
   check_searches: []
+  check_deflation: []
 convergence:                  # paper scene only
   points: []

@@ -655,7 +655,8 @@ def _exploration_problem(args):
 
 @verb(
     "multistability",
-    "stable states off the observable path (imperfection-homotopy search) and modal nudging",
+    "stable states off the observable path (imperfection homotopy and/or deflation) and modal "
+    "nudging",
     BILAYER,
     WIDTH,
     DEPTH,
@@ -676,6 +677,21 @@ def _exploration_problem(args):
         "(repeatable)",
     ),
     option("--delta", "delta", default=0.01, help="dent traction / mu_s"),
+    option(
+        "--method",
+        choices=("homotopy", "deflation", "both"),
+        default="homotopy",
+        help="the search: imperfection homotopy of the dent layouts, deflated Newton, or both",
+    ),
+    option(
+        "--deflation-at",
+        "stretch_fraction",
+        nargs="+",
+        default=[0.5, 1.25],
+        help="growths of the deflated searches, fractions of the observable path's last stable "
+        "stretch from its start (0.5: g*; above 1: beyond its end)",
+    ),
+    option("--deflation-modes", "soft_modes", default=4),
     option(
         "--nudge",
         "delta",
@@ -704,6 +720,9 @@ def cmd_multistability(args):
         delta=args.delta,
         nudge_deltas=args.nudge,
         layouts=args.layout,
+        method=args.method,
+        deflation_at=args.deflation_at,
+        deflation_modes=args.deflation_modes,
     )
     ds = multistability_dataset(res, prob)
     ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
@@ -716,6 +735,9 @@ def cmd_multistability(args):
             {
                 "shape": f.shape,
                 "method": f.method,
+                "also_found_by": f.also_found_by,
+                "g_f": f.g,
+                "factorisations": f.factorisations,
                 "negative": f.negative,
                 "new": f.new,
                 "same_as": f.same_as,
@@ -734,6 +756,7 @@ def cmd_multistability(args):
             {
                 "shape": f.shape,
                 "method": f.method,
+                "also_found_by": f.also_found_by,
                 "g_f_from": f.g_from,
                 "g_f_to": f.g_to,
                 "pattern": f.stable_pattern,
@@ -744,6 +767,9 @@ def cmd_multistability(args):
         ],
         "nudging": res.nudging,
         "homotopy_runtime_s": res.homotopy_runtime_s,
+        "deflation_runtime_s": res.deflation_runtime_s,
+        "deflation_searches": res.deflation_cost.get("searches", 0),
+        "deflation_factorisations": res.deflation_cost.get("factorisations", 0),
         "observable_stable_patterns": [
             {"label": p.label, "pattern": p.mode, "g_f_from": p.g_f}
             for p in ex.points

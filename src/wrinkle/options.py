@@ -87,6 +87,10 @@ QUANTITIES = {
     "depth": Quantity("number", 0.0, 1e5, True, False, "substrate depth h_s / h_f"),
     "delta": Quantity("number", 0.0, 0.5, True, False, "relative offset or dent traction / mu_s"),
     "block": Quantity("number", 1.0, 40.0, help="dent spacing in wavelengths"),
+    "stretch_fraction": Quantity(
+        "number", 0.0, 3.0, help="growth along a stable stretch, from its start (0.5: g*)"
+    ),
+    "soft_modes": Quantity("integer", 1, 20, help="softest eigenvectors seeding a search"),
 }
 
 

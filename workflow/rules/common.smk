@@ -137,7 +137,9 @@ CONV_REPORT = (
 )
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {
-    k: v for k, v in MULTI.items() if k not in ("check_meshes", "check_searches")
+    k: v
+    for k, v in MULTI.items()
+    if k not in ("check_meshes", "check_searches", "check_deflation")
 }
 
 
@@ -149,6 +151,10 @@ def multistability_search_check_files():
         f"blocks~{'-'.join(num(b) for b in c['blocks'])}.json"
         for c in MULTI.get("check_searches", [])
         if num(c["width"]) in MULTI_W
+    ] + [
+        f"{R}/accuracy/multistability_check/width~{w}/mesh~{k}/deflation.json"
+        for w in MULTI_W
+        for k in MULTI.get("check_deflation", [])
     ]
 
 

@@ -241,6 +241,7 @@ rule multistability:
     params:
         m=MULTI_RUN,
         nudge=" ".join(num(d) for d in MULTI["nudge"]),
+        deflation_at=" ".join(num(t) for t in MULTI["deflation_at"]),
         blocks=" ".join(num(b) for b in MULTI["blocks"]),
         layouts=lambda wc: " ".join(
             "--layout " + ",".join(num(x) for x in lay["dents"])
@@ -261,6 +262,8 @@ rule multistability:
         "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
         "--nu {params.nu} --mesh {params.m[mesh]} --blocks {params.blocks} {params.layouts} "
+        "--method {params.m[method]} --deflation-at {params.deflation_at} "
+        "--deflation-modes {params.m[deflation_modes]} "
         "--delta {params.m[delta]} --nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
@@ -298,6 +301,41 @@ rule multistability_search_check:
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
         "--nu {params.nu} --mesh {wildcards.mesh} --blocks {params.blocks} {params.layouts} "
         "--delta {params.m[delta]} --nudge --out {output.nc} --config {params.cfg:q} "
+        "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
+
+
+# The deflated search repeated on another mesh (no homotopy, no nudging): are the states it
+# finds at the scene's level found, and stable, on the next coarser one too?
+rule multistability_deflation_check:
+    output:
+        nc=f"{R}/accuracy/multistability_check/width~{{w}}/mesh~{{mesh}}/deflation.nc",
+        json=f"{R}/accuracy/multistability_check/width~{{w}}/mesh~{{mesh}}/deflation.json",
+    log:
+        f"{R}/logs/multistability_check/width~{{w}}/mesh~{{mesh}}/deflation.log",
+    benchmark:
+        f"{R}/benchmarks/multistability_check/width~{{w}}/mesh~{{mesh}}/deflation.tsv"
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    params:
+        m=MULTI_RUN,
+        nu=config["nu"],
+        deflation_at=" ".join(num(t) for t in MULTI["deflation_at"]),
+        cfg=lambda wc: json.dumps(
+            {
+                "scene": config["scene"],
+                "nu": config["nu"],
+                "multistability": MULTI_RUN,
+                "check": dict(wc),
+            },
+            sort_keys=True,
+        ),
+    shell:
+        "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
+        "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
+        "--nu {params.nu} --mesh {wildcards.mesh} --method deflation "
+        "--deflation-at {params.deflation_at} --deflation-modes {params.m[deflation_modes]} "
+        "--nudge --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
 

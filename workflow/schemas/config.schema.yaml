@@ -21,6 +21,8 @@ $defs:
   width_over_lcrw: {type: number}
   delta: {type: number}
   block: {type: number}
+  stretch_fraction: {type: number}
+  soft_modes: {type: integer}
   refinement_family: {type: string}
   logrange:
     type: object
@@ -269,7 +271,7 @@ properties:
   multistability:
     type: object
     additionalProperties: false
-    required: [mu_ratio, growth_ratio, widths, mesh, blocks, delta, nudge]
+    required: [mu_ratio, growth_ratio, widths, mesh, method, blocks, delta, nudge]
     description: Fig 9, stable states off the natural loading path and modal nudging
     properties:
       mu_ratio: {$ref: "#/$defs/mu_ratio"}
@@ -287,6 +289,18 @@ properties:
           properties:
             width: {$ref: "#/$defs/width_over_lcrw"}
             dents: {type: array, minItems: 1, items: {type: number, minimum: 0}}
+      method:
+        type: string
+        enum: [homotopy, deflation, both]
+        description: the search for stable states off the loading path, imperfection homotopy
+          of the dent layouts, deflated Newton (no layout), or both side by side
+      deflation_at:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/stretch_fraction"}
+        description: growths of the deflated searches, as fractions of the observable path's
+          last stable stretch from its start (0.5 is g*; above 1, beyond its end)
+      deflation_modes: {$ref: "#/$defs/soft_modes"}
       delta: {$ref: "#/$defs/delta"}
       nudge: {type: array, items: {$ref: "#/$defs/delta"}}
       check_meshes:
@@ -295,6 +309,11 @@ properties:
         description: other mesh levels on which each width's loading path is explored again
           (rule path_level_check); a finer level must reproduce whether a stable pattern follows
           doubling, a coarser one is a comparison (info)
+      check_deflation:
+        type: array
+        items: {$ref: "#/$defs/mesh_level"}
+        description: other mesh levels on which each width's deflated search is repeated (no
+          homotopy, no nudging), to confirm the states it finds
       check_searches:
         type: array
         description: searches repeated on another mesh for some dent spacings (no nudging),

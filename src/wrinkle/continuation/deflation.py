@@ -30,7 +30,8 @@ root: the closed-form tests then miss roots); the iteration stops, converged,
 when ``|R|`` (the undeflated residual: ``G`` also vanishes at infinity) meets the corrector's
 stop (:func:`~wrinkle.continuation.engine.stop_tolerances`: the tolerance floored at the
 problem's rounding level) away from the known solutions (within ``1e-6 |u|`` of one: a
-failure), and fails when it leaves ``max_norm`` or the budget is spent.
+failure), and fails when it leaves ``max_norm``, moves more than ``max_distance`` from its
+guess, or the budget is spent.
 """
 
 from __future__ import annotations
@@ -119,11 +120,13 @@ def deflated_newton(
     maxit: int = 60,
     max_step: float = math.inf,
     max_norm: float = math.inf,
+    max_distance: float = math.inf,
 ) -> DeflatedResult:
     """Newton on the deflated residual at fixed ``p`` from ``u0`` (module docstring): one
     factorisation of ``J`` and one solve per iteration. ``tol``: ``|R|`` relative to
     ``max(1, |R_p|)`` at ``u0`` (as the corrector's), floored at the problem's rounding level."""
-    u = np.array(u0, float)
+    u0 = np.asarray(u0, float)
+    u = u0.copy()
     floor = None
     scale = max(1.0, float(np.linalg.norm(problem.dp(u, p))))
     n_fact = 0
@@ -167,6 +170,9 @@ def deflated_newton(
         u = trial
         if math.sqrt(max(problem.inner(u, u), 0.0)) > max_norm:
             return DeflatedResult(None, False, it + 1, n_fact, "left max_norm", nr)
+        e = u - u0
+        if math.sqrt(max(problem.inner(e, e), 0.0)) > max_distance:
+            return DeflatedResult(None, False, it + 1, n_fact, "left max_distance", nr)
     return DeflatedResult(None, False, maxit, n_fact, "iteration budget", nr)
 
 

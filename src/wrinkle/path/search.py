@@ -262,6 +262,8 @@ class Found:
     stable_elsewhere: bool = False  # unstable at g*, stable on a stretch of its branch
     stable_pattern: str = ""  # pattern on the stable stretch (new states only)
     method: str = "homotopy"  # what found it: "homotopy" (imperfection) or "deflation"
+    also_found_by: str = ""  # the other method, where it found the same state too
+    factorisations: int = 0  # of the deflated search that found it
     stretch_states: list = field(default_factory=list, repr=False)  # (g, x) on the stretch
 
     @property
@@ -496,6 +498,146 @@ def imperfection_search(
     return finds
 
 
+def deflation_search(
+    prob: BilayerProblem,
+    g_values,
+    known_at,
+    g_range,
+    on_path=None,
+    modes=4,
+    amplitudes=(0.5, 1.0),
+    shifts=(1.0, 5.0),
+    maxit=100,
+    max_new=3,
+    log=True,
+    stats=None,
+):
+    """Stable states off the observable path by deflated Newton
+    (:func:`~wrinkle.continuation.deflation.deflated_newton`), with no imperfection and no
+    dent layout. At each growth ``g`` of ``g_values`` the known states ``known_at(g)``
+    (``[(label, x)]``, the observable state ``x_o`` first) and their mirror images are
+    deflated, as are the states found so far (at ``g``, or continued to ``g`` along their
+    stable stretch); deflated searches start from ``x_o +- a v_j``, ``v_j`` the ``modes``
+    softest eigenvectors of the tangent at ``x_o`` (unit arclength), for every ``a`` of
+    ``amplitudes`` times ``w = |x_o - x_flat|`` (the wrinkle's size) and every deflation
+    shift ``sigma`` of ``shifts`` times ``w^-2`` (the repulsion's reach about the wrinkle's
+    own size); each search is repeated from its seed until it fails (at most ``max_new`` new
+    states per seed). Which seed converges where is erratic (deflated Newton wanders; the
+    seeds that fail are the most), so the union over the seeds is the result, and its cost
+    is the number of searches. A Newton step is at most ``a``, a search abandoned once it is
+    ``3 w`` from its seed (it has left the wrinkled states). Every state found is classified
+    like a homotopy's (:func:`classify`: inertia, dents, pattern, its stable stretch in
+    ``g_f`` within ``g_range`` by arclength continuation both ways). Returns ``[Found]``
+    with ``method = "deflation"`` and the seed in ``shape``; ``stats`` (a dict), if given,
+    receives the cost: ``searches`` (deflated Newton runs) and ``factorisations``."""
+    from wrinkle.continuation.deflation import Deflation, deflated_newton
+
+    m = prob.model
+    finds: list[Found] = []
+    searches: list[int] = []  # factorisations per deflated Newton
+    for g in g_values:
+        known = list(known_at(g))
+        if not known:
+            if log:
+                logger.info(f"deflation at g_f = {g:.5f}: no observable state there")
+            continue
+        x_o = known[0][1]
+        flat = prob.to_x(m.flat_state(g))
+        w = math.sqrt(max(prob.inner(x_o - flat, x_o - flat), 0.0))
+        defl = Deflation(prob, power=2.0, images=lambda v: (v, prob.mirror(v)))
+        for _, xk in known:
+            defl.add(xk)
+        for f in finds:  # earlier finds, continued to g along their stable stretch
+            y = _state_at(prob, f, g)
+            if y is not None:
+                known.append((f.shape, y))
+                defl.add(y)
+        w_nat = surface_deflection(prob, x_o, g)[1]
+        fac = prob.factorise(prob.jacobian(x_o, g))
+        V = np.asarray(fac.nulls(modes, len(x_o)))
+        seeds = [
+            (c, s_, j, sign)
+            for c in shifts
+            for s_ in amplitudes
+            for j in range(V.shape[1])
+            for sign in (1, -1)
+        ]
+        for c, s_, j, sign in seeds:
+            defl.shift = c * w**-2
+            v = V[:, j] / math.sqrt(max(prob.inner(V[:, j], V[:, j]), 1e-300))
+            a = s_ * w
+            seed = x_o + sign * a * v
+            for _ in range(max_new):
+                t0 = time.perf_counter()
+                res = deflated_newton(
+                    prob,
+                    seed,
+                    g,
+                    defl,
+                    tol=1e-10,
+                    maxit=maxit,
+                    max_step=a,
+                    max_distance=3 * w,
+                )
+                searches.append(res.factorisations)
+                if not res.converged:
+                    break
+                defl.add(res.u)
+                f = Found(
+                    shape=f"deflation, g_f = {g:.5f}, from the observable state "
+                    f"{'+' if sign > 0 else '-'} {s_:g} w mode {j}, shift {c:g}",
+                    g=g,
+                    x=res.u,
+                    method="deflation",
+                    factorisations=res.factorisations,
+                )
+                classify(prob, f, res.u, known, g_range, on_path, w_nat)
+                f.runtime_s = time.perf_counter() - t0
+                finds.append(f)
+                if log:
+                    logger.info(
+                        f"{f.shape}: neg {f.negative}, "
+                        f"{'new' if f.new else 'same as ' + f.same_as}, {f.name} (dents "
+                        f"{np.round(f.dents, 2).tolist()}), stable {f.g_from:.5f}-"
+                        f"{f.g_to:.5f}, {res.iterations} iterations, {f.runtime_s:.0f} s"
+                    )
+        if log:
+            logger.info(
+                f"deflation at g_f = {g:.5f}: {len(seeds)} seeds, {len(searches)} searches, "
+                f"{sum(searches)} factorisations so far"
+            )
+    if stats is not None:
+        stats.update(searches=len(searches), factorisations=int(sum(searches)))
+    return finds
+
+
+def _state_at(prob: BilayerProblem, f: Found, g, tol=1e-9):
+    """``f``'s state at growth ``g``: itself at its own growth, else its stable stretch's
+    nearest state corrected to ``g`` (None outside the stretch, or if Newton fails)."""
+    if abs(f.g - g) <= tol * max(1.0, abs(g)):
+        return f.x
+    if not f.stretch_states or not (f.g_from - tol <= g <= f.g_to + tol):
+        return None
+    gn, xn = min(f.stretch_states, key=lambda s: abs(s[0] - g))
+    y = correct(prob, xn, g, _e_p(xn), Params(newton_maxit=25))
+    return None if y is None else y[0]
+
+
+def cross_check(prob: BilayerProblem, finds):
+    """Mark the new states that both methods found: a deflation find equal (or mirror) to a
+    homotopy find at its growth (the homotopy state at ``g*``, or continued along its stable
+    stretch) sets ``also_found_by`` on both."""
+    hom = [f for f in finds if f.method == "homotopy" and f.new]
+    for f in finds:
+        if f.method != "deflation" or not f.new:
+            continue
+        for h in hom:
+            y = _state_at(prob, h, f.g)
+            if y is not None and same_pattern(prob, f.x, y, f.g, 1e-3):
+                f.also_found_by, h.also_found_by = "homotopy", "deflation"
+                break
+
+
 @dataclass
 class Multistability:
     exploration: object  # the observable path (wrinkle.path.explore.Exploration)
@@ -505,6 +647,8 @@ class Multistability:
     nudging: list = field(default_factory=list)  # dict per (find, delta)
     runtime_s: float = 0.0
     homotopy_runtime_s: float = math.nan  # the imperfection-homotopy search's share
+    deflation_runtime_s: float = math.nan  # the deflated searches' share
+    deflation_cost: dict = field(default_factory=dict)  # searches, factorisations
 
 
 def multistability(
@@ -516,13 +660,21 @@ def multistability(
     nudge_deltas=(0.002, 0.005),
     log=sys.stderr,
     layouts=(),
+    method="homotopy",
+    deflation_at=(0.5, 1.25),
+    deflation_modes=4,
 ):
-    """Observable path, then :func:`imperfection_search` (``blocks``, ``layouts``) at ``g*`` =
-    the middle of the last stable stretch of the observable path (the natural pattern is
-    stable there; competing stable states are sought at the same growth), then the nudging
-    check of every new stable state: load the bilayer with that state's imperfection at the
-    sizes ``nudge_deltas`` in ascending order, up to the first that lands (removing the
-    imperfection at ``g*`` returns the state: the loading ended in its basin)."""
+    """Observable path, then the search for stable states off it by ``method``:
+    ``"homotopy"`` (:func:`imperfection_search` of ``blocks``, ``layouts`` at ``g*`` = the
+    middle of the last stable stretch of the observable path: the natural pattern is stable
+    there, competing stable states are sought at the same growth), ``"deflation"``
+    (:func:`deflation_search` at the growths ``deflation_at``, fractions of that stretch
+    from its start: 0.5 is ``g*``, above 1 beyond its end, along the observable branch),
+    or ``"both"`` (independently; :func:`cross_check` marks the states both found). Then the
+    nudging check of every new stable homotopy state: load the bilayer with that state's
+    imperfection at the sizes ``nudge_deltas`` in ascending order, up to the first that
+    lands (removing the imperfection at ``g*`` returns the state: the loading ended in its
+    basin)."""
 
     t0 = time.perf_counter()
     # imperfect systems are loaded from well below the first bifurcation point
@@ -537,14 +689,29 @@ def multistability(
     if log:
         logger.info(f"search at g* = {mid.p:.6f} (stable stretch {stab[0].p:.5f}-{stab[-1].p:.5f})")
 
-    known = [("observable", mid.u)]
-    for b in ex.branches:  # the half-wavelength-shifted sinusoid, where it reaches g*
-        pts = b.branch.points
-        if b.role == "shifted copy" and min(p.p for p in pts) <= mid.p <= max(p.p for p in pts):
-            near = min(pts, key=lambda p: abs(p.p - mid.p))
-            x = correct(prob, near.u, mid.p, _e_p(near.u), Params(newton_maxit=25))
-            if x is not None:
-                known.append(("shifted sinusoid", x[0]))
+    def near_state(branch_points, g):
+        """A state of the branch at ``g``, corrected from its nearest point (None outside)."""
+        if not branch_points or not (
+            min(p.p for p in branch_points) <= g <= max(p.p for p in branch_points)
+        ):
+            return None
+        near = min(branch_points, key=lambda p: abs(p.p - g))
+        if near.p == g:
+            return near.u
+        x = correct(prob, near.u, g, _e_p(near.u), Params(newton_maxit=25))
+        return None if x is None else x[0]
+
+    def known_at(g):
+        """The observable state at ``g`` (first) and the half-wavelength-shifted sinusoid."""
+        x = mid.u if g == mid.p else near_state(obs[-1].branch.points, g)
+        out = [] if x is None else [("observable", x)]
+        for b in ex.branches:
+            y = near_state(b.branch.points, g) if b.role == "shifted copy" and out else None
+            if y is not None:
+                out.append(("shifted sinusoid", y))
+        return out
+
+    known = known_at(mid.p)
     obs_pts = [
         p
         for b in ex.branches
@@ -558,20 +725,37 @@ def multistability(
         y = correct(prob, near.u, g, _e_p(near.u), Params(newton_maxit=25))
         return y is not None and same_pattern(prob, x, y[0], g, 1e-3) is not None
 
-    t_h = time.perf_counter()
-    out.finds = imperfection_search(
-        prob,
-        mid.p,
-        g_load,
-        known,
-        blocks,
-        delta,
-        (g_start, g_end),
-        log,
-        on_path=on_path,
-        layouts=layouts,
-    )
-    out.homotopy_runtime_s = time.perf_counter() - t_h
+    if method in ("homotopy", "both"):
+        t_h = time.perf_counter()
+        out.finds = imperfection_search(
+            prob,
+            mid.p,
+            g_load,
+            known,
+            blocks,
+            delta,
+            (g_start, g_end),
+            log,
+            on_path=on_path,
+            layouts=layouts,
+        )
+        out.homotopy_runtime_s = time.perf_counter() - t_h
+    if method in ("deflation", "both"):
+        t_d = time.perf_counter()
+        g_a, g_b = stab[0].p, stab[-1].p
+        g_values = [mid.p if t == 0.5 else g_a + t * (g_b - g_a) for t in deflation_at]
+        out.finds += deflation_search(
+            prob,
+            g_values,
+            known_at,
+            (g_start, g_end),
+            on_path=on_path,
+            modes=deflation_modes,
+            log=log,
+            stats=out.deflation_cost,
+        )
+        out.deflation_runtime_s = time.perf_counter() - t_d
+        cross_check(prob, out.finds)
     w_n = surface_deflection(prob, mid.u, mid.p)[1]
     for f in out.finds:
         if not (f.new and f.negative == 0) or f.method != "homotopy":  # (needs the dents)
@@ -633,6 +817,10 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
     ds = ds.assign(
         find_shape=v(("find",), s(f.shape for f in F), "1", "imperfection (dent pattern)"),
         find_method=v(("find",), s(f.method for f in F), "1", "search that found it"),
+        find_also_found_by=v(
+            ("find",), s(f.also_found_by for f in F), "1", "the other search found it too"
+        ),
+        find_g=v(("find",), [f.g for f in F], "1", "g_f of the search that found it"),
         find_dents_imposed=v(
             ("find",), s(f.dents_imposed for f in F), "1", "imperfection dents / wavelength"
         ),
@@ -691,5 +879,5 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
             "observable state at g*: deformed surface y / h_f",
         ),
     )
-    ds.attrs.update(g_star=res.g_star, title="multistability: imperfection-homotopy search")
+    ds.attrs.update(g_star=res.g_star, title="multistability: searches off the observable path")
     return ds

@@ -38,8 +38,23 @@ def _path_panel(a, ds):
         k, gs, a_s = (ds[v].values for v in ("stretch_find", "stretch_g_f", "stretch_amplitude"))
         for f in np.unique(k):
             s = k == f
-            a.plot(gs[s], a_s[s], "-", color="tab:green", lw=2.0)
+            a.plot(gs[s], a_s[s], "-", color=METHOD_COLOUR[_method(ds, int(f))], lw=2.0)
     a.axvline(float(ds.attrs["g_star"]), color="tab:green", ls=":", lw=0.8)
+
+
+METHOD_COLOUR = {"homotopy": "tab:green", "deflation": "tab:purple", "both": "tab:blue"}
+
+
+def _method(ds, j):
+    """``"homotopy"``, ``"deflation"`` or ``"both"``: which searches found state ``j``."""
+    if "find_method" not in ds:
+        return "homotopy"
+    also = str(ds.find_also_found_by.values[j]) if "find_also_found_by" in ds else ""
+    return "both" if also else str(ds.find_method.values[j])
+
+
+def _method_label(ds, j):
+    return {"homotopy": "H", "deflation": "D", "both": "H+D"}[_method(ds, j)]
 
 
 def plot(ncs, stem):
@@ -65,16 +80,19 @@ def plot(ncs, stem):
             ):
                 continue
             stable = bool(str(ds.find_stable_pattern.values[j]))
+            if not stable and _method(ds, j) == "deflation":
+                continue  # (the deflated searches' unstable states would crowd the panel)
             off -= 3.0
             x, y = ds.find_surface_x.values[j], ds.find_surface_y.values[j]
             b.plot(
                 x,
                 y - y.max() + off,
                 "-",
-                color="tab:green" if stable else "0.55",
+                color=METHOD_COLOUR[_method(ds, j)] if stable else "0.55",
                 lw=1.0 if stable else 0.6,
             )
             txt = f" {ds.find_pattern.values[j]}, neg {int(ds.find_negative.values[j])}"
+            txt += f" [{_method_label(ds, j)}]"
             if stable:
                 txt += (
                     f"\n stable ({ds.find_stable_pattern.values[j]}) "
@@ -83,13 +101,16 @@ def plot(ncs, stem):
                 )
             b.text(x.max(), off, txt, fontsize=5.5, va="top")
         b.set_title(
-            f"surfaces at g* = {float(ds.attrs['g_star']):.4f} (green: stable, new)", fontsize=7
+            f"surfaces at g* = {float(ds.attrs['g_star']):.4f} (coloured: stable, new; "
+            "[H] homotopy, [D] deflation)",
+            fontsize=7,
         )
         b.set_xlabel(r"$x/h_\mathrm{f}$")
         b.set_yticks([])
     fig.suptitle(
         r"Fig 9: $\mu_\mathrm{f}/\mu_\mathrm{s}$ = 10, $r_g$ = 2.5; black: observable path "
-        "(thick: stable), grey: other branches, green: stable states off the path",
+        "(thick: stable), grey: other branches; stable states off the path found by the "
+        "homotopy (green), by deflation (purple), by both (blue)",
         fontsize=8,
     )
     out = save_figure(fig, stem)

@@ -130,6 +130,49 @@ def search_verdict(name, c):
     return verdict, notes
 
 
+def methods(f):
+    """The searches that found a state: ``"homotopy"``, ``"deflation"`` or both."""
+    m = f.get("method", "homotopy")
+    return f"{m} + {f['also_found_by']}" if f.get("also_found_by") else m
+
+
+def _costs(d):
+    """The run time of each search (s), as the run reports it."""
+    parts = []
+    for key in ("homotopy", "deflation"):
+        t = d.get(f"{key}_runtime_s")
+        if t is not None and np.isfinite(t):
+            parts.append(f"{key} {t:.0f} s")
+    if d.get("deflation_searches"):
+        parts[-1] += (
+            f" ({d['deflation_searches']} deflated searches, "
+            f"{d['deflation_factorisations']} factorisations)"
+        )
+    return ", ".join(parts)
+
+
+def _on_other_levels(f, search_checks):
+    """Whether the searches of ``f``'s method repeated on other levels (for a homotopy state,
+    its dent layout) find a stable state of its pattern: ``"; level 3: also found"`` or
+    ``"; level 3: not found"`` (a search that does not find a state does not prove it
+    absent), empty without such a search."""
+    out = []
+    for q in search_checks:
+        c = load_summary(q)
+        mine = [
+            g
+            for g in c.get("search", [])
+            if g.get("method", "homotopy") == f.get("method", "homotopy")
+        ]
+        if by_homotopy(f):  # a homotopy state: only where its dent layout was repeated
+            mine = [g for g in mine if g["shape"] == f["shape"]]
+        if not mine:
+            continue
+        hit = any(g["new"] and g.get("stable_pattern") == f["stable_pattern"] for g in mine)
+        out.append(f"level {mesh_level(q)}: {'also found' if hit else 'not found'}")
+    return "".join(f"; {x}" for x in out)
+
+
 def _searches(srch):
     n_h = sum(by_homotopy(f) for f in srch)
     parts = [f"{n_h} dent patterns"] if n_h else []
@@ -240,7 +283,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
         srch_checks = [q for q in search_checks if f"/width~{num_str(w)}/" in q]
         found = sorted(
             {p["pattern"] for p in d["observable_stable_patterns"]}
-            | {p["pattern"] for p in d["stable_off_observable_path"]}
+            | {f"{p['pattern']} ({methods(p)})" for p in d["stable_off_observable_path"]}
         )
         for name in want.get(w, ([], ""))[0]:
             levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
@@ -301,14 +344,17 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                     f"path at g* = {d['g_star']:.4f} ({_searches(srch)})",
                     "found by exploring the branch tree (paper)",
                     ", ".join(
-                        f"{f['stable_pattern']} ({f.get('method', 'homotopy')}, stable "
-                        f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f})"
+                        f"{f['stable_pattern']} ({methods(f)}, stable "
+                        f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
+                        + _on_other_levels(f, srch_checks)
+                        + ")"
                         for f in new
                     )
                     or "none",
                     CLAIM,
                     runtime_s=d["runtime_s"],
                     note="the paper names no states to compare beyond the rows above; "
+                    + (f"cost: {_costs(d)}; " if _costs(d) else "")
                     + "; ".join(
                         f"{f['shape']}: "
                         + (
