@@ -154,3 +154,17 @@ def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small
     y = hit[0].x
     again = search([("observable", mid.u), ("shifted", y)])
     assert not any(is_shifted(f) for f in again)
+
+    # the side by side: a homotopy state equal to the shifted wrinkle (here its mirror image,
+    # at another growth of its stable stretch) is recognised as found by both searches
+    from wrinkle.path.search import Found, cross_check
+
+    pts = [p for p in two_wave_path["shifted copy"].points if p.stable]
+    other = min(pts, key=lambda p: abs(p.p - (g + 0.005)))
+    h = Found("dents ...", g=other.p, x=small.mirror(other.u), new=True, negative=0)
+    h.g_from, h.g_to = min(p.p for p in pts), max(p.p for p in pts)
+    h.stretch_states = [(p.p, small.mirror(p.u)) for p in pts]
+    assert h.g_from <= g <= h.g_to and abs(h.g - g) > 1e-3
+    cross_check(small, [h, *finds])
+    assert hit[0].also_found_by == "homotopy" and h.also_found_by == "deflation"
+    assert all(not f.also_found_by for f in finds if f is not hit[0])

@@ -770,6 +770,7 @@ def cmd_multistability(args):
         "deflation_runtime_s": res.deflation_runtime_s,
         "deflation_searches": res.deflation_cost.get("searches", 0),
         "deflation_factorisations": res.deflation_cost.get("factorisations", 0),
+        "deflation_ends": res.deflation_cost.get("ends", {}),
         "observable_stable_patterns": [
             {"label": p.label, "pattern": p.mode, "g_f_from": p.g_f}
             for p in ex.points

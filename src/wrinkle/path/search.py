@@ -369,7 +369,9 @@ def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=No
 
 def restabilised(prob: BilayerProblem, x, g, g_min, g_max, max_steps=25):
     """Follow an unstable state of the perfect bilayer both ways in ``g_f`` for
-    ``max_steps``; the first contiguous stretch of stable points (empty if none)."""
+    ``max_steps``; the first contiguous stretch of stable points (empty if none), in order of
+    ``g_f``. The stretch ends where the branch turns in ``g_f`` (a fold, or a supercritical
+    pitchfork passed through, as at B1, onto the mirror sheet: another state)."""
     prm = _growth_params(g_min, g_max, max_steps, detect=False)
     for direction in (1.0, -1.0):
         try:
@@ -378,7 +380,8 @@ def restabilised(prob: BilayerProblem, x, g, g_min, g_max, max_steps=25):
             continue
         run = []
         for p in br.points:
-            if p.stable:
+            turned = len(run) >= 2 and (p.p - run[-1].p) * (run[-1].p - run[-2].p) < 0
+            if p.stable and not turned:
                 run.append(p)
             elif run:
                 break
@@ -529,12 +532,14 @@ def deflation_search(
     like a homotopy's (:func:`classify`: inertia, dents, pattern, its stable stretch in
     ``g_f`` within ``g_range`` by arclength continuation both ways). Returns ``[Found]``
     with ``method = "deflation"`` and the seed in ``shape``; ``stats`` (a dict), if given,
-    receives the cost: ``searches`` (deflated Newton runs) and ``factorisations``."""
+    receives the cost: ``searches`` (deflated Newton runs), ``factorisations`` and ``ends``
+    (how many searches stopped for each reason)."""
     from wrinkle.continuation.deflation import Deflation, deflated_newton
 
     m = prob.model
     finds: list[Found] = []
     searches: list[int] = []  # factorisations per deflated Newton
+    reasons: dict = {}  # why each deflated Newton stopped
     for g in g_values:
         known = list(known_at(g))
         if not known:
@@ -544,6 +549,11 @@ def deflation_search(
         x_o = known[0][1]
         flat = prob.to_x(m.flat_state(g))
         w = math.sqrt(max(prob.inner(x_o - flat, x_o - flat), 0.0))
+        if not w > 0:
+            raise ValueError(
+                f"deflation at g_f = {g:.5f}: the observable state is flat there (the seeds and "
+                "the deflation's scales are taken from its wrinkle)"
+            )
         defl = Deflation(prob, power=2.0, images=lambda v: (v, prob.mirror(v)))
         for _, xk in known:
             defl.add(xk)
@@ -580,6 +590,7 @@ def deflation_search(
                     max_distance=3 * w,
                 )
                 searches.append(res.factorisations)
+                reasons[res.reason] = reasons.get(res.reason, 0) + 1
                 if not res.converged:
                     break
                 defl.add(res.u)
@@ -607,7 +618,7 @@ def deflation_search(
                 f"{sum(searches)} factorisations so far"
             )
     if stats is not None:
-        stats.update(searches=len(searches), factorisations=int(sum(searches)))
+        stats.update(searches=len(searches), factorisations=int(sum(searches)), ends=reasons)
     return finds
 
 
@@ -624,16 +635,24 @@ def _state_at(prob: BilayerProblem, f: Found, g, tol=1e-9):
 
 
 def cross_check(prob: BilayerProblem, finds):
-    """Mark the new states that both methods found: a deflation find equal (or mirror) to a
-    homotopy find at its growth (the homotopy state at ``g*``, or continued along its stable
-    stretch) sets ``also_found_by`` on both."""
+    """Mark the new states that both methods found (``also_found_by`` on both): a deflation
+    find equal (or mirror) to a homotopy find at its growth (the homotopy state at ``g*``, or
+    continued along its stable stretch), or, for a find unstable there whose branch
+    restabilises, the middle of its stable stretch equal to a homotopy state continued to
+    that growth: the same stable state, reached from another point of its branch."""
     hom = [f for f in finds if f.method == "homotopy" and f.new]
     for f in finds:
         if f.method != "deflation" or not f.new:
             continue
+        probes = [(f.g, f.x)]
+        if f.stable_elsewhere and f.stretch_states:
+            probes.append(f.stretch_states[len(f.stretch_states) // 2])
         for h in hom:
-            y = _state_at(prob, h, f.g)
-            if y is not None and same_pattern(prob, f.x, y, f.g, 1e-3):
+            if any(
+                (y := _state_at(prob, h, g)) is not None
+                and same_pattern(prob, x, y, g, 1e-3) is not None
+                for g, x in probes
+            ):
                 f.also_found_by, h.also_found_by = "homotopy", "deflation"
                 break
 
