@@ -323,3 +323,23 @@ def test_b1_of_the_cell_at_extreme_poisson_and_stiffness_ratios(nu, mu_ratio):
     res = Resolution(harmonics=2, degree=6, film_elements=2, substrate_elements=10, depth=16.0)
     cell = Cell(Bilayer(mu_ratio, 1.0, nu), loc.kh, res, q_min=0.5 * loc.kh)
     assert WrinkleBranch(cell, loc.g_f).b1_g == pytest.approx(loc.g_f, rel=1e-6)
+
+
+def test_branch_c1_at_its_tolerance_equals_the_koiter_c1_where_newton_stalls_above_the_floor():
+    """mu_f/mu_s = 2.5, r_g = 1, reference resolution: at the c1 fit's tolerance (1e-13) Newton
+    at the flat start stalls above the residual's floor estimate and below its worst-case
+    bound, where the corrector stops instead of failing ("no equilibrium at the starting
+    point" before); the branch's c1 equals the Koiter c1 of the analytic stage (another code,
+    another expansion) to 1e-6 relative (measured 1.8e-7; 5.7e-6 at 1e-12)."""
+    from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.analytic.weakly_nonlinear import c1_coefficient
+    from wrinkle.bloch.convergence import REFERENCE
+    from wrinkle.bloch.wrinkle import NEWTON_TOL_C1, small_amplitude_c1
+
+    bl = Bilayer(2.5, 1.0, 0.49)
+    loc, _ = sinusoidal_minimum(bl, purpose="the periodic wrinkle")
+    cell = Cell(bl, loc.kh, REFERENCE, 0.5 * loc.kh)
+    c1, spread = small_amplitude_c1(cell, loc.g_f)
+    assert NEWTON_TOL_C1 == 1e-13
+    assert c1 == pytest.approx(c1_coefficient(bl).c1, rel=1e-6)
+    assert spread < 1e-6

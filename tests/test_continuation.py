@@ -243,3 +243,42 @@ def test_a_tolerance_far_below_the_rounding_level_stops_at_the_level():
     assert br.points[-1].p >= 1.0 - 1e-9  # reached the end, not stopped at the start
     for pt in br.points:
         assert abs(pt.u[0] - pt.p) <= 4 * _NoisyLine.LEVEL
+
+
+class _UnderestimatedCubic(FunctionProblem):
+    """``R = u + u^3 - p`` plus a rounding-like perturbation of size 1e-7 that no Newton step
+    removes, whose declared floor (1e-10) is too low, as an estimate can be, and whose
+    declared worst-case bound (1e-5) is 100 times too high."""
+
+    LEVEL = 1e-7
+
+    def __init__(self, bound):
+        self.bound = bound
+
+        def R(u, p):
+            x = u[0]
+            return [x + x**3 - p + self.LEVEL * math.sin(1e9 * x)]
+
+        super().__init__(R, lambda u, p: np.array([[1.0 + 3 * u[0] ** 2]]), lambda u, p: [-1.0])
+
+    def residual_floor(self, u, p):
+        return 1e-10
+
+    def residual_bound(self, u, p):
+        return self.bound
+
+
+def test_a_stall_below_the_worst_case_bound_stops_there_not_at_the_bound():
+    """With the floor underestimated, Newton stalls at |R| ~ 1e-7, above twice the floor: the
+    corrector fails once the noise is felt and the branch ends early (step size underflow at
+    p = 0.26). With a worst-case bound declared, a stall below it is accepted: the branch
+    reaches the end, every point as accurate as the arithmetic allows (|R| <= 4e-7), not
+    merely within the bound (1e-5)."""
+    tol = Params(ds=0.1, p_max=1.0, newton_tol=1e-12)
+    short = continuation(_UnderestimatedCubic(None), [0.0], 0.0, tol)
+    assert short.points[-1].p < 0.5 and short.stop == "step size underflow"
+    br = continuation(_UnderestimatedCubic(1e-5), [0.0], 0.0, tol)
+    assert br.points[-1].p >= 1.0 - 1e-9
+    for pt in br.points:
+        x = pt.u[0]
+        assert abs(x + x**3 - pt.p) <= 4 * _UnderestimatedCubic.LEVEL

@@ -211,6 +211,31 @@ class WrinkleProblem(Problem):
         absb = Basis(b.comp, np.abs(b.T), np.abs(b.D), b.order, "abs")
         return EPS * float(np.linalg.norm(self.cell.gradient(np.abs(st["P"]), absb, True)))
 
+    def residual_bound(self, u, p):
+        """``eps |G(|A| |F|_u + |P|)|``: the stress ``P`` rounds by ``eps`` of the moduli
+        times the rounding scale of the deformation gradient, ``|F|_u = I + |N'| |U| |D|``
+        (``F`` is a sum of terms of ``U``, large at depth where the grown state's
+        displacements are, that cancel to ``O(1)``), summed as the residual's own terms
+        (``G`` with every factor by its modulus). Where ``P`` is small (near the grown
+        state) this is what rounds, not ``P``: at the c1 fit's start Newton stalls
+        4-10 times above ``eps |G(|P|)|``."""
+        st = self._state(u, p)
+        c, b = self.cell, self.basis
+        absb = Basis(b.comp, np.abs(b.T), np.abs(b.D), b.order, "abs")
+        U = np.abs(c.nodal(np.asarray(u, float), b))[c.node_of]
+        X = np.einsum("eqa,eab->eqb", np.abs(c.N), U)
+        Y = np.einsum("eqa,eab->eqb", np.abs(c.dN), U)
+        F = np.zeros(c.shape + (2, 2))
+        for comp in (0, 1):
+            m = b.comp == comp
+            F[..., comp, 0] = X[..., m] @ absb.D[m]
+            F[..., comp, 1] = Y[..., m] @ absb.T[m]
+        F[..., 0, 0] += 1.0
+        F[..., 1, 1] += 1.0
+        A = np.abs(st["A"])
+        AF = np.einsum("...ij,...j->...i", A, F.reshape(A.shape[:-1]))
+        return EPS * float(np.linalg.norm(c.gradient(AF + np.abs(st["P"]), absb, True)))
+
     def factorise(self, J):
         return factorise_band(J)
 
@@ -598,12 +623,12 @@ def stability_map(branch: WrinkleBranch, q_over_k, g_end: float, interior=2) -> 
 
 #: the branch points' residual tolerance for the c1 fit (floored at the rounding level): near
 #: B1 the soft mode magnifies a residual r into an amplitude error ~ r / lambda_min, and
-#: (g - g_cr) / A_s^2 at A_s ~ 0.02 needs g to ~1e-11; the 1e-11 of the branch does not give
-#: that once the corrector stops at the tolerance (Broyden) instead of below it (full Newton).
-#: 1e-12 is reachable at the reference resolution at every point of the paper scene; 1e-13 is
-#: not at mu_f/mu_s = 2.5 (the residual's rounding floor is asked only within 1e4 of the
-#: tolerance, so no equilibrium is found at the flat start)
-NEWTON_TOL_C1 = 1e-12
+#: (g - g_cr) / A_s^2 at A_s ~ 0.02 needs g to ~1e-11. At 1e-13 Newton stalls above the
+#: residual's floor estimate at the flat start (mu_f/mu_s = 2.5: |R| 1.6e-11 vs a floor of
+#: 4e-14); the corrector accepts the stall because it lies below the worst-case bound
+#: (:meth:`WrinkleProblem.residual_bound`, 4.5e-10). Against the Koiter c1 at the paper scene's
+#: four points: 1.2e-8 .. 1.0e-7 absolute at 1e-13, 4.8e-9 .. 1.3e-6 at 1e-12
+NEWTON_TOL_C1 = 1e-13
 
 
 def small_amplitude_c1(cell: Cell, g_guess: float, steps=8, ds_max=0.05):

@@ -150,12 +150,19 @@ def stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None, stalled=False
     rounding level stops there instead of failing), and
     ``|N| <= max(1e-12, 16 eps (|u| + |p|))`` (the update ``u + a - dp b`` rounds each entry by
     ``eps |u|``). ``floor``: the rounding level if already known (one corrector's iterates
-    lie within a fraction of a step of each other, so it asks once). Returns ``(r_tol, n_tol,
+    lie within a fraction of a step of each other, so it asks once). A stalled Newton whose
+    residual lies below the problem's worst-case bound of the rounding
+    (:meth:`Problem.residual_bound`) has reached what the arithmetic resolves even where the
+    floor estimate is lower: it stops there (``r_tol = |R|``). Returns ``(r_tol, n_tol,
     floor)``."""
     if r_tol < nr and (nr <= 1e4 * r_tol or stalled):
         if floor is None:
             floor = problem.residual_floor(u, p)
         r_tol = max(r_tol, 2.0 * floor)
+        if stalled and nr > r_tol:
+            bound = problem.residual_bound(u, p)
+            if bound is not None and nr <= bound:
+                r_tol = nr
     n_tol = max(1e-12, 16 * EPS * (math.sqrt(problem.inner(u, u)) + abs(p)))
     return r_tol, n_tol, floor
 

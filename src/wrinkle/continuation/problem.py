@@ -45,6 +45,13 @@ class Problem:
         known; the tolerance alone decides)."""
         return 0.0
 
+    def residual_bound(self, u, p):
+        """A worst-case bound on the rounding of ``|R(u, p)|`` (None: none known), above
+        :meth:`residual_floor`: the corrector accepts a residual below it only once Newton has
+        stalled there (an estimate of the level, the floor, may be too low; the bound, too
+        high to stop at unconditionally)."""
+        return None
+
     def check(self, u, p):
         """Hook for stop criteria (e.g. element inversion); return a message to stop."""
         return None
