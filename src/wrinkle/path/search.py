@@ -1,4 +1,4 @@
-"""A systematic search for stable states off the natural loading path: imperfection homotopy.
+"""Searches for stable states off the natural loading path: imperfection homotopy, deflation.
 
 Imperfection: a small dead surface traction ``t2(X1) = -delta mu_s psi(X1)`` that presses dents
 into the free surface, ``psi`` a sum of Gaussian bumps (width a quarter wavelength) at the dent
@@ -22,6 +22,10 @@ A new stable state is an equilibrium of the perfect system (residual 1e-10), sta
 inertia and different from the observable path's state at the same growth: the natural loading
 path does not reach it. Whether the imperfect loading lands on it (step 1 then 2 return it) is
 the nudging result.
+
+The second search, :func:`deflation_search`, needs no imperfection and no dent layout: deflated
+Newton from the observable state's soft-mode perturbations, the known states made repellent;
+its states are classified as in step 3-4, and :func:`cross_check` marks those both found.
 """
 
 from __future__ import annotations
