@@ -101,8 +101,8 @@ def plot(ncs, stem):
                 )
             b.text(x.max(), off, txt, fontsize=5.5, va="top")
         b.set_title(
-            f"surfaces at g* = {float(ds.attrs['g_star']):.4f} (coloured: stable, new; "
-            "[H] homotopy, [D] deflation)",
+            f"surfaces at g* = {float(ds.attrs['g_star']):.4f}\n"
+            "(coloured: stable, new; [H] homotopy, [D] deflation)",
             fontsize=7,
         )
         b.set_xlabel(r"$x/h_\mathrm{f}$")
