@@ -294,11 +294,15 @@ class Cell:
         U[1:] = U_free.reshape(self.n_nodes - 1, basis.size)
         return U
 
-    def deformation(self, U_free, basis: Basis) -> np.ndarray:
-        """``F`` at every quadrature point, shape ``(e, q, t, 2, 2)`` (real bases)."""
+    def deformation(self, U_free, basis: Basis, absolute=False) -> np.ndarray:
+        """``F`` at every quadrature point, shape ``(e, q, t, 2, 2)`` (real bases;
+        ``absolute``: every factor of the sum by its modulus, the scale of its rounding)."""
         U = self.nodal(U_free, basis)[self.node_of]  # (e, a, b)
-        X = np.einsum("eqa,eab->eqb", self.N, U)
-        Y = np.einsum("eqa,eab->eqb", self.dN, U)
+        N, dN = (np.abs(self.N), np.abs(self.dN)) if absolute else (self.N, self.dN)
+        if absolute:
+            U = np.abs(U)
+        X = np.einsum("eqa,eab->eqb", N, U)
+        Y = np.einsum("eqa,eab->eqb", dN, U)
         F = np.zeros(self.shape + (2, 2))
         for c in (0, 1):
             m = basis.comp == c

@@ -179,6 +179,8 @@ class WrinkleProblem(Problem):
         self.cell = cell
         self.basis = cell.symmetric_basis()
         self.weights = cell.weights(self.basis)
+        b = self.basis  # every factor by its modulus: the rounding scales of the sums
+        self._abs_basis = Basis(b.comp, np.abs(b.T), np.abs(b.D), b.order, "abs")
         self._cache = None
 
     def _state(self, u, p):
@@ -207,8 +209,7 @@ class WrinkleProblem(Problem):
 
     def residual_floor(self, u, p):
         st = self._state(u, p)
-        b = self.basis
-        absb = Basis(b.comp, np.abs(b.T), np.abs(b.D), b.order, "abs")
+        absb = self._abs_basis
         return EPS * float(np.linalg.norm(self.cell.gradient(np.abs(st["P"]), absb, True)))
 
     def residual_bound(self, u, p):
@@ -220,18 +221,8 @@ class WrinkleProblem(Problem):
         state) this is what rounds, not ``P``: at the c1 fit's start Newton stalls
         4-10 times above ``eps |G(|P|)|``."""
         st = self._state(u, p)
-        c, b = self.cell, self.basis
-        absb = Basis(b.comp, np.abs(b.T), np.abs(b.D), b.order, "abs")
-        U = np.abs(c.nodal(np.asarray(u, float), b))[c.node_of]
-        X = np.einsum("eqa,eab->eqb", np.abs(c.N), U)
-        Y = np.einsum("eqa,eab->eqb", np.abs(c.dN), U)
-        F = np.zeros(c.shape + (2, 2))
-        for comp in (0, 1):
-            m = b.comp == comp
-            F[..., comp, 0] = X[..., m] @ absb.D[m]
-            F[..., comp, 1] = Y[..., m] @ absb.T[m]
-        F[..., 0, 0] += 1.0
-        F[..., 1, 1] += 1.0
+        c, absb = self.cell, self._abs_basis
+        F = c.deformation(np.asarray(u, float), absb, absolute=True)
         A = np.abs(st["A"])
         AF = np.einsum("...ij,...j->...i", A, F.reshape(A.shape[:-1]))
         return EPS * float(np.linalg.norm(c.gradient(AF + np.abs(st["P"]), absb, True)))

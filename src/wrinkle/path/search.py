@@ -274,6 +274,14 @@ class Found:
     def name(self):
         return block_name(self.blocks)
 
+    def summary(self) -> str:
+        """One log line's worth: inertia, new or known, pattern, dents, stable range."""
+        return (
+            f"neg {self.negative}, {'new' if self.new else 'same as ' + self.same_as}, "
+            f"{self.name} (dents {np.round(self.dents, 2).tolist()}), stable "
+            f"{self.g_from:.5f}-{self.g_to:.5f}"
+        )
+
 
 def load_imperfect(prob: BilayerProblem, F, delta, g_start, g_goal, max_steps=300):
     """The natural path of the bilayer under the load imperfection ``delta F`` from flat at
@@ -497,10 +505,7 @@ def imperfection_search(
         if log:
             logger.info(
                 f"{shape}: loading {'stable' if f.loaded_stable else 'unstable'}; perfect "
-                f"state neg {f.negative}, {'new' if f.new else 'same as ' + f.same_as}, "
-                f"{f.name} (dents {np.round(f.dents, 2).tolist()}), corr natural "
-                f"{f.corr_natural:.3f}, stable {f.g_from:.5f}-{f.g_to:.5f}, "
-                f"{f.runtime_s:.0f} s"
+                f"state {f.summary()}, corr natural {f.corr_natural:.3f}, {f.runtime_s:.0f} s"
             )
     return finds
 
@@ -611,10 +616,8 @@ def deflation_search(
                 finds.append(f)
                 if log:
                     logger.info(
-                        f"{f.shape}: neg {f.negative}, "
-                        f"{'new' if f.new else 'same as ' + f.same_as}, {f.name} (dents "
-                        f"{np.round(f.dents, 2).tolist()}), stable {f.g_from:.5f}-"
-                        f"{f.g_to:.5f}, {res.iterations} iterations, {f.runtime_s:.0f} s"
+                        f"{f.shape}: {f.summary()}, {res.iterations} iterations, "
+                        f"{f.runtime_s:.0f} s"
                     )
         if log:
             logger.info(
@@ -633,7 +636,15 @@ def _state_at(prob: BilayerProblem, f: Found, g, tol=1e-9):
         return f.x
     if not f.stretch_states or not (f.g_from - tol <= g <= f.g_to + tol):
         return None
-    gn, xn = min(f.stretch_states, key=lambda s: abs(s[0] - g))
+    return corrected_nearest(prob, f.stretch_states, g)
+
+
+def corrected_nearest(prob: BilayerProblem, states, g):
+    """The equilibrium at growth ``g`` by Newton at fixed ``g`` from the nearest in ``g`` of
+    ``states`` (``[(g_k, x_k)]``; ``x_k`` itself at ``g_k = g``), None if Newton fails."""
+    gn, xn = min(states, key=lambda s: abs(s[0] - g))
+    if gn == g:
+        return xn
     y = correct(prob, xn, g, _e_p(xn), Params(newton_maxit=25))
     return None if y is None else y[0]
 
@@ -718,11 +729,7 @@ def multistability(
             min(p.p for p in branch_points) <= g <= max(p.p for p in branch_points)
         ):
             return None
-        near = min(branch_points, key=lambda p: abs(p.p - g))
-        if near.p == g:
-            return near.u
-        x = correct(prob, near.u, g, _e_p(near.u), Params(newton_maxit=25))
-        return None if x is None else x[0]
+        return corrected_nearest(prob, [(p.p, p.u) for p in branch_points], g)
 
     def known_at(g):
         """The observable state at ``g`` (first) and the half-wavelength-shifted sinusoid."""
@@ -744,9 +751,8 @@ def multistability(
     ]
 
     def on_path(x, g):
-        near = min(obs_pts, key=lambda p: abs(p.p - g))
-        y = correct(prob, near.u, g, _e_p(near.u), Params(newton_maxit=25))
-        return y is not None and same_pattern(prob, x, y[0], g, 1e-3) is not None
+        y = corrected_nearest(prob, [(p.p, p.u) for p in obs_pts], g)
+        return y is not None and same_pattern(prob, x, y, g, 1e-3) is not None
 
     if method in ("homotopy", "both"):
         t_h = time.perf_counter()
