@@ -50,7 +50,7 @@ def main(mu, rg, width, names, nu=0.49):
         ex = explore(
             BilayerProblem(model),
             0.8 * loc.g_f,
-            3 * loc.g_f,
+            max(3 * loc.g_f, 0.45),  # the end of `wrinkle path` (its defaults)
             max_depth=2,
             max_steps=150,
             crease_pathway=False,

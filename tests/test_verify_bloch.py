@@ -14,7 +14,7 @@ from wrinkle.bloch.convergence import analyse
 from wrinkle.bloch.dataset import to_dataset
 from wrinkle.io import write_dataset
 from wrinkle.verify import bloch as vb
-from wrinkle.verify.report import DIFFERS, REPRODUCED, by_value
+from wrinkle.verify.report import DIFFERS, REPRODUCED, by_agreement, by_value
 
 REF = Resolution(harmonics=4, degree=4, film_elements=2, substrate_elements=6, depth=16.0)
 FAMILIES = {"harmonics": (2, 3, 4), "degree": (2, 3, 4), "depth": (10.0, 13.0, 16.0)}
@@ -93,8 +93,9 @@ def test_fe_rows_compare_the_finest_level_with_the_admitted_minimum(coarse, tmp_
     close = _fe(tmp_path / "a", 1, [(3, b2 * (1 + 2e-7)), (4, b2 * (1 + 1e-7))])
     (row,) = vb.fe_rows([path], close)
     assert row.reference == pytest.approx(b2) and row.ours == pytest.approx(b2 * (1 + 1e-7))
-    assert row.error_bar == pytest.approx(1e-7 * b2)
-    assert row.status == by_value(row.reference, row.ours, row.tol, row.error_bar)
+    ref_bar = a.error_estimate * b2  # the converged B2's own bar
+    assert row.error_bar == pytest.approx(ref_bar + 1e-7 * b2)
+    assert row.status == by_agreement(b2, row.ours, ref_bar, 1e-7 * b2, vb.FE_TOL * b2)
     far = _fe(tmp_path / "b", 1, [(3, b2 * 1.31), (4, b2 * 1.3)])
     (row,) = vb.fe_rows([path], far)
     assert row.status == DIFFERS and row.defect  # a finding the report must show
@@ -110,9 +111,28 @@ def test_fe_rows_take_the_p_family_extrapolation_where_it_exists(coarse, tmp_pat
     files = _fe(tmp_path, 1, [(3, g[0]), ((3, 4), g[1]), ((3, 5), g[2]), (4, b2 * 1.004)])
     (row,) = vb.fe_rows([path], files)
     assert row.ours == pytest.approx(b2 * (1 + 1e-3), rel=1e-12)
-    assert row.error_bar == pytest.approx(3 * (g[2] - b2 * (1 + 1e-3)), rel=1e-9)
-    assert row.status == by_value(row.reference, row.ours, row.tol, row.error_bar)
+    fe_bar = 3 * (g[2] - b2 * (1 + 1e-3))
+    assert row.error_bar == pytest.approx(a.error_estimate * b2 + fe_bar, rel=1e-9)
+    ref_bar = a.error_estimate * b2
+    assert row.status == by_agreement(b2, row.ours, ref_bar, fe_bar, vb.FE_TOL * b2)
     assert "p-family on level 3" in row.evidence[0]
+    assert not any("alone" in e for e in row.evidence)  # no fourth degree
+
+
+def test_fe_rows_take_the_three_highest_degrees_and_check_the_lower_triple(coarse, tmp_path):
+    """p = 3..6 on level 3: the value comes from (4, 5, 6); the (3, 4, 5) extrapolation, here
+    off by 1e-3 b2 (its differences contract differently), is reported as evidence."""
+    a, path = coarse
+    b2 = a.period_doubling_g_f
+    g6 = [b2 * (1 + 8e-3 / 0.9 * 0.1**i) for i in range(3)]  # p = 4, 5, 6: Aitken limit b2
+    g3 = b2 * (1 + 8e-2)
+    files = _fe(tmp_path, 1, [(3, g3), ((3, 4), g6[0]), ((3, 5), g6[1]), ((3, 6), g6[2])])
+    (row,) = vb.fe_rows([path], files)
+    assert row.ours == pytest.approx(b2, rel=1e-12)
+    assert "p = 4: " in row.evidence[0] and "p = 3: " not in row.evidence[0]
+    (lower,) = [e for e in row.evidence if "p = 3-5 alone" in e]
+    q = vb._p_family([(g3, 0, 0, 3, 3), (g6[0], 0, 0, 3, 4), (g6[1], 0, 0, 3, 5)])
+    assert f"{abs(q.extrapolated - b2):.2g} from" in lower
 
 
 def test_fe_rows_refuse_a_p_family_whose_members_found_different_instabilities(coarse, tmp_path):

@@ -12,6 +12,7 @@ from wrinkle.verify.report import (
     UNRESOLVED,
     Printed,
     Row,
+    by_agreement,
     by_error,
     by_value,
     by_verdict,
@@ -53,6 +54,16 @@ def test_by_value_reaches_every_numeric_status():
     assert by_value(2.065, 2.0632, 5e-4, None) == NOT_REPRODUCED  # no error bar
     assert by_value(2.065, 2.0651, 5e-4, None) == REPRODUCED
     assert by_value(2.065, float("nan"), 5e-4, 0.0) == NOT_REPRODUCED
+
+
+def test_by_agreement_reaches_every_status():
+    """Two estimates with bars (Bloch B2 0.2248064 +- 1e-9 against an FE p-family)."""
+    ref, tol = 0.2248064, 1e-4 * 0.2248064
+    assert by_agreement(ref, 0.2248060, 1e-9, 1.3e-6, tol) == REPRODUCED  # overlap, small bars
+    assert by_agreement(ref, 0.2248088, 1e-9, 9.4e-7, tol) == DIFFERS  # 2.4e-6 apart > bars
+    assert by_agreement(ref, 0.2249, 1e-9, 1e-4, tol) == UNRESOLVED  # overlap only by width
+    assert by_agreement(ref, 0.2249, 1e-9, float("inf"), tol) == UNRESOLVED  # no FE bar
+    assert by_agreement(ref, float("nan"), 1e-9, 1e-6, tol) == NOT_REPRODUCED
 
 
 def test_by_verdict_the_two_finest_levels_decide():

@@ -105,7 +105,7 @@ BLOCH = config["bloch"]
 BLOCH_POINTS = [(num(p["mu_ratio"]), num(p["growth_ratio"])) for p in BLOCH["points"]]
 BLOCH_FILES = [f"{R}/bloch/mu_ratio~{m}/growth_ratio~{r}.nc" for m, r in BLOCH_POINTS]
 # the FE first loss: an h-ladder of 16-node meshes ("3", "4") at every width, and a p-family
-# on the coarsest of them ("3p4", "3p5") at the widths fe_degree_widths
+# on the coarsest of them ("3p4", "3p5", "3p6") at the widths fe_degree_widths
 BLOCH_FE_MESHES = {
     num(w): [str(k) for k in BLOCH.get("fe_meshes", [])]
     + (

@@ -235,8 +235,9 @@ properties:
         items: {$ref: "#/$defs/mesh_level"}
       fe_degrees:
         type: array
-        description: element degrees beside p = 3 on the coarsest of fe_meshes (a p-family with
-          its extrapolation and error bar), at the widths fe_degree_widths
+        description: element degrees beside p = 3 on the coarsest of fe_meshes (the three
+          highest form the p-family with its extrapolation and error bar, a fourth checks the
+          lower triple's bar), at the widths fe_degree_widths
         items: {$ref: "#/$defs/element_degree"}
       fe_degree_widths:
         type: array

@@ -15,7 +15,7 @@ from wrinkle.analytic import weakly_nonlinear as wn
 from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.convergence import study_family
 from wrinkle.io import open_dataset
-from wrinkle.verify.report import Row, error_row, value_row
+from wrinkle.verify.report import Row, agreement_row, error_row, value_row
 
 #: the cell's B1 against the exact (Stroh) critical growth: the reference resolution's X2
 #: discretisation error is 2e-10 relative at mu_f/mu_s = 10 (README, Bloch section)
@@ -30,6 +30,9 @@ B2_TOL = 1e-4
 #: boundary is the root of a local interpolant on a refined step: its columns q = k/2 and
 #: q = k/4 within this of the pinpointed reference values
 MAP_TOL = 1e-4
+#: the FE first loss against the Bloch boundary: the two must overlap within their summed
+#: bars, and that sum must be within B2's target for the agreement to count as shown
+FE_TOL = B2_TOL
 
 
 def _info(path):
@@ -155,26 +158,37 @@ def _fe_first_loss(path):
 
 
 def _fe_estimate(fe):
-    """``(value, error bar, finest member, evidence)`` of the FE first loss: the p-family on
-    the coarsest 16-node level where it has three degrees that found the same instability
-    (mode and waves; Aitken, bar 3x its correction as for the Bloch families, the larger
-    change where the differences do not contract), else the finest level of the 16-node
-    ladder with its change from the next coarser level (the evidence says why)."""
+    """``(value, error bar, finest member, evidence)`` of the FE first loss: the p-family of
+    the three highest degrees on the coarsest 16-node level where they found the same
+    instability (mode and waves; Aitken, bar 3x its correction as for the Bloch families, the
+    larger change where the differences do not contract), else the finest level of the
+    16-node ladder with its change from the next coarser level (the evidence says why). With
+    a fourth degree the lower triple's extrapolation is evidence too: whether a three-member
+    p bar held where the next degree can tell."""
     ladder = sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
     text = "; ".join(f"level {x[3]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in ladder)
     why = []
     if ladder:
         level = ladder[0][3]
         by_degree = {x[4]: x for x in fe if x[3] == level}  # one member per degree
-        fam = [by_degree[p] for p in sorted(by_degree)][-3:]
-        members = "; ".join(f"p = {x[4]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in fam)
+        every = [by_degree[p] for p in sorted(by_degree)]
+        fam = every[-3:]
+        members = "; ".join(f"p = {x[4]}: {x[0]:.7g} ({x[1]}, {x[2]:g} w)" for x in fam)
         if len(fam) >= 3 and len({(x[1], x[2]) for x in fam}) == 1:
-            r = study_family("degree", [x[4] for x in fam], [x[0] for x in fam], [0] * 3, [0] * 3)
+            r = _p_family(fam)
             evidence = [
                 f"FE p-family on level {level}: {members}; contraction {r.ratio:.3g}, "
-                f"extrapolated {r.extrapolated:.6g} +- {r.error_bar:.2g}",
+                f"extrapolated {r.extrapolated:.7g} +- {r.error_bar:.2g}",
                 f"FE 16-node ladder: {text}",
             ]
+            lower = every[-4:-1]
+            if len(lower) == 3 and len({(x[1], x[2]) for x in lower}) == 1:
+                q = _p_family(lower)
+                evidence.append(
+                    f"FE p = {lower[0][4]}-{lower[-1][4]} alone: {q.extrapolated:.7g} "
+                    f"+- {q.error_bar:.2g}, {abs(q.extrapolated - r.extrapolated):.2g} from "
+                    f"the higher triple's value"
+                )
             return r.extrapolated, r.error_bar, fam[-1], evidence
         if len(fam) >= 3:
             why = [f"p-family not used, its members found different instabilities: {members}"]
@@ -184,6 +198,12 @@ def _fe_estimate(fe):
         return None
     bar = abs(ladder[-1][0] - ladder[-2][0]) if len(ladder) >= 2 else None
     return ladder[-1][0], bar, ladder[-1], [f"FE {text}"] + why
+
+
+def _p_family(members):
+    return study_family(
+        "degree", [x[4] for x in members], [x[0] for x in members], [0] * 3, [0] * 3
+    )
 
 
 def fe_rows(bloch_paths, fe_paths) -> list[Row]:
@@ -240,14 +260,15 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                 continue
             g_fe, bar, _, fe_evidence = est
             rows.append(
-                value_row(
+                agreement_row(
                     f"bloch.{pid}.fe.w{w:g}",
                     f"FE first loss of stability after B1 at L = {w:g} L_crw against the infinite "
                     f"bilayer's at the admitted q ({lab})",
                     ref,
                     g_fe,
                     ref_bar,
-                    bar,
+                    math.inf if bar is None else bar,
+                    FE_TOL * ref,
                     against="reference",
                     evidence=fe_evidence
                     + [
@@ -255,9 +276,10 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                         f"(+- {ref_bar:.2g})",
                     ],
                     note="FE value and error bar: the p-family's extrapolation where it exists, "
-                    "else the finest level and its change from the next coarser one; where FE "
-                    "and Bloch differ by more than both, the FE post-critical number is not "
-                    "converged (the convergence issue)",
+                    "else the finest level and its change from the next coarser one; the bar "
+                    "is the sum of both methods' bars: differs where the two lie farther apart "
+                    "(one bar is too small), reproduced where they overlap and the sum is "
+                    f"within {FE_TOL:g} relative, else unresolved",
                 )
             )
     return rows

@@ -105,6 +105,21 @@ def by_value(reference, ours, tol, error_bar=None):
     return UNRESOLVED
 
 
+def by_agreement(reference, ours, reference_bar, error_bar, tol):
+    """Status of two independent estimates of one number, each with its error bar (a second
+    method against ours): differs when they are farther apart than the sum of the bars (the
+    intervals do not overlap: at least one bar is too small), reproduced when they overlap and
+    the summed bar is within ``tol`` (agreement shown to that accuracy), unresolved when they
+    overlap only because the bars are wider than ``tol``."""
+    diff = abs(float(ours) - float(reference))
+    bars = float(reference_bar) + float(error_bar)
+    if not math.isfinite(diff) or math.isnan(bars):
+        return NOT_REPRODUCED
+    if diff > bars:  # an infinite bar (none computed) overlaps anything: unresolved
+        return DIFFERS
+    return REPRODUCED if bars <= tol else UNRESOLVED
+
+
 def by_error(error, tol):
     """Status of a measured error against an exact reference (the error is the measurement):
     reproduced within ``tol``, else differs."""
@@ -155,6 +170,22 @@ def value_row(id, quantity, reference, ours, tol, error_bar=None, **kw):
         tol=tol,
         error=float(ours) - float(reference),
         error_bar=error_bar,
+        **kw,
+    )
+
+
+def agreement_row(id, quantity, reference, ours, reference_bar, error_bar, tol, **kw):
+    """Two independent estimates with their bars: status :func:`by_agreement`, ``error`` =
+    ours - reference, ``error_bar`` the sum of both bars."""
+    return Row(
+        id,
+        quantity,
+        reference,
+        ours,
+        by_agreement(reference, ours, reference_bar, error_bar, tol),
+        tol=tol,
+        error=float(ours) - float(reference),
+        error_bar=float(reference_bar) + float(error_bar),
         **kw,
     )
 
