@@ -106,7 +106,7 @@ def test_families_refine_one_resolution_each(wavelength):
         }
 
     base = features(cv.Member("3p4", LEVELS[3], 4, 4))
-    expect = {"p": set(), "h": {"columns", "film", "substrate"}}
+    expect = {"p": set(), "p6": set(), "h": {"columns", "film", "substrate"}}
     expect.update(film={"film"}, wave={"columns"}, depth={"substrate"})
     for name, (what, members) in cv.FAMILIES.items():
         assert len(members) == 3 and what
@@ -118,6 +118,8 @@ def test_families_refine_one_resolution_each(wavelength):
         degrees = [m.degree for m in members]
         if name == "p":
             assert degrees == [3, 4, 5]
+        elif name == "p6":
+            assert degrees == [4, 5, 6]
         elif name == "h":
             assert degrees == [3, 3, 3]
         else:

@@ -69,6 +69,10 @@ FAMILIES = {
         "element degree p = 3, 4, 5 on mesh level 3",
         [("3p3", LEVELS[3], 3, 3), ("3p4", LEVELS[3], 4, 4), ("3p5", LEVELS[3], 5, 5)],
     ),
+    "p6": _family(
+        "element degree p = 4, 5, 6 on mesh level 3 (the p family one degree up: checks its bar)",
+        [("3p4", LEVELS[3], 4, 4), ("3p5", LEVELS[3], 5, 5), ("3p6", LEVELS[3], 6, 6)],
+    ),
     "h": _family(
         "mesh levels 2, 3, 4 (all densities together), p = 3",
         [(f"{lv}p3", LEVELS[lv], 3, LEVELS[lv].per_wave) for lv in (2, 3, 4)],
