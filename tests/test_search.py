@@ -121,7 +121,9 @@ def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small
     """Deflated Newton from the observable wrinkle (deflated, with its mirror image) finds the
     half-wavelength-shifted wrinkle, a stable state the exploration reaches only by branch
     switching at B1; every state it returns is an equilibrium with its own inertia and none
-    is known. With the shifted wrinkle deflated too, it is not returned again."""
+    is known. With the shifted wrinkle deflated too, it is not returned again. Seeds: 4 soft
+    modes x 2 shifts; which seed lands where depends on the rounding (on an AMD EPYC the 2
+    modes at shift 1 alone, enough on an AVX-512 Xeon, end on other states)."""
     from wrinkle.path.search import deflation_search, same_pattern
 
     obs = [p for p in two_wave_path["observable"].points if p.stable]
@@ -132,7 +134,13 @@ def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small
 
     def search(known):
         return deflation_search(
-            small, [g], lambda _: known, (0.05, 0.3), modes=2, amplitudes=(0.5,), shifts=(1.0,)
+            small,
+            [g],
+            lambda _: known,
+            (0.05, 0.3),
+            modes=4,
+            amplitudes=(0.5,),
+            shifts=(1.0, 5.0),
         )
 
     def is_shifted(f):
