@@ -22,6 +22,7 @@ from wrinkle.fe.mesh import LEVELS, MeshLevel
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import explore
+from wrinkle.path.span import growth_span
 
 MESHES = {
     "L0": LEVELS[0],
@@ -49,8 +50,7 @@ def main(mu, rg, width, names, nu=0.49):
         t = time.perf_counter()
         ex = explore(
             BilayerProblem(model),
-            0.8 * loc.g_f,
-            max(3 * loc.g_f, 0.45),  # the end of `wrinkle path` (its defaults)
+            *growth_span(loc.g_f),  # `wrinkle path`'s span (its defaults)
             max_depth=2,
             max_steps=150,
             crease_pathway=False,

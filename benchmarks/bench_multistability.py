@@ -19,13 +19,14 @@ from wrinkle.bilayer import Bilayer
 from wrinkle.fe.element import DEFAULT_DEGREE
 from wrinkle.path.bilayer import exploration_problem
 from wrinkle.path.search import multistability
+from wrinkle.path.span import growth_span
 
 
 def main(width, level):
     loc, _, model, prob = exploration_problem(
         Bilayer(10.0, 2.5, 0.49), width, 30.0, level, DEFAULT_DEGREE
     )
-    g0, g1 = 0.8 * loc.g_f, max(3.0 * loc.g_f, 0.45)
+    g0, g1 = growth_span(loc.g_f)
     res = multistability(prob, g0, g1, blocks=(3, 4, 5), nudge_deltas=(), method="both")
     stable = {
         m: [

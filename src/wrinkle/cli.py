@@ -21,6 +21,7 @@ import numpy as np
 from wrinkle.bilayer import Bilayer
 from wrinkle.options import QUANTITIES, converter, option
 from wrinkle.path.convergence import FAMILIES
+from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 
 log = logging.getLogger("wrinkle")
 
@@ -711,7 +712,7 @@ def cmd_multistability(args):
         raise ValueError(f"--layout: {exc}") from None
     loc, Lcrw, model, prob = _exploration_problem(args)
     t = time.perf_counter()
-    g0, g1 = 0.8 * loc.g_f, max(3.0 * loc.g_f, 0.45)
+    g0, g1 = growth_span(loc.g_f)
     res = multistability(
         prob,
         g0,
@@ -849,10 +850,10 @@ def cmd_convergence(args):
     option(
         "--growth-max-factor",
         "positive",
-        default=3.0,
+        default=GROWTH_MAX_FACTOR,
         help="stop at g_f = max(factor * g_f,cr, --growth-max)",
     ),
-    option("--growth-max", "positive", default=0.45, help="see --growth-max-factor"),
+    option("--growth-max", "positive", default=GROWTH_MAX, help="see --growth-max-factor"),
     OUT,
     CONFIG,
 )
@@ -866,8 +867,7 @@ def cmd_path(args):
         raise SystemExit("wrinkle path: error: --max-depth and --max-steps must be >= 1")
     ex = explore(
         prob,
-        0.8 * loc.g_f,
-        max(args.growth_max_factor * loc.g_f, args.growth_max),
+        *growth_span(loc.g_f, args.growth_max_factor, args.growth_max),
         max_depth=args.max_depth,
         max_steps=args.max_steps,
         crease_pathway=not args.no_crease_pathway,

@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, MeshLevel
+from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 from wrinkle.refinement import study_family
 
 #: where ``g_f_extrapolated`` is reported the members must name the same mode
@@ -116,8 +117,8 @@ class Point:
     nu: float = 0.49
     depth_over_lcrw: float = 30.0
     max_depth: int = 3  # observable bifurcation points switched at
-    growth_max_factor: float = 3.0  # the exploration ends at max(factor g_f,cr, growth_max)
-    growth_max: float = 0.45
+    growth_max_factor: float = GROWTH_MAX_FACTOR  # the span: wrinkle.path.span.growth_span
+    growth_max: float = GROWTH_MAX
 
     @property
     def bilayer(self) -> Bilayer:
@@ -139,8 +140,7 @@ def run_member(point: Point, member: Member) -> dict:
     t0 = time.perf_counter()
     ex = explore(
         prob,
-        0.8 * loc.g_f,
-        max(point.growth_max_factor * loc.g_f, point.growth_max),
+        *growth_span(loc.g_f, point.growth_max_factor, point.growth_max),
         max_depth=point.max_depth,
         crease_pathway=False,
         log=None,

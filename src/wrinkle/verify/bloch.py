@@ -174,7 +174,7 @@ def _fe_estimate(fe):
         every = [by_degree[p] for p in sorted(by_degree)]
         fam = every[-3:]
         members = "; ".join(f"p = {x[4]}: {x[0]:.7g} ({x[1]}, {x[2]:g} w)" for x in fam)
-        if len(fam) >= 3 and len({(x[1], x[2]) for x in fam}) == 1:
+        if _one_instability(fam):
             r = _p_family(fam)
             evidence = [
                 f"FE p-family on level {level}: {members}; contraction {r.ratio:.3g}, "
@@ -182,7 +182,7 @@ def _fe_estimate(fe):
                 f"FE 16-node ladder: {text}",
             ]
             lower = every[-4:-1]
-            if len(lower) == 3 and len({(x[1], x[2]) for x in lower}) == 1:
+            if _one_instability(lower):
                 q = _p_family(lower)
                 evidence.append(
                     f"FE p = {lower[0][4]}-{lower[-1][4]} alone: {q.extrapolated:.7g} "
@@ -200,9 +200,15 @@ def _fe_estimate(fe):
     return ladder[-1][0], bar, ladder[-1], [f"FE {text}"] + why
 
 
+def _one_instability(members):
+    """Three FE members that found the same instability (mode and waves): a p-family."""
+    return len(members) == 3 and len({(x[1], x[2]) for x in members}) == 1
+
+
 def _p_family(members):
+    n = len(members)
     return study_family(
-        "degree", [x[4] for x in members], [x[0] for x in members], [0] * 3, [0] * 3
+        "degree", [x[4] for x in members], [x[0] for x in members], [0] * n, [0] * n
     )
 
 
