@@ -125,3 +125,44 @@ def test_observable_path_does_not_depend_on_the_eigenvector_sign(monkeypatch):
     copy = next(b for b in ex_a.branches if b.role == "shifted copy")
     lost = [e.p for e in copy.branch.events if e.negative_before == 0 and e.negative_after > 0]
     assert not lost or min(lost) > pts_a[1][1]  # the copy destabilises later
+
+
+def test_the_child_followed_after_doubling_does_not_depend_on_the_eigenvector_sign(monkeypatch):
+    # mu 10, r_g 2.5, L = 4 L_crw: the +-phi children of the period-doubling point are the
+    # doubled pattern and its copy shifted by one first-pattern wavelength; the sliding ends
+    # make them distinct (one loses stability at a quadrupling near 0.1566, the other ~0.1616
+    # on level 3). Following the stable child of the solver's sign let the machine's rounding
+    # pick B3 (0.155962 vs 0.162173 at p = 5 on two CPUs); both are followed now and the first
+    # to lose stability is kept (as at B1).
+    import wrinkle.path.explore as ex_mod
+    from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.path.span import growth_span
+
+    mat = Bilayer(10.0, 2.5, NU)
+    loc, Lc = sinusoidal_minimum(mat, "test")
+    prob = BilayerProblem(BilayerModel(mat, 4 * Lc, 30 * Lc, Lc, 3))
+    span = growth_span(loc.g_f)
+
+    def run():
+        ex = ex_mod.explore(prob, *span, max_depth=3, log=None, crease_pathway=False)
+        return ex, [(p.mode, p.g_f) for p in ex.points]
+
+    ex_a, pts_a = run()
+    real_switch = ex_mod.switch
+    flips = []
+
+    def flipped(problem, ev, *a, **k):
+        if flips:  # B1 keeps the solver's sign: only the doubling point's children swap
+            ev.null_vectors = [-v for v in ev.null_vectors]
+        flips.append(1)
+        return real_switch(problem, ev, *a, **k)
+
+    monkeypatch.setattr(ex_mod, "switch", flipped)
+    _, pts_b = run()
+    assert [m for m, _ in pts_a] == ["sinusoidal", "period-doubling", "period-quadrupling"]
+    assert [m for m, _ in pts_b] == [m for m, _ in pts_a]
+    assert pts_b[2][1] == pytest.approx(pts_a[2][1], rel=1e-6)
+    other = next(b for b in ex_a.branches if b.role == "other child" and b.origin == "B2")
+    lost = [e.p for e in other.branch.events if e.negative_before == 0 and e.negative_after > 0]
+    # the other child is stable beyond the kept one's B3 (by > 1 %: not a rounding tie)
+    assert not lost or min(lost) > 1.01 * pts_a[2][1]

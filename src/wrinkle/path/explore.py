@@ -12,9 +12,11 @@
 
 Branch tree: every branch keeps its parent and the bifurcation point it starts from. At a
 point the directions ``+-phi`` (and, at a double point, ``phi1 +- phi2``) are probed for a few
-steps; a direction whose state equals a kept one, its mirror image ``X1 -> L - X1``, or has
-the same growth and energy (a symmetric copy) is not traced again. Of the distinct children
-the stable one is followed on the observable path; on the crease pathway the first one
+steps; a direction whose state equals a kept one or its mirror image ``X1 -> L - X1``, or
+(on the crease pathway) has the same growth and energy (a symmetric copy) is not traced
+again. Of the distinct children the stable one is followed on the observable path (of two
+stable ones, at B1 or beyond, both are followed and the first to lose stability is kept: the
+infinite bilayer admits the perturbations of both); on the crease pathway the first one
 (``+phi1``): the children of a symmetric pitchfork are copies of each other, and at a double
 point ``phi1`` is the eigenvector of the smallest eigenvalue. The other children stay in the
 tree as short probes.
@@ -96,7 +98,7 @@ class BranchRecord:
     id: int
     parent: int  # -1 for the flat path
     origin: str  # label of the bifurcation point it starts from ("" for the flat path)
-    role: str  # "flat" | "observable" | "crease-pathway" | "probe"
+    role: str  # "flat" | "observable" | "shifted copy" | "other child" | "crease-pathway" | "probe"
     branch: Branch
     runtime_s: float = 0.0
 
@@ -265,11 +267,16 @@ def explore(
         eps = amp_step / per * ds_factor
         # off the flat path the +-phi wrinkles of an integer wave number are the same periodic
         # wrinkle shifted by half a wavelength (equal growth and energy), but the sliding ends
-        # admit different perturbations on each: both are followed (see _first_to_destabilise)
+        # admit different perturbations on each: both are followed (see _first_to_destabilise).
+        # Beyond B1 the +-phi children (a doubled pattern and its copy shifted by one
+        # wavelength) differ on the finite model only at higher order in the amplitude: at the
+        # first corrected point their growth and energy agree to rounding, so "same growth and
+        # energy" is no test there; on the observable path only equal (or mirrored) states are
+        # skipped, and of two stable children the first to lose stability is kept
         first_wrinkle = observable and parent_waves is None
         for _ in range(3):  # no child converged: retry closer to the point
             kids = switch(
-                prob, ev, sub, eps=eps, max_steps=3, energy=None if first_wrinkle else _energy(prob)
+                prob, ev, sub, eps=eps, max_steps=3, energy=None if observable else _energy(prob)
             )
             if any(len(k.points) > 1 for k in kids):
                 break
@@ -278,14 +285,22 @@ def explore(
         rec.skipped = list(kids.skipped)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
         rec.stable_branch = bool(stable)
-        if first_wrinkle and len(stable) > 1:
+        if observable and len(stable) > 1:
+            # two distinct stable children: at B1 the half-wavelength-shifted copies, beyond it
+            # the +-phi children (e.g. a doubled pattern shifted by one wavelength), which the
+            # finite model's ends make distinct; the solver's sign must not pick the branch
             first, others = _first_to_destabilise(stable, sub, follow, len(out.branches))
+            role, what = (
+                ("shifted copy", "half-wavelength-shifted copy")
+                if first_wrinkle
+                else ("other child", f"the other stable child of {rec.label}")
+            )
             for _k, br_k, t_k, g_k in others:
                 nid = len(out.branches)
-                out.branches.append(BranchRecord(nid, cur, rec.label, "shifted copy", br_k, t_k))
+                out.branches.append(BranchRecord(nid, cur, rec.label, role, br_k, t_k))
                 rec.children.append(nid)
                 rec.skipped.append(
-                    "half-wavelength-shifted copy, followed: stable to g_f = "
+                    f"{what}, followed: stable to g_f = "
                     f"{g_k:.6f} (the observable path loses stability first)"
                 )
             drop = {id(k) for k, *_ in others}

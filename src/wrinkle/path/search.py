@@ -732,13 +732,18 @@ def multistability(
         return corrected_nearest(prob, [(p.p, p.u) for p in branch_points], g)
 
     def known_at(g):
-        """The observable state at ``g`` (first) and the half-wavelength-shifted sinusoid."""
+        """The observable state at ``g`` (first), the half-wavelength-shifted sinusoid and the
+        other stable child of a later point (followed by the exploration: on the tree)."""
         x = mid.u if g == mid.p else near_state(obs[-1].branch.points, g)
         out = [] if x is None else [("observable", x)]
         for b in ex.branches:
-            y = near_state(b.branch.points, g) if b.role == "shifted copy" and out else None
+            kept = b.role in ("shifted copy", "other child") and out
+            y = near_state(b.branch.points, g) if kept else None
             if y is not None:
-                out.append(("shifted sinusoid", y))
+                name = (
+                    "shifted sinusoid" if b.role == "shifted copy" else f"other child of {b.origin}"
+                )
+                out.append((name, y))
         return out
 
     known = known_at(mid.p)
