@@ -4,8 +4,8 @@
 other stays in the tree as ``other child``. Where the two lose stability close together the
 verdict after that next point could hang on the choice; this script says whether it does:
 the exploration to ``max_depth = 3`` (observable path), then for every ``other child`` its
-first loss of stability, the children there probed as ``explore`` probes them, and their
-stability. Units: growths ``g_f`` (1), run time s.
+first loss of stability, the children there probed by ``explore``'s own ``probe_children``,
+and their stability. Units: growths ``g_f`` (1), run time s.
 
     OMP_NUM_THREADS=1 python benchmarks/bench_other_child.py MU RG WIDTH LEVEL DEGREE
 
@@ -18,7 +18,6 @@ import time
 
 import wrinkle.path.explore as ex_mod
 from wrinkle.bilayer import Bilayer
-from wrinkle.continuation.engine import Params, switch
 from wrinkle.path.bilayer import exploration_problem
 from wrinkle.path.span import growth_span
 
@@ -48,16 +47,7 @@ def main(mu, rg, width, level, degree, amp_step=0.02):
             continue
         ev = lost[0]
         rec = ex_mod.BifurcationRecord.from_event(prob, ev, "next", b.id, ex.points[0].waves, True)
-        per = abs(prob.surface_amplitude(ev.u + ev.null_vectors[0], ev.p, rec.waves)) or 1.0
-        sub = Params(
-            ds=amp_step / per,
-            ds_max=0.05 * (g1 - g0),
-            ds_min=1e-12,
-            p_min=0.0,
-            p_max=g1,
-            stop_at_instability=True,
-        )
-        kids = switch(prob, ev, sub, eps=amp_step / per, max_steps=3)
+        kids, _ = ex_mod.probe_children(prob, ev, rec.waves, g1, g1 - g0, True, amp_step)
         out["other_children"].append(
             {
                 "origin": b.origin,

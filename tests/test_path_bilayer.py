@@ -135,12 +135,10 @@ def test_the_child_followed_after_doubling_does_not_depend_on_the_eigenvector_si
     # pick B3 (0.155962 vs 0.162173 at p = 5 on two CPUs); both are followed now and the first
     # to lose stability is kept (as at B1).
     import wrinkle.path.explore as ex_mod
-    from wrinkle.analytic.critical import sinusoidal_minimum
+    from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.span import growth_span
 
-    mat = Bilayer(10.0, 2.5, NU)
-    loc, Lc = sinusoidal_minimum(mat, "test")
-    prob = BilayerProblem(BilayerModel(mat, 4 * Lc, 30 * Lc, Lc, 3))
+    loc, _, _, prob = exploration_problem(Bilayer(10.0, 2.5, NU), 4, 30, 3, 3)
     span = growth_span(loc.g_f)
 
     def run():

@@ -250,37 +250,11 @@ def explore(
         if ev.kind != "bifurcation" or len(out.points) >= max_depth:
             out.stop = "limit point" if ev.kind != "bifurcation" else "max depth"
             break
-        per = abs(prob.surface_amplitude(ev.u + ev.null_vectors[0], ev.p, waves)) or 1.0
-        # start with a step of amplitude ~amp_step, then let the step grow to the flat-path
-        # scale (on a wrinkled branch the arclength is dominated by g_f)
-        sub = Params(
-            ds=amp_step / per * ds_factor,
-            ds_max=0.05 * g_scale * ds_factor,
-            ds_min=1e-12,
-            p_min=0.0,
-            p_max=g_end,
-            max_steps=max_steps,
-            stop_at_instability=observable,
-            stop_at_bifurcation=not observable,
-        )
         t0 = time.perf_counter()
-        eps = amp_step / per * ds_factor
-        # off the flat path the +-phi wrinkles of an integer wave number are the same periodic
-        # wrinkle shifted by half a wavelength (equal growth and energy), but the sliding ends
-        # admit different perturbations on each: both are followed (see _first_to_destabilise).
-        # Beyond B1 the +-phi children (a doubled pattern and its copy shifted by one
-        # wavelength) differ on the finite model only at higher order in the amplitude: at the
-        # first corrected point their growth and energy agree to rounding, so "same growth and
-        # energy" is no test there; on the observable path only equal (or mirrored) states are
-        # skipped, and of two stable children the first to lose stability is kept
+        kids, sub = probe_children(
+            prob, ev, waves, g_end, g_scale, observable, amp_step, ds_factor, max_steps
+        )
         first_wrinkle = observable and parent_waves is None
-        for _ in range(3):  # no child converged: retry closer to the point
-            kids = switch(
-                prob, ev, sub, eps=eps, max_steps=3, energy=None if observable else _energy(prob)
-            )
-            if any(len(k.points) > 1 for k in kids):
-                break
-            eps, sub.ds = 0.2 * eps, 0.2 * sub.ds
         t_probe = (time.perf_counter() - t0) / max(1, len(kids))
         rec.skipped = list(kids.skipped)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
@@ -350,6 +324,45 @@ def explore(
         out.observable[-1] = (g0, g_end, "crease")
     out.runtime_s = time.perf_counter() - t_all
     return out
+
+
+def probe_children(
+    prob, ev, waves, g_end, g_scale, observable, amp_step=0.02, ds_factor=1.0, max_steps=150
+):
+    """The children of the bifurcation event ``ev`` probed for 3 steps each (``switch``), and
+    the step settings a child is then followed with: a first step of surface amplitude
+    ~``amp_step`` (``waves``: the pattern the amplitude is measured against), growing to the
+    flat-path scale ``0.05 g_scale``; up to ``g_end``. Retried twice 5x closer to the point
+    where no child converged. Returns ``(children, Params)``.
+
+    Off the flat path the +-phi wrinkles of an integer wave number are the same periodic
+    wrinkle shifted by half a wavelength (equal growth and energy), but the sliding ends admit
+    different perturbations on each; beyond B1 the +-phi children (a doubled pattern and its
+    copy shifted by one wavelength) differ on the finite model only at higher order in the
+    amplitude, so at the first corrected point their growth and energy agree to rounding and
+    "same growth and energy" is no test there. On the observable path (``observable``) only
+    equal or mirrored states are skipped; on the crease pathway symmetric copies too."""
+    per = abs(prob.surface_amplitude(ev.u + ev.null_vectors[0], ev.p, waves)) or 1.0
+    # on a wrinkled branch the arclength is dominated by g_f
+    sub = Params(
+        ds=amp_step / per * ds_factor,
+        ds_max=0.05 * g_scale * ds_factor,
+        ds_min=1e-12,
+        p_min=0.0,
+        p_max=g_end,
+        max_steps=max_steps,
+        stop_at_instability=observable,
+        stop_at_bifurcation=not observable,
+    )
+    eps = amp_step / per * ds_factor
+    for _ in range(3):  # no child converged: retry closer to the point
+        kids = switch(
+            prob, ev, sub, eps=eps, max_steps=3, energy=None if observable else _energy(prob)
+        )
+        if any(len(k.points) > 1 for k in kids):
+            break
+        eps, sub.ds = 0.2 * eps, 0.2 * sub.ds
+    return kids, sub
 
 
 def restabilisation(branch):
