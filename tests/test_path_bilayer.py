@@ -164,3 +164,28 @@ def test_the_child_followed_after_doubling_does_not_depend_on_the_eigenvector_si
     lost = [e.p for e in other.branch.events if e.negative_before == 0 and e.negative_after > 0]
     # the other child is stable beyond the kept one's B3 (by > 1 %: not a rounding tie)
     assert not lost or min(lost) > 1.01 * pts_a[2][1]
+    # the two children's losses are recorded: 3 % apart, so the kept one's B3 decides
+    (tie,) = ex_a.ties
+    assert (tie["origin"], tie["decides"], tie["choice"]) == ("B2", "B3", "resolved")
+    assert tie["gap"] == pytest.approx(min(lost) / pts_a[2][1] - 1, rel=1e-6)
+
+
+def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
+    # mu 10, r_g 2, L = 4 L_crw, level 3, p = 3: the doubled pattern and its shifted copy lose
+    # stability at the same anti-symmetric point to ~1e-9 relative (1e-10 .. 1e-6 on different
+    # CPUs), but the one's pitchfork there is supercritical (a stable branch) and the other's
+    # subcritical; which is kept was the CPU's rounding. Now neither: the verdict is unresolved.
+    from wrinkle.path.bilayer import exploration_problem
+    from wrinkle.path.explore import explore
+    from wrinkle.path.span import growth_span
+    from wrinkle.phase import TIED_PATTERN
+
+    loc, _, _, prob = exploration_problem(Bilayer(10.0, 2.0, NU), 4, 30, 3, 3)
+    ex = explore(prob, *growth_span(loc.g_f), max_depth=4, log=None, crease_pathway=False)
+    assert [p.mode for p in ex.points[:3]] == ["sinusoidal", "period-doubling", "anti-symmetric"]
+    (tie,) = ex.ties
+    assert tie["decides"] == "B3" and abs(tie["gap"]) < 1e-5
+    assert tie["other"]["g_f"] == pytest.approx(ex.points[2].g_f, rel=1e-5)
+    assert {tie["kept"]["outcome"], tie["other"]["outcome"]} == {"stable branch", "jump"}
+    assert tie["choice"] == "unresolved"
+    assert ex.observable[-1][0] == ex.points[2].g_f and ex.observable[-1][2] == TIED_PATTERN

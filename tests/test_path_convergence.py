@@ -238,3 +238,122 @@ def test_the_scenes_verdicts_against_the_p_familys_finest(tmp_path, scene_path, 
     )
     rows = {r.id: r for r in vp.convergence_rows(vp.convergence_evidence([f]), [str(run)], 3)}
     assert rows["path.convergence.mu3.5.rg1.w4.p"].status == status
+
+
+def _tie(gap, kept, other, decides="B3", g=0.25):
+    """A member's near-tie record as ``explore`` writes it (fates by outcome only)."""
+    return {
+        "origin": "B2",
+        "origin_mode": "period-doubling",
+        "g_f": 0.2,
+        "kept_loses_at": g,
+        "other_loses_at": g * (1 + gap),
+        "gap": gap,
+        "kept": {"g_f": g, "outcome": kept},
+        "other": {"g_f": g * (1 + gap), "outcome": other},
+        "decides": decides,
+        "choice": None,
+    }
+
+
+def test_tie_choice_and_the_observable_path_beyond_an_unresolved_tie():
+    from wrinkle.path.explore import TIE_RTOL, mark_tied, tie_choice
+    from wrinkle.phase import TIED_PATTERN
+
+    assert tie_choice(_tie(3e-2, "jump", "stable branch")) == "resolved"
+    assert tie_choice(_tie(5e-7, "jump", "jump")) == "agrees"
+    assert tie_choice(_tie(5e-7, "jump", "stable branch")) == "unresolved"
+    assert tie_choice(_tie(0.5 * TIE_RTOL, "not probed", "jump")) == "not probed"
+    # a larger tolerance (a family's error estimate) turns a resolved gap into a tie
+    assert tie_choice(_tie(3e-3, "jump", "stable branch"), rtol=8e-3) == "unresolved"
+    obs = [(0.1, 0.2, "sinusoidal"), (0.2, 0.25, "period-doubling"), (0.25, 0.4, "unstable: jump")]
+    t = _tie(5e-7, "jump", "stable branch")
+    t["choice"] = tie_choice(t)
+    assert mark_tied(obs, [t]) == obs[:2] + [(0.25, 0.4, TIED_PATTERN)]
+    t["choice"] = "agrees"
+    assert mark_tied(obs, [t]) == obs
+
+
+def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monkeypatch):
+    """Members p = 3, 4, 5 whose two stable children of B2 lose stability 0.8 % / 0.09 %
+    apart with different fates (the kept child's B3 branch stable, the other's not; as at
+    mu 5 / r_g 1): B3 moves 0.8 % between the two finest members, so neither gap resolves
+    which child is physical and the verdict at B3 is unresolved; with gaps of 3 % it stands."""
+    from wrinkle.phase import TIED
+
+    members = [cv.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
+    b3 = {"3p3": 0.2600, "3p4": 0.25795, "3p5": 0.25592}
+    mode = {"3p3": "anti-symmetric", "3p4": "period-quadrupling", "3p5": "period-quadrupling"}
+    table = {k: [_pt("B1", 0.1), _pt("B2", 0.2), _pt("B3", g, mode=mode[k])] for k, g in b3.items()}
+
+    def run_with(gaps):
+        def run(point, member):
+            g = b3[member.label]
+            return {
+                "dofs": 10,
+                "runtime_s": 0.1,
+                "stop": "test",
+                "observable_path": [
+                    {"g_f_from": 0.1, "g_f_to": 0.2, "pattern": "sinusoidal"},
+                    {"g_f_from": 0.2, "g_f_to": g, "pattern": "period-doubling"},
+                    {"g_f_from": g, "g_f_to": 0.4, "pattern": "period-quadrupling"},
+                ],
+                "ties": [_tie(gaps[member.label], "stable branch", "jump", g=g)],
+                "points": table[member.label],
+            }
+
+        return run
+
+    monkeypatch.setattr(cv, "run_member", run_with({"3p3": 1e-6, "3p4": 7.8e-3, "3p5": 8.6e-4}))
+    res = cv.study(cv.Point(5.0, 1.0, 4.0), members=members)
+    b = {x["origin"]: x for x in res["branches"]}
+    assert b["B3"]["stable"] == [TIED, TIED, TIED] and b["B3"]["verdict"] == "unresolved"
+    assert b["B2"]["verdict"] == "stable"  # the tie is about what comes after B3
+    tol = res["members"][2]["ties"][0]["tolerance"]
+    assert tol == pytest.approx((0.25795 - 0.25592) / 0.25592)  # B3 not extrapolated (p3 mode)
+    assert res["members"][2]["observable_path"][-1]["pattern"] == "unresolved: tied children"
+    ds = cv.to_dataset(res)
+    assert int(ds.stable_branch.sel(point="B3").values[0]) == -2
+    # the report reads the members' observable verdicts: "after doubling" is tied there
+    from wrinkle.verify import path as vp
+    from wrinkle.verify.report import UNRESOLVED, by_verdict, decided
+
+    m = res["members"][2]
+    assert vp.observable_verdicts({"observable_path": m["observable_path"]})["after"] == TIED
+    assert by_verdict(True, {(4, 3): True, (5, 3): TIED}) == UNRESOLVED
+    assert decided({(4, 3): True, (5, 3): TIED}) is None
+    assert by_verdict(True, {(3, 3): TIED, (4, 3): True, (5, 3): True}) == "reproduced"
+    # resolved gaps: the kept child's verdict counts
+    monkeypatch.setattr(cv, "run_member", run_with({"3p3": 3e-2, "3p4": 3e-2, "3p5": 3e-2}))
+    res = cv.study(cv.Point(5.0, 1.0, 4.0), members=members)
+    assert next(x for x in res["branches"] if x["origin"] == "B3")["verdict"] == "stable"
+
+
+def test_a_tied_verdict_reaches_every_reader_of_a_run():
+    """The sequence, the loading path of Fig 9 and the phase verdicts read the run's ties."""
+    from wrinkle.phase import TIED
+    from wrinkle.verify import multistability as vm
+    from wrinkle.verify import path as vp
+    from wrinkle.verify.report import UNRESOLVED, by_verdict
+
+    assert vp.after_doubling(["sinusoidal", "period doubling", "unresolved"]) == TIED
+    assert vp.after_doubling(["sinusoidal", "period doubling", "period quadrupling"]) is True
+    assert vp.after_doubling(["sinusoidal", "period doubling", "jump"]) is False
+    pts = [
+        {"label": "B1", "mode": "sinusoidal", "waves": 4.0, "stable_branch": True},
+        {"label": "B2", "mode": "period-doubling", "waves": 2.0, "stable_branch": True},
+        {"label": "B3", "mode": "anti-symmetric", "waves": 3.5, "stable_branch": True},
+    ]
+    for p in pts:
+        p.update(on_observable_path=True, kind="bifurcation", g_f=0.1)
+    tie = _tie(1e-9, "stable branch", "jump")
+    tie["choice"] = "unresolved"
+    d = {"bifurcation_points": pts, "ties": [tie]}
+    assert vp.tied_points(d) == {"B3"}
+    structure = vp.by_structure(pts, vp.tied_points(d))
+    assert structure[2] == ("period-quadrupling", TIED)  # the side-band name, verdict tied
+    assert vm.loading_path(d)[1] == TIED
+    assert vm.loading_path({"bifurcation_points": pts})[1] is True
+    status, why = vp.sequence_status({3: structure}, [(m, True) for m, _ in structure], 3)
+    assert status == UNRESOLVED and "tied children" in why
+    assert by_verdict(False, {3: TIED}) == UNRESOLVED

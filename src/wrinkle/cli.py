@@ -732,6 +732,7 @@ def cmd_multistability(args):
     return {
         "g_star": res.g_star,
         "bifurcation_points": [p.to_dict() for p in ex.points],
+        "ties": ex.ties,
         "search": [
             {
                 "shape": f.shape,
@@ -886,8 +887,15 @@ def cmd_path(args):
             f"{r.label:6s} {r.g_f:10.6f} {r.eps_f:8.5f} {r.eps_s:8.5f} {r.kind:12s} "
             f"{r.mode:20s} {r.waves:5g} {r.stable_branch}"
         )
+    for t in ex.ties:
+        log.info(
+            f"{t['origin']}: the two stable children lose stability at {t['kept_loses_at']} / "
+            f"{t['other_loses_at']} (gap {t['gap']}); at {t['decides']}: kept "
+            f"{(t['kept'] or {}).get('outcome')}, other {t['other']['outcome']}: {t['choice']}"
+        )
     return {
         "bifurcation_points": [r.to_dict() for r in ex.points],
+        "ties": ex.ties,
         "observable_path": [
             {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
         ],

@@ -12,8 +12,9 @@ creases). Patterns are mapped to the paper's phases:
 plus ``anti-symmetric`` (a stable branch whose eigenmode at its bifurcation point is odd about
 the mid-width: after period doubling it is the 3.5/4.5-wave side-band modulation, i.e. a
 one-hump amplitude modulation over the 4 waves, which the paper calls period quadrupling; see
-README, "Naming of the modes") and ``jump`` (unstable beyond the last observable point, no
-crease reached by the pathway).
+README, "Naming of the modes"), ``jump`` (unstable beyond the last observable point, no
+crease reached by the pathway) and ``unresolved`` (beyond a point whose verdict hangs on
+which of two near-tied children is followed, :data:`TIED`).
 """
 
 from __future__ import annotations
@@ -35,6 +36,12 @@ PERIOD_NAMES = {
     8: "period-octupling",
 }
 
+#: a verdict that hangs on which of two near-tied children of a point is followed
+#: (:func:`wrinkle.path.explore.tie_choice`): reached, but not decided by the discretisation
+TIED = "tied"
+#: the observable-path pattern beyond a point whose verdict is :data:`TIED`
+TIED_PATTERN = "unresolved: tied children"
+
 PHASES = [
     "flat",
     "sinusoidal",
@@ -43,6 +50,7 @@ PHASES = [
     "anti-symmetric",
     "crease",
     "jump",
+    "unresolved",
 ]
 
 _PATTERN_TO_PHASE = {
@@ -53,6 +61,7 @@ _PATTERN_TO_PHASE = {
     "anti-symmetric": "anti-symmetric",
     "crease": "crease",
     "unstable: jump": "jump",
+    TIED_PATTERN: "unresolved",
 }
 
 

@@ -11,6 +11,13 @@ relative error bar, observed order and contraction (:func:`wrinkle.refinement.st
 Per branch the point leads onto: the stability verdict per member (a stable child, or none) and
 the verdict that counts, the two finest members' where they agree, else ``unresolved``. A
 subcritical child's fold and restabilisation growths are studied like the points.
+
+Near-ties (:func:`wrinkle.path.explore.tie_choice`): where a member's two stable children
+of a point lose stability with fates that differ, the member's verdict at the kept child's
+next point counts only if their gap exceeds the family's own error estimate of that point's
+``g_f`` (its relative bar, or the two finest members' relative difference where it is not
+extrapolated; at least :data:`wrinkle.path.explore.TIE_RTOL`); otherwise it is
+``unresolved`` (``tied``, -2 in ``stable_branch``).
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ from dataclasses import dataclass, replace
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, MeshLevel
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
+from wrinkle.phase import TIED
 from wrinkle.refinement import study_family
 
 #: where ``g_f_extrapolated`` is reported the members must name the same mode
@@ -149,6 +157,7 @@ def run_member(point: Point, member: Member) -> dict:
         "dofs": model.ndof,
         "runtime_s": time.perf_counter() - t0,
         "stop": ex.stop,
+        "ties": ex.ties,
         "observable_path": [
             {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
         ],
@@ -211,8 +220,51 @@ def _verdict(flags, modes):
     the same mode there and agree on the branch's stability; else ``unresolved``."""
     if len(flags) < 2 or None in flags[-2:] or None in modes[-2:] or modes[-2] != modes[-1]:
         return UNRESOLVED
+    if TIED in flags[-2:]:
+        return UNRESOLVED
     a, b = flags[-2:]
     return UNRESOLVED if a != b else ("stable" if b else "unstable")
+
+
+def tie_tolerance(q):
+    """The family's relative error estimate of a point's ``g_f`` (``q``: a study point): its
+    bar, else the two finest members' relative difference, else None (unknown)."""
+    if q is None:
+        return None
+    if q.get("error_bar") is not None:
+        return float(q["error_bar"])
+    g = q["g_f"]
+    if len(g) >= 2 and g[-1] is not None and g[-2] is not None:
+        return abs(g[-1] - g[-2]) / abs(g[-1])
+    return None
+
+
+def _settle_ties(runs, points):
+    """Re-decide every member's near-ties against the family's error estimate of the point
+    each one decides (:func:`tie_tolerance`, at least ``TIE_RTOL``); the study's choice is
+    written into the tie (``choice``; the member's own in ``choice_in_member``). Returns per
+    member the set of point names whose verdict is ``unresolved``; a member's observable path
+    beyond such a point is relabelled (:func:`wrinkle.path.explore.mark_tied`)."""
+    from wrinkle.path.explore import TIE_RTOL, mark_tied, tie_choice
+
+    by_name = {q["name"]: q for q in points}
+    out = []
+    for r in runs:
+        undecided = set()
+        for t in r.get("ties", []):
+            t.setdefault("choice_in_member", t.get("choice"))
+            tol = tie_tolerance(by_name.get(t.get("decides")))
+            t["tolerance"] = None if tol is None else max(TIE_RTOL, tol)
+            t["choice"] = tie_choice(t, math.inf if tol is None else max(TIE_RTOL, tol))
+            if t["choice"] == UNRESOLVED and t.get("decides"):
+                undecided.add(t["decides"])
+        obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in r["observable_path"]]
+        r["observable_path"] = [
+            {"g_f_from": a, "g_f_to": b, "pattern": c}
+            for a, b, c in mark_tied(obs, r.get("ties", []))
+        ]
+        out.append(undecided)
+    return out
 
 
 def study(point: Point, family_name="p", workers=1, members=None) -> dict:
@@ -236,8 +288,10 @@ def study(point: Point, family_name="p", workers=1, members=None) -> dict:
             if p["name"] not in names:
                 names.append(p["name"])
     points, branches, folds = [], [], []
+    pers = {}
     for name in names:
         per = [next((p for p in r["points"] if p["name"] == name), None) for r in runs]
+        pers[name] = per
         modes = [None if p is None else (p["mode"], p["waves"]) for p in per]
         agrees = None not in modes and len(set(modes)) == 1
         q = _quantity(name, per, fam, runs, "g_f")
@@ -253,7 +307,15 @@ def study(point: Point, family_name="p", workers=1, members=None) -> dict:
                 **q,
             }
         )
-        stable = [None if p is None else p["stable_branch"] for p in per]
+    undecided = _settle_ties(runs, points)
+    for name, q in zip(names, points, strict=True):
+        per = pers[name]
+        modes = [None if p is None else (p["mode"], p["waves"]) for p in per]
+        agrees = q["mode_agrees"]
+        stable = [
+            None if p is None else (TIED if name in u else p["stable_branch"])
+            for p, u in zip(per, undecided, strict=True)
+        ]
         branches.append({"origin": name, "stable": stable, "verdict": _verdict(stable, modes)})
         for key in ("fold_g_f", "restabilises_g_f"):  # of the same child in every member
             if agrees and any(p[key] is not None for p in per):
@@ -274,6 +336,7 @@ def study(point: Point, family_name="p", workers=1, members=None) -> dict:
                 "dofs": r["dofs"],
                 "runtime_s": r["runtime_s"],
                 "stop": r["stop"],
+                "ties": r.get("ties", []),
                 "observable_path": r["observable_path"],
             }
             for m, r in zip(fam, runs, strict=True)
@@ -299,8 +362,10 @@ def to_dataset(res: dict):
     labels = [m["label"] for m in res["members"]]
     n = len(labels)
     g = np.array([[num(x) for x in p["g_f"]] for p in pts], float).reshape(len(pts), n)
+    code = {None: -1, TIED: -2}
     stable = np.array(
-        [[-1 if s is None else int(s) for s in b["stable"]] for b in res["branches"]], np.int8
+        [[code[s] if s in code else int(s) for s in b["stable"]] for b in res["branches"]],
+        np.int8,
     ).reshape(len(pts), n)
     modes = np.array([[str(m) for m in p["mode"]] for p in pts], dtype=object).reshape(len(pts), n)
     ds = xr.Dataset(
@@ -332,8 +397,8 @@ def to_dataset(res: dict):
                 stable,
                 "1",
                 "stability of the branch born at the point",
-                flag_values="-1 0 1",
-                flag_meanings="not_reached unstable stable",
+                flag_values="-2 -1 0 1",
+                flag_meanings="tied not_reached unstable stable",
             ),
             "contraction": variable(
                 ("point",),
@@ -406,7 +471,7 @@ def markdown_table(summaries) -> str:
             )
             lines += [head, "|" + "---|" * (len(labels) + 4)]
         where = f"{d['mu_ratio']:g}, {d['growth_ratio']:g}, {d['width_over_lcrw']:g}"
-        word = {True: "stable", False: "unstable", None: "-"}
+        word = {True: "stable", False: "unstable", None: "-", TIED: "tied"}
         for q, b in zip(d["points"], d["branches"], strict=True):
             cells = [
                 "-" if g is None else f"{g:.5f} {m}"

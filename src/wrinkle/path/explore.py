@@ -21,6 +21,14 @@ infinite bilayer admits the perturbations of both); on the crease pathway the fi
 point ``phi1`` is the eigenvector of the smallest eigenvalue. The other children stay in the
 tree as short probes.
 
+Near-ties (:attr:`Exploration.ties`): beyond B1 the other stable child's own loss of
+stability is probed too (its eigenmode named, its children probed for a stable one), so the
+verdict at the kept child's next point can be compared with the one the other child would
+give. Where the two lose stability within ``tie_rtol`` (relative) of each other and their
+fates differ, which child is physical is not decided by the discretisation and the verdict at
+that next point is ``unresolved`` (:func:`tie_choice`; the refinement families re-decide it
+against their own error estimate of that growth).
+
 Mode names, relative to the first wrinkle pattern (``N`` waves over the width, from B1):
 ``sinusoidal`` (off the flat path), ``biot`` (a half cosine over the width off the flat path),
 ``period-doubling`` / ``-tripling`` / ``-quadrupling`` / ... (period 2, 3, 4, ... wavelengths
@@ -30,6 +38,7 @@ precursor).
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import sys
@@ -40,7 +49,7 @@ import numpy as np
 
 from wrinkle.continuation.engine import Branch, Params, continuation, switch
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.phase import PERIOD_NAMES
+from wrinkle.phase import PERIOD_NAMES, TIED_PATTERN
 from wrinkle.prestate import nominal_strain
 
 logger = logging.getLogger(__name__)
@@ -68,6 +77,24 @@ class BifurcationRecord:
     restabilises_g_f: float | None = None
     u: np.ndarray | None = field(default=None, repr=False)
     phi: np.ndarray | None = field(default=None, repr=False)
+
+    def fate(self):
+        """What the path meets at this point: ``{g_f, kind, mode, waves, outcome}`` with
+        outcome ``stable branch`` (a stable child), ``jump`` (none, or a limit point) or
+        ``not probed`` (the exploration ended here)."""
+        if self.kind != "bifurcation":
+            outcome = "jump"
+        elif self.stable_branch is None:
+            outcome = "not probed"
+        else:
+            outcome = "stable branch" if self.stable_branch else "jump"
+        return {
+            "g_f": self.g_f,
+            "kind": self.kind,
+            "mode": self.mode,
+            "waves": self.waves,
+            "outcome": outcome,
+        }
 
     def to_dict(self):
         return {k: v for k, v in self.__dict__.items() if k not in ("u", "phi")}
@@ -115,6 +142,31 @@ class Exploration:
     stop: str = ""
     crease: bool = False
     runtime_s: float = 0.0
+    # per point beyond B1 with two stable children: the two children's losses of stability,
+    # their gap and fates (see the module docstring, :func:`tie_choice`)
+    ties: list = field(default_factory=list)
+
+
+#: two stable children that lose stability closer than this (relative) are tied: the order
+#: of their losses is not resolved by the explorations' discretisation (B3 moves by 1e-3 ..
+#: 1e-2 relative from p = 3 to p = 4 on level 3 at the decisive points)
+TIE_RTOL = 1e-3
+STABLE_TO_END = "stable to the end"
+
+
+def tie_choice(tie, rtol=TIE_RTOL):
+    """``resolved`` (the kept child loses stability first by more than ``rtol``), ``agrees``
+    (tied, but both children meet the same outcome), ``unresolved`` (tied and the fates
+    differ) or ``not probed`` (the exploration ended at the kept child's next point)."""
+    if tie["gap"] is not None and tie["gap"] > rtol:
+        return "resolved"
+    kept, other = tie["kept"], tie["other"]
+    if kept is None or "not probed" in (kept["outcome"], other["outcome"]):
+        return "not probed"
+    return "agrees" if kept["outcome"] == other["outcome"] else UNRESOLVED
+
+
+UNRESOLVED = "unresolved"
 
 
 def mode_name(prob: BilayerProblem, phi, parent_waves):
@@ -170,11 +222,12 @@ def explore(
     log=sys.stderr,
     crease_pathway=True,
     ds_factor=1.0,
+    tie_rtol=TIE_RTOL,
 ):
     """Observable path from ``g_start`` (flat) to ``g_end``, then (``crease_pathway``) the
     unstable pathway to the crease; at most ``max_depth`` bifurcation points are switched at.
-    ``ds_factor`` scales every step-size setting (the path accuracy study varies it).
-    Returns an :class:`Exploration`."""
+    ``ds_factor`` scales every step-size setting (the path accuracy study varies it);
+    ``tie_rtol``: see :func:`tie_choice`. Returns an :class:`Exploration`."""
     t_all = time.perf_counter()
     out = Exploration()
     g_scale = g_end - g_start
@@ -211,6 +264,14 @@ def explore(
     out.branches.append(BranchRecord(0, -1, "", "flat", br, time.perf_counter() - t0))
     cur, parent_waves, pattern, g_from, observable = 0, None, "flat", g_start, True
     past_antisymmetric = False
+    pending = []  # ties waiting for the kept child's next point
+
+    def settle(fate):
+        for t in pending:
+            t["kept"] = fate
+            t["choice"] = tie_choice(t, tie_rtol)
+        pending.clear()
+
     while True:
         br = out.branches[cur].branch
         if observable:
@@ -229,6 +290,11 @@ def explore(
             if past_antisymmetric:  # the crease branch: followed to its end, not switched
                 ev = None
         if ev is None:
+            settle(
+                {"g_f": None, "kind": "none", "mode": None, "waves": None, "outcome": STABLE_TO_END}
+                if observable
+                else None
+            )
             if observable:
                 out.observable.append((g_from, float(br.points[-1].p), pattern))
             out.stop = br.stop
@@ -247,7 +313,10 @@ def explore(
                 f"neg {ev.negative_before} -> {ev.negative_after}, "
                 f"{'observable path' if observable else 'unstable pathway'})"
             )
+        for t in pending:
+            t["decides"] = rec.label
         if ev.kind != "bifurcation" or len(out.points) >= max_depth:
+            settle(rec.fate())
             out.stop = "limit point" if ev.kind != "bifurcation" else "max depth"
             break
         t0 = time.perf_counter()
@@ -259,11 +328,40 @@ def explore(
         rec.skipped = list(kids.skipped)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
         rec.stable_branch = bool(stable)
+        settle(rec.fate())
         if observable and len(stable) > 1:
             # two distinct stable children: at B1 the half-wavelength-shifted copies, beyond it
             # the +-phi children (e.g. a doubled pattern shifted by one wavelength), which the
             # finite model's ends make distinct; the solver's sign must not pick the branch
             first, others = _first_to_destabilise(stable, sub, follow, len(out.branches))
+            if not first_wrinkle:
+                g_first = _loss_of_stability(first._followed)
+                for _k, br_k, _t, g_k in others:
+                    t_fate = time.perf_counter()
+                    tie = {
+                        "origin": rec.label,
+                        "origin_mode": rec.mode,
+                        "g_f": rec.g_f,
+                        "kept_loses_at": _finite_or_none(g_first),
+                        "other_loses_at": _finite_or_none(g_k),
+                        "gap": (g_k - g_first) / g_first if math.isfinite(g_first) else None,
+                        "other": _fate_at_loss(
+                            prob,
+                            br_k,
+                            parent_waves,
+                            g_end,
+                            g_scale,
+                            amp_step,
+                            ds_factor,
+                            max_steps,
+                        ),
+                        "kept": None,
+                        "decides": None,
+                        "choice": None,
+                    }
+                    tie["other_runtime_s"] = time.perf_counter() - t_fate
+                    out.ties.append(tie)
+                    pending.append(tie)
             role, what = (
                 ("shifted copy", "half-wavelength-shifted copy")
                 if first_wrinkle
@@ -322,8 +420,50 @@ def explore(
     if out.crease and out.observable and out.observable[-1][2] == "unstable: jump":
         g0 = out.observable[-1][0]
         out.observable[-1] = (g0, g_end, "crease")
+    settle(None)  # a kept child whose next point was never reached
+    out.observable = mark_tied(out.observable, out.ties)
     out.runtime_s = time.perf_counter() - t_all
     return out
+
+
+def mark_tied(observable, ties):
+    """The observable path ``[(g_from, g_to, pattern)]`` with everything beyond the point an
+    unresolved tie decides merged into one interval of pattern :data:`TIED_PATTERN` (which
+    child's path the system follows there is not decided)."""
+    at = [t["kept"]["g_f"] for t in ties if t["choice"] == UNRESOLVED and t.get("kept")]
+    at = [g for g in at if g is not None]
+    if not at or not observable:
+        return observable
+    g = min(at)
+    keep = [o for o in observable if o[0] < g]
+    return keep + [(g, max(o[1] for o in observable), TIED_PATTERN)]
+
+
+def _loss_of_stability(branch):
+    ends = [e.p for e in branch.events if e.negative_before == 0 and e.negative_after > 0]
+    return ends[0] if ends else math.inf
+
+
+def _finite_or_none(x):
+    return float(x) if math.isfinite(x) else None
+
+
+def _fate_at_loss(prob, branch, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps):
+    """The fate of a stable branch followed to its loss of stability (as
+    :meth:`BifurcationRecord.fate`): its eigenmode named and, at a bifurcation point, its
+    children probed (:func:`probe_children`) for a stable one."""
+    ev = next((e for e in branch.events if e.negative_before == 0 and e.negative_after > 0), None)
+    if ev is None:
+        return {"g_f": None, "kind": "none", "mode": None, "waves": None, "outcome": STABLE_TO_END}
+    name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
+    outcome = "jump"
+    if ev.kind == "bifurcation":
+        kids, _ = probe_children(
+            prob, ev, waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
+        )
+        if any(len(k.points) > 1 and k.points[-1].stable for k in kids):
+            outcome = "stable branch"
+    return {"g_f": ev.p, "kind": ev.kind, "mode": name, "waves": waves, "outcome": outcome}
 
 
 def probe_children(
@@ -391,8 +531,7 @@ def _first_to_destabilise(stable, sub, follow, next_id):
         br = follow(k.points[-1], sub, next_id + j)
         br.points = k.points[:-1] + br.points
         br.events = k.events + br.events
-        ends = [e.p for e in br.events if e.negative_before == 0 and e.negative_after > 0]
-        runs.append((ends[0] if ends else math.inf, j, br, time.perf_counter() - t0))
+        runs.append((_loss_of_stability(br), j, br, time.perf_counter() - t0))
     runs.sort(key=lambda r: (r[0], r[1]))
     first = stable[runs[0][1]]
     first._followed = runs[0][2]
@@ -544,6 +683,7 @@ def to_dataset(ex: Exploration, prob: BilayerProblem, config=None):
         mu_ratio=m.mu_ratio,
         growth_ratio=m.growth_ratio,
         nu=m.nu,
+        ties=json.dumps(ex.ties),
         title="branch tree of the growing bilayer (continuation with branch switching)",
     )
     return ds

@@ -16,6 +16,7 @@ COLORS = {
     "anti-symmetric": "tab:orange",
     "crease": "tab:red",
     "jump": "0.8",
+    "unresolved": "0.45",
 }
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wrinkle.phase import PERIOD_NAMES
+from wrinkle.phase import PERIOD_NAMES, TIED
 from wrinkle.verify.path import load_summary, mesh_level, num_str
 from wrinkle.verify.report import (
     CLAIM,
@@ -18,6 +18,7 @@ from wrinkle.verify.report import (
     UNRESOLVED,
     Row,
     by_verdict,
+    yes_no,
 )
 
 
@@ -90,13 +91,18 @@ def why_not_stable(d, name, width):
 
 def loading_path(d):
     """The stable patterns of a run's loading path (its observable bifurcation points whose
-    branch is stable, in order) and whether one follows period doubling."""
+    branch is stable, in order) and whether one follows period doubling (:data:`TIED` where
+    that hangs on which of two near-tied children of the doubling point is followed)."""
     pats = [
         p["mode"]
         for p in d["bifurcation_points"]
         if p["on_observable_path"] and p["kind"] == "bifurcation" and p["stable_branch"]
     ]
-    return pats, "period-doubling" in pats[:-1]
+    tied = any(
+        t["choice"] == UNRESOLVED and t["origin_mode"] == "period-doubling"
+        for t in d.get("ties", [])
+    )
+    return pats, TIED if tied else "period-doubling" in pats[:-1]
 
 
 def one_hump(d, n):
@@ -196,7 +202,9 @@ def _loading_path_rows(d, w, checks, mesh):
     for k, c in other:
         by_level[k] = c
         pats_k, after_k = loading_path(c)
-        if after_k == after:
+        if TIED in (after, after_k):
+            status = UNRESOLVED
+        elif after_k == after:
             status = REPRODUCED
         elif k < mesh and finer_agree:
             status = DIFFERS
@@ -207,8 +215,8 @@ def _loading_path_rows(d, w, checks, mesh):
                 f"{_w_id(w)}.loading_path.mesh{k}",
                 f"multistability, L = {w:g} L_crw: a stable pattern after doubling on the "
                 f"loading path, mesh level {k} vs the scene's {mesh}",
-                "yes" if after else "no",
-                "yes" if after_k else "no",
+                yes_no(None if after == TIED else after),
+                yes_no(None if after_k == TIED else after_k),
                 status,
                 against="mesh",
                 runtime_s=c.get("runtime_s", 0.0),

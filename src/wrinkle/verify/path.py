@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wrinkle.phase import phase_of
+from wrinkle.phase import TIED, phase_of
 from wrinkle.verify.report import (
     DIFFERS,
     NOT_REPRODUCED,
@@ -95,11 +95,13 @@ def num_str(x):
 
 
 def after_doubling(phases):
-    """A stable pattern follows a period-doubling interval (phase names, :mod:`wrinkle.phase`)."""
-    return any(
-        a == "period doubling" and b not in ("crease", "jump", "flat")
-        for a, b in zip(phases, phases[1:], strict=False)
-    )
+    """A stable pattern follows a period-doubling interval (phase names, :mod:`wrinkle.phase`):
+    True / False, or :data:`~wrinkle.phase.TIED` where the interval after doubling is
+    ``unresolved`` (it hangs on which of two near-tied children is followed)."""
+    after = [b for a, b in zip(phases, phases[1:], strict=False) if a == "period doubling"]
+    if any(b not in ("crease", "jump", "flat", "unresolved") for b in after):
+        return True
+    return TIED if "unresolved" in after else False
 
 
 def observable_verdicts(summary):
@@ -113,10 +115,17 @@ def observable_verdicts(summary):
     }
 
 
-def by_structure(pts):
+def tied_points(summary):
+    """Labels of the points whose verdict hangs on a near-tie of two children (the run's
+    unresolved ties, :func:`wrinkle.path.explore.tie_choice`)."""
+    return {t["decides"] for t in summary.get("ties", []) if t["choice"] == UNRESOLVED}
+
+
+def by_structure(pts, tied=()):
     """``[(mode, stable branch)]`` with the paper's name for the side-band mode where period
     doubling loses stability (odd, at N -+ 1/2 waves of the N-wave wrinkle: the one-hump
-    modulation the paper calls period quadrupling; see NAMING); other names unchanged."""
+    modulation the paper calls period quadrupling; see NAMING); other names unchanged. The
+    points labelled in ``tied`` (:func:`tied_points`) have the verdict :data:`TIED`."""
     out, first = [], None
     for k, p in enumerate(pts):
         mode = p["mode"]
@@ -126,7 +135,7 @@ def by_structure(pts):
         side_band = first is not None and abs(abs(p["waves"] - first) - 0.5) < 1e-9
         if mode == "anti-symmetric" and after and side_band:
             mode = "period-quadrupling"
-        out.append((mode, bool(p["stable_branch"])))
+        out.append((mode, TIED if p["label"] in tied else bool(p["stable_branch"])))
     return out
 
 
@@ -165,7 +174,7 @@ def level_evidence(check_jsons, paths, cfg):
             by[lev] = {
                 "summary": d,
                 "patterns": [o["pattern"] for o in d["observable_path"]],
-                "structure": by_structure(d["bifurcation_points"]),
+                "structure": by_structure(d["bifurcation_points"], tied_points(d)),
                 **observable_verdicts(d),
             }
         out.append({"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": level, "by_level": by})
@@ -250,8 +259,13 @@ def describe_discretisation(key):
 def describe_levels(levels, kind):
     yes, no = VERDICT_WORDS[kind]
     return ", ".join(
-        f"{describe_discretisation(k)}: {yes if v else no}" for k, v in sorted(levels.items())
+        f"{describe_discretisation(k)}: {TIED_WORDS if v == TIED else (yes if v else no)}"
+        for k, v in sorted(levels.items())
     )
+
+
+#: a verdict that hangs on which of two near-tied children is followed
+TIED_WORDS = "unresolved (tied children)"
 
 
 def c1_resolution(boundary, verdicts, mu_c1):
@@ -276,7 +290,7 @@ def sequence_status(by_level, paper, scene_level, stop=None):
     the levels that reach it (:func:`wrinkle.verify.report.by_verdict`); mode names that
     differ are a label, listed in ``why``; the paper's points beyond our exploration's end
     leave the claim ``not reproduced``."""
-    word = {True: "stable", False: "unstable"}
+    word = {True: "stable", False: "unstable", TIED: TIED_WORDS}
     ours = by_level[scene_level]
     n = min(len(ours), len(paper))
     for k in range(n):
@@ -359,7 +373,7 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
         if m in PAPER_SEQUENCES:
             paper = PAPER_SEQUENCES[m]
             e = evidence_at(evidence, m, 1.0)
-            by = {scene_level: by_structure(pts)}
+            by = {scene_level: by_structure(pts, tied_points(d))}
             if e is not None:
                 by.update({k: v["structure"] for k, v in e["by_level"].items()})
             status, why = sequence_status(by, paper, scene_level, d.get("stop"))
@@ -417,18 +431,18 @@ def convergence_rows(evidence, paths, scene_level):
     :data:`CONVERGENCE_TOL`; unresolved where the members found different instabilities),
     and the stability of the branch born there: the scene's verdict against the two finest
     members' (:func:`wrinkle.verify.report.by_verdict`). Against ``mesh``."""
-    word = {True: "stable", False: "unstable", None: "not reached"}
+    word = {True: "stable", False: "unstable", None: "not reached", TIED: TIED_WORDS}
     rows = []
     for c in (e for e in evidence if "members" in e):
         d, pt = c["summary"], c["point"]
         mu, rg, w = pt["mu_ratio"], pt["growth_ratio"], c["width"]
         base = convergence_id(mu, rg, w)
         scene = next((p for p in paths if run_point(p) == (float(mu), float(rg), float(w))), None)
-        own = (
-            {q["label"]: q for q in load_summary(scene)["bifurcation_points"]}
-            if scene is not None
-            else {}
-        )
+        own, own_tied = {}, set()
+        if scene is not None:
+            s = load_summary(scene)
+            own = {q["label"]: q for q in s["bifurcation_points"]}
+            own_tied = tied_points(s)
         labels = [m["label"] for m in d["members"]]
         where = f"mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw"
         rt = sum(m["runtime_s"] for m in d["members"])
@@ -476,6 +490,8 @@ def convergence_rows(evidence, paths, scene_level):
             keys = ((m["degree"], m["mesh_level"]) for m in d["members"])
             flags = dict(zip(keys, _stable(q, d), strict=True))
             mine_v = None if mine is None else bool(mine["stable_branch"])
+            if name in own_tied:  # the scene's verdict hangs on a near-tie: no claim to check
+                mine_v = None
             verdict = next(b["verdict"] for b in d["branches"] if b["origin"] == name)
             status = (
                 UNRESOLVED
@@ -517,7 +533,10 @@ def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
     }
 
     def words(v):
-        return ", ".join(said[k][0 if v[k] else 1] for k in kinds)
+        return ", ".join(
+            f"{said[k][0]}: {TIED_WORDS}" if v[k] == TIED else said[k][0 if v[k] else 1]
+            for k in kinds
+        )
 
     mine = observable_verdicts(load_summary(scene)) if scene is not None else None
     if len(fine) < 2 or any(fine[0][k] != fine[1][k] for k in kinds):

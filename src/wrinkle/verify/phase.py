@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wrinkle.phase import TIED
 from wrinkle.verify.path import VERDICT_WORDS, after_doubling, describe_levels, verdict_levels
 from wrinkle.verify.report import (
     REPRODUCED,
@@ -78,11 +79,12 @@ def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
 
 def _decided_cases(cases, points):
     """``cases`` with each point's verdict replaced by the one that decides it
-    (:func:`~wrinkle.verify.report.decided` over its levels; the scene's where unresolved)."""
+    (:func:`~wrinkle.verify.report.decided` over its levels; the scene's where unresolved,
+    not counted where the scene's own is :data:`~wrinkle.phase.TIED`)."""
     out = []
     for (m, r, has), (*_, levels) in zip(cases, points, strict=True):
         v = decided(levels)
-        out.append((m, r, has if v is None else v))
+        out.append((m, r, (False if has == TIED else has) if v is None else v))
     return out
 
 

@@ -31,6 +31,7 @@ import xarray as xr
 import yaml
 
 from wrinkle.io import write_dataset, write_text
+from wrinkle.phase import TIED
 
 REPRODUCED = "reproduced"
 DIFFERS = "differs"
@@ -131,10 +132,14 @@ def by_verdict(claim, levels, can_differ=True):
     (``None``: that level has no verdict). The two finest levels with a verdict decide:
     they disagree -> unresolved; they agree with the claim -> reproduced; they agree against
     it -> differs (``not reproduced`` where ``can_differ`` is false: a search that does not
-    find a state cannot prove it absent). One level only: reproduced or not reproduced."""
+    find a state cannot prove it absent). One level only: reproduced or not reproduced.
+    A level whose verdict is :data:`wrinkle.phase.TIED` (it hangs on which of two near-tied
+    children is followed) among the two finest -> unresolved."""
     known = sorted((k, v) for k, v in levels.items() if v is not None)
     if not known:
         return NOT_REPRODUCED
+    if any(v == TIED for _, v in known[-2:]):
+        return UNRESOLVED
     top = known[-1][1]
     if len(known) >= 2 and known[-2][1] != top:
         return UNRESOLVED
@@ -146,9 +151,12 @@ def by_verdict(claim, levels, can_differ=True):
 def decided(levels):
     """Our verdict from ``{discretisation: verdict}`` as :func:`by_verdict` decides it: the
     finest discretisation's where the two finest with a verdict agree (or only one has one),
-    ``None`` where they disagree or none has one (unresolved)."""
+    ``None`` where they disagree, one of them is :data:`wrinkle.phase.TIED` or none has one
+    (unresolved)."""
     known = sorted((k, v) for k, v in levels.items() if v is not None)
     if not known or (len(known) >= 2 and bool(known[-2][1]) != bool(known[-1][1])):
+        return None
+    if any(v == TIED for _, v in known[-2:]):
         return None
     return bool(known[-1][1])
 
