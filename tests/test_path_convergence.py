@@ -240,8 +240,12 @@ def test_the_scenes_verdicts_against_the_p_familys_finest(tmp_path, scene_path, 
     assert rows["path.convergence.mu3.5.rg1.w4.p"].status == status
 
 
+def _fate(g, outcome, mode="anti-symmetric", waves=3.5):
+    return {"g_f": g, "kind": "bifurcation", "mode": mode, "waves": waves, "outcome": outcome}
+
+
 def _tie(gap, kept, other, decides="B3", g=0.25):
-    """A member's near-tie record as ``explore`` writes it (fates by outcome only)."""
+    """A member's near-tie record as ``explore`` writes it (the same mode at both points)."""
     return {
         "origin": "B2",
         "origin_mode": "period-doubling",
@@ -249,8 +253,8 @@ def _tie(gap, kept, other, decides="B3", g=0.25):
         "kept_loses_at": g,
         "other_loses_at": g * (1 + gap),
         "gap": gap,
-        "kept": {"g_f": g, "outcome": kept},
-        "other": {"g_f": g * (1 + gap), "outcome": other},
+        "kept": _fate(g, kept),
+        "other": _fate(g * (1 + gap), other),
         "decides": decides,
         "choice": None,
     }
@@ -264,27 +268,42 @@ def test_tie_choice_and_the_observable_path_beyond_an_unresolved_tie():
     assert tie_choice(_tie(5e-7, "jump", "jump")) == "agrees"
     assert tie_choice(_tie(5e-7, "jump", "stable branch")) == "unresolved"
     assert tie_choice(_tie(0.5 * TIE_RTOL, "not probed", "jump")) == "not probed"
+    # the same outcome at points of different modes: different fates
+    t = _tie(5e-7, "jump", "jump")
+    t["other"]["mode"], t["other"]["waves"] = "period-quadrupling", 1.0
+    assert tie_choice(t) == "unresolved"
+    # the other child never loses stability: resolved, whatever the tolerance
+    t = _tie(5e-7, "jump", "stable branch")
+    t["other_loses_at"] = t["gap"] = None
+    assert tie_choice(t, rtol=1.0) == "resolved"
     # a larger tolerance (a family's error estimate) turns a resolved gap into a tie
     assert tie_choice(_tie(3e-3, "jump", "stable branch"), rtol=8e-3) == "unresolved"
+    assert tie_choice(_tie(3e-3, "jump", "stable branch"), rtol=1e-3) == "resolved"
     obs = [(0.1, 0.2, "sinusoidal"), (0.2, 0.25, "period-doubling"), (0.25, 0.4, "unstable: jump")]
     t = _tie(5e-7, "jump", "stable branch")
     t["choice"] = tie_choice(t)
     assert mark_tied(obs, [t]) == obs[:2] + [(0.25, 0.4, TIED_PATTERN)]
+    # at a limit point the path ends there: the tied interval runs to the growth limit
+    assert mark_tied(obs[:2], [t], g_end=0.45) == obs[:2] + [(0.25, 0.45, TIED_PATTERN)]
     t["choice"] = "agrees"
     assert mark_tied(obs, [t]) == obs
 
 
 def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monkeypatch):
     """Members p = 3, 4, 5 whose two stable children of B2 lose stability 0.8 % / 0.09 %
-    apart with different fates (the kept child's B3 branch stable, the other's not; as at
-    mu 5 / r_g 1): B3 moves 0.8 % between the two finest members, so neither gap resolves
-    which child is physical and the verdict at B3 is unresolved; with gaps of 3 % it stands."""
+    apart (the gaps measured at mu 5 / r_g 1), here with different fates (the kept child's B3
+    branch stable, the other's not): B3 moves 0.8 % between the two finest members, so neither
+    gap resolves which child is physical, and the verdicts at B3 and B4 are unresolved; with
+    gaps of 3 % they stand."""
     from wrinkle.phase import TIED
 
     members = [cv.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
     b3 = {"3p3": 0.2600, "3p4": 0.25795, "3p5": 0.25592}
     mode = {"3p3": "anti-symmetric", "3p4": "period-quadrupling", "3p5": "period-quadrupling"}
-    table = {k: [_pt("B1", 0.1), _pt("B2", 0.2), _pt("B3", g, mode=mode[k])] for k, g in b3.items()}
+    table = {
+        k: [_pt("B1", 0.1), _pt("B2", 0.2), _pt("B3", g, mode=mode[k]), _pt("B4", 0.3)]
+        for k, g in b3.items()
+    }
 
     def run_with(gaps):
         def run(point, member):
@@ -308,6 +327,7 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     res = cv.study(cv.Point(5.0, 1.0, 4.0), members=members)
     b = {x["origin"]: x for x in res["branches"]}
     assert b["B3"]["stable"] == [TIED, TIED, TIED] and b["B3"]["verdict"] == "unresolved"
+    assert b["B4"]["stable"] == [TIED, TIED, TIED] and b["B4"]["verdict"] == "unresolved"
     assert b["B2"]["verdict"] == "stable"  # the tie is about what comes after B3
     tol = res["members"][2]["ties"][0]["tolerance"]
     assert tol == pytest.approx((0.25795 - 0.25592) / 0.25592)  # B3 not extrapolated (p3 mode)
@@ -326,7 +346,15 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     # resolved gaps: the kept child's verdict counts
     monkeypatch.setattr(cv, "run_member", run_with({"3p3": 3e-2, "3p4": 3e-2, "3p5": 3e-2}))
     res = cv.study(cv.Point(5.0, 1.0, 4.0), members=members)
-    assert next(x for x in res["branches"] if x["origin"] == "B3")["verdict"] == "stable"
+    b = {x["origin"]: x for x in res["branches"]}
+    assert b["B3"]["verdict"] == "stable" and b["B4"]["verdict"] == "stable"
+    # the extrapolated case: a member's error is its distance from the value plus the bar
+    q = {"g_f": [1.0, 0.9, 0.85], "g_f_extrapolated": 0.8, "error_bar": 0.1875}
+    q.update(mode=["a"] * 3, waves=[1.0] * 3)
+    assert cv.member_error(q, 2) == pytest.approx(0.05 / 0.8 + 0.1875)
+    q.update(g_f_extrapolated=None, error_bar=None, mode=["b", "a", "a"])
+    assert cv.member_error(q, 0) is None  # alone with its mode: a tie there never resolves
+    assert cv.member_error(q, 1) == pytest.approx(0.05 / 0.9)
 
 
 def test_a_tied_verdict_reaches_every_reader_of_a_run():
@@ -357,3 +385,39 @@ def test_a_tied_verdict_reaches_every_reader_of_a_run():
     status, why = vp.sequence_status({3: structure}, [(m, True) for m, _ in structure], 3)
     assert status == UNRESOLVED and "tied children" in why
     assert by_verdict(False, {3: TIED}) == UNRESOLVED
+    # a tie that decides the doubling point itself: doubling and after are both tied
+    assert vp.phase_verdict(["flat", "sinusoidal", "unresolved"], "period doubling") == TIED
+    assert vp.phase_verdict(["flat", "sinusoidal", "unresolved"], "sinusoidal") is True
+    # the points after the tied one are tied too (they lie on the kept child's path)
+    pts.append({**pts[2], "label": "B4"})
+    assert vp.tied_points(d) == {"B3", "B4"}
+
+
+def test_tied_runs_leave_the_level_check_and_the_thresholds_unresolved(tmp_path):
+    from wrinkle.phase import TIED, TIED_PATTERN
+    from wrinkle.verify import path as vp
+    from wrinkle.verify import phase as vph
+    from wrinkle.verify.report import UNRESOLVED
+
+    pats = ["flat", "sinusoidal", "period-doubling"]
+    by = {
+        3: {"patterns": pats + [TIED_PATTERN], "summary": {}, "structure": []},
+        4: {"patterns": pats + [TIED_PATTERN], "summary": {}, "structure": []},
+    }
+    for b in by.values():
+        b["summary"] = {"bifurcation_points": [], "observable_path": []}
+    ev = [{"point": {"mu_ratio": 10.0, "growth_ratio": 2.0}, "level": 3, "by_level": by}]
+    (row,) = vp.level_check_rows(ev, {})
+    assert row.status == UNRESOLVED  # both tied: not "the same sequence"
+    # Fig 7's onset bracket leaves a tied point out (it is listed as unresolved)
+    cases = [(3.5, 1.0, False), (5.0, 1.0, TIED), (10.0, 1.0, True)]
+    points = [(m, r, "x", {(3, 3): h}) for m, r, h in cases]
+    assert vph._decided_cases(cases, points) == [cases[0], cases[2]]
+    assert vph.onset_bracket(vph._decided_cases(cases, points)) == ((3.5, 10.0), True)
+    # the p family's two finest members both tied after doubling: unresolved, not "agree"
+    v = {"sinusoidal": True, "doubling": True, "after": TIED}
+    c = {"members": {(4, 3): dict(v), (5, 3): dict(v)}}
+    scene = tmp_path / "width~4.json"
+    scene.write_text(json.dumps({"observable_path": [], "bifurcation_points": []}))
+    row = vp._family_verdicts_row("x", "here", c, str(scene), 3, 1.0)
+    assert row.status == UNRESOLVED and "tied children" in row.ours

@@ -891,7 +891,8 @@ def cmd_path(args):
         log.info(
             f"{t['origin']}: the two stable children lose stability at {t['kept_loses_at']} / "
             f"{t['other_loses_at']} (gap {t['gap']}); at {t['decides']}: kept "
-            f"{(t['kept'] or {}).get('outcome')}, other {t['other']['outcome']}: {t['choice']}"
+            f"{(t['kept'] or {}).get('outcome')}, other {(t['other'] or {}).get('outcome')}: "
+            f"{t['choice']}"
         )
     return {
         "bifurcation_points": [r.to_dict() for r in ex.points],

@@ -36,6 +36,8 @@ PERIOD_NAMES = {
     8: "period-octupling",
 }
 
+#: a verdict that the discretisation does not decide (rows, refinement families, ties)
+UNRESOLVED = "unresolved"
 #: a verdict that hangs on which of two near-tied children of a point is followed
 #: (:func:`wrinkle.path.explore.tie_choice`): reached, but not decided by the discretisation
 TIED = "tied"
@@ -63,6 +65,15 @@ _PATTERN_TO_PHASE = {
     "unstable: jump": "jump",
     TIED_PATTERN: "unresolved",
 }
+
+
+def tied_labels(labels, ties):
+    """The observable points (``labels``, in order) whose verdict is :data:`TIED`: the point
+    the first unresolved tie decides and every later one (they lie on the kept child's path,
+    which is what the tie leaves undecided)."""
+    at = [t.get("decides") for t in ties if t.get("choice") == UNRESOLVED]
+    first = min((labels.index(a) for a in at if a in labels), default=None)
+    return set() if first is None else set(labels[first:])
 
 
 def phase_of(pattern):

@@ -14,10 +14,11 @@ subcritical child's fold and restabilisation growths are studied like the points
 
 Near-ties (:func:`wrinkle.path.explore.tie_choice`): where a member's two stable children
 of a point lose stability with fates that differ, the member's verdict at the kept child's
-next point counts only if their gap exceeds the family's own error estimate of that point's
-``g_f`` (its relative bar, or the two finest members' relative difference where it is not
-extrapolated; at least :data:`wrinkle.path.explore.TIE_RTOL`); otherwise it is
-``unresolved`` (``tied``, -2 in ``stable_branch``).
+next point counts only if their gap exceeds the family's error estimate of that member's
+``g_f`` there (:func:`member_error`); otherwise it, and the member's verdicts at every later
+point, are ``tied`` (-2 in ``stable_branch``), so the branch verdict is ``unresolved`` where
+one of the two finest members is tied. Without an error estimate (a member alone with its
+mode) a tie whose fates differ is never resolved.
 """
 
 from __future__ import annotations
@@ -30,11 +31,8 @@ from dataclasses import dataclass, replace
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, MeshLevel
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
-from wrinkle.phase import TIED
+from wrinkle.phase import TIED, UNRESOLVED, tied_labels
 from wrinkle.refinement import study_family
-
-#: where ``g_f_extrapolated`` is reported the members must name the same mode
-UNRESOLVED = "unresolved"
 
 
 @dataclass(frozen=True)
@@ -226,38 +224,46 @@ def _verdict(flags, modes):
     return UNRESOLVED if a != b else ("stable" if b else "unstable")
 
 
-def tie_tolerance(q):
-    """The family's relative error estimate of a point's ``g_f`` (``q``: a study point): its
-    bar, else the two finest members' relative difference, else None (unknown)."""
-    if q is None:
+def member_error(q, i):
+    """The family's relative error estimate of member ``i``'s ``g_f`` at a study point ``q``:
+    its distance from the extrapolated value plus the bar; where not extrapolated, its largest
+    distance from the other members that named the same mode; None where it has no value or
+    no such member."""
+    if q is None or q["g_f"][i] is None:
         return None
-    if q.get("error_bar") is not None:
-        return float(q["error_bar"])
-    g = q["g_f"]
-    if len(g) >= 2 and g[-1] is not None and g[-2] is not None:
-        return abs(g[-1] - g[-2]) / abs(g[-1])
-    return None
+    g = q["g_f"][i]
+    if q.get("g_f_extrapolated") is not None:
+        ext = q["g_f_extrapolated"]
+        return abs(g - ext) / abs(ext) + float(q["error_bar"])
+    same = [
+        x
+        for j, x in enumerate(q["g_f"])
+        if j != i
+        and x is not None
+        and q["mode"][j] == q["mode"][i]
+        and q["waves"][j] == q["waves"][i]
+    ]
+    return max(abs(g - x) for x in same) / abs(g) if same else None
 
 
 def _settle_ties(runs, points):
-    """Re-decide every member's near-ties against the family's error estimate of the point
-    each one decides (:func:`tie_tolerance`, at least ``TIE_RTOL``); the study's choice is
-    written into the tie (``choice``; the member's own in ``choice_in_member``). Returns per
-    member the set of point names whose verdict is ``unresolved``; a member's observable path
-    beyond such a point is relabelled (:func:`wrinkle.path.explore.mark_tied`)."""
-    from wrinkle.path.explore import TIE_RTOL, mark_tied, tie_choice
+    """Re-decide every member's near-ties against the family's error estimate of its ``g_f``
+    at the point each one decides (:func:`member_error`; unknown: never resolved); the
+    study's choice is written into the tie (``choice``, with ``tolerance``; the member's own
+    in ``choice_in_member``). Returns per member the set of point names whose verdict is
+    tied (:func:`wrinkle.phase.tied_labels`); a member's observable path beyond the first is
+    relabelled (:func:`wrinkle.path.explore.mark_tied`)."""
+    from wrinkle.path.explore import mark_tied, tie_choice
 
     by_name = {q["name"]: q for q in points}
     out = []
-    for r in runs:
-        undecided = set()
+    for i, r in enumerate(runs):
         for t in r.get("ties", []):
             t.setdefault("choice_in_member", t.get("choice"))
-            tol = tie_tolerance(by_name.get(t.get("decides")))
-            t["tolerance"] = None if tol is None else max(TIE_RTOL, tol)
-            t["choice"] = tie_choice(t, math.inf if tol is None else max(TIE_RTOL, tol))
-            if t["choice"] == UNRESOLVED and t.get("decides"):
-                undecided.add(t["decides"])
+            tol = member_error(by_name.get(t.get("decides")), i)
+            t["tolerance"] = tol
+            t["choice"] = tie_choice(t, math.inf if tol is None else tol)
+        undecided = tied_labels([p["name"] for p in r["points"]], r.get("ties", []))
         obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in r["observable_path"]]
         r["observable_path"] = [
             {"g_f_from": a, "g_f_to": b, "pattern": c}

@@ -21,13 +21,16 @@ infinite bilayer admits the perturbations of both); on the crease pathway the fi
 point ``phi1`` is the eigenvector of the smallest eigenvalue. The other children stay in the
 tree as short probes.
 
-Near-ties (:attr:`Exploration.ties`): beyond B1 the other stable child's own loss of
-stability is probed too (its eigenmode named, its children probed for a stable one), so the
-verdict at the kept child's next point can be compared with the one the other child would
-give. Where the two lose stability within ``tie_rtol`` (relative) of each other and their
-fates differ, which child is physical is not decided by the discretisation and the verdict at
-that next point is ``unresolved`` (:func:`tie_choice`; the refinement families re-decide it
-against their own error estimate of that growth).
+Near-ties (:attr:`Exploration.ties`): at every point with two stable children the other
+child's own loss of stability is probed too, once the kept child's next point has been probed
+(its eigenmode named, its children probed for a stable one), so the fate there can be
+compared with the one the other child meets. Where the two lose stability within
+``tie_rtol`` (relative) of each other and their fates differ, which child is physical is not
+decided by the discretisation: the verdict at that next point and every later one is
+``tied`` and the observable path beyond it ``unresolved: tied children`` (:func:`tie_choice`,
+:func:`mark_tied`; the refinement families re-decide it against their own error estimate of
+that growth). Only the next point is compared: the branches born there may still part later
+(e.g. one ending in self-contact, the other at a fold).
 
 Mode names, relative to the first wrinkle pattern (``N`` waves over the width, from B1):
 ``sinusoidal`` (off the flat path), ``biot`` (a half cosine over the width off the flat path),
@@ -49,7 +52,7 @@ import numpy as np
 
 from wrinkle.continuation.engine import Branch, Params, continuation, switch
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.phase import PERIOD_NAMES, TIED_PATTERN
+from wrinkle.phase import PERIOD_NAMES, TIED_PATTERN, UNRESOLVED
 from wrinkle.prestate import nominal_strain
 
 logger = logging.getLogger(__name__)
@@ -142,31 +145,41 @@ class Exploration:
     stop: str = ""
     crease: bool = False
     runtime_s: float = 0.0
-    # per point beyond B1 with two stable children: the two children's losses of stability,
-    # their gap and fates (see the module docstring, :func:`tie_choice`)
+    # per point with two stable children: the two children's losses of stability, their
+    # gap and fates (see the module docstring, :func:`tie_choice`)
     ties: list = field(default_factory=list)
 
 
-#: two stable children that lose stability closer than this (relative) are tied: the order
-#: of their losses is not resolved by the explorations' discretisation (B3 moves by 1e-3 ..
-#: 1e-2 relative from p = 3 to p = 4 on level 3 at the decisive points)
-TIE_RTOL = 1e-3
+#: two stable children that lose stability closer than this (relative) are tied in a single
+#: exploration, which has no error estimate of its own: the one gap measured over degrees
+#: moved by 7e-3 (mu_f/mu_s = 5: 7.8e-3 at p = 4, 8.5e-4 at p = 5, level 3) and B3 itself by
+#: 4e-3 .. 1.6e-2 from p = 3 to p = 4 at the decisive points. The refinement families decide
+#: their members' ties against their own error estimate instead (:mod:`wrinkle.path.convergence`)
+TIE_RTOL = 1e-2
 STABLE_TO_END = "stable to the end"
 
 
+def same_fate(a, b):
+    """Two fates (:meth:`BifurcationRecord.fate`) alike: kind, mode, waves and outcome."""
+    waves = a["waves"] == b["waves"] or (
+        a["waves"] is not None and b["waves"] is not None and abs(a["waves"] - b["waves"]) < 1e-9
+    )
+    return waves and all(a[k] == b[k] for k in ("kind", "mode", "outcome"))
+
+
 def tie_choice(tie, rtol=TIE_RTOL):
-    """``resolved`` (the kept child loses stability first by more than ``rtol``), ``agrees``
-    (tied, but both children meet the same outcome), ``unresolved`` (tied and the fates
-    differ) or ``not probed`` (the exploration ended at the kept child's next point)."""
+    """``resolved`` (the kept child loses stability first by more than ``rtol``, or the other
+    never does), ``agrees`` (tied, but both children meet the same fate, :func:`same_fate`),
+    ``unresolved`` (tied and the fates differ) or ``not probed`` (the exploration ended at the
+    kept child's next point)."""
+    if tie["kept_loses_at"] is not None and tie["other_loses_at"] is None:
+        return "resolved"
     if tie["gap"] is not None and tie["gap"] > rtol:
         return "resolved"
     kept, other = tie["kept"], tie["other"]
-    if kept is None or "not probed" in (kept["outcome"], other["outcome"]):
+    if kept is None or other is None or "not probed" in (kept["outcome"], other["outcome"]):
         return "not probed"
-    return "agrees" if kept["outcome"] == other["outcome"] else UNRESOLVED
-
-
-UNRESOLVED = "unresolved"
+    return "agrees" if same_fate(kept, other) else UNRESOLVED
 
 
 def mode_name(prob: BilayerProblem, phi, parent_waves):
@@ -264,11 +277,19 @@ def explore(
     out.branches.append(BranchRecord(0, -1, "", "flat", br, time.perf_counter() - t0))
     cur, parent_waves, pattern, g_from, observable = 0, None, "flat", g_start, True
     past_antisymmetric = False
-    pending = []  # ties waiting for the kept child's next point
+    pending = []  # (tie, other child's branch) waiting for the kept child's next point
 
     def settle(fate):
-        for t in pending:
+        """The kept child's fate at its next point; the other child's is probed only where
+        the kept one's was (not at the exploration's last point)."""
+        for t, br_k in pending:
             t["kept"] = fate
+            if fate is not None and fate["outcome"] != "not probed":
+                t0 = time.perf_counter()
+                t["other"] = _fate_at_loss(
+                    prob, br_k, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps
+                )
+                t["other_runtime_s"] = time.perf_counter() - t0
             t["choice"] = tie_choice(t, tie_rtol)
         pending.clear()
 
@@ -313,7 +334,7 @@ def explore(
                 f"neg {ev.negative_before} -> {ev.negative_after}, "
                 f"{'observable path' if observable else 'unstable pathway'})"
             )
-        for t in pending:
+        for t, _ in pending:
             t["decides"] = rec.label
         if ev.kind != "bifurcation" or len(out.points) >= max_depth:
             settle(rec.fate())
@@ -334,34 +355,24 @@ def explore(
             # the +-phi children (e.g. a doubled pattern shifted by one wavelength), which the
             # finite model's ends make distinct; the solver's sign must not pick the branch
             first, others = _first_to_destabilise(stable, sub, follow, len(out.branches))
-            if not first_wrinkle:
-                g_first = _loss_of_stability(first._followed)
-                for _k, br_k, _t, g_k in others:
-                    t_fate = time.perf_counter()
-                    tie = {
-                        "origin": rec.label,
-                        "origin_mode": rec.mode,
-                        "g_f": rec.g_f,
-                        "kept_loses_at": _finite_or_none(g_first),
-                        "other_loses_at": _finite_or_none(g_k),
-                        "gap": (g_k - g_first) / g_first if math.isfinite(g_first) else None,
-                        "other": _fate_at_loss(
-                            prob,
-                            br_k,
-                            parent_waves,
-                            g_end,
-                            g_scale,
-                            amp_step,
-                            ds_factor,
-                            max_steps,
-                        ),
-                        "kept": None,
-                        "decides": None,
-                        "choice": None,
-                    }
-                    tie["other_runtime_s"] = time.perf_counter() - t_fate
-                    out.ties.append(tie)
-                    pending.append(tie)
+            g_first = _loss_of_stability(first._followed)
+            for _k, br_k, _t, g_k in others:
+                both = math.isfinite(g_first) and math.isfinite(g_k)
+                tie = {
+                    "origin": rec.label,
+                    "origin_mode": rec.mode,
+                    "g_f": rec.g_f,
+                    "kept_loses_at": _finite_or_none(g_first),
+                    "other_loses_at": _finite_or_none(g_k),
+                    "gap": (g_k - g_first) / g_first if both else None,
+                    "tolerance": tie_rtol,
+                    "kept": None,
+                    "other": None,
+                    "decides": None,
+                    "choice": None,
+                }
+                out.ties.append(tie)
+                pending.append((tie, br_k))
             role, what = (
                 ("shifted copy", "half-wavelength-shifted copy")
                 if first_wrinkle
@@ -373,7 +384,7 @@ def explore(
                 rec.children.append(nid)
                 rec.skipped.append(
                     f"{what}, followed: stable to g_f = "
-                    f"{g_k:.6f} (the observable path loses stability first)"
+                    f"{g_k:.6f} (the observable path loses stability first; see the ties)"
                 )
             drop = {id(k) for k, *_ in others}
             kids = [k for k in kids if id(k) not in drop]
@@ -420,23 +431,24 @@ def explore(
     if out.crease and out.observable and out.observable[-1][2] == "unstable: jump":
         g0 = out.observable[-1][0]
         out.observable[-1] = (g0, g_end, "crease")
-    settle(None)  # a kept child whose next point was never reached
-    out.observable = mark_tied(out.observable, out.ties)
+    out.observable = mark_tied(out.observable, out.ties, g_end)
     out.runtime_s = time.perf_counter() - t_all
     return out
 
 
-def mark_tied(observable, ties):
+def mark_tied(observable, ties, g_end=None):
     """The observable path ``[(g_from, g_to, pattern)]`` with everything beyond the point an
-    unresolved tie decides merged into one interval of pattern :data:`TIED_PATTERN` (which
-    child's path the system follows there is not decided)."""
+    unresolved tie decides merged into one interval of pattern :data:`TIED_PATTERN` up to
+    ``g_end`` (default: the path's end): which child's path the system follows there is not
+    decided."""
     at = [t["kept"]["g_f"] for t in ties if t["choice"] == UNRESOLVED and t.get("kept")]
     at = [g for g in at if g is not None]
     if not at or not observable:
         return observable
     g = min(at)
     keep = [o for o in observable if o[0] < g]
-    return keep + [(g, max(o[1] for o in observable), TIED_PATTERN)]
+    top = max([o[1] for o in observable] + ([g_end] if g_end is not None else []))
+    return keep + [(g, top, TIED_PATTERN)]
 
 
 def _loss_of_stability(branch):

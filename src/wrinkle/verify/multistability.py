@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.phase import PERIOD_NAMES, TIED
-from wrinkle.verify.path import load_summary, mesh_level, num_str
+from wrinkle.verify.path import load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
     CLAIM,
     DIFFERS,
@@ -91,18 +91,20 @@ def why_not_stable(d, name, width):
 
 def loading_path(d):
     """The stable patterns of a run's loading path (its observable bifurcation points whose
-    branch is stable, in order) and whether one follows period doubling (:data:`TIED` where
-    that hangs on which of two near-tied children of the doubling point is followed)."""
+    branch is stable, in order, up to the first point whose verdict hangs on a near-tie of two
+    children, :func:`wrinkle.verify.path.tied_points`) and whether one follows period
+    doubling (:data:`TIED` where that is not decided before the tie)."""
+    tied = tied_points(d)
     pats = [
         p["mode"]
         for p in d["bifurcation_points"]
-        if p["on_observable_path"] and p["kind"] == "bifurcation" and p["stable_branch"]
+        if p["on_observable_path"]
+        and p["kind"] == "bifurcation"
+        and p["stable_branch"]
+        and p["label"] not in tied
     ]
-    tied = any(
-        t["choice"] == UNRESOLVED and t["origin_mode"] == "period-doubling"
-        for t in d.get("ties", [])
-    )
-    return pats, TIED if tied else "period-doubling" in pats[:-1]
+    after = "period-doubling" in pats[:-1]
+    return pats, TIED if (tied and not after) else after
 
 
 def one_hump(d, n):

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wrinkle.phase import TIED, phase_of
+from wrinkle.phase import TIED, TIED_PATTERN, phase_of, tied_labels
 from wrinkle.verify.report import (
     DIFFERS,
     NOT_REPRODUCED,
@@ -94,14 +94,27 @@ def num_str(x):
     return f"{float(x):g}"
 
 
+def _after(phases):
+    return any(
+        a == "period doubling" and b not in ("crease", "jump", "flat")
+        for a, b in zip(phases, phases[1:], strict=False)
+    )
+
+
+def phase_verdict(phases, phase):
+    """Phase ``phase`` observed on the observable path (phase names, :mod:`wrinkle.phase`;
+    ``"after doubling"``: a stable pattern follows period doubling): True where it is observed
+    before any ``unresolved`` interval, :data:`~wrinkle.phase.TIED` where that interval (the
+    path hangs on which of two near-tied children is followed) comes first, else False."""
+    found = _after if phase == "after doubling" else (lambda ph: phase in ph)
+    if "unresolved" not in phases:
+        return found(phases)
+    return True if found(phases[: phases.index("unresolved")]) else TIED
+
+
 def after_doubling(phases):
-    """A stable pattern follows a period-doubling interval (phase names, :mod:`wrinkle.phase`):
-    True / False, or :data:`~wrinkle.phase.TIED` where the interval after doubling is
-    ``unresolved`` (it hangs on which of two near-tied children is followed)."""
-    after = [b for a, b in zip(phases, phases[1:], strict=False) if a == "period doubling"]
-    if any(b not in ("crease", "jump", "flat", "unresolved") for b in after):
-        return True
-    return TIED if "unresolved" in after else False
+    """A stable pattern follows a period-doubling interval (:func:`phase_verdict`)."""
+    return phase_verdict(phases, "after doubling")
 
 
 def observable_verdicts(summary):
@@ -109,16 +122,19 @@ def observable_verdicts(summary):
     period doubling, and a stable pattern after doubling."""
     phases = [phase_of(o["pattern"]) for o in summary["observable_path"]]
     return {
-        "sinusoidal": "sinusoidal" in phases,
-        "doubling": "period doubling" in phases,
-        "after": after_doubling(phases),
+        "sinusoidal": phase_verdict(phases, "sinusoidal"),
+        "doubling": phase_verdict(phases, "period doubling"),
+        "after": phase_verdict(phases, "after doubling"),
     }
 
 
 def tied_points(summary):
-    """Labels of the points whose verdict hangs on a near-tie of two children (the run's
-    unresolved ties, :func:`wrinkle.path.explore.tie_choice`)."""
-    return {t["decides"] for t in summary.get("ties", []) if t["choice"] == UNRESOLVED}
+    """Labels of the observable points whose verdict hangs on a near-tie of two children (the
+    run's unresolved ties, :func:`wrinkle.phase.tied_labels`)."""
+    labels = [
+        p["label"] for p in summary["bifurcation_points"] if p.get("on_observable_path", True)
+    ]
+    return tied_labels(labels, summary.get("ties", []))
 
 
 def by_structure(pts, tied=()):
@@ -317,11 +333,12 @@ def sequence_status(by_level, paper, scene_level, stop=None):
     return REPRODUCED, "; ".join(why)
 
 
-def _sequence_text(pts):
+def _sequence_text(pts, tied=()):
     return " -> ".join(
         f"{p['label']} {p['mode']} ({p['waves']:g} w, "
-        f"{'stable' if p['stable_branch'] else 'unstable'} branch"
-        f"{'' if p.get('on_observable_path', True) else ', unstable path'})"
+        + ("tied" if p["label"] in tied else "stable" if p["stable_branch"] else "unstable")
+        + " branch"
+        + f"{'' if p.get('on_observable_path', True) else ', unstable path'})"
         for p in pts
     )
 
@@ -383,7 +400,7 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
                     f"{base}.sequence",
                     f"sequence of bifurcation points, mu_f/mu_s = {m:g}, L = 4 L_crw",
                     " -> ".join(f"{a} ({'stable' if b else 'unstable'})" for a, b in paper),
-                    _sequence_text(pts),
+                    _sequence_text(pts, tied_points(d)),
                     status,
                     runtime_s=d["runtime_s"],
                     evidence=["#" + check_id(m, 1.0, k) for k in sorted(by) if k != scene_level],
@@ -399,6 +416,7 @@ def _crease_row(pu, d, m, base):
     anti-symmetric eigenvector."""
     pts = d["bifurcation_points"]
     last = pts[-1] if pts else None
+    tied = tied_points(d)
     ok = bool(
         d.get("crease")
         and last is not None
@@ -411,10 +429,11 @@ def _crease_row(pu, d, m, base):
         f"crease pathway, mu_f/mu_s = {m:g}: crease via an unstable path from an "
         "anti-symmetric point",
         "yes",
-        "yes" if ok else "no",
-        REPRODUCED if ok else NOT_REPRODUCED,
+        "unresolved" if tied else ("yes" if ok else "no"),
+        UNRESOLVED if tied else (REPRODUCED if ok else NOT_REPRODUCED),
         runtime_s=d["runtime_s"],
-        note=f"{why}{pu['crease']}; stop: {d['stop']}; last point: "
+        note=(f"the path from {min(tied)} on hangs on a near-tie of two children; " if tied else "")
+        + f"{why}{pu['crease']}; stop: {d['stop']}; last point: "
         + (f"{last['label']} {last['mode']}" if last else "none"),
     )
 
@@ -490,6 +509,7 @@ def convergence_rows(evidence, paths, scene_level):
             keys = ((m["degree"], m["mesh_level"]) for m in d["members"])
             flags = dict(zip(keys, _stable(q, d), strict=True))
             mine_v = None if mine is None else bool(mine["stable_branch"])
+            shown = word[TIED if name in own_tied else mine_v]
             if name in own_tied:  # the scene's verdict hangs on a near-tie: no claim to check
                 mine_v = None
             verdict = next(b["verdict"] for b in d["branches"] if b["origin"] == name)
@@ -503,7 +523,7 @@ def convergence_rows(evidence, paths, scene_level):
                     f"{base}.{name}.branch",
                     f"FE p family (p = 3, 4, 5 on level 3), {where}: stability of the branch "
                     f"born at {name}, against the scene's level {scene_level}",
-                    word[mine_v],
+                    shown,
                     verdict,
                     status,
                     against="mesh",
@@ -539,7 +559,8 @@ def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
         )
 
     mine = observable_verdicts(load_summary(scene)) if scene is not None else None
-    if len(fine) < 2 or any(fine[0][k] != fine[1][k] for k in kinds):
+    tied = any(v[k] == TIED for v in fine + ([mine] if mine else []) for k in kinds)
+    if len(fine) < 2 or tied or any(fine[0][k] != fine[1][k] for k in kinds):
         status = UNRESOLVED
     elif mine is None:
         status = UNRESOLVED
@@ -646,11 +667,18 @@ def level_check_rows(evidence, cfg):
             # the scene's run followed to self-contact is the same observable
             return _jumps_alike(a[:n]) == _jumps_alike(b[:n])
 
-        finer_agree = any(same(k) for k in by if k > level)
+        def tied(k, by=by, level=level):
+            a, b = by[level]["patterns"], by[k]["patterns"]
+            n = min(len(a), len(b))
+            return TIED_PATTERN in a[:n] + b[:n]
+
+        finer_agree = any(same(k) and not tied(k) for k in by if k > level)
         for lev in sorted(k for k in by if k != level):
             ours, other = by[level]["patterns"], by[lev]["patterns"]
             n = min(len(ours), len(other))
-            if same(lev):
+            if tied(lev):  # a near-tie of two children: the sequence beyond it is undecided
+                status = UNRESOLVED
+            elif same(lev):
                 status = REPRODUCED
             elif lev > level:
                 status = UNRESOLVED

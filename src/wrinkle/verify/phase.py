@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from wrinkle.phase import TIED
-from wrinkle.verify.path import VERDICT_WORDS, after_doubling, describe_levels, verdict_levels
+from wrinkle.verify.path import VERDICT_WORDS, describe_levels, phase_verdict, verdict_levels
 from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
@@ -36,7 +36,7 @@ def has_phase(ds, i, phase):
     """Phase ``phase`` observed in case ``i``; ``"after doubling"``: a stable pattern follows
     period doubling."""
     phases = [str(p) for p in ds.phase.values[i] if str(p)]
-    return after_doubling(phases) if phase == "after doubling" else phase in phases
+    return phase_verdict(phases, phase)
 
 
 def fe_cases(ds, phase, mu=None, growth_ratio=None):
@@ -79,12 +79,14 @@ def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
 
 def _decided_cases(cases, points):
     """``cases`` with each point's verdict replaced by the one that decides it
-    (:func:`~wrinkle.verify.report.decided` over its levels; the scene's where unresolved,
-    not counted where the scene's own is :data:`~wrinkle.phase.TIED`)."""
+    (:func:`~wrinkle.verify.report.decided` over its levels; the scene's where unresolved;
+    left out where that is :data:`~wrinkle.phase.TIED` too: listed as unresolved only)."""
     out = []
     for (m, r, has), (*_, levels) in zip(cases, points, strict=True):
         v = decided(levels)
-        out.append((m, r, (False if has == TIED else has) if v is None else v))
+        if v is None and has == TIED:
+            continue
+        out.append((m, r, has if v is None else v))
     return out
 
 

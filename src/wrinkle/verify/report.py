@@ -31,11 +31,10 @@ import xarray as xr
 import yaml
 
 from wrinkle.io import write_dataset, write_text
-from wrinkle.phase import TIED
+from wrinkle.phase import TIED, UNRESOLVED
 
 REPRODUCED = "reproduced"
 DIFFERS = "differs"
-UNRESOLVED = "unresolved"
 NOT_REPRODUCED = "not reproduced"
 CLAIM = "claim"
 STATUSES = (REPRODUCED, DIFFERS, UNRESOLVED, NOT_REPRODUCED, CLAIM)
