@@ -421,3 +421,22 @@ def test_tied_runs_leave_the_level_check_and_the_thresholds_unresolved(tmp_path)
     scene.write_text(json.dumps({"observable_path": [], "bifurcation_points": []}))
     row = vp._family_verdicts_row("x", "here", c, str(scene), 3, 1.0)
     assert row.status == UNRESOLVED and "tied children" in row.ours
+
+
+def test_the_other_child_of_a_tie_counts_as_a_found_fig9_state():
+    """At L = 5 L_crw the half-wavelength-shifted copy of B1 loses stability 0.7 % after the
+    kept one, to a quintupling whose branch is stable: a stable quintupling, found by the
+    loading path's own probing (on the level it ran)."""
+    from wrinkle.verify import multistability as vm
+
+    tie = _tie(7e-3, "stable branch", "stable branch", decides="B2")
+    tie["other"]["mode"] = "period-quintupling"
+    d = {"ties": [tie], "observable_stable_patterns": [], "stable_off_observable_path": []}
+    d["bifurcation_points"] = []
+    assert vm.tie_states(d, "period-quintupling") == [
+        "B2 other child: period-quintupling at 0.2517, stable branch"
+    ]
+    levels, notes = vm.pattern_levels("period-quintupling", d, 5.0, 4, {4: d}, ())
+    assert levels == {4: True} and "other child" in notes[0]
+    tie["other"]["outcome"] = "jump"
+    assert vm.pattern_levels("period-quintupling", d, 5.0, 4, {4: d}, ())[0] == {4: False}

@@ -118,6 +118,19 @@ def one_hump(d, n):
     )
 
 
+def tie_states(d, name):
+    """The stable branches of pattern ``name`` that the other child of a point with two
+    stable children meets at its own loss of stability (the run's ties, probed as the loading
+    path's points are): ``["B1 other child: period-quintupling at 0.1553, stable branch"]``."""
+    return [
+        f"{t['origin']} other child: {name} at {t['other']['g_f']:.4f}, stable branch"
+        for t in d.get("ties", [])
+        if t.get("other")
+        and t["other"]["mode"] == name
+        and t["other"]["outcome"] == "stable branch"
+    ]
+
+
 def search_verdict(name, c):
     """What a search finds for the states named ``name``: True if one is stable (at g* or
     where its branch restabilises), False if all are unstable, None without such a state;
@@ -245,6 +258,11 @@ def pattern_levels(name, d, w, mesh, path_levels, search_checks):
             if k != mesh and one_hump(c, n):
                 levels[k] = True
                 notes.append(f"level {k}: stable one-hump branch on the loading path")
+    for k, c in path_levels.items():  # the other child of a tie, as the loading path's points
+        tied = tie_states(c, name)
+        if tied:
+            levels[k] = True
+            notes += [f"level {k}: {x}" for x in tied]
     aims = {
         f["shape"]
         for f in d.get("search", [])
