@@ -268,9 +268,13 @@ def test_tie_choice_and_the_observable_path_beyond_an_unresolved_tie():
     assert tie_choice(_tie(5e-7, "jump", "jump")) == "agrees"
     assert tie_choice(_tie(5e-7, "jump", "stable branch")) == "unresolved"
     assert tie_choice(_tie(0.5 * TIE_RTOL, "not probed", "jump")) == "not probed"
-    # the same outcome at points of different modes: different fates
+    # two jumps at points of different modes: the same phase after (a jump), labels differ
     t = _tie(5e-7, "jump", "jump")
     t["other"]["mode"], t["other"]["waves"] = "period-quadrupling", 1.0
+    assert tie_choice(t) == "agrees" and t["same_mode"] is False
+    # two stable branches of different modes: the phase after differs
+    t = _tie(5e-7, "stable branch", "stable branch")
+    t["other"]["mode"] = "period-quintupling"
     assert tie_choice(t) == "unresolved"
     # the other child never loses stability: resolved, whatever the tolerance
     t = _tie(5e-7, "jump", "stable branch")

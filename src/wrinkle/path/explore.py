@@ -169,9 +169,11 @@ def same_fate(a, b):
 
 def tie_choice(tie, rtol=TIE_RTOL):
     """``resolved`` (the kept child loses stability first by more than ``rtol``, or the other
-    never does), ``agrees`` (tied, but both children meet the same fate, :func:`same_fate`),
-    ``unresolved`` (tied and the fates differ) or ``not probed`` (the exploration ended at the
-    kept child's next point)."""
+    never does), ``agrees`` (tied, but both children meet the same outcome and, where that is
+    a stable branch, the same point, :func:`same_fate`: the phase after it is the same; two
+    jumps at points of different modes agree, the tie records ``same_mode: False``),
+    ``unresolved`` (tied and the phases after differ) or ``not probed`` (the exploration ended
+    at the kept child's next point)."""
     if tie["kept_loses_at"] is not None and tie["other_loses_at"] is None:
         return "resolved"
     if tie["gap"] is not None and tie["gap"] > rtol:
@@ -179,7 +181,12 @@ def tie_choice(tie, rtol=TIE_RTOL):
     kept, other = tie["kept"], tie["other"]
     if kept is None or other is None or "not probed" in (kept["outcome"], other["outcome"]):
         return "not probed"
-    return "agrees" if same_fate(kept, other) else UNRESOLVED
+    tie["same_mode"] = same_fate(kept, other)
+    if kept["outcome"] == other["outcome"] and (
+        kept["outcome"] != "stable branch" or tie["same_mode"]
+    ):
+        return "agrees"
+    return UNRESOLVED
 
 
 def mode_name(prob: BilayerProblem, phi, parent_waves):
