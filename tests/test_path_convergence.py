@@ -347,6 +347,32 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     assert by_verdict(True, {(4, 3): True, (5, 3): TIED}) == UNRESOLVED
     assert decided({(4, 3): True, (5, 3): TIED}) is None
     assert by_verdict(True, {(3, 3): TIED, (4, 3): True, (5, 3): True}) == "reproduced"
+    # a member whose own exploration tied its path (gap below TIE_RTOL) but whose gap the
+    # family resolves: its kept path comes back (the study re-decides on the path before ties)
+    from wrinkle.path.explore import mark_tied, tie_choice
+
+    def run_tied_in_member(point, member):
+        r = run_with({"3p3": 5e-3, "3p4": 5e-3, "3p5": 5e-3})(point, member)
+        t = r["ties"][0]
+        t["choice"] = tie_choice(t)  # 5e-3 < TIE_RTOL: unresolved in the member
+        obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in r["observable_path"]]
+        r["observable_path_kept"] = r["observable_path"]
+        r["observable_path"] = [
+            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in mark_tied(obs, [t])
+        ]
+        return r
+
+    b3["3p3"], b3["3p4"], b3["3p5"] = 0.25, 0.2501, 0.25010001  # errors ~1e-4 << 5e-3
+    for k in table:
+        table[k][2].update(mode="period-quadrupling", g_f=b3[k])
+    monkeypatch.setattr(cv, "run_member", run_tied_in_member)
+    res = cv.study(cv.Point(5.0, 1.0, 4.0), members=members)
+    m = res["members"][2]
+    assert m["ties"][0]["choice"] == "resolved" and m["ties"][0]["choice_in_member"] == "unresolved"
+    assert m["observable_path"][-1]["pattern"] == "period-quadrupling"
+    b3.update({"3p3": 0.2600, "3p4": 0.25795, "3p5": 0.25592})
+    for k in table:
+        table[k][2].update(mode=mode[k], g_f=b3[k])
     # resolved gaps: the kept child's verdict counts
     monkeypatch.setattr(cv, "run_member", run_with({"3p3": 3e-2, "3p4": 3e-2, "3p5": 3e-2}))
     res = cv.study(cv.Point(5.0, 1.0, 4.0), members=members)

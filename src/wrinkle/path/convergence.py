@@ -159,6 +159,9 @@ def run_member(point: Point, member: Member) -> dict:
         "observable_path": [
             {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
         ],
+        "observable_path_kept": [
+            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable_kept
+        ],
         "points": [
             {
                 "name": r.label,
@@ -264,7 +267,8 @@ def _settle_ties(runs, points):
             t["tolerance"] = tol
             t["choice"] = tie_choice(t, math.inf if tol is None else tol)
         undecided = tied_labels([p["name"] for p in r["points"]], r.get("ties", []))
-        obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in r["observable_path"]]
+        kept = r.get("observable_path_kept", r["observable_path"])  # before the member's ties
+        obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in kept]
         r["observable_path"] = [
             {"g_f_from": a, "g_f_to": b, "pattern": c}
             for a, b, c in mark_tied(obs, r.get("ties", []))

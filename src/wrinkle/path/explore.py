@@ -142,6 +142,8 @@ class Exploration:
     branches: list = field(default_factory=list)  # BranchRecord
     points: list = field(default_factory=list)  # BifurcationRecord
     observable: list = field(default_factory=list)  # (g_from, g_to, pattern)
+    # the kept children's path before :func:`mark_tied` (a refinement family re-decides ties)
+    observable_kept: list = field(default_factory=list)
     stop: str = ""
     crease: bool = False
     runtime_s: float = 0.0
@@ -438,6 +440,7 @@ def explore(
     if out.crease and out.observable and out.observable[-1][2] == "unstable: jump":
         g0 = out.observable[-1][0]
         out.observable[-1] = (g0, g_end, "crease")
+    out.observable_kept = list(out.observable)
     out.observable = mark_tied(out.observable, out.ties, g_end)
     out.runtime_s = time.perf_counter() - t_all
     return out
