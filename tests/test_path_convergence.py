@@ -470,3 +470,20 @@ def test_the_other_child_of_a_tie_counts_as_a_found_fig9_state():
     assert levels == {4: True} and "other child" in notes[0]
     tie["other"]["outcome"] = "jump"
     assert vm.pattern_levels("period-quintupling", d, 5.0, 4, {4: d}, ())[0] == {4: False}
+
+
+def test_the_ties_table_reads_runs_and_family_members(tmp_path):
+    from wrinkle.path.ties import markdown_table, tie_rows
+
+    t = _tie(5e-7, "jump", "stable branch")
+    t["choice"] = "unresolved"
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "width~4.json").write_text("BLAS noise\n" + json.dumps({"ties": [t]}))
+    (tmp_path / "family~p.json").write_text(
+        json.dumps({"members": [{"label": "3p4", "ties": [{**t, "choice_in_member": "x"}]}]})
+    )
+    (tmp_path / "broken.json").write_text("{")
+    rows = tie_rows(tmp_path)
+    assert [r["run"] for r in rows] == ["a/width~4.json", "family~p.json:3p4"]
+    assert rows[0]["gap"] == 5e-7 and rows[0]["other"] == "anti-symmetric 3.5 stable branch"
+    assert "| a/width~4.json | B2->B3 | 5.00e-07 |" in markdown_table(rows)

@@ -1,0 +1,78 @@
+"""Every near-tie of a scene's results as a table (``python -m wrinkle.path.ties results/paper``).
+
+Reads the ``ties`` of every ``wrinkle path / multistability --json`` summary and of every
+member of a ``wrinkle convergence --json`` summary under a directory
+(:func:`wrinkle.path.explore.tie_choice`): the run, the point with two stable children and the
+point the tie decides, the relative gap of the two children's losses of stability, the
+tolerance it was decided with, both fates (mode, waves, outcome) and the choice (in a family
+also the member's own).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+
+def _fate(f):
+    return "-" if not f else f"{f.get('mode')} {f.get('waves')} {f.get('outcome')}"
+
+
+def tie_rows(root) -> list[dict]:
+    """One dict per tie under ``root`` (sorted by file): ``run``, ``at``, ``gap``,
+    ``tolerance``, ``kept``, ``other``, ``choice``, ``choice_in_member``."""
+    root = Path(root)
+    out = []
+    for p in sorted(root.rglob("*.json")):
+        try:
+            t = p.read_text()
+            d = json.loads(t[t.index("{") :])
+        except (OSError, ValueError):
+            continue
+        if not isinstance(d, dict):
+            continue
+        runs = [(str(p.relative_to(root)), d.get("ties", []))]
+        members = d.get("members")
+        if isinstance(members, list):
+            runs += [
+                (f"{p.relative_to(root)}:{m.get('label')}", m.get("ties", []))
+                for m in members
+                if isinstance(m, dict)
+            ]
+        for name, ties in runs:
+            for t in ties or []:
+                out.append(
+                    {
+                        "run": name,
+                        "at": f"{t['origin']}->{t.get('decides')}",
+                        "gap": t.get("gap"),
+                        "tolerance": t.get("tolerance"),
+                        "kept": _fate(t.get("kept")),
+                        "other": _fate(t.get("other")),
+                        "choice": t.get("choice"),
+                        "choice_in_member": t.get("choice_in_member", ""),
+                    }
+                )
+    return out
+
+
+def markdown_table(rows) -> str:
+    def num(x):
+        return "-" if x is None else f"{x:.2e}"
+
+    lines = [
+        "| run | at | gap | tolerance | kept | other | choice | member's |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['run']} | {r['at']} | {num(r['gap'])} | {num(r['tolerance'])} | {r['kept']} | "
+        f"{r['other']} | {r['choice']} | {r['choice_in_member']} |"
+        for r in rows
+    ]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # python -m wrinkle.path.ties results/paper
+    import sys
+
+    print(markdown_table(tie_rows(sys.argv[1] if len(sys.argv) > 1 else "results/paper")))
