@@ -394,9 +394,14 @@ def test_a_tied_verdict_reaches_every_reader_of_a_run():
     from wrinkle.verify import path as vp
     from wrinkle.verify.report import UNRESOLVED, by_verdict
 
-    assert vp.after_doubling(["sinusoidal", "period doubling", "unresolved"]) == TIED
-    assert vp.after_doubling(["sinusoidal", "period doubling", "period quadrupling"]) is True
-    assert vp.after_doubling(["sinusoidal", "period doubling", "jump"]) is False
+    assert (
+        vp.phase_verdict(["sinusoidal", "period doubling", "unresolved"], "after doubling") == TIED
+    )
+    assert (
+        vp.phase_verdict(["sinusoidal", "period doubling", "period quadrupling"], "after doubling")
+        is True
+    )
+    assert vp.phase_verdict(["sinusoidal", "period doubling", "jump"], "after doubling") is False
     pts = [
         {"label": "B1", "mode": "sinusoidal", "waves": 4.0, "stable_branch": True},
         {"label": "B2", "mode": "period-doubling", "waves": 2.0, "stable_branch": True},

@@ -305,9 +305,7 @@ def explore(
     while True:
         br = out.branches[cur].branch
         if observable:
-            ev = next(
-                (e for e in br.events if e.negative_before == 0 and e.negative_after > 0), None
-            )
+            ev = _loss_event(br)
         else:
             ev = next(
                 (
@@ -320,11 +318,7 @@ def explore(
             if past_antisymmetric:  # the crease branch: followed to its end, not switched
                 ev = None
         if ev is None:
-            settle(
-                {"g_f": None, "kind": "none", "mode": None, "waves": None, "outcome": STABLE_TO_END}
-                if observable
-                else None
-            )
+            settle(_stable_to_end() if observable else None)
             if observable:
                 out.observable.append((g_from, float(br.points[-1].p), pattern))
             out.stop = br.stop
@@ -461,9 +455,19 @@ def mark_tied(observable, ties, g_end=None):
     return keep + [(g, top, TIED_PATTERN)]
 
 
+def _loss_event(branch):
+    """The branch's first event where it loses stability (no negative eigenvalue before, some
+    after), or None."""
+    return next((e for e in branch.events if e.negative_before == 0 and e.negative_after > 0), None)
+
+
 def _loss_of_stability(branch):
-    ends = [e.p for e in branch.events if e.negative_before == 0 and e.negative_after > 0]
-    return ends[0] if ends else math.inf
+    ev = _loss_event(branch)
+    return math.inf if ev is None else ev.p
+
+
+def _stable_to_end():
+    return {"g_f": None, "kind": "none", "mode": None, "waves": None, "outcome": STABLE_TO_END}
 
 
 def _finite_or_none(x):
@@ -471,21 +475,19 @@ def _finite_or_none(x):
 
 
 def _fate_at_loss(prob, branch, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps):
-    """The fate of a stable branch followed to its loss of stability (as
-    :meth:`BifurcationRecord.fate`): its eigenmode named and, at a bifurcation point, its
-    children probed (:func:`probe_children`) for a stable one."""
-    ev = next((e for e in branch.events if e.negative_before == 0 and e.negative_after > 0), None)
+    """The fate of a stable branch followed to its loss of stability
+    (:meth:`BifurcationRecord.fate` of the point there, its children probed with
+    :func:`probe_children` as the kept child's are)."""
+    ev = _loss_event(branch)
     if ev is None:
-        return {"g_f": None, "kind": "none", "mode": None, "waves": None, "outcome": STABLE_TO_END}
-    name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
-    outcome = "jump"
+        return _stable_to_end()
+    rec = BifurcationRecord.from_event(prob, ev, "", -1, parent_waves, True)
     if ev.kind == "bifurcation":
         kids, _ = probe_children(
-            prob, ev, waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
+            prob, ev, rec.waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
         )
-        if any(len(k.points) > 1 and k.points[-1].stable for k in kids):
-            outcome = "stable branch"
-    return {"g_f": ev.p, "kind": ev.kind, "mode": name, "waves": waves, "outcome": outcome}
+        rec.stable_branch = any(len(k.points) > 1 and k.points[-1].stable for k in kids)
+    return rec.fate()
 
 
 def probe_children(

@@ -112,11 +112,6 @@ def phase_verdict(phases, phase):
     return True if found(phases[: phases.index("unresolved")]) else TIED
 
 
-def after_doubling(phases):
-    """A stable pattern follows a period-doubling interval (:func:`phase_verdict`)."""
-    return phase_verdict(phases, "after doubling")
-
-
 def observable_verdicts(summary):
     """The three verdicts of one run from its observable path: a stable sinusoid, stable
     period doubling, and a stable pattern after doubling."""
