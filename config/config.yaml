@@ -67,9 +67,10 @@ bloch:                        # infinite bilayer: Bloch-Floquet stability of the
     - {mu_ratio: 10.0, growth_ratio: 2.5}
   q_points: 16                # q/k = j/32, j = 1..16 (32: benchmarks/bench_bloch.py)
   fe_widths: [2, 4]           # the FE model's first loss of stability at L = 2, 4 L_crw
-  fe_meshes: [3, 4]           # on mesh levels 3 and 4 (rule bloch_fe), against the Bloch map
+  fe_meshes: [3]              # on mesh level 3 (rule bloch_fe), against the Bloch map
   fe_degrees: [4, 5, 6]       # and level 3 with elements of degree 4-6 (p-family 4, 5, 6; 3-5 its check)
   fe_degree_widths: [2]       # at L = 2 L_crw (admits q = k/2 and k/4)
+  fe_degrees_elsewhere: [4, 5]  # at L = 4 L_crw: p-family 3, 4, 5 (p = 6 there: 9 GB)
 convergence:                  # FE refinement families (`snakemake -c2 convergence`: all of them)
   points:                     # at Fig 7's decisive points (wrinkle convergence)
     - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # stable period doubling: (2.75, 3.5]

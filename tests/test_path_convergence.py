@@ -26,7 +26,9 @@ def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
     assert err[0] > 20 * err[1] > 20 * 20 * err[2]  # exponential in p
     assert b1["asymptotic"] and 0 < b1["contraction"] < 0.2
     assert abs(b1["g_f_extrapolated"] / exact - 1) <= b1["error_bar"]
-    assert b1["error_bar"] < 1e-3
+    # the bar (at least |d2| / 3 for a p family: wrinkle.refinement) is below the middle
+    # member's error: the family says more than its p = 3 member
+    assert b1["error_bar"] < err[1]
     # max_depth = 1: B1 ends the exploration unswitched, so no member has a verdict on it
     assert res["branches"][0] == {"origin": "B1", "stable": [None] * 3, "verdict": "unresolved"}
     assert [m["degree"] for m in res["members"]] == [2, 3, 4]

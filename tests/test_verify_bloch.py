@@ -127,7 +127,8 @@ def test_fe_rows_take_the_three_highest_degrees_and_check_the_lower_triple(coars
     g6 = [b2 * (1 + 8e-3 / 0.9 * 0.1**i) for i in range(3)]  # p = 4, 5, 6: Aitken limit b2
     g3 = b2 * (1 + 8e-2)
     files = _fe(tmp_path, 1, [(3, g3), ((3, 4), g6[0]), ((3, 5), g6[1]), ((3, 6), g6[2])])
-    (row,) = vb.fe_rows([path], files)
+    check, row = vb.fe_rows([path], files)
+    assert check.id.endswith(".fe.w1.p_bar") and row.id.endswith(".fe.w1")
     assert row.ours == pytest.approx(b2, rel=1e-12)
     assert "p = 4: " in row.evidence[0] and "p = 3: " not in row.evidence[0]
     (lower,) = [e for e in row.evidence if "p = 3-5 alone" in e]
@@ -146,3 +147,37 @@ def test_fe_rows_refuse_a_p_family_whose_members_found_different_instabilities(c
     (row,) = vb.fe_rows([path], files)
     assert row.ours == pytest.approx(b2 * 1.004)  # the 16-node ladder's finest level
     assert any("different instabilities" in e for e in row.evidence)
+
+
+def test_the_p_bar_row_checks_a_p_familys_bar_against_one_degree_more(coarse, tmp_path):
+    """The FE first loss at mu_f/mu_s = 50, r_g = 1, L = 2 L_crw of the paper scene (p = 3..6
+    on level 3; contractions 0.018 for p = 3-5, 0.15 for p = 4-6): with the Aitken bar alone
+    (3x the correction, 9.3e-7) the p = 3-5 interval misses the p = 4-6 value (2.8e-6 away);
+    with a p family's floor |d2| / 3 (wrinkle.refinement) it holds it, and the row says
+    reproduced. A p = 6 member whose contraction exceeds 1/4 makes it differ."""
+    from wrinkle.refinement import study_family
+
+    _, path = coarse
+    g = [0.2258140721977039, 0.22482648902722005, 0.22480912178582968, 0.2248064871258598]
+
+    def aitken(xs, floor):
+        f = study_family("degree", [0, 1, 2], xs, [0] * 3, [0] * 3, last_change_floor=floor)
+        return f.extrapolated, f.error_bar
+
+    (lo, lo_bar), (hi, _) = aitken(g[:3], False), aitken(g[1:], False)
+    assert abs(lo - hi) > lo_bar  # the Aitken bar alone is too small here
+    (lo, lo_bar), (hi, _) = aitken(g[:3], True), aitken(g[1:], True)
+    assert abs(lo - hi) <= lo_bar
+    assert lo_bar == pytest.approx(abs(g[2] - g[1]) / 3)  # the floor decides at p = 3-5
+
+    files = _fe(tmp_path / "a", 1, [(3, g[0]), ((3, 4), g[1]), ((3, 5), g[2]), ((3, 6), g[3])])
+    check, _ = vb.fe_rows([path], files)
+    assert check.status == REPRODUCED and check.against == "mesh"
+    assert check.ours == pytest.approx(lo) and check.reference == pytest.approx(hi)
+    assert check.error_bar == pytest.approx(lo_bar)
+    slow = g[:3] + [g[2] + 0.4 * (g[2] - g[1])]  # p = 4-6 contract by 0.4 > 1/4
+    files = _fe(
+        tmp_path / "b", 1, [(3, slow[0]), ((3, 4), slow[1]), ((3, 5), slow[2]), ((3, 6), slow[3])]
+    )
+    check, _ = vb.fe_rows([path], files)
+    assert check.status == DIFFERS and not check.defect

@@ -8,6 +8,18 @@ geometric convergence, as of a spectral or p family, and for an algebraic order 
 refinement ratio) with the error bar ``3 |x2 - x_extrapolated|`` (the safety factor of Roache's
 grid convergence index for an order not confirmed by a fourth member); outside it the value is
 ``x2`` and the bar ``max(|d1|, |d2|)``.
+
+A family of element degrees on one mesh (``last_change_floor``) gets at least
+``rho_max / (1 - rho_max) |d2|`` as its bar, the remaining error of ``x2`` for any later
+contraction up to :data:`P_CONTRACTION_MAX` = 1/4: the contraction of a p family rises with the
+degree, so the Aitken value of three degrees assumes a convergence faster than the next degree
+shows. Measured (the FE first loss after B1 at ``L = 2 L_crw``, the paper scene, rule
+``bloch_fe``): the contraction of p = 3, 4, 5 is 0.013-0.057 and that of p = 4, 5, 6 0.074-0.15
+at the same points, and at two of the four points (``mu_f/mu_s = 50, r_g = 1`` and
+``10, 2.5``) the p = 3-5 value +- its Aitken bar and the p = 4-6 value +- its own do not overlap
+(2.8e-6 apart against bars 9.3e-7 + 1.4e-6; 3.9e-7 against 1.7e-7 + 1.3e-7). 1/4 is 1.7x the
+largest contraction measured with a fourth degree (0.15); the ``p_bar`` rows of the report
+(``wrinkle.verify.bloch``) check the bar against one degree more in every scene run.
 """
 
 from __future__ import annotations
@@ -16,6 +28,7 @@ import math
 from dataclasses import dataclass
 
 SAFETY = 3.0  # factor on the extrapolation's correction (as the GCI's for an unconfirmed order)
+P_CONTRACTION_MAX = 0.25  # a p family's later contractions, for its bar's floor
 
 
 @dataclass
@@ -35,8 +48,10 @@ class FamilyResult:
         return self.__dict__.copy()
 
 
-def study_family(family, values, g_f, dofs, runtime) -> FamilyResult:
-    """Aitken extrapolation and error bar of one three-member family (coarse to fine)."""
+def study_family(family, values, g_f, dofs, runtime, last_change_floor=False) -> FamilyResult:
+    """Aitken extrapolation and error bar of one three-member family (coarse to fine); with
+    ``last_change_floor`` (a family of element degrees) the bar is at least
+    ``|d2| rho_max / (1 - rho_max)`` (:data:`P_CONTRACTION_MAX`)."""
     x0, x1, x2 = g_f
     d1, d2 = x1 - x0, x2 - x1
     rho = d2 / d1 if d1 != 0 else math.nan
@@ -46,6 +61,8 @@ def study_family(family, values, g_f, dofs, runtime) -> FamilyResult:
     if asymptotic:
         ext = x2 - d2 * d2 / (d2 - d1)
         bar = SAFETY * abs(x2 - ext)
+        if last_change_floor:
+            bar = max(bar, P_CONTRACTION_MAX / (1.0 - P_CONTRACTION_MAX) * abs(d2))
     else:
         ext = x2
         bar = max(abs(d1), abs(d2))

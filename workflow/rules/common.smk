@@ -104,13 +104,21 @@ MULTI_W = [num(w) for w in MULTI["widths"]]
 BLOCH = config["bloch"]
 BLOCH_POINTS = [(num(p["mu_ratio"]), num(p["growth_ratio"])) for p in BLOCH["points"]]
 BLOCH_FILES = [f"{R}/bloch/mu_ratio~{m}/growth_ratio~{r}.nc" for m, r in BLOCH_POINTS]
-# the FE first loss: an h-ladder of 16-node meshes ("3", "4") at every width, and a p-family
-# on the coarsest of them ("3p4", "3p5", "3p6") at the widths fe_degree_widths
+# the FE first loss: an h-ladder of 16-node meshes ("3", ...) at every width, and a p-family
+# on the coarsest of them ("3p4", "3p5", "3p6") with fe_degrees at the widths fe_degree_widths
+# and fe_degrees_elsewhere at the others
 BLOCH_FE_MESHES = {
     num(w): [str(k) for k in BLOCH.get("fe_meshes", [])]
     + (
-        [f"{min(BLOCH['fe_meshes'])}p{p}" for p in BLOCH.get("fe_degrees", [])]
-        if BLOCH.get("fe_meshes") and w in BLOCH.get("fe_degree_widths", [])
+        [
+            f"{min(BLOCH['fe_meshes'])}p{p}"
+            for p in (
+                BLOCH.get("fe_degrees", [])
+                if w in BLOCH.get("fe_degree_widths", [])
+                else BLOCH.get("fe_degrees_elsewhere", [])
+            )
+        ]
+        if BLOCH.get("fe_meshes")
         else []
     )
     for w in BLOCH.get("fe_widths", [])

@@ -243,6 +243,11 @@ properties:
         type: array
         description: the widths (of fe_widths) that get the p-family
         items: {$ref: "#/$defs/width_over_lcrw"}
+      fe_degrees_elsewhere:
+        type: array
+        description: element degrees beside p = 3 at the other widths of fe_widths (4, 5 there
+          make the p-family 3, 4, 5 without a fourth degree)
+        items: {$ref: "#/$defs/element_degree"}
   convergence:
     type: object
     additionalProperties: false

@@ -183,6 +183,12 @@ def _run(args):
     return run_member(*args)
 
 
+def degree_family(members) -> bool:
+    """Members that differ in the element degree only (one mesh): their bar is at least the
+    last change (:func:`wrinkle.refinement.study_family`)."""
+    return len({m.level for m in members}) == 1 and len({m.degree for m in members}) == len(members)
+
+
 def _finite(x):
     """JSON has no inf/NaN: None for a non-finite number."""
     return None if x is None or not math.isfinite(x) else float(x)
@@ -197,7 +203,14 @@ def _quantity(name, values, members, runs, key):
         "runtime_s": [r["runtime_s"] for r in runs],
     }
     if len(xs) == 3 and all(x is not None and math.isfinite(x) for x in xs):
-        f = study_family(name, [m.value for m in members], xs, out["dofs"], out["runtime_s"])
+        f = study_family(
+            name,
+            [m.value for m in members],
+            xs,
+            out["dofs"],
+            out["runtime_s"],
+            last_change_floor=degree_family(members),
+        )
         out.update(
             g_f_extrapolated=_finite(f.extrapolated),
             error_bar=_finite(f.error_bar / abs(f.extrapolated)),

@@ -200,6 +200,45 @@ def _fe_estimate(fe):
     return ladder[-1][0], bar, ladder[-1], [f"FE {text}"] + why
 
 
+def _span(f):
+    return f"p = {f.values[0]}-{f.values[-1]}"
+
+
+def _p_bar_row(pid, lab, w, fe):
+    """Where four degrees ran on one level: does the lower triple's value +- its bar contain
+    the upper triple's value (:func:`wrinkle.refinement.study_family`'s bar of a p family,
+    checked where the next degree can tell)? None with fewer degrees or another instability."""
+    ladder = sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
+    if not ladder:
+        return None
+    by_degree = {x[4]: x for x in fe if x[3] == ladder[0][3]}
+    every = [by_degree[p] for p in sorted(by_degree)]
+    upper, lower = every[-3:], every[-4:-1]
+    if len(every) < 4 or not (_one_instability(upper) and _one_instability(lower)):
+        return None
+    hi, lo = _p_family(upper), _p_family(lower)
+    return agreement_row(
+        f"bloch.{pid}.fe.w{w:g}.p_bar",
+        f"FE p-family error bar at L = {w:g} L_crw ({lab}): {_span(lo)}'s value and bar against "
+        f"{_span(hi)}'s",
+        hi.extrapolated,
+        lo.extrapolated,
+        0.0,  # the upper triple's value must lie within the lower triple's bar
+        lo.error_bar,
+        math.inf,  # the check is that alone: reproduced or differs
+        against="mesh",
+        evidence=[
+            f"{_span(f)}: " + " / ".join(f"{x:.8g}" for x in f.g_f) + f", contraction "
+            f"{f.ratio:.3g}, extrapolated {f.extrapolated:.8g} +- {f.error_bar:.2g}"
+            for f in (lo, hi)
+        ],
+        note="the bar of a p family is checked where one degree more exists: reproduced where "
+        "the upper triple's value lies within the lower triple's bar, differs where it does "
+        "not (the lower triple's bar too small: the next contraction exceeds the one its "
+        "floor allows, wrinkle.refinement.P_CONTRACTION_MAX)",
+    )
+
+
 def _one_instability(members):
     """Three FE members that found the same instability (mode and waves): a p-family."""
     return len(members) == 3 and len({(x[1], x[2]) for x in members}) == 1
@@ -208,7 +247,12 @@ def _one_instability(members):
 def _p_family(members):
     n = len(members)
     return study_family(
-        "degree", [x[4] for x in members], [x[0] for x in members], [0] * n, [0] * n
+        "degree",
+        [x[4] for x in members],
+        [x[0] for x in members],
+        [0] * n,
+        [0] * n,
+        last_change_floor=True,
     )
 
 
@@ -265,6 +309,9 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
             if est is None:
                 continue
             g_fe, bar, _, fe_evidence = est
+            check = _p_bar_row(pid, lab, w, fe)
+            if check is not None:
+                rows.append(check)
             rows.append(
                 agreement_row(
                     f"bloch.{pid}.fe.w{w:g}",
