@@ -92,6 +92,49 @@ def test_verdicts_and_modes_decide_what_is_extrapolated(monkeypatch):
     assert res["branches"][1]["verdict"] == "unresolved"
 
 
+def test_member_runs_combined_give_the_family_run_at_once(monkeypatch, tmp_path):
+    """One job per member (``wrinkle convergence --member``, then ``--members``): the family
+    built from the members' JSON equals the one run at once; a member of another point or a
+    wrong order is one line."""
+    from wrinkle.cli import main
+
+    table = {
+        "3p3": [_pt("B1", 1.0), _pt("B2", 2.0, stable=True)],
+        "3p4": [_pt("B1", 0.9), _pt("B2", 1.9, stable=False)],
+        "3p5": [_pt("B1", 0.85), _pt("B2", 1.88, stable=False)],
+    }
+    monkeypatch.setattr(cv, "run_member", _fake_run(table))
+    point = cv.Point(10.0, 1.0, 2.0, max_depth=2)
+    at_once = cv.study(point, "p")
+    runs = [json.loads(json.dumps(cv.member_run(point, m))) for m in ("3p3", "3p4", "3p5")]
+    combined = cv.study(point, "p", runs=runs)
+    for key in ("points", "branches", "folds", "refines", "family"):
+        assert combined[key] == at_once[key]
+    assert [m["label"] for m in combined["members"]] == ["3p3", "3p4", "3p5"]
+    assert combined["runtime_s"] >= 3 * 0.1  # the members' run times summed
+    with pytest.raises(ValueError, match="in this order"):
+        cv.study(point, "p", runs=runs[::-1])
+    # one run per discretisation: the wave family's middle member is the p family's 3p4
+    assert cv.member_run(point, "wave8")["member"]["label"] == "3p4"
+    table.update(wave4=table["3p3"], wave16=table["3p5"])
+    wave = [cv.member_run(point, m) for m in ("wave4", "3p4", "wave16")]
+    assert [m["label"] for m in cv.study(point, "wave", runs=wave)["members"]] == [
+        "wave4",
+        "wave8",
+        "wave16",
+    ]
+    with pytest.raises(ValueError, match="another point"):
+        cv.study(cv.Point(10.0, 1.5, 2.0, max_depth=2), "p", runs=runs)
+    files = []
+    for r in runs:
+        files.append(tmp_path / f"{r['member']['label']}.json")
+        files[-1].write_text(json.dumps(r))
+    argv = ["convergence", "--mu-ratio", "10", "--growth-ratio", "1", "--width-over-lcrw", "2"]
+    argv += ["--max-depth", "2", "--out", str(tmp_path / "f.nc"), "--members"]
+    assert main(argv + [str(f) for f in files]) == 0 and (tmp_path / "f.nc").is_file()
+    assert main(argv[:-3] + ["--growth-ratio", "1.5", "--members"] + [str(f) for f in files]) == 1
+
+
 @pytest.mark.parametrize("wavelength", [9.8, 17.2])  # L_crw at mu_f/mu_s = 2.5 and 50
 def test_families_refine_one_resolution_each(wavelength):
     """On the meshes actually built (the first substrate row is capped): per family, which of

@@ -20,7 +20,7 @@ import numpy as np
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.options import QUANTITIES, converter, option
-from wrinkle.path.convergence import FAMILIES
+from wrinkle.path.convergence import FAMILIES, MEMBERS
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 
 log = logging.getLogger("wrinkle")
@@ -798,12 +798,25 @@ def cmd_multistability(args):
     ),
     MAX_DEPTH.but(default=3, help="observable bifurcation points to switch at"),
     WORKERS.but(default=1),
+    option(
+        "--member",
+        choices=tuple(MEMBERS),
+        default=None,
+        help="run this one member only and print its run (--json; a job of its own)",
+    ),
+    option(
+        "--members",
+        nargs="+",
+        default=None,
+        help="the family's member runs (JSON of --member, in the family's order): combine "
+        "them instead of running",
+    ),
     OUT_OPTIONAL,
     CONFIG,
 )
 def cmd_convergence(args):
     from wrinkle import io
-    from wrinkle.path.convergence import Point, study, to_dataset
+    from wrinkle.path.convergence import Point, member_run, study, to_dataset
 
     point = Point(
         args.mu_ratio,
@@ -813,7 +826,22 @@ def cmd_convergence(args):
         args.depth_over_lcrw,
         args.max_depth,
     )
-    res = study(point, args.family, workers=args.workers)
+    if args.member is not None:
+        res = member_run(point, args.member)
+        log.info(
+            f"{args.member}: " + ", ".join(f"{p['name']} {p['g_f']:.6f}" for p in res["points"])
+        )
+        return res
+    runs = None
+    if args.members is not None:
+        runs = []
+        for f in args.members:
+            try:
+                with open(f) as fh:
+                    runs.append(json.load(fh))
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"--members: {f}: not JSON ({exc.msg})") from None
+    res = study(point, args.family, workers=args.workers, runs=runs)
     if args.out:
         io.write_dataset(
             to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
@@ -1262,7 +1290,7 @@ def build_parser():
 #: arguments naming files a verb writes / reads (checked before any computation)
 OUTPUT_ARGS = ("out", "out_md", "out_nc", "stem")
 INPUT_FILE_ARGS = ("paper_values", "modes", "critical", "c1", "path", "report", "readme")
-INPUT_LIST_ARGS = ("inputs", "fe")  # paths, or key=path[,path...] (verify; may be empty)
+INPUT_LIST_ARGS = ("inputs", "fe", "members")  # paths, or key=path[,path...] (verify; may be empty)
 
 
 def _unwritable(path) -> str | None:
@@ -1326,7 +1354,10 @@ ORDERED = (("mu_min", "mu_max"), ("rg_min", "rg_max"), ("lo", "hi"))
 
 
 def inconsistent(args) -> str | None:
-    """One line for options that are each valid but not together (a reversed range)."""
+    """One line for options that are each valid but not together (a reversed range, one
+    member with a family's output)."""
+    if getattr(args, "member", None) is not None and (args.out or args.members):
+        return "--member runs one member (its JSON on stdout): not with --out or --members"
     for lo, hi in ORDERED:
         a, b = getattr(args, lo, None), getattr(args, hi, None)
         if a is not None and b is not None and not a < b:

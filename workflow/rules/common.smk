@@ -3,6 +3,8 @@
 import json
 import os
 
+from wrinkle.path.convergence import CANONICAL, FAMILIES
+
 R = f"results/{config['scene']}"
 
 # One thread per job unless the caller says otherwise: `-c2` runs two jobs side by side, and
@@ -137,6 +139,11 @@ CONV_FILES = [
     for p in CONV["points"]
     for f in CONV["families"]
 ]
+# a family's members, each one job (rule convergence_member) named by the canonical label of
+# its discretisation, so one run serves every family that has it (wave8 is 3p4)
+CONV_MEMBERS = {
+    name: [CANONICAL[m.label] for m in fam[1]] for name, fam in FAMILIES.items()
+}
 # with `in_report` the p families feed the verification report (and so the default target)
 CONV_REPORT = (
     [f[: -len(".nc")] + ".json" for f in CONV_FILES if f.endswith("family~p.nc")]

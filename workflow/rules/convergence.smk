@@ -1,8 +1,36 @@
-# Converged post-critical numbers: one job per decisive point and refinement family of the FE
-# discretisation (wrinkle convergence); on demand, `snakemake -c2 convergence`.
+# Converged post-critical numbers: one job per member of a refinement family of the FE
+# discretisation at a decisive point (wrinkle convergence --member; a member shared by two
+# families runs once), one per family combining them (--members).
+
+
+rule convergence_member:
+    output:
+        f"{R}/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/member~{{member}}.json",
+    log:
+        f"{R}/logs/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/member~{{member}}.log",
+    benchmark:
+        f"{R}/benchmarks/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/member~{{member}}.tsv"
+    wildcard_constraints:
+        member=r"[a-z0-9]+",
+    resources:
+        mem_mb=6000,
+        runtime=30,
+    params:
+        nu=config["nu"],
+        max_depth=CONV.get("max_depth", 3),
+    shell:
+        "wrinkle convergence --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
+        "--width-over-lcrw {wildcards.w} --nu {params.nu} --member {wildcards.member} "
+        "--max-depth {params.max_depth} --json > {output}.tmp 2> {log} "
+        "&& mv {output}.tmp {output}"
 
 
 rule convergence_point:
+    input:
+        lambda wc: [
+            f"{R}/convergence/mu_ratio~{wc.mu}/growth_ratio~{wc.rg}/width~{wc.w}/member~{m}.json"
+            for m in CONV_MEMBERS[wc.family]
+        ],
     output:
         nc=f"{R}/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/family~{{family}}.nc",
         json=f"{R}/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/family~{{family}}.json",
@@ -11,11 +39,7 @@ rule convergence_point:
     benchmark:
         f"{R}/benchmarks/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/family~{{family}}.tsv"
     wildcard_constraints:
-        family=r"[a-z]+",
-    threads: 2
-    resources:
-        mem_mb=6000,
-        runtime=60,
+        family=r"[a-z0-9]+",
     params:
         nu=config["nu"],
         max_depth=CONV.get("max_depth", 3),
@@ -31,7 +55,7 @@ rule convergence_point:
     shell:
         "wrinkle convergence --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--width-over-lcrw {wildcards.w} --nu {params.nu} --family {wildcards.family} "
-        "--max-depth {params.max_depth} --workers {threads} --out {output.nc} "
+        "--max-depth {params.max_depth} --members {input} --out {output.nc} "
         "--config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
         "&& mv {output.json}.tmp {output.json}"
 

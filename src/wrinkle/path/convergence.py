@@ -113,6 +113,25 @@ def family(name):
         ) from None
 
 
+def _members_by_label():
+    """Every family's members by label, and each label's canonical one: the first label of
+    the same discretisation (mesh and degree; ``wave8`` is ``3p4``)."""
+    out, canon = {}, {}
+    for _, members in FAMILIES.values():
+        for m in members:
+            first = out.setdefault(m.label, m)
+            assert (first.level, first.degree) == (m.level, m.degree), f"{m.label}: two meshes"
+            same = next(k for k, v in out.items() if (v.level, v.degree) == (m.level, m.degree))
+            canon[m.label] = same
+    return out, canon
+
+
+#: every family's members by label (p and p6 share 3p4 and 3p5; p and h share 3p3, with
+#: another refinement parameter), and :data:`CANONICAL` label per label: one run of a
+#: discretisation at a point serves every family that has it
+MEMBERS, CANONICAL = _members_by_label()
+
+
 @dataclass(frozen=True)
 class Point:
     """The bilayer point and the exploration settings a study runs at (lengths in L_crw)."""
@@ -181,6 +200,47 @@ def run_member(point: Point, member: Member) -> dict:
 
 def _run(args):
     return run_member(*args)
+
+
+def member_run(point: Point, label: str) -> dict:
+    """One member's run (:func:`run_member`) with what identifies it (the member and the
+    point), JSON-ready: a job of its own (``wrinkle convergence --member``), combined into
+    a family by :func:`study` (``runs``)."""
+    from dataclasses import asdict
+
+    if label not in MEMBERS:
+        raise ValueError(f"--member: unknown member {label!r} (known: {', '.join(MEMBERS)})")
+    label = CANONICAL[label]
+    run = run_member(point, MEMBERS[label])
+    return {"member": MEMBERS[label].to_dict(), "point": asdict(point), **run}
+
+
+def _check_runs(point: Point, fam, runs):
+    """The given member runs are the family's members, in its order, at this point."""
+    from dataclasses import asdict
+
+    labels = [r.get("member", {}).get("label") for r in runs]
+    want = [CANONICAL.get(m.label, m.label) for m in fam]
+    if labels != want:
+        raise ValueError(
+            f"--members: the family's members are {', '.join(want)} in this order, "
+            f"got {', '.join(str(x) for x in labels)}"
+        )
+    here = asdict(point)
+    for r in runs:
+        there = r.get("point", {})
+        diff = [k for k in here if not _same(here[k], there.get(k))]
+        if diff:
+            raise ValueError(
+                f"--members: member {r['member']['label']} ran at another point "
+                f"({', '.join(f'{k} {there.get(k)} != {here[k]}' for k in diff)})"
+            )
+
+
+def _same(a, b):
+    if isinstance(a, float) or isinstance(b, float):
+        return b is not None and a is not None and math.isclose(float(a), float(b), rel_tol=1e-12)
+    return a == b
 
 
 def degree_family(members) -> bool:
@@ -290,14 +350,20 @@ def _settle_ties(runs, points):
     return out
 
 
-def study(point: Point, family_name="p", workers=1, members=None) -> dict:
+def study(point: Point, family_name="p", workers=1, members=None, runs=None) -> dict:
     """Every observable point's ``g_f`` over the family's members, extrapolated with its error
     bar, and every branch's verdict (see the module docstring); ``members`` overrides the
-    family's (a test's coarse family). JSON-ready."""
+    family's (a test's coarse family); ``runs``: the members' runs done already
+    (:func:`member_run`, one job each), in the family's order; the study's ``runtime_s`` is
+    then the sum of theirs. JSON-ready."""
     what, fam = family(family_name) if members is None else ("given members", tuple(members))
     jobs = [(point, m) for m in fam]
     t0 = time.perf_counter()
-    if workers > 1:
+    if runs is not None:
+        _check_runs(point, fam, runs)
+        runs = [dict(r) for r in runs]
+        t0 -= sum(r["runtime_s"] for r in runs)
+    elif workers > 1:
         from wrinkle.datasets import single_threaded_pool
 
         os.environ["NUMBA_NUM_THREADS"] = "1"  # read by the spawned workers' numba

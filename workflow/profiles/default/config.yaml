@@ -36,6 +36,10 @@ set-resources:
   accuracy_path_data:         # path accuracy study, mesh levels 1-4 x 3 step sizes: ~3 min, 2.1 GB
     runtime: 60
     mem_mb: 3000
+  convergence_member:         # one member of a p family at L = 4 L_crw, max depth 4: p = 3 25-45 s,
+    runtime: 30               # p = 4 50-110 s, p = 5 100-150 s; peak <= 6 GB (p = 5)
+    mem_mb: 6000
+    cpus_per_task: 1
   multistability:             # Fig 9 on mesh level 4: imperfection-homotopy search + nudging at L = 5-7 L_crw
     runtime: 90
     mem_mb: 4500
