@@ -79,7 +79,9 @@ convergence:                  # FE refinement families (`snakemake -c2 convergen
     - {mu_ratio: 10.0, growth_ratio: 0.0, width: 4}   # Fig 8: after doubling from r_g (0, 0.5]
     - {mu_ratio: 10.0, growth_ratio: 2.0, width: 4}   # ... to (2, 2.5]
     - {mu_ratio: 10.0, growth_ratio: 2.5, width: 4}
-  families: [p]               # p = 3, 4, 5 on level 3 (also: h, film, wave, depth)
+  families: [p]               # p = 3, 4, 5 on level 3 (also: h, p6, film, wave, depth)
+  on_demand_families: [film, wave, depth]  # `snakemake -c2 convergence` only: film rows,
+                              # elements per wavelength, substrate rows at p = 4 (README)
   max_depth: 4                # observable bifurcation points switched at (B3: after doubling)
   in_report: true             # the p families (in the default target) decide the report's
                               # verdicts there

@@ -137,7 +137,7 @@ CONV_FILES = [
     f"{R}/convergence/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}/"
     f"width~{num(p['width'])}/family~{f}.nc"
     for p in CONV["points"]
-    for f in CONV["families"]
+    for f in CONV["families"] + CONV.get("on_demand_families", [])
 ]
 # a family's members, each one job (rule convergence_member) named by the canonical label of
 # its discretisation, so one run serves every family that has it (wave8 is 3p4)

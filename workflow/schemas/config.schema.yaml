@@ -269,6 +269,11 @@ properties:
         type: array
         minItems: 1
         items: {$ref: "#/$defs/refinement_family"}
+      on_demand_families:
+        type: array
+        description: further families at the same points, built by the target convergence
+          only (snakemake -c2 convergence), not by the default target
+        items: {$ref: "#/$defs/refinement_family"}
       max_depth: {$ref: "#/$defs/max_depth"}
       in_report:
         type: boolean
