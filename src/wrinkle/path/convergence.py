@@ -244,8 +244,8 @@ def _same(a, b):
 
 
 def degree_family(members) -> bool:
-    """Members that differ in the element degree only (one mesh): their bar is at least the
-    last change (:func:`wrinkle.refinement.study_family`)."""
+    """Members that differ in the element degree only (one mesh): their bar has a floor, a
+    third of the last change (:func:`wrinkle.refinement.study_family`)."""
     return len({m.level for m in members}) == 1 and len({m.degree for m in members}) == len(members)
 
 
