@@ -537,3 +537,47 @@ def test_the_ties_table_reads_runs_and_family_members(tmp_path):
     assert [r["run"] for r in rows] == ["a/width~4.json", "family~p.json:3p4"]
     assert rows[0]["gap"] == 5e-7 and rows[0]["other"] == "anti-symmetric 3.5 stable branch"
     assert "| a/width~4.json | B2->B3 | 5.00e-07 |" in markdown_table(rows)
+
+
+def test_the_error_budget_adds_the_separated_families_corrections():
+    """Film, wave and depth corrections around their shared middle member add up to a value
+    with the summed bar, put beside the p family's; a family whose members name other modes,
+    or middle members that differ, give no sum."""
+
+    def fam(name, g, ext, bar, mode="period-doubling", verdict="stable"):
+        pt = {
+            "name": "B2",
+            "g_f": g,
+            "mode": [mode] * 3 if isinstance(mode, str) else mode,
+            "waves": [1.0] * 3,
+            "g_f_extrapolated": ext,
+            "error_bar": None if ext is None else bar / ext,
+        }
+        return {"family": name, "points": [pt], "branches": [{"origin": "B2", "verdict": verdict}]}
+
+    mid = 0.2
+    studies = [
+        fam("film", [0.21, mid, 0.1999], 0.19989, 1e-6),
+        fam("wave", [0.205, mid, 0.19995], 0.19994, 2e-6),
+        fam("depth", [0.2000001, mid, 0.2], 0.2, 1e-9, verdict="unstable"),
+        fam("p", [0.202, 0.19984, 0.19983], 0.19983, 5e-6),
+    ]
+    (row,) = cv.error_budget(studies)
+    g, bar = row["budget"]
+    assert g == pytest.approx(mid + (0.19989 - mid) + (0.19994 - mid))
+    assert bar == pytest.approx(1e-6 + 2e-6 + 1e-9)
+    assert row["agree"] is (abs(g - 0.19983) <= bar + 5e-6)
+    assert row["verdicts"] == {
+        "film": "stable",
+        "wave": "stable",
+        "depth": "unstable",
+        "p": "stable",
+    }
+    table = cv.budget_table({(10.0, 2.5, 4.0): studies})
+    assert "B2 (period-doubling)" in table and f"{g:.7f}" in table
+    studies[1] = fam(
+        "wave", [0.205, mid, 0.19995], None, None, mode=["anti-symmetric", *["period-doubling"] * 2]
+    )
+    assert cv.error_budget(studies)[0]["budget"] is None
+    studies[1] = fam("wave", [0.205, mid * (1 + 1e-6), 0.19995], 0.19994, 2e-6)
+    assert cv.error_budget(studies)[0]["why"] == "the middle members differ"

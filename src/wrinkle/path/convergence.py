@@ -579,8 +579,122 @@ def markdown_table(summaries) -> str:
     return "\n".join(lines)
 
 
-if __name__ == "__main__":  # python -m wrinkle.path.convergence results/paper/convergence/**/*.json
+#: the separated families, each refining one density of level 3 at p = 4 around it
+SEPARATED = ("film", "wave", "depth")
+MIDDLE_RTOL = 1e-9  # the separated families' middle members: one mesh in the scenes' points
+
+
+def error_budget(studies) -> list[dict]:
+    """The separated families' corrections added up, per observable point of one bilayer
+    point: ``g = g_mid + sum_f (g_f,extrapolated - g_mid)`` over the families ``f`` of
+    :data:`SEPARATED` that extrapolated it, with the bar ``sum_f bar_f`` (absolute), the
+    leading-order error being a sum of one term per resolution (film rows, elements per
+    wavelength, substrate rows; cross terms neglected), and beside it the p family's value
+    with its bar: ``agree`` where the two lie within the sum of their bars. ``g_mid`` is the
+    families' common middle member (level 3 at p = 4), which must agree to
+    :data:`MIDDLE_RTOL` across them; the verdict of the branch born at each point per family.
+    ``studies``: :func:`study` results of one point (any families; others are ignored)."""
+    by_family = {d["family"]: d for d in studies}
+    separated = [f for f in SEPARATED if f in by_family]
+    names = []
+    for d in studies:
+        names += [q["name"] for q in d["points"] if q["name"] not in names]
+    rows = []
+    for name in names:
+        qs = {
+            f: next((q for q in d["points"] if q["name"] == name), None)
+            for f, d in by_family.items()
+        }
+        verdicts = {
+            f: next((b["verdict"] for b in d["branches"] if b["origin"] == name), None)
+            for f, d in by_family.items()
+        }
+        row = {"name": name, "verdicts": verdicts, "families": separated, "budget": None}
+        mids = [qs[f]["g_f"][1] for f in separated if qs[f] is not None]
+        modes = {
+            (m, w)
+            for f in separated
+            if qs[f]
+            for m, w in zip(qs[f]["mode"], qs[f]["waves"], strict=True)
+        }
+        p = qs.get("p")
+        if p is not None and p.get("g_f_extrapolated") is not None:
+            row["p"] = (p["g_f_extrapolated"], p["error_bar"] * abs(p["g_f_extrapolated"]))
+        done = [f for f in separated if qs[f] is not None and qs[f]["g_f_extrapolated"] is not None]
+        if len(mids) != len(separated) or not done or None in mids:
+            row["why"] = "not every separated family reached it"
+        elif max(mids) - min(mids) > MIDDLE_RTOL * abs(mids[0]):
+            row["why"] = "the middle members differ"
+        elif len(modes) != 1 or len(done) != len(separated):
+            row["why"] = "the members name different modes"
+        else:
+            mid = mids[0]
+            corr = {f: qs[f]["g_f_extrapolated"] - mid for f in done}
+            bars = {f: qs[f]["error_bar"] * abs(qs[f]["g_f_extrapolated"]) for f in done}
+            g, bar = mid + sum(corr.values()), sum(bars.values())
+            row.update(mode=next(iter(modes)), middle=mid, corrections=corr, bars=bars)
+            row["budget"] = (g, bar)
+            if "p" in row:
+                row["agree"] = abs(g - row["p"][0]) <= bar + row["p"][1]
+        rows.append(row)
+    return rows
+
+
+def budget_table(studies_by_point) -> str:
+    """Markdown of :func:`error_budget` per bilayer point (``{(mu, r_g, L): [studies]}``):
+    per observable point the middle member, each family's correction and bar (relative to
+    the middle member), the sum with its bar, the p family's value, and each family's branch
+    verdict."""
+    fams = ["p", *SEPARATED]
+    lines = [
+        "| mu_f/mu_s, r_g, L/L_crw | point (mode) | level 3, p = 4 | film | wave | depth | "
+        "sum +- bar | p family | agree | branch: " + ", ".join(fams) + " |",
+        "|" + "---|" * 10,
+    ]
+    for (mu, rg, w), studies in sorted(studies_by_point.items()):
+        for r in error_budget(studies):
+            verdicts = ", ".join(str(r["verdicts"].get(f, "-")) for f in fams)
+            p = "-" if "p" not in r else f"{r['p'][0]:.7f} +- {r['p'][1] / abs(r['p'][0]):.1e}"
+            if r["budget"] is None:
+                cells = ["-", "-", "-", "-", r["why"]]
+                mode = ""
+            else:
+                mid = r["middle"]
+                cells = [f"{mid:.7f}"] + [
+                    "-"
+                    if f not in r["corrections"]
+                    else f"{r['corrections'][f] / mid:+.1e} +- {r['bars'][f] / mid:.1e}"
+                    for f in SEPARATED
+                ]
+                g, bar = r["budget"]
+                cells.append(f"{g:.7f} +- {bar / abs(g):.1e}")
+                mode = f" ({r['mode'][0]})"
+            agree = {True: "yes", False: "**no**"}.get(r.get("agree"), "-")
+            lines.append(
+                f"| {mu:g}, {rg:g}, {w:g} | {r['name']}{mode} | "
+                + " | ".join(cells)
+                + f" | {p} | {agree} | {verdicts} |"
+            )
+    return "\n".join(lines)
+
+
+def _main(argv):
+    """``python -m wrinkle.path.convergence FILES``: the p families' table;
+    ``--budget FILES``: the separated families' error budget per point."""
     import json
+
+    budget = argv[:1] == ["--budget"]
+    studies = [json.load(open(f)) for f in sorted(argv[1:] if budget else argv)]
+    if not budget:
+        return markdown_table(studies)
+    by_point = {}
+    for d in studies:
+        key = (d["mu_ratio"], d["growth_ratio"], d["width_over_lcrw"])
+        by_point.setdefault(key, []).append(d)
+    return budget_table(by_point)
+
+
+if __name__ == "__main__":  # python -m wrinkle.path.convergence [--budget] FILES
     import sys
 
-    print(markdown_table([json.load(open(f)) for f in sorted(sys.argv[1:])]))
+    print(_main(sys.argv[1:]))
