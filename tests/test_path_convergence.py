@@ -575,9 +575,13 @@ def test_the_error_budget_adds_the_separated_families_corrections():
     }
     table = cv.budget_table({(10.0, 2.5, 4.0): studies})
     assert "B2 (period-doubling)" in table and f"{g:.7f}" in table
-    studies[1] = fam(
-        "wave", [0.205, mid, 0.19995], None, None, mode=["anti-symmetric", *["period-doubling"] * 2]
-    )
+    # the wave family's coarsest names another mode: its finest member, the last change as bar
+    pd = "period-doubling"
+    studies[1] = fam("wave", [0.205, mid, 0.19995], None, None, mode=["anti-symmetric", pd, pd])
+    (row,) = cv.error_budget(studies)
+    assert row["how"]["wave"] == "two finest" and row["bars"]["wave"] == pytest.approx(5e-5)
+    assert row["budget"][0] == pytest.approx(0.19989 + 0.19995 - mid)
+    studies[1] = fam("wave", [0.205, mid, 0.19995], None, None, mode=[pd, pd, "anti-symmetric"])
     assert cv.error_budget(studies)[0]["budget"] is None
     studies[1] = fam("wave", [0.205, mid * (1 + 1e-6), 0.19995], 0.19994, 2e-6)
     assert cv.error_budget(studies)[0]["why"] == "the middle members differ"

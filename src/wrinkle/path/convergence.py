@@ -584,16 +584,32 @@ SEPARATED = ("film", "wave", "depth")
 MIDDLE_RTOL = 1e-9  # the separated families' middle members: one mesh in the scenes' points
 
 
+def _family_correction(q):
+    """``(value, absolute bar, how)`` of one separated family at a point: its extrapolated
+    value and bar where its three members named one mode; where only its coarsest differs,
+    its finest member with the last change as the bar (``two finest``); else None."""
+    if q is None or None in q["g_f"][1:]:
+        return None
+    if q.get("g_f_extrapolated") is not None:
+        ext = q["g_f_extrapolated"]
+        return ext, q["error_bar"] * abs(ext), "extrapolated"
+    if (q["mode"][1], q["waves"][1]) == (q["mode"][2], q["waves"][2]):
+        return q["g_f"][2], abs(q["g_f"][2] - q["g_f"][1]), "two finest"
+    return None
+
+
 def error_budget(studies) -> list[dict]:
     """The separated families' corrections added up, per observable point of one bilayer
-    point: ``g = g_mid + sum_f (g_f,extrapolated - g_mid)`` over the families ``f`` of
-    :data:`SEPARATED` that extrapolated it, with the bar ``sum_f bar_f`` (absolute), the
-    leading-order error being a sum of one term per resolution (film rows, elements per
-    wavelength, substrate rows; cross terms neglected), and beside it the p family's value
-    with its bar: ``agree`` where the two lie within the sum of their bars. ``g_mid`` is the
-    families' common middle member (level 3 at p = 4), which must agree to
-    :data:`MIDDLE_RTOL` across them; the verdict of the branch born at each point per family.
-    ``studies``: :func:`study` results of one point (any families; others are ignored)."""
+    point: ``g = g_mid + sum_f (g_f - g_mid)`` over the families ``f`` of :data:`SEPARATED`,
+    ``g_f`` each family's extrapolated value (or, where only its coarsest member named another
+    mode, its finest member with the last change as its bar, :func:`_family_correction`),
+    with the bar ``sum_f bar_f`` (absolute): the leading-order error a sum of one term per
+    resolution (film rows, elements per wavelength, substrate rows; cross terms neglected).
+    Beside it the p family's value with its bar: ``agree`` where the two lie within the sum
+    of their bars. ``g_mid`` is the families' common middle member (level 3 at p = 4), which
+    must agree to :data:`MIDDLE_RTOL` across them, and the middle and finest members of every
+    family must name one mode. Per family also the verdict of the branch born at the point.
+    ``studies``: :func:`study` results of one bilayer point (other families are ignored)."""
     by_family = {d["family"]: d for d in studies}
     separated = [f for f in SEPARATED if f in by_family]
     names = []
@@ -610,29 +626,25 @@ def error_budget(studies) -> list[dict]:
             for f, d in by_family.items()
         }
         row = {"name": name, "verdicts": verdicts, "families": separated, "budget": None}
-        mids = [qs[f]["g_f"][1] for f in separated if qs[f] is not None]
-        modes = {
-            (m, w)
-            for f in separated
-            if qs[f]
-            for m, w in zip(qs[f]["mode"], qs[f]["waves"], strict=True)
-        }
         p = qs.get("p")
         if p is not None and p.get("g_f_extrapolated") is not None:
             row["p"] = (p["g_f_extrapolated"], p["error_bar"] * abs(p["g_f_extrapolated"]))
-        done = [f for f in separated if qs[f] is not None and qs[f]["g_f_extrapolated"] is not None]
-        if len(mids) != len(separated) or not done or None in mids:
-            row["why"] = "not every separated family reached it"
+        got = {f: _family_correction(qs[f]) for f in separated}
+        modes = {(qs[f]["mode"][i], qs[f]["waves"][i]) for f in separated if got[f] for i in (1, 2)}
+        mids = [qs[f]["g_f"][1] for f in separated if got[f]]
+        if not separated or None in got.values():
+            row["why"] = "not every separated family reached it in two members of one mode"
         elif max(mids) - min(mids) > MIDDLE_RTOL * abs(mids[0]):
             row["why"] = "the middle members differ"
-        elif len(modes) != 1 or len(done) != len(separated):
-            row["why"] = "the members name different modes"
+        elif len(modes) != 1:
+            row["why"] = "the families name different modes"
         else:
             mid = mids[0]
-            corr = {f: qs[f]["g_f_extrapolated"] - mid for f in done}
-            bars = {f: qs[f]["error_bar"] * abs(qs[f]["g_f_extrapolated"]) for f in done}
+            corr = {f: got[f][0] - mid for f in separated}
+            bars = {f: got[f][1] for f in separated}
             g, bar = mid + sum(corr.values()), sum(bars.values())
             row.update(mode=next(iter(modes)), middle=mid, corrections=corr, bars=bars)
+            row["how"] = {f: got[f][2] for f in separated}
             row["budget"] = (g, bar)
             if "p" in row:
                 row["agree"] = abs(g - row["p"][0]) <= bar + row["p"][1]
@@ -664,6 +676,7 @@ def budget_table(studies_by_point) -> str:
                     "-"
                     if f not in r["corrections"]
                     else f"{r['corrections'][f] / mid:+.1e} +- {r['bars'][f] / mid:.1e}"
+                    + (" (two finest)" if r["how"][f] == "two finest" else "")
                     for f in SEPARATED
                 ]
                 g, bar = r["budget"]
