@@ -118,11 +118,9 @@ def test_member_runs_combined_give_the_family_run_at_once(monkeypatch, tmp_path)
     assert cv.member_run(point, "wave8")["member"]["label"] == "3p4"
     table.update(wave4=table["3p3"], wave16=table["3p5"])
     wave = [cv.member_run(point, m) for m in ("wave4", "3p4", "wave16")]
-    assert [m["label"] for m in cv.study(point, "wave", runs=wave)["members"]] == [
-        "wave4",
-        "wave8",
-        "wave16",
-    ]
+    combined = cv.study(point, "wave", runs=wave)["members"]
+    assert [m["label"] for m in combined] == ["wave4", "wave8", "wave16"]
+    assert [m["value"] for m in combined] == [4, 8, 16]  # the family's, not the run's
     with pytest.raises(ValueError, match="another point"):
         cv.study(cv.Point(10.0, 1.5, 2.0, max_depth=2), "p", runs=runs)
     files = []
@@ -533,6 +531,9 @@ def test_the_ties_table_reads_runs_and_family_members(tmp_path):
         json.dumps({"members": [{"label": "3p4", "ties": [{**t, "choice_in_member": "x"}]}]})
     )
     (tmp_path / "broken.json").write_text("{")
+    # a member's own run (wrinkle convergence --member): listed with its family, not twice
+    member = {"member": {"label": "3p4"}, "point": {}, "ties": [t]}
+    (tmp_path / "member~3p4.json").write_text(json.dumps(member))
     rows = tie_rows(tmp_path)
     assert [r["run"] for r in rows] == ["a/width~4.json", "family~p.json:3p4"]
     assert rows[0]["gap"] == 5e-7 and rows[0]["other"] == "anti-symmetric 3.5 stable branch"
@@ -541,10 +542,11 @@ def test_the_ties_table_reads_runs_and_family_members(tmp_path):
 
 def test_the_error_budget_adds_the_separated_families_corrections():
     """Film, wave and depth corrections around their shared middle member add up to a value
-    with the summed bar, put beside the p family's; a family whose members name other modes,
-    or middle members that differ, give no sum."""
+    with the summed bar, put beside the p family's (agree / unresolved / differs); a family
+    missing, not asymptotic or naming other modes in its two finest members gives no sum;
+    one whose coarsest alone differs contributes its finest with 3x the last change."""
 
-    def fam(name, g, ext, bar, mode="period-doubling", verdict="stable"):
+    def fam(name, g, ext, bar, mode="period-doubling", verdict="stable", asymptotic=True):
         pt = {
             "name": "B2",
             "g_f": g,
@@ -552,36 +554,72 @@ def test_the_error_budget_adds_the_separated_families_corrections():
             "waves": [1.0] * 3,
             "g_f_extrapolated": ext,
             "error_bar": None if ext is None else bar / ext,
+            "asymptotic": asymptotic,
         }
         return {"family": name, "points": [pt], "branches": [{"origin": "B2", "verdict": verdict}]}
 
-    mid = 0.2
-    studies = [
-        fam("film", [0.21, mid, 0.1999], 0.19989, 1e-6),
-        fam("wave", [0.205, mid, 0.19995], 0.19994, 2e-6),
-        fam("depth", [0.2000001, mid, 0.2], 0.2, 1e-9, verdict="unstable"),
-        fam("p", [0.202, 0.19984, 0.19983], 0.19983, 5e-6),
-    ]
-    (row,) = cv.error_budget(studies)
-    g, bar = row["budget"]
-    assert g == pytest.approx(mid + (0.19989 - mid) + (0.19994 - mid))
-    assert bar == pytest.approx(1e-6 + 2e-6 + 1e-9)
-    assert row["agree"] is (abs(g - 0.19983) <= bar + 5e-6)
+    mid, pd = 0.2, "period-doubling"
+    film = fam("film", [0.21, mid, 0.1999], 0.19989, 1e-6)
+    wave = fam("wave", [0.205, mid, 0.19995], 0.19994, 2e-6)
+    depth = fam("depth", [0.2000001, mid, 0.2], 0.2, 1e-9, verdict="unstable")
+    g = mid + (0.19989 - mid) + (0.19994 - mid)
+    p_at = lambda x, b: fam("p", [0.202, 0.1999, x], x, b)  # noqa: E731
+    (row,) = cv.error_budget([film, wave, depth, p_at(g + 2e-6, 5e-6)])
+    assert row["budget"][0] == pytest.approx(g) and row["budget"][1] == pytest.approx(3.001e-6)
+    assert row["agree"] == "agree" and row["p_bar_holds"] is True
     assert row["verdicts"] == {
         "film": "stable",
         "wave": "stable",
         "depth": "unstable",
         "p": "stable",
     }
-    table = cv.budget_table({(10.0, 2.5, 4.0): studies})
+    table = cv.budget_table({(10.0, 2.5, 4.0): [film, wave, depth, p_at(g + 2e-6, 5e-6)]})
     assert "B2 (period-doubling)" in table and f"{g:.7f}" in table
-    # the wave family's coarsest names another mode: its finest member, the last change as bar
-    pd = "period-doubling"
-    studies[1] = fam("wave", [0.205, mid, 0.19995], None, None, mode=["anti-symmetric", pd, pd])
-    (row,) = cv.error_budget(studies)
-    assert row["how"]["wave"] == "two finest" and row["bars"]["wave"] == pytest.approx(5e-5)
+    (row,) = cv.error_budget([film, wave, depth, p_at(g + 1e-5, 5e-6)])  # beyond both bars
+    assert row["agree"] == "differs" and row["p_bar_holds"] is False
+    (row,) = cv.error_budget([film, wave, depth, p_at(g + 1e-5, 5e-5)])  # bars > 1e-4 g
+    assert row["agree"] == "unresolved" and row["p_bar_holds"] is True
+    p = p_at(g, 5e-6)
+    p["points"][0]["mode"] = ["anti-symmetric"] * 3
+    assert "agree" not in cv.error_budget([film, wave, depth, p])[0]  # another instability
+    assert cv.error_budget([film, depth, p])[0]["why"] == "no wave family"
+    # the wave family's coarsest names another mode: its finest member, 3x the last change
+    two = fam("wave", [0.205, mid, 0.19995], None, None, mode=["anti-symmetric", pd, pd])
+    (row,) = cv.error_budget([film, two, depth])
+    assert row["how"]["wave"] == "two finest" and row["bars"]["wave"] == pytest.approx(1.5e-4)
     assert row["budget"][0] == pytest.approx(0.19989 + 0.19995 - mid)
-    studies[1] = fam("wave", [0.205, mid, 0.19995], None, None, mode=[pd, pd, "anti-symmetric"])
-    assert cv.error_budget(studies)[0]["budget"] is None
-    studies[1] = fam("wave", [0.205, mid * (1 + 1e-6), 0.19995], 0.19994, 2e-6)
-    assert cv.error_budget(studies)[0]["why"] == "the middle members differ"
+    other = fam("wave", [0.205, mid, 0.19995], None, None, mode=[pd, pd, "anti-symmetric"])
+    assert "different modes" in cv.error_budget([film, other, depth])[0]["why"]
+    slow = fam("wave", [0.205, mid, 0.19995], 0.19995, 5e-2, asymptotic=False)
+    assert "not asymptotic" in cv.error_budget([film, slow, depth])[0]["why"]
+    moved = fam("wave", [0.205, mid * (1 + 1e-6), 0.19995], 0.19994, 2e-6)
+    assert cv.error_budget([film, moved, depth])[0]["why"] == "the middle members differ"
+
+
+def test_only_a_family_of_degrees_gets_the_bar_floor(monkeypatch, capsys):
+    """The same B1 values (contraction 0.05) in the p family (degrees on one mesh) and in the
+    wave family (three meshes): the p family's bar is a third of the last change, the wave
+    family's 3x the Aitken correction. And the --member CLI prints one member's run (JSON),
+    refusing --out beside it."""
+    from wrinkle.cli import main
+
+    xs = [1.0, 0.9, 0.895]  # d1 = -0.1, d2 = -0.005
+    labels = {"p": ("3p3", "3p4", "3p5"), "wave": ("wave4", "wave8", "wave16")}
+    table = {lab: [_pt("B1", x)] for fam in labels.values() for lab, x in zip(fam, xs, strict=True)}
+    monkeypatch.setattr(cv, "run_member", _fake_run(table))
+    point = cv.Point(10.0, 1.0, 2.0, max_depth=1)
+    (p,) = cv.study(point, "p")["points"]
+    (w,) = cv.study(point, "wave")["points"]
+    ext = 0.895 - 0.005**2 / (-0.005 + 0.1)
+    assert p["g_f_extrapolated"] == pytest.approx(ext) == w["g_f_extrapolated"]
+    assert w["error_bar"] * ext == pytest.approx(3 * (0.895 - ext))
+    assert p["error_bar"] * ext == pytest.approx(0.005 / 3)
+    argv = ["convergence", "--mu-ratio", "10", "--growth-ratio", "1", "--width-over-lcrw", "2"]
+    argv += ["--max-depth", "1", "--member", "wave8", "--json"]
+    assert main(argv) == 0
+    run = json.loads(capsys.readouterr().out)
+    assert run["member"]["label"] == "3p4" and "value" not in run["member"]
+    assert run["points"][0]["g_f"] == 0.9
+    with pytest.raises(SystemExit) as exc:
+        main(argv + ["--out", "x.nc"])
+    assert exc.value.code == 2 and "--member" in capsys.readouterr().err

@@ -181,3 +181,24 @@ def test_the_p_bar_row_checks_a_p_familys_bar_against_one_degree_more(coarse, tm
     )
     check, _ = vb.fe_rows([path], files)
     assert check.status == DIFFERS and not check.defect
+
+
+def test_a_failed_bar_check_leaves_the_fe_row_unresolved(coarse, tmp_path, monkeypatch):
+    """p = 3-5 contract by 0.02, p = 4-6 by 0.4: the lower triple's bar misses the upper's
+    value (p_bar differs), so the FE row, within its bars of the Bloch value (the coarse
+    reference's wide bar admitted by a wide tolerance), is unresolved instead of reproduced:
+    its bar rests on the rule that just failed."""
+    a, path = coarse
+    b2 = a.period_doubling_g_f
+    monkeypatch.setattr(vb, "FE_TOL", 1.0)
+    g = [b2 * (1 + x) for x in (1e-5 + 6e-6 / 0.02, 1e-5, 4e-6, 1.6e-6)]  # p = 3, 4, 5, 6
+    files = _fe(tmp_path, 1, [(3, g[0]), ((3, 4), g[1]), ((3, 5), g[2]), ((3, 6), g[3])])
+    check, row = vb.fe_rows([path], files)
+    assert check.status == DIFFERS
+    assert row.ours == pytest.approx(b2, rel=1e-9)
+    assert by_agreement(b2, row.ours, a.error_estimate * b2, 4.8e-6 * b2, b2) == REPRODUCED
+    assert row.status == "unresolved" and "p_bar" in row.evidence[-1]
+    g[0] = b2 * (1 + 1e-5 + 6e-6 / 0.4)  # the lower triple contracting like the upper: holds
+    files = _fe(tmp_path / "b", 1, [(3, g[0]), ((3, 4), g[1]), ((3, 5), g[2]), ((3, 6), g[3])])
+    check, row = vb.fe_rows([path], files)
+    assert check.status == REPRODUCED and row.status == REPRODUCED

@@ -18,8 +18,12 @@ shows. Measured (the FE first loss after B1 at ``L = 2 L_crw``, the paper scene,
 at the same points, and at two of the four points (``mu_f/mu_s = 50, r_g = 1`` and
 ``10, 2.5``) the p = 3-5 value +- its Aitken bar and the p = 4-6 value +- its own do not overlap
 (2.8e-6 apart against bars 9.3e-7 + 1.4e-6; 3.9e-7 against 1.7e-7 + 1.3e-7). 1/4 is 1.7x the
-largest contraction measured with a fourth degree (0.15); the ``p_bar`` rows of the report
-(``wrinkle.verify.bloch``) check the bar against one degree more in every scene run.
+largest contraction measured with a fourth degree (0.15): an assumption beyond the data for
+the next degree, checked where a fourth degree runs, in the ``p_bar`` rows of the report
+(``wrinkle.verify.bloch``: the p = 3-5 triple at ``L = 2 L_crw``; the scene's other p families
+have no fourth degree; the on-demand family ``p6`` checks the p family at one point). The
+FE model's p families use it (``wrinkle.path.convergence``, ``wrinkle.verify.bloch``); the
+Bloch cell's degree family (``wrinkle.bloch.convergence``) does not.
 """
 
 from __future__ import annotations

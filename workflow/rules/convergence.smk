@@ -11,7 +11,7 @@ rule convergence_member:
     benchmark:
         f"{R}/benchmarks/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/member~{{member}}.tsv"
     wildcard_constraints:
-        member=r"[a-z0-9]+",
+        member="|".join(sorted(set(CANONICAL.values()))),
     resources:
         mem_mb=6000,
         runtime=30,
@@ -39,7 +39,7 @@ rule convergence_point:
     benchmark:
         f"{R}/benchmarks/convergence/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/family~{{family}}.tsv"
     wildcard_constraints:
-        family=r"[a-z0-9]+",
+        family="|".join(FAMILIES),
     params:
         nu=config["nu"],
         max_depth=CONV.get("max_depth", 3),

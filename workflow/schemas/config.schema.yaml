@@ -231,7 +231,8 @@ properties:
         items: {$ref: "#/$defs/width_over_lcrw"}
       fe_meshes:
         type: array
-        description: FE mesh levels of that comparison (the two finest give the FE error bar)
+        description: 16-node FE mesh levels of that comparison (the coarsest carries the
+          p-family; without one, the two finest give the FE error bar)
         items: {$ref: "#/$defs/mesh_level"}
       fe_degrees:
         type: array

@@ -23,6 +23,7 @@ mode) a tie whose fates differ is never resolved.
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import time
@@ -212,7 +213,9 @@ def member_run(point: Point, label: str) -> dict:
         raise ValueError(f"--member: unknown member {label!r} (known: {', '.join(MEMBERS)})")
     label = CANONICAL[label]
     run = run_member(point, MEMBERS[label])
-    return {"member": MEMBERS[label].to_dict(), "point": asdict(point), **run}
+    member = MEMBERS[label].to_dict()
+    del member["value"]  # a family's refinement parameter, not the run's: each family has its own
+    return {"member": member, "point": asdict(point), **run}
 
 
 def _check_runs(point: Point, fam, runs):
@@ -361,7 +364,7 @@ def study(point: Point, family_name="p", workers=1, members=None, runs=None) -> 
     t0 = time.perf_counter()
     if runs is not None:
         _check_runs(point, fam, runs)
-        runs = [dict(r) for r in runs]
+        runs = copy.deepcopy(list(runs))  # the ties are re-decided in place
         t0 -= sum(r["runtime_s"] for r in runs)
     elif workers > 1:
         from wrinkle.datasets import single_threaded_pool
@@ -586,35 +589,52 @@ MIDDLE_RTOL = 1e-9  # the separated families' middle members: one mesh in the sc
 
 def _family_correction(q):
     """``(value, absolute bar, how)`` of one separated family at a point: its extrapolated
-    value and bar where its three members named one mode; where only its coarsest differs,
-    its finest member with the last change as the bar (``two finest``); else None."""
+    value and bar where its three members named one mode and converge (contraction in
+    (0, 1)); where only its coarsest differs in mode, its finest member with 3x the last change
+    as the bar (``two finest``: the safety factor of an unconfirmed order,
+    :data:`wrinkle.refinement.SAFETY`); else None (``how`` says why)."""
+    from wrinkle.refinement import SAFETY
+
     if q is None or None in q["g_f"][1:]:
-        return None
+        return None, None, "not reached by its two finest members"
     if q.get("g_f_extrapolated") is not None:
+        if not q.get("asymptotic", True):
+            return None, None, "not asymptotic (contraction outside (0, 1))"
         ext = q["g_f_extrapolated"]
         return ext, q["error_bar"] * abs(ext), "extrapolated"
     if (q["mode"][1], q["waves"][1]) == (q["mode"][2], q["waves"][2]):
-        return q["g_f"][2], abs(q["g_f"][2] - q["g_f"][1]), "two finest"
-    return None
+        return q["g_f"][2], SAFETY * abs(q["g_f"][2] - q["g_f"][1]), "two finest"
+    return None, None, "its two finest members name different modes"
+
+
+#: the error budget against the p family: both bars within this (relative) for ``agree``
+BUDGET_TOL = 1e-4
 
 
 def error_budget(studies) -> list[dict]:
     """The separated families' corrections added up, per observable point of one bilayer
-    point: ``g = g_mid + sum_f (g_f - g_mid)`` over the families ``f`` of :data:`SEPARATED`,
-    ``g_f`` each family's extrapolated value (or, where only its coarsest member named another
-    mode, its finest member with the last change as its bar, :func:`_family_correction`),
-    with the bar ``sum_f bar_f`` (absolute): the leading-order error a sum of one term per
-    resolution (film rows, elements per wavelength, substrate rows; cross terms neglected).
-    Beside it the p family's value with its bar: ``agree`` where the two lie within the sum
-    of their bars. ``g_mid`` is the families' common middle member (level 3 at p = 4), which
-    must agree to :data:`MIDDLE_RTOL` across them, and the middle and finest members of every
-    family must name one mode. Per family also the verdict of the branch born at the point.
-    ``studies``: :func:`study` results of one bilayer point (other families are ignored)."""
+    point: ``g = g_mid + sum_f (g_f - g_mid)`` over the three families ``f`` of
+    :data:`SEPARATED`, ``g_f`` each family's extrapolated value (or, where only its coarsest
+    member named another mode, its finest member, :func:`_family_correction`), with the bar
+    ``sum_f bar_f`` (absolute): the leading-order error a sum of one term per resolution (film
+    rows, elements per wavelength, substrate rows; cross terms neglected), the bars added
+    linearly (conservative). ``g_mid`` is the families' common middle member (level 3 at
+    p = 4), which must agree to :data:`MIDDLE_RTOL` across them (film2 and rows1 are separate
+    runs of the p family's 3p4 mesh at the scenes' points: the check is their repeatability),
+    and the middle and finest members of every family must name one mode, the p family's
+    finest two too. Beside the sum the p family's value with its bar; ``agree``: ``differs``
+    where the two lie farther apart than the sum of their bars, ``agree`` where not and that
+    sum is within :data:`BUDGET_TOL`, else ``unresolved`` (overlap only through wide bars);
+    ``p_bar_holds``: the p value lies within its own bar of the sum. The two routes share the
+    middle mesh (the wave family's middle member is the p family's 3p4 run), so they are two
+    extrapolations of one discretisation ladder, not independent models. Per family also the
+    verdict of the branch born at the point. ``studies``: :func:`study` results of one
+    bilayer point (other families are ignored)."""
     by_family = {d["family"]: d for d in studies}
-    separated = [f for f in SEPARATED if f in by_family]
     names = []
     for d in studies:
         names += [q["name"] for q in d["points"] if q["name"] not in names]
+    missing = [f for f in SEPARATED if f not in by_family]
     rows = []
     for name in names:
         qs = {
@@ -625,29 +645,42 @@ def error_budget(studies) -> list[dict]:
             f: next((b["verdict"] for b in d["branches"] if b["origin"] == name), None)
             for f, d in by_family.items()
         }
-        row = {"name": name, "verdicts": verdicts, "families": separated, "budget": None}
+        row = {"name": name, "verdicts": verdicts, "budget": None}
         p = qs.get("p")
         if p is not None and p.get("g_f_extrapolated") is not None:
             row["p"] = (p["g_f_extrapolated"], p["error_bar"] * abs(p["g_f_extrapolated"]))
-        got = {f: _family_correction(qs[f]) for f in separated}
-        modes = {(qs[f]["mode"][i], qs[f]["waves"][i]) for f in separated if got[f] for i in (1, 2)}
-        mids = [qs[f]["g_f"][1] for f in separated if got[f]]
-        if not separated or None in got.values():
-            row["why"] = "not every separated family reached it in two members of one mode"
-        elif max(mids) - min(mids) > MIDDLE_RTOL * abs(mids[0]):
+        if missing:
+            row["why"] = f"no {', '.join(missing)} family"
+            rows.append(row)
+            continue
+        got = {f: _family_correction(qs[f]) for f in SEPARATED}
+        failed = [f"{f}: {got[f][2]}" for f in SEPARATED if got[f][0] is None]
+        if failed:
+            row["why"] = "; ".join(failed)
+            rows.append(row)
+            continue
+        modes = {(qs[f]["mode"][i], qs[f]["waves"][i]) for f in SEPARATED for i in (1, 2)}
+        mids = [qs[f]["g_f"][1] for f in SEPARATED]
+        if max(mids) - min(mids) > MIDDLE_RTOL * abs(mids[0]):
             row["why"] = "the middle members differ"
         elif len(modes) != 1:
             row["why"] = "the families name different modes"
         else:
             mid = mids[0]
-            corr = {f: got[f][0] - mid for f in separated}
-            bars = {f: got[f][1] for f in separated}
+            corr = {f: got[f][0] - mid for f in SEPARATED}
+            bars = {f: got[f][1] for f in SEPARATED}
             g, bar = mid + sum(corr.values()), sum(bars.values())
             row.update(mode=next(iter(modes)), middle=mid, corrections=corr, bars=bars)
-            row["how"] = {f: got[f][2] for f in separated}
+            row["how"] = {f: got[f][2] for f in SEPARATED}
             row["budget"] = (g, bar)
-            if "p" in row:
-                row["agree"] = abs(g - row["p"][0]) <= bar + row["p"][1]
+            p_modes = {(p["mode"][i], p["waves"][i]) for i in (1, 2)} if "p" in row else set()
+            if "p" in row and p_modes == modes:
+                gp, bp = row["p"]
+                if abs(g - gp) > bar + bp:
+                    row["agree"] = "differs"
+                else:
+                    row["agree"] = "agree" if bar + bp <= BUDGET_TOL * abs(g) else "unresolved"
+                row["p_bar_holds"] = abs(g - gp) <= bp
         rows.append(row)
     return rows
 
@@ -682,7 +715,9 @@ def budget_table(studies_by_point) -> str:
                 g, bar = r["budget"]
                 cells.append(f"{g:.7f} +- {bar / abs(g):.1e}")
                 mode = f" ({r['mode'][0]})"
-            agree = {True: "yes", False: "**no**"}.get(r.get("agree"), "-")
+            agree = {"differs": "**differs**"}.get(r.get("agree"), r.get("agree", "-"))
+            if r.get("p_bar_holds") is False:
+                agree += " (p bar misses)"
             lines.append(
                 f"| {mu:g}, {rg:g}, {w:g} | {r['name']}{mode} | "
                 + " | ".join(cells)
@@ -698,6 +733,7 @@ def _main(argv):
 
     budget = argv[:1] == ["--budget"]
     studies = [json.load(open(f)) for f in sorted(argv[1:] if budget else argv)]
+    studies = [d for d in studies if "members" in d]  # not the members' own runs
     if not budget:
         return markdown_table(studies)
     by_point = {}

@@ -1,7 +1,8 @@
 """Every near-tie of a scene's results as a table (``python -m wrinkle.path.ties results/paper``).
 
 Reads the ``ties`` of every ``wrinkle path / multistability --json`` summary and of every
-member of a ``wrinkle convergence --json`` summary under a directory
+member of a ``wrinkle convergence --json`` summary under a directory (not the members' own
+``--member`` runs, whose ties a family re-decides)
 (:func:`wrinkle.path.explore.tie_choice`): the run, the point with two stable children and the
 point the tie decides, the relative gap of the two children's losses of stability, the
 tolerance it was decided with, both fates (mode, waves, outcome) and the choice (in a family
@@ -29,8 +30,8 @@ def tie_rows(root) -> list[dict]:
             d = json.loads(t[t.index("{") :])
         except (OSError, ValueError):
             continue
-        if not isinstance(d, dict):
-            continue
+        if not isinstance(d, dict) or ("member" in d and "members" not in d):
+            continue  # a family member's own run: its ties are listed with its family's
         runs = [(str(p.relative_to(root)), d.get("ties", []))]
         members = d.get("members")
         if isinstance(members, list):

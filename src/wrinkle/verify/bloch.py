@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,15 @@ from wrinkle.analytic import weakly_nonlinear as wn
 from wrinkle.bilayer import Bilayer
 from wrinkle.bloch.convergence import study_family
 from wrinkle.io import open_dataset
-from wrinkle.verify.report import Row, agreement_row, error_row, value_row
+from wrinkle.verify.report import (
+    DIFFERS,
+    REPRODUCED,
+    UNRESOLVED,
+    Row,
+    agreement_row,
+    error_row,
+    value_row,
+)
 
 #: the cell's B1 against the exact (Stroh) critical growth: the reference resolution's X2
 #: discretisation error is 2e-10 relative at mu_f/mu_s = 10 (README, Bloch section)
@@ -312,27 +321,33 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
             check = _p_bar_row(pid, lab, w, fe)
             if check is not None:
                 rows.append(check)
-            rows.append(
-                agreement_row(
-                    f"bloch.{pid}.fe.w{w:g}",
-                    f"FE first loss of stability after B1 at L = {w:g} L_crw against the infinite "
-                    f"bilayer's at the admitted q ({lab})",
-                    ref,
-                    g_fe,
-                    ref_bar,
-                    math.inf if bar is None else bar,
-                    FE_TOL * ref,
-                    against="reference",
-                    evidence=fe_evidence
-                    + [
-                        f"Bloch: min over q/k = m/{2 * w:g} at q/k = {q_ref:.4g} "
-                        f"(+- {ref_bar:.2g})",
-                    ],
-                    note="FE value and error bar: the p-family's extrapolation where it exists, "
-                    "else the finest level and its change from the next coarser one; the bar "
-                    "is the sum of both methods' bars: differs where the two lie farther apart "
-                    "(one bar is too small), reproduced where they overlap and the sum is "
-                    f"within {FE_TOL:g} relative, else unresolved",
-                )
+            row = agreement_row(
+                f"bloch.{pid}.fe.w{w:g}",
+                f"FE first loss of stability after B1 at L = {w:g} L_crw against the infinite "
+                f"bilayer's at the admitted q ({lab})",
+                ref,
+                g_fe,
+                ref_bar,
+                math.inf if bar is None else bar,
+                FE_TOL * ref,
+                against="reference",
+                evidence=fe_evidence
+                + [
+                    f"Bloch: min over q/k = m/{2 * w:g} at q/k = {q_ref:.4g} (+- {ref_bar:.2g})",
+                ],
+                note="FE value and error bar: the p-family's extrapolation where it exists, "
+                "else the finest level and its change from the next coarser one (no bar "
+                "with one level: unresolved); the bar is the sum of both methods' bars: "
+                "differs where the two lie farther apart (one bar is too small), "
+                f"reproduced where they overlap and the sum is within {FE_TOL:g} "
+                "relative, else unresolved; a p-family whose bar rule failed its check "
+                "one degree down (the p_bar row) gives unresolved at best",
             )
+            if check is not None and check.status == DIFFERS and row.status == REPRODUCED:
+                row = replace(
+                    row,
+                    status=UNRESOLVED,
+                    evidence=[*row.evidence, f"its bar rule failed at {check.id}: unresolved"],
+                )
+            rows.append(row)
     return rows
