@@ -834,13 +834,10 @@ def cmd_convergence(args):
         return res
     runs = None
     if args.members is not None:
-        runs = []
-        for f in args.members:
-            try:
-                with open(f) as fh:
-                    runs.append(json.load(fh))
-            except json.JSONDecodeError as exc:
-                raise ValueError(f"--members: {f}: not JSON ({exc.msg})") from None
+        try:
+            runs = [io.load_summary(f) for f in args.members]
+        except ValueError as exc:
+            raise ValueError(f"--members: {exc}") from None
     res = study(point, args.family, workers=args.workers, runs=runs)
     if args.out:
         io.write_dataset(

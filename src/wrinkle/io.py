@@ -140,3 +140,13 @@ def open_dataset(path) -> xr.Dataset:
     """Open a netCDF file written by :func:`write_dataset` (loaded into memory)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def load_summary(p) -> dict:
+    """A ``wrinkle ... --json`` summary file (BLAS may print to stdout before the JSON). A
+    missing or malformed file raises ValueError naming it."""
+    try:
+        t = Path(p).read_text()
+        return json.loads(t[t.index("{") :])
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{p}: not a readable run summary ({exc})") from None

@@ -729,10 +729,10 @@ def budget_table(studies_by_point) -> str:
 def _main(argv):
     """``python -m wrinkle.path.convergence FILES``: the p families' table;
     ``--budget FILES``: the separated families' error budget per point."""
-    import json
+    from wrinkle.io import load_summary
 
     budget = argv[:1] == ["--budget"]
-    studies = [json.load(open(f)) for f in sorted(argv[1:] if budget else argv)]
+    studies = [load_summary(f) for f in sorted(argv[1:] if budget else argv)]
     studies = [d for d in studies if "members" in d]  # not the members' own runs
     if not budget:
         return markdown_table(studies)

@@ -11,8 +11,9 @@ also the member's own).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
+
+from wrinkle.io import load_summary
 
 
 def _fate(f):
@@ -26,9 +27,8 @@ def tie_rows(root) -> list[dict]:
     out = []
     for p in sorted(root.rglob("*.json")):
         try:
-            t = p.read_text()
-            d = json.loads(t[t.index("{") :])
-        except (OSError, ValueError):
+            d = load_summary(p)
+        except ValueError:
             continue
         if not isinstance(d, dict) or ("member" in d and "members" not in d):
             continue  # a family member's own run: its ties are listed with its family's

@@ -166,6 +166,20 @@ def _fe_first_loss(path):
     return b["g_f"], b["mode"], b["waves"], d["mesh_level"], d.get("element_degree", 3)
 
 
+def _ladder(fe):
+    """The 16-node (p = 3) members, coarse to fine."""
+    return sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
+
+
+def _degrees(fe):
+    """One member per degree on the coarsest 16-node level, by degree (the p-family's)."""
+    ladder = _ladder(fe)
+    if not ladder:
+        return []
+    by_degree = {x[4]: x for x in fe if x[3] == ladder[0][3]}
+    return [by_degree[p] for p in sorted(by_degree)]
+
+
 def _fe_estimate(fe):
     """``(value, error bar, finest member, evidence)`` of the FE first loss: the p-family of
     the three highest degrees on the coarsest 16-node level where they found the same
@@ -174,13 +188,12 @@ def _fe_estimate(fe):
     16-node ladder with its change from the next coarser level (the evidence says why). With
     a fourth degree the lower triple's extrapolation is evidence too: whether a three-member
     p bar held where the next degree can tell."""
-    ladder = sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
+    ladder = _ladder(fe)
     text = "; ".join(f"level {x[3]}: {x[0]:.6g} ({x[1]}, {x[2]:g} w)" for x in ladder)
     why = []
     if ladder:
         level = ladder[0][3]
-        by_degree = {x[4]: x for x in fe if x[3] == level}  # one member per degree
-        every = [by_degree[p] for p in sorted(by_degree)]
+        every = _degrees(fe)
         fam = every[-3:]
         members = "; ".join(f"p = {x[4]}: {x[0]:.7g} ({x[1]}, {x[2]:g} w)" for x in fam)
         if _one_instability(fam):
@@ -217,11 +230,7 @@ def _p_bar_row(pid, lab, w, fe):
     """Where four degrees ran on one level: does the lower triple's value +- its bar contain
     the upper triple's value (:func:`wrinkle.refinement.study_family`'s bar of a p family,
     checked where the next degree can tell)? None with fewer degrees or another instability."""
-    ladder = sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
-    if not ladder:
-        return None
-    by_degree = {x[4]: x for x in fe if x[3] == ladder[0][3]}
-    every = [by_degree[p] for p in sorted(by_degree)]
+    every = _degrees(fe)
     upper, lower = every[-3:], every[-4:-1]
     if len(every) < 4 or not (_one_instability(upper) and _one_instability(lower)):
         return None

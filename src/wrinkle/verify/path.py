@@ -4,12 +4,12 @@ the level check (phase-diagram points explored again on other meshes)."""
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 
 import numpy as np
 
+from wrinkle.io import load_summary  # noqa: F401 (read by the other verify modules from here)
 from wrinkle.phase import TIED, TIED_PATTERN, phase_of, tied_labels
 from wrinkle.verify.report import (
     DIFFERS,
@@ -61,16 +61,6 @@ VERDICT_WORDS = {
     "doubling": ("stable period doubling", "no stable period doubling"),
     "after": ("stable branch after doubling", "none (jump)"),
 }
-
-
-def load_summary(p):
-    """A ``wrinkle path/multistability --json`` summary (BLAS may print to stdout first).
-    A missing or malformed file raises ValueError naming it."""
-    try:
-        t = Path(p).read_text()
-        return json.loads(t[t.index("{") :])
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"{p}: not a readable run summary ({exc})") from None
 
 
 def run_point(path):
