@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from wrinkle.bilayer import Bilayer
-from wrinkle.fe.eigen import flat_bifurcations
+from wrinkle.fe.eigen import bracket_root, flat_path_spectrum
 from wrinkle.fe.element import DEGREES, check_degree, lagrange_1d, nodes_1d, reference_element
 from wrinkle.fe.kernels import element_blocks
 from wrinkle.fe.linalg import factorise
@@ -150,13 +150,18 @@ def test_inertia_matches_dense_eigenvalues_for_every_degree(p, g):
 
 def test_b1_converges_exponentially_in_the_degree():
     """B1 of one wavelength on mesh level 2 against the exact finite-model reference: from
-    above, and each degree at least 20x closer than the one before (measured: 1.5e-2, 5.4e-4,
-    5.1e-7, 3.5e-9, 1.5e-12 for p = 2..6)."""
-    errs = []
+    above, each degree at least 20x closer than the one before (measured: 1.5e-2, 5.4e-4,
+    5.1e-7, 3.5e-9 for p = 2..5), and p = 6 on the reference within the resolution of the
+    root in this arithmetic (``FlatRoot.noise``, 4e-10 relative; its sign and size below that
+    are rounding: 1.5e-12 and -1.7e-11 with two orders of summation in the kernel)."""
+    errs, noise = [], []
     for p in DEGREES:
-        (b1,) = flat_bifurcations(model(p, level=2), 1)
-        errs.append(b1.g_f / b1.g_ref - 1)
-    errs = np.array(errs)
-    assert np.all(errs[:-1] > 0) and errs[-1] > -1e-13
-    assert np.all(errs[1:] < errs[:-1] / 20)
-    assert errs[-1] < 1e-11
+        m = model(p, level=2)
+        g_ref, n = min(flat_path_spectrum(m.length, m.depth, m.bilayer, count=4))
+        r = bracket_root(m, n, g_ref)
+        errs.append(r.g / g_ref - 1)
+        noise.append(r.noise / g_ref)
+    errs, noise = np.array(errs), np.array(noise)
+    assert np.all(errs[:-1] > noise[:-1])
+    assert np.all(np.abs(errs[1:]) < errs[:-1] / 20)
+    assert abs(errs[-1]) <= 2 * noise[-1] < 1e-9

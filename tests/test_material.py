@@ -6,6 +6,7 @@ import pytest
 from wrinkle.material import (
     energy,
     energy_grown,
+    grown_law_into,
     lame_lambda,
     moduli,
     moduli_diagonal,
@@ -67,6 +68,23 @@ def test_grown_energy_chain_rule():
 def test_pure_growth_is_stress_free(g):
     # the corrected energy (-mu ln J) makes F = Fg stress free; the paper's -2 ln J would not
     np.testing.assert_allclose(piola_grown((1 + g) * np.eye(2), g, MU, LAM), 0.0, atol=1e-13)
+
+
+@pytest.mark.parametrize("g", [0.0, 0.3, -0.2])
+def test_the_kernels_fused_law_is_the_law(g):
+    """grown_law_into (no allocation, for the element kernels) gives the numbers of
+    energy_grown, piola_grown and moduli_grown bit for bit, and +inf at det F <= 0."""
+    for _ in range(5):
+        F = (1 + g) * _rand_F()
+        P, A = np.full((2, 2), np.nan), np.full((2, 2, 2, 2), np.nan)
+        W = grown_law_into(F, g, MU, LAM, P, A, True)
+        assert W == energy_grown(F, g, MU, LAM)
+        assert np.array_equal(P, piola_grown(F, g, MU, LAM))
+        assert np.array_equal(A, moduli_grown(F, g, MU, LAM))
+        A[:] = np.nan
+        assert grown_law_into(F, g, MU, LAM, P, A, False) == W and np.isnan(A).all()
+    folded = np.array([[1.0, 0.0], [0.0, -0.5]])
+    assert grown_law_into(folded, g, MU, LAM, P, A, True) == np.inf
 
 
 def test_diagonal_moduli_match_general():

@@ -117,6 +117,44 @@ def moduli_grown(F, g, mu, lam):
 
 
 @njit(cache=True)
+def grown_law_into(F, g, mu, lam, P, A, want_moduli):
+    """:func:`energy_grown`, :func:`piola_grown` into ``P`` and (if ``want_moduli``)
+    :func:`moduli_grown` into ``A`` at once, with no allocation (the element kernels call it
+    at every Gauss point); the same operations in the same order, so the same numbers.
+    Returns ``Wbar(F)``, +inf (``P``, ``A`` untouched) if ``det F <= 0``."""
+    s = 1.0 + g
+    f00 = F[0, 0] / s
+    f01 = F[0, 1] / s
+    f10 = F[1, 0] / s
+    f11 = F[1, 1] / s
+    J = f00 * f11 - f01 * f10
+    if J <= 0.0:
+        return np.inf
+    lnJ = np.log(J)
+    I1 = f00**2 + f01**2 + f10**2 + f11**2
+    W = s * s * (0.5 * mu * (I1 - 2.0) - mu * lnJ + 0.5 * lam * lnJ * lnJ)
+    # Finv[a, i] as h[a][i]
+    h = ((f11 / J, -f01 / J), (-f10 / J, f00 / J))
+    fe = ((f00, f01), (f10, f11))
+    coef = lam * lnJ - mu
+    for i in range(2):
+        for a in range(2):
+            P[i, a] = s * (mu * fe[i][a] + coef * h[a][i])
+    if want_moduli:
+        d = mu - lam * lnJ
+        for i in range(2):
+            for a in range(2):
+                for j in range(2):
+                    for b in range(2):
+                        A[i, a, j, b] = (
+                            (mu if (i == j and a == b) else 0.0)
+                            + lam * h[a][i] * h[b][j]
+                            + d * h[a][j] * h[b][i]
+                        )
+    return W
+
+
+@njit(cache=True)
 def moduli_diagonal(a, b, mu, lam):
     """Non-zero moduli of :func:`moduli` at ``Fe = diag(a, b)``, as
     ``(A1111, A2121, A1212, A2222, A1122, A2112)`` (= ``Q11, Q22, T11, T22, R12, R21`` of the

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from wrinkle.material import energy_grown, moduli_grown, piola_grown
+from wrinkle.material import grown_law_into, moduli_grown, piola_grown
 
 
 @njit(cache=True)
@@ -40,6 +40,19 @@ def _deformation(dN, ue, q):
     return F
 
 
+@njit(cache=True)
+def _deformation_into(F, dN, ue, q):
+    """:func:`_deformation` into the 2x2 ``F``."""
+    F[0, 0] = 1.0
+    F[0, 1] = 0.0
+    F[1, 0] = 0.0
+    F[1, 1] = 1.0
+    for a in range(dN.shape[1]):
+        for i in range(2):
+            F[i, 0] += ue[a, i] * dN[q, a, 0]
+            F[i, 1] += ue[a, i] * dN[q, a, 1]
+
+
 @njit(cache=True, parallel=True)
 def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
     """Energy ``(n_el,)``, residual ``(n_el, 2 n_a)``, tangent ``(n_el, 2 n_a, 2 n_a)`` and
@@ -57,21 +70,22 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
         dN = _gradients(dNr, hx[e], hy[e])
         detj = 0.25 * hx[e] * hy[e]
         g, mu, lam = g_el[e], mu_el[e], lam_el[e]
+        F = np.empty((2, 2))
+        P = np.empty((2, 2))
+        A = np.empty((2, 2, 2, 2))
         for q in range(wq.size):
-            F = _deformation(dN, u_el[e], q)
+            _deformation_into(F, dN, u_el[e], q)
             J = F[0, 0] * F[1, 1] - F[0, 1] * F[1, 0]
             jmin[e] = min(jmin[e], J)
             wt = wq[q] * detj
             if J <= 0.0:
                 E[e] = np.inf
                 continue
-            E[e] += wt * energy_grown(F, g, mu, lam)
-            P = piola_grown(F, g, mu, lam)
+            E[e] += wt * grown_law_into(F, g, mu, lam, P, A, want_k)
             for a in range(na):
                 for i in range(2):
                     R[e, 2 * a + i] += wt * (P[i, 0] * dN[q, a, 0] + P[i, 1] * dN[q, a, 1])
             if want_k:
-                A = moduli_grown(F, g, mu, lam)
                 # dPbar/dg = P(Fe) - A(Fe) : Fe, Fe = F/(1+g) (see element_dr_dg)
                 s = 1.0 + g
                 for i in range(2):
@@ -82,20 +96,28 @@ def element_blocks(u_el, hx, hy, g_el, mu_el, lam_el, dNr, wq, want_k):
                                 d -= A[i, aa, j, bb] * F[j, bb] / s
                         for n in range(na):
                             Rg[e, 2 * n + i] += wt * d * dN[q, n, aa]
-                # contract with the material index of the test function first
+                # contract with the material index of the test function first; the blocks
+                # b >= a only (A_iAjB = A_jBiA: K is symmetric), mirrored below
                 for a in range(na):
                     for i in range(2):
-                        c0 = np.zeros((2, 2))
+                        ca = wt * dN[q, a, 0]
+                        cb = wt * dN[q, a, 1]
+                        c00 = A[i, 0, 0, 0] * ca + A[i, 1, 0, 0] * cb
+                        c01 = A[i, 0, 0, 1] * ca + A[i, 1, 0, 1] * cb
+                        c10 = A[i, 0, 1, 0] * ca + A[i, 1, 1, 0] * cb
+                        c11 = A[i, 0, 1, 1] * ca + A[i, 1, 1, 1] * cb
+                        r = 2 * a + i
+                        for b in range(a, na):
+                            d0 = dN[q, b, 0]
+                            d1 = dN[q, b, 1]
+                            K[e, r, 2 * b] += c00 * d0 + c01 * d1
+                            K[e, r, 2 * b + 1] += c10 * d0 + c11 * d1
+        if want_k:
+            for a in range(na):
+                for b in range(a):
+                    for i in range(2):
                         for j in range(2):
-                            for B in range(2):
-                                c0[j, B] = wt * (
-                                    A[i, 0, j, B] * dN[q, a, 0] + A[i, 1, j, B] * dN[q, a, 1]
-                                )
-                        for b in range(na):
-                            for j in range(2):
-                                K[e, 2 * a + i, 2 * b + j] += (
-                                    c0[j, 0] * dN[q, b, 0] + c0[j, 1] * dN[q, b, 1]
-                                )
+                            K[e, 2 * a + i, 2 * b + j] = K[e, 2 * b + j, 2 * a + i]
     return E, R, K, Rg, jmin
 
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.sparse as sp
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.continuation.problem import Factorised, Problem, SolveError
@@ -85,8 +86,9 @@ class BilayerProblem(Problem):
         out = self._evaluate(x, g, True)
         if not out["min_det_F"] > 0:  # the kernels skip inverted points: K would be garbage
             raise SolveError(f"element inversion (det F = {out['min_det_F']:.3g})")
-        self._last_tangent = out["tangent"]
-        return out["tangent"] * self.S
+        K = self._last_tangent = out["tangent"]
+        # K * S without scipy's copy of the index arrays (the model's pattern, shared)
+        return sp.csr_matrix((K.data * self.S, K.indices, K.indptr), shape=K.shape)
 
     def residual_floor(self, x, g):
         """:func:`wrinkle.rounding.residual_level` with the last assembled tangent (the
