@@ -62,7 +62,8 @@ accuracy_path:                # path-following error vs mesh level and step size
 bloch:                        # infinite bilayer: Bloch-Floquet stability of the periodic wrinkle
   points:                     # (mu_f/mu_s, r_g): B2 with its refinement study + the map g_f(q)
     - {mu_ratio: 2.5, growth_ratio: 1.0}
-    - {mu_ratio: 10.0, growth_ratio: 1.0}
+    - {mu_ratio: 10.0, growth_ratio: 1.0,     # p = 3-5 at L = 4 do not decide here (bar
+       fe_degrees_elsewhere: [4, 5, 6]}       # 3.6e-4): 4-6, as at L = 2 (3 min, 4.5 GB)
     - {mu_ratio: 50.0, growth_ratio: 1.0}
     - {mu_ratio: 10.0, growth_ratio: 2.5}
   q_points: 16                # q/k = j/32, j = 1..16 (32: benchmarks/bench_bloch.py)
@@ -70,7 +71,7 @@ bloch:                        # infinite bilayer: Bloch-Floquet stability of the
   fe_meshes: [3]              # on mesh level 3 (rule bloch_fe), against the Bloch map
   fe_degrees: [4, 5, 6]       # and level 3 with elements of degree 4-6 (p-family 4, 5, 6; 3-5 its check)
   fe_degree_widths: [2]       # at L = 2 L_crw (admits q = k/2 and k/4)
-  fe_degrees_elsewhere: [4, 5]  # at L = 4 L_crw: p-family 3, 4, 5 (p = 6 there: 9 GB)
+  fe_degrees_elsewhere: [4, 5]  # at L = 4 L_crw: p-family 3, 4, 5
 convergence:                  # FE refinement families (`snakemake -c2 convergence`: all of them)
   points:                     # at Fig 7's decisive points (wrinkle convergence)
     - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # stable period doubling: (2.75, 3.5]

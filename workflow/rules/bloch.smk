@@ -42,7 +42,8 @@ rule bloch_fe:
     wildcard_constraints:
         mesh=r"\d+(p\d+)?",
     resources:
-        mem_mb=2500,
+        # peak 2.4 GB at p = 6 and L = 2 L_crw, 3.2 GB at p = 5 and 4.5 GB at p = 6 for 4 L_crw
+        mem_mb=lambda wc: 6000 if int(wc.mesh.partition("p")[2] or 3) >= 5 else 2500,
         runtime=20,
     params:
         nu=config["nu"],

@@ -108,28 +108,29 @@ BLOCH_POINTS = [(num(p["mu_ratio"]), num(p["growth_ratio"])) for p in BLOCH["poi
 BLOCH_FILES = [f"{R}/bloch/mu_ratio~{m}/growth_ratio~{r}.nc" for m, r in BLOCH_POINTS]
 # the FE first loss: an h-ladder of 16-node meshes ("3", ...) at every width, and a p-family
 # on the coarsest of them ("3p4", "3p5", "3p6") with fe_degrees at the widths fe_degree_widths
-# and fe_degrees_elsewhere at the others
-BLOCH_FE_MESHES = {
-    num(w): [str(k) for k in BLOCH.get("fe_meshes", [])]
-    + (
-        [
-            f"{min(BLOCH['fe_meshes'])}p{p}"
-            for p in (
-                BLOCH.get("fe_degrees", [])
-                if w in BLOCH.get("fe_degree_widths", [])
-                else BLOCH.get("fe_degrees_elsewhere", [])
-            )
-        ]
-        if BLOCH.get("fe_meshes")
-        else []
-    )
-    for w in BLOCH.get("fe_widths", [])
-}
+# and fe_degrees_elsewhere (or the point's own fe_degrees_elsewhere) at the others
+
+
+def bloch_fe_meshes(point, w):
+    levels = BLOCH.get("fe_meshes", [])
+    if not levels:
+        return []
+    if w in [num(x) for x in BLOCH.get("fe_degree_widths", [])]:
+        degrees = BLOCH.get("fe_degrees", [])
+    else:
+        degrees = point.get(
+            "fe_degrees_elsewhere", BLOCH.get("fe_degrees_elsewhere", [])
+        )
+    return [str(k) for k in levels] + [f"{min(levels)}p{p}" for p in degrees]
+
+
 BLOCH_FE_FILES = [
-    f"{R}/bloch/fe/mu_ratio~{m}/growth_ratio~{r}/width~{w}/mesh~{k}.json"
-    for m, r in BLOCH_POINTS
-    for w, meshes in BLOCH_FE_MESHES.items()
-    for k in meshes
+    "{}/bloch/fe/mu_ratio~{}/growth_ratio~{}/width~{}/mesh~{}.json".format(
+        R, num(pt["mu_ratio"]), num(pt["growth_ratio"]), num(w), k
+    )
+    for pt in BLOCH["points"]
+    for w in BLOCH.get("fe_widths", [])
+    for k in bloch_fe_meshes(pt, num(w))
 ]
 # FE refinement families at decisive points (target `convergence`, not in `all`)
 CONV = config.get("convergence", {"points": [], "families": []})

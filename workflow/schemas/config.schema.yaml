@@ -223,6 +223,12 @@ properties:
           properties:
             mu_ratio: {$ref: "#/$defs/mu_ratio"}
             growth_ratio: {$ref: "#/$defs/growth_ratio"}
+            fe_degrees_elsewhere:
+              type: array
+              description: this point's element degrees beside p = 3 at the widths not in
+                fe_degree_widths, in place of bloch.fe_degrees_elsewhere (a fourth degree
+                where the three-member bar is too wide to decide)
+              items: {$ref: "#/$defs/element_degree"}
       q_points: {$ref: "#/$defs/q_points"}
       fe_widths:
         type: array
