@@ -471,6 +471,48 @@ def test_a_tied_verdict_reaches_every_reader_of_a_run():
     assert vp.tied_points(d) == {"B3", "B4"}
 
 
+def test_the_sequence_beyond_an_agreed_tie_is_undecided():
+    """The paper scene at mu_f/mu_s = 50, two runs differing only by the kernels' rounding: the
+    children of B2 lose stability 7.8e-11 apart and both meet B3 stable ("agrees"); one run
+    kept the child whose B3 branch ends at a fold (B4, anti-symmetric, unstable), the other
+    the child whose B3 branch ends in self-contact. Both runs' sequence rows must say
+    unresolved, not reproduced / not reproduced."""
+    from wrinkle.verify import path as vp
+    from wrinkle.verify.report import NOT_REPRODUCED, UNRESOLVED
+
+    pts = [
+        {"label": "B1", "mode": "sinusoidal", "waves": 4.0, "stable_branch": True},
+        {"label": "B2", "mode": "period-doubling", "waves": 2.0, "stable_branch": True},
+        {"label": "B3", "mode": "anti-symmetric", "waves": 3.5, "stable_branch": True},
+    ]
+    for p in pts:
+        p.update(on_observable_path=True, kind="bifurcation", g_f=0.1)
+    tie = _tie(7.8e-11, "stable branch", "stable branch")
+    tie["choice"] = "agrees"
+    paper = [
+        ("sinusoidal", True),
+        ("period-doubling", True),
+        ("period-quadrupling", True),
+        ("anti-symmetric", False),
+    ]
+    crease = {"bifurcation_points": pts, "ties": [tie]}
+    fold = {
+        "bifurcation_points": pts + [{**pts[2], "label": "B4", "stable_branch": None}],
+        "ties": [tie],
+    }
+    assert vp.agreed_beyond(crease) == (set(), True)
+    assert vp.agreed_beyond(fold) == ({"B4"}, True)
+    assert vp.agreed_beyond({"bifurcation_points": pts, "ties": []}) == (set(), False)
+    for d in (crease, fold):
+        beyond, agreed = vp.agreed_beyond(d)
+        structure = vp.by_structure(d["bifurcation_points"], vp.tied_points(d) | beyond)
+        status, why = vp.sequence_status({3: structure}, paper, 3, "self-contact", agreed)
+        assert status == UNRESOLVED, why
+    # without the tie the short run is not reproduced, as before
+    structure = vp.by_structure(pts)
+    assert vp.sequence_status({3: structure}, paper, 3, "crease")[0] == NOT_REPRODUCED
+
+
 def test_tied_runs_leave_the_level_check_and_the_thresholds_unresolved(tmp_path):
     from wrinkle.phase import TIED, TIED_PATTERN
     from wrinkle.verify import path as vp

@@ -122,6 +122,22 @@ def tied_points(summary):
     return tied_labels(labels, summary.get("ties", []))
 
 
+def agreed_beyond(summary):
+    """``(labels, agreed)``: the observable points beyond the next point of a near-tie the
+    run called ``agrees`` (both children meet the same fate at that next point,
+    :func:`wrinkle.path.explore.tie_choice`), and whether there is such a tie. Which child
+    was kept there is not decided (measured: at mu_f/mu_s = 50 the children of B2 lose
+    stability 7.8e-11 apart, and a rounding-level change of the kernels swapped them), and
+    the tie was compared at its next point only: the points beyond it, and where the
+    exploration ends, are undecided for the bifurcation sequence."""
+    labels = [
+        p["label"] for p in summary["bifurcation_points"] if p.get("on_observable_path", True)
+    ]
+    at = [t.get("decides") for t in summary.get("ties", []) if t.get("choice") == "agrees"]
+    first = min((labels.index(a) for a in at if a in labels), default=None)
+    return (set(), False) if first is None else (set(labels[first + 1 :]), True)
+
+
 def by_structure(pts, tied=()):
     """``[(mode, stable branch)]`` with the paper's name for the side-band mode where period
     doubling loses stability (odd, at N -+ 1/2 waves of the N-wave wrinkle: the one-hump
@@ -285,12 +301,13 @@ def c1_resolution(boundary, verdicts, mu_c1):
     return float(verdicts.attrs["delta"]) / abs(slope) if slope else None
 
 
-def sequence_status(by_level, paper, scene_level, stop=None):
+def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False):
     """``(status, why)`` of the B1, B2, ... structure ``[(mode, stable branch)]`` per level
     against the paper's. The first point where the branch's stability differs decides, with
     the levels that reach it (:func:`wrinkle.verify.report.by_verdict`); mode names that
     differ are a label, listed in ``why``; the paper's points beyond our exploration's end
-    leave the claim ``not reproduced``."""
+    leave the claim ``not reproduced``, ``unresolved`` where that end lies beyond a tie
+    (``end_undecided``, :func:`agreed_beyond`: the other child may end elsewhere)."""
     word = {True: "stable", False: "unstable", TIED: TIED_WORDS}
     ours = by_level[scene_level]
     n = min(len(ours), len(paper))
@@ -314,6 +331,12 @@ def sequence_status(by_level, paper, scene_level, stop=None):
     if len(ours) < len(paper):
         beyond = f"B{n + 1}" + (f"-B{len(paper)}" if len(paper) > n + 1 else "")
         why.append(f"the paper's {beyond} beyond our exploration's end (stop: {stop})")
+        if end_undecided:
+            why.append(
+                "that end lies beyond a near-tie of two children compared at its next point "
+                "only (which child is kept is not decided there): unresolved"
+            )
+            return UNRESOLVED, "; ".join(why)
         return NOT_REPRODUCED, "; ".join(why)
     return REPRODUCED, "; ".join(why)
 
@@ -375,17 +398,19 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
         if m in PAPER_SEQUENCES:
             paper = PAPER_SEQUENCES[m]
             e = evidence_at(evidence, m, 1.0)
-            by = {scene_level: by_structure(pts, tied_points(d))}
+            beyond, agreed = agreed_beyond(d)
+            tied = tied_points(d) | beyond
+            by = {scene_level: by_structure(pts, tied)}
             if e is not None:
                 by.update({k: v["structure"] for k, v in e["by_level"].items()})
-            status, why = sequence_status(by, paper, scene_level, d.get("stop"))
+            status, why = sequence_status(by, paper, scene_level, d.get("stop"), agreed)
             key = "mu_" + f"{m:g}".replace(".", "p")
             rows.append(
                 Row(
                     f"{base}.sequence",
                     f"sequence of bifurcation points, mu_f/mu_s = {m:g}, L = 4 L_crw",
                     " -> ".join(f"{a} ({'stable' if b else 'unstable'})" for a, b in paper),
-                    _sequence_text(pts, tied_points(d)),
+                    _sequence_text(pts, tied),
                     status,
                     runtime_s=d["runtime_s"],
                     evidence=["#" + check_id(m, 1.0, k) for k in sorted(by) if k != scene_level],
