@@ -28,7 +28,7 @@ TABLE2 = [(2.065, 67.4701), (2.15, 81.4774), (2.2, 104.1449)]
 
 
 def bench_table2():
-    fe_eigen(Bilayer(10.0, 1.0), 11.4, 30.0, level=0)  # JIT warm-up
+    fe_eigen(Bilayer(10.0, 1.0), 11.4, 30.0, modes=1, level=0)  # JIT warm-up (level 0 resolves one)
     out = []
     for rg, L in TABLE2:
         r = fe_eigen(Bilayer(2.5, rg), L, 7.5 * L)
