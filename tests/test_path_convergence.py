@@ -287,6 +287,18 @@ def _fate(g, outcome, mode="anti-symmetric", waves=3.5):
     return {"g_f": g, "kind": "bifurcation", "mode": mode, "waves": waves, "outcome": outcome}
 
 
+def _three_observable_points():
+    """B1 sinusoidal, B2 period doubling, B3 anti-symmetric (the side band), all stable."""
+    pts = [
+        {"label": "B1", "mode": "sinusoidal", "waves": 4.0, "stable_branch": True},
+        {"label": "B2", "mode": "period-doubling", "waves": 2.0, "stable_branch": True},
+        {"label": "B3", "mode": "anti-symmetric", "waves": 3.5, "stable_branch": True},
+    ]
+    for p in pts:
+        p.update(on_observable_path=True, kind="bifurcation", g_f=0.1)
+    return pts
+
+
 def _tie(gap, kept, other, decides="B3", g=0.25):
     """A member's near-tie record as ``explore`` writes it (the same mode at both points)."""
     return {
@@ -445,13 +457,7 @@ def test_a_tied_verdict_reaches_every_reader_of_a_run():
         is True
     )
     assert vp.phase_verdict(["sinusoidal", "period doubling", "jump"], "after doubling") is False
-    pts = [
-        {"label": "B1", "mode": "sinusoidal", "waves": 4.0, "stable_branch": True},
-        {"label": "B2", "mode": "period-doubling", "waves": 2.0, "stable_branch": True},
-        {"label": "B3", "mode": "anti-symmetric", "waves": 3.5, "stable_branch": True},
-    ]
-    for p in pts:
-        p.update(on_observable_path=True, kind="bifurcation", g_f=0.1)
+    pts = _three_observable_points()
     tie = _tie(1e-9, "stable branch", "jump")
     tie["choice"] = "unresolved"
     d = {"bifurcation_points": pts, "ties": [tie]}
@@ -480,13 +486,7 @@ def test_the_sequence_beyond_an_agreed_tie_is_undecided():
     from wrinkle.verify import path as vp
     from wrinkle.verify.report import NOT_REPRODUCED, UNRESOLVED
 
-    pts = [
-        {"label": "B1", "mode": "sinusoidal", "waves": 4.0, "stable_branch": True},
-        {"label": "B2", "mode": "period-doubling", "waves": 2.0, "stable_branch": True},
-        {"label": "B3", "mode": "anti-symmetric", "waves": 3.5, "stable_branch": True},
-    ]
-    for p in pts:
-        p.update(on_observable_path=True, kind="bifurcation", g_f=0.1)
+    pts = _three_observable_points()
     tie = _tie(7.8e-11, "stable branch", "stable branch")
     tie["choice"] = "agrees"
     paper = [

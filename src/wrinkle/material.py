@@ -78,21 +78,27 @@ def piola(Fe, mu, lam):
 
 
 @njit(cache=True)
-def moduli(Fe, mu, lam):
-    """Incremental moduli ``A_iAjB = d2W/dFe_iA dFe_jB`` (2x2x2x2)."""
-    J = Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0]
-    Finv = inverse2(Fe)
-    d = mu - lam * np.log(J)
-    A = np.empty((2, 2, 2, 2))
+def _moduli_into(Finv, mu, lam, d, A):
+    """``A_iAjB = mu d_ij d_AB + lam Finv_Ai Finv_Bj + d Finv_Aj Finv_Bi`` into ``A``, with
+    ``d = mu - lam ln J`` (``Finv`` indexable as ``Finv[a][i]``)."""
     for i in range(2):
         for a in range(2):
             for j in range(2):
                 for b in range(2):
                     A[i, a, j, b] = (
                         (mu if (i == j and a == b) else 0.0)
-                        + lam * Finv[a, i] * Finv[b, j]
-                        + d * Finv[a, j] * Finv[b, i]
+                        + lam * Finv[a][i] * Finv[b][j]
+                        + d * Finv[a][j] * Finv[b][i]
                     )
+
+
+@njit(cache=True)
+def moduli(Fe, mu, lam):
+    """Incremental moduli ``A_iAjB = d2W/dFe_iA dFe_jB`` (2x2x2x2)."""
+    J = Fe[0, 0] * Fe[1, 1] - Fe[0, 1] * Fe[1, 0]
+    Finv = inverse2(Fe)
+    A = np.empty((2, 2, 2, 2))
+    _moduli_into(Finv, mu, lam, mu - lam * np.log(J), A)
     return A
 
 
@@ -141,16 +147,7 @@ def grown_law_into(F, g, mu, lam, P, A, want_moduli):
         for a in range(2):
             P[i, a] = s * (mu * fe[i][a] + coef * h[a][i])
     if want_moduli:
-        d = mu - lam * lnJ
-        for i in range(2):
-            for a in range(2):
-                for j in range(2):
-                    for b in range(2):
-                        A[i, a, j, b] = (
-                            (mu if (i == j and a == b) else 0.0)
-                            + lam * h[a][i] * h[b][j]
-                            + d * h[a][j] * h[b][i]
-                        )
+        _moduli_into(h, mu, lam, mu - lam * lnJ, A)
     return W
 
 
