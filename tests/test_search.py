@@ -1,5 +1,7 @@
 """The imperfection-homotopy search: dent/block naming, the load imperfection, the homotopy."""
 
+from types import SimpleNamespace as NS
+
 import numpy as np
 import pytest
 
@@ -15,6 +17,7 @@ from wrinkle.path.search import (
     load_imperfect,
     remove_imperfection,
     shape_label,
+    stable_stretch_ends,
 )
 
 X = np.linspace(0.0, 7.0, 1401)  # 7 wavelengths of unit length, troughs at 0.5, 1.5, ...
@@ -176,3 +179,37 @@ def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small
     cross_check(small, [h, *finds])
     assert hit[0].also_found_by == "homotopy" and h.also_found_by == "deflation"
     assert all(not f.also_found_by for f in finds if f is not hit[0])
+
+
+def _branch(grid, g_loss, origin="B2"):
+    """A branch starting at ``grid[0]`` (its origin point), stable up to ``g_loss``."""
+    pts = [NS(p=g, stable=g < g_loss) for g in grid]
+    ev = NS(p=g_loss, negative_before=0, negative_after=1)
+    return NS(origin=origin, branch=NS(points=pts, events=[ev]))
+
+
+def test_g_star_is_the_middle_of_the_pinpointed_stretch_whatever_the_steps():
+    """g* (Fig 9's search growth) is defined by value: two step sequences over the same
+    stretch, B2 = 0.153947 to the loss of stability at 0.156522, give the same g*; by the
+    stable points' index it moved with the steps (0.154474 vs 0.154326 on a rounding change)."""
+    ex = NS(points=[NS(label="B1", g_f=0.1217), NS(label="B2", g_f=0.153947)])
+    ends = []
+    for grid in (np.linspace(0.153947, 0.1570, 8), np.geomspace(0.153947, 0.1571, 13)):
+        br = _branch(grid, 0.156522)
+        stab = [q for q in br.branch.points if q.stable]
+        ends.append(stable_stretch_ends(ex, br, stab))
+    assert ends[0] == ends[1] == (0.153947, 0.156522)
+
+
+def test_a_stretch_that_starts_unstable_starts_at_its_first_stable_point():
+    """A branch unstable at its origin (it restabilises, e.g. beyond a fold) has no
+    pinpointed start: its stretch starts at its first stable point; one stable to its end
+    ends at its last point."""
+    ex = NS(points=[NS(label="B2", g_f=0.15)])
+    br = _branch([0.15, 0.151, 0.152, 0.153], 0.1525)
+    br.branch.points[0].stable = br.branch.points[1].stable = False
+    stab = [q for q in br.branch.points if q.stable]
+    assert stable_stretch_ends(ex, br, stab) == (0.152, 0.1525)
+    br.branch.events, br.branch.points[-1].stable = [], True
+    stab = [q for q in br.branch.points if q.stable]
+    assert stable_stretch_ends(ex, br, stab) == (0.152, 0.153)

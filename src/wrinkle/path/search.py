@@ -672,6 +672,27 @@ def cross_check(prob: BilayerProblem, finds):
                 break
 
 
+def stable_stretch_ends(ex, branch_record, stable_points):
+    """``(g_a, g_b)``, the growth range of a branch's stable stretch by value: from the
+    pinpointed bifurcation point the branch starts at (where its first point after it is
+    stable; else its first stable point) to its pinpointed loss of stability (else its last
+    stable point: the stretch is stable to the branch's end). So g* does not depend on where
+    the continuation's steps fall, only on the pinpointed points."""
+    pts = branch_record.branch.points
+    origin = next((r for r in ex.points if r.label == branch_record.origin), None)
+    starts_stable = origin is not None and len(pts) > 1 and pts[1].stable
+    g_a = origin.g_f if starts_stable else stable_points[0].p
+    loss = next(
+        (
+            e.p
+            for e in branch_record.branch.events
+            if e.negative_before == 0 and e.negative_after > 0 and e.p > g_a
+        ),
+        None,
+    )
+    return float(g_a), float(stable_points[-1].p if loss is None else loss)
+
+
 @dataclass
 class Multistability:
     exploration: object  # the observable path (wrinkle.path.explore.Exploration)
@@ -718,10 +739,17 @@ def multistability(
     stab = [p for p in (obs[-1].branch.points if obs else []) if p.stable]
     if not stab:
         raise RuntimeError("the observable path has no stable wrinkled stretch to search from")
-    mid = stab[len(stab) // 2]
-    out = Multistability(exploration=ex, g_star=mid.p, natural=mid.u)
+    g_a, g_b = stable_stretch_ends(ex, obs[-1], stab)
+    g_star = g_a + 0.5 * (g_b - g_a)
+    x_star = corrected_nearest(prob, [(p.p, p.u) for p in stab], g_star)
+    if x_star is None:
+        raise RuntimeError(
+            f"Newton at g* = {g_star:.6f} from the nearest stable point of the observable path "
+            "did not converge"
+        )
+    out = Multistability(exploration=ex, g_star=g_star, natural=x_star)
     if log:
-        logger.info(f"search at g* = {mid.p:.6f} (stable stretch {stab[0].p:.5f}-{stab[-1].p:.5f})")
+        logger.info(f"search at g* = {g_star:.6f} (stable stretch {g_a:.6f}-{g_b:.6f})")
 
     def near_state(branch_points, g):
         """A state of the branch at ``g``, corrected from its nearest point (None outside)."""
@@ -734,7 +762,7 @@ def multistability(
     def known_at(g):
         """The observable state at ``g`` (first), the half-wavelength-shifted sinusoid and the
         other stable child of a later point (followed by the exploration: on the tree)."""
-        x = mid.u if g == mid.p else near_state(obs[-1].branch.points, g)
+        x = x_star if g == g_star else near_state(obs[-1].branch.points, g)
         out = [] if x is None else [("observable", x)]
         for b in ex.branches:
             kept = b.role in ("shifted copy", "other child") and out
@@ -746,7 +774,7 @@ def multistability(
                 out.append((name, y))
         return out
 
-    known = known_at(mid.p)
+    known = known_at(g_star)
     obs_pts = [
         p
         for b in ex.branches
@@ -763,7 +791,7 @@ def multistability(
         t_h = time.perf_counter()
         out.finds = imperfection_search(
             prob,
-            mid.p,
+            g_star,
             g_load,
             known,
             blocks,
@@ -776,8 +804,7 @@ def multistability(
         out.homotopy_runtime_s = time.perf_counter() - t_h
     if method in ("deflation", "both"):
         t_d = time.perf_counter()
-        g_a, g_b = stab[0].p, stab[-1].p
-        g_values = [mid.p if t == 0.5 else g_a + t * (g_b - g_a) for t in deflation_at]
+        g_values = [g_a + t * (g_b - g_a) for t in deflation_at]
         out.finds += deflation_search(
             prob,
             g_values,
@@ -790,7 +817,7 @@ def multistability(
         )
         out.deflation_runtime_s = time.perf_counter() - t_d
         cross_check(prob, out.finds)
-    w_n = surface_deflection(prob, mid.u, mid.p)[1]
+    w_n = surface_deflection(prob, x_star, g_star)[1]
     for f in out.finds:
         if not (f.new and f.negative == 0) or f.method != "homotopy":  # (needs the dents)
             continue
