@@ -176,9 +176,15 @@ def test_the_child_followed_after_doubling_does_not_depend_on_the_eigenvector_si
 
 def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
     # mu 10, r_g 2, L = 4 L_crw, level 3, p = 3: the doubled pattern and its shifted copy lose
-    # stability at the same anti-symmetric point to ~1e-9 relative (1e-10 .. 1e-6 on different
-    # CPUs), but the one's pitchfork there is supercritical (a stable branch) and the other's
-    # subcritical; which is kept was the CPU's rounding. Now neither: the verdict is unresolved.
+    # stability at the same anti-symmetric point to 1e-5 relative or closer, but the one's
+    # pitchfork there is supercritical (a stable branch) and the other's subcritical; which is
+    # kept was the CPU's rounding. Now neither: the verdict is unresolved.
+    # The gap itself is not resolved. Measured on one Xeon: 1.1e-7 and 1.2e-7 (steps x 1 and
+    # x 0.6); before a rounding-level change of dR/dg 8.6e-6 and 1.2e-6, on another machine
+    # 1.8e-5, earlier on other CPUs 1e-10 .. 1e-6. The other child's loss point moved 7.7e-6
+    # with the steps there (the pinpointing resolves 1e-10; which equilibrium the followed
+    # child is on, less). So the test bounds the gap by 1e-4: a near-tie (B1's children are
+    # 2.5e-2 apart; the tie tolerance is 1e-2), not a rounding-level one.
     from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.explore import explore
     from wrinkle.path.span import growth_span
@@ -189,8 +195,8 @@ def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
     assert [p.mode for p in ex.points[:3]] == ["sinusoidal", "period-doubling", "anti-symmetric"]
     tie_b1, tie = ex.ties
     assert tie_b1["decides"] == "B2" and tie_b1["choice"] == "resolved"  # 2.5 % apart
-    assert tie["decides"] == "B3" and abs(tie["gap"]) < 1e-5
-    assert tie["other"]["g_f"] == pytest.approx(ex.points[2].g_f, rel=1e-5)
+    assert tie["decides"] == "B3" and abs(tie["gap"]) < 1e-4
+    assert tie["other"]["g_f"] == pytest.approx(ex.points[2].g_f, rel=1e-4)
     assert {tie["kept"]["outcome"], tie["other"]["outcome"]} == {"stable branch", "jump"}
     assert tie["choice"] == "unresolved"
     assert ex.observable[-1][0] == ex.points[2].g_f and ex.observable[-1][2] == TIED_PATTERN

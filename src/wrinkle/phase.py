@@ -67,12 +67,18 @@ _PATTERN_TO_PHASE = {
 }
 
 
+def first_decided(labels, ties, choice):
+    """Index in ``labels`` (observable points, in order) of the first point a tie with this
+    ``choice`` decides, or None."""
+    at = [t.get("decides") for t in ties if t.get("choice") == choice]
+    return min((labels.index(a) for a in at if a in labels), default=None)
+
+
 def tied_labels(labels, ties):
     """The observable points (``labels``, in order) whose verdict is :data:`TIED`: the point
     the first unresolved tie decides and every later one (they lie on the kept child's path,
     which is what the tie leaves undecided)."""
-    at = [t.get("decides") for t in ties if t.get("choice") == UNRESOLVED]
-    first = min((labels.index(a) for a in at if a in labels), default=None)
+    first = first_decided(labels, ties, UNRESOLVED)
     return set() if first is None else set(labels[first:])
 
 

@@ -31,18 +31,8 @@ def _gradients(dNr, hx, hy):
 
 
 @njit(cache=True)
-def _deformation(dN, ue, q):
-    F = np.eye(2)
-    for a in range(dN.shape[1]):
-        for i in range(2):
-            F[i, 0] += ue[a, i] * dN[q, a, 0]
-            F[i, 1] += ue[a, i] * dN[q, a, 1]
-    return F
-
-
-@njit(cache=True)
 def _deformation_into(F, dN, ue, q):
-    """:func:`_deformation` into the 2x2 ``F``."""
+    """``F = I + grad u`` at Gauss point ``q`` into the 2x2 ``F``."""
     F[0, 0] = 1.0
     F[0, 1] = 0.0
     F[1, 0] = 0.0
@@ -154,9 +144,10 @@ def element_dr_dg(u_el, hx, hy, g_el, gfac_el, mu_el, lam_el, dNr, wq):
         dN = _gradients(dNr, hx[e], hy[e])
         detj = 0.25 * hx[e] * hy[e]
         g, mu, lam = g_el[e], mu_el[e], lam_el[e]
+        F = np.empty((2, 2))
         s = 1.0 + g
         for q in range(wq.size):
-            F = _deformation(dN, u_el[e], q)
+            _deformation_into(F, dN, u_el[e], q)
             Fe = F / s
             P = piola_grown(F, g, mu, lam) / s  # = P(Fe)
             A = moduli_grown(F, g, mu, lam)  # = A(Fe)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.io import load_summary  # noqa: F401 (read by the other verify modules from here)
-from wrinkle.phase import TIED, TIED_PATTERN, phase_of, tied_labels
+from wrinkle.phase import TIED, TIED_PATTERN, first_decided, phase_of, tied_labels
 from wrinkle.verify.report import (
     DIFFERS,
     NOT_REPRODUCED,
@@ -133,8 +133,7 @@ def agreed_beyond(summary):
     labels = [
         p["label"] for p in summary["bifurcation_points"] if p.get("on_observable_path", True)
     ]
-    at = [t.get("decides") for t in summary.get("ties", []) if t.get("choice") == "agrees"]
-    first = min((labels.index(a) for a in at if a in labels), default=None)
+    first = first_decided(labels, summary.get("ties", []), "agrees")
     return (set(), False) if first is None else (set(labels[first + 1 :]), True)
 
 
