@@ -81,11 +81,14 @@ convergence:                  # FE refinement families (`snakemake -c2 convergen
     - {mu_ratio: 10.0, growth_ratio: 2.0, width: 4}   # ... to (2, 2.5]
     - {mu_ratio: 10.0, growth_ratio: 2.5, width: 4}
   families: [p]               # p = 3, 4, 5 on level 3 (also: h, p6, film, wave, depth)
-  on_demand_families: [film, wave, depth]  # `snakemake -c2 convergence` only: film rows,
-                              # elements per wavelength, substrate rows at p = 4 (README)
+  on_demand_families: [p6, film, wave, depth]  # `snakemake -c2 convergence` only: p = 4-6,
+                              # film rows, elements per wavelength, substrate rows at p = 4
   max_depth: 4                # observable bifurcation points switched at (B3: after doubling)
   in_report: true             # the p families (in the default target) decide the report's
                               # verdicts there
+  on_demand_in_report: false  # true: the on-demand families as report rows (p6's check of
+                              # the p bar, the error budget); the default target then builds
+                              # them (about an hour more)
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

@@ -665,3 +665,75 @@ def test_only_a_family_of_degrees_gets_the_bar_floor(monkeypatch, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv + ["--out", "x.nc"])
     assert exc.value.code == 2 and "--member" in capsys.readouterr().err
+
+
+def test_the_error_budget_gives_report_rows_that_can_come_out_either_way(tmp_path):
+    """budget_rows: the separated families' sum against the p family's value as a row per
+    observable point (agree -> reproduced, apart -> differs, no sum -> unresolved) and one
+    for the branch's verdict in the four families; points without the separated families
+    give no rows."""
+    from wrinkle.verify import path as vp
+
+    def fam(name, g, ext, bar, verdict="stable", mu=10.0):
+        pt = {
+            "name": "B2",
+            "g_f": g,
+            "mode": ["period-doubling"] * 3,
+            "waves": [1.0] * 3,
+            "g_f_extrapolated": ext,
+            "error_bar": None if ext is None else bar / ext,
+            "asymptotic": True,
+        }
+        d = {"family": name, "mu_ratio": mu, "growth_ratio": 2.5, "width_over_lcrw": 4.0}
+        d["members"] = [{"label": f"{name}{k}", "runtime_s": 10.0} for k in range(3)]
+        d["points"], d["branches"] = [pt], [{"origin": "B2", "verdict": verdict}]
+        f = tmp_path / f"{name}-{mu:g}.json"
+        f.write_text(json.dumps(d))
+        return str(f)
+
+    mid = 0.2
+    sep = [
+        fam("film", [0.21, mid, 0.1999], 0.19989, 1e-6),
+        fam("wave", [0.205, mid, 0.19995], 0.19994, 2e-6),
+        fam("depth", [0.2000001, mid, 0.2], 0.2, 1e-9),
+    ]
+    g = mid + (0.19989 - mid) + (0.19994 - mid)
+    alone = fam("p", [0.3, 0.29, 0.289], 0.289, 1e-6, mu=5.0)  # no separated families there
+    value, branch = vp.budget_rows([*sep, fam("p", [0.202, 0.1999, g], g + 2e-6, 5e-6), alone])
+    assert value.id == "path.convergence.mu10.rg2.5.w4.budget.B2" and value.status == "reproduced"
+    assert value.error == pytest.approx(-2e-6 / (g + 2e-6)) and value.against == "mesh"
+    assert branch.status == "reproduced" and value.runtime_s == 120.0  # 12 distinct members
+    value, _ = vp.budget_rows([*sep, fam("p", [0.202, 0.1999, g], g + 1e-5, 5e-6)])
+    assert value.status == "differs"
+    value, _ = vp.budget_rows([*sep, fam("p", [0.202, 0.1999, g], g + 1e-5, 5e-5)])
+    assert value.status == "unresolved"  # within, only through bars wider than 1e-4
+    sep[2] = fam("depth", [0.2000001, mid, 0.2], 0.2, 1e-9, verdict="unstable")
+    value, branch = vp.budget_rows([*sep[:2], sep[2], fam("p", [0.2, 0.1999, g], g, 5e-6)])
+    assert value.status == "reproduced" and branch.status == "unresolved"
+    value, branch = vp.budget_rows([*sep[:2], fam("p", [0.2, 0.1999, g], g, 5e-6)])
+    assert value.status == "unresolved" and "no depth family" in value.ours
+
+
+def test_the_p_bar_row_checks_the_p_familys_bar_one_degree_up(tmp_path):
+    """p_bar_rows: p = 4-6's value inside p = 3-5's bar -> reproduced, outside -> differs
+    (the floor's assumption fails there), another mode in a member -> no row."""
+    from wrinkle.verify import path as vp
+
+    def fam(name, g, ext, bar, mode="period-doubling"):
+        pt = {"name": "B2", "g_f": g, "mode": [mode] * 3, "waves": [2.0] * 3}
+        pt.update(g_f_extrapolated=ext, error_bar=bar)
+        d = {"family": name, "mu_ratio": 3.5, "growth_ratio": 1.0, "width_over_lcrw": 4.0}
+        d["members"] = [{"label": f"{name}{k}", "runtime_s": 5.0} for k in range(3)]
+        d["points"] = [pt]
+        f = tmp_path / f"{name}.json"
+        f.write_text(json.dumps(d))
+        return str(f)
+
+    p = fam("p", [0.293823, 0.293646, 0.29363], 0.29363, 1.3e-4)
+    (row,) = vp.p_bar_rows([p, fam("p6", [0.293646, 0.29363, 0.293628], 0.2936283, 1.6e-5)])
+    assert row.id == "path.convergence.mu3.5.rg1.w4.p.B2.p_bar" and row.status == "reproduced"
+    assert row.error == pytest.approx(0.29363 - 0.2936283) and row.runtime_s == 15.0
+    (row,) = vp.p_bar_rows([p, fam("p6", [0.293646, 0.29363, 0.2935], 0.2935, 1e-6)])
+    assert row.status == "differs"  # 4.4e-4 below, the bar 1.3e-4
+    assert vp.p_bar_rows([p, fam("p6", [0.3, 0.3, 0.3], 0.3, 0.0, mode="anti-symmetric")]) == []
+    assert vp.p_bar_rows([p]) == []

@@ -151,6 +151,19 @@ CONV_REPORT = (
     if CONV.get("in_report")
     else []
 )
+# with `on_demand_in_report` the on-demand families too (p6: the p family's bar one degree
+# up; film, wave, depth: the error budget), about an hour more on 2 cores:
+# `snakemake -c2 --configfile config/scenes/paper-on-demand.yaml`
+CONV_ON_DEMAND = (
+    [
+        f"{R}/convergence/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}/"
+        f"width~{num(p['width'])}/family~{f}.json"
+        for p in CONV["points"]
+        for f in CONV.get("on_demand_families", [])
+    ]
+    if CONV.get("on_demand_in_report")
+    else []
+)
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {
     k: v

@@ -30,6 +30,7 @@ rule verify:
         bloch=BLOCH_FILES,
         bloch_fe=BLOCH_FE_FILES,
         convergence=CONV_REPORT,
+        convergence_on_demand=CONV_ON_DEMAND,
         paper_values=config["paper_values"],
     output:
         md=report(
@@ -68,6 +69,7 @@ rule verify:
                 ("bloch", input.bloch),
                 ("bloch_fe", input.bloch_fe),
                 ("convergence", input.convergence),
+                ("convergence_on_demand", input.convergence_on_demand),
             )
             if v
         ),

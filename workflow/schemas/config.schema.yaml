@@ -286,6 +286,11 @@ properties:
         type: boolean
         description: the p families feed the verification report (their two finest members
           decide the verdicts at their points), so the default target builds them
+      on_demand_in_report:
+        type: boolean
+        description: the on-demand families feed the verification report too (p6, the p
+          family's bar checked one degree up; film, wave, depth, their error budget against
+          the p family), so the default target builds them (about an hour more on 2 cores)
   multistability:
     type: object
     additionalProperties: false

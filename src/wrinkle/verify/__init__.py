@@ -53,6 +53,7 @@ INPUT_RULES = {
     "bloch": "bloch_point",
     "bloch_fe": "bloch_fe",
     "convergence": "convergence_point",
+    "convergence_on_demand": "convergence_point",
 }
 
 
@@ -116,6 +117,10 @@ def build(paper_values_path, inputs, cfg):
     # the p family at decisive points: its two finest members decide the verdicts there
     evidence += path.convergence_evidence(files.get("convergence", []))
     rows += path.convergence_rows(evidence, paths, scene_level)
+    on_demand = files.get("convergence_on_demand", [])  # convergence.on_demand_in_report
+    if on_demand:
+        families = files.get("convergence", []) + on_demand
+        rows += path.p_bar_rows(families) + path.budget_rows(families)
     c1 = None
     if has_c1:
         mu_c1, bar = c1_rows.c1_sign_change_with_bar(nu)

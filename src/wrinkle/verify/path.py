@@ -4,6 +4,7 @@ the level check (phase-diagram points explored again on other meshes)."""
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
     Row,
+    agreement_row,
     by_value,
     by_verdict,
     decided,
@@ -541,6 +543,155 @@ def convergence_rows(evidence, paths, scene_level):
                         f"{lab}: {word[f]}" for lab, f in zip(labels, _stable(q, d), strict=True)
                     )
                     + "; the two finest members decide (the same mode and the same verdict)",
+                )
+            )
+    return rows
+
+
+def p_bar_rows(files):
+    """Where the ``p6`` family (p = 4, 5, 6 on level 3) ran beside the ``p`` family (3, 4,
+    5) at a point: per observable point both name with one mode, does the p family's value
+    +- its bar contain p6's value (:func:`wrinkle.refinement.study_family`'s bar with its
+    floor, i.e. the assumption that the next contraction is at most
+    :data:`~wrinkle.refinement.P_CONTRACTION_MAX`)? ``reproduced`` where it does, ``differs``
+    where it does not (the p family's bar is too small there); against ``mesh``. The out-of-
+    sample check of the floor: it was chosen on the four ``L = 2 L_crw`` Bloch points."""
+    by_point = {}
+    for f in files:
+        d = load_summary(f)
+        if d.get("family") in ("p", "p6") and "members" in d:
+            key = (float(d["mu_ratio"]), float(d["growth_ratio"]), float(d["width_over_lcrw"]))
+            by_point.setdefault(key, {})[d["family"]] = d
+    rows = []
+    for (mu, rg, w), fams in sorted(by_point.items()):
+        if len(fams) < 2:
+            continue
+        lo = {q["name"]: q for q in fams["p"]["points"]}
+        labels = [m["label"] for m in fams["p6"]["members"]]
+        rt = sum(m["runtime_s"] for m in fams["p6"]["members"])
+        for hi in fams["p6"]["points"]:
+            q = lo.get(hi["name"])
+            modes = set() if q is None else {*zip(q["mode"], q["waves"], strict=True)}
+            modes |= {*zip(hi["mode"], hi["waves"], strict=True)}
+            one = q is not None and len(modes) == 1
+            if not one or q["g_f_extrapolated"] is None or hi["g_f_extrapolated"] is None:
+                continue
+            ext_lo, ext_hi = q["g_f_extrapolated"], hi["g_f_extrapolated"]
+            rows.append(
+                agreement_row(
+                    f"{convergence_id(mu, rg, w)}.{hi['name']}.p_bar",
+                    f"FE p-family error bar, mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw: "
+                    f"{hi['name']} ({q['mode'][0]}), p = 3-5's value and bar against p = 4-6's",
+                    ext_hi,
+                    ext_lo,
+                    0.0,  # p = 4-6's value must lie within p = 3-5's bar
+                    q["error_bar"] * abs(ext_lo),
+                    math.inf,  # the check is that alone: reproduced or differs
+                    against="mesh",
+                    runtime_s=rt,
+                    evidence=[
+                        f"p = 3-5: {' / '.join(f'{g:.8g}' for g in q['g_f'])} -> {ext_lo:.8g} "
+                        f"+- {q['error_bar']:.2g}",
+                        f"p = 4-6 ({', '.join(labels)}): "
+                        f"{' / '.join(f'{g:.8g}' for g in hi['g_f'])} -> {ext_hi:.8g} "
+                        f"+- {hi['error_bar']:.2g}",
+                    ],
+                    note="relative bars; reproduced where the upper triple's value lies within "
+                    "the lower triple's bar, differs where not (the next contraction exceeds "
+                    "the floor's 1/4)",
+                )
+            )
+    return rows
+
+
+#: the error budget's ``agree`` -> the row's status
+BUDGET_STATUS = {"agree": REPRODUCED, "unresolved": UNRESOLVED, "differs": DIFFERS}
+
+
+def budget_rows(files):
+    """The separated families' error budget (:func:`wrinkle.path.convergence.error_budget`)
+    as rows, per bilayer point where the film, wave and depth families ran
+    (``wrinkle convergence --family NAME`` summaries in ``files``, with the p family's):
+    per observable point the summed corrections +- their bar against the p family's
+    extrapolated value +- its bar (``reproduced`` where they agree within both bars and those
+    are within :data:`~wrinkle.path.convergence.BUDGET_TOL`, ``unresolved`` where only wider
+    bars overlap or no sum or no p value exists, ``differs`` where they lie apart), and the
+    stability of the branch born there in the four families (``reproduced`` where all four
+    give the p family's decided verdict). Against ``mesh``: the two routes extrapolate one
+    discretisation ladder (they share its middle mesh), they are not independent models."""
+    from wrinkle.path.convergence import BUDGET_TOL, SEPARATED, error_budget
+
+    by_point = {}
+    for f in files:
+        d = load_summary(f)
+        if "members" in d:  # not a member's own run
+            key = (float(d["mu_ratio"]), float(d["growth_ratio"]), float(d["width_over_lcrw"]))
+            by_point.setdefault(key, []).append(d)
+    rows = []
+    fams = ("p", *SEPARATED)
+    for (mu, rg, w), studies in sorted(by_point.items()):
+        if not any(d["family"] in SEPARATED for d in studies):
+            continue
+        base = convergence_id(mu, rg, w, "budget")
+        where = f"mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw"
+        runs = {}
+        for d in studies:
+            for m in d["members"]:
+                runs[m["label"]] = m["runtime_s"]
+        rt = sum(runs.values())
+        for r in error_budget(studies):
+            name, p = r["name"], r.get("p")
+            ref = "-" if p is None else f"{p[0]:.7f} +- {p[1] / abs(p[0]):.1e}"
+            if r["budget"] is None or "agree" not in r:
+                g_bar = r["budget"]
+                ours = r.get("why") or (
+                    "no p family value" if p is None else "the p family names another mode"
+                )
+                if g_bar is not None:
+                    ours = f"{g_bar[0]:.7f} +- {g_bar[1] / abs(g_bar[0]):.1e} ({ours})"
+                status, err, ebar, note = UNRESOLVED, None, None, "no comparison"
+            else:
+                (g, bar), (gp, bp) = r["budget"], p
+                status = BUDGET_STATUS[r["agree"]]
+                ours, err, ebar = f"{g:.7f} +- {bar / abs(g):.1e}", (g - gp) / gp, bar / abs(g)
+                note = f"{r['mode'][0]}; level 3, p = 4: {r['middle']:.7f}; " + ", ".join(
+                    f"{f} {r['corrections'][f] / r['middle']:+.1e} +- "
+                    f"{r['bars'][f] / r['middle']:.1e} ({r['how'][f]})"
+                    for f in SEPARATED
+                )
+                note += f"; the p family's bar {bp / abs(gp):.1e}"
+            rows.append(
+                Row(
+                    f"{base}.{name}",
+                    f"FE separated families (film rows 1/2/4, elements per wavelength 4/8/16, "
+                    f"first substrate row 1/0.5/0.25 h_f; p = 4 around level 3), {where}: "
+                    f"{name} g_f, the sum of their corrections against the p family's value",
+                    ref,
+                    ours,
+                    status,
+                    against="mesh",
+                    tol=BUDGET_TOL,
+                    error=err,
+                    error_bar=ebar,
+                    runtime_s=rt,
+                    note=f"relative; {note}",
+                )
+            )
+            v = r["verdicts"]
+            got = [v.get(f) for f in fams]
+            decided_p = v.get("p") in ("stable", "unstable")
+            status = REPRODUCED if decided_p and len(set(got)) == 1 else UNRESOLVED
+            rows.append(
+                Row(
+                    f"{base}.{name}.branch",
+                    f"FE separated families, {where}: stability of the branch born at {name} "
+                    "(each family's two finest members), against the p family's",
+                    str(v.get("p", "-")),
+                    ", ".join(f"{f}: {v.get(f, '-')}" for f in SEPARATED),
+                    status,
+                    against="mesh",
+                    runtime_s=rt,
+                    note="reproduced where all four families give the p family's decided verdict",
                 )
             )
     return rows
