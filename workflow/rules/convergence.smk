@@ -13,7 +13,8 @@ rule convergence_member:
     wildcard_constraints:
         member="|".join(sorted(set(CANONICAL.values()))),
     resources:
-        mem_mb=6000,
+        # measured peaks: p <= 5 at most 5.3 GB, p = 6 4.5-7.5 GB (L = 4 L_crw)
+        mem_mb=lambda wc: 8000 if wc.member.endswith("p6") else 6000,
         runtime=30,
     params:
         nu=config["nu"],

@@ -596,9 +596,9 @@ def p_bar_rows(files):
                         f"{' / '.join(f'{g:.8g}' for g in hi['g_f'])} -> {ext_hi:.8g} "
                         f"+- {hi['error_bar']:.2g}",
                     ],
-                    note="relative bars; reproduced where the upper triple's value lies within "
-                    "the lower triple's bar, differs where not (the next contraction exceeds "
-                    "the floor's 1/4)",
+                    note="g_f and bars absolute; reproduced where the upper triple's value lies "
+                    "within the lower triple's bar, differs where not (the next contraction "
+                    "exceeds the floor's 1/4)",
                 )
             )
     return rows

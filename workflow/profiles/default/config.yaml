@@ -37,8 +37,8 @@ set-resources:
     runtime: 60
     mem_mb: 3000
   convergence_member:         # one member of a p family at L = 4 L_crw, max depth 4: p = 3 25-45 s,
-    runtime: 30               # p = 4 50-110 s, p = 5 100-150 s; peak <= 6 GB (p = 5)
-    mem_mb: 6000
+    runtime: 30               # p = 4 50-110 s, p = 5 100-150 s, p = 6 260-530 s; memory by
+                              # degree in the rule (peaks: p <= 5 5.3 GB, p = 6 7.5 GB)
     cpus_per_task: 1
   multistability:             # Fig 9 on mesh level 4: imperfection-homotopy search + nudging at L = 5-7 L_crw
     runtime: 90
