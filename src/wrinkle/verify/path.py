@@ -548,6 +548,18 @@ def convergence_rows(evidence, paths, scene_level):
     return rows
 
 
+def families_by_point(files):
+    """``{(mu_ratio, growth_ratio, L/L_crw): {family: summary}}`` of ``wrinkle convergence
+    --family NAME`` summaries, in sorted point order (a member's own run is skipped)."""
+    out = {}
+    for f in files:
+        d = load_summary(f)
+        if "members" in d:
+            key = (float(d["mu_ratio"]), float(d["growth_ratio"]), float(d["width_over_lcrw"]))
+            out.setdefault(key, {})[d["family"]] = d
+    return dict(sorted(out.items()))
+
+
 def p_bar_rows(files):
     """Where the ``p6`` family (p = 4, 5, 6 on level 3) ran beside the ``p`` family (3, 4,
     5) at a point: per observable point both name with one mode, does the p family's value
@@ -556,15 +568,9 @@ def p_bar_rows(files):
     :data:`~wrinkle.refinement.P_CONTRACTION_MAX`)? ``reproduced`` where it does, ``differs``
     where it does not (the p family's bar is too small there); against ``mesh``. The out-of-
     sample check of the floor: it was chosen on the four ``L = 2 L_crw`` Bloch points."""
-    by_point = {}
-    for f in files:
-        d = load_summary(f)
-        if d.get("family") in ("p", "p6") and "members" in d:
-            key = (float(d["mu_ratio"]), float(d["growth_ratio"]), float(d["width_over_lcrw"]))
-            by_point.setdefault(key, {})[d["family"]] = d
     rows = []
-    for (mu, rg, w), fams in sorted(by_point.items()):
-        if len(fams) < 2:
+    for (mu, rg, w), fams in families_by_point(files).items():
+        if not {"p", "p6"} <= set(fams):
             continue
         lo = {q["name"]: q for q in fams["p"]["points"]}
         labels = [m["label"] for m in fams["p6"]["members"]]
@@ -621,17 +627,12 @@ def budget_rows(files):
     discretisation ladder (they share its middle mesh), they are not independent models."""
     from wrinkle.path.convergence import BUDGET_TOL, SEPARATED, error_budget
 
-    by_point = {}
-    for f in files:
-        d = load_summary(f)
-        if "members" in d:  # not a member's own run
-            key = (float(d["mu_ratio"]), float(d["growth_ratio"]), float(d["width_over_lcrw"]))
-            by_point.setdefault(key, []).append(d)
     rows = []
     fams = ("p", *SEPARATED)
-    for (mu, rg, w), studies in sorted(by_point.items()):
-        if not any(d["family"] in SEPARATED for d in studies):
+    for (mu, rg, w), by_family in families_by_point(files).items():
+        if not set(SEPARATED) & set(by_family):
             continue
+        studies = list(by_family.values())
         base = convergence_id(mu, rg, w, "budget")
         where = f"mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw"
         runs = {}
