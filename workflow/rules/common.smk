@@ -156,10 +156,9 @@ CONV_REPORT = (
 # `snakemake -c2 --configfile config/scenes/paper-on-demand.yaml`
 CONV_ON_DEMAND = (
     [
-        f"{R}/convergence/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}/"
-        f"width~{num(p['width'])}/family~{f}.json"
-        for p in CONV["points"]
-        for f in CONV.get("on_demand_families", [])
+        f[: -len(".nc")] + ".json"
+        for f in CONV_FILES
+        if any(f.endswith(f"family~{n}.nc") for n in CONV.get("on_demand_families", []))
     ]
     if CONV.get("on_demand_in_report")
     else []
