@@ -200,3 +200,30 @@ def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
     assert {tie["kept"]["outcome"], tie["other"]["outcome"]} == {"stable branch", "jump"}
     assert tie["choice"] == "unresolved"
     assert ex.observable[-1][0] == ex.points[2].g_f and ex.observable[-1][2] == TIED_PATTERN
+
+
+def test_the_states_b1s_other_child_meets_are_followed_to_their_loss_of_stability():
+    # Fig 9 at L = 5 L_crw, level 3, p = 3 (the p family's 3p3 member, --tie-states): B1's
+    # half-wavelength-shifted copy loses stability 0.7 % after the kept child, into a
+    # quintupling whose +-phi children are stable and distinct. A second method reached the
+    # same state: the dent homotopy of the level-3 search (dents every 5 at 2.5, then traced
+    # both ways; rule multistability_search_check) found it stable over 0.1552587-0.1556468.
+    from wrinkle.path.bilayer import exploration_problem
+    from wrinkle.path.explore import explore
+    from wrinkle.path.span import growth_span
+
+    loc, _, _, prob = exploration_problem(Bilayer(10.0, 2.5, NU), 5, 30, 3, 3)
+    ex = explore(
+        prob, *growth_span(loc.g_f), max_depth=4, log=None, crease_pathway=False, tie_states=True
+    )
+    (tie,) = ex.ties
+    other = tie["other"]
+    assert tie["origin"] == "B1" and tie["decides"] == "B2"
+    assert (other["mode"], other["outcome"]) == ("period-quintupling", "stable branch")
+    assert other["g_f"] == pytest.approx(0.1552587, rel=1e-5)  # the search's onset
+    ends = sorted(s["g_f_to"] for s in other["states"])
+    assert len(ends) == 2 and all(s["stop"] == "stability lost" for s in other["states"])
+    assert other["g_f"] < ends[0] < ends[1]
+    # the search's state is the later one: measured 0.1556537 here, 4.4e-5 from the
+    # search's, whose steps (from g* both ways) differ; the tolerance is 2x that
+    assert ends[1] == pytest.approx(0.1556468, rel=1e-4)

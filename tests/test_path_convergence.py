@@ -1,6 +1,8 @@
 """Refinement families of the FE discretisation (``wrinkle convergence``)."""
 
+import copy
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -39,8 +41,8 @@ def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
     write_dataset(ds, tmp_path / "family~p.nc", runtime_s=res["runtime_s"])  # CF-checked
 
 
-def _fake_run(table):
-    """``run_member`` returning the given points per member label."""
+def _fake_run(table, ties=None):
+    """``run_member`` returning the given points (and near-ties) per member label."""
 
     def run(point, member):
         return {
@@ -49,6 +51,7 @@ def _fake_run(table):
             "stop": "test",
             "observable_path": [],
             "points": table[member.label],
+            "ties": copy.deepcopy((ties or {}).get(member.label, [])),
         }
 
     return run
@@ -737,3 +740,145 @@ def test_the_p_bar_row_checks_the_p_familys_bar_one_degree_up(tmp_path):
     assert row.status == "differs"  # 4.4e-4 below, the bar 1.3e-4
     assert vp.p_bar_rows([p, fam("p6", [0.3, 0.3, 0.3], 0.3, 0.0, mode="anti-symmetric")]) == []
     assert vp.p_bar_rows([p]) == []
+
+
+def _state_tie(onset, ends, outcome="stable branch", mode="period-quintupling"):
+    """B1's near-tie whose other child meets ``mode`` at ``onset`` and (``--tie-states``)
+    the states born there lose stability at ``ends``, ``[(g_f, mode)]``."""
+    tie = _tie(7e-3, "stable branch", outcome, decides="B2", g=onset / (1 + 7e-3))
+    tie["origin"] = "B1"
+    tie["other"].update(g_f=onset, mode=mode, waves=3.0)
+    tie["other"]["states"] = [
+        {"g_f_from": onset, "g_f_to": e, "mode": m, "waves": 3.5, "kind": "bifurcation"}
+        for e, m in ends
+    ]
+    return tie
+
+
+def test_the_states_a_ties_other_child_meets_get_an_onset_and_ends_with_bars(monkeypatch, tmp_path):
+    """Fig 9's states off the loading path (``--tie-states``): where B1's other child loses
+    stability (the states' onset) and where each state born there loses it again, matched
+    over the members by the eigenmode there, and the last of them (the end of the stable
+    range), extrapolated like a bifurcation point; the branch's verdict from the two finest
+    members; a member whose other child meets another pattern leaves the onset
+    unextrapolated."""
+    members = [cv.Member(n, LEVELS[3], d, d) for n, d in (("a", 3), ("b", 4), ("c", 5))]
+    table = {m.label: [_pt("B1", 0.1, mode="sinusoidal")] for m in members}
+    # geometric with rho = 0.5: Aitken 0.18 (onset), 0.23 (state "x"), 0.26 (state "y")
+    ties = {
+        "a": [_state_tie(0.2, [(0.30, "y"), (0.25, "x")])],
+        "b": [_state_tie(0.19, [(0.24, "x"), (0.28, "y")])],
+        "c": [_state_tie(0.185, [(0.27, "y"), (0.235, "x")])],
+    }
+    monkeypatch.setattr(cv, "run_member", _fake_run(table, ties))
+    point = cv.Point(10.0, 2.5, 5.0, tie_states=True)
+    (oc,) = cv.study(point, members=members)["other_children"]
+    assert oc["name"] == "B1 other child" and oc["mode_agrees"]
+    assert oc["g_f_extrapolated"] == pytest.approx(0.18)
+    assert oc["error_bar"] == pytest.approx(3 * 0.005 / 0.18)
+    assert oc["stable"] == [True, True, True] and oc["verdict"] == "stable"
+    ends = {e["end_mode"]: e["g_f_extrapolated"] for e in oc["ends"]}
+    assert ends == {"x (3.5 waves)": pytest.approx(0.23), "y (3.5 waves)": pytest.approx(0.26)}
+    assert oc["range_end"]["g_f_extrapolated"] == pytest.approx(0.26)
+    ds = cv.to_dataset(cv.study(point, members=members))
+    assert float(ds["range_end_g_f_extrapolated"].sel(other_child="B1 other child")) == (
+        pytest.approx(0.26)
+    )
+    write_dataset(ds, tmp_path / "f.nc")
+    # the coarsest member's last state ends at another eigenmode: the two finest decide
+    ties["a"] = [_state_tie(0.2, [(0.30, "z"), (0.25, "x")])]
+    (oc,) = cv.study(point, members=members)["other_children"]
+    assert oc["range_end"]["g_f_extrapolated"] == pytest.approx(0.26)
+    assert oc["range_end"]["mode"] == ["z", "y", "y"]
+    assert [e["g_f_extrapolated"] for e in oc["ends"]] == [pytest.approx(0.23), None, None]
+    # the finest member's state is unstable at its onset: the two finest disagree
+    ties["c"] = [_state_tie(0.185, [], outcome="jump")]
+    (oc,) = cv.study(point, members=members)["other_children"]
+    assert oc["verdict"] == "unresolved" and oc["g_f_extrapolated"] == pytest.approx(0.18)
+    assert oc["range_end"]["g_f"][2] is None and oc["range_end"]["g_f_extrapolated"] is None
+    # another pattern at one member: nothing to extrapolate, no verdict
+    ties["b"] = [_state_tie(0.19, [(0.24, "x")], mode="period-tripling")]
+    (oc,) = cv.study(point, members=members)["other_children"]
+    assert not oc["mode_agrees"] and oc["g_f_extrapolated"] is None
+    assert oc["verdict"] == "unresolved"
+
+
+def test_a_member_run_written_before_tie_states_combines_at_its_default(monkeypatch):
+    table = {m: [_pt("B1", 1.0 - 0.1 * i)] for i, m in enumerate(("3p3", "3p4", "3p5"))}
+    monkeypatch.setattr(cv, "run_member", _fake_run(table))
+    point = cv.Point(10.0, 1.0, 2.0, max_depth=2)
+    runs = [cv.member_run(point, m) for m in ("3p3", "3p4", "3p5")]
+    for r in runs:
+        del r["point"]["tie_states"]
+    assert cv.study(point, "p", runs=runs)["other_children"] == []
+    with pytest.raises(ValueError, match="tie_states False != True"):
+        cv.study(replace(point, tie_states=True), "p", runs=runs)
+
+
+def test_the_p_familys_finest_members_decide_a_fig9_state(tmp_path):
+    """A p family at a Fig 9 width: its rows (onset against the scene's level 4, the
+    branch's verdict, the states' ends), and its members join the scene's levels, so that
+    level 3 at p = 4 and 5 decide whether the paper's state is found stable."""
+    from wrinkle.verify import multistability as vm
+
+    members = [
+        {"label": lab, "degree": p, "mesh_level": 3, "runtime_s": 1.0}
+        for lab, p in (("3p3", 3), ("3p4", 4), ("3p5", 5))
+    ]
+    oc = {
+        "origin": "B1",
+        "name": "B1 other child",
+        "mode": ["period-quintupling"] * 3,
+        "waves": [3.0] * 3,
+        "mode_agrees": True,
+        "g_f": [0.1553, 0.15492, 0.154917],
+        "g_f_extrapolated": 0.154917,
+        "error_bar": 1e-5,
+        "contraction": 0.015,
+        "observed_order": 1.0,
+        "stable": [True, True, True],
+        "verdict": "stable",
+        "ends": [],
+        "range_end": {
+            "mode": ["anti-symmetric"] * 3,
+            "g_f": [0.1555, 0.1550, 0.15508],
+            "g_f_extrapolated": 0.15508,
+            "error_bar": 1e-5,
+            "contraction": 0.16,
+            "observed_order": 1.0,
+        },
+    }
+    fam = {"family": "p", "width_over_lcrw": 5.0, "members": members, "other_children": [oc]}
+    # the scene's level-4 search reached a state of this pattern and onset stable to 0.1889
+    search = [
+        {
+            "shape": "dents every 5 at 2.5",
+            "stable_pattern": "period-quintupling",
+            "g_f_from": 0.15507,
+            "g_f_to": 0.1889,
+        }
+    ]
+    scene = {"ties": [_state_tie(0.15507, [])], "runtime_s": 1.0, "search": search}
+    rows = {r.id: r for r in vm.family_rows(scene, 5.0, fam, 4)}
+    onset = rows["multistability.L5.p.B1_other_child.onset"]
+    assert onset.reference == "0.155070" and onset.status == "reproduced"  # 1e-3 < 1e-2
+    assert rows["multistability.L5.p.B1_other_child.branch"].status == "reproduced"
+    end = rows["multistability.L5.p.B1_other_child.range_end"]
+    assert end.reference == "0.188900" and end.status == "differs"
+    search[0]["g_f_to"] = 0.1551
+    assert vm.family_rows(scene, 5.0, fam, 4)[-1].status == "reproduced"
+    fam["other_children"][0]["range_end"]["g_f_extrapolated"] = None
+    assert vm.family_rows(scene, 5.0, fam, 4)[-1].status == "unresolved"
+    fam["other_children"][0]["range_end"]["g_f_extrapolated"] = 0.15508
+    assert vm.family_flags(fam, "period-quintupling") == {(3, 3): True, (4, 3): True, (5, 3): True}
+    assert vm.family_flags(fam, "period-septupling") == {(3, 3): None, (4, 3): None, (5, 3): None}
+    levels, key = vm.with_family({4: True, 3: False}, 4, fam, "period-quintupling")
+    assert key == (3, 4) and levels == {(3, 3): True, (3, 4): True, (4, 3): True, (5, 3): True}
+    oc["stable"] = [True, True, False]
+    levels, _ = vm.with_family({4: True}, 4, fam, "period-quintupling")
+    from wrinkle.verify.report import by_verdict
+
+    assert by_verdict(True, levels, can_differ=False) == "unresolved"
+    oc["stable"] = [True, False, False]
+    levels, _ = vm.with_family({4: True}, 4, fam, "period-quintupling")
+    assert by_verdict(True, levels, can_differ=False) == "not reproduced"

@@ -797,6 +797,12 @@ def cmd_multistability(args):
         help="; ".join(f"{k}: {v[0]}" for k, v in FAMILIES.items()),
     ),
     MAX_DEPTH.but(default=3, help="observable bifurcation points to switch at"),
+    option(
+        "--tie-states",
+        action="store_true",
+        help="follow the stable state a tie's other child meets to its own loss of stability "
+        "(its stable range; Fig 9)",
+    ),
     WORKERS.but(default=1),
     option(
         "--member",
@@ -825,6 +831,7 @@ def cmd_convergence(args):
         args.nu,
         args.depth_over_lcrw,
         args.max_depth,
+        tie_states=args.tie_states,
     )
     if args.member is not None:
         res = member_run(point, args.member)

@@ -145,6 +145,8 @@ class Point:
     max_depth: int = 3  # observable bifurcation points switched at
     growth_max_factor: float = GROWTH_MAX_FACTOR  # the span: wrinkle.path.span.growth_span
     growth_max: float = GROWTH_MAX
+    # the stable states a tie's other child meets, followed to their loss of stability (Fig 9)
+    tie_states: bool = False
 
     @property
     def bilayer(self) -> Bilayer:
@@ -170,6 +172,7 @@ def run_member(point: Point, member: Member) -> dict:
         max_depth=point.max_depth,
         crease_pathway=False,
         log=None,
+        tie_states=point.tie_states,
     )
     return {
         "dofs": model.ndof,
@@ -230,8 +233,10 @@ def _check_runs(point: Point, fam, runs):
             f"got {', '.join(str(x) for x in labels)}"
         )
     here = asdict(point)
+    defaults = asdict(Point(point.mu_ratio, point.growth_ratio, point.width_over_lcrw))
     for r in runs:
-        there = r.get("point", {})
+        # a run written before a setting existed ran at its default
+        there = {k: r.get("point", {}).get(k, defaults[k]) for k in here}
         diff = [k for k in here if not _same(here[k], there.get(k))]
         if diff:
             raise ValueError(
@@ -353,6 +358,126 @@ def _settle_ties(runs, points):
     return out
 
 
+def _fate_flag(fate):
+    """A fate's stability verdict: a stable branch there (True), none (False), or no verdict
+    (None: not reached, not probed, or stable to the end of the span)."""
+    if fate is None or fate.get("outcome") not in ("stable branch", "jump"):
+        return None
+    return fate["outcome"] == "stable branch"
+
+
+def _state_ends(fate):
+    """Where the states a fate's stable children are lose stability
+    (:func:`wrinkle.path.explore._state_ends`), earliest first: ``[{g_f, mode, waves}]``
+    (``g_f`` None for a state stable to the end of the span, last; then no mode)."""
+    states = (fate or {}).get("states") or []
+    ends = [{"g_f": x["g_f_to"], "mode": x["mode"], "waves": x["waves"]} for x in states]
+    return sorted(ends, key=lambda x: math.inf if x["g_f"] is None else x["g_f"])
+
+
+def _modes(per):
+    return [None if p is None or p.get("mode") is None else (p["mode"], p["waves"]) for p in per]
+
+
+def _studied(name, per, fam, runs):
+    """:func:`_quantity` of ``g_f`` over ``per`` (one dict or None per member), extrapolated
+    only where every member named the same mode, with the modes."""
+    modes = _modes(per)
+    agrees = None not in modes and len(set(modes)) == 1
+    q = _quantity(name, per, fam, runs, "g_f")
+    if not agrees:
+        q.update(g_f_extrapolated=None, error_bar=None, observed_order=None, contraction=None)
+        q["asymptotic"] = False
+    return {
+        "mode": [None if m is None else m[0] for m in modes],
+        "waves": [None if m is None else m[1] for m in modes],
+        "mode_agrees": agrees,
+        **q,
+    }
+
+
+def _range_end(name, ends, fam, runs):
+    """Where the last of the states born at an onset loses stability, per member (the end of
+    their stable ranges' union; None where a member followed none or one stays stable to the
+    end of the span), extrapolated where the two finest members' last state loses it at a
+    point of the same mode (the coarsest may end another of the states: 0.06 % at Fig 9's
+    L = 5 L_crw, level 3 p = 3), with the members' modes."""
+    last = [
+        None if not e or any(x["g_f"] is None for x in e) else max(e, key=lambda x: x["g_f"])
+        for e in ends
+    ]
+    modes = _modes(last)
+    q = _quantity(name, last, fam, runs, "g_f")
+    agrees = None not in modes[-2:] and len(set(modes[-2:])) == 1
+    if not agrees:
+        q.update(g_f_extrapolated=None, error_bar=None, observed_order=None, contraction=None)
+        q["asymptotic"] = False
+    return {
+        "mode": [None if m is None else m[0] for m in modes],
+        "waves": [None if m is None else m[1] for m in modes],
+        "finest_modes_agree": agrees,
+        **q,
+    }
+
+
+def other_children(runs, fam):
+    """Per point with two stable children (a tie, matched by its origin's label): where the
+    other child loses stability (the ``onset`` of the states it meets there) over the
+    members, extrapolated like a point; the stability of the branch born there per member
+    and the two finest members' verdict (:func:`_verdict`). Where the members followed those
+    states (``Point.tie_states``): where each loses stability in turn (``ends``, grouped by
+    the eigenmode there, so that one state is matched over the members: a point's +-phi
+    children are distinct states on the finite model), and where the last of them does
+    (``range_end``, :func:`_range_end`): the stable range ``[onset, range_end]`` with an
+    error bar on both ends."""
+    origins = []
+    for r in runs:
+        for t in r.get("ties", []):
+            if t.get("other") and t["origin"] not in origins:
+                origins.append(t["origin"])
+    out = []
+    for o in origins:
+        per = [
+            next(
+                (t["other"] for t in r.get("ties", []) if t["origin"] == o and t.get("other")), None
+            )
+            for r in runs
+        ]
+        onset = [None if f is None or f.get("g_f") is None else f for f in per]
+        flags = [_fate_flag(f) for f in per]
+        ends = [_state_ends(f) for f in per]
+        groups = []
+        for e in ends:
+            for x in e:
+                if x["mode"] is not None and (x["mode"], x["waves"]) not in groups:
+                    groups.append((x["mode"], x["waves"]))
+        by_mode = [
+            [next((x for x in e if (x["mode"], x["waves"]) == g), None) for e in ends]
+            for g in groups
+        ]
+        followed = any((f or {}).get("states") for f in per)
+        out.append(
+            {
+                "origin": o,
+                "name": f"{o} other child",
+                **_studied(f"{o} other child", onset, fam, runs),
+                "stable": flags,
+                "verdict": _verdict(flags, _modes(onset)),
+                "ends": [
+                    {
+                        "end_mode": f"{g[0]} ({g[1]:g} waves)",
+                        **_studied(f"{o} other child's state ending {g[0]}", per_g, fam, runs),
+                    }
+                    for g, per_g in zip(groups, by_mode, strict=True)
+                ],
+                "range_end": _range_end(f"{o} other child's states' end", ends, fam, runs)
+                if followed
+                else None,
+            }
+        )
+    return out
+
+
 def study(point: Point, family_name="p", workers=1, members=None, runs=None) -> dict:
     """Every observable point's ``g_f`` over the family's members, extrapolated with its error
     bar, and every branch's verdict (see the module docstring); ``members`` overrides the
@@ -436,6 +561,7 @@ def study(point: Point, family_name="p", workers=1, members=None, runs=None) -> 
         "points": points,
         "branches": branches,
         "folds": folds,
+        "other_children": other_children(runs, fam),
         "runtime_s": time.perf_counter() - t0,
     }
 
@@ -532,6 +658,9 @@ def to_dataset(res: dict):
             "member": ("member", labels, {"long_name": "discretisation", "units": "1"}),
         },
     )
+    oc = res.get("other_children") or []
+    if oc:
+        ds = ds.merge(_other_children_dataset(oc, labels))
     ds.attrs.update(
         title=f"FE refinement family {res['family']!r} at one bilayer point",
         family=res["family"],
@@ -543,6 +672,124 @@ def to_dataset(res: dict):
         depth_over_lcrw=res["depth_over_lcrw"],
     )
     return ds
+
+
+def _other_children_dataset(oc, labels):
+    """The tie children's states (:func:`other_children`) over ``(other_child, member)``,
+    their ends over ``(other_child, state, member)`` (NaN where a member has fewer)."""
+    import numpy as np
+    import xarray as xr
+
+    from wrinkle.datasets import variable
+
+    def num(x):
+        return np.nan if x is None else float(x)
+
+    n, m = len(labels), len(oc)
+    k = max([len(c["ends"]) for c in oc] + [1])
+    end = np.full((m, k, n), np.nan)
+    end_ext, end_bar = np.full((m, k), np.nan), np.full((m, k), np.nan)
+    end_mode = np.full((m, k), "", dtype=object)
+    for i, c in enumerate(oc):
+        for j, e in enumerate(c["ends"]):
+            end[i, j] = [num(x) for x in e["g_f"]]
+            end_ext[i, j], end_bar[i, j] = num(e["g_f_extrapolated"]), num(e["error_bar"])
+            end_mode[i, j] = e["end_mode"]
+    none = {"g_f": [None] * n, "g_f_extrapolated": None, "error_bar": None}
+    last = [c.get("range_end") or none for c in oc]
+    dims = ("other_child", "member")
+    return xr.Dataset(
+        {
+            "onset_g_f": variable(
+                dims,
+                np.array([[num(x) for x in c["g_f"]] for c in oc], float).reshape(m, n),
+                "1",
+                "g_f where the other stable child loses stability (the states' onset)",
+            ),
+            "onset_mode": variable(
+                dims,
+                np.array([[str(x) for x in c["mode"]] for c in oc], dtype=object).reshape(m, n),
+                "1",
+                "eigenmode there, named by the member",
+            ),
+            "onset_g_f_extrapolated": variable(
+                ("other_child",),
+                [num(c["g_f_extrapolated"]) for c in oc],
+                "1",
+                "extrapolated onset g_f",
+            ),
+            "onset_error_bar": variable(
+                ("other_child",),
+                [num(c["error_bar"]) for c in oc],
+                "1",
+                "relative error bar of the onset g_f",
+            ),
+            "state_stable": variable(
+                dims,
+                np.array(
+                    [[-1 if f is None else int(f) for f in c["stable"]] for c in oc], np.int8
+                ).reshape(m, n),
+                "1",
+                "a stable branch born at the onset",
+                flag_values="-1 0 1",
+                flag_meanings="no_verdict unstable stable",
+            ),
+            "state_verdict": variable(
+                ("other_child",),
+                [c["verdict"] for c in oc],
+                "1",
+                "stability verdict of the two finest members (unresolved where they differ)",
+            ),
+            "end_g_f": variable(
+                ("other_child", "state", "member"),
+                end,
+                "1",
+                "g_f where the state loses stability (the end of its stable range)",
+            ),
+            "end_mode": variable(
+                ("other_child", "state"),
+                end_mode,
+                "1",
+                "eigenmode where the state loses stability (the states matched by it)",
+            ),
+            "range_end_g_f": variable(
+                dims,
+                np.array([[num(x) for x in e["g_f"]] for e in last], float).reshape(m, n),
+                "1",
+                "g_f where the last of the states born at the onset loses stability",
+            ),
+            "range_end_g_f_extrapolated": variable(
+                ("other_child",),
+                [num(e["g_f_extrapolated"]) for e in last],
+                "1",
+                "extrapolated end of the states' stable range",
+            ),
+            "range_end_error_bar": variable(
+                ("other_child",),
+                [num(e["error_bar"]) for e in last],
+                "1",
+                "relative error bar of the end of the states' stable range",
+            ),
+            "end_g_f_extrapolated": variable(
+                ("other_child", "state"), end_ext, "1", "extrapolated end g_f"
+            ),
+            "end_error_bar": variable(
+                ("other_child", "state"), end_bar, "1", "relative error bar of the end g_f"
+            ),
+        },
+        coords={
+            "other_child": (
+                "other_child",
+                [c["name"] for c in oc],
+                {"long_name": "the other stable child of a bifurcation point", "units": "1"},
+            ),
+            "state": (
+                "state",
+                np.arange(1, k + 1),
+                {"long_name": "state born at the onset (by its end's eigenmode)", "units": "1"},
+            ),
+        },
+    )
 
 
 def markdown_table(summaries) -> str:

@@ -245,11 +245,15 @@ def explore(
     crease_pathway=True,
     ds_factor=1.0,
     tie_rtol=TIE_RTOL,
+    tie_states=False,
 ):
     """Observable path from ``g_start`` (flat) to ``g_end``, then (``crease_pathway``) the
     unstable pathway to the crease; at most ``max_depth`` bifurcation points are switched at.
     ``ds_factor`` scales every step-size setting (the path accuracy study varies it);
-    ``tie_rtol``: see :func:`tie_choice`. Returns an :class:`Exploration`."""
+    ``tie_rtol``: see :func:`tie_choice`; ``tie_states``: where the other child of a tie meets
+    a stable branch, that state is followed to its own loss of stability too (its stable
+    range, the ``states`` of the tie's ``other`` fate: :func:`_state_ends`). Returns an
+    :class:`Exploration`."""
     t_all = time.perf_counter()
     out = Exploration()
     g_scale = g_end - g_start
@@ -296,7 +300,15 @@ def explore(
             if fate is not None and fate["outcome"] != "not probed":
                 t0 = time.perf_counter()
                 t["other"] = _fate_at_loss(
-                    prob, br_k, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps
+                    prob,
+                    br_k,
+                    parent_waves,
+                    g_end,
+                    g_scale,
+                    amp_step,
+                    ds_factor,
+                    max_steps,
+                    follow_states=tie_states,
                 )
                 t["other_runtime_s"] = time.perf_counter() - t0
             t["choice"] = tie_choice(t, tie_rtol)
@@ -474,20 +486,64 @@ def _finite_or_none(x):
     return float(x) if math.isfinite(x) else None
 
 
-def _fate_at_loss(prob, branch, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps):
+def _fate_at_loss(
+    prob,
+    branch,
+    parent_waves,
+    g_end,
+    g_scale,
+    amp_step,
+    ds_factor,
+    max_steps,
+    follow_states=False,
+):
     """The fate of a stable branch followed to its loss of stability
     (:meth:`BifurcationRecord.fate` of the point there, its children probed with
-    :func:`probe_children` as the kept child's are)."""
+    :func:`probe_children` as the kept child's are); ``follow_states``: each stable child is
+    followed on to its own loss of stability (``states``, :func:`_state_ends`)."""
     ev = _loss_event(branch)
     if ev is None:
         return _stable_to_end()
     rec = BifurcationRecord.from_event(prob, ev, "", -1, parent_waves, True)
+    stable, sub = [], None
     if ev.kind == "bifurcation":
-        kids, _ = probe_children(
+        kids, sub = probe_children(
             prob, ev, rec.waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
         )
-        rec.stable_branch = any(len(k.points) > 1 and k.points[-1].stable for k in kids)
-    return rec.fate()
+        stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
+        rec.stable_branch = bool(stable)
+    fate = rec.fate()
+    if follow_states and stable:
+        fate["states"] = _state_ends(prob, stable, sub, parent_waves)
+    return fate
+
+
+def _state_ends(prob, stable, sub, parent_waves):
+    """Each stable child (a state off the observable path) followed from its first probe
+    steps to where it loses stability (``stop_at_instability``), that point pinpointed and its
+    eigenmode named against ``parent_waves``: per child ``{g_f_from, g_f_to, mode, waves, kind,
+    stop, runtime_s}``, ``g_f_to`` None where it stays stable to the end of the span."""
+    out = []
+    for k in stable:
+        t0 = time.perf_counter()
+        br = continuation(prob, k.points[-1].u, k.points[-1].p, sub, t0=k.points[-1].tangent)
+        events = k.events + br.events
+        ev = next((e for e in events if e.negative_before == 0 and e.negative_after > 0), None)
+        name, waves = (None, None)
+        if ev is not None:
+            name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
+        out.append(
+            {
+                "g_f_from": float(k.points[0].p),
+                "g_f_to": None if ev is None else float(ev.p),
+                "mode": name,
+                "waves": waves,
+                "kind": "none" if ev is None else ev.kind,
+                "stop": br.stop,
+                "runtime_s": time.perf_counter() - t0,
+            }
+        )
+    return out
 
 
 def probe_children(
