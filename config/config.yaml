@@ -104,6 +104,10 @@ multistability:               # Fig 9: stable states off the loading path + moda
   delta: 0.01                 # search: dent traction / mu_s
   nudge: [0.002, 0.005]       # nudging check: smaller dent tractions / mu_s (ascending, up to the
                               # first that lands; landing is not monotone in the size)
+  families: [p]               # at each width, the states the ties' other children meet (B1's
+                              # shifted copy, B2's other child) from their onset to their loss of
+                              # stability, p = 3, 4, 5 on level 3 (`snakemake -c2 convergence`; in
+                              # the report with convergence.on_demand_in_report)
   check_meshes: [3]           # each width's loading path again on level 3 (rule path_level_check;
                               # a coarser level is a comparison, "info"; a finer one must agree)
   check_deflation: [3]        # each width's deflated search again on level 3

@@ -163,6 +163,23 @@ CONV_ON_DEMAND = (
     if CONV.get("on_demand_in_report")
     else []
 )
+# Fig 9's families at each width: the states the ties' other children meet, followed to their
+# loss of stability (--tie-states); in the report with `on_demand_in_report`
+MS_CONV_POINTS = (
+    {(num(MULTI["mu_ratio"]), num(MULTI["growth_ratio"]), w) for w in MULTI_W}
+    if MULTI.get("families")
+    else set()
+)
+MS_CONV_FILES = [
+    f"{R}/convergence/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}/family~{f}.nc"
+    for mu, rg, w in sorted(MS_CONV_POINTS)
+    for f in MULTI.get("families", [])
+]
+MS_CONV_REPORT = (
+    [f[: -len(".nc")] + ".json" for f in MS_CONV_FILES]
+    if CONV.get("on_demand_in_report")
+    else []
+)
 # what a search depends on (the checks on other meshes are separate jobs)
 MULTI_RUN = {
     k: v

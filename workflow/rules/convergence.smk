@@ -19,10 +19,13 @@ rule convergence_member:
     params:
         nu=config["nu"],
         max_depth=CONV.get("max_depth", 3),
+        tie_states=lambda wc: (
+            "--tie-states" if (wc.mu, wc.rg, wc.w) in MS_CONV_POINTS else ""
+        ),
     shell:
         "wrinkle convergence --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--width-over-lcrw {wildcards.w} --nu {params.nu} --member {wildcards.member} "
-        "--max-depth {params.max_depth} --json > {output}.tmp 2> {log} "
+        "--max-depth {params.max_depth} {params.tie_states} --json > {output}.tmp 2> {log} "
         "&& mv {output}.tmp {output}"
 
 
@@ -44,6 +47,9 @@ rule convergence_point:
     params:
         nu=config["nu"],
         max_depth=CONV.get("max_depth", 3),
+        tie_states=lambda wc: (
+            "--tie-states" if (wc.mu, wc.rg, wc.w) in MS_CONV_POINTS else ""
+        ),
         cfg=lambda wc: json.dumps(
             {
                 "scene": config["scene"],
@@ -56,11 +62,12 @@ rule convergence_point:
     shell:
         "wrinkle convergence --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
         "--width-over-lcrw {wildcards.w} --nu {params.nu} --family {wildcards.family} "
-        "--max-depth {params.max_depth} --members {input} --out {output.nc} "
+        "--max-depth {params.max_depth} {params.tie_states} --members {input} "
+        "--out {output.nc} "
         "--config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
         "&& mv {output.json}.tmp {output.json}"
 
 
 rule convergence:
     input:
-        CONV_FILES,
+        CONV_FILES + MS_CONV_FILES,

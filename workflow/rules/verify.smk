@@ -31,6 +31,7 @@ rule verify:
         bloch_fe=BLOCH_FE_FILES,
         convergence=CONV_REPORT,
         convergence_on_demand=CONV_ON_DEMAND,
+        multistability_convergence=MS_CONV_REPORT,
         paper_values=config["paper_values"],
     output:
         md=report(
@@ -70,6 +71,7 @@ rule verify:
                 ("bloch_fe", input.bloch_fe),
                 ("convergence", input.convergence),
                 ("convergence_on_demand", input.convergence_on_demand),
+                ("multistability_convergence", input.multistability_convergence),
             )
             if v
         ),

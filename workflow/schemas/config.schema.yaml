@@ -326,6 +326,13 @@ properties:
       deflation_modes: {$ref: "#/$defs/soft_modes"}
       delta: {$ref: "#/$defs/delta"}
       nudge: {type: array, items: {$ref: "#/$defs/delta"}}
+      families:
+        type: array
+        items: {$ref: "#/$defs/refinement_family"}
+        description: refinement families at each width (wrinkle convergence --tie-states), the
+          stable range of every state a tie's other child meets with an error bar on both ends;
+          built by the target convergence, in the report (so the default target) with
+          convergence.on_demand_in_report
       check_meshes:
         type: array
         items: {$ref: "#/$defs/mesh_level"}

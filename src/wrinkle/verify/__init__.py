@@ -54,6 +54,7 @@ INPUT_RULES = {
     "bloch_fe": "bloch_fe",
     "convergence": "convergence_point",
     "convergence_on_demand": "convergence_point",
+    "multistability_convergence": "convergence_point",
 }
 
 
@@ -147,6 +148,7 @@ def build(paper_values_path, inputs, cfg):
             files.get("multistability_check", []),
             int(ms_cfg.get("mesh", scene_level)),
             files.get("multistability_search_check", []),
+            files.get("multistability_convergence", []),
         )
     for p in files.get("bloch", []):
         _open({"bloch": [p]}, "bloch")  # unreadable: one line naming the file and the rule

@@ -18,6 +18,7 @@ from wrinkle.verify.report import (
     UNRESOLVED,
     Row,
     by_verdict,
+    decided,
     yes_no,
 )
 
@@ -281,14 +282,221 @@ def pattern_levels(name, d, w, mesh, path_levels, search_checks):
     return levels, notes
 
 
-def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
+def _key_name(k):
+    """``4`` or ``(3, 4)`` -> ``level 4``; ``(5, 3)`` -> ``3p5`` (level 3 at p = 5)."""
+    if isinstance(k, tuple):
+        return f"level {k[1]}" if k[0] == 3 else f"{k[1]}p{k[0]}"
+    return f"level {k}"
+
+
+def _family_at(families, w):
+    """The p family's summary at width ``w`` among ``families`` (None if absent)."""
+    for f in families:
+        c = load_summary(f)
+        if c.get("family") == "p" and np.isclose(float(c["width_over_lcrw"]), w):
+            return c
+    return None
+
+
+def family_flags(c, name):
+    """``{(degree, mesh level): a stable state named name}`` of a p family (``c``): per
+    member, True where a tie's other child meets a stable branch of that pattern, False where
+    it meets that pattern without one, None where no other child meets that pattern (this
+    route does not look for it there). Keys sort as the members' accuracy, with the scene's
+    meshes at p = 3 as ``(3, level)``."""
+    out = {}
+    for i, m in enumerate(c["members"]):
+        flags = [o["stable"][i] for o in c.get("other_children", []) if o["mode"][i] == name]
+        key = (int(m["degree"]), int(m["mesh_level"]))
+        out[key] = True if True in flags else (False if False in flags else None)
+    return out
+
+
+def with_family(levels, mesh, fam, name):
+    """``(levels, the scene's key)``: the scene's ``{level: found stable}`` of pattern
+    ``name`` joined by a p family's members' verdicts (:func:`family_flags`; ``fam`` None:
+    unchanged), keyed ``(p, level)`` so that the two finest discretisations decide
+    (:func:`wrinkle.verify.report.by_verdict`); a member found it where either route did."""
+    if fam is None:
+        return dict(levels), mesh
+    out = {(3, k): v for k, v in levels.items()}
+    for key, v in family_flags(fam, name).items():
+        if v is not None:
+            out[key] = bool(out.get(key)) or v
+    return out, (3, mesh)
+
+
+def _scene_tie(d, origin, mode):
+    """The scene's own tie at ``origin`` whose other child meets ``mode`` (None if none)."""
+    return next(
+        (
+            t
+            for t in d.get("ties", [])
+            if t["origin"] == origin and t.get("other") and t["other"]["mode"] == mode
+        ),
+        None,
+    )
+
+
+def _search_state(d, name, onset, rel=1e-3):
+    """The scene's search state of pattern ``name`` whose stable range starts at ``onset``
+    (within ``rel``; the same branch reached by the dent homotopy or deflation), or None."""
+    if onset is None:
+        return None
+    return next(
+        (
+            f
+            for f in d.get("search", [])
+            if f.get("stable_pattern") == name
+            and f.get("g_f_from") is not None
+            and np.isfinite(f["g_f_from"])
+            and abs(f["g_f_from"] - onset) <= rel * onset
+        ),
+        None,
+    )
+
+
+def _g_list(labels, xs, modes):
+    return "; ".join(
+        f"{lab}: {'-' if g is None else f'{g:.6f}'} ({mo})"
+        for lab, g, mo in zip(labels, xs, modes, strict=True)
+    )
+
+
+def family_rows(d, w, c, mesh):
+    """Per other child of a tie in the p family ``c`` at width ``w`` (Fig 9's states off the
+    loading path, :func:`wrinkle.path.convergence.other_children`): the onset ``g_f`` of the
+    state it meets, extrapolated with its bar, against the scene's level ``mesh`` (``d``; else
+    the family's p = 3 member); the stability of the branch born there (the two finest members
+    decide); and where the last of those states loses stability again (the end of their
+    stable range), against the scene's search state of that pattern and onset where it found
+    one, else the family's p = 3 member. Against ``mesh``."""
+    from wrinkle.verify.path import CONVERGENCE_TOL
+    from wrinkle.verify.report import by_value
+
+    labels = [m["label"] for m in c["members"]]
+    rt = sum(m["runtime_s"] for m in c["members"])
+    where = f"L = {w:g} L_crw (p = 3, 4, 5 on level 3)"
+    rows = []
+
+    def value_row(rid, what, ref, ref_src, q, note):
+        ext, bar = q["g_f_extrapolated"], q["error_bar"]
+        if ext is None or ref is None:
+            status, ours, err, ebar = UNRESOLVED, "not extrapolated", None, None
+            why = "the members did not all reach it with the same mode"
+            a, b = q["g_f"][-2:]
+            if a is not None and b is not None:
+                why += f"; the two finest {abs(b - a) / abs(b):.1e} apart"
+        else:
+            ebar = bar * abs(ext)
+            status = by_value(ref, ext, CONVERGENCE_TOL * abs(ext), ebar)
+            ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
+            why = (
+                f"contraction {q['contraction']:.3g}, observed order in p {q['observed_order']:.3g}"
+                if q["contraction"] is not None and q["observed_order"] is not None
+                else "outside the asymptotic range: bar = the larger member difference"
+            )
+        return Row(
+            rid,
+            f"{what}, against {ref_src}",
+            "-" if ref is None else f"{ref:.6f}",
+            ours,
+            status,
+            against="mesh",
+            tol=CONVERGENCE_TOL,
+            error=err,
+            error_bar=None if ebar is None else bar,
+            runtime_s=rt,
+            note=f"relative; {note}; {why}",
+        )
+
+    for o in c.get("other_children", []):
+        name = o["mode"][-1]
+        base = f"{_w_id(w)}.p.{o['origin']}_other_child"
+        tie = _scene_tie(d, o["origin"], name)
+        if tie is not None and o["mode_agrees"]:
+            ref, src = tie["other"]["g_f"], f"the scene's level {mesh}"
+        else:
+            ref, src = o["g_f"][0], "the family's p = 3 member"
+        rows.append(
+            value_row(
+                f"{base}.onset",
+                f"FE p family, {where}: where {o['origin']}'s other stable child loses "
+                f"stability (onset of the {name} state)",
+                ref,
+                src,
+                o,
+                _g_list(labels, o["g_f"], o["mode"]),
+            )
+        )
+        word = {True: "stable", False: "unstable", None: "no verdict"}
+        mine = None if tie is None else tie["other"]["outcome"] == "stable branch"
+        flags = {
+            (int(m["degree"]), int(m["mesh_level"])): f
+            for m, f in zip(c["members"], o["stable"], strict=True)
+        }
+        status = (
+            UNRESOLVED if o["verdict"] == UNRESOLVED or mine is None else by_verdict(mine, flags)
+        )
+        rows.append(
+            Row(
+                f"{base}.branch",
+                f"FE p family, {where}: a stable {name} branch born where "
+                f"{o['origin']}'s other child loses stability, against the scene's level {mesh}",
+                word[mine],
+                o["verdict"],
+                status,
+                against="mesh",
+                runtime_s=rt,
+                note=", ".join(
+                    f"{lab}: {word[f]}" for lab, f in zip(labels, o["stable"], strict=True)
+                )
+                + "; the two finest members decide (the same mode and the same verdict)",
+            )
+        )
+        last = o.get("range_end")
+        if last is None:
+            continue
+        state = _search_state(d, name, None if tie is None else tie["other"]["g_f"])
+        if state is not None:
+            ref, src = state["g_f_to"], f"the scene's level {mesh} search ({state['shape']})"
+        else:
+            ref, src = last["g_f"][0], "the family's p = 3 member"
+        ends = "; ".join(
+            f"state ending {e['end_mode']}: {_g_list(labels, e['g_f'], e['mode'])}"
+            + (
+                f" -> {e['g_f_extrapolated']:.6f} +- {e['error_bar']:.1e}"
+                if e["g_f_extrapolated"] is not None
+                else ""
+            )
+            for e in o.get("ends", [])
+        )
+        rows.append(
+            value_row(
+                f"{base}.range_end",
+                f"FE p family, {where}: where the last of the {name} states born at "
+                f"{o['origin']}'s other child loses stability (the end of their stable range)",
+                ref,
+                src,
+                last,
+                f"{_g_list(labels, last['g_f'], last['mode'])}; {ends}",
+            )
+        )
+    return rows
+
+
+def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), families=()):
     """Fig 9 rows. ``paths``: the runs ``.../width~W.json`` on mesh level ``mesh``;
     ``checks``: the loading path of the same widths on other levels
     (``.../width~W/mesh~K.json``); ``search_checks``: searches repeated on other levels
     (``.../width~W/mesh~K/blocks~B.json``). A paper pattern is decided over the levels that
     looked for it (:func:`pattern_levels`, :func:`wrinkle.verify.report.by_verdict`): a
     search that does not find a state cannot prove it absent, so a pattern not found on any
-    level is ``not reproduced``, found on one of the two finest only ``unresolved``."""
+    level is ``not reproduced``, found on one of the two finest only ``unresolved``.
+    ``families``: the p families at the widths (``wrinkle convergence --tie-states``): their
+    rows (:func:`family_rows`), and their members' verdicts on the states the ties' other
+    children meet join the levels (:func:`family_flags`; level 3 at p = 4, 5 is finer than
+    the scene's level 4 at p = 3)."""
     ms = pv["multistability"]
     want = {
         5.0: (["period-quintupling"], ms["L_5_Lcrw"]),
@@ -313,24 +521,29 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
             {p["pattern"] for p in d["observable_stable_patterns"]}
             | {f"{p['pattern']} ({methods(p)})" for p in d["stable_off_observable_path"]}
         )
+        fam = _family_at(families, w)
+        fam_rows = [] if fam is None else family_rows(d, w, fam, mesh)
         for name in want.get(w, ([], ""))[0]:
             levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
+            levels, scene_key = with_family(levels, mesh, fam, name)
             label = f"{name} (adjacent quadrupling + tripling)" if "+" in name else name
             status = by_verdict(True, levels, can_differ=False)
-            why = "" if levels[mesh] else f"not found stable: {why_not_stable(d, name, w)}; "
+            found_here = bool(levels.get(scene_key))
+            why = "" if found_here else f"not found stable: {why_not_stable(d, name, w)}; "
             rows.append(
                 Row(
                     f"{_w_id(w)}.{name.replace(' ', '_')}",
                     f"multistability, L = {w:g} L_crw: stable {label}",
                     "yes",
-                    "yes" if levels[mesh] else "no",
+                    # with the family: the two finest discretisations' verdict
+                    ("yes" if found_here else "no") if fam is None else yes_no(decided(levels)),
                     status,
                     runtime_s=d["runtime_s"],
-                    evidence=["#" + r.id for r in check_rows],
+                    evidence=["#" + r.id for r in check_rows + fam_rows],
                     note=why
                     + "; ".join(
                         [
-                            f"level {k}: {'found stable' if v else 'not found'}"
+                            f"{_key_name(k)}: {'found stable' if v else 'not found'}"
                             for k, v in sorted(levels.items())
                         ]
                         + notes
@@ -338,6 +551,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=()):
                     + f"; paper: {want[w][1]}; ours stable: {found}",
                 )
             )
+        rows += fam_rows
         for shape in sorted({n["shape"] for n in d.get("nudging", [])}):
             nud = [n for n in d["nudging"] if n["shape"] == shape]
             landed = [n["delta"] for n in nud if n["lands"]]
