@@ -282,3 +282,66 @@ def test_a_stall_below_the_worst_case_bound_stops_there_not_at_the_bound():
     for pt in br.points:
         x = pt.u[0]
         assert abs(x + x**3 - pt.p) <= 4 * _UnderestimatedCubic.LEVEL
+
+
+def _counting(prob):
+    """``prob`` whose factorisations are counted while alive: ``(prob, alive, peak)``."""
+    import weakref
+
+    alive, peak = set(), [0]
+    base = prob.factorise
+
+    def factorise(J):
+        f = base(J)
+        alive.add(id(f))
+        weakref.finalize(f, alive.discard, id(f))
+        peak[0] = max(peak[0], len(alive))
+        return f
+
+    prob.factorise = factorise
+    return prob, alive, peak
+
+
+def _four_crossings():
+    """Four uncoupled modes whose eigenvalues ``d_i - p - 0.3 sin 3p`` cross zero at growths
+    with a closed form (the roots), nonlinear in ``p``: Brent takes several iterates."""
+    d = np.array([1.0, 2.0, 3.0, 4.0])
+
+    def shift(p):
+        return d - p - 0.3 * math.sin(3 * p)
+
+    return FunctionProblem(
+        lambda u, p: shift(p) * np.asarray(u) + np.asarray(u) ** 3,
+        lambda u, p: np.diag(shift(p) + 3 * np.asarray(u) ** 2),
+        lambda u, p: -(1 + 0.9 * math.cos(3 * p)) * np.asarray(u),
+    ), d
+
+
+@pytest.mark.parametrize("keep", [1, 3, 1000])
+def test_pinpointing_holds_few_factorisations_and_finds_the_same_points(monkeypatch, keep):
+    """Each factorisation of the FE tangent holds a PARDISO handle, pooled with its memory
+    (~0.2 GB at 60k dofs, p = 5), so how many are alive at once sets a run's peak memory.
+    Brent's iterates keep theirs only while among the nearest to the latest one, and none
+    outlives its pinpointing: scipy's wrapper of the test function is a self-referencing
+    closure, so without the cyclic GC (disabled here) they lived on (measured before: 19
+    alive after the four crossings, 23 at the peak; now 0 and 7). Keeping fewer changes
+    nothing but the cost: an event at a reduced iterate is solved again."""
+    import gc
+
+    from scipy.optimize import brentq
+
+    from wrinkle.continuation import engine
+
+    monkeypatch.setattr(engine, "KEEP_FACTORISATIONS", keep)
+    base, d = _four_crossings()
+    prob, alive, peak = _counting(base)
+    gc.disable()
+    try:
+        br = continuation(prob, np.zeros(4), 0.0, Params(ds=0.3, p_max=4.5, pin_tol=1e-12))
+        left = len(alive)
+    finally:
+        gc.enable()
+    roots = [brentq(lambda p, di=di: di - p - 0.3 * math.sin(3 * p), di - 1, di + 1) for di in d]
+    assert [e.p for e in br.events] == pytest.approx(roots, rel=1e-10)
+    assert left == 0
+    assert peak[0] <= (8 if keep <= 3 else 12)  # measured 5, 7, 10

@@ -402,6 +402,33 @@ def _smallest_eigenvalue(fac, c, iterations, deflate=None):
     return lam, c
 
 
+@dataclass(frozen=True)
+class _Inertia:
+    """A pinpointing iterate's factorisation reduced to its inertia (memory: a PARDISO
+    factorisation of a p = 5 tangent at 60k dofs holds ~0.2 GB)."""
+
+    negative: int
+    singular: bool = False
+
+
+#: pinpointing iterates that keep their factorisation: the nearest to the latest one
+KEEP_FACTORISATIONS = 3
+
+
+def _keep_nearest_factorisations(solved, l_latest):
+    """Reduce the factorisations of all but the :data:`KEEP_FACTORISATIONS` iterates nearest
+    to ``l_latest`` (Brent's latest estimate) to their inertia, in place; an event taken at a
+    reduced one is solved again (:func:`_at`: full Newton from the same predictor, the same
+    state to the corrector's tolerance)."""
+    if len(solved) <= KEEP_FACTORISATIONS:
+        return
+    order = sorted(range(len(solved)), key=lambda j: abs(solved[j][0] - l_latest))
+    for j in order[KEEP_FACTORISATIONS:]:
+        fac = solved[j][3]
+        if not isinstance(fac, _Inertia):
+            solved[j] = (*solved[j][:3], _Inertia(fac.negative, bool(fac.singular)))
+
+
 def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
     """Locate the first inertia change on the step from ``a`` to ``b`` between the solved
     points ``lo`` and ``hi`` (:func:`_at` tuples). Returns ``(event, after)``, ``after`` the
@@ -437,11 +464,14 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
             return ends[l]
         e = _at(problem, a, l, prm)
         state["solved"].append(e)
+        _keep_nearest_factorisations(state["solved"], l)
         return value(e)
 
     tol = 0.1 * prm.pin_tol * max(1.0, abs(a.p)) / scale
     l_root = brentq(f, lo[0], hi[0], xtol=tol, rtol=4 * EPS, maxiter=100)
     best = min(state["solved"] or [hi], key=lambda e: abs(e[0] - l_root))
+    if isinstance(best[3], _Inertia):  # solved again from the same predictor
+        best = _at(problem, a, best[0], prm)
     l_star, u, p, fac = best
     dl = 1e-6 * max(1e-3, abs(p)) / scale
     # eigenvalues crossing up to dl beyond the located one belong to this event: its inertia
@@ -453,7 +483,13 @@ def pinpoint(problem, a: Point, b: Point, prm: Params, lo, hi, deflate=None):
         e = _at(problem, a, l_star + dl, prm)
         if e[3].negative != n_lo:
             after = e
+    if isinstance(after[3], _Inertia):  # the next search starts from it: its factorisation
+        after = _at(problem, a, after[0], prm)
     n_hi = after[3].negative
+    # brentq's wrapper of f is a self-referencing closure: f, and the iterates' factorisations
+    # it reaches, live until the cyclic GC runs, and each holds a PARDISO handle (pooled for
+    # reuse with its memory: 18 handles, 4 GB at 62k dofs, after B1). Drop them now.
+    state["solved"].clear()
     k = max(1, abs(n_hi - n_lo))
     X = fac.nulls(k, u.size)
     vecs = [X[:, j] / math.sqrt(problem.inner(X[:, j], X[:, j])) for j in range(k)]
