@@ -749,7 +749,14 @@ def _state_tie(onset, ends, outcome="stable branch", mode="period-quintupling"):
     tie["origin"] = "B1"
     tie["other"].update(g_f=onset, mode=mode, waves=3.0)
     tie["other"]["states"] = [
-        {"g_f_from": onset, "g_f_to": e, "mode": m, "waves": 3.5, "kind": "bifurcation"}
+        {
+            "g_f_from": onset,
+            "g_f_to": e,
+            "mode": m,
+            "waves": 3.5,
+            "kind": "bifurcation",
+            "outcome": "jump",
+        }
         for e, m in ends
     ]
     return tie
@@ -780,6 +787,10 @@ def test_the_states_a_ties_other_child_meets_get_an_onset_and_ends_with_bars(mon
     ends = {e["end_mode"]: e["g_f_extrapolated"] for e in oc["ends"]}
     assert ends == {"x (3.5 waves)": pytest.approx(0.23), "y (3.5 waves)": pytest.approx(0.26)}
     assert oc["range_end"]["g_f_extrapolated"] == pytest.approx(0.26)
+    assert oc["end_outcomes"] == [["jump", "jump"]] * 3
+    ties["c"][0]["other"]["states"][0]["outcome"] = "stable branch"  # the later-ending one
+    (oc,) = cv.study(point, members=members)["other_children"]
+    assert oc["end_outcomes"][2] == ["jump", "stable branch"]
     ds = cv.to_dataset(cv.study(point, members=members))
     assert float(ds["range_end_g_f_extrapolated"].sel(other_child="B1 other child")) == (
         pytest.approx(0.26)

@@ -366,6 +366,10 @@ def _fate_flag(fate):
     return fate["outcome"] == "stable branch"
 
 
+def _end_key(x):
+    return math.inf if x.get("g_f_to") is None else x["g_f_to"]
+
+
 def _state_ends(fate):
     """Where the states a fate's stable children are lose stability
     (:func:`wrinkle.path.explore._state_ends`), earliest first: ``[{g_f, mode, waves}]``
@@ -429,7 +433,8 @@ def other_children(runs, fam):
     the eigenmode there, so that one state is matched over the members: a point's +-phi
     children are distinct states on the finite model), and where the last of them does
     (``range_end``, :func:`_range_end`): the stable range ``[onset, range_end]`` with an
-    error bar on both ends."""
+    error bar on both ends; per member what each state meets there (``end_outcomes``: a
+    stable branch, or a jump)."""
     origins = []
     for r in runs:
         for t in r.get("ties", []):
@@ -456,6 +461,7 @@ def other_children(runs, fam):
             for g in groups
         ]
         followed = any((f or {}).get("states") for f in per)
+        states = [(f or {}).get("states") or [] for f in per]
         out.append(
             {
                 "origin": o,
@@ -473,6 +479,10 @@ def other_children(runs, fam):
                 "range_end": _range_end(f"{o} other child's states' end", ends, fam, runs)
                 if followed
                 else None,
+                # per member: what each state meets where it loses stability, earliest first
+                "end_outcomes": [
+                    [x.get("outcome", "-") for x in sorted(st, key=_end_key)] for st in states
+                ],
             }
         )
     return out

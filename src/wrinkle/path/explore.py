@@ -514,24 +514,35 @@ def _fate_at_loss(
         rec.stable_branch = bool(stable)
     fate = rec.fate()
     if follow_states and stable:
-        fate["states"] = _state_ends(prob, stable, sub, parent_waves)
+        fate["states"] = _state_ends(
+            prob, stable, sub, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps
+        )
     return fate
 
 
-def _state_ends(prob, stable, sub, parent_waves):
+def _state_ends(prob, stable, sub, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps):
     """Each stable child (a state off the observable path) followed from its first probe
-    steps to where it loses stability (``stop_at_instability``), that point pinpointed and its
-    eigenmode named against ``parent_waves``: per child ``{g_f_from, g_f_to, mode, waves, kind,
-    stop, runtime_s}``, ``g_f_to`` None where it stays stable to the end of the span."""
+    steps to where it loses stability (``stop_at_instability``), that point pinpointed, its
+    eigenmode named against ``parent_waves`` and its own children probed there
+    (:func:`probe_children`: a stable one, or the state's end is a jump). Per child
+    ``{g_f_from, g_f_to, mode, waves, kind, outcome, stop, runtime_s}``, ``g_f_to`` None
+    where it stays stable to the end of the span."""
     out = []
     for k in stable:
         t0 = time.perf_counter()
         br = continuation(prob, k.points[-1].u, k.points[-1].p, sub, t0=k.points[-1].tangent)
         events = k.events + br.events
         ev = next((e for e in events if e.negative_before == 0 and e.negative_after > 0), None)
-        name, waves = (None, None)
+        name, waves, outcome = None, None, STABLE_TO_END
         if ev is not None:
             name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
+            outcome = "jump"
+        if ev is not None and ev.kind == "bifurcation":
+            kids, _ = probe_children(
+                prob, ev, waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
+            )
+            if any(len(c.points) > 1 and c.points[-1].stable for c in kids):
+                outcome = "stable branch"
         out.append(
             {
                 "g_f_from": float(k.points[0].p),
@@ -539,6 +550,7 @@ def _state_ends(prob, stable, sub, parent_waves):
                 "mode": name,
                 "waves": waves,
                 "kind": "none" if ev is None else ev.kind,
+                "outcome": outcome,
                 "stop": br.stop,
                 "runtime_s": time.perf_counter() - t0,
             }

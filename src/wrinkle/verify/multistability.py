@@ -302,11 +302,12 @@ def family_flags(c, name):
     """``{(degree, mesh level): a stable state named name}`` of a p family (``c``): per
     member, True where a tie's other child meets a stable branch of that pattern, False where
     it meets that pattern without one, None where no other child meets that pattern (this
-    route does not look for it there). Keys sort as the members' accuracy, with the scene's
-    meshes at p = 3 as ``(3, level)``."""
+    route does not look for it there).
+    Keys sort as the members' accuracy, with the scene's meshes at p = 3 as ``(3, level)``."""
     out = {}
     for i, m in enumerate(c["members"]):
-        flags = [o["stable"][i] for o in c.get("other_children", []) if o["mode"][i] == name]
+        oc = c.get("other_children", [])
+        flags = [o["stable"][i] for o in oc if o["mode"][i] == name]
         key = (int(m["degree"]), int(m["mesh_level"]))
         out[key] = True if True in flags else (False if False in flags else None)
     return out
@@ -479,7 +480,13 @@ def family_rows(d, w, c, mesh):
                 ref,
                 src,
                 last,
-                f"{_g_list(labels, last['g_f'], last['mode'])}; {ends}",
+                f"{_g_list(labels, last['g_f'], last['mode'])}; {ends}; "
+                + "; ".join(
+                    f"{lab}: the states meet {', '.join(out) or '-'}"
+                    for lab, out in zip(
+                        labels, o.get("end_outcomes") or [[]] * len(labels), strict=True
+                    )
+                ),
             )
         )
     return rows
