@@ -79,3 +79,28 @@ def test_the_readme_package_map_is_generated_from_the_code():
     text = (ROOT / "README.md").read_text()
     block = text[text.index(START) + len(START) + 1 : text.index(END)]
     assert block == package_map(), "run: python -m wrinkle.layout --write README.md"
+
+
+def _search_commands(overlay, tmp_path):
+    """The ``wrinkle multistability`` commands of the paper scene's dry run with ``overlay``
+    (YAML) merged over the config."""
+    f = tmp_path / "overlay.yaml"
+    f.write_text(overlay)
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-F", "-p", "--nolock", "--configfile", str(f)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    return sorted(re.findall(r"wrinkle multistability .*$", out.stdout + out.stderr, re.M))
+
+
+def test_fig9s_families_do_not_enter_its_searches(tmp_path):
+    # the families at Fig 9's widths are jobs of their own: setting them (or the checks on
+    # other meshes) must not change the searches' commands, so not rerun their 30 min
+    base = _search_commands("scene: paper\n", tmp_path)
+    assert len(base) == 8  # the 3 searches, their 3 deflated and 2 aimed repeats on level 3
+    other = "scene: paper\nmultistability:\n  families: []\n  check_meshes: []\n"
+    assert _search_commands(other, tmp_path) == base

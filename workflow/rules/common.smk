@@ -180,11 +180,11 @@ MS_CONV_REPORT = (
     if CONV.get("on_demand_in_report")
     else []
 )
-# what a search depends on (the checks on other meshes are separate jobs)
+# what a search depends on (the checks on other meshes and the families are separate jobs)
 MULTI_RUN = {
     k: v
     for k, v in MULTI.items()
-    if k not in ("check_meshes", "check_searches", "check_deflation")
+    if k not in ("check_meshes", "check_searches", "check_deflation", "families")
 }
 
 
