@@ -383,11 +383,14 @@ def _modes(per):
     return [None if p is None or p.get("mode") is None else (p["mode"], p["waves"]) for p in per]
 
 
-def _studied(name, per, fam, runs):
-    """:func:`_quantity` of ``g_f`` over ``per`` (one dict or None per member), extrapolated
-    only where every member named the same mode, with the modes."""
+def _studied(name, per, fam, runs, finest=None):
+    """:func:`_quantity` of ``g_f`` over ``per`` (one dict or None per member), with the
+    modes, extrapolated only where the members named the same mode (all of them, or the
+    ``finest`` ones: ``mode_agrees`` says which held): different instabilities have nothing
+    to extrapolate."""
     modes = _modes(per)
-    agrees = None not in modes and len(set(modes)) == 1
+    judged = modes if finest is None else modes[-finest:]
+    agrees = None not in judged and len(set(judged)) == 1
     q = _quantity(name, per, fam, runs, "g_f")
     if not agrees:
         q.update(g_f_extrapolated=None, error_bar=None, observed_order=None, contraction=None)
@@ -404,24 +407,13 @@ def _range_end(name, ends, fam, runs):
     """Where the last of the states born at an onset loses stability, per member (the end of
     their stable ranges' union; None where a member followed none or one stays stable to the
     end of the span), extrapolated where the two finest members' last state loses it at a
-    point of the same mode (the coarsest may end another of the states: 0.06 % at Fig 9's
-    L = 5 L_crw, level 3 p = 3), with the members' modes."""
+    point of the same mode (``mode_agrees``; the coarsest may end another of the states:
+    0.06 % at Fig 9's L = 5 L_crw, level 3 p = 3), with the members' modes."""
     last = [
         None if not e or any(x["g_f"] is None for x in e) else max(e, key=lambda x: x["g_f"])
         for e in ends
     ]
-    modes = _modes(last)
-    q = _quantity(name, last, fam, runs, "g_f")
-    agrees = None not in modes[-2:] and len(set(modes[-2:])) == 1
-    if not agrees:
-        q.update(g_f_extrapolated=None, error_bar=None, observed_order=None, contraction=None)
-        q["asymptotic"] = False
-    return {
-        "mode": [None if m is None else m[0] for m in modes],
-        "waves": [None if m is None else m[1] for m in modes],
-        "finest_modes_agree": agrees,
-        **q,
-    }
+    return _studied(name, last, fam, runs, finest=2)
 
 
 def other_children(runs, fam):
@@ -519,21 +511,7 @@ def study(point: Point, family_name="p", workers=1, members=None, runs=None) -> 
     for name in names:
         per = [next((p for p in r["points"] if p["name"] == name), None) for r in runs]
         pers[name] = per
-        modes = [None if p is None else (p["mode"], p["waves"]) for p in per]
-        agrees = None not in modes and len(set(modes)) == 1
-        q = _quantity(name, per, fam, runs, "g_f")
-        if not agrees:  # different instabilities: nothing to extrapolate
-            q.update(g_f_extrapolated=None, error_bar=None, observed_order=None, contraction=None)
-            q["asymptotic"] = False
-        points.append(
-            {
-                "name": name,
-                "mode": [None if m is None else m[0] for m in modes],
-                "waves": [None if m is None else m[1] for m in modes],
-                "mode_agrees": agrees,
-                **q,
-            }
-        )
+        points.append({"name": name, **_studied(name, per, fam, runs)})
     undecided = _settle_ties(runs, points)
     for name, q in zip(names, points, strict=True):
         per = pers[name]

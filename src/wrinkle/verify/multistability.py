@@ -357,13 +357,6 @@ def _search_state(d, name, onset, rel=1e-3):
     )
 
 
-def _g_list(labels, xs, modes):
-    return "; ".join(
-        f"{lab}: {'-' if g is None else f'{g:.6f}'} ({mo})"
-        for lab, g, mo in zip(labels, xs, modes, strict=True)
-    )
-
-
 def family_rows(d, w, c, mesh):
     """Per other child of a tie in the p family ``c`` at width ``w`` (Fig 9's states off the
     loading path, :func:`wrinkle.path.convergence.other_children`): the onset ``g_f`` of the
@@ -372,8 +365,7 @@ def family_rows(d, w, c, mesh):
     decide); and where the last of those states loses stability again (the end of their
     stable range), against the scene's search state of that pattern and onset where it found
     one, else the family's p = 3 member. Against ``mesh``."""
-    from wrinkle.verify.path import CONVERGENCE_TOL
-    from wrinkle.verify.report import by_value
+    from wrinkle.verify.path import family_value_row, member_values
 
     labels = [m["label"] for m in c["members"]]
     rt = sum(m["runtime_s"] for m in c["members"])
@@ -381,34 +373,14 @@ def family_rows(d, w, c, mesh):
     rows = []
 
     def value_row(rid, what, ref, ref_src, q, note):
-        ext, bar = q["g_f_extrapolated"], q["error_bar"]
-        if ext is None or ref is None:
-            status, ours, err, ebar = UNRESOLVED, "not extrapolated", None, None
-            why = "the members did not all reach it with the same mode"
-            a, b = q["g_f"][-2:]
-            if a is not None and b is not None:
-                why += f"; the two finest {abs(b - a) / abs(b):.1e} apart"
-        else:
-            ebar = bar * abs(ext)
-            status = by_value(ref, ext, CONVERGENCE_TOL * abs(ext), ebar)
-            ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
-            why = (
-                f"contraction {q['contraction']:.3g}, observed order in p {q['observed_order']:.3g}"
-                if q["contraction"] is not None and q["observed_order"] is not None
-                else "outside the asymptotic range: bar = the larger member difference"
-            )
-        return Row(
+        return family_value_row(
             rid,
             f"{what}, against {ref_src}",
-            "-" if ref is None else f"{ref:.6f}",
-            ours,
-            status,
-            against="mesh",
-            tol=CONVERGENCE_TOL,
-            error=err,
-            error_bar=None if ebar is None else bar,
-            runtime_s=rt,
-            note=f"relative; {note}; {why}",
+            ref,
+            q,
+            rt,
+            note,
+            "the members did not all reach it with the same mode",
         )
 
     for o in c.get("other_children", []):
@@ -427,7 +399,7 @@ def family_rows(d, w, c, mesh):
                 ref,
                 src,
                 o,
-                _g_list(labels, o["g_f"], o["mode"]),
+                member_values(labels, o["g_f"], o["mode"]),
             )
         )
         word = {True: "stable", False: "unstable", None: "no verdict"}
@@ -464,7 +436,7 @@ def family_rows(d, w, c, mesh):
         else:
             ref, src = last["g_f"][0], "the family's p = 3 member"
         ends = "; ".join(
-            f"state ending {e['end_mode']}: {_g_list(labels, e['g_f'], e['mode'])}"
+            f"state ending {e['end_mode']}: {member_values(labels, e['g_f'], e['mode'])}"
             + (
                 f" -> {e['g_f_extrapolated']:.6f} +- {e['error_bar']:.1e}"
                 if e["g_f_extrapolated"] is not None
@@ -480,7 +452,7 @@ def family_rows(d, w, c, mesh):
                 ref,
                 src,
                 last,
-                f"{_g_list(labels, last['g_f'], last['mode'])}; {ends}; "
+                f"{member_values(labels, last['g_f'], last['mode'])}; {ends}; "
                 + "; ".join(
                     f"{lab}: the states meet {', '.join(out) or '-'}"
                     for lab, out in zip(

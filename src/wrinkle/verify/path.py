@@ -454,6 +454,49 @@ def _crease_row(pu, d, m, base):
 CONVERGENCE_TOL = 1e-2
 
 
+def member_values(labels, values, modes):
+    """``"3p3: 0.155259 (period-quintupling); ..."``: a family's members' ``g_f`` and modes."""
+    return "; ".join(
+        f"{lab}: {'-' if g is None else f'{g:.6f}'} ({mo})"
+        for lab, g, mo in zip(labels, values, modes, strict=True)
+    )
+
+
+def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not):
+    """A family's extrapolated ``g_f`` (``q``: :func:`wrinkle.path.convergence._quantity`)
+    against ``ref``, +- its bar, tolerance :data:`CONVERGENCE_TOL` (against the mesh);
+    ``unresolved`` where it is not extrapolated (``why_not``, with how far apart the two
+    finest members are where both have a value)."""
+    ext, bar = q["g_f_extrapolated"], q["error_bar"]
+    if ext is None or ref is None:
+        status, ours, err, ebar, why = UNRESOLVED, "not extrapolated", None, None, why_not
+        a, b = q["g_f"][-2:]
+        if a is not None and b is not None:
+            why += f"; the two finest {abs(b - a) / abs(b):.1e} apart"
+    else:
+        ebar = bar * abs(ext)
+        status = by_value(ref, ext, CONVERGENCE_TOL * abs(ext), ebar)
+        ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
+        why = (
+            f"contraction {q['contraction']:.3g}, observed order in p {q['observed_order']:.3g}"
+            if q["contraction"] is not None and q["observed_order"] is not None
+            else "outside the asymptotic range: bar = the larger member difference"
+        )
+    return Row(
+        rid,
+        quantity,
+        "-" if ref is None else f"{ref:.6f}",
+        ours,
+        status,
+        against="mesh",
+        tol=CONVERGENCE_TOL,
+        error=err,
+        error_bar=None if ebar is None else bar,
+        runtime_s=runtime_s,
+        note=f"relative; {note}; {why}",
+    )
+
+
 def convergence_rows(evidence, paths, scene_level):
     """Per p-family point (:func:`convergence_evidence`) and observable bifurcation point: the
     scene's ``g_f`` (its own exploration, level ``scene_level`` at p = 3, else the family's
@@ -484,37 +527,15 @@ def convergence_rows(evidence, paths, scene_level):
                 ref, ref_src = mine["g_f"], f"the scene's level {scene_level}"
             else:
                 ref, ref_src = q["g_f"][0], "the family's p = 3 member"
-            members = "; ".join(
-                f"{lab}: {'-' if g is None else f'{g:.6f}'} ({mo})"
-                for lab, g, mo in zip(labels, q["g_f"], q["mode"], strict=True)
-            )
-            ext, bar = q["g_f_extrapolated"], q["error_bar"]
-            if ext is None or ref is None:
-                status, ours, err, ebar = UNRESOLVED, "not extrapolated", None, None
-                why = "the members did not all find this instability with the same mode"
-            else:
-                ebar = bar * abs(ext)
-                status = by_value(ref, ext, CONVERGENCE_TOL * abs(ext), ebar)
-                ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
-                why = (
-                    f"contraction {q['contraction']:.3g}, observed order in p "
-                    f"{q['observed_order']:.3g}"
-                    if q["contraction"] is not None and q["observed_order"] is not None
-                    else "outside the asymptotic range: bar = the larger member difference"
-                )
             rows.append(
-                Row(
+                family_value_row(
                     f"{base}.{name}",
                     f"FE p family (p = 3, 4, 5 on level 3), {where}: {name} g_f against {ref_src}",
-                    "-" if ref is None else f"{ref:.6f}",
-                    ours,
-                    status,
-                    against="mesh",
-                    tol=CONVERGENCE_TOL,
-                    error=err,
-                    error_bar=None if ebar is None else bar,
-                    runtime_s=rt,
-                    note=f"relative; {members}; {why}",
+                    ref,
+                    q,
+                    rt,
+                    member_values(labels, q["g_f"], q["mode"]),
+                    "the members did not all find this instability with the same mode",
                 )
             )
             keys = ((m["degree"], m["mesh_level"]) for m in d["members"])
