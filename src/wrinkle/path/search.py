@@ -940,5 +940,45 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
             "observable state at g*: deformed surface y / h_f",
         ),
     )
+    ds = ds.assign(_saved_states(F, prob, res.g_star))
     ds.attrs.update(g_star=res.g_star, title="multistability: searches off the observable path")
     return ds
+
+
+def saved_state(f: Found, g_star):
+    """``(g, x)`` of a new state with a stable stretch, kept for following it on other
+    discretisations (:mod:`wrinkle.path.state_family`): the stretch's point nearest ``g*``
+    (the state at ``g*`` where it is stable there); None for the other finds."""
+    if not (f.new and math.isfinite(f.g_from) and f.stretch_states):
+        return None
+    return min(f.stretch_states, key=lambda s: abs(s[0] - g_star))
+
+
+def _saved_states(F, prob: BilayerProblem, g_star):
+    """The :func:`saved_state` of every find as nodal displacements on the mesh's node grid
+    (``find_state_u[find, node_row, node_col, component]``, NaN for finds not kept) with the
+    grid and the element degree: all a transfer to another mesh of the same domain needs."""
+    m = prob.model
+    grid = (m.mesh.y.size, m.mesh.x.size, 2)
+    U = np.full((len(F), *grid), np.nan)
+    G = np.full(len(F), np.nan)
+    for k, f in enumerate(F):
+        kept = saved_state(f, g_star)
+        if kept is not None:
+            G[k] = kept[0]
+            U[k] = m.full_displacement(prob.to_u(kept[1])).reshape(grid)
+    deg = {"element_degree": m.degree}
+    return {
+        "node_x": (("node_col",), m.mesh.x, {"units": "1", "long_name": "node column X1 / h_f"}),
+        "node_y": (("node_row",), m.mesh.y, {"units": "1", "long_name": "node row X2 / h_f"}),
+        "find_state_g": (
+            ("find",),
+            G,
+            {"units": "1", "long_name": "g_f of the kept state (NaN: none kept)", **deg},
+        ),
+        "find_state_u": (
+            ("find", "node_row", "node_col", "component"),
+            U,
+            {"units": "1", "long_name": "kept state: nodal displacement / h_f", **deg},
+        ),
+    }
