@@ -15,6 +15,7 @@ import sys
 import tempfile
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -783,6 +784,77 @@ def cmd_multistability(args):
 
 
 @verb(
+    "search-states",
+    "the stable states a multistability search kept, followed on a refinement family: both "
+    "ends of each one's stable stretch extrapolated with an error bar",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    option(
+        "--states",
+        required=True,
+        help="the search's netCDF (wrinkle multistability --out) with its kept states",
+    ),
+    option(
+        "--family",
+        choices=tuple(FAMILIES),
+        default="p",
+        help="the refinement family (see wrinkle convergence --family)",
+    ),
+    option(
+        "--member",
+        choices=tuple(MEMBERS),
+        default=None,
+        help="follow the states on this one member and print its run (--json)",
+    ),
+    option(
+        "--members",
+        nargs="+",
+        default=None,
+        help="the family's member runs (JSON of --member, in the family's order): combine them",
+    ),
+    OUT_OPTIONAL,
+    CONFIG,
+)
+def cmd_search_states(args):
+    from wrinkle import io
+    from wrinkle.path.convergence import Point
+    from wrinkle.path.state_family import member_run, study, to_dataset
+
+    point = Point(
+        args.mu_ratio, args.growth_ratio, args.width_over_lcrw, args.nu, args.depth_over_lcrw
+    )
+    if (args.member is None) == (args.members is None):
+        raise ValueError("give one of --member (a member's run) and --members (combine runs)")
+    if args.member is not None:
+        if not Path(args.states).is_file():
+            raise ValueError(f"--states: no such file: {args.states}")
+        res = member_run(point, args.member, args.states)
+        for s in res["states"]:
+            m = s["member"]
+            log.info(
+                f"{args.member} {s['pattern']}: "
+                + (
+                    f"{m['pattern']} stable {m['g_f_from']} ({m['from_kind']}) to "
+                    f"{m['g_f_to']} ({m['to_kind']})"
+                    if m["found"]
+                    else m["why"]
+                )
+            )
+        return res
+    try:
+        runs = [io.load_summary(f) for f in args.members]
+    except ValueError as exc:
+        raise ValueError(f"--members: {exc}") from None
+    res = study(point, args.family, runs)
+    if args.out:
+        io.write_dataset(
+            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
+        )
+    return res
+
+
+@verb(
     "convergence",
     "a refinement family of the FE discretisation: every observable bifurcation point "
     "extrapolated with its error bar, every branch's verdict (unresolved where the two "
@@ -980,6 +1052,18 @@ FIGURES = (
     option("--modes", help="fig7: exploration whose eigenmodes form panel (c)"),
     option("inputs", nargs="+"),
     option("--fe", nargs="*", default=[], help="FE point files (Figs 3, 4)"),
+    option(
+        "--states",
+        nargs="*",
+        default=[],
+        help="fig9: the search states' p-family studies (wrinkle search-states --out)",
+    ),
+    option(
+        "--ties",
+        nargs="*",
+        default=[],
+        help="fig9: the widths' p families with the ties' states (wrinkle convergence --out)",
+    ),
     STEM.but(help="output path without extension"),
 )
 def cmd_plot(args):
@@ -1017,7 +1101,7 @@ def cmd_plot(args):
     elif args.figure == "fig9":
         from wrinkle.plots import fig9
 
-        out = fig9.plot(args.inputs, args.stem)
+        out = fig9.plot(args.inputs, args.stem, args.states, args.ties)
     elif args.figure in ("fig7", "fig8", "phase3d"):
         from wrinkle.plots import phase
 

@@ -180,6 +180,19 @@ MS_CONV_REPORT = (
     if CONV.get("on_demand_in_report")
     else []
 )
+# Fig 9's search states followed on the same families (wrinkle search-states): each state the
+# scene's search kept, both ends of its stable stretch with an error bar; in the report with
+# `on_demand_in_report`
+MS_STATE_FILES = [
+    f"{R}/convergence/multistability/width~{w}/states~{f}.nc"
+    for w in (MULTI_W if MULTI.get("families") else [])
+    for f in MULTI.get("families", [])
+]
+MS_STATE_REPORT = (
+    [f[: -len(".nc")] + ".json" for f in MS_STATE_FILES]
+    if CONV.get("on_demand_in_report")
+    else []
+)
 # what a search depends on (the checks on other meshes and the families are separate jobs)
 MULTI_RUN = {
     k: v

@@ -70,4 +70,62 @@ rule convergence_point:
 
 rule convergence:
     input:
-        CONV_FILES + MS_CONV_FILES,
+        CONV_FILES + MS_CONV_FILES + MS_STATE_FILES,
+
+
+# Fig 9's search states on a family: every state the scene's search kept (its netCDF) carried
+# to each member, corrected and followed to the ends of its stable stretch (one job per
+# member), then both ends extrapolated per state (wrinkle search-states --members)
+rule search_states_member:
+    input:
+        f"{R}/multistability/width~{{w}}.nc",
+    output:
+        f"{R}/convergence/multistability/width~{{w}}/member~{{member}}.json",
+    log:
+        f"{R}/logs/convergence/multistability/width~{{w}}/member~{{member}}.log",
+    benchmark:
+        f"{R}/benchmarks/convergence/multistability/width~{{w}}/member~{{member}}.tsv"
+    wildcard_constraints:
+        member="|".join(sorted(set(CANONICAL.values()))),
+    resources:
+        mem_mb=6000,
+        runtime=60,
+    params:
+        m=MULTI,
+        nu=config["nu"],
+    shell:
+        "wrinkle search-states --mu-ratio {params.m[mu_ratio]} "
+        "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
+        "--nu {params.nu} --states {input} --member {wildcards.member} --json "
+        "> {output}.tmp 2> {log} && mv {output}.tmp {output}"
+
+
+rule search_states:
+    input:
+        states=f"{R}/multistability/width~{{w}}.nc",
+        members=lambda wc: [
+            f"{R}/convergence/multistability/width~{wc.w}/member~{m}.json"
+            for m in CONV_MEMBERS[wc.family]
+        ],
+    output:
+        nc=f"{R}/convergence/multistability/width~{{w}}/states~{{family}}.nc",
+        json=f"{R}/convergence/multistability/width~{{w}}/states~{{family}}.json",
+    log:
+        f"{R}/logs/convergence/multistability/width~{{w}}/states~{{family}}.log",
+    benchmark:
+        f"{R}/benchmarks/convergence/multistability/width~{{w}}/states~{{family}}.tsv"
+    wildcard_constraints:
+        family="|".join(FAMILIES),
+    params:
+        m=MULTI,
+        nu=config["nu"],
+        cfg=lambda wc: json.dumps(
+            {"scene": config["scene"], "nu": config["nu"], "point": dict(wc)},
+            sort_keys=True,
+        ),
+    shell:
+        "wrinkle search-states --mu-ratio {params.m[mu_ratio]} "
+        "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
+        "--nu {params.nu} --states {input.states} --family {wildcards.family} "
+        "--members {input.members} --out {output.nc} --config {params.cfg:q} --json "
+        "> {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"

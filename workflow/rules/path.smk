@@ -339,9 +339,12 @@ rule multistability_deflation_check:
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
 
+# with `on_demand_in_report` the figure adds the states' ranges on the p family (third row)
 rule fig9:
     input:
-        [f"{R}/multistability/width~{w}.nc" for w in MULTI_W],
+        ncs=[f"{R}/multistability/width~{w}.nc" for w in MULTI_W],
+        states=MS_STATE_FILES if CONV.get("on_demand_in_report") else [],
+        ties=MS_CONV_FILES if CONV.get("on_demand_in_report") else [],
     output:
         f"{R}/figures/fig9.pdf",
         report(
@@ -354,4 +357,5 @@ rule fig9:
     params:
         stem=stem,
     shell:
-        "wrinkle plot fig9 {input} --stem {params.stem} > {log} 2>&1"
+        "wrinkle plot fig9 {input.ncs} --states {input.states} --ties {input.ties} "
+        "--stem {params.stem} > {log} 2>&1"

@@ -32,6 +32,7 @@ rule verify:
         convergence=CONV_REPORT,
         convergence_on_demand=CONV_ON_DEMAND,
         multistability_convergence=MS_CONV_REPORT,
+        multistability_states=MS_STATE_REPORT,
         paper_values=config["paper_values"],
     output:
         md=report(
@@ -72,6 +73,7 @@ rule verify:
                 ("convergence", input.convergence),
                 ("convergence_on_demand", input.convergence_on_demand),
                 ("multistability_convergence", input.multistability_convergence),
+                ("multistability_states", input.multistability_states),
             )
             if v
         ),

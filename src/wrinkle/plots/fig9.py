@@ -1,6 +1,9 @@
 """Fig 9: multistability at mu_f/mu_s = 10, r_g = 2.5, L = 5, 6, 7 L_crw: the observable path,
 the stable states the imperfection-homotopy search finds off it (with their stable stretches),
-and their surfaces at the search growth g*."""
+and their surfaces at the search growth g*. Given the p family's studies (``states``:
+``wrinkle search-states``; ``ties``: ``wrinkle convergence --tie-states``), a third row draws
+each state's stable range on the converged discretisation, both ends with their error bars,
+beside the search mesh's range."""
 
 from __future__ import annotations
 
@@ -57,9 +60,78 @@ def _method_label(ds, j):
     return {"homotopy": "H", "deflation": "D", "both": "H+D"}[_method(ds, j)]
 
 
-def plot(ncs, stem):
+def _at_width(files, w):
+    """The dataset among ``files`` whose ``width_over_lcrw`` is ``w`` (None if none)."""
+    for f in files:
+        ds = open_dataset(f)
+        if np.isclose(float(ds.attrs["width_over_lcrw"]), w):
+            return ds
+    return None
+
+
+def _range(a, y, lo, hi, lo_bar, hi_bar, colour, label):
+    """A stable range ``[lo, hi]`` at height ``y``, each end with its absolute error bar
+    (NaN: not extrapolated, the end drawn open)."""
+    if np.isfinite(lo) and np.isfinite(hi):
+        a.plot([lo, hi], [y, y], "-", color=colour, lw=3.0, solid_capstyle="butt")
+    for x, e in ((lo, lo_bar), (hi, hi_bar)):
+        if np.isfinite(x):
+            a.errorbar(
+                x,
+                y,
+                xerr=e if np.isfinite(e) else None,
+                fmt="|",
+                color="k",
+                ms=6,
+                capsize=2,
+                lw=0.8,
+            )
+    a.text(1.0, y, f" {label}", transform=a.get_yaxis_transform(), fontsize=5.5, va="center")
+
+
+def _ranges_panel(a, ds, states, ties):
+    """Per state: the search mesh's stable range (grey) and the p family's extrapolated one
+    (coloured, both ends +- bar); the ties' states (black) onset to range end."""
+    y = 0
+    if ties is not None:
+        for i in range(ties.sizes.get("other_child", 0)):
+            lo, hi = (float(ties[f"{v}_g_f_extrapolated"][i]) for v in ("onset", "range_end"))
+            bars = (
+                float(ties.onset_error_bar[i]) * abs(lo),
+                float(ties.range_end_error_bar[i]) * abs(hi),
+            )
+            name = str(ties.onset_mode.values[i, -1])
+            _range(a, y, lo, hi, *bars, "k", f"{name} ({ties.other_child.values[i]})")
+            y -= 1
+    if states is not None:
+        for j in range(states.sizes.get("state", 0)):
+            lo, hi = float(states.from_g_f_extrapolated[j]), float(states.to_g_f_extrapolated[j])
+            bars = (
+                float(states.from_error_bar[j]) * abs(lo),
+                float(states.to_error_bar[j]) * abs(hi),
+            )
+            s_lo, s_hi = float(states.search_g_f_from[j]), float(states.search_g_f_to[j])
+            a.plot([s_lo, s_hi], [y + 0.25] * 2, "-", color="0.65", lw=1.0)
+            verdict = str(states.verdict.values[j])
+            colour = "tab:green" if verdict == "stable" else "tab:red"
+            _range(a, y, lo, hi, *bars, colour, f"{states.pattern.values[j]} [{verdict}]")
+            y -= 1
+    a.axvline(float(ds.attrs["g_star"]), color="tab:green", ls=":", lw=0.8)
+    a.set_yticks([])
+    a.set_xlabel(r"$g_\mathrm{f}$")
+    a.set_title(
+        "stable ranges, p = 3, 4, 5 on level 3 extrapolated (+- bar);\n"
+        "grey: the search mesh's range; black: the ties' states",
+        fontsize=7,
+    )
+
+
+def plot(ncs, stem, states=(), ties=()):
     n = len(ncs)
-    fig, ax = plt.subplots(2, n, figsize=(3.8 * n, 6.4), layout="constrained", squeeze=False)
+    rows = 3 if (states or ties) else 2
+    fig, ax = plt.subplots(
+        rows, n, figsize=(3.8 * n, 3.2 * rows), layout="constrained", squeeze=False
+    )
     for k, f in enumerate(ncs):
         ds = open_dataset(f)
         a, b = ax[0, k], ax[1, k]
@@ -107,6 +179,8 @@ def plot(ncs, stem):
         )
         b.set_xlabel(r"$x/h_\mathrm{f}$")
         b.set_yticks([])
+        if rows == 3:
+            _ranges_panel(ax[2, k], ds, _at_width(states, L), _at_width(ties, L))
     fig.suptitle(
         r"Fig 9: $\mu_\mathrm{f}/\mu_\mathrm{s}$ = 10, $r_g$ = 2.5; black: observable path "
         "(thick: stable), grey: other branches; stable states off the path found by the "

@@ -55,6 +55,7 @@ INPUT_RULES = {
     "convergence": "convergence_point",
     "convergence_on_demand": "convergence_point",
     "multistability_convergence": "convergence_point",
+    "multistability_states": "search_states",
 }
 
 
@@ -149,6 +150,7 @@ def build(paper_values_path, inputs, cfg):
             int(ms_cfg.get("mesh", scene_level)),
             files.get("multistability_search_check", []),
             files.get("multistability_convergence", []),
+            files.get("multistability_states", []),
         )
     for p in files.get("bloch", []):
         _open({"bloch": [p]}, "bloch")  # unreadable: one line naming the file and the rule

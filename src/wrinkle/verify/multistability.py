@@ -464,7 +464,100 @@ def family_rows(d, w, c, mesh):
     return rows
 
 
-def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), families=()):
+def _states_at(states, w):
+    """The search-state study (``wrinkle search-states``, JSON) at width ``w`` among the
+    paths ``states`` (None if absent)."""
+    for f in states:
+        c = load_summary(f)
+        if c.get("family") == "p" and np.isclose(float(c["width_over_lcrw"]), w):
+            return c
+    return None
+
+
+def state_id(w, s):
+    return f"{_w_id(w)}.states.{s['pattern'].replace(' ', '_')}.find{s['find']}"
+
+
+def state_rows(w, st, mesh):
+    """Per state the scene's search kept at width ``w`` (level ``mesh``), followed on the p
+    family (``st``: :func:`wrinkle.path.state_family.study`): whether it is stable somewhere
+    on the two finest members with the search's pattern, and both ends of its stable
+    stretch, extrapolated +- bar, against the search's ends (tolerance: 1 % or the search's
+    continuation step there, the larger). Against ``mesh``."""
+    from wrinkle.verify.path import family_value_row, member_values
+
+    labels = [m["label"] for m in st["members"]]
+    rt = sum(m["runtime_s"] for m in st["members"])
+    where = f"L = {w:g} L_crw (p = 3, 4, 5 on level 3)"
+    word = {"stable": "yes", "not stable": "no", UNRESOLVED: UNRESOLVED}
+    rows = []
+    for s in st["states"]:
+        rid = state_id(w, s)
+        what = f"the {s['pattern']} state of the search ({s['shape']})"
+        status = {"stable": REPRODUCED, "not stable": DIFFERS}.get(s["verdict"], UNRESOLVED)
+        rows.append(
+            Row(
+                f"{rid}.stable",
+                f"FE p family, {where}: {what} is stable somewhere, with its pattern, against "
+                f"the scene's level {mesh} search",
+                "yes",
+                word[s["verdict"]],
+                status,
+                against="mesh",
+                runtime_s=rt,
+                note=", ".join(
+                    f"{lab}: " + (f"{pat} (neg {neg} at the search's g_f)" if ok else "not found")
+                    for lab, ok, pat, neg in zip(
+                        labels, s["found"], s["member_pattern"], s["negative_at_g"], strict=True
+                    )
+                )
+                + "; the two finest members decide",
+            )
+        )
+        for end, word_end in (("from", "start"), ("to", "end")):
+            q = s[end]
+            step = s.get(f"search_step_{end}")
+            rows.append(
+                family_value_row(
+                    f"{rid}.{end}",
+                    f"FE p family, {where}: the {word_end} of {what}'s stable stretch, against "
+                    f"the scene's level {mesh} search (continuation steps"
+                    + (f" of {step:.1e} there)" if step else ")"),
+                    s[f"search_g_f_{end}"],
+                    q,
+                    rt,
+                    member_values(labels, q["g_f"], q["kind"]),
+                    "the members did not all find it stable with its pattern, or the two finest "
+                    "end it differently (" + "/".join(str(k) for k in q["kind"]) + ")",
+                    ref_resolution=step or 0.0,
+                )
+            )
+    return rows
+
+
+def _family_range(st, f):
+    """`` p family: a +- e to b +- e`` of the search find ``f`` in the state study ``st``."""
+    s = next(
+        (
+            s
+            for s in (st or {}).get("states", [])
+            if s["shape"] == f["shape"] and s["pattern"] == f.get("stable_pattern")
+        ),
+        None,
+    )
+    if s is None:
+        return ""
+    if s["verdict"] != "stable":
+        return f"; p family: {s['verdict']}"
+
+    def val(q):
+        x = q["g_f_extrapolated"]
+        return "not extrapolated" if x is None else f"{x:.6f} +- {q['error_bar']:.0e}"
+
+    return f"; p family: {val(s['from'])} to {val(s['to'])}"
+
+
+def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), families=(), states=()):
     """Fig 9 rows. ``paths``: the runs ``.../width~W.json`` on mesh level ``mesh``;
     ``checks``: the loading path of the same widths on other levels
     (``.../width~W/mesh~K.json``); ``search_checks``: searches repeated on other levels
@@ -475,7 +568,9 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
     ``families``: the p families at the widths (``wrinkle convergence --tie-states``): their
     rows (:func:`family_rows`), and their members' verdicts on the states the ties' other
     children meet join the levels (:func:`family_flags`; level 3 at p = 4, 5 is finer than
-    the scene's level 4 at p = 3)."""
+    the scene's level 4 at p = 3). ``states``: the search's states followed on the p family
+    (``wrinkle search-states``), their rows (:func:`state_rows`) and their ranges in the
+    search's row."""
     ms = pv["multistability"]
     want = {
         5.0: (["period-quintupling"], ms["L_5_Lcrw"]),
@@ -502,6 +597,8 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
         )
         fam = _family_at(families, w)
         fam_rows = [] if fam is None else family_rows(d, w, fam, mesh)
+        st = _states_at(states, w)
+        st_rows = [] if st is None else state_rows(w, st, mesh)
         for name in want.get(w, ([], ""))[0]:
             levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
             levels, scene_key = with_family(levels, mesh, fam, name)
@@ -530,7 +627,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                     + f"; paper: {want[w][1]}; ours stable: {found}",
                 )
             )
-        rows += fam_rows
+        rows += fam_rows + st_rows
         for shape in sorted({n["shape"] for n in d.get("nudging", [])}):
             nud = [n for n in d["nudging"] if n["shape"] == shape]
             landed = [n["delta"] for n in nud if n["lands"]]
@@ -568,12 +665,14 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                         f"{f['stable_pattern']} ({methods(f)}, stable "
                         f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
                         + _on_other_levels(f, srch_checks)
+                        + _family_range(st, f)
                         + ")"
                         for f in new
                     )
                     or "none",
                     CLAIM,
                     runtime_s=d["runtime_s"],
+                    evidence=["#" + r.id for r in st_rows if r.id.endswith(".stable")],
                     note="the paper names no states to compare beyond the rows above; "
                     + (f"cost: {_costs(d)}; " if _costs(d) else "")
                     + "; ".join(

@@ -462,9 +462,10 @@ def member_values(labels, values, modes):
     )
 
 
-def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not):
+def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not, ref_resolution=0.0):
     """A family's extrapolated ``g_f`` (``q``: :func:`wrinkle.path.convergence._quantity`)
-    against ``ref``, +- its bar, tolerance :data:`CONVERGENCE_TOL` (against the mesh);
+    against ``ref``, +- its bar, tolerance :data:`CONVERGENCE_TOL` or ``ref``'s own resolution
+    ``ref_resolution`` (absolute; e.g. a continuation step), the larger (against the mesh);
     ``unresolved`` where it is not extrapolated (``why_not``, with how far apart the two
     finest members are where both have a value)."""
     ext, bar = q["g_f_extrapolated"], q["error_bar"]
@@ -475,7 +476,7 @@ def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not):
             why += f"; the two finest {abs(b - a) / abs(b):.1e} apart"
     else:
         ebar = bar * abs(ext)
-        status = by_value(ref, ext, CONVERGENCE_TOL * abs(ext), ebar)
+        status = by_value(ref, ext, max(CONVERGENCE_TOL * abs(ext), ref_resolution or 0.0), ebar)
         ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
         why = (
             f"contraction {q['contraction']:.3g}, observed order in p {q['observed_order']:.3g}"

@@ -1,0 +1,516 @@
+"""The search's stable states followed on a refinement family (``wrinkle search-states``).
+
+The search (:mod:`wrinkle.path.search`) finds states off the observable path on one mesh and
+gives their stable stretches from its continuation steps, on that mesh only: an end is the
+last stable point before an unstable one, not pinpointed, and nothing says how much of the
+stretch is the mesh's. Here each state the search kept (``find_state_u`` of its dataset, at
+the growth ``find_state_g``) is carried to every member of a family by :func:`transfer`
+(exact where the member's space contains the source's: a higher degree on the same mesh; an
+interpolant otherwise), corrected there by Newton at that growth, and followed both ways in
+``g_f`` to the ends of its stable stretch (:func:`follow_state`). An end is
+
+- ``"limit"`` / ``"bifurcation"``: an eigenvalue of the tangent stiffness turns negative
+  there (inertia), the point pinpointed by the continuation engine;
+- ``"turn"``: the branch turns back in ``g_f`` while staying stable. That is a branch born at
+  a supercritical pitchfork of another state, followed through the pitchfork onto its mirror
+  image, where ``g_f(s)`` has a minimum (no eigenvalue crosses zero). The vertex of the
+  parabola through the three points around the turn locates it. By symmetry ``g_f(s)`` is
+  even in ``s`` about the pitchfork, so the vertex is off by O(ds^4).
+
+Where the corrected state is unstable (the stretch moved on this discretisation), the
+nearest stable point along its branch, within a few steps each way, starts the stretch.
+
+Per state, :func:`study` extrapolates both ends over the members (Aitken, as the path's
+points: :func:`wrinkle.refinement.study_family`) where the members found it stable with the
+search's pattern and the two finest end it the same way. The state's verdict (stable
+somewhere or not) counts where the two finest members agree, else ``unresolved``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import scipy.sparse as sp
+
+from wrinkle.continuation.engine import Params, continuation, correct
+from wrinkle.path.convergence import (
+    CANONICAL,
+    MEMBERS,
+    UNRESOLVED,
+    Point,
+    _quantity,
+    family,
+)
+
+#: steps each way along an unstable state's branch in search of a stable point
+SEEK_STEPS = 30
+#: steps each way along the stable stretch (the continuation stops at its loss of stability),
+#: taken in chunks (:func:`_follow`)
+FOLLOW_STEPS = 150
+CHUNK_STEPS = 15
+
+
+def lagrange_rows(nodes, degree, at):
+    """The matrix ``P`` with ``P @ f(nodes) = f(at)`` for every piecewise polynomial ``f`` of
+    ``degree`` on the elements ``nodes[::degree]`` (continuous Lagrange, ``degree + 1`` nodes
+    per element): sparse ``(len(at), len(nodes))``. A point outside ``[nodes[0], nodes[-1]]``
+    gets its nearest element's polynomial.
+
+    >>> x = np.array([0.0, 0.5, 1.0, 1.5, 2.0])
+    >>> np.round(lagrange_rows(x, 2, np.array([0.25, 1.75])) @ x**2, 12)
+    array([0.0625, 3.0625])
+    """
+    nodes, at = np.asarray(nodes, float), np.asarray(at, float)
+    p = int(degree)
+    if p < 1 or (nodes.size - 1) % p:
+        raise ValueError(f"{nodes.size} nodes are not elements of degree {p}")
+    edges = nodes[::p]
+    e = np.clip(np.searchsorted(edges, at, side="right") - 1, 0, edges.size - 2)
+    cols = p * e[:, None] + np.arange(p + 1)
+    local = nodes[cols]
+    basis = np.ones_like(local)
+    for a in range(p + 1):
+        for b in range(p + 1):
+            if a != b:
+                basis[:, a] *= (at - local[:, b]) / (local[:, a] - local[:, b])
+    rows = np.repeat(np.arange(at.size), p + 1)
+    return sp.csr_matrix((basis.ravel(), (rows, cols.ravel())), shape=(at.size, nodes.size))
+
+
+def transfer(U, node_x, node_y, degree, model):
+    """The free-dof displacement vector of ``model`` interpolating the nodal field ``U``
+    (``(node_row, node_col, component)`` on the tensor grid ``node_y`` x ``node_x`` of a mesh
+    of ``degree``): ``P_y U_c P_x^T`` per component (:func:`lagrange_rows`). The field is a
+    tensor product of piecewise polynomials, so this is exact wherever ``model``'s elements
+    contain it (the same element edges, a degree at least ``degree``). Constrained dofs are 0
+    in both: the constraints sit on the domain's edges, where both meshes have nodes."""
+    m = model.mesh
+    U = np.asarray(U, float)
+    if U.shape != (len(node_y), len(node_x), 2):
+        raise ValueError(f"field of shape {U.shape} is not on a {len(node_y)} x {len(node_x)} grid")
+    if not (
+        math.isclose(node_x[-1], m.x[-1], rel_tol=1e-9)
+        and math.isclose(node_y[0], m.y[0], rel_tol=1e-9)
+        and math.isclose(node_y[-1], m.y[-1], rel_tol=1e-9)
+    ):
+        raise ValueError(
+            f"the state's domain (width {node_x[-1]:.6g}, bottom {node_y[0]:.6g}) is not the "
+            f"model's (width {m.x[-1]:.6g}, bottom {m.y[0]:.6g})"
+        )
+    Px = lagrange_rows(node_x, degree, m.x)
+    Py = lagrange_rows(node_y, degree, m.y)
+    out = np.stack([Py @ (Px @ U[:, :, c].T).T for c in range(2)], axis=-1)
+    full = out.reshape(-1, 2)
+    free = model.node_dof >= 0
+    u = np.zeros(model.ndof)
+    u[model.node_dof[free]] = full[free]
+    return u
+
+
+def _params(span, max_steps, stop_at_instability):
+    g0, g1 = span
+    w = g1 - g0
+    # on a wrinkled branch the arclength is dominated by g_f; the stretches can be 1e-3 of
+    # the span wide, so the first step is well inside one
+    return Params(
+        ds=2e-4 * w,
+        ds_max=0.01 * w,
+        ds_min=1e-12,
+        p_min=g0,
+        p_max=g1,
+        max_steps=max_steps,
+        stop_at_instability=stop_at_instability,
+    )
+
+
+def _arclength(prob, pts):
+    s = [0.0]
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        du = b.u - a.u
+        s.append(s[-1] + math.sqrt(prob.inner(du, du) + (b.p - a.p) ** 2))
+    return np.array(s)
+
+
+def _turn(prob, pts):
+    """The first turn of ``g_f`` along the points (index ``j`` of the extreme point) and the
+    vertex of the parabola ``g_f(s)`` through points ``j - 1, j, j + 1``; None if none."""
+    p = np.array([q.p for q in pts])
+    d = np.diff(p)
+    j = next((i for i in range(1, len(d)) if d[i - 1] * d[i] < 0), None)
+    if j is None:
+        return None
+    s = _arclength(prob, pts[j - 1 : j + 2])
+    a, b, c = np.polyfit(s, p[j - 1 : j + 2], 2)
+    return j, float(c - b * b / (4 * a)) if a != 0 else float(p[j])
+
+
+def _refined_turn(prob, pts, j, vertex):
+    """:func:`_turn`'s vertex again from steps of an eighth of the bracket
+    ``[s_{j-1}, s_{j+1}]``: the least-squares parabola ``g_f(s)`` through them. A parabola
+    through the first, long steps (up to 1 % of the span) is off by up to 1e-5 of g_f. Steps
+    much shorter than an eighth do not help: at a pitchfork the tangent stiffness is nearly
+    singular along the branch, so the corrector's residual tolerance leaves the points'
+    growth uncertain there (1e-6 of g_f at steps of 1e-4 of the span, in the test of
+    tests/test_state_family.py), and more, shorter steps only sample that noise."""
+    a = pts[j - 1]
+    s = _arclength(prob, pts[j - 1 : j + 2])
+    h = (s[2] - s[0]) / 8
+    prm = Params(ds=h, ds_max=h, ds_min=1e-3 * h, detect=False, max_steps=10)
+    try:
+        br = continuation(prob, a.u, a.p, prm, t0=a.tangent)
+    except RuntimeError:
+        return vertex
+    pp = np.array([q.p for q in br.points])
+    ss = _arclength(prob, br.points)
+    if len(pp) < 5 or _turn(prob, br.points) is None:
+        return vertex
+    c2, c1, c0 = np.polyfit(ss, pp, 2)
+    return float(c0 - c1 * c1 / (4 * c2)) if c2 > 0 or c2 < 0 else vertex
+
+
+def stretch_end(prob, br):
+    """Where the stable stretch of ``br`` (followed from a stable point with
+    ``stop_at_instability``) ends: ``(g_f or None, kind)``, kind ``"limit"`` /
+    ``"bifurcation"`` (pinpointed loss of stability), ``"turn"`` (:func:`_turn`, stable on
+    both sides), or the branch's stop reason with None (the end was not reached)."""
+    ev = next((e for e in br.events if e.negative_before == 0 and e.negative_after > 0), None)
+    stable = br.points if ev is None else br.points[: ev.index + 1]
+    turn = _turn(prob, stable)
+    if turn is not None and (ev is None or turn[0] < ev.index):
+        return _refined_turn(prob, stable, *turn), "turn"
+    if ev is not None:
+        return float(ev.p), ev.kind
+    return None, br.stop
+
+
+def _follow(prob, x, g, span, direction):
+    """The stable stretch through ``(x, g)`` in ``direction``, in chunks of
+    :data:`CHUNK_STEPS` steps up to :data:`FOLLOW_STEPS`, ending at the first chunk that
+    reaches the stretch's end (a loss of stability, a turn, a limit of the span): a turn
+    followed on would trace the mirror image's stretch as well."""
+    from wrinkle.continuation.engine import Branch
+
+    prm = _params(span, CHUNK_STEPS, True)
+    br = continuation(prob, x, g, prm, direction=direction)
+    out = Branch(points=list(br.points), events=list(br.events), stop=br.stop)
+    while (
+        out.stop == "step budget"
+        and len(out.points) <= FOLLOW_STEPS
+        and _turn(prob, out.points) is None
+    ):
+        last = out.points[-1]
+        br = continuation(prob, last.u, last.p, prm, t0=last.tangent)
+        for ev in br.events:
+            ev.index += len(out.points) - 1
+        out.points += br.points[1:]
+        out.events += br.events
+        out.stop = br.stop
+    return out
+
+
+def _nearest_stable(prob, x, g, span):
+    """The stable point nearest ``(x, g)`` along its branch (within :data:`SEEK_STEPS` each
+    way, the nearer in ``g_f``), or None."""
+    best = None
+    for direction in (-1.0, 1.0):
+        try:
+            br = continuation(prob, x, g, _params(span, SEEK_STEPS, False), direction=direction)
+        except RuntimeError:
+            continue
+        q = next((q for q in br.points if q.stable), None)
+        if q is not None and (best is None or abs(q.p - g) < abs(best.p - g)):
+            best = q
+    return best
+
+
+def follow_state(prob, x, g, span, wavelength=None):
+    """A state ``x`` near equilibrium at ``g_f = g`` (e.g. :func:`transfer`\\ ed) corrected
+    there and followed both ways to the ends of its stable stretch (:func:`stretch_end`):
+    ``{found, negative_at_g, g_f_from, g_f_to, from_kind, to_kind, pattern, dents,
+    runtime_s}``; ``pattern``: the state's building blocks at the stretch's middle point
+    (:func:`wrinkle.path.search.block_name`). ``found`` False: no equilibrium from ``x`` at
+    ``g`` (``why``), or no stable point near it."""
+    from wrinkle.path.search import block_name, dents
+
+    t0 = time.perf_counter()
+    out = {
+        "found": False,
+        "why": "",
+        "negative_at_g": None,
+        "g_f_from": None,
+        "g_f_to": None,
+        "from_kind": None,
+        "to_kind": None,
+        "pattern": None,
+        "dents": [],
+    }
+    got = correct(prob, np.asarray(x, float), g, np.append(np.zeros(len(x)), 1.0), Params())
+    if got is None:
+        out.update(why=f"Newton did not converge at g_f = {g:.6g}", runtime_s=0.0)
+        out["runtime_s"] = time.perf_counter() - t0
+        return out
+    x, g, _, fac, _ = got
+    out["negative_at_g"] = int(fac.negative)
+    if fac.negative:
+        q = _nearest_stable(prob, x, g, span)
+        if q is None:
+            out.update(why=f"unstable at {g:.6g}, no stable point within {SEEK_STEPS} steps")
+            out["runtime_s"] = time.perf_counter() - t0
+            return out
+        x, g = q.u, q.p
+    ends, pts = [], []
+    for direction in (-1.0, 1.0):
+        br = _follow(prob, x, g, span, direction)
+        ends.append(stretch_end(prob, br))
+        pts += [q for q in br.points if q.stable]
+    (lo, lo_kind), (hi, hi_kind) = ends
+    mid_g = 0.5 * (min(q.p for q in pts) + max(q.p for q in pts))
+    mid = min(pts, key=lambda q: abs(q.p - mid_g))
+    d, blocks = dents(prob, mid.u, mid.p, wavelength or prob.model.wavelength)
+    out.update(
+        found=True,
+        g_f_from=lo,
+        g_f_to=hi,
+        from_kind=lo_kind,
+        to_kind=hi_kind,
+        pattern=block_name(blocks),
+        dents=[round(v, 3) for v in d],
+        runtime_s=time.perf_counter() - t0,
+    )
+    return out
+
+
+def kept_states(ds):
+    """The states a search dataset kept (:func:`wrinkle.path.search.saved_state`):
+    ``[{find, shape, method, pattern, g, g_f_from, g_f_to, search_step_from, search_step_to,
+    U}]`` with the grid
+    (``node_x``, ``node_y``, ``degree``) they are on."""
+    if "find_state_u" not in ds:
+        raise ValueError(
+            "--states: the search dataset keeps no states (written before find_state_u)"
+        )
+    out = []
+    which = np.asarray(ds.stretch_find.values) if "stretch_find" in ds else np.zeros(0, int)
+    for k in range(ds.sizes["find"]):
+        g = float(ds.find_state_g[k])
+        if not math.isfinite(g):
+            continue
+        st = np.sort(np.asarray(ds.stretch_g_f.values)[which == k]) if which.size else []
+        out.append(
+            {
+                "find": k,
+                "shape": str(ds.find_shape[k].values),
+                "method": str(ds.find_method[k].values),
+                "pattern": str(ds.find_stable_pattern[k].values),
+                "g": g,
+                "g_f_from": float(ds.find_g_from[k]),
+                "g_f_to": float(ds.find_g_to[k]),
+                # the search's continuation step at each end: its ends' resolution
+                "search_step_from": float(st[1] - st[0]) if len(st) > 1 else None,
+                "search_step_to": float(st[-1] - st[-2]) if len(st) > 1 else None,
+                "U": np.asarray(ds.find_state_u[k].values),
+            }
+        )
+    grid = {
+        "node_x": np.asarray(ds.node_x.values),
+        "node_y": np.asarray(ds.node_y.values),
+        "degree": int(ds.find_state_u.attrs["element_degree"]),
+    }
+    return out, grid
+
+
+def member_run(point: Point, label: str, states_path) -> dict:
+    """Every kept state of the search dataset ``states_path`` followed on member ``label``
+    (:func:`follow_state`), JSON-ready (one job each; combined by :func:`study`)."""
+    from dataclasses import asdict
+
+    from wrinkle.io import open_dataset
+    from wrinkle.path.bilayer import exploration_problem
+    from wrinkle.path.span import growth_span
+
+    if label not in MEMBERS:
+        raise ValueError(f"--member: unknown member {label!r} (known: {', '.join(MEMBERS)})")
+    label = CANONICAL[label]
+    mem = MEMBERS[label]
+    with open_dataset(states_path) as ds:
+        states, grid = kept_states(ds)
+        source = {
+            "path": str(states_path),
+            "mesh_level": ds.attrs.get("mesh_level"),
+            "degree": grid["degree"],
+            "dofs": ds.attrs.get("dofs"),
+        }
+    loc, _, model, prob = exploration_problem(
+        point.bilayer, point.width_over_lcrw, point.depth_over_lcrw, mem.level, mem.degree
+    )
+    span = growth_span(loc.g_f, point.growth_max_factor, point.growth_max)
+    t0 = time.perf_counter()
+    followed = []
+    for s in states:
+        x = prob.to_x(transfer(s["U"], grid["node_x"], grid["node_y"], grid["degree"], model))
+        r = follow_state(prob, x, s["g"], span)
+        followed.append({k: v for k, v in s.items() if k != "U"} | {"member": r})
+    member = mem.to_dict()
+    del member["value"]
+    return {
+        "member": member,
+        "point": asdict(point),
+        "source": source,
+        "dofs": model.ndof,
+        "runtime_s": time.perf_counter() - t0,
+        "states": followed,
+    }
+
+
+def _stable_verdict(found):
+    """The two finest members' verdict on a state: stable somewhere (with the search's
+    pattern) or not; ``unresolved`` where they differ."""
+    a, b = found[-2:]
+    if a is None or b is None or a != b:
+        return UNRESOLVED
+    return "stable" if b else "not stable"
+
+
+def study(point: Point, family_name, runs) -> dict:
+    """Per kept state (matched over the members by its find), both ends of its stable
+    stretch per member, extrapolated (:func:`wrinkle.convergence._quantity`) where every
+    member found it stable with the search's pattern and the two finest end it the same way
+    (``kinds_agree``), with the verdict of :func:`_stable_verdict`. JSON-ready."""
+    what, fam = family(family_name)
+    labels = [r["member"]["label"] for r in runs]
+    want = [CANONICAL.get(m.label, m.label) for m in fam]
+    if labels != want:
+        raise ValueError(
+            f"--members: the family's members are {', '.join(want)} in this order, "
+            f"got {', '.join(labels)}"
+        )
+    sources = {r["source"]["path"] for r in runs}
+    n = {len(r["states"]) for r in runs}
+    if len(n) != 1:
+        raise ValueError(f"--members: the runs followed different states ({sorted(sources)})")
+    out = []
+    for k in range(n.pop()):
+        per = [r["states"][k] for r in runs]
+        s = per[0]
+        ms = [p["member"] for p in per]
+        same = [m["found"] and m["pattern"] == s["pattern"] for m in ms]
+        row = {
+            "find": s["find"],
+            "shape": s["shape"],
+            "method": s["method"],
+            "pattern": s["pattern"],
+            "search_g_f_from": s["g_f_from"],
+            "search_g_f_to": s["g_f_to"],
+            "search_step_from": s.get("search_step_from"),
+            "search_step_to": s.get("search_step_to"),
+            "found": [m["found"] for m in ms],
+            "member_pattern": [m["pattern"] for m in ms],
+            "negative_at_g": [m["negative_at_g"] for m in ms],
+            "verdict": _stable_verdict(same),
+        }
+        for end in ("from", "to"):
+            kinds = [m[f"{end}_kind"] for m in ms]
+            vals = [{"g": m[f"g_f_{end}"]} if ok else None for m, ok in zip(ms, same, strict=True)]
+            q = _quantity(f"{s['pattern']} {end}", vals, fam, runs, "g")
+            agree = all(same) and kinds[-1] == kinds[-2] and kinds[-1] in KINDS
+            if not agree:
+                q.update(g_f_extrapolated=None, error_bar=None, observed_order=None)
+                q.update(contraction=None, asymptotic=False)
+            row[end] = {"kind": kinds, "kinds_agree": agree, **q}
+        out.append(row)
+    return {
+        "mu_ratio": point.mu_ratio,
+        "growth_ratio": point.growth_ratio,
+        "width_over_lcrw": point.width_over_lcrw,
+        "family": family_name,
+        "refines": what,
+        "source": runs[0]["source"],
+        "members": [
+            {**m.to_dict(), "dofs": r["dofs"], "runtime_s": r["runtime_s"]}
+            for m, r in zip(fam, runs, strict=True)
+        ],
+        "states": out,
+        "runtime_s": sum(r["runtime_s"] for r in runs),
+    }
+
+
+#: the ends a stretch can have that locate a point (not "parameter limit" / "step budget")
+KINDS = ("limit", "bifurcation", "turn")
+
+
+def to_dataset(res: dict):
+    """The study as a CF-style dataset over ``(state, member)``."""
+    import xarray as xr
+
+    from wrinkle.datasets import variable
+
+    def num(x):
+        return np.nan if x is None else float(x)
+
+    st = res["states"]
+    labels = [m["label"] for m in res["members"]]
+    data = {}
+    for end, word in (("from", "start"), ("to", "end")):
+        q = [s[end] for s in st]
+        data[f"g_f_{end}"] = variable(
+            ("state", "member"),
+            np.array([[num(x) for x in e["g_f"]] for e in q]).reshape(len(st), len(labels)),
+            "1",
+            f"g_f at the {word} of the state's stable stretch",
+        )
+        data[f"{end}_kind"] = variable(
+            ("state", "member"),
+            np.array([[str(k) for k in e["kind"]] for e in q], dtype=object).reshape(
+                len(st), len(labels)
+            ),
+            "1",
+            f"what the stretch's {word} is (limit, bifurcation, turn, or why not reached)",
+        )
+        for key, long in (
+            ("g_f_extrapolated", f"extrapolated g_f at the stretch's {word}"),
+            ("error_bar", f"relative error bar of the stretch's {word}"),
+            ("observed_order", f"observed order of the stretch's {word}"),
+            ("contraction", f"contraction d2/d1 of the {word}'s differences"),
+        ):
+            data[f"{end}_{key}"] = variable(("state",), [num(e[key]) for e in q], "1", long)
+        data[f"search_g_f_{end}"] = variable(
+            ("state",),
+            [num(s[f"search_g_f_{end}"]) for s in st],
+            "1",
+            f"g_f at the {word} of the stretch on the search's mesh (continuation steps)",
+        )
+    data["pattern"] = variable(("state",), [s["pattern"] for s in st], "1", "search's pattern")
+    data["member_pattern"] = variable(
+        ("state", "member"),
+        np.array([[str(p) for p in s["member_pattern"]] for s in st], dtype=object).reshape(
+            len(st), len(labels)
+        ),
+        "1",
+        "pattern on the member's stable stretch",
+    )
+    data["verdict"] = variable(
+        ("state",), [s["verdict"] for s in st], "1", "stable somewhere: two finest members"
+    )
+    data["dofs"] = variable(("member",), [m["dofs"] for m in res["members"]], "1", "dofs")
+    data["runtime"] = variable(
+        ("member",), [m["runtime_s"] for m in res["members"]], "s", "member run time"
+    )
+    ds = xr.Dataset(
+        data,
+        coords={
+            "state": ("state", [s["shape"] for s in st], {"long_name": "search", "units": "1"}),
+            "member": ("member", labels, {"long_name": "discretisation", "units": "1"}),
+        },
+    )
+    ds.attrs.update(
+        title="the search's stable states followed on a refinement family",
+        family=res["family"],
+        refines=res["refines"],
+        mu_ratio=res["mu_ratio"],
+        growth_ratio=res["growth_ratio"],
+        width_over_lcrw=res["width_over_lcrw"],
+        source=str(res["source"]["path"]),
+    )
+    return ds

@@ -1,0 +1,244 @@
+"""The search's states followed on a refinement family: the transfer between meshes, the ends
+of a stable stretch against the exploration's own pinpointing, the study over members."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from wrinkle.bilayer import Bilayer
+from wrinkle.cli import main
+from wrinkle.fe.model import BilayerModel
+from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.state_family import follow_state, lagrange_rows, study, transfer
+
+SIZE = {"length": 20.0, "depth": 60.0, "wavelength": 10.0}
+
+
+def model(level=1, degree=3):
+    return BilayerModel(Bilayer(10.0, 1.0), level=level, degree=degree, **SIZE)
+
+
+def grid_field(m, f):
+    X = m.mesh.coords()
+    return f(X[:, 0], X[:, 1]).reshape(m.mesh.y.size, m.mesh.x.size, 2)
+
+
+@pytest.mark.parametrize("p", [1, 2, 3, 5])
+def test_piecewise_lagrange_rows_reproduce_polynomials_of_their_degree(p):
+    rng = np.random.default_rng(p)
+    edges = np.sort(np.concatenate([[0.0, 3.0], rng.uniform(0, 3, 4)]))
+    pairs = zip(edges[:-1], edges[1:], strict=True)
+    nodes = np.concatenate([[edges[0]]] + [a + (b - a) * np.arange(1, p + 1) / p for a, b in pairs])
+    at = np.concatenate([rng.uniform(0, 3, 50), edges])
+    for k in range(p + 1):
+        assert lagrange_rows(nodes, p, at) @ nodes**k == pytest.approx(at**k, rel=1e-12, abs=1e-12)
+    with pytest.raises(ValueError, match="not elements of degree"):
+        lagrange_rows(nodes[:-1], p, at) if p > 1 else lagrange_rows(nodes[:-1], 0, at)
+
+
+def test_transfer_is_exact_where_the_target_space_contains_the_field():
+    """A p = 3 field to p = 5 on the same mesh and back is the identity; a field of degree
+    <= 2 in X1 and 1 in X2 (zero where the dofs are constrained) reaches another mesh level
+    exactly; a state of another domain is refused."""
+    src, hi = model(1, 3), model(1, 5)
+    rng = np.random.default_rng(0)
+    u = rng.standard_normal(src.ndof)
+    U = src.full_displacement(u).reshape(src.mesh.y.size, src.mesh.x.size, 2)
+    v = transfer(U, src.mesh.x, src.mesh.y, 3, hi)
+    V = hi.full_displacement(v).reshape(hi.mesh.y.size, hi.mesh.x.size, 2)
+    assert transfer(V, hi.mesh.x, hi.mesh.y, 5, src) == pytest.approx(u, abs=1e-11)
+
+    L, D = SIZE["length"], SIZE["depth"]
+
+    def f(x1, x2):
+        return np.column_stack([x1 * (L - x1) * (x2 + 2.0), (x2 + D) * (1.0 + 0.1 * x1)])
+
+    other = model(2, 3)
+    w = transfer(grid_field(src, f), src.mesh.x, src.mesh.y, 3, other)
+    exact = other.full_displacement(np.zeros(other.ndof))
+    free = other.node_dof >= 0
+    exact[free] = f(*other.mesh.coords().T)[free]
+    assert other.full_displacement(w) == pytest.approx(exact, rel=1e-11, abs=1e-9)
+
+    wide = BilayerModel(Bilayer(10.0, 1.0), 30.0, 60.0, 10.0, level=1)
+    with pytest.raises(ValueError, match="domain"):
+        transfer(U, src.mesh.x, src.mesh.y, 3, wide)
+
+
+@pytest.fixture(scope="module")
+def shifted_copy():
+    """The 2-wavelength model's exploration to B2 (level 1): B1, and the half-wavelength-
+    shifted wrinkle (B1's other child) with the growth where it loses stability, pinpointed
+    by the exploration's own follow of it."""
+    from wrinkle.path.explore import explore
+
+    prob = BilayerProblem(model())
+    ex = explore(prob, 0.05, 0.3, max_depth=2, log=None, crease_pathway=False)
+    branch = {b.role: b.branch for b in ex.branches}["shifted copy"]
+    return prob, ex, [p for p in branch.points if p.stable]
+
+
+def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
+    """Second method: the shifted wrinkle followed from the middle of its stretch starts at B1
+    (a turn: its branch passes the pitchfork onto the observable wrinkle, stable on both
+    sides) and loses stability at a bifurcation where the exploration's tie says. B1 is the
+    flat path's pinpointed point; the turn's vertex is located to the corrector's resolution
+    at a nearly singular tangent stiffness (a few 1e-7 of g_f, bound 5e-6). The same loss of
+    stability pinpointed from other steps lands within 5.4e-7 here (1e-9 at p = 4): near the
+    point the tangent is nearly singular too (bound 1e-6)."""
+    prob, ex, stable = shifted_copy
+    b1 = next(p for p in ex.points if p.label == "B1").g_f
+    tie = next(t for t in ex.ties if t["origin"] == "B1")
+    mid = stable[len(stable) // 2]
+    r = follow_state(prob, mid.u, mid.p, (0.05, 0.3))
+    assert r["found"] and r["negative_at_g"] == 0 and r["pattern"] == "sinusoidal"
+    assert (r["from_kind"], r["to_kind"]) == ("turn", "bifurcation")
+    assert r["g_f_from"] == pytest.approx(b1, rel=5e-6)
+    assert r["g_f_to"] == pytest.approx(tie["other_loses_at"], rel=1e-6)
+
+
+def test_a_state_transferred_to_another_mesh_is_followed_there(shifted_copy):
+    """The level-1 state on level 2 (interpolated, then corrected): its ends are level 2's,
+    as level 2's exploration pinpoints them, not level 1's."""
+    from wrinkle.path.explore import explore
+
+    prob, ex, stable = shifted_copy
+    mid = stable[len(stable) // 2]
+    m1, m2 = prob.model, model(2, 3)
+    p2 = BilayerProblem(m2)
+    U = m1.full_displacement(prob.to_u(mid.u)).reshape(m1.mesh.y.size, m1.mesh.x.size, 2)
+    x = p2.to_x(transfer(U, m1.mesh.x, m1.mesh.y, 3, m2))
+    r = follow_state(p2, x, mid.p, (0.05, 0.3))
+    ex2 = explore(p2, 0.05, 0.3, max_depth=2, log=None, crease_pathway=False)
+    tie1 = next(t for t in ex.ties if t["origin"] == "B1")["other_loses_at"]
+    tie2 = next(t for t in ex2.ties if t["origin"] == "B1")["other_loses_at"]
+    assert abs(tie2 - tie1) > 1e-4 * tie1  # the levels differ beyond the tolerances below
+    assert r["found"] and r["pattern"] == "sinusoidal"
+    assert r["g_f_to"] == pytest.approx(tie2, rel=1e-6)
+    assert r["g_f_from"] == pytest.approx(next(p.g_f for p in ex2.points if p.label == "B1"), 5e-6)
+
+
+def _run(label, ends, found=True, pattern="period-quintupling", kinds=("turn", "bifurcation")):
+    member = {
+        "found": found,
+        "pattern": pattern if found else None,
+        "negative_at_g": 0,
+        "g_f_from": ends[0],
+        "g_f_to": ends[1],
+        "from_kind": kinds[0],
+        "to_kind": kinds[1],
+    }
+    state = {
+        "find": 2,
+        "shape": "dents every 5 at 2.5",
+        "method": "homotopy",
+        "pattern": "period-quintupling",
+        "g": 0.1552,
+        "g_f_from": 0.1551,
+        "g_f_to": 0.1889,
+    }
+    return {
+        "member": {"label": label},
+        "source": {"path": "width~5.nc"},
+        "dofs": 1000,
+        "runtime_s": 1.0,
+        "states": [state | {"member": member}],
+    }
+
+
+def _study(*members):
+    from wrinkle.path.convergence import Point
+
+    return study(Point(10.0, 2.5, 5.0), "p", list(members))["states"][0]
+
+
+def test_the_study_extrapolates_both_ends_and_decides_on_the_two_finest():
+    """Members converging geometrically (contraction 0.1): Aitken's value and the bar of
+    wrinkle.refinement.study_family; a finest pair that disagrees on the state leaves it
+    unresolved and its ends without a value; ends of different kinds are not extrapolated."""
+    lo, hi = 0.15490, 0.15510
+    r = _study(
+        _run("3p3", (lo + 1e-3, hi - 1e-3)),
+        _run("3p4", (lo + 1e-4, hi - 1e-4)),
+        _run("3p5", (lo + 1e-5, hi - 1e-5)),
+    )
+    assert r["verdict"] == "stable"
+    assert r["from"]["g_f_extrapolated"] == pytest.approx(lo, abs=1e-12)
+    assert r["to"]["g_f_extrapolated"] == pytest.approx(hi, abs=1e-12)
+    assert r["from"]["contraction"] == pytest.approx(0.1)
+    # 3x the finest member's distance (above the floor, a third of the last change 9e-5)
+    assert r["from"]["error_bar"] * lo == pytest.approx(3e-5, rel=1e-6)
+
+    r = _study(
+        _run("3p3", (lo, hi)),
+        _run("3p4", (lo, hi)),
+        _run("3p5", (None, None), found=False),
+    )
+    assert r["verdict"] == "unresolved" and r["to"]["g_f_extrapolated"] is None
+    r = _study(
+        _run("3p3", (lo, hi), found=False),
+        _run("3p4", (lo, hi), pattern="blocks 3+2"),
+        _run("3p5", (lo, hi), pattern="blocks 3+2"),
+    )
+    assert r["verdict"] == "not stable"  # with the search's pattern
+    r = _study(
+        _run("3p3", (lo + 1e-3, hi)),
+        _run("3p4", (lo + 1e-4, hi), kinds=("bifurcation", "bifurcation")),
+        _run("3p5", (lo + 1e-5, hi)),
+    )
+    assert r["from"]["g_f_extrapolated"] is None and not r["from"]["kinds_agree"]
+    with pytest.raises(ValueError, match="members are 3p3, 3p4, 3p5"):
+        _study(_run("3p4", (lo, hi)), _run("3p3", (lo, hi)), _run("3p5", (lo, hi)))
+
+
+def test_bad_states_input_is_one_line(tmp_path, capsys):
+    base = ["search-states", "--mu-ratio", "10", "--growth-ratio", "2.5", "--width-over-lcrw"]
+    rc = main([*base, "5", "--states", str(tmp_path / "none.nc"), "--member", "3p4"])
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1 and "--states: no such file" in err
+    xr.Dataset({"find_g": ("find", [0.1])}).to_netcdf(tmp_path / "old.nc")
+    rc = main([*base, "5", "--states", str(tmp_path / "old.nc"), "--member", "3p4"])
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1 and "keeps no states" in err
+    rc = main([*base, "5", "--states", str(tmp_path / "old.nc")])
+    err = capsys.readouterr().err
+    assert rc == 1 and "one of --member" in err
+    (tmp_path / "a.json").write_text(json.dumps(_run("3p3", (0.1, 0.2))))
+    rc = main([*base, "5", "--states", "x", "--members", str(tmp_path / "a.json")])
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1 and "members are 3p3, 3p4, 3p5" in err
+
+
+def test_a_search_states_rows_can_come_out_against_the_search():
+    """The report's rows of a followed state: stable (the two finest decide), both ends
+    against the level-4 search's, tolerance 1 % or the search's step there (the larger):
+    a range end 22 % off differs, one within the step is reproduced, one the members end
+    differently is unresolved; the search's claim row carries the family's range."""
+    from wrinkle.path.convergence import Point
+    from wrinkle.verify import multistability as vm
+
+    lo, hi = 0.15490, 0.15510
+    runs = [
+        _run(lab, (lo + d, hi - d)) for lab, d in (("3p3", 1e-3), ("3p4", 1e-4), ("3p5", 1e-5))
+    ]
+    st = study(Point(10.0, 2.5, 5.0), "p", runs)
+    st["states"][0]["search_step_to"] = 1.8e-5
+    rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}
+    rid = "multistability.L5.states.period-quintupling.find2"
+    assert rows[f"{rid}.stable"].status == "reproduced"
+    assert rows[f"{rid}.from"].status == "reproduced"  # 0.1551 against 0.1549 +- 2e-5: < 1 %
+    assert rows[f"{rid}.to"].status == "differs"  # 0.1889 against 0.1551
+    st["states"][0]["search_g_f_to"] = 0.15512
+    st["states"][0]["search_g_f_from"] = 0.1530  # 1.2 % below: differs at 1 % ...
+    rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}
+    assert rows[f"{rid}.to"].status == "reproduced" and rows[f"{rid}.from"].status == "differs"
+    st["states"][0]["search_step_from"] = 3e-3  # ... but not within the search's step
+    assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "reproduced"
+    runs[2]["states"][0]["member"]["to_kind"] = "limit"
+    st = study(Point(10.0, 2.5, 5.0), "p", runs)
+    rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}
+    assert rows[f"{rid}.to"].status == "unresolved" and rows[f"{rid}.stable"].status == "reproduced"
+    find = {"shape": "dents every 5 at 2.5", "stable_pattern": "period-quintupling"}
+    assert vm._family_range(st, find) == "; p family: 0.154900 +- 2e-04 to not extrapolated"
