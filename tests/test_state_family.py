@@ -215,7 +215,8 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     """The report's rows of a followed state: stable (the two finest decide), both ends
     against the level-4 search's, tolerance 1 % or the search's step there (the larger):
     a range end 22 % off differs, one within the step is reproduced, one the members end
-    differently is unresolved; the search's claim row carries the family's range."""
+    differently is unresolved, one where the search's follow stopped has nothing to compare
+    (a claim, with its bar); the search's claim row carries the family's range."""
     from wrinkle.path.convergence import Point
     from wrinkle.verify import multistability as vm
 
@@ -236,6 +237,9 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     assert rows[f"{rid}.to"].status == "reproduced" and rows[f"{rid}.from"].status == "differs"
     st["states"][0]["search_step_from"] = 3e-3  # ... but not within the search's step
     assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "reproduced"
+    st["states"][0]["search_ends"] = ["restabilised", ""]  # its follow ran out of steps
+    to = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.to"]
+    assert to.status == "claim" and "not an end" in to.note and to.error_bar is not None
     runs[2]["states"][0]["member"]["to_kind"] = "limit"
     st = study(Point(10.0, 2.5, 5.0), "p", runs)
     rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}

@@ -225,13 +225,45 @@ def _nearest_stable(prob, x, g, span):
     return best
 
 
-def follow_state(prob, x, g, span, wavelength=None):
+#: relative offsets of the growths a transferred state is corrected at, in turn, where Newton
+#: at its own growth fails or lands on another pattern: the state need not exist there on
+#: this discretisation (Fig 9's quintupling at L = 5 L_crw is born 1.6e-4 above the level-4
+#: search's g* on level 3 at p = 3)
+LADDER = (0.0, 1e-4, -1e-4, 3e-4, -3e-4, 1e-3, -1e-3, 3e-3, -3e-3, 1e-2, -1e-2)
+
+
+def _pattern(prob, x, g, wavelength):
+    from wrinkle.path.search import block_name, dents
+
+    return block_name(dents(prob, x, g, wavelength or prob.model.wavelength)[1])
+
+
+def _corrected(prob, x, g, pattern=None, wavelength=None):
+    """Newton from ``x`` at the growths ``g (1 + LADDER)`` in turn: the first equilibrium of
+    ``pattern`` (any, without one), else the first one found; the engine's ``correct``
+    result or None."""
+    e_p = np.append(np.zeros(len(x)), 1.0)
+    first = None
+    for r in LADDER:
+        got = correct(prob, x, g * (1.0 + r), e_p, Params())
+        if got is None:
+            continue
+        if pattern is None or _pattern(prob, got[0], got[1], wavelength) == pattern:
+            return got
+        first = first or got
+    return first
+
+
+def follow_state(prob, x, g, span, wavelength=None, pattern=None):
     """A state ``x`` near equilibrium at ``g_f = g`` (e.g. :func:`transfer`\\ ed) corrected
-    there and followed both ways to the ends of its stable stretch (:func:`stretch_end`):
+    there (:func:`_corrected`: nearby growths where that fails or lands on another pattern
+    than ``pattern``) and followed both ways to the ends of its stable stretch
+    (:func:`stretch_end`):
     ``{found, negative_at_g, g_f_from, g_f_to, from_kind, to_kind, pattern, dents,
     runtime_s}``; ``pattern``: the state's building blocks at the stretch's middle point
-    (:func:`wrinkle.path.search.block_name`). ``found`` False: no equilibrium from ``x`` at
-    ``g`` (``why``), or no stable point near it."""
+    (:func:`wrinkle.path.search.block_name`); ``g_f_corrected``: the growth Newton converged
+    at. ``found`` False: no equilibrium from ``x`` near ``g`` (``why``), or no stable point
+    near it."""
     from wrinkle.path.search import block_name, dents
 
     t0 = time.perf_counter()
@@ -245,13 +277,15 @@ def follow_state(prob, x, g, span, wavelength=None):
         "to_kind": None,
         "pattern": None,
         "dents": [],
+        "g_f_corrected": None,
     }
-    got = correct(prob, np.asarray(x, float), g, np.append(np.zeros(len(x)), 1.0), Params())
+    got = _corrected(prob, np.asarray(x, float), g, pattern, wavelength)
     if got is None:
-        out.update(why=f"Newton did not converge at g_f = {g:.6g}", runtime_s=0.0)
+        out["why"] = f"Newton did not converge within {LADDER[-1]:.0%} of g_f = {g:.6g}"
         out["runtime_s"] = time.perf_counter() - t0
         return out
     x, g, _, fac, _ = got
+    out["g_f_corrected"] = g
     out["negative_at_g"] = int(fac.negative)
     if fac.negative:
         q = _nearest_stable(prob, x, g, span)
@@ -307,6 +341,9 @@ def kept_states(ds):
                 "g": g,
                 "g_f_from": float(ds.find_g_from[k]),
                 "g_f_to": float(ds.find_g_to[k]),
+                # why the search's stretch ends there ("stability lost", "restabilised": an
+                # end; "", "step budget", "parameter limit": its follow stopped first)
+                "search_ends": str(ds.find_ends[k].values).split(" / "),
                 # the search's continuation step at each end: its ends' resolution
                 "search_step_from": float(st[1] - st[0]) if len(st) > 1 else None,
                 "search_step_to": float(st[-1] - st[-2]) if len(st) > 1 else None,
@@ -350,7 +387,7 @@ def member_run(point: Point, label: str, states_path) -> dict:
     followed = []
     for s in states:
         x = prob.to_x(transfer(s["U"], grid["node_x"], grid["node_y"], grid["degree"], model))
-        r = follow_state(prob, x, s["g"], span)
+        r = follow_state(prob, x, s["g"], span, pattern=s["pattern"])
         followed.append({k: v for k, v in s.items() if k != "U"} | {"member": r})
     member = mem.to_dict()
     del member["value"]
@@ -405,6 +442,7 @@ def study(point: Point, family_name, runs) -> dict:
             "search_g_f_to": s["g_f_to"],
             "search_step_from": s.get("search_step_from"),
             "search_step_to": s.get("search_step_to"),
+            "search_ends": s.get("search_ends"),
             "found": [m["found"] for m in ms],
             "member_pattern": [m["pattern"] for m in ms],
             "negative_at_g": [m["negative_at_g"] for m in ms],

@@ -514,25 +514,36 @@ def state_rows(w, st, mesh):
                 + "; the two finest members decide",
             )
         )
-        for end, word_end in (("from", "start"), ("to", "end")):
+        for i, (end, word_end) in enumerate((("from", "start"), ("to", "end"))):
             q = s[end]
             step = s.get(f"search_step_{end}")
-            rows.append(
-                family_value_row(
-                    f"{rid}.{end}",
-                    f"FE p family, {where}: the {word_end} of {what}'s stable stretch, against "
-                    f"the scene's level {mesh} search (continuation steps"
-                    + (f" of {step:.1e} there)" if step else ")"),
-                    s[f"search_g_f_{end}"],
-                    q,
-                    rt,
-                    member_values(labels, q["g_f"], q["kind"]),
-                    "the members did not all find it stable with its pattern, or the two finest "
-                    "end it differently (" + "/".join(str(k) for k in q["kind"]) + ")",
-                    ref_resolution=step or 0.0,
-                )
+            reason = (s.get("search_ends") or ["stability lost"] * 2)[i]
+            row = family_value_row(
+                f"{rid}.{end}",
+                f"FE p family, {where}: the {word_end} of {what}'s stable stretch, against "
+                f"the scene's level {mesh} search (continuation steps"
+                + (f" of {step:.1e} there)" if step else ")"),
+                s[f"search_g_f_{end}"],
+                q,
+                rt,
+                member_values(labels, q["g_f"], q["kind"]),
+                "the members did not all find it stable with its pattern, or the two finest "
+                "end it differently (" + "/".join(str(k) for k in q["kind"]) + ")",
+                ref_resolution=step or 0.0,
             )
+            if reason not in SEARCH_ENDS and row.status != UNRESOLVED:
+                # the search's follow stopped before the stretch ended: no reference value
+                row.status = CLAIM
+                row.note += (
+                    f"; the search's stretch stops here for {reason or 'its step budget'} "
+                    "(not an end of it): no reference to compare"
+                )
+            rows.append(row)
     return rows
+
+
+#: why a search's stable stretch ends where its end is one (the others: its follow stopped)
+SEARCH_ENDS = ("stability lost", "restabilised")
 
 
 def _family_range(st, f):
