@@ -182,7 +182,7 @@ def test_the_study_extrapolates_both_ends_and_decides_on_the_two_finest():
         _run("3p4", (lo, hi), pattern="blocks 3+2"),
         _run("3p5", (lo, hi), pattern="blocks 3+2"),
     )
-    assert r["verdict"] == "not stable"  # with the search's pattern
+    assert r["verdict"] == "unresolved"  # not found with the search's pattern: not absent
     r = _study(
         _run("3p3", (lo + 1e-3, hi)),
         _run("3p4", (lo + 1e-4, hi), kinds=("bifurcation", "bifurcation")),
@@ -221,9 +221,7 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     from wrinkle.verify import multistability as vm
 
     lo, hi = 0.15490, 0.15510
-    runs = [
-        _run(lab, (lo + d, hi - d)) for lab, d in (("3p3", 1e-3), ("3p4", 1e-4), ("3p5", 1e-5))
-    ]
+    runs = [_run(lab, (lo + d, hi - d)) for lab, d in (("3p3", 1e-3), ("3p4", 1e-4), ("3p5", 1e-5))]
     st = study(Point(10.0, 2.5, 5.0), "p", runs)
     st["states"][0]["search_step_to"] = 1.8e-5
     rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}

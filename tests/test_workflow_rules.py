@@ -81,20 +81,21 @@ def test_the_readme_package_map_is_generated_from_the_code():
     assert block == package_map(), "run: python -m wrinkle.layout --write README.md"
 
 
-def _search_commands(overlay, tmp_path):
-    """The ``wrinkle multistability`` commands of the paper scene's dry run with ``overlay``
-    (YAML) merged over the config."""
+def _search_commands(overlay, tmp_path, verb="multistability", targets=()):
+    """The ``wrinkle <verb>`` commands of the paper scene's dry run (of ``targets``, default
+    the scene) with ``overlay`` (YAML) merged over the config."""
     f = tmp_path / "overlay.yaml"
     f.write_text(overlay)
     out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "-F", "-p", "--nolock", "--configfile", str(f)],
+        [sys.executable, "-m", "snakemake", *targets, "-n", "-F", "-p", "--nolock"]
+        + ["--configfile", str(f)],
         cwd=ROOT,
         capture_output=True,
         text=True,
         timeout=300,
     )
     assert out.returncode == 0, out.stderr[-2000:]
-    return sorted(re.findall(r"wrinkle multistability .*$", out.stdout + out.stderr, re.M))
+    return sorted(re.findall(rf"wrinkle {verb} .*$", out.stdout + out.stderr, re.M))
 
 
 def test_fig9s_families_do_not_enter_its_searches(tmp_path):
@@ -104,3 +105,19 @@ def test_fig9s_families_do_not_enter_its_searches(tmp_path):
     assert len(base) == 8  # the 3 searches, their 3 deflated and 2 aimed repeats on level 3
     other = "scene: paper\nmultistability:\n  families: []\n  check_meshes: []\n"
     assert _search_commands(other, tmp_path) == base
+
+
+def test_fig9s_search_states_are_followed_on_the_p_family_on_demand(tmp_path):
+    # `snakemake convergence`: each width's kept states on the p family's three members (one
+    # job each) and one study; with on_demand_in_report the report and Fig 9 take them
+    runs = _search_commands("scene: paper\n", tmp_path, "search-states", ["convergence"])
+    members = [c for c in runs if "--member " in c]
+    assert len(members) == 9 and len(runs) == 12
+    assert {re.search(r"--member (\S+)", c).group(1) for c in members} == {"3p3", "3p4", "3p5"}
+    assert all("--states results/paper/multistability/width~" in c for c in runs)
+    on = "scene: paper\nconvergence:\n  on_demand_in_report: true\n  on_demand_families: []\n"
+    fig9 = _search_commands(on, tmp_path, "plot fig9")
+    assert len(fig9) == 1 and fig9[0].count("states~p.nc") == 3 and "family~p.nc" in fig9[0]
+    verify = _search_commands(on, tmp_path, "verify")
+    assert len(verify) == 1 and "multistability_states=" in verify[0]
+    assert "multistability_states=" not in _search_commands("scene: paper\n", tmp_path, "verify")[0]

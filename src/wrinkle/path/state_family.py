@@ -238,19 +238,45 @@ def _pattern(prob, x, g, wavelength):
     return block_name(dents(prob, x, g, wavelength or prob.model.wavelength)[1])
 
 
+def _homotopy(prob, x, g):
+    """The Newton homotopy ``R(y, g) - delta R(x, g) = 0`` from ``y = x`` at ``delta = 1``
+    followed to ``delta = 0`` (:func:`wrinkle.path.search.remove_imperfection`): the
+    equilibrium the interpolant deforms into, where Newton from it wanders off or fails
+    (a transfer from another mesh starts 1e-3 of ``|dR/dg|`` off equilibrium); None if
+    ``delta`` turns back first."""
+    from wrinkle.path.search import remove_imperfection
+
+    y, _ = remove_imperfection(prob, np.array(prob.residual(x, g), float), 1.0, g, x)
+    if y is None:
+        return None
+    return y, g, 0, prob.factorise(prob.jacobian(y, g)), None
+
+
 def _corrected(prob, x, g, pattern=None, wavelength=None):
-    """Newton from ``x`` at the growths ``g (1 + LADDER)`` in turn: the first equilibrium of
+    """An equilibrium from ``x`` at the growths ``g (1 + LADDER)`` in turn, by Newton and,
+    where Newton fails or lands on another pattern, by :func:`_homotopy`: the first one of
     ``pattern`` (any, without one), else the first one found; the engine's ``correct``
-    result or None."""
+    result ``(x, g, iterations, factorisation, _)`` or None."""
     e_p = np.append(np.zeros(len(x)), 1.0)
+
+    def newton(gr):
+        return correct(prob, x, gr, e_p, Params(newton_maxit=25))
+
+    def homotopy(gr):
+        return _homotopy(prob, x, gr)
+
     first = None
     for r in LADDER:
-        got = correct(prob, x, g * (1.0 + r), e_p, Params())
-        if got is None:
-            continue
-        if pattern is None or _pattern(prob, got[0], got[1], wavelength) == pattern:
-            return got
-        first = first or got
+        for solve in (newton, homotopy):
+            try:
+                got = solve(g * (1.0 + r))
+            except RuntimeError:
+                got = None
+            if got is None:
+                continue
+            if pattern is None or _pattern(prob, got[0], got[1], wavelength) == pattern:
+                return got
+            first = first or got
     return first
 
 
@@ -402,12 +428,11 @@ def member_run(point: Point, label: str, states_path) -> dict:
 
 
 def _stable_verdict(found):
-    """The two finest members' verdict on a state: stable somewhere (with the search's
-    pattern) or not; ``unresolved`` where they differ."""
-    a, b = found[-2:]
-    if a is None or b is None or a != b:
-        return UNRESOLVED
-    return "stable" if b else "not stable"
+    """The two finest members' verdict on a state: ``stable`` where both found it stable
+    somewhere with the search's pattern, else ``unresolved``: a state not found from the
+    transferred one (Newton or the homotopy landing on another state, or none) is not shown
+    absent."""
+    return "stable" if all(found[-2:]) and len(found) >= 2 else UNRESOLVED
 
 
 def study(point: Point, family_name, runs) -> dict:

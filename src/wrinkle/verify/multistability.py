@@ -489,12 +489,12 @@ def state_rows(w, st, mesh):
     labels = [m["label"] for m in st["members"]]
     rt = sum(m["runtime_s"] for m in st["members"])
     where = f"L = {w:g} L_crw (p = 3, 4, 5 on level 3)"
-    word = {"stable": "yes", "not stable": "no", UNRESOLVED: UNRESOLVED}
+    word = {"stable": "yes", UNRESOLVED: UNRESOLVED}
     rows = []
     for s in st["states"]:
         rid = state_id(w, s)
         what = f"the {s['pattern']} state of the search ({s['shape']})"
-        status = {"stable": REPRODUCED, "not stable": DIFFERS}.get(s["verdict"], UNRESOLVED)
+        status = REPRODUCED if s["verdict"] == "stable" else UNRESOLVED
         rows.append(
             Row(
                 f"{rid}.stable",
