@@ -829,19 +829,7 @@ def cmd_search_states(args):
     if args.member is not None:
         if not Path(args.states).is_file():
             raise ValueError(f"--states: no such file: {args.states}")
-        res = member_run(point, args.member, args.states)
-        for s in res["states"]:
-            m = s["member"]
-            log.info(
-                f"{args.member} {s['pattern']}: "
-                + (
-                    f"{m['pattern']} stable {m['g_f_from']} ({m['from_kind']}) to "
-                    f"{m['g_f_to']} ({m['to_kind']})"
-                    if m["found"]
-                    else m["why"]
-                )
-            )
-        return res
+        return member_run(point, args.member, args.states)  # logs each state followed
     try:
         runs = [io.load_summary(f) for f in args.members]
     except ValueError as exc:

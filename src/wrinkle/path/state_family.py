@@ -28,6 +28,7 @@ somewhere or not) counts where the two finest members agree, else ``unresolved``
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 
@@ -43,6 +44,8 @@ from wrinkle.path.convergence import (
     _quantity,
     family,
 )
+
+logger = logging.getLogger(__name__)
 
 #: steps each way along an unstable state's branch in search of a stable point
 SEEK_STEPS = 30
@@ -109,7 +112,7 @@ def transfer(U, node_x, node_y, degree, model):
     return u
 
 
-def _params(span, max_steps, stop_at_instability):
+def _params(span, max_steps, stop_at_instability, detect=True):
     g0, g1 = span
     w = g1 - g0
     # on a wrinkled branch the arclength is dominated by g_f; the stretches can be 1e-3 of
@@ -122,6 +125,7 @@ def _params(span, max_steps, stop_at_instability):
         p_max=g1,
         max_steps=max_steps,
         stop_at_instability=stop_at_instability,
+        detect=detect,
     )
 
 
@@ -216,7 +220,9 @@ def _nearest_stable(prob, x, g, span):
     best = None
     for direction in (-1.0, 1.0):
         try:
-            br = continuation(prob, x, g, _params(span, SEEK_STEPS, False), direction=direction)
+            # each point's inertia is known without pinpointing its changes
+            prm = _params(span, SEEK_STEPS, False, detect=False)
+            br = continuation(prob, x, g, prm, direction=direction)
         except RuntimeError:
             continue
         q = next((q for q in br.points if q.stable), None)
@@ -253,8 +259,9 @@ def _homotopy(prob, x, g):
 
 
 def _corrected(prob, x, g, pattern=None, wavelength=None):
-    """An equilibrium from ``x`` at the growths ``g (1 + LADDER)`` in turn, by Newton and,
-    where Newton fails or lands on another pattern, by :func:`_homotopy`: the first one of
+    """An equilibrium from ``x`` at the growths ``g (1 + LADDER)`` in turn, by Newton and, at
+    ``g`` itself where Newton fails or lands on another pattern, by :func:`_homotopy`: the
+    first one of
     ``pattern`` (any, without one), else the first one found; the engine's ``correct``
     result ``(x, g, iterations, factorisation, _)`` or None."""
     e_p = np.append(np.zeros(len(x)), 1.0)
@@ -267,7 +274,8 @@ def _corrected(prob, x, g, pattern=None, wavelength=None):
 
     first = None
     for r in LADDER:
-        for solve in (newton, homotopy):
+        # the homotopy (a continuation, 5-20 factorisations) at the search's own growth only
+        for solve in (newton, homotopy) if r == 0 else (newton,):
             try:
                 got = solve(g * (1.0 + r))
             except RuntimeError:
@@ -415,6 +423,16 @@ def member_run(point: Point, label: str, states_path) -> dict:
         x = prob.to_x(transfer(s["U"], grid["node_x"], grid["node_y"], grid["degree"], model))
         r = follow_state(prob, x, s["g"], span, pattern=s["pattern"])
         followed.append({k: v for k, v in s.items() if k != "U"} | {"member": r})
+        logger.info(
+            f"{label} {s['pattern']} ({s['shape']}): "
+            + (
+                f"{r['pattern']} stable {r['g_f_from']} ({r['from_kind']}) to {r['g_f_to']} "
+                f"({r['to_kind']})"
+                if r["found"]
+                else r["why"]
+            )
+            + f", {r['runtime_s']:.0f} s"
+        )
     member = mem.to_dict()
     del member["value"]
     return {

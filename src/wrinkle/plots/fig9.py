@@ -69,11 +69,13 @@ def _at_width(files, w):
     return None
 
 
-def _range(a, y, lo, hi, lo_bar, hi_bar, colour, label):
-    """A stable range ``[lo, hi]`` at height ``y``, each end with its absolute error bar
-    (NaN: not extrapolated, the end drawn open)."""
+def _range(a, y, lo, hi, lo_bar, hi_bar, colour, label, finest=(np.nan, np.nan)):
+    """A stable range ``[lo, hi]`` at height ``y``, each end with its absolute error bar;
+    where an end is not extrapolated (NaN), the finest member's range ``finest``, dashed."""
     if np.isfinite(lo) and np.isfinite(hi):
         a.plot([lo, hi], [y, y], "-", color=colour, lw=3.0, solid_capstyle="butt")
+    elif np.isfinite(finest).all():
+        a.plot(finest, [y, y], "--", color=colour, lw=1.2)
     for x, e in ((lo, lo_bar), (hi, hi_bar)):
         if np.isfinite(x):
             a.errorbar(
@@ -91,7 +93,8 @@ def _range(a, y, lo, hi, lo_bar, hi_bar, colour, label):
 
 def _ranges_panel(a, ds, states, ties):
     """Per state: the search mesh's stable range (grey) and the p family's extrapolated one
-    (coloured, both ends +- bar); the ties' states (black) onset to range end."""
+    (green where the two finest members find it stable, else red; both ends +- bar; dashed:
+    not extrapolated, the finest member's); the ties' states (black) onset to range end."""
     y = 0
     if ties is not None:
         for i in range(ties.sizes.get("other_child", 0)):
@@ -114,7 +117,8 @@ def _ranges_panel(a, ds, states, ties):
             a.plot([s_lo, s_hi], [y + 0.25] * 2, "-", color="0.65", lw=1.0)
             verdict = str(states.verdict.values[j])
             colour = "tab:green" if verdict == "stable" else "tab:red"
-            _range(a, y, lo, hi, *bars, colour, f"{states.pattern.values[j]} [{verdict}]")
+            finest = (float(states.g_f_from[j, -1]), float(states.g_f_to[j, -1]))
+            _range(a, y, lo, hi, *bars, colour, f"{states.pattern.values[j]} [{verdict}]", finest)
             y -= 1
     a.axvline(float(ds.attrs["g_star"]), color="tab:green", ls=":", lw=0.8)
     a.set_yticks([])
