@@ -294,10 +294,10 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None):
     than ``pattern``) and followed both ways to the ends of its stable stretch
     (:func:`stretch_end`):
     ``{found, negative_at_g, g_f_from, g_f_to, from_kind, to_kind, pattern, dents,
-    runtime_s}``; ``pattern``: the state's building blocks at the stretch's middle point
-    (:func:`wrinkle.path.search.block_name`); ``g_f_corrected``: the growth Newton converged
-    at. ``found`` False: no equilibrium from ``x`` near ``g`` (``why``), or no stable point
-    near it."""
+    runtime_s}``; ``pattern``: the state's building blocks at the stretch's end away from a
+    turn, else its middle (:func:`wrinkle.path.search.block_name`); ``g_f_corrected``: the
+    growth Newton converged at. ``found`` False: no equilibrium from ``x`` near ``g``
+    (``why``), or no stable point near it."""
     from wrinkle.path.search import block_name, dents
 
     t0 = time.perf_counter()
@@ -334,9 +334,12 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None):
         ends.append(stretch_end(prob, br))
         pts += [q for q in br.points if q.stable]
     (lo, lo_kind), (hi, hi_kind) = ends
-    mid_g = 0.5 * (min(q.p for q in pts) + max(q.p for q in pts))
-    mid = min(pts, key=lambda q: abs(q.p - mid_g))
-    d, blocks = dents(prob, mid.u, mid.p, wavelength or prob.model.wavelength)
+    # named away from a turn: a state born at a pitchfork has a modulation growing from 0
+    # there, and a stretch of 1e-3 of g_f (Fig 9's quintupling on level 3 at p = 5) is too
+    # short for it to show at its middle (its troughs read 3+2 there)
+    pts.sort(key=lambda q: q.p)
+    at = pts[-1] if lo_kind == "turn" else pts[0] if hi_kind == "turn" else pts[len(pts) // 2]
+    d, blocks = dents(prob, at.u, at.p, wavelength or prob.model.wavelength)
     out.update(
         found=True,
         g_f_from=lo,
