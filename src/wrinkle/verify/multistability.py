@@ -531,7 +531,7 @@ def state_rows(w, st, mesh):
                 "end it differently (" + "/".join(str(k) for k in q["kind"]) + ")",
                 ref_resolution=step or 0.0,
             )
-            if reason not in SEARCH_ENDS and row.status != UNRESOLVED:
+            if reason not in SEARCH_ENDS and q["g_f_extrapolated"] is not None:
                 # the search's follow stopped before the stretch ended: no reference value
                 row.status = CLAIM
                 row.note += (
