@@ -290,7 +290,8 @@ def _key_name(k):
 
 
 def _family_at(families, w):
-    """The p family's summary at width ``w`` among ``families`` (None if absent)."""
+    """The p family's summary at width ``w`` among ``families`` (None if absent): a
+    ``wrinkle convergence`` or a ``wrinkle search-states`` study."""
     for f in families:
         c = load_summary(f)
         if c.get("family") == "p" and np.isclose(float(c["width_over_lcrw"]), w):
@@ -464,16 +465,6 @@ def family_rows(d, w, c, mesh):
     return rows
 
 
-def _states_at(states, w):
-    """The search-state study (``wrinkle search-states``, JSON) at width ``w`` among the
-    paths ``states`` (None if absent)."""
-    for f in states:
-        c = load_summary(f)
-        if c.get("family") == "p" and np.isclose(float(c["width_over_lcrw"]), w):
-            return c
-    return None
-
-
 def state_id(w, s):
     return f"{_w_id(w)}.states.{s['pattern'].replace(' ', '_')}.find{s['find']}"
 
@@ -608,7 +599,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
         )
         fam = _family_at(families, w)
         fam_rows = [] if fam is None else family_rows(d, w, fam, mesh)
-        st = _states_at(states, w)
+        st = _family_at(states, w)  # the same lookup: a p study at width w
         st_rows = [] if st is None else state_rows(w, st, mesh)
         for name in want.get(w, ([], ""))[0]:
             levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
