@@ -120,6 +120,45 @@ def test_a_state_transferred_to_another_mesh_is_followed_there(shifted_copy):
     assert r["g_f_from"] == pytest.approx(next(p.g_f for p in ex2.points if p.label == "B1"), 5e-6)
 
 
+def test_a_member_seeds_the_next_one_degree_up(shifted_copy, tmp_path):
+    """The chain p -> p + 1: the stretch's middle point a member keeps is a stable
+    equilibrium inside its stretch, stored on the member's node grid and read back as a seed
+    exactly (the same model: identity to 1e-11). One degree up on the same mesh, followed from
+    that seed, the state ends where p = 4's own exploration pinpoints its loss of stability
+    (the tie's other child), not where p = 3's does; a seed of other states is refused."""
+    from wrinkle.path.explore import explore
+    from wrinkle.path.state_family import member_dataset, seed_states
+
+    prob, ex, stable = shifted_copy
+    mid = stable[len(stable) // 2]
+    r = follow_state(prob, mid.u, mid.p, (0.05, 0.3), keep=True)
+    g, x = r["kept"]
+    assert r["g_f_from"] < g < r["g_f_to"]
+    assert prob.factorise(prob.jacobian(x, g)).negative == 0
+    assert np.linalg.norm(prob.residual(x, g)) < 1e-8 * np.linalg.norm(prob.residual(x, 1.1 * g))
+
+    states = [{"find": 3, "pattern": "sinusoidal"}]
+    run = {"member": {"label": "1p3"}, "source": {"path": "s.nc"}, "states": states}
+    member_dataset(run, {3: (g, x)}, prob.model, prob).to_netcdf(tmp_path / "m.nc")
+    ds = xr.open_dataset(tmp_path / "m.nc")
+    seeds, grid = seed_states(ds, states)
+    m3 = prob.model
+    back = transfer(seeds[3][1], grid["node_x"], grid["node_y"], grid["degree"], m3)
+    assert seeds[3][0] == g and back == pytest.approx(prob.to_u(x), abs=1e-11)
+    with pytest.raises(ValueError, match="--seed: its states are not the search's"):
+        seed_states(ds, [{"find": 3, "pattern": "blocks 3+2"}])
+
+    p4 = BilayerProblem(model(1, 4))
+    y = p4.to_x(transfer(seeds[3][1], grid["node_x"], grid["node_y"], 3, p4.model))
+    r4 = follow_state(p4, y, g, (0.05, 0.3))
+    ex4 = explore(p4, 0.05, 0.3, max_depth=2, log=None, crease_pathway=False)
+    tie3 = next(t for t in ex.ties if t["origin"] == "B1")["other_loses_at"]
+    tie4 = next(t for t in ex4.ties if t["origin"] == "B1")["other_loses_at"]
+    assert abs(tie4 - tie3) > 1e-5 * tie3  # the degrees differ beyond the tolerance below
+    assert r4["found"] and r4["pattern"] == "sinusoidal" and r4["to_kind"] == "bifurcation"
+    assert r4["g_f_to"] == pytest.approx(tie4, rel=1e-6)
+
+
 def _run(label, ends, found=True, pattern="period-quintupling", kinds=("turn", "bifurcation")):
     member = {
         "found": found,

@@ -114,6 +114,14 @@ def test_fig9s_search_states_are_followed_on_the_p_family_on_demand(tmp_path):
     members = [c for c in runs if "--member " in c]
     assert len(members) == 9 and len(runs) == 12
     assert {re.search(r"--member (\S+)", c).group(1) for c in members} == {"3p3", "3p4", "3p5"}
+    # each member starts from the previous one's states (3p3 from the search's only)
+    seeds = {
+        re.search(r"width~(\d+).nc --member (\S+)", c).groups(): re.search(r"--seed (\S+)", c)
+        for c in members
+    }
+    assert all((seeds[w, "3p3"] is None) for w in ("5", "6", "7"))
+    assert seeds["6", "3p5"].group(1).endswith("width~6/states~p/member~3p4.nc")
+    assert seeds["7", "3p4"].group(1).endswith("width~7/states~p/member~3p3.nc")
     assert all("--states results/paper/multistability/width~" in c for c in runs)
     on = "scene: paper\nconvergence:\n  on_demand_in_report: true\n  on_demand_families: []\n"
     fig9 = _search_commands(on, tmp_path, "plot fig9")

@@ -805,7 +805,14 @@ def cmd_multistability(args):
         "--member",
         choices=tuple(MEMBERS),
         default=None,
-        help="follow the states on this one member and print its run (--json)",
+        help="follow the states on this one member and print its run (--json); with --out "
+        "write its states (the next member's --seed)",
+    ),
+    option(
+        "--seed",
+        default=None,
+        help="with --member: the previous member's states (its --out); a state starts there "
+        "where that member found it, else from the search's",
     ),
     option(
         "--members",
@@ -827,9 +834,13 @@ def cmd_search_states(args):
     if (args.member is None) == (args.members is None):
         raise ValueError("give one of --member (a member's run) and --members (combine runs)")
     if args.member is not None:
-        if not Path(args.states).is_file():
-            raise ValueError(f"--states: no such file: {args.states}")
-        return member_run(point, args.member, args.states)  # logs each state followed
+        for name, f in (("--states", args.states), ("--seed", args.seed)):
+            if f is not None and not Path(f).is_file():
+                raise ValueError(f"{name}: no such file: {f}")
+        # logs each state followed
+        return member_run(point, args.member, args.states, args.seed, args.out)
+    if args.seed is not None:
+        raise ValueError("--seed: only with --member (a member's run)")
     try:
         runs = [io.load_summary(f) for f in args.members]
     except ValueError as exc:

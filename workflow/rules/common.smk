@@ -193,6 +193,16 @@ MS_STATE_REPORT = (
     if CONV.get("on_demand_in_report")
     else []
 )
+
+
+def previous_member_states(wc):
+    """The states of the family's previous member (its --seed): none for the first member."""
+    members = CONV_MEMBERS[wc.family]
+    k = members.index(wc.member)
+    d = f"{R}/convergence/multistability/width~{wc.w}/states~{wc.family}"
+    return {"seed": f"{d}/member~{members[k - 1]}.nc"} if k else {}
+
+
 # what a search depends on (the checks on other meshes and the families are separate jobs)
 MULTI_RUN = {
     k: v

@@ -75,36 +75,42 @@ rule convergence:
 
 # Fig 9's search states on a family: every state the scene's search kept (its netCDF) carried
 # to each member, corrected and followed to the ends of its stable stretch (one job per
-# member), then both ends extrapolated per state (wrinkle search-states --members)
+# member, each started from the previous member's states where it found them: --seed), then
+# both ends extrapolated per state (wrinkle search-states --members)
 rule search_states_member:
     input:
-        f"{R}/multistability/width~{{w}}.nc",
+        unpack(previous_member_states),
+        states=f"{R}/multistability/width~{{w}}.nc",
     output:
-        f"{R}/convergence/multistability/width~{{w}}/member~{{member}}.json",
+        json=f"{R}/convergence/multistability/width~{{w}}/states~{{family}}/member~{{member}}.json",
+        nc=f"{R}/convergence/multistability/width~{{w}}/states~{{family}}/member~{{member}}.nc",
     log:
-        f"{R}/logs/convergence/multistability/width~{{w}}/member~{{member}}.log",
+        f"{R}/logs/convergence/multistability/width~{{w}}/states~{{family}}/member~{{member}}.log",
     benchmark:
-        f"{R}/benchmarks/convergence/multistability/width~{{w}}/member~{{member}}.tsv"
+        f"{R}/benchmarks/convergence/multistability/width~{{w}}/states~{{family}}/member~{{member}}.tsv"
     wildcard_constraints:
         member="|".join(sorted(set(CANONICAL.values()))),
+        family="|".join(FAMILIES),
     resources:
         mem_mb=6000,
         runtime=60,
     params:
         m=MULTI,
         nu=config["nu"],
+        seed=lambda wc, input: f"--seed {input.seed}" if "seed" in input.keys() else "",
     shell:
         "wrinkle search-states --mu-ratio {params.m[mu_ratio]} "
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
-        "--nu {params.nu} --states {input} --member {wildcards.member} --json "
-        "> {output}.tmp 2> {log} && mv {output}.tmp {output}"
+        "--nu {params.nu} --states {input.states} --member {wildcards.member} {params.seed} "
+        "--out {output.nc} --json > {output.json}.tmp 2> {log} "
+        "&& mv {output.json}.tmp {output.json}"
 
 
 rule search_states:
     input:
         states=f"{R}/multistability/width~{{w}}.nc",
         members=lambda wc: [
-            f"{R}/convergence/multistability/width~{wc.w}/member~{m}.json"
+            f"{R}/convergence/multistability/width~{wc.w}/states~{wc.family}/member~{m}.json"
             for m in CONV_MEMBERS[wc.family]
         ],
     output:

@@ -288,7 +288,7 @@ def _corrected(prob, x, g, pattern=None, wavelength=None):
     return first
 
 
-def follow_state(prob, x, g, span, wavelength=None, pattern=None):
+def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
     """A state ``x`` near equilibrium at ``g_f = g`` (e.g. :func:`transfer`\\ ed) corrected
     there (:func:`_corrected`: nearby growths where that fails or lands on another pattern
     than ``pattern``) and followed both ways to the ends of its stable stretch
@@ -297,7 +297,8 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None):
     runtime_s}``; ``pattern``: the state's building blocks at the stretch's end away from a
     turn, else its middle (:func:`wrinkle.path.search.block_name`); ``g_f_corrected``: the
     growth Newton converged at. ``found`` False: no equilibrium from ``x`` near ``g``
-    (``why``), or no stable point near it."""
+    (``why``), or no stable point near it. ``keep``: also ``kept = (g_f, x)``, the stable
+    stretch's middle point (by ``g_f``), which seeds the next member (:func:`member_run`)."""
     from wrinkle.path.search import block_name, dents
 
     t0 = time.perf_counter()
@@ -350,6 +351,9 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None):
         dents=[round(v, 3) for v in d],
         runtime_s=time.perf_counter() - t0,
     )
+    if keep:
+        mid = pts[len(pts) // 2]
+        out["kept"] = (float(mid.p), np.asarray(mid.u, float))
     return out
 
 
@@ -395,11 +399,88 @@ def kept_states(ds):
     return out, grid
 
 
-def member_run(point: Point, label: str, states_path) -> dict:
+def seed_states(ds, states):
+    """The states a member run kept (:func:`member_dataset`) as seeds for the next member:
+    ``({find: (g, U)}, grid)``, checked to be of the search whose ``states``
+    (:func:`kept_states`) the run follows (one line naming ``--seed`` otherwise)."""
+    if "state_u" not in ds or "find" not in ds.coords:
+        raise ValueError("--seed: not a member run's states (wrinkle search-states --member --out)")
+    ours = {s["find"]: s["pattern"] for s in states}
+    finds = [int(k) for k in ds.find.values]
+    patterns = [str(v) for v in ds.pattern.values]
+    if any(ours.get(k) != pat for k, pat in zip(finds, patterns, strict=True)):
+        raise ValueError(f"--seed: its states are not the search's ({ds.attrs.get('source')})")
+    seeds = {
+        k: (float(ds.state_g[n]), np.asarray(ds.state_u[n].values)) for n, k in enumerate(finds)
+    }
+    grid = {
+        "node_x": np.asarray(ds.node_x.values),
+        "node_y": np.asarray(ds.node_y.values),
+        "degree": int(ds.state_u.attrs["element_degree"]),
+    }
+    return seeds, grid
+
+
+def member_dataset(run, kept, model, prob):
+    """A member run's states found with the search's pattern, each at its stable stretch's
+    middle (:func:`follow_state` ``keep``), as nodal displacements on the member's node grid:
+    the next member's seeds (:func:`seed_states`)."""
+    import xarray as xr
+
+    from wrinkle.datasets import variable
+
+    m = model
+    grid = (m.mesh.y.size, m.mesh.x.size, 2)
+    finds = sorted(kept)
+    U = np.zeros((len(finds), *grid))
+    for n, k in enumerate(finds):
+        U[n] = m.full_displacement(prob.to_u(kept[k][1])).reshape(grid)
+    by_find = {s["find"]: s for s in run["states"]}
+    deg = {"element_degree": m.degree}
+    ds = xr.Dataset(
+        {
+            "state_g": variable(("find",), [kept[k][0] for k in finds], "1", "g_f of the state"),
+            "state_u": (
+                ("find", "node_row", "node_col", "component"),
+                U,
+                {"units": "1", "long_name": "state: nodal displacement / h_f", **deg},
+            ),
+            "pattern": variable(
+                ("find",), [by_find[k]["pattern"] for k in finds], "1", "search's pattern"
+            ),
+            "node_x": variable(("node_col",), m.mesh.x, "1", "node column X1 / h_f"),
+            "node_y": variable(("node_row",), m.mesh.y, "1", "node row X2 / h_f"),
+        },
+        coords={"find": ("find", np.array(finds, int), {"units": "1", "long_name": "search find"})},
+    )
+    ds.attrs.update(
+        title="a member's followed search states (seeds of the next member)",
+        member=run["member"]["label"],
+        source=str(run["source"]["path"]),
+    )
+    return ds
+
+
+def _starts(s, grid, seeds, seed_grid):
+    """Where a state's follow on a member starts, in turn: the previous member's state (a
+    seed, exact on the same mesh one degree up), then the search's."""
+    if s["find"] in seeds:
+        g, U = seeds[s["find"]]
+        yield "seed", U, g, seed_grid
+    yield "search", s["U"], s["g"], grid
+
+
+def member_run(point: Point, label: str, states_path, seed_path=None, out=None) -> dict:
     """Every kept state of the search dataset ``states_path`` followed on member ``label``
-    (:func:`follow_state`), JSON-ready (one job each; combined by :func:`study`)."""
+    (:func:`follow_state`), JSON-ready (one job each; combined by :func:`study`). With
+    ``seed_path`` (the previous member's ``out``: :func:`member_dataset`) a state starts from
+    the previous member's where that one found it with the search's pattern (the search's
+    state where that fails): one degree up on the same mesh the previous member's field is
+    in the space, so Newton starts from a state that differs by the discretisation only, not
+    by a transfer from the search's mesh. ``out``: write this member's states there."""
     from dataclasses import asdict
 
+    from wrinkle import io
     from wrinkle.io import open_dataset
     from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.span import growth_span
@@ -416,29 +497,51 @@ def member_run(point: Point, label: str, states_path) -> dict:
             "degree": grid["degree"],
             "dofs": ds.attrs.get("dofs"),
         }
+    seeds, seed_grid = {}, None
+    if seed_path is not None:
+        with open_dataset(seed_path) as ds:
+            seeds, seed_grid = seed_states(ds, states)
+        source["seed"] = str(seed_path)
     loc, _, model, prob = exploration_problem(
         point.bilayer, point.width_over_lcrw, point.depth_over_lcrw, mem.level, mem.degree
     )
     span = growth_span(loc.g_f, point.growth_max_factor, point.growth_max)
     t0 = time.perf_counter()
-    followed = []
+    followed, kept = [], {}
     for s in states:
-        x = prob.to_x(transfer(s["U"], grid["node_x"], grid["node_y"], grid["degree"], model))
-        r = follow_state(prob, x, s["g"], span, pattern=s["pattern"])
+        tried = []
+        for start, U, g, gr in _starts(s, grid, seeds, seed_grid):
+            x = prob.to_x(transfer(U, gr["node_x"], gr["node_y"], gr["degree"], model))
+            r = follow_state(prob, x, g, span, pattern=s["pattern"], keep=True)
+            r["start"] = start
+            tried.append(r)
+            if r["found"] and r["pattern"] == s["pattern"]:
+                break
+        # the first start that found the search's pattern, else the first that found a state
+        r = next(
+            (t for t in tried if t["found"] and t["pattern"] == s["pattern"]),
+            next((t for t in tried if t["found"]), tried[0]),
+        )
+        r["starts_tried"] = [t["start"] for t in tried]
+        state = r.pop("kept", None)
+        for t in tried:
+            t.pop("kept", None)
+        if r["found"] and r["pattern"] == s["pattern"]:
+            kept[s["find"]] = state
         followed.append({k: v for k, v in s.items() if k != "U"} | {"member": r})
         logger.info(
-            f"{label} {s['pattern']} ({s['shape']}): "
+            f"{label} {s['pattern']} ({s['shape']}, from the {r['start']}): "
             + (
                 f"{r['pattern']} stable {r['g_f_from']} ({r['from_kind']}) to {r['g_f_to']} "
                 f"({r['to_kind']})"
                 if r["found"]
                 else r["why"]
             )
-            + f", {r['runtime_s']:.0f} s"
+            + f", {sum(t['runtime_s'] for t in tried):.0f} s"
         )
     member = mem.to_dict()
     del member["value"]
-    return {
+    run = {
         "member": member,
         "point": asdict(point),
         "source": source,
@@ -446,6 +549,9 @@ def member_run(point: Point, label: str, states_path) -> dict:
         "runtime_s": time.perf_counter() - t0,
         "states": followed,
     }
+    if out is not None:
+        io.write_dataset(member_dataset(run, kept, model, prob), out, runtime_s=run["runtime_s"])
+    return run
 
 
 def _stable_verdict(found):
