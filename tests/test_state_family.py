@@ -244,6 +244,27 @@ def test_bad_states_input_is_one_line(tmp_path, capsys):
     rc = main([*base, "5", "--states", str(tmp_path / "old.nc")])
     err = capsys.readouterr().err
     assert rc == 1 and "one of --member" in err
+    with pytest.raises(SystemExit) as e:
+        main([*base, "5", "--states", str(tmp_path / "old.nc"), "--seed", "x.nc"])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and err.count("\n") == 1 and "--seed: only with --member" in err
+    rc = main([*base, "5", "--states", str(tmp_path / "old.nc"), "--member", "3p4", "--seed", "x"])
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1 and "--seed: no such file" in err
+    rc = main(
+        [
+            *base,
+            "5",
+            "--states",
+            str(tmp_path / "old.nc"),
+            "--member",
+            "3p4",
+            "--seed",
+            str(tmp_path / "old.nc"),
+        ]
+    )
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1 and "keeps no states" in err
     (tmp_path / "a.json").write_text(json.dumps(_run("3p3", (0.1, 0.2))))
     rc = main([*base, "5", "--states", "x", "--members", str(tmp_path / "a.json")])
     err = capsys.readouterr().err

@@ -839,8 +839,6 @@ def cmd_search_states(args):
                 raise ValueError(f"{name}: no such file: {f}")
         # logs each state followed
         return member_run(point, args.member, args.states, args.seed, args.out)
-    if args.seed is not None:
-        raise ValueError("--seed: only with --member (a member's run)")
     try:
         runs = [io.load_summary(f) for f in args.members]
     except ValueError as exc:
@@ -1443,8 +1441,13 @@ ORDERED = (("mu_min", "mu_max"), ("rg_min", "rg_max"), ("lo", "hi"))
 def inconsistent(args) -> str | None:
     """One line for options that are each valid but not together (a reversed range, one
     member with a family's output)."""
-    if getattr(args, "member", None) is not None and (args.out or args.members):
-        return "--member runs one member (its JSON on stdout): not with --out or --members"
+    if getattr(args, "member", None) is not None:
+        if args.verb == "search-states" and args.members:
+            return "--member runs one member (its JSON on stdout): not with --members"
+        if args.verb != "search-states" and (args.out or args.members):
+            return "--member runs one member (its JSON on stdout): not with --out or --members"
+    elif getattr(args, "seed", None) is not None:
+        return "--seed: only with --member (a member's run)"
     for lo, hi in ORDERED:
         a, b = getattr(args, lo, None), getattr(args, hi, None)
         if a is not None and b is not None and not a < b:
