@@ -13,8 +13,9 @@ rule convergence_member:
     wildcard_constraints:
         member="|".join(sorted(set(CANONICAL.values()))),
     resources:
-        # measured peaks: p <= 5 at most 5.3 GB, p = 6 4.5-7.5 GB (L = 4 L_crw)
-        mem_mb=lambda wc: 8000 if wc.member.endswith("p6") else 6000,
+        # measured peaks (L = 4 L_crw): p <= 5 at most 5.3 GB before the pinpointing freed
+        # its iterates' factorisations (1d853ce), p = 6 2.7-3.0 GB after it at all six points
+        mem_mb=6000,
         runtime=30,
     params:
         nu=config["nu"],
