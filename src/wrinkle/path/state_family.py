@@ -597,6 +597,8 @@ def study(point: Point, family_name, runs) -> dict:
             "search_ends": s.get("search_ends"),
             "found": [m["found"] for m in ms],
             "member_pattern": [m["pattern"] for m in ms],
+            # where each member's follow started: the previous member's state or the search's
+            "member_start": [m.get("start", "search") for m in ms],
             "negative_at_g": [m["negative_at_g"] for m in ms],
             "verdict": _stable_verdict(same),
         }
@@ -679,6 +681,14 @@ def to_dataset(res: dict):
         ),
         "1",
         "pattern on the member's stable stretch",
+    )
+    data["member_start"] = variable(
+        ("state", "member"),
+        np.array([[str(p) for p in s["member_start"]] for s in st], dtype=object).reshape(
+            len(st), len(labels)
+        ),
+        "1",
+        "where the member's follow started (seed: the previous member's state; search)",
     )
     data["verdict"] = variable(
         ("state",), [s["verdict"] for s in st], "1", "stable somewhere: two finest members"

@@ -497,9 +497,16 @@ def state_rows(w, st, mesh):
                 against="mesh",
                 runtime_s=rt,
                 note=", ".join(
-                    f"{lab}: " + (f"{pat} (neg {neg} at the search's g_f)" if ok else "not found")
-                    for lab, ok, pat, neg in zip(
-                        labels, s["found"], s["member_pattern"], s["negative_at_g"], strict=True
+                    f"{lab}: "
+                    + (f"{pat} ({neg} negative where corrected, " if ok else "not found (")
+                    + f"from the {start})"
+                    for lab, ok, pat, neg, start in zip(
+                        labels,
+                        s["found"],
+                        s["member_pattern"],
+                        s["negative_at_g"],
+                        s.get("member_start", ["search"] * len(labels)),
+                        strict=True,
                     )
                 )
                 + "; the two finest members decide",
