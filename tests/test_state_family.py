@@ -121,9 +121,10 @@ def test_a_state_transferred_to_another_mesh_is_followed_there(shifted_copy):
 
 
 def test_a_member_seeds_the_next_one_degree_up(shifted_copy, tmp_path):
-    """The chain p -> p + 1: the stretch's middle point a member keeps is a stable
-    equilibrium inside its stretch, stored on the member's node grid and read back as a seed
-    exactly (the same model: identity to 1e-11). One degree up on the same mesh, followed from
+    """The chain p -> p + 1: the point a member keeps (where its follow started: here the
+    given stable state) is a stable equilibrium inside its stretch, stored on the member's
+    node grid and read back as a seed exactly (the same model: identity to 1e-11). One degree
+    up on the same mesh, followed from
     that seed, the state ends where p = 4's own exploration pinpoints its loss of stability
     (the tie's other child), not where p = 3's does; a seed of other states is refused."""
     from wrinkle.path.explore import explore
@@ -133,7 +134,7 @@ def test_a_member_seeds_the_next_one_degree_up(shifted_copy, tmp_path):
     mid = stable[len(stable) // 2]
     r = follow_state(prob, mid.u, mid.p, (0.05, 0.3), keep=True)
     g, x = r["kept"]
-    assert r["g_f_from"] < g < r["g_f_to"]
+    assert r["g_f_from"] < g < r["g_f_to"] and g == pytest.approx(mid.p, rel=1e-12)
     assert prob.factorise(prob.jacobian(x, g)).negative == 0
     assert np.linalg.norm(prob.residual(x, g)) < 1e-8 * np.linalg.norm(prob.residual(x, 1.1 * g))
 

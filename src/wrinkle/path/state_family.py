@@ -298,7 +298,10 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
     turn, else its middle (:func:`wrinkle.path.search.block_name`); ``g_f_corrected``: the
     growth Newton converged at. ``found`` False: no equilibrium from ``x`` near ``g``
     (``why``), or no stable point near it. ``keep``: also ``kept = (g_f, x)``, the stable
-    stretch's middle point (by ``g_f``), which seeds the next member (:func:`member_run`)."""
+    point the follow started from (the corrected state, or the stable point nearest it),
+    which seeds the next member (:func:`member_run`): the search's growth stays the anchor
+    along the chain, inside every member's stretch where the stretches shrink with p (the
+    middle of the 3+2's at L = 5 on p = 3, 0.166, lies beyond p = 4's end, 0.160)."""
     from wrinkle.path.search import block_name, dents
 
     t0 = time.perf_counter()
@@ -329,6 +332,7 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
             out["runtime_s"] = time.perf_counter() - t0
             return out
         x, g = q.u, q.p
+    start = (float(g), np.array(x, float))
     ends, pts = [], []
     for direction in (-1.0, 1.0):
         br = _follow(prob, x, g, span, direction)
@@ -352,8 +356,7 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
         runtime_s=time.perf_counter() - t0,
     )
     if keep:
-        mid = pts[len(pts) // 2]
-        out["kept"] = (float(mid.p), np.asarray(mid.u, float))
+        out["kept"] = start
     return out
 
 
@@ -422,9 +425,9 @@ def seed_states(ds, states):
 
 
 def member_dataset(run, kept, model, prob):
-    """A member run's states found with the search's pattern, each at its stable stretch's
-    middle (:func:`follow_state` ``keep``), as nodal displacements on the member's node grid:
-    the next member's seeds (:func:`seed_states`)."""
+    """A member run's states found with the search's pattern, each at the stable point its
+    follow started from (:func:`follow_state` ``keep``), as nodal displacements on the
+    member's node grid: the next member's seeds (:func:`seed_states`)."""
     import xarray as xr
 
     from wrinkle.datasets import variable
