@@ -19,6 +19,9 @@ interpolant otherwise), corrected there by Newton at that growth, and followed b
 
 Where the corrected state is unstable (the stretch moved on this discretisation), the
 nearest stable point along its branch, within a few steps each way, starts the stretch.
+A member after the first starts from the previous member's state where that one found it
+(``--seed``, :func:`member_run`): one degree up on the same mesh it is in the member's space,
+so the two states differ by the discretisation only; the search's state where that fails.
 
 Per state, :func:`study` extrapolates both ends over the members (Aitken, as the path's
 points: :func:`wrinkle.refinement.study_family`) where the members found it stable with the
