@@ -649,6 +649,12 @@ def to_dataset(res: dict):
 
     st = res["states"]
     labels = [m["label"] for m in res["members"]]
+
+    def per_member(rows, long_name):
+        """A text variable over (state, member) from one list per state."""
+        text = np.array([[str(v) for v in r] for r in rows], dtype=object)
+        return variable(("state", "member"), text.reshape(len(st), len(labels)), "1", long_name)
+
     data = {}
     for end, word in (("from", "start"), ("to", "end")):
         q = [s[end] for s in st]
@@ -658,12 +664,8 @@ def to_dataset(res: dict):
             "1",
             f"g_f at the {word} of the state's stable stretch",
         )
-        data[f"{end}_kind"] = variable(
-            ("state", "member"),
-            np.array([[str(k) for k in e["kind"]] for e in q], dtype=object).reshape(
-                len(st), len(labels)
-            ),
-            "1",
+        data[f"{end}_kind"] = per_member(
+            [e["kind"] for e in q],
             f"what the stretch's {word} is (limit, bifurcation, turn, or why not reached)",
         )
         for key, long in (
@@ -680,20 +682,11 @@ def to_dataset(res: dict):
             f"g_f at the {word} of the stretch on the search's mesh (continuation steps)",
         )
     data["pattern"] = variable(("state",), [s["pattern"] for s in st], "1", "search's pattern")
-    data["member_pattern"] = variable(
-        ("state", "member"),
-        np.array([[str(p) for p in s["member_pattern"]] for s in st], dtype=object).reshape(
-            len(st), len(labels)
-        ),
-        "1",
-        "pattern on the member's stable stretch",
+    data["member_pattern"] = per_member(
+        [s["member_pattern"] for s in st], "pattern on the member's stable stretch"
     )
-    data["member_start"] = variable(
-        ("state", "member"),
-        np.array([[str(p) for p in s["member_start"]] for s in st], dtype=object).reshape(
-            len(st), len(labels)
-        ),
-        "1",
+    data["member_start"] = per_member(
+        [s["member_start"] for s in st],
         "where the member's follow started (seed: the previous member's state; search)",
     )
     data["verdict"] = variable(
