@@ -110,7 +110,8 @@ multistability:               # Fig 9: stable states off the loading path + moda
                               # the report with convergence.on_demand_in_report)
   check_meshes: [3]           # each width's loading path again on level 3 (rule path_level_check;
                               # a coarser level is a comparison, "info"; a finer one must agree)
-  check_deflation: [3]        # each width's deflated search again on level 3
-  check_searches:             # on level 3: the dent layouts aimed at the paper's quintupling,
-    - {width: 5, blocks: [5], mesh: 3}                        # septupling and 4 + 3 blocks
-    - {width: 7, blocks: [7], mesh: 3, layouts: [[0, 4, 7]]}
+  # the searches again on level 3 (coarser than `mesh`: a note "level 3: also found" on the
+  # search rows, no status) are on demand, config/scenes/paper-on-demand.yaml: the states'
+  # p chain there (families, `search-states`) is the finer evidence; 775 s of job time
+  check_deflation: []         # each width's deflated search again on these levels
+  check_searches: []          # dent layouts again on another level

@@ -102,9 +102,12 @@ def test_fig9s_families_do_not_enter_its_searches(tmp_path):
     # the families at Fig 9's widths are jobs of their own: setting them (or the checks on
     # other meshes) must not change the searches' commands, so not rerun their 30 min
     base = _search_commands("scene: paper\n", tmp_path)
-    assert len(base) == 8  # the 3 searches, their 3 deflated and 2 aimed repeats on level 3
+    assert len(base) == 3  # the 3 searches (their repeats on level 3 are on demand)
     other = "scene: paper\nmultistability:\n  families: []\n  check_meshes: []\n"
     assert _search_commands(other, tmp_path) == base
+    on_demand = (ROOT / "config/scenes/paper-on-demand.yaml").read_text()
+    more = _search_commands(on_demand, tmp_path)
+    assert len(more) == 8 and set(base) < set(more)  # + 3 deflated and 2 aimed repeats
 
 
 def test_fig9s_search_states_are_followed_on_the_p_family_on_demand(tmp_path):
