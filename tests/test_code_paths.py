@@ -88,3 +88,46 @@ def test_width_minimisation_agrees_across_code_paths(results):
         # each run's own error bar covers the others
         assert abs(r["L_crw"] - ref["L_crw"]) <= r["L_crw_error"] + ref["L_crw_error"], name
         assert abs(r["g_f_cr"] - ref["g_f_cr"]) <= r["g_f_cr_noise"] + ref["g_f_cr_noise"], name
+
+
+def _thread_and_path_settings():
+    """The code paths of :func:`_settings` plus one thread and two threads (the factorisation
+    and the numba assembly sum in another order)."""
+    threads = [
+        (f"{n} thread{'s' * (n > 1)}", {"MKL_NUM_THREADS": str(n), "NUMBA_NUM_THREADS": str(n)})
+        for n in (1, 2)
+    ]
+    return threads + [s for s in _settings() if s[0] != "default"]
+
+
+@pytest.mark.parametrize("name, extra", _thread_and_path_settings(), ids=lambda v: str(v))
+def test_noisy_root_searches_hold_on_every_code_path(name, extra):
+    """The noisy-function tests of the flat-path root (``tests/test_flat_root.py``: a proven
+    bracket and the distance to the clean root for every seed, tolerances in units of the
+    arithmetic's resolution measured in the same process) pass under every thread count and
+    MKL code path, not only on the one this suite runs on (issue 44), 40 seeds each."""
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("MKL_CBWR", "WRINKLE_SOLVER", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+    }
+    env.update(extra, WRINKLE_TEST_SEEDS="40")
+    test_file = Path(__file__).with_name("test_flat_root.py")
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            str(test_file),
+            "-k",
+            "noisier or noise_estimate or pole",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert res.returncode == 0, f"{name}: " + res.stdout[-3000:]

@@ -3,6 +3,7 @@
 tolerance."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -44,42 +45,103 @@ def test_root_is_bracketed_by_an_inertia_step_and_resolved_to_its_noise():
     assert 0 < r.g / g_ref - 1 < 1e-4
 
 
-def test_noise_estimate_bounds_the_observed_scatter():
-    """Across 21 growths within 2e-9 of the root, ``s`` minus its linear fit stays below the
-    estimated noise ``s^2 eps |v|^T |K| |v|`` (measured ratio 0.3-0.7 at level 3)."""
-    model, g_ref = _hard_model()
-    r = bracket_root(model, 2, g_ref)
+def _scatter_ratio(model, root, half_width=10):
+    """This CPU's scatter of ``s`` in units of its noise estimate: the largest deviation from
+    the linear fit over 41 growths within ``half_width`` resolutions of ``root.g``, over the
+    median estimate ``s^2 eps |v|^T |K| |v|``."""
     c = eigen._cos_pattern(model, 2)
-    vals = [eigen._bordered(model, r.g * (1 + d), c) for d in np.linspace(-2e-9, 2e-9, 21)]
-    g = np.array([v.g for v in vals])
+    vals = [
+        eigen._bordered(model, root.g + d * root.noise, c)
+        for d in np.linspace(-half_width, half_width, 41)
+    ]
+    g = np.array([v.g for v in vals]) - root.g
     s = np.array([v.s for v in vals])
-    fit = np.polyval(np.polyfit(g - r.g, s, 1), g - r.g)
-    assert np.max(np.abs(s - fit)) <= np.median([v.noise for v in vals])
+    fit = np.polyval(np.polyfit(g, s, 1), g)
+    return float(np.max(np.abs(s - fit)) / np.median([v.noise for v in vals]))
 
 
-@pytest.mark.parametrize("amplify, under", [(1e2, 1.0), (1e4, 1.0), (1e2, 3.0), (1e4, 10.0)])
-def test_converges_when_the_function_is_far_noisier(monkeypatch, amplify, under):
-    """A bordered function ``amplify`` times noisier than the arithmetic's, its noise estimate
-    scaled with it but ``under`` times too small (the scatter then exceeds the estimate, so the
-    signs near the root are random): the search still ends, inside a proven bracket, close to
-    the clean root. A fixed relative step of 1e-11 could not be reached here."""
-    model, g_ref = _hard_model(level=2)
-    clean = bracket_root(model, 2, g_ref)
-    rng = np.random.default_rng(7)
-    bordered = eigen._bordered
+@pytest.mark.parametrize("level", [2, 3])
+def test_noise_estimate_is_the_order_of_the_observed_scatter(level):
+    """``s`` minus its linear fit near the root, in units of the estimated noise
+    ``s^2 eps |v|^T |K| |v|``, is of order one: the estimate models the tangent as known to
+    ``eps |K|``, while its assembly sums element terms larger than the assembled entries and
+    the factorisation pivots, so the scatter can exceed it by a small factor (measured 0.88 at
+    level 3 and 2.9 at level 2 on an AMD EPYC, 0.3-0.7 at level 3 on an AVX-512 Xeon). The
+    search does not rely on it being a bound: the inertia proves the bracket
+    (:func:`test_converges_when_the_function_is_far_noisier` with estimates up to 10 times too
+    small)."""
+    model, g_ref = _hard_model(level)
+    ratio = _scatter_ratio(model, bracket_root(model, 2, g_ref))
+    assert 0.1 <= ratio <= 4.0
+
+
+#: seeds per noisy case: a CPU (MKL code path, thread count) changes the bordered values at
+#: the rounding level, so the search takes another path; the seeds exercise such paths here
+#: (``tests/test_code_paths.py`` reruns these tests under other code paths with fewer)
+SEEDS = int(os.environ.get("WRINKLE_TEST_SEEDS", "200"))
+
+
+def _noisy(bordered, amplify, under, rng, inertia_seen):
+    """``bordered`` made ``amplify`` times noisier than the arithmetic's, its noise estimate
+    scaled with it but ``under`` times too small (the scatter exceeds the estimate, so the
+    signs of ``s`` near the root are random); ``inertia_seen`` records each evaluation's
+    inertia (that of the true factorisation: the noise is added to ``s`` only)."""
 
     def noisy(model, g, c):
         e = bordered(model, g, c)
+        inertia_seen[e.g] = e.negative
         e.noise *= amplify
         e.s += under * e.noise * rng.uniform(-1, 1)
         return e
 
-    monkeypatch.setattr(eigen, "_bordered", noisy)
-    r = bracket_root(model, 2, g_ref)
-    assert r.noise > 10 * clean.noise
-    assert abs(r.g - clean.g) <= 2 * under * r.noise + clean.noise
-    lo, hi = r.bracket
-    assert eigen.inertia(model, lo) < eigen.inertia(model, hi)
+    return noisy
+
+
+@pytest.mark.parametrize(
+    "amplify, under", [(1.0, 0.7), (1e2, 1.0), (1e4, 1.0), (1e2, 3.0), (1e4, 10.0)]
+)
+def test_converges_when_the_function_is_far_noisier(monkeypatch, amplify, under):
+    """For every one of :data:`SEEDS` noise draws, a bordered function ``amplify`` times
+    noisier than the arithmetic's with a noise estimate ``under`` times too small (``(1, 0.7)``:
+    another CPU's rounding, at most the measured scatter): the search ends inside a bracket
+    whose ends differ in inertia by one (proven), within ``(1 + under)`` amplified resolutions
+    of the clean root (an ``s`` inside its estimated band
+    is up to ``1 + under`` estimates from zero; a bracket stopped at two resolutions is within
+    two), times 1.25 for the slope (its chord spans 100 noise estimates: a scatter of ``under``
+    estimates moves it by at most ``2 under / 100``, and the band's curvature; measured
+    distances 0.96-0.98 of the bound's ``1 + under`` at the worst seed), plus the clean
+    arithmetic's own resolution (both roots carry it: ``2 (1 + rho)`` clean resolutions, ``rho``
+    this CPU's measured scatter of ``s`` in noise estimates, :func:`_scatter_ratio`). The
+    reported resolution is the amplified one to that slope (measured ratio 0.82-1.09).
+
+    A fixed relative step of 1e-11 could not be reached here. On the search before issue 44
+    (a bracket decided by the computed sign of ``s``), 0 / 58 / 56 / 120 / 171 of the 200 seeds
+    failed these checks; 0 / 23 / 15 / 72 / 140 on the bracket alone: a sign change of the
+    noise ended the search on an unproven bracket, or hid every bracket from the secant."""
+    model, g_ref = _hard_model(level=2)
+    clean = bracket_root(model, 2, g_ref)
+    intrinsic = 2 * (1 + _scatter_ratio(model, clean)) * clean.noise
+    resolution = amplify * clean.noise
+    bordered = eigen._bordered
+    failures = []
+    for seed in range(SEEDS):
+        seen = {}
+        monkeypatch.setattr(
+            eigen, "_bordered", _noisy(bordered, amplify, under, np.random.default_rng(seed), seen)
+        )
+        try:
+            r = bracket_root(model, 2, g_ref)
+        except EigenError as err:
+            failures.append(f"seed {seed}: {err}")
+            continue
+        lo, hi = r.bracket
+        if not (lo <= r.g <= hi and seen[lo] + 1 == seen[hi]):
+            failures.append(f"seed {seed}: bracket [{lo!r}, {hi!r}] inertia {seen[lo]}, {seen[hi]}")
+        if not 0.75 <= r.noise / resolution <= 1.33:
+            failures.append(f"seed {seed}: resolution {r.noise:.3g}, amplified {resolution:.3g}")
+        if not abs(r.g - clean.g) <= 1.25 * (1 + under) * resolution + intrinsic:
+            failures.append(f"seed {seed}: |g - clean| = {abs(r.g - clean.g):.3g}")
+    assert not failures, f"{len(failures)} of {SEEDS} seeds: " + "; ".join(failures[:5])
 
 
 def _synthetic(root, pole, w=1.0):
@@ -102,6 +164,43 @@ def test_a_pole_of_the_bordered_function_is_not_taken_for_a_root(monkeypatch):
     assert r.g == pytest.approx(1.0, abs=1e-12)
     monkeypatch.setattr(eigen, "_bordered", _synthetic(root=1.0, pole=0.997))
     assert bracket_root(model, 2, 0.9975).g == pytest.approx(1.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("pole, start", [(1.003, 1.0025), (0.997, 0.9975)])
+@pytest.mark.parametrize("under", [1.0, 10.0])
+def test_a_noisy_function_next_to_a_pole_ends_on_the_root_for_every_seed(
+    monkeypatch, pole, start, under
+):
+    """The synthetic bordered function with a pole 3e-3 from its root, noise 1e-8 relative
+    (``under`` times its estimate), started next to the pole, for ``5 SEEDS`` seeds: the bracket
+    holds the exact crossing (the inertia here is exact, ``g > root``), and the root is within
+    ``1.25 (1 + under)`` resolutions of it (as in
+    :func:`test_converges_when_the_function_is_far_noisier`).
+    On the search before issue 44, 137 / 132 / 735 / 744 of the 1000 seeds failed."""
+    model, _ = _hard_model(level=0)
+    clean = _synthetic(root=1.0, pole=pole)
+    failures = []
+    for seed in range(5 * SEEDS):
+        rng = np.random.default_rng(seed)
+
+        def noisy(model, g, c, rng=rng):
+            e = clean(model, g, c)
+            e.noise *= 1e6
+            e.s += under * e.noise * rng.uniform(-1, 1)
+            return e
+
+        monkeypatch.setattr(eigen, "_bordered", noisy)
+        try:
+            r = bracket_root(model, 2, start)
+        except EigenError as err:
+            failures.append(f"seed {seed}: {err}")
+            continue
+        lo, hi = r.bracket
+        if not (lo <= 1.0 < hi and lo <= r.g <= hi):
+            failures.append(f"seed {seed}: bracket [{lo!r}, {hi!r}], g {r.g!r}")
+        if not abs(r.g - 1.0) <= 1.25 * (1 + under) * r.noise:
+            failures.append(f"seed {seed}: |g - 1| = {abs(r.g - 1):.3g}, noise {r.noise:.3g}")
+    assert not failures, f"{len(failures)} of {5 * SEEDS} seeds: " + "; ".join(failures[:5])
 
 
 def test_no_root_near_the_guess_fails_with_a_specific_message(monkeypatch):

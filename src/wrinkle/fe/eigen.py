@@ -12,22 +12,30 @@ where ``c`` picks the top-surface deflection weighted by ``cos(n pi X1/L)``; eli
 for the eigenvalue ``lambda_n`` of the mode ``n``), from one symmetric factorisation of ``K``
 per evaluation, which also gives the inertia.
 
-The root is found by :func:`bracket_root` so that it cannot fail on rounding:
+The root is found by :func:`bracket_root` so that it cannot fail on rounding. Near the root
+the computed sign of ``s`` is random within its noise (and differs between CPUs, thread
+counts and solvers), so the inertia, not the sign, decides the bracket:
 
 1. secant steps from the exact finite-model reference (:mod:`wrinkle.analytic.finite_depth`)
-   until two evaluations bracket a sign change of ``s`` across which the number of negative
-   eigenvalues of ``K`` grows (Sylvester inertia: an eigenvalue crosses zero inside, so the
-   sign change is a root and not a pole of ``s``);
-2. the Illinois variant of regula falsi inside the bracket (superlinear, never leaves it), with
-   a bisection whenever two steps have not halved the bracket;
-3. a stopping rule from the arithmetic: the computed ``s`` carries a rounding noise
+   until the evaluations hold a proven bracket (:func:`_proven_bracket`): two neighbouring
+   evaluations across which the number of negative eigenvalues of ``K`` grows (Sylvester
+   inertia: an eigenvalue crosses zero between them), with ``s < 0`` on the lower side and
+   ``s > 0`` on the upper side somewhere (``s`` rises through zero there: this mode's root,
+   not another mode's crossing or a pole of ``s``). Where the secant would refine inside the
+   noise band without such a bracket, it steps out by the band's width, doubling each time;
+2. inside the bracket, each evaluation replaces the end whose inertia it shares, so the
+   bracket stays proven whatever the sign of ``s``; the Illinois variant of regula falsi
+   places the points (superlinear where ``s`` is clean), bisection whenever two steps have not
+   halved the bracket (it always reaches the noise width);
+3. a stopping rule from the arithmetic: the computed ``s`` carries a rounding noise of order
    ``delta_s = s^2 eps |v|^T |K| |v|`` (a perturbation ``|dK| <= eps |K|`` of the assembled
-   tangent moves ``c^T v`` by ``v^T dK v``; the measured scatter is 0.1-0.7 of it), so ``g`` is
-   resolved to ``delta_g = delta_s / |ds/dg|``, with the slope taken from a bracket whose ends
-   lie well outside the noise; the search stops once the bracket is narrower than
-   ``2 delta_g`` (or 8 ulp of ``g``), or an evaluation lies inside the noise band (and not near
-   a pole of ``s``, where the band widens as ``s^2``). The returned ``noise`` is that
-   ``delta_g``: two machines (MKL code paths, SuperLU) agree to about it.
+   tangent moves ``c^T v`` by ``v^T dK v``; the measured scatter is 0.3-0.9 of it at mesh
+   level 3 and up to 2.9 at level 2, where assembly and pivoting add to it), so ``g`` is
+   resolved to ``delta_g = delta_s / |ds/dg|``, with the slope taken from a chord whose ends
+   differ by at least 100 noise estimates (:func:`_slope`); the search stops once the bracket
+   is narrower than ``2 delta_g`` (or 8 ulp of ``g``), or an evaluation lies inside the noise
+   band (and not near a pole of ``s``, where the band widens as ``s^2``). The returned
+   ``noise`` is that ``delta_g``: two machines (MKL code paths, SuperLU) agree to a few of it.
 
 The count of negative pivots between and around the located points then proves that none was
 missed (:func:`flat_bifurcations`). The mode is named from the surface profile of ``v``.
@@ -127,18 +135,104 @@ class FlatRoot:
     evaluations: int
 
 
-def _crossing(a: BorderedValue, b: BorderedValue):
-    """Whether ``a``, ``b`` (``a.g < b.g``) bracket a root: ``s`` rises through zero (at a root
-    ``s ~ -lambda_n / (c.phi_n)^2`` and ``lambda_n`` falls with growth; at a pole of ``s`` it
-    falls) and at least one eigenvalue crosses zero between them."""
-    return a.s <= 0 <= b.s and a.s < b.s and b.negative > a.negative
+#: a stray evaluation (``s`` of the wrong sign for its inertia) inside a bracket is rounding
+#: noise while ``|s|`` is within this many noise estimates (the estimate is conservative, the
+#: measured scatter 0.1-0.7 of it); beyond, ``s`` has a pole there and the bracket is refused
+STRAY_NOISE = 1e3
+
+
+@dataclass
+class _Bracket:
+    """A proven bracket of the root: ``a``, ``b`` (``a.g < b.g``) the nearest evaluations on
+    either side of an inertia step (``b.negative > a.negative``: an eigenvalue crosses zero
+    between them); ``p``, ``q`` the nearest with ``p.s < 0 < q.s`` and the inertia of ``a``
+    and of ``b`` (the sign evidence that the crossing is this mode's root: ``s`` rises through
+    zero there, and ``(q.s - p.s) / (q.g - p.g)`` is a slope free of the noise)."""
+
+    a: BorderedValue
+    b: BorderedValue
+    p: BorderedValue
+    q: BorderedValue
+
+
+def _proven_bracket(seen) -> _Bracket | None:
+    """The narrowest :class:`_Bracket` among the evaluations ``seen``, or ``None``.
+
+    The inertia decides where the root lies: between consecutive runs of equal inertia (in
+    ``g``) an eigenvalue crosses zero. That crossing is this mode's root when ``s`` rises
+    through zero across it: some evaluation of the lower run has ``s < 0`` and some of the
+    upper run ``s > 0``. The evaluations between those two whose ``s`` has the other sign are
+    rounding noise near the root (a search on the computed signs alone would end on a sign
+    change of the noise); where one of them is far outside its noise band ``s`` has a pole
+    there, and the crossing is not taken (issue 44)."""
+    pts = sorted(seen, key=lambda e: e.g)
+    runs = []
+    for e in pts:
+        if runs and runs[-1][0].negative == e.negative:
+            runs[-1].append(e)
+        else:
+            runs.append([e])
+    best = None
+    for lower, upper in zip(runs[:-1], runs[1:], strict=False):
+        if upper[0].negative <= lower[0].negative:
+            continue
+        below = [e for e in lower if e.s <= 0]
+        above = [e for e in upper if e.s >= 0]
+        if not below or not above:
+            continue
+        p, q = below[-1], above[0]
+        stray = [e for e in pts if p.g < e.g < q.g]
+        if any(abs(e.s) > STRAY_NOISE * e.noise for e in stray) or not q.s > p.s:
+            continue
+        if best is None or upper[0].g - lower[-1].g < best.b.g - best.a.g:
+            best = _Bracket(lower[-1], upper[0], p, q)
+    return best
+
+
+#: a slope ``ds/dg`` is taken from two evaluations whose ``s`` differ by at least this many
+#: noise estimates: a scatter of ``k`` estimates then moves it by at most ``2 k / 100``
+SLOPE_SPREAD = 100.0
+
+
+def _chord(lower, upper):
+    """``ds/dg`` of the narrowest pair ``lo`` in ``lower``, ``hi`` in ``upper`` (``lo.g <
+    hi.g``) whose ``s`` differ by :data:`SLOPE_SPREAD` noise estimates, or ``None``."""
+    best = None
+    for lo in lower:
+        for hi in upper:
+            if hi.g > lo.g and hi.s - lo.s > SLOPE_SPREAD * max(lo.noise, hi.noise):
+                if best is None or hi.g - lo.g < best[1].g - best[0].g:
+                    best = (lo, hi)
+    return None if best is None else (best[1].s - best[0].s) / (best[1].g - best[0].g)
+
+
+def _reliable_slope(seen):
+    """``ds/dg`` near the latest evaluations before a bracket exists: :func:`_chord` within
+    the inertia of the latest one (no crossing between)."""
+    run = [e for e in seen if e.negative == seen[-1].negative]
+    return _chord(run, run)
+
+
+def _slope(seen, br: _Bracket, fallback=None):
+    """``ds/dg`` near the root: :func:`_chord` of an evaluation with the inertia of ``br.a``
+    at or below it and one with that of ``br.b`` at or above it (no other crossing between);
+    where no pair spans enough noise yet, ``fallback``, or the chord of the sign evidence
+    ``br.p``, ``br.q``."""
+    lower = [e for e in seen if e.g <= br.a.g and e.negative == br.a.negative]
+    upper = [e for e in seen if e.g >= br.b.g and e.negative == br.b.negative]
+    slope = _chord(lower, upper)
+    if slope is not None:
+        return slope
+    if fallback is not None:
+        return fallback
+    return (br.q.s - br.p.s) / (br.q.g - br.p.g)
 
 
 def _root_found(n, g_guess, a, b, g, v, noise_g, evaluations):
-    if b.negative <= a.negative:
+    if b.negative <= a.negative:  # the invariant of the search: a guard, not a branch
         raise EigenError(
-            f"n = {n} mode near g_f = {g_guess:.10g}: the sign change of the bordered function "
-            f"in [{a.g:.15g}, {b.g:.15g}] has no eigenvalue crossing (a pole, not a root)"
+            f"n = {n} mode near g_f = {g_guess:.10g}: the bracket [{a.g:.15g}, {b.g:.15g}] "
+            f"has no eigenvalue crossing (inertia {a.negative}, {b.negative})"
         )
     return FlatRoot(float(g), v, float(noise_g), (a.g, b.g), evaluations)
 
@@ -153,24 +247,28 @@ SEARCH_WINDOW = (0.9, 1.5)  # the FE root is sought in [0.9, 1.5] x the exact fi
 
 def _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window):
     """Phase 1: secant steps from ``g_guess`` (bounded by ``max_rel_step`` and ``window``)
-    until two neighbouring evaluations are a :func:`_crossing`. Returns ``(a, b, evaluations)``."""
+    until the evaluations hold a :func:`_proven_bracket`. Returns ``(bracket, evaluations)``,
+    the evaluations a list of :class:`BorderedValue`."""
     g_min, g_max = window[0] * g_guess, window[1] * g_guess
     seen = [_bordered(model, g_guess, c), _bordered(model, g_guess * (1 + 1e-4), c)]
     x0, x1 = seen
     step_out = 0  # step-outs from points inside the noise band so far (each doubles h)
     for _ in range(maxit):
-        pts = sorted(seen, key=lambda e: e.g)
-        pairs = [(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True) if _crossing(a, b)]
-        if pairs:
-            a, b = min(pairs, key=lambda ab: ab[1].g - ab[0].g)
-            return a, b, len(seen)
+        found = _proven_bracket(seen)
+        if found is not None:
+            return found, seen
         step = x1.g - _false_position(x0.g, x0.s, x1.g, x1.s) if x1.s != x0.s else 1e-4 * x1.g
         step = max(-max_rel_step * abs(x1.g), min(max_rel_step * abs(x1.g), step))
-        if abs(x1.s) <= x1.noise or abs(step) <= 4 * EPS * abs(x1.g):
-            # on the root within the noise without a bracket yet: step out by the noise in g
+        # the width in g of the noise band: from a chord that spans many noise estimates
+        slope = _reliable_slope(seen)
+        if slope is None:
             slope = abs(x1.s - x0.s) / abs(x1.g - x0.g) if x1.g != x0.g else 0.0
-            h = max(4 * x1.noise / slope if slope > 0 else 0.0, 1e-12 * abs(x1.g))
-            h *= 2.0**step_out
+        band = 4 * x1.noise / slope if slope > 0 else 0.0
+        near = min(abs(e.g - (x1.g - step)) for e in seen)
+        if abs(x1.s) <= x1.noise or abs(step) <= 4 * EPS * abs(x1.g) or near <= band:
+            # on the root within the noise without a bracket yet (the secant would refine the
+            # noise): step out by the noise in g, doubling each time
+            h = max(band, 1e-12 * abs(x1.g)) * 2.0**step_out
             step_out += 1
             seen += [_bordered(model, x1.g - h, c), _bordered(model, x1.g + h, c)]
             x0, x1 = seen[-2], seen[-1]
@@ -199,20 +297,23 @@ def bracket_root(
 
     The secant stays within ``window`` x ``g_guess``: the FE value lies above the exact
     finite-model value (a stiffer discretisation) by 1e-5..1e-2 on the meshes used; a mode the
-    mesh cannot resolve has no root there, and that is an error, not a far-away root."""
+    mesh cannot resolve has no root there, and that is an error, not a far-away root.
+
+    Inside the bracket each evaluation replaces the end whose inertia it shares: the bracket
+    stays proven whatever the computed sign of ``s`` (which is random within the noise near
+    the root); ``s`` only places the next point (Illinois), and bisection takes over whenever
+    that stalls, so the search always reaches the noise width."""
     c = _cos_pattern(model, n)
-    a, b, evaluations = _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window)
-    # Phase 2. ds/dg from the first bracket (its ends lie well outside the noise band in
-    # practice), refreshed only from brackets whose ends still differ by far more than the noise
-    slope = (b.s - a.s) / (b.g - a.g)
+    found, seen = _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window)
+    a, b = found.a, found.b
+    evaluations = len(seen)
+    # Phase 2
+    slope = _slope(seen, found)
     fa, fb = a.s, b.s
     side = 0  # Illinois: -1 after a moved, +1 after b moved; an end kept twice is halved
     width0, stalled = b.g - a.g, 0
     for _ in range(maxit):
-        noise_s = max(a.noise, b.noise)
-        if b.s - a.s > 20 * noise_s:
-            slope = (b.s - a.s) / (b.g - a.g)
-        noise_g = noise_s / slope
+        noise_g = max(a.noise, b.noise) / slope
         width = b.g - a.g
         if width <= max(2.0 * noise_g, 8 * EPS * abs(b.g)):
             break
@@ -224,11 +325,12 @@ def bracket_root(
         if stalled >= 2 or not a.g < x < b.g:
             x, stalled, width0 = 0.5 * (a.g + b.g), 0, width
         e = _bordered(model, x, c)
+        seen.append(e)
         evaluations += 1
-        # inside the noise band (and not near a pole, where |s| blows up): done
-        if abs(e.s) <= e.noise and abs(e.s) <= max(-a.s, b.s):
-            return _root_found(n, g_guess, a, b, e.g, e.v, noise_g, evaluations)
-        if e.s < 0 or (e.s == 0 and e.negative == a.negative):
+        # inside the noise band (and not near a pole, where the band widens as s^2): done
+        inside = abs(e.s) <= e.noise and abs(e.s) <= max(abs(a.s), abs(b.s))
+        if e.negative <= a.negative or (e.negative < b.negative and e.s < 0):
+            # (a second eigenvalue crossing inside: either half is proven; s picks this mode's)
             a, fa = e, e.s
             fb = 0.5 * fb if side == -1 else fb
             side = -1
@@ -236,6 +338,9 @@ def bracket_root(
             b, fb = e, e.s
             fa = 0.5 * fa if side == 1 else fa
             side = 1
+        slope = _slope(seen, _Bracket(a, b, found.p, found.q), slope)
+        if inside:
+            return _root_found(n, g_guess, a, b, e.g, e.v, noise_g, evaluations)
     else:
         raise EigenError(
             f"n = {n} mode near g_f = {g_guess:.10g}: bracket [{a.g:.15g}, {b.g:.15g}] not "
@@ -243,6 +348,8 @@ def bracket_root(
         )
     near = a if abs(a.s) < abs(b.s) else b
     g = _false_position(a.g, a.s, b.g, b.s)
+    if not a.g <= g <= b.g:  # the ends' signs are noise: the bracket's middle
+        g = 0.5 * (a.g + b.g)
     return _root_found(n, g_guess, a, b, g, near.v, noise_g, evaluations)
 
 
