@@ -153,14 +153,34 @@ def _turn(prob, pts):
     return j, float(c - b * b / (4 * a)) if a != 0 else float(p[j])
 
 
+def _vertex(s, g):
+    """Vertex ``g_f`` of the least-squares parabola ``g_f(s)`` through the points and its
+    standard error from the fit's covariance (``nan`` through three points, which fit
+    exactly): ``v = c0 - c1^2 / (4 c2)``, ``dv = (c1^2 / (4 c2^2), -c1 / (2 c2), 1)``."""
+    if len(s) > 3:
+        c, cov = np.polyfit(s, g, 2, cov=True)
+    else:
+        c, cov = np.polyfit(s, g, 2), None
+    c2, c1, c0 = c
+    if c2 == 0:
+        return float(g[int(np.argmax(np.abs(g - g[0])))]), math.nan
+    v = c0 - c1 * c1 / (4 * c2)
+    if cov is None:
+        return float(v), math.nan
+    dv = np.array([c1 * c1 / (4 * c2 * c2), -c1 / (2 * c2), 1.0])
+    return float(v), float(math.sqrt(max(0.0, dv @ cov @ dv)))
+
+
 def _refined_turn(prob, pts, j, vertex):
     """:func:`_turn`'s vertex again from steps of an eighth of the bracket
-    ``[s_{j-1}, s_{j+1}]``: the least-squares parabola ``g_f(s)`` through them. A parabola
+    ``[s_{j-1}, s_{j+1}]``: the least-squares parabola ``g_f(s)`` through them, with its
+    standard error (:func:`_vertex`); ``(vertex, nan)`` where the refinement fails. A parabola
     through the first, long steps (up to 1 % of the span) is off by up to 1e-5 of g_f. Steps
     much shorter than an eighth do not help: at a pitchfork the tangent stiffness is nearly
     singular along the branch, so the corrector's residual tolerance leaves the points'
-    growth uncertain there (1e-6 of g_f at steps of 1e-4 of the span, in the test of
-    tests/test_state_family.py), and more, shorter steps only sample that noise."""
+    growth uncertain there (1e-6 to 2e-5 of g_f in the test of tests/test_state_family.py,
+    depending on the CPU's rounding), and more, shorter steps only sample that noise: the
+    standard error says how far the vertex is resolved."""
     a = pts[j - 1]
     s = _arclength(prob, pts[j - 1 : j + 2])
     h = (s[2] - s[0]) / 8
@@ -168,28 +188,31 @@ def _refined_turn(prob, pts, j, vertex):
     try:
         br = continuation(prob, a.u, a.p, prm, t0=a.tangent)
     except RuntimeError:
-        return vertex
+        return vertex, math.nan
     pp = np.array([q.p for q in br.points])
     ss = _arclength(prob, br.points)
     if len(pp) < 5 or _turn(prob, br.points) is None:
-        return vertex
-    c2, c1, c0 = np.polyfit(ss, pp, 2)
-    return float(c0 - c1 * c1 / (4 * c2)) if c2 > 0 or c2 < 0 else vertex
+        return vertex, math.nan
+    v, err = _vertex(ss, pp)
+    return (v, err) if math.isfinite(v) else (vertex, math.nan)
 
 
 def stretch_end(prob, br):
     """Where the stable stretch of ``br`` (followed from a stable point with
-    ``stop_at_instability``) ends: ``(g_f or None, kind)``, kind ``"limit"`` /
-    ``"bifurcation"`` (pinpointed loss of stability), ``"turn"`` (:func:`_turn`, stable on
-    both sides), or the branch's stop reason with None (the end was not reached)."""
+    ``stop_at_instability``) ends: ``(g_f or None, kind, resolution)``, kind ``"limit"`` /
+    ``"bifurcation"`` (pinpointed loss of stability, resolution ``nan``: the pinpointing's
+    tolerance), ``"turn"`` (:func:`_turn`, stable on both sides, resolution the vertex's
+    standard error, :func:`_refined_turn`), or the branch's stop reason with None (the end was
+    not reached)."""
     ev = next((e for e in br.events if e.negative_before == 0 and e.negative_after > 0), None)
     stable = br.points if ev is None else br.points[: ev.index + 1]
     turn = _turn(prob, stable)
     if turn is not None and (ev is None or turn[0] < ev.index):
-        return _refined_turn(prob, stable, *turn), "turn"
+        vertex, resolution = _refined_turn(prob, stable, *turn)
+        return vertex, "turn", resolution
     if ev is not None:
-        return float(ev.p), ev.kind
-    return None, br.stop
+        return float(ev.p), ev.kind, math.nan
+    return None, br.stop, math.nan
 
 
 def _follow(prob, x, g, span, direction):
@@ -292,19 +315,19 @@ def _corrected(prob, x, g, pattern=None, wavelength=None):
 
 
 def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
-    """A state ``x`` near equilibrium at ``g_f = g`` (e.g. :func:`transfer`\\ ed) corrected
-    there (:func:`_corrected`: nearby growths where that fails or lands on another pattern
-    than ``pattern``) and followed both ways to the ends of its stable stretch
-    (:func:`stretch_end`):
-    ``{found, negative_at_g, g_f_from, g_f_to, from_kind, to_kind, pattern, dents,
-    runtime_s}``; ``pattern``: the state's building blocks at the stretch's end away from a
-    turn, else its middle (:func:`wrinkle.path.search.block_name`); ``g_f_corrected``: the
-    growth Newton converged at. ``found`` False: no equilibrium from ``x`` near ``g``
-    (``why``), or no stable point near it. ``keep``: also ``kept = (g_f, x)``, the stable
-    point the follow started from (the corrected state, or the stable point nearest it),
-    which seeds the next member (:func:`member_run`): the search's growth stays the anchor
-    along the chain, inside every member's stretch where the stretches shrink with p (the
-    middle of the 3+2's at L = 5 on p = 3, 0.166, lies beyond p = 4's end, 0.160)."""
+    """A state ``x`` near equilibrium at ``g_f = g`` (e.g. :func:`transfer`\\ ed) corrected there
+    (:func:`_corrected`: nearby growths where that fails or lands on another pattern than
+    ``pattern``) and followed both ways to the ends of its stable stretch (:func:`stretch_end`):
+    ``{found, negative_at_g, g_f_from, g_f_to, g_f_from_resolution, g_f_to_resolution,
+    from_kind, to_kind, pattern, dents, runtime_s}`` (a resolution: a turn's standard error,
+    None for a pinpointed end); ``pattern``: the state's building blocks at the stretch's end
+    away from a turn, else its middle (:func:`wrinkle.path.search.block_name`);
+    ``g_f_corrected``: the growth Newton converged at. ``found`` False: no equilibrium from
+    ``x`` near ``g`` (``why``), or no stable point near it. ``keep``: also ``kept = (g_f, x)``,
+    the stable point the follow started from (the corrected state, or the stable point nearest
+    it), which seeds the next member (:func:`member_run`): the search's growth stays the anchor
+    along the chain, inside every member's stretch where the stretches shrink with p (the middle
+    of the 3+2's at L = 5 on p = 3, 0.166, lies beyond p = 4's end, 0.160)."""
     from wrinkle.path.search import block_name, dents
 
     t0 = time.perf_counter()
@@ -314,6 +337,8 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
         "negative_at_g": None,
         "g_f_from": None,
         "g_f_to": None,
+        "g_f_from_resolution": None,
+        "g_f_to_resolution": None,
         "from_kind": None,
         "to_kind": None,
         "pattern": None,
@@ -341,7 +366,7 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
         br = _follow(prob, x, g, span, direction)
         ends.append(stretch_end(prob, br))
         pts += [q for q in br.points if q.stable]
-    (lo, lo_kind), (hi, hi_kind) = ends
+    (lo, lo_kind, lo_res), (hi, hi_kind, hi_res) = ends
     # named away from a turn: a state born at a pitchfork has a modulation growing from 0
     # there, and a stretch of 1e-3 of g_f (Fig 9's quintupling on level 3 at p = 5) is too
     # short for it to show at its middle (its troughs read 3+2 there)
@@ -352,6 +377,8 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
         found=True,
         g_f_from=lo,
         g_f_to=hi,
+        g_f_from_resolution=None if math.isnan(lo_res) else lo_res,
+        g_f_to_resolution=None if math.isnan(hi_res) else hi_res,
         from_kind=lo_kind,
         to_kind=hi_kind,
         pattern=block_name(blocks),
