@@ -149,8 +149,9 @@ def test_nothing_is_written_when_a_row_is_broken(tmp_path):
     assert not list(tmp_path.iterdir())
 
 
-def test_the_readme_counts_come_from_the_report(tmp_path):
-    from wrinkle.verify.readme import count_block, replace_block
+def test_the_docs_counts_come_from_the_report(tmp_path):
+    from wrinkle import docgen
+    from wrinkle.verify.readme import count_block
     from wrinkle.verify.report import dataset
 
     block = count_block(dataset(_rows()), "t")
@@ -158,24 +159,39 @@ def test_the_readme_counts_come_from_the_report(tmp_path):
         "5 rows: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim; 1 defects"
         in block
     )
-    text = "a\n<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\nb\n"
-    new = replace_block(text, "t", block)
+    write(_rows(), tmp_path / "results/t/v.md", tmp_path / "results/t/verification.nc", {})
+    readme = tmp_path / "README.md"
+    readme.write_text(
+        "a\n<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\nb\n"
+    )
+    assert docgen.run(write=False, root=tmp_path) == (["README.md"], [])  # stale, not written
+    assert "old" in readme.read_text()
+    assert docgen.run(write=True, root=tmp_path) == (["README.md"], [])
+    new = readme.read_text()
     assert "old" not in new and block in new and new.endswith("b\n")
-    assert replace_block(new, "t", block) == new
-    with pytest.raises(ValueError, match="verification-counts:u"):
-        replace_block(text, "u", block)
+    assert docgen.run(write=False, root=tmp_path) == ([], [])
+    readme.write_text("<!-- verification-counts:u -->\n<!-- /verification-counts:u -->\n")
+    stale, missing = docgen.run(write=True, root=tmp_path)
+    assert (
+        stale == [] and len(missing) == 1 and "results/u/verification.nc is missing" in missing[0]
+    )
 
 
-def test_readme_counts_check_fails_on_a_stale_block(tmp_path):
+def test_docs_check_fails_on_a_stale_block_in_one_line(tmp_path, monkeypatch, capsys):
+    from wrinkle import docgen
     from wrinkle.cli import main
 
-    nc = tmp_path / "v.nc"
-    write(_rows(), tmp_path / "v.md", nc, {"scene": "t"})
-    readme = tmp_path / "R.md"
-    readme.write_text("<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\n")
-    assert main(["readme-counts", "--report", str(nc), "--readme", str(readme), "--check"]) == 1
-    assert main(["readme-counts", "--report", str(nc), "--readme", str(readme)]) == 0
-    assert main(["readme-counts", "--report", str(nc), "--readme", str(readme), "--check"]) == 0
+    write(_rows(), tmp_path / "results/t/v.md", tmp_path / "results/t/verification.nc", {})
+    (tmp_path / "README.md").write_text(
+        "<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\n"
+    )
+    monkeypatch.setattr(docgen, "ROOT", tmp_path)
+    monkeypatch.setattr(docgen.run, "__defaults__", (tmp_path, None))
+    assert main(["docs", "--check"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "README.md" in err[0] and "run wrinkle docs" in err[0]
+    assert main(["docs"]) == 0
+    assert main(["docs", "--check"]) == 0
 
 
 def test_no_computed_result_is_typed_into_the_verify_package():

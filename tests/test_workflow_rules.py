@@ -73,12 +73,19 @@ def test_lint_is_clean_but_for_the_environment_note():
     assert lints <= {"* Specify a conda environment or container for each rule.:"}, lints
 
 
-def test_the_readme_package_map_is_generated_from_the_code():
-    from wrinkle.layout import END, START, package_map
+def test_the_generated_docs_blocks_that_need_no_run_are_current():
+    """The package map, the CLI reference and every block drawn from the recorded paper run
+    (``docs/results/paper/``) are what ``wrinkle docs`` writes (CI checks the quick scene's
+    blocks after building it)."""
+    from wrinkle import docgen
 
-    text = (ROOT / "README.md").read_text()
-    block = text[text.index(START) + len(START) + 1 : text.index(END)]
-    assert block == package_map(), "run: python -m wrinkle.layout --write README.md"
+    def recorded_or_code(key):
+        name, *args = key.split(":")
+        return name in ("layout", "cli", "benchmarks") or (
+            bool(args) and (docgen.ROOT / docgen.RECORDED / args[0]).is_dir()
+        )
+
+    assert docgen.run(write=False, only=recorded_or_code) == ([], []), "run: wrinkle docs"
 
 
 def _search_commands(overlay, tmp_path, verb="multistability", targets=()):

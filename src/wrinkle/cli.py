@@ -1269,30 +1269,20 @@ def cmd_verify(args):
 
 
 @verb(
-    "readme-counts",
-    "write a report's status counts into the README block of its scene (or --check it)",
-    option("--report", required=True, help="results/<scene>/verification.nc"),
-    option("--readme", default="README.md", help="file with the marked block"),
-    option("--check", action="store_true", help="exit 1 if the block differs"),
+    "docs",
+    "regenerate every generated block of the README and docs/ from the stored outputs "
+    "(wrinkle.docgen), or --check that none is stale",
+    option("--check", action="store_true", help="exit 1 if a block differs, writing nothing"),
 )
-def cmd_readme_counts(args):
-    from wrinkle import io
-    from wrinkle.verify.readme import count_block, replace_block
+def cmd_docs(args):
+    from wrinkle import docgen
 
-    ds = io.open_dataset(args.report)
-    scene = json.loads(ds.attrs.get("config", "{}")).get("scene", "?")
-    block = count_block(ds, scene)
-    text = open(args.readme).read()
-    new = replace_block(text, scene, block)
-    if args.check:
-        if new != text:
-            raise ValueError(
-                f"{args.readme}: the verification counts of scene {scene!r} differ from "
-                f"{args.report}; run wrinkle readme-counts --report {args.report}"
-            )
-        return {"readme": args.readme, "scene": scene, "up_to_date": True}
-    io.write_text(new, args.readme)
-    return {"readme": args.readme, "scene": scene, "block": block}
+    stale, missing = docgen.run(write=not args.check)
+    if missing:
+        raise ValueError("cannot generate: " + "; ".join(missing))
+    if args.check and stale:
+        raise ValueError("generated blocks are stale in " + ", ".join(stale) + ": run wrinkle docs")
+    return {"stale" if args.check else "rewritten": stale}
 
 
 class _VersionAction(argparse.Action):

@@ -14,6 +14,7 @@ where and how far the numbers moved).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -76,16 +77,75 @@ def compare_trees(root_a, root_b, tol=1e-9):
     return rows, sorted(map(str, fa - fb)), sorted(map(str, fb - fa))
 
 
+def _number(text):
+    try:
+        return float(str(text))
+    except ValueError:
+        return math.nan
+
+
+def compare_reports(path_a, path_b) -> list[str]:
+    """The rows of two verification reports (``verification.nc``) that differ: a status that
+    changed, a value that moved beyond the larger of the two error bars (a value without an
+    error bar: any change of its printed text), a row in one report only. One line each."""
+    import xarray as xr
+
+    from wrinkle.docgen import _rows
+
+    with xr.open_dataset(path_a) as da, xr.open_dataset(path_b) as db:
+        ra = {r["id"]: r for r in _rows(da.load())}
+        rb = {r["id"]: r for r in _rows(db.load())}
+    out = []
+    for rid, a in ra.items():
+        b = rb.get(rid)
+        if b is None:
+            out.append(f"only in {path_a}: row {rid}")
+            continue
+        if a["status"] != b["status"]:
+            out.append(f"status  {rid}: {a['status']} -> {b['status']}")
+        va, vb = _number(a["ours"]), _number(b["ours"])
+        bar = max(a["error_bar"], b["error_bar"])
+        if math.isfinite(va) and math.isfinite(vb) and math.isfinite(bar):
+            if abs(vb - va) > bar:
+                out.append(
+                    f"value   {rid}: {a['ours']} -> {b['ours']} (moved {abs(vb - va):.3g}, "
+                    f"error bar {bar:.3g})"
+                )
+        elif a["ours"] != b["ours"]:
+            out.append(f"value   {rid}: {a['ours']} -> {b['ours']} (no error bar)")
+    out += [f"only in {path_b}: row {rid}" for rid in rb if rid not in ra]
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m wrinkle.compare", description=__doc__)
     ap.add_argument("a", help="the reference result tree (e.g. results/paper before a change)")
     ap.add_argument("b", help="the tree to compare with it")
     ap.add_argument("--tol", type=float, default=1e-9, help="relative difference allowed")
+    ap.add_argument(
+        "--report",
+        action="store_true",
+        help="compare only the two trees' verification reports, row by row (e.g. the recorded "
+        "run docs/results/paper against your results/paper)",
+    )
     args = ap.parse_args(argv)
     for root in (args.a, args.b):
         if not Path(root).is_dir():
             print(f"wrinkle.compare: error: {root}: not a directory", file=sys.stderr)
             return 2
+    if args.report:
+        paths = [Path(r) / "verification.nc" for r in (args.a, args.b)]
+        for p in paths:
+            if not p.is_file():
+                print(f"wrinkle.compare: error: {p}: no verification report", file=sys.stderr)
+                return 2
+        lines = compare_reports(*paths)
+        print(
+            "\n".join(
+                lines + [f"{len(lines)} rows differ (status, value beyond its bar, or missing)"]
+            )
+        )
+        return 1 if lines else 0
     rows, only_a, only_b = compare_trees(args.a, args.b, args.tol)
     for rel, worst, over in rows:
         detail = ", ".join(f"{k} {v:.1e}" for k, v in sorted(over.items(), key=lambda x: -x[1]))

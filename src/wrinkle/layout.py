@@ -1,9 +1,9 @@
-"""The package map of the README (its "Layout" section), generated from the code: every
-module with the first sentence of its docstring, so that the map cannot drift.
+"""The package map of the developer notes, generated from the code: every module with the
+first sentence of its docstring, so that the map cannot drift.
 
-``python -m wrinkle.layout`` prints it; ``python -m wrinkle.layout --write README.md``
-replaces the block between ``<!-- layout -->`` and ``<!-- /layout -->``; a test checks that
-the README's block is current.
+``python -m wrinkle.layout`` prints it; ``wrinkle docs`` writes it into the block
+``<!-- layout -->`` of ``docs/developer-notes.md`` (:mod:`wrinkle.docgen`), and
+``wrinkle docs --check`` fails when it is stale.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ import sys
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parent
-START, END = "<!-- layout -->", "<!-- /layout -->"
 
 
 def first_line(path: Path) -> str:
@@ -41,16 +40,5 @@ def package_map(root: Path = PACKAGE) -> str:
     return "\n".join(lines) + "\n"
 
 
-def replace_block(text: str, block: str) -> str:
-    i, j = text.find(START), text.find(END)
-    if i < 0 or j < i:
-        raise ValueError(f"no '{START}' ... '{END}' block")
-    return text[: i + len(START)] + "\n" + block + text[j:]
-
-
 if __name__ == "__main__":
-    if len(sys.argv) == 3 and sys.argv[1] == "--write":
-        readme = Path(sys.argv[2])
-        readme.write_text(replace_block(readme.read_text(), package_map()))
-    else:
-        sys.stdout.write(package_map())
+    sys.stdout.write(package_map())

@@ -1,0 +1,322 @@
+"""The generated blocks of the README and ``docs/`` (``wrinkle docs --write`` / ``--check``):
+every measured number of the documentation comes from a stored output, never typed.
+
+A block is the text between the marker lines ``<!-- KEY -->`` and ``<!-- /KEY -->``, ``KEY``
+a generator's name with its arguments after colons:
+
+- ``layout``: the package map (:func:`wrinkle.layout.package_map`);
+- ``cli``: the command-line reference, from the verb declarations of :mod:`wrinkle.cli`;
+- ``verification-counts:SCENE``: the report's rows per status and its defects;
+- ``glance:SCENE``: results at a glance, one row per paper figure or table and per study
+  beyond the paper (:data:`FIGURES`): the status counts of its report rows, the finding of its
+  worst row, and links to its figure and its rows in the recorded run;
+- ``report-rows:SCENE:GLOB``: the report rows whose id matches ``GLOB`` (fnmatch), with
+  quantity, reference, ours, error bar and status;
+- ``run-cost:SCENE``: the scene's run record (:mod:`wrinkle.runrecord`): commit, CPU, cores,
+  wall time, jobs, job seconds per group;
+- ``benchmarks``: the stored benchmark outputs ``benchmarks/results/*.json``.
+
+A scene's outputs are read from the recorded run ``docs/results/SCENE/`` where one is
+committed, else from ``results/SCENE/`` (the quick scene, built by CI before the check).
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import json
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+BLOCK = re.compile(
+    r"<!-- (?P<key>[a-z][a-z0-9-]*(?::[^\s>]+)*) -->\n(?P<body>.*?)<!-- /(?P=key) -->", re.S
+)
+RECORDED = "docs/results"
+
+
+class DocsError(ValueError):
+    """A block that cannot be generated (its source is missing) or is stale."""
+
+
+def scene_dir(scene: str, root: Path = ROOT) -> Path:
+    """Where a scene's outputs are read: the recorded run if committed, else ``results/``."""
+    recorded = root / RECORDED / scene
+    return recorded if recorded.is_dir() else root / "results" / scene
+
+
+def _report(scene, root):
+    import xarray as xr
+
+    path = scene_dir(scene, root) / "verification.nc"
+    if not path.is_file():
+        raise DocsError(f"{path.relative_to(root)} is missing: run the {scene} scene first")
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def _rows(ds):
+    """The report's rows as dicts (numbers as float, text as str), with their number."""
+    cols = {k: (ds[k].dtype.kind == "f", ds[k].values) for k in ds.data_vars}
+    out = []
+    for i, n in enumerate(ds["row"].values):
+        r = {k: float(v[i]) if is_num else str(v[i]) for k, (is_num, v) in cols.items()}
+        r["row"] = int(n)
+        out.append(r)
+    return out
+
+
+def _cell(x) -> str:
+    if isinstance(x, float):
+        return "" if math.isnan(x) else f"{x:.3g}"
+    return str(x).replace("|", "/").replace("\n", " ")
+
+
+# --- generators ------------------------------------------------------------------------
+
+
+def gen_layout(root: Path) -> str:
+    from wrinkle.layout import package_map
+
+    return package_map()
+
+
+def gen_cli(root: Path) -> str:
+    """Every verb with its help and options (flags, help with range, default)."""
+    import argparse
+
+    from wrinkle.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    lines = [
+        "Generated from the verb declarations of `wrinkle/cli.py` (`wrinkle VERB --help` prints "
+        "the same). Every verb takes `--json` (JSON on stdout), `-q` / `-v` before the verb.",
+        "",
+    ]
+    for name, sp in sub.choices.items():
+        lines += [f"### `wrinkle {name}`", "", sp.description or "", ""]
+        opts = [a for a in sp._actions if a.option_strings and a.dest not in ("help", "json")]
+        if not opts:
+            continue
+        lines += ["| option | meaning | default |", "|---|---|---|"]
+        for a in opts:
+            flags = ", ".join(f"`{s}`" for s in a.option_strings)
+            if a.required:
+                default = "required"
+            elif a.default is None or a.default is False or a.default is argparse.SUPPRESS:
+                default = ""
+            else:
+                d = a.default.tolist() if hasattr(a.default, "tolist") else a.default
+                default = f"`{d}`"
+            lines.append(f"| {flags} | {_cell(a.help or '')} | {default} |")
+        lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def gen_verification_counts(root: Path, scene: str) -> str:
+    from wrinkle.verify.readme import count_block
+
+    return count_block(_report(scene, root), scene) + "\n"
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One line of the results at a glance: a paper figure or table, or a study beyond it,
+    its report rows (fnmatch patterns over row ids) and its figure in the recorded run."""
+
+    key: str
+    title: str
+    patterns: tuple
+    figure: str | None = None
+
+
+#: the lines of the results at a glance, in the paper's order; a row belongs to the first
+#: line one of whose patterns matches its id (the rest: accuracy studies and limits)
+FIGURES = (
+    Figure(
+        "Fig 3",
+        "critical strain and width against mu_f/mu_s, uniform growth",
+        ("critical.eps_cr.*", "critical.argmin_L_crw.*", "fe.width.*.rg1"),
+        "fig3",
+    ),
+    Figure(
+        "Fig 4",
+        "critical growth against r_g, Biot threshold",
+        ("critical.biot_threshold.*", "fe.width.*"),
+        "fig4",
+    ),
+    Figure(
+        "Fig 5",
+        "critical growth against kh: the local minimum",
+        ("critical.local_minimum.*",),
+        "fig5",
+    ),
+    Figure("Fig 6", "super/subcritical boundary (c1 = 0)", ("c1.*", "fe.verdict.*"), "fig6"),
+    Figure("Table 2", "FE flat-path bifurcations at mu_f/mu_s = 2.5", ("fe.table2.*",), None),
+    Figure("Fig 7", "phase diagram, uniform growth", ("phase.uniform.*", "path.mu*"), "fig7"),
+    Figure("Fig 8", "phase diagram, differential growth", ("phase.differential.*",), "fig8"),
+    Figure("Fig 9", "multistability at L = 5, 6, 7 L_crw", ("multistability.*",), "fig9"),
+    Figure("Bloch", "beyond the paper: the infinite bilayer beyond B1", ("bloch.*",), "bloch"),
+    Figure(
+        "Families",
+        "beyond the paper: converged post-critical numbers, mesh checks",
+        ("path.convergence.*", "path.level_check.*"),
+        None,
+    ),
+)
+
+_WORST = ("differs", "not reproduced", "unresolved", "claim", "reproduced")
+
+
+def _matches(r, fig: Figure) -> bool:
+    return any(fnmatch.fnmatchcase(r["id"], p) for p in fig.patterns)
+
+
+def gen_glance(root: Path, scene: str) -> str:
+    from wrinkle.verify.report import STATUSES
+
+    rows = _rows(_report(scene, root))
+    d = scene_dir(scene, root)
+    rel = d.relative_to(root)
+    lines = [
+        "| | what | rows | " + " | ".join(STATUSES) + " | worst row |",
+        "|---|---|---|" + "---|" * len(STATUSES) + "---|",
+    ]
+    claimed = set()
+    for fig in FIGURES:
+        mine = [r for r in rows if r["row"] not in claimed and _matches(r, fig)]
+        claimed.update(r["row"] for r in mine)
+        png = d / "figures" / f"{fig.figure}.png" if fig.figure else None
+        name = f"[{fig.key}]({rel}/figures/{fig.figure}.png)" if png and png.is_file() else fig.key
+        counts = [sum(r["status"] == s for r in mine) for s in STATUSES]
+        worst = min(mine, key=lambda r: _WORST.index(r["status"])) if mine else None
+        note = f"`{worst['id']}`: {_cell(worst['quantity'])} ({worst['status']})" if worst else ""
+        lines.append(
+            f"| {name} | {fig.title} | {len(mine)} | "
+            + " | ".join(str(c) for c in counts)
+            + f" | {note} |"
+        )
+    rest = [r for r in rows if r["row"] not in claimed]
+    counts = [sum(r["status"] == s for r in rest) for s in STATUSES]
+    lines.append(
+        f"| other | accuracy studies, limits | {len(rest)} | "
+        + " | ".join(str(c) for c in counts)
+        + " | |"
+    )
+    lines.append(
+        f"| **all** | [`verification.md`]({rel}/verification.md) | {len(rows)} | "
+        + " | ".join(str(sum(r["status"] == s for r in rows)) for s in STATUSES)
+        + " | |"
+    )
+    return "\n".join(lines) + "\n"
+
+
+def gen_report_rows(root: Path, scene: str, pattern: str) -> str:
+    rows = [r for r in _rows(_report(scene, root)) if fnmatch.fnmatchcase(r["id"], pattern)]
+    if not rows:
+        raise DocsError(f"report-rows:{scene}:{pattern}: no row of the {scene} report matches")
+    lines = [
+        "| # | id | quantity | reference | ours | error bar | status |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        cells = (
+            r["row"],
+            f"`{r['id']}`",
+            r["quantity"],
+            r["reference"],
+            r["ours"],
+            r["error_bar"],
+            r["status"],
+        )
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def gen_run_cost(root: Path, scene: str) -> str:
+    path = scene_dir(scene, root) / "run.json"
+    if not path.is_file():
+        raise DocsError(f"{path.relative_to(root)} is missing: it is written at the end of a run")
+    rec = json.loads(path.read_text())
+    head = (
+        f"Scene `{rec['scene']}` at commit `{rec['git_commit'][:12]}`: {rec['jobs_run']} jobs, "
+        f"{rec['wall_s'] / 60:.1f} min wall on {rec['cores']} cores ({rec['cpu_model']}), "
+        f"{rec['job_s_in_scene'] / 60:.1f} min of job time; `{rec.get('command') or 'snakemake'}`."
+    )
+    lines = [head, "", "| jobs | count | job time [s] |", "|---|---|---|"]
+    for g, v in sorted(rec["groups"].items(), key=lambda kv: -kv[1]["job_s"]):
+        lines.append(f"| `{g}` | {v['jobs']} | {v['job_s']:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def gen_benchmarks(root: Path) -> str:
+    files = sorted((root / "benchmarks" / "results").glob("*.json"))
+    if not files:
+        return "No benchmark output is stored yet (`benchmarks/results/*.json`).\n"
+    lines = ["| benchmark | measured | machine |", "|---|---|---|"]
+    for f in files:
+        rec = json.loads(f.read_text())
+        lines.append(
+            f"| `{f.stem}` | {_cell(rec.get('summary', ''))} | {_cell(rec.get('cpu_model', ''))} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+GENERATORS = {
+    "layout": gen_layout,
+    "cli": gen_cli,
+    "verification-counts": gen_verification_counts,
+    "glance": gen_glance,
+    "report-rows": gen_report_rows,
+    "run-cost": gen_run_cost,
+    "benchmarks": gen_benchmarks,
+}
+
+
+def documents(root: Path = ROOT) -> list[Path]:
+    """The files whose blocks are generated: the README and every page under ``docs/``."""
+    return [root / "README.md"] + sorted((root / "docs").rglob("*.md"))
+
+
+def render(text: str, root: Path = ROOT, only=None, missing=None) -> str:
+    """``text`` with every block regenerated (``only``: a predicate on the key). A block whose
+    source is missing stays as it is; its message is appended to ``missing`` (a list), or
+    raised where ``missing`` is None."""
+
+    def one(m):
+        key = m.group("key")
+        if only is not None and not only(key):
+            return m.group(0)
+        name, *args = key.split(":")
+        if name not in GENERATORS:
+            raise DocsError(f"unknown generated block {key!r}")
+        try:
+            body = GENERATORS[name](root, *args)
+        except DocsError as exc:
+            if missing is None:
+                raise
+            missing.append(str(exc))
+            return m.group(0)
+        return f"<!-- {key} -->\n{body}<!-- /{key} -->"
+
+    return BLOCK.sub(one, text)
+
+
+def run(write: bool, root: Path = ROOT, only=None) -> tuple[list[str], list[str]]:
+    """Regenerate every document: ``(stale, missing)``, the documents whose blocks changed
+    (written if ``write``) and the blocks whose source is missing (left as they are)."""
+    from wrinkle.io import write_text
+
+    stale, missing = [], []
+    for path in documents(root):
+        if not path.is_file():
+            continue
+        text = path.read_text()
+        new = render(text, root, only, missing)
+        if new != text:
+            stale.append(str(path.relative_to(root)))
+            if write:
+                write_text(new, path)
+    return stale, sorted(set(missing))
