@@ -1273,10 +1273,19 @@ def cmd_verify(args):
     "regenerate every generated block of the README and docs/ from the stored outputs "
     "(wrinkle.docgen), or --check that none is stale",
     option("--check", action="store_true", help="exit 1 if a block differs, writing nothing"),
+    option(
+        "--record",
+        metavar="SCENE",
+        help="first copy the finished run results/SCENE to the recorded run docs/results/SCENE",
+    ),
 )
 def cmd_docs(args):
     from wrinkle import docgen
 
+    if args.record and args.check:
+        raise ValueError("--record writes; it cannot go with --check")
+    if args.record:
+        docgen.record(args.record)
     stale, missing = docgen.run(write=not args.check)
     if missing:
         raise ValueError("cannot generate: " + "; ".join(missing))

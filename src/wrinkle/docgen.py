@@ -275,6 +275,44 @@ GENERATORS = {
 }
 
 
+#: what a recorded run keeps of ``results/SCENE/`` (figures at screen resolution: PNG only)
+RECORD_FILES = ("verification.md", "verification.nc", "table2.md", "summary.md", "run.json")
+
+
+def record(scene: str, root: Path = ROOT) -> Path:
+    """Copy a finished run's figures (PNG), report, Table 2, summary and run record from
+    ``results/SCENE/`` to the recorded run ``docs/results/SCENE/`` (replacing it whole), with
+    a page naming the run (a generated block). Returns the recorded directory."""
+    import shutil
+
+    if not re.fullmatch(r"[A-Za-z0-9_-]+", scene):
+        raise DocsError(f"--record: {scene!r} is not a scene name")
+    src, dst = root / "results" / scene, root / RECORDED / scene
+    missing = [f for f in RECORD_FILES if not (src / f).is_file()]
+    if missing:
+        raise DocsError(f"results/{scene} is not a finished run: {', '.join(missing)} missing")
+    tmp = dst.with_name(f".{scene}.tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    (tmp / "figures").mkdir(parents=True)
+    for f in RECORD_FILES:
+        shutil.copy2(src / f, tmp / f)
+    for png in sorted((src / "figures").glob("*.png")):
+        shutil.copy2(png, tmp / "figures" / png.name)
+    (tmp / "README.md").write_text(
+        f"# Recorded run of the {scene} scene\n\n"
+        f"A finished run from a fresh clone, committed so that its figures and report can be\n"
+        f"read without running it (`wrinkle docs --record {scene}` refreshes it). Compare your\n"
+        f"own run with it: `python -m wrinkle.compare --report {RECORDED}/{scene} "
+        f"results/{scene}`.\n\n"
+        f"[Verification report](verification.md), [Table 2](table2.md), "
+        f"[error against run time](summary.md), [figures](figures/).\n\n"
+        f"<!-- run-cost:{scene} -->\n<!-- /run-cost:{scene} -->\n"
+    )
+    shutil.rmtree(dst, ignore_errors=True)
+    tmp.rename(dst)
+    return dst
+
+
 def documents(root: Path = ROOT) -> list[Path]:
     """The files whose blocks are generated: the README and every page under ``docs/``."""
     return [root / "README.md"] + sorted((root / "docs").rglob("*.md"))
