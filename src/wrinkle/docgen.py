@@ -174,12 +174,15 @@ def _matches(r, fig: Figure) -> bool:
     return any(fnmatch.fnmatchcase(r["id"], p) for p in fig.patterns)
 
 
-def gen_glance(root: Path, scene: str) -> str:
+def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
+    """The results at a glance of a scene (links relative to ``doc_dir``, default the root)."""
+    import os
+
     from wrinkle.verify.report import STATUSES
 
     rows = _rows(_report(scene, root))
     d = scene_dir(scene, root)
-    rel = d.relative_to(root)
+    rel = Path(os.path.relpath(d, doc_dir or root))
     lines = [
         "| | what | rows | " + " | ".join(STATUSES) + " | worst row |",
         "|---|---|---|" + "---|" * len(STATUSES) + "---|",
@@ -318,10 +321,11 @@ def documents(root: Path = ROOT) -> list[Path]:
     return [root / "README.md"] + sorted((root / "docs").rglob("*.md"))
 
 
-def render(text: str, root: Path = ROOT, only=None, missing=None) -> str:
-    """``text`` with every block regenerated (``only``: a predicate on the key). A block whose
-    source is missing stays as it is; its message is appended to ``missing`` (a list), or
-    raised where ``missing`` is None."""
+def render(text: str, root: Path = ROOT, only=None, missing=None, doc_dir=None) -> str:
+    """``text`` with every block regenerated (``only``: a predicate on the key; ``doc_dir``:
+    the document's folder, which links are relative to). A block whose source is missing
+    stays as it is; its message is appended to ``missing`` (a list), or raised where
+    ``missing`` is None."""
 
     def one(m):
         key = m.group("key")
@@ -331,7 +335,8 @@ def render(text: str, root: Path = ROOT, only=None, missing=None) -> str:
         if name not in GENERATORS:
             raise DocsError(f"unknown generated block {key!r}")
         try:
-            body = GENERATORS[name](root, *args)
+            kw = {"doc_dir": doc_dir} if name == "glance" else {}
+            body = GENERATORS[name](root, *args, **kw)
         except DocsError as exc:
             if missing is None:
                 raise
@@ -352,7 +357,7 @@ def run(write: bool, root: Path = ROOT, only=None) -> tuple[list[str], list[str]
         if not path.is_file():
             continue
         text = path.read_text()
-        new = render(text, root, only, missing)
+        new = render(text, root, only, missing, doc_dir=path.parent)
         if new != text:
             stale.append(str(path.relative_to(root)))
             if write:
