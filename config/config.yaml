@@ -30,7 +30,7 @@ fe:                           # 16-node FE model (Table 2, FE points of Figs 3 a
 path:                         # explorations, L = 4 L_crw, depth 30 L_crw (Figs 7, 8)
   mesh: 3                     # FE mesh level: 2 film elements through the thickness (level 2 has one
                               # and gets the branch born where doubling loses stability wrong;
-                              # path_level_check, README "Mesh and the verdict after doubling")
+                              # path_level_check, docs/methods/phase-diagrams.md)
   max_steps: 150              # per branch
   max_depth: 6                # bifurcation points switched at (observable path + to the crease)
   width_over_lcrw: 4
@@ -94,7 +94,7 @@ multistability:               # Fig 9: stable states off the loading path + moda
   growth_ratio: 2.5
   widths: [5, 6, 7]           # L / L_crw
   mesh: 4                     # the finest level: off-path stability changes from level 3 to 4
-                              # (README "Fig 9"); level 2 gets the verdict after doubling wrong
+                              # (docs/methods/multistability.md); level 2 gets the verdict after doubling wrong
   method: both                # search: homotopy (dent layouts), deflation (none), both side by side
   deflation_at: [0.5]         # deflated searches at g* (fractions of the last stable stretch)
   deflation_modes: 4          # seeds: the observable state +- along its 4 softest eigenvectors

@@ -2,7 +2,7 @@
 
 Different from the production code on purpose: moduli from mpmath differentiation of the
 energy, the complex Stroh matrix N, substrate impedance from eigenvectors, film propagator
-from the matrix exponential, condition det(P21 + P22 M) = 0 (MODEL-NOTES section 2).
+from the matrix exponential, condition det(P21 + P22 M) = 0 (docs/methods/fe.md).
 """
 
 import mpmath as mp

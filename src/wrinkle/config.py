@@ -96,6 +96,8 @@ def _type_text(node, defs):
         return _type_text(defs[name], defs)
     if "oneOf" in node:
         return " or ".join(_type_text(n, defs) for n in node["oneOf"])
+    if "enum" in node:
+        return "one of " + ", ".join(f"`{v}`" for v in node["enum"])
     t = node.get("type", "")
     if t == "array":
         items = node.get("items", {})

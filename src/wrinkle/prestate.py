@@ -1,4 +1,4 @@
-"""Homogeneous growth pre-state of one layer (MODEL-NOTES section 1).
+"""Homogeneous growth pre-state of one layer (docs/methods/analytic.md: the grown state).
 
 Ends restrained horizontally (total stretch 1 in X1), top traction free, so in each layer
 ``F = diag(1, lambda2)`` and ``Fe = diag(1/(1+g), b)`` with ``b`` the root of::

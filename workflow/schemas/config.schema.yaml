@@ -259,8 +259,8 @@ properties:
     type: object
     additionalProperties: false
     required: [points, families]
-    description: FE refinement families at decisive points (rule convergence_point, target
-      convergence; not in the default target)
+    description: FE refinement families at decisive points (rule convergence_point; the target
+      convergence builds them all, the default target those in the report, see in_report)
     properties:
       points:
         type: array

@@ -1,4 +1,4 @@
-r"""Exact flat-path eigenvalues of the finite FE geometry (MODEL-NOTES section 2).
+r"""Exact flat-path eigenvalues of the finite FE geometry (the finite model of docs/methods/fe.md).
 
 Width ``L`` with sliding ends and a substrate of depth ``D`` whose bottom has ``u2 = 0``
 (``t1 = 0``): the buckling modes of the homogeneous flat state separate exactly into

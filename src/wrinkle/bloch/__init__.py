@@ -1,6 +1,6 @@
 """The infinite bilayer beyond B1: Bloch-Floquet stability of the periodic sinusoidal wrinkle.
 
-An independent second method for the first secondary bifurcation (MODEL-NOTES section 4b). It
+An independent second method for the first secondary bifurcation (docs/methods/bloch.md). It
 shares only the material law (:mod:`wrinkle.material`) and the continuation engine
 (:mod:`wrinkle.continuation`, which sees a problem and nothing else) with the rest of the
 package; no FE mesh, element or pre-state code is reused.

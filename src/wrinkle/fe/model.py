@@ -155,7 +155,7 @@ class BilayerModel:
     def tangent(self, u, g_f):
         return self.evaluate(u, g_f)["tangent"]
 
-    # --- the homogeneous flat state (MODEL-NOTES section 1) ------------------------------
+    # --- the homogeneous flat state (prestate: the stress-free grown layers) ---------------
     def flat_state(self, g_f):
         """Exact fundamental solution: ``u1 = 0``, ``u2`` piecewise linear with the layer
         stretches ``lambda2 = (1+g) b`` and ``u2 = 0`` at the bottom."""

@@ -27,7 +27,7 @@ from wrinkle.verify.report import (
 LOCATION_REL = math.sqrt(np.finfo(float).eps)
 
 #: FE against the exact finite-model value at the scene's default mesh (level 3): four times
-#: the FE accuracy study's level-3 error bound of 5e-5 (README "Method (FE stage)"), room for
+#: the FE accuracy study's level-3 error bound of 5e-5 (docs/methods/fe.md), room for
 #: the other Table-2 and Fig 3/4 models
 FE_REL_TOL = 2e-4
 
