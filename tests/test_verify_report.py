@@ -209,3 +209,18 @@ def test_no_computed_result_is_typed_into_the_verify_package():
         text = f.read_text()
         for c in computed:
             assert not re.search(rf"(?<![\d.]){re.escape(c)}", text), f"{f.name} types {c}"
+
+
+def test_the_html_report_is_one_page_with_every_row_and_the_unreproduced_first(tmp_path):
+    from wrinkle.cli import main
+
+    nc = tmp_path / "v.nc"
+    write(_rows(), tmp_path / "v.md", nc, {"scene": "t"})
+    assert main(["verification-html", "--report", str(nc), "--out", str(tmp_path / "v.html")]) == 0
+    page = (tmp_path / "v.html").read_text()
+    assert page.startswith("<!DOCTYPE html>") and "scene <code>t</code>" in page
+    assert "5 rows: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim" in page
+    first, everything = page.split("<h2>All rows</h2>")
+    assert first.count("<tr style=") == 4 and everything.count("<tr style=") == 5
+    assert first.index("c reference") < first.index("e unresolved") < first.index("b claim")
+    assert all(q in everything for q in ("a reproduced", "b claim", "d differs"))

@@ -1269,6 +1269,22 @@ def cmd_verify(args):
 
 
 @verb(
+    "verification-html",
+    "the verification report as one HTML page (the reviewer's entry in snakemake --report)",
+    option("--report", required=True, help="results/<scene>/verification.nc"),
+    option("--out", required=True, help="output HTML file"),
+)
+def cmd_verification_html(args):
+    from wrinkle import io
+    from wrinkle.verify.html import page
+
+    ds = io.open_dataset(args.report)
+    scene = json.loads(ds.attrs.get("config", "{}")).get("scene", "?")
+    io.write_text(page(ds, scene), args.out)
+    return {"out": args.out, "rows": int(ds.sizes["row"])}
+
+
+@verb(
     "docs",
     "regenerate every generated block of the README and docs/ from the stored outputs "
     "(wrinkle.docgen), or --check that none is stale",

@@ -35,11 +35,7 @@ rule verify:
         multistability_states=MS_STATE_REPORT,
         paper_values=config["paper_values"],
     output:
-        md=report(
-            f"{R}/verification.md",
-            caption="../report/verification.rst",
-            category="Tables and verification",
-        ),
+        md=f"{R}/verification.md",
         nc=f"{R}/verification.nc",
     log:
         f"{R}/logs/verify.log",
@@ -85,6 +81,24 @@ rule verify:
         "fe_width={params.fe_width} fe_verdicts={input.fe_verdicts} paths={params.paths} "
         "{params.phase} "
         "--out-md {output.md} --out-nc {output.nc} --config {params.cfg:q} --json > {log} 2>&1"
+
+
+# The report as one HTML page: the reviewer's entry in snakemake --report
+rule verification_html:
+    input:
+        f"{R}/verification.nc",
+    output:
+        report(
+            f"{R}/verification.html",
+            caption="../report/verification.rst",
+            category="Tables and verification",
+        ),
+    log:
+        f"{R}/logs/verification_html.log",
+    benchmark:
+        f"{R}/benchmarks/verification_html.tsv"
+    shell:
+        "wrinkle verification-html --report {input} --out {output} 2> {log}"
 
 
 # Study summary: error vs run time of every stage at the scene's settings, cost per figure.

@@ -1,0 +1,85 @@
+"""The verification report as one self-contained HTML page (for ``snakemake --report``, where
+a Markdown file is only a download): the count line, the status legend, every row that is not
+``reproduced`` first, then all rows, each status in its own colour."""
+
+from __future__ import annotations
+
+import html
+
+from wrinkle.verify.report import STATUS_TEXT, STATUSES
+
+#: colour-blind safe (Okabe-Ito) status colours, light tints for the table cells
+COLOURS = {
+    "reproduced": "#d9efe5",
+    "differs": "#fbe0c4",
+    "unresolved": "#fff3b0",
+    "not reproduced": "#f6d3e4",
+    "claim": "#e6e6e6",
+}
+COLUMNS = (
+    "row",
+    "id",
+    "quantity",
+    "against",
+    "reference",
+    "ours",
+    "error",
+    "error_bar",
+    "status",
+    "evidence",
+)
+
+
+def _cell(v) -> str:
+    if isinstance(v, float):
+        return "" if v != v else f"{v:.4g}"
+    return html.escape(str(v))
+
+
+def _table(rows) -> list[str]:
+    out = [
+        "<table>",
+        "<tr>" + "".join(f"<th>{c.replace('_', ' ')}</th>" for c in COLUMNS) + "</tr>",
+    ]
+    for r in rows:
+        colour = COLOURS.get(r["status"], "#ffffff")
+        cells = "".join(f"<td>{_cell(r[c])}</td>" for c in COLUMNS)
+        out.append(f'<tr style="background:{colour}">{cells}</tr>')
+    return out + ["</table>"]
+
+
+def page(ds, scene: str) -> str:
+    """The HTML page of a report dataset (:func:`wrinkle.verify.report.dataset`)."""
+    from wrinkle.docgen import _rows
+
+    rows = _rows(ds)
+    counts = ", ".join(f"{sum(r['status'] == s for r in rows)} {s}" for s in STATUSES)
+    legend = "".join(
+        f'<li><span style="background:{COLOURS[s]}">{s}</span>: {html.escape(STATUS_TEXT[s])}</li>'
+        for s in STATUSES
+    )
+    head = [
+        "<!DOCTYPE html>",
+        '<html><head><meta charset="utf-8">',
+        f"<title>Verification report, scene {html.escape(scene)}</title>",
+        "<style>body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
+        " td,th{border:1px solid #bbb;padding:2px 4px;vertical-align:top} th{background:#eee}"
+        "</style></head><body>",
+        f"<h1>Verification report, scene <code>{html.escape(scene)}</code></h1>",
+        f"<p>{len(rows)} rows: {counts}; {int(ds.attrs.get('count_defects', 0))} defects (a row "
+        "against a closed form, exact solution or second method that is not reproduced).</p>",
+        f"<ul>{legend}</ul>",
+        "<p><b>against</b>: <code>paper</code> (a difference is a finding), "
+        "<code>literature</code> (another publication's computed number), <code>reference</code>"
+        " (closed form, exact solution or second method: a row not reproduced is a defect), "
+        "<code>mesh</code> (our own other discretisation). Evidence <code>#n</code> names row "
+        "n.</p>",
+        "<h2>Every row that is not reproduced</h2>",
+    ]
+    order = {s: i for i, s in enumerate(("differs", "unresolved", "not reproduced", "claim"))}
+    picked = sorted(
+        (r for r in rows if r["status"] != "reproduced"),
+        key=lambda r: (order.get(r["status"], 9), r["row"]),
+    )
+    body = _table(picked) + ["<h2>All rows</h2>"] + _table(rows)
+    return "\n".join(head + body + ["</body></html>"]) + "\n"
