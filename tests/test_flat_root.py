@@ -166,27 +166,47 @@ def test_a_pole_of_the_bordered_function_is_not_taken_for_a_root(monkeypatch):
     assert bracket_root(model, 2, 0.9975).g == pytest.approx(1.0, abs=1e-12)
 
 
-@pytest.mark.parametrize("pole, start", [(1.003, 1.0025), (0.997, 0.9975)])
-@pytest.mark.parametrize("under", [1.0, 10.0])
+#: (pole, start, resolution, under, flip) of the synthetic noisy cases: next to the pole at
+#: 1e-8, and 5e-5 from the root at 2e-6 with the estimate right (with it 10 times too small
+#: there, the only chord spanning 100 estimates reaches far enough to see the pole's curvature
+#: and the reported resolution is off by up to 2x, while the root stays in its proven bracket)
+SYNTHETIC_CASES = [
+    (pole, start, 1e-8, under, flip)
+    for pole, start in ((1.003, 1.0025), (0.997, 0.9975))
+    for under, flip in ((1.0, 0.0), (10.0, 0.0), (1.0, 1.0))
+] + [(1.003, 1.00005, 2e-6, 1.0, flip) for flip in (0.0, 1.0)]
+
+
+@pytest.mark.parametrize("pole, start, resolution, under, flip", SYNTHETIC_CASES)
 def test_a_noisy_function_next_to_a_pole_ends_on_the_root_for_every_seed(
-    monkeypatch, pole, start, under
+    monkeypatch, pole, start, resolution, under, flip
 ):
-    """The synthetic bordered function with a pole 3e-3 from its root, noise 1e-8 relative
-    (``under`` times its estimate), started next to the pole, for ``5 SEEDS`` seeds: the bracket
-    holds the exact crossing (the inertia here is exact, ``g > root``), and the root is within
-    ``1.25 (1 + under)`` resolutions of it (as in
-    :func:`test_converges_when_the_function_is_far_noisier`).
-    On the search before issue 44, 137 / 132 / 735 / 744 of the 1000 seeds failed."""
+    """The synthetic bordered function with a pole 3e-3 from its root, noise ``resolution``
+    relative (``under`` times its estimate; ``ds/dg = 1`` at the root), started next to the
+    pole, or (noise 2e-6) 5e-5 from the root, where the search's evaluations lie within 100
+    noise estimates of it and the slope needs evaluations farther out, for ``5 SEEDS``
+    seeds: the bracket holds the crossing and the root is within ``1.25 (1 + under)``
+    resolutions of it (as in :func:`test_converges_when_the_function_is_far_noisier`), the
+    reported resolution within 25 %, every evaluation inside the search window. ``flip``: the
+    inertia is that of a growth moved by up to ``flip`` resolutions (the factorisation's
+    rounding moves the crossing eigenvalue too), so the crossing is known to that band. On
+    the search before issue 44, 137 / 132 / 735 / 744 of the 1000 seeds of the first two
+    starts failed."""
     model, _ = _hard_model(level=0)
     clean = _synthetic(root=1.0, pole=pole)
+    lo_win, hi_win = (w * start for w in eigen.SEARCH_WINDOW)
     failures = []
     for seed in range(5 * SEEDS):
         rng = np.random.default_rng(seed)
+        outside = []
 
-        def noisy(model, g, c, rng=rng):
+        def noisy(model, g, c, rng=rng, outside=outside):
             e = clean(model, g, c)
-            e.noise *= 1e6
+            e.noise *= resolution / 1e-14
             e.s += under * e.noise * rng.uniform(-1, 1)
+            e.negative = int(g + flip * resolution * rng.uniform(-1, 1) > 1.0)
+            if not lo_win <= g <= hi_win:
+                outside.append(g)
             return e
 
         monkeypatch.setattr(eigen, "_bordered", noisy)
@@ -196,10 +216,15 @@ def test_a_noisy_function_next_to_a_pole_ends_on_the_root_for_every_seed(
             failures.append(f"seed {seed}: {err}")
             continue
         lo, hi = r.bracket
-        if not (lo <= 1.0 < hi and lo <= r.g <= hi):
+        band = flip * resolution
+        if not (lo - band <= 1.0 <= hi + band and lo <= r.g <= hi):
             failures.append(f"seed {seed}: bracket [{lo!r}, {hi!r}], g {r.g!r}")
-        if not abs(r.g - 1.0) <= 1.25 * (1 + under) * r.noise:
-            failures.append(f"seed {seed}: |g - 1| = {abs(r.g - 1):.3g}, noise {r.noise:.3g}")
+        if not 0.75 <= r.noise / resolution <= 1.33:
+            failures.append(f"seed {seed}: resolution {r.noise:.3g}, not {resolution:g}")
+        if not abs(r.g - 1.0) <= 1.25 * (1 + under) * resolution + band:
+            failures.append(f"seed {seed}: |g - 1| = {abs(r.g - 1):.3g}")
+        if outside:
+            failures.append(f"seed {seed}: evaluated outside the window at {outside[0]!r}")
     assert not failures, f"{len(failures)} of {5 * SEEDS} seeds: " + "; ".join(failures[:5])
 
 

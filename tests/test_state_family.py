@@ -89,7 +89,7 @@ def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
     scatters by 1e-6 to 2e-5 of g_f there, and the vertex is within 5e-7 (AVX-512 Xeon) to
     7.5e-6 (AMD EPYC) of B1. Bound: 5e-6, or three standard errors of the vertex's fit where
     the scatter makes that wider (measured 4.8e-6 relative on the EPYC); the error bar is not
-    vacuous (below 1e-4 of g_f). The same loss of
+    vacuous (below 2e-5 of g_f, the largest scatter of the points). The same loss of
     stability pinpointed from other steps lands within 5.4e-7 here (1e-9 at p = 4): near the
     point the tangent is nearly singular too (bound 1e-6)."""
     prob, ex, stable = shifted_copy
@@ -100,7 +100,7 @@ def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
     assert r["found"] and r["negative_at_g"] == 0 and r["pattern"] == "sinusoidal"
     assert (r["from_kind"], r["to_kind"]) == ("turn", "bifurcation")
     resolution = r["g_f_from_resolution"]
-    assert resolution is not None and 0 < resolution < 1e-4 * b1
+    assert resolution is not None and 0 < resolution < 2e-5 * b1
     assert abs(r["g_f_from"] - b1) <= max(5e-6 * b1, 3 * resolution)
     assert r["g_f_to"] == pytest.approx(tie["other_loses_at"], rel=1e-6)
 

@@ -17,12 +17,14 @@ the computed sign of ``s`` is random within its noise (and differs between CPUs,
 counts and solvers), so the inertia, not the sign, decides the bracket:
 
 1. secant steps from the exact finite-model reference (:mod:`wrinkle.analytic.finite_depth`)
-   until the evaluations hold a proven bracket (:func:`_proven_bracket`): two neighbouring
-   evaluations across which the number of negative eigenvalues of ``K`` grows (Sylvester
-   inertia: an eigenvalue crosses zero between them), with ``s < 0`` on the lower side and
-   ``s > 0`` on the upper side somewhere (``s`` rises through zero there: this mode's root,
-   not another mode's crossing or a pole of ``s``). Where the secant would refine inside the
-   noise band without such a bracket, it steps out by the band's width, doubling each time;
+   until the evaluations hold a proven bracket (:func:`_proven_bracket`): two evaluations
+   across which the number of negative eigenvalues of ``K`` grows (Sylvester inertia: an
+   eigenvalue crosses zero between them; taken around the band where rounding flips the
+   count), with ``s <= 0`` on the lower side and ``s >= 0`` on the upper side somewhere
+   (``s`` rises through zero there: this mode's root, not another mode's crossing or a pole
+   of ``s``). Where the secant would refine inside the noise band without such a bracket, it
+   steps out by the band's width, doubling each time (within ``max_rel_step`` and the search
+   window);
 2. inside the bracket, each evaluation replaces the end whose inertia it shares, so the
    bracket stays proven whatever the sign of ``s``; the Illinois variant of regula falsi
    places the points (superlinear where ``s`` is clean), bisection whenever two steps have not
@@ -32,7 +34,8 @@ counts and solvers), so the inertia, not the sign, decides the bracket:
    tangent moves ``c^T v`` by ``v^T dK v``; the measured scatter is 0.3-0.9 of it at mesh
    level 3 and up to 2.9 at level 2, where assembly and pivoting add to it), so ``g`` is
    resolved to ``delta_g = delta_s / |ds/dg|``, with the slope taken from a chord whose ends
-   differ by at least 100 noise estimates (:func:`_slope`); the search stops once the bracket
+   differ by at least 100 noise estimates (:func:`_slope`; evaluated farther out where the
+   search's own evaluations give none, :func:`_widen_for_slope`); the search stops once the bracket
    is narrower than ``2 delta_g`` (or 8 ulp of ``g``), or an evaluation lies inside the noise
    band (and not near a pole of ``s``, where the band widens as ``s^2``). The returned
    ``noise`` is that ``delta_g``: two machines (MKL code paths, SuperLU) agree to a few of it.
@@ -125,8 +128,9 @@ def _bordered(model, g, c) -> BorderedValue:
 class FlatRoot:
     """A located flat-path bifurcation point: ``g`` and its null vector ``v`` (``c^T v``
     normalised away by the bordering), ``noise``: the resolution of ``g`` in this arithmetic
-    (``delta_s / |ds/dg|``), ``bracket``: the final ``(g_lo, g_hi)`` across which ``s``
-    changes sign and the inertia grows, ``evaluations``: factorisations used."""
+    (``delta_s / |ds/dg|``), ``bracket``: the final ``(g_lo, g_hi)`` across which the
+    inertia grows (the computed ``s`` at its ends may have either sign within the noise),
+    ``evaluations``: factorisations used."""
 
     g: float
     v: np.ndarray = field(repr=False)
@@ -135,9 +139,10 @@ class FlatRoot:
     evaluations: int
 
 
-#: a stray evaluation (``s`` of the wrong sign for its inertia) inside a bracket is rounding
-#: noise while ``|s|`` is within this many noise estimates (the estimate is conservative, the
-#: measured scatter 0.1-0.7 of it); beyond, ``s`` has a pole there and the bracket is refused
+#: an evaluation between a bracket's sign evidence (``s`` of either sign) is rounding noise
+#: while ``|s|`` exceeds the evidence's by at most this many of the evidence's noise estimates
+#: (the measured scatter is 0.3-2.9 of the estimate); beyond, ``s`` has a pole there and the
+#: bracket is refused
 STRAY_NOISE = 1e3
 
 
@@ -145,9 +150,9 @@ STRAY_NOISE = 1e3
 class _Bracket:
     """A proven bracket of the root: ``a``, ``b`` (``a.g < b.g``) the nearest evaluations on
     either side of an inertia step (``b.negative > a.negative``: an eigenvalue crosses zero
-    between them); ``p``, ``q`` the nearest with ``p.s < 0 < q.s`` and the inertia of ``a``
-    and of ``b`` (the sign evidence that the crossing is this mode's root: ``s`` rises through
-    zero there, and ``(q.s - p.s) / (q.g - p.g)`` is a slope free of the noise)."""
+    between them); ``p``, ``q`` the nearest with ``p.s <= 0 <= q.s``, ``p.s < q.s`` and the
+    inertia of ``a`` and of ``b`` (the sign evidence that the crossing is this mode's root:
+    ``s`` rises through zero there)."""
 
     a: BorderedValue
     b: BorderedValue
@@ -158,34 +163,40 @@ class _Bracket:
 def _proven_bracket(seen) -> _Bracket | None:
     """The narrowest :class:`_Bracket` among the evaluations ``seen``, or ``None``.
 
-    The inertia decides where the root lies: between consecutive runs of equal inertia (in
-    ``g``) an eigenvalue crosses zero. That crossing is this mode's root when ``s`` rises
-    through zero across it: some evaluation of the lower run has ``s < 0`` and some of the
-    upper run ``s > 0``. The evaluations between those two whose ``s`` has the other sign are
-    rounding noise near the root (a search on the computed signs alone would end on a sign
-    change of the noise); where one of them is far outside its noise band ``s`` has a pole
-    there, and the crossing is not taken (issue 44)."""
+    The inertia decides where the root lies. For each count ``k``, the evaluations with at
+    most ``k`` negative eigenvalues lie below a crossing and those with more above it; near
+    the crossing the factorisation's rounding can flip the count back and forth (the
+    eigenvalue is known to its noise too), so the bracket is taken around that whole band:
+    ``a`` the last evaluation with at most ``k`` below the first one with more, ``b`` the
+    first with more above the last one with at most ``k``. The crossing is this mode's root
+    when ``s`` rises through zero across it: some evaluation at or below ``a`` (with at most
+    ``k``) has ``s <= 0`` and some at or above ``b`` (with more) ``s >= 0``. The evaluations
+    between those two are rounding noise near the root (a search on the computed signs alone
+    would end on a sign change of the noise); where one of them exceeds the evidence by far
+    more than its noise (:data:`STRAY_NOISE`), ``s`` has a pole there, and the crossing is
+    not taken."""
     pts = sorted(seen, key=lambda e: e.g)
-    runs = []
-    for e in pts:
-        if runs and runs[-1][0].negative == e.negative:
-            runs[-1].append(e)
-        else:
-            runs.append([e])
     best = None
-    for lower, upper in zip(runs[:-1], runs[1:], strict=False):
-        if upper[0].negative <= lower[0].negative:
-            continue
-        below = [e for e in lower if e.s <= 0]
-        above = [e for e in upper if e.s >= 0]
+    for k in sorted({e.negative for e in pts})[:-1]:
+        upper_g = [e.g for e in pts if e.negative > k]
+        lower_g = [e.g for e in pts if e.negative <= k]
+        first_up, last_low = min(upper_g), max(lower_g)
+        below = [e for e in pts if e.negative <= k and e.g < first_up]
+        above = [e for e in pts if e.negative > k and e.g > last_low]
         if not below or not above:
             continue
-        p, q = below[-1], above[0]
-        stray = [e for e in pts if p.g < e.g < q.g]
-        if any(abs(e.s) > STRAY_NOISE * e.noise for e in stray) or not q.s > p.s:
+        a, b = below[-1], above[0]
+        p = next((e for e in reversed(below) if e.s <= 0), None)
+        q = next((e for e in above if e.s >= 0), None)
+        if p is None or q is None or not q.s > p.s:
             continue
-        if best is None or upper[0].g - lower[-1].g < best.b.g - best.a.g:
-            best = _Bracket(lower[-1], upper[0], p, q)
+        # a stray's |s| measured against the evidence's noise, not its own: near a pole the
+        # estimate grows as s^2 and would admit any |s|
+        limit = max(abs(p.s), abs(q.s)) + STRAY_NOISE * max(p.noise, q.noise)
+        if any(abs(e.s) > limit for e in pts if p.g < e.g < q.g):
+            continue
+        if best is None or b.g - a.g < best.b.g - best.a.g:
+            best = _Bracket(a, b, p, q)
     return best
 
 
@@ -216,16 +227,35 @@ def _reliable_slope(seen):
 def _slope(seen, br: _Bracket, fallback=None):
     """``ds/dg`` near the root: :func:`_chord` of an evaluation with the inertia of ``br.a``
     at or below it and one with that of ``br.b`` at or above it (no other crossing between);
-    where no pair spans enough noise yet, ``fallback``, or the chord of the sign evidence
-    ``br.p``, ``br.q``."""
+    where no pair spans enough noise yet, ``fallback`` (``None`` without one)."""
     lower = [e for e in seen if e.g <= br.a.g and e.negative == br.a.negative]
     upper = [e for e in seen if e.g >= br.b.g and e.negative == br.b.negative]
     slope = _chord(lower, upper)
-    if slope is not None:
-        return slope
-    if fallback is not None:
-        return fallback
-    return (br.q.s - br.p.s) / (br.q.g - br.p.g)
+    return fallback if slope is None else slope
+
+
+def _widen_for_slope(model, c, seen, br: _Bracket, window, tries=12):
+    """Evaluate outward from the bracket (its width doubling on each side, inside ``window``)
+    until a chord spans :data:`SLOPE_SPREAD` noise estimates (:func:`_slope`): where the
+    search reached the root from within the noise band, the bracket's own evaluations give no
+    slope free of the noise. Returns the slope; :class:`EigenError` if none is found."""
+    w = max(br.b.g - br.a.g, 4 * EPS * abs(br.b.g))
+    for _ in range(tries):
+        slope = _slope(seen, br)
+        if slope is not None:
+            return slope
+        lo, hi = max(br.a.g - w, window[0]), min(br.b.g + w, window[1])
+        for g in (lo, hi):
+            e = _bordered(model, g, c)
+            seen.append(e)
+        w *= 2
+    slope = _slope(seen, br)
+    if slope is None:
+        raise EigenError(
+            f"flat-path root in [{br.a.g:.15g}, {br.b.g:.15g}]: no slope of the bordered "
+            f"function above its noise within {tries} widenings (noise {br.a.noise:.3g})"
+        )
+    return slope
 
 
 def _root_found(n, g_guess, a, b, g, v, noise_g, evaluations):
@@ -267,10 +297,15 @@ def _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window):
         near = min(abs(e.g - (x1.g - step)) for e in seen)
         if abs(x1.s) <= x1.noise or abs(step) <= 4 * EPS * abs(x1.g) or near <= band:
             # on the root within the noise without a bracket yet (the secant would refine the
-            # noise): step out by the noise in g, doubling each time
-            h = max(band, 1e-12 * abs(x1.g)) * 2.0**step_out
+            # noise): step out around the first such point by the noise in g, doubling each
+            # time, at most max_rel_step and inside the window
+            if step_out == 0:
+                centre = x1.g
+            h = max(band, 1e-12 * abs(centre)) * 2.0**step_out
+            h = min(h, max_rel_step * abs(centre))
             step_out += 1
-            seen += [_bordered(model, x1.g - h, c), _bordered(model, x1.g + h, c)]
+            lo, hi = max(centre - h, g_min), min(centre + h, g_max)
+            seen += [_bordered(model, lo, c), _bordered(model, hi, c)]
             x0, x1 = seen[-2], seen[-1]
             continue
         g_next = x1.g - step
@@ -306,9 +341,12 @@ def bracket_root(
     c = _cos_pattern(model, n)
     found, seen = _find_bracket(model, c, n, g_guess, maxit, max_rel_step, window)
     a, b = found.a, found.b
-    evaluations = len(seen)
     # Phase 2
     slope = _slope(seen, found)
+    if slope is None:
+        g_window = (window[0] * g_guess, window[1] * g_guess)
+        slope = _widen_for_slope(model, c, seen, found, g_window)
+    evaluations = len(seen)
     fa, fb = a.s, b.s
     side = 0  # Illinois: -1 after a moved, +1 after b moved; an end kept twice is halved
     width0, stalled = b.g - a.g, 0
@@ -327,10 +365,16 @@ def bracket_root(
         e = _bordered(model, x, c)
         seen.append(e)
         evaluations += 1
-        # inside the noise band (and not near a pole, where the band widens as s^2): done
-        inside = abs(e.s) <= e.noise and abs(e.s) <= max(abs(a.s), abs(b.s))
+        # inside the noise band (and not near a pole, where the band widens as s^2): done,
+        # once the bracket holds one crossing (with two, a pole of s lies between them)
+        inside = (
+            abs(e.s) <= e.noise
+            and abs(e.s) <= max(abs(a.s), abs(b.s))
+            and b.negative - a.negative == 1
+        )
         if e.negative <= a.negative or (e.negative < b.negative and e.s < 0):
-            # (a second eigenvalue crossing inside: either half is proven; s picks this mode's)
+            # (a second crossing inside: either half is proven; the side of the pole between
+            # the two crossings that e lies on, by its sign, keeps one of them)
             a, fa = e, e.s
             fb = 0.5 * fb if side == -1 else fb
             side = -1

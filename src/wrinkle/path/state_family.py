@@ -156,14 +156,15 @@ def _turn(prob, pts):
 def _vertex(s, g):
     """Vertex ``g_f`` of the least-squares parabola ``g_f(s)`` through the points and its
     standard error from the fit's covariance (``nan`` through three points, which fit
-    exactly): ``v = c0 - c1^2 / (4 c2)``, ``dv = (c1^2 / (4 c2^2), -c1 / (2 c2), 1)``."""
+    exactly): ``v = c0 - c1^2 / (4 c2)``, ``dv = (c1^2 / (4 c2^2), -c1 / (2 c2), 1)``;
+    ``(nan, nan)`` for a straight line (no vertex)."""
     if len(s) > 3:
         c, cov = np.polyfit(s, g, 2, cov=True)
     else:
         c, cov = np.polyfit(s, g, 2), None
     c2, c1, c0 = c
     if c2 == 0:
-        return float(g[int(np.argmax(np.abs(g - g[0])))]), math.nan
+        return math.nan, math.nan
     v = c0 - c1 * c1 / (4 * c2)
     if cov is None:
         return float(v), math.nan
