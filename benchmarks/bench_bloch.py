@@ -12,7 +12,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 
@@ -49,5 +48,17 @@ def main(mu=10.0, rg=1.0, nu=0.49):
 
 
 if __name__ == "__main__":
+    from _store import emit, store_requested
+
+    store = store_requested()
     args = [float(a) for a in sys.argv[1:3]]
-    print(json.dumps(main(*args), indent=1))
+    out = main(*args)
+    emit(
+        "bench_bloch",
+        out,
+        [
+            ("B2 alone at the reference resolution", out["b2_alone_s"], "s", ("<=", 20)),
+            ("Bloch map, 32 Bloch numbers, map resolution", out["map_32q_s"], "s", ("<=", 60)),
+        ],
+        store,
+    )

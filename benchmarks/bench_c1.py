@@ -8,7 +8,6 @@
 
 from __future__ import annotations
 
-import json
 import time
 
 import numpy as np
@@ -45,4 +44,26 @@ def bench_boundary(n=40, workers=2):
 
 
 if __name__ == "__main__":
-    print(json.dumps({"c1_point": bench_point(), "fig6_boundary": bench_boundary()}, indent=2))
+    from _store import emit, store_requested
+
+    store = store_requested()
+    out = {"c1_point": bench_point(), "fig6_boundary": bench_boundary()}
+    emit(
+        "bench_c1",
+        out,
+        [
+            (
+                "one c1 at 6-digit convergence, median",
+                out["c1_point"]["median_ms"],
+                "ms",
+                ("<=", 100),
+            ),
+            (
+                "Fig 6 boundary, 40 stiffness ratios",
+                out["fig6_boundary"]["wall_s"],
+                "s",
+                ("<=", 60),
+            ),
+        ],
+        store,
+    )

@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import time
 
@@ -56,6 +55,9 @@ def bench_landscape(grid=200, workers=2):
 
 
 if __name__ == "__main__":
+    from _store import emit, store_requested
+
+    store = store_requested()
     ap = argparse.ArgumentParser()
     ap.add_argument("--grid", type=int, default=200)
     ap.add_argument("--workers", type=int, default=2)
@@ -65,4 +67,17 @@ if __name__ == "__main__":
         "critical_state": bench_point(),
         "landscape": bench_landscape(a.grid, a.workers),
     }
-    print(json.dumps(out, indent=2))
+    emit(
+        "bench_critical",
+        out,
+        [
+            ("one critical state, median", out["critical_state"]["median_ms"], "ms", ("<=", 5)),
+            (
+                f"{out['landscape']['grid']} landscape, {a.workers} processes",
+                out["landscape"]["wall_s"],
+                "s",
+                ("<=", 120),
+            ),
+        ],
+        store,
+    )

@@ -14,7 +14,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import resource
 import time
 
@@ -126,6 +125,9 @@ def _elem(basis, vals):
 
 
 if __name__ == "__main__":
+    from _store import emit, store_requested
+
+    store = store_requested()
     ap = argparse.ArgumentParser()
     ap.add_argument("--peer", action="store_true", help="also time scikit-fem")
     a = ap.parse_args()
@@ -134,4 +136,25 @@ if __name__ == "__main__":
     res["assembly_ours"] = bench_ours(model)
     if a.peer:
         res["assembly_scikit_fem"] = bench_skfem(model)
-    print(json.dumps(res, indent=2))
+    ours = res["assembly_ours"]["elements_per_s"]
+    peer = res.get("assembly_scikit_fem", {}).get("elements_per_s")
+    emit(
+        "bench_fe",
+        res,
+        [
+            (
+                "five flat-path points of a Table-2 model, slowest of three",
+                max(m["wall_s"] for m in res["table2"]["models"]),
+                "s",
+                ("<=", 20),
+            ),
+            ("peak memory of the Table-2 models", res["table2"]["peak_rss_MB"], "MB", ("<=", 2048)),
+            (
+                "tangent assembly, elements per second",
+                ours,
+                "1/s",
+                None if peer is None else (">=", peer),
+            ),
+        ],
+        store,
+    )

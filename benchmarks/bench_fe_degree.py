@@ -13,7 +13,6 @@ and flat-path bifurcation, after a warm-up of the kernels). The issue's target: 
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
@@ -69,4 +68,13 @@ def main(mu=10.0):
 
 
 if __name__ == "__main__":
-    print(json.dumps(main(*(float(a) for a in sys.argv[1:2])), indent=1))
+    from _store import emit, store_requested
+
+    store = store_requested()
+    out = main(*(float(a) for a in sys.argv[1:2]))
+    emit(
+        "bench_fe_degree",
+        out,
+        [("B1 to 1e-6: run time of p = 5 over p = 3", out.get("p5_over_p3"), "", ("<=", 1 / 3))],
+        store,
+    )

@@ -13,7 +13,6 @@ wrinkled branch; a full exploration (observable path + pathway to the crease) <=
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import time
 
@@ -117,6 +116,9 @@ def main(full=False, level=2, chord="broyden"):
 
 
 if __name__ == "__main__":
+    from _store import emit, store_requested
+
+    store = store_requested()
     ap = argparse.ArgumentParser()
     ap.add_argument("--full", action="store_true", help="also time one full exploration")
     ap.add_argument("--level", type=int, default=2, help="mesh level (default 2)")
@@ -127,4 +129,23 @@ if __name__ == "__main__":
         help="the corrector's update of the previous factorisation (default broyden)",
     )
     a = ap.parse_args()
-    print(json.dumps(main(a.full, a.level, a.chord), indent=2))
+    out = main(a.full, a.level, a.chord)
+    emit(
+        "bench_path" + ("" if a.level == 2 else f"_level{a.level}"),
+        out,
+        [
+            (
+                f"flat path, level {a.level}: step over one assembly + factorisation",
+                100 * out["flat_path"]["overhead"],
+                "% overhead",
+                ("<=", 30),
+            ),
+            (
+                f"wrinkled branch, level {a.level}: factorisations per step",
+                out["wrinkled_branch"]["factorisations_per_step"],
+                "",
+                ("<=", 1.5),
+            ),
+        ],
+        store,
+    )

@@ -255,15 +255,23 @@ def gen_run_cost(root: Path, scene: str) -> str:
 
 
 def gen_benchmarks(root: Path) -> str:
+    """The stored benchmark figures (``benchmarks/results/*.json``, written by a benchmark run
+    with ``--store``): each measure against its target, with the machine and the command."""
     files = sorted((root / "benchmarks" / "results").glob("*.json"))
     if not files:
-        return "No benchmark output is stored yet (`benchmarks/results/*.json`).\n"
-    lines = ["| benchmark | measured | machine |", "|---|---|---|"]
+        return "No benchmark figures are stored yet (run a benchmark with `--store`).\n"
+    lines = [
+        "| benchmark | measure | measured | target | met | machine |",
+        "|---|---|---|---|---|---|",
+    ]
     for f in files:
         rec = json.loads(f.read_text())
-        lines.append(
-            f"| `{f.stem}` | {_cell(rec.get('summary', ''))} | {_cell(rec.get('cpu_model', ''))} |"
-        )
+        machine = f"{rec['cpu_model']}, {rec['cores']} cores, commit `{rec['git_commit'][:12]}`"
+        for m in rec["measures"]:
+            value = "" if m["value"] is None else f"{m['value']:.3g} {m['unit']}".strip()
+            met = {True: "yes", False: "**no**", None: ""}[m["met"]]
+            cells = (f"`{rec['command']}`", m["what"], value, m["target"] or "", met, machine)
+            lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
 
 
