@@ -12,13 +12,14 @@ from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, bilayer_mesh
 from wrinkle.io import write_dataset
 from wrinkle.path import convergence as cv
+from wrinkle.path import families
 
 
 def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
     """B1 of a coarse p family (level 0, p = 2, 3, 4): the extrapolated value and its bar
     contain the exact finite-depth eigenvalue of the same model; the members converge to it."""
     point = cv.Point(10.0, 1.0, 1.0, max_depth=1, growth_max_factor=1.6, growth_max=0.0)
-    members = [cv.Member(f"0p{p}", LEVELS[0], p, p) for p in (2, 3, 4)]
+    members = [families.Member(f"0p{p}", LEVELS[0], p, p) for p in (2, 3, 4)]
     res = cv.study(point, members=members)
     b1 = res["points"][0]
     assert b1["name"] == "B1" and b1["mode_agrees"] and b1["mode"][0] == "sinusoidal"
@@ -71,7 +72,7 @@ def _pt(name, g, mode="period-doubling", stable=True, waves=1.0):
 
 
 def test_verdicts_and_modes_decide_what_is_extrapolated(monkeypatch):
-    members = [cv.Member(n, LEVELS[3], 3, v) for n, v in (("a", 1), ("b", 2), ("c", 4))]
+    members = [families.Member(n, LEVELS[3], 3, v) for n, v in (("a", 1), ("b", 2), ("c", 4))]
     table = {
         "a": [_pt("B1", 1.0), _pt("B2", 2.0, stable=True)],
         "b": [_pt("B1", 0.9), _pt("B2", 2.1, mode="period-tripling", stable=False)],
@@ -151,10 +152,10 @@ def test_families_refine_one_resolution_each(wavelength):
             "substrate": (int((ye < 0).sum()), round(float(ye[ye < 0].max()), 9)),
         }
 
-    base = features(cv.Member("3p4", LEVELS[3], 4, 4))
+    base = features(families.Member("3p4", LEVELS[3], 4, 4))
     expect = {"p": set(), "p6": set(), "h": {"columns", "film", "substrate"}}
     expect.update(film={"film"}, wave={"columns"}, depth={"substrate"})
-    for name, (what, members) in cv.FAMILIES.items():
+    for name, (what, members) in families.FAMILIES.items():
         assert len(members) == 3 and what
         vals = [m.value for m in members]
         assert vals == sorted(vals) and len(set(vals)) == 3, name
@@ -171,16 +172,16 @@ def test_families_refine_one_resolution_each(wavelength):
         else:
             assert degrees == [4, 4, 4] and f[1] == base, name
             assert vals[1] / vals[0] == vals[2] / vals[1] == 2.0
-    assert cv.FAMILIES["film"][1][2].level.n_film == 4
+    assert families.FAMILIES["film"][1][2].level.n_film == 4
 
 
 def test_an_unknown_family_is_one_line():
     with pytest.raises(ValueError, match="--family: unknown refinement family 'q'"):
-        cv.family("q")
+        families.family("q")
 
 
 def test_a_verdict_needs_the_same_mode_and_folds_are_extrapolated(monkeypatch):
-    members = [cv.Member(n, LEVELS[3], 4, v) for n, v in (("a", 1), ("b", 2), ("c", 4))]
+    members = [families.Member(n, LEVELS[3], 4, v) for n, v in (("a", 1), ("b", 2), ("c", 4))]
 
     def child(g, fold, mode="anti-symmetric"):
         p = _pt("B2", g, mode=mode, stable=False)
@@ -209,7 +210,7 @@ def test_a_verdict_needs_the_same_mode_and_folds_are_extrapolated(monkeypatch):
 def _summary(tmp_path, paths, b2):
     """A p-family summary at (3.5, 1, L = 4) whose members' observable paths are ``paths``
     (pattern lists) and whose B2 ``g_f`` are ``b2``, as ``wrinkle convergence --json`` writes."""
-    members = [cv.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
+    members = [families.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
     res = {
         "family": "p",
         "mu_ratio": 3.5,
@@ -359,7 +360,7 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     gaps of 3 % they stand."""
     from wrinkle.phase import TIED
 
-    members = [cv.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
+    members = [families.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
     b3 = {"3p3": 0.2600, "3p4": 0.25795, "3p5": 0.25592}
     mode = {"3p3": "anti-symmetric", "3p4": "period-quadrupling", "3p5": "period-quadrupling"}
     table = {
@@ -769,7 +770,7 @@ def test_the_states_a_ties_other_child_meets_get_an_onset_and_ends_with_bars(mon
     range), extrapolated like a bifurcation point; the branch's verdict from the two finest
     members; a member whose other child meets another pattern leaves the onset
     unextrapolated."""
-    members = [cv.Member(n, LEVELS[3], d, d) for n, d in (("a", 3), ("b", 4), ("c", 5))]
+    members = [families.Member(n, LEVELS[3], d, d) for n, d in (("a", 3), ("b", 4), ("c", 5))]
     table = {m.label: [_pt("B1", 0.1, mode="sinusoidal")] for m in members}
     # geometric with rho = 0.5: Aitken 0.18 (onset), 0.23 (state "x"), 0.26 (state "y")
     ties = {

@@ -186,7 +186,7 @@ def test_docs_check_fails_on_a_stale_block_in_one_line(tmp_path, monkeypatch, ca
         "<!-- verification-counts:t -->\nold\n<!-- /verification-counts:t -->\n"
     )
     monkeypatch.setattr(docgen, "ROOT", tmp_path)
-    monkeypatch.setattr(docgen.run, "__defaults__", (tmp_path, None))
+    monkeypatch.setattr(docgen.run, "__defaults__", (tmp_path, None, None))
     assert main(["docs", "--check"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "README.md" in err[0] and "run wrinkle docs" in err[0]

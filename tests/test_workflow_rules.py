@@ -78,6 +78,7 @@ def test_the_generated_docs_blocks_that_need_no_run_are_current():
     (``docs/results/paper/``) are what ``wrinkle docs`` writes (CI checks the quick scene's
     blocks after building it)."""
     from wrinkle import docgen
+    from wrinkle.cli import build_parser
 
     def recorded_or_code(key):
         name, *args = key.split(":")
@@ -85,7 +86,8 @@ def test_the_generated_docs_blocks_that_need_no_run_are_current():
             bool(args) and (docgen.ROOT / docgen.RECORDED / args[0]).is_dir()
         )
 
-    assert docgen.run(write=False, only=recorded_or_code) == ([], []), "run: wrinkle docs"
+    stale = docgen.run(write=False, only=recorded_or_code, parser=build_parser())
+    assert stale == ([], []), "run: wrinkle docs"
 
 
 def _search_commands(overlay, tmp_path, verb="multistability", targets=()):

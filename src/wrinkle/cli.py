@@ -21,7 +21,7 @@ import numpy as np
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.options import QUANTITIES, converter, option
-from wrinkle.path.convergence import FAMILIES, MEMBERS
+from wrinkle.path.families import FAMILIES, MEMBERS
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 
 log = logging.getLogger("wrinkle")
@@ -1302,7 +1302,7 @@ def cmd_docs(args):
         raise ValueError("--record writes; it cannot go with --check")
     if args.record:
         docgen.record(args.record)
-    stale, missing = docgen.run(write=not args.check)
+    stale, missing = docgen.run(write=not args.check, parser=build_parser())
     if missing:
         raise ValueError("cannot generate: " + "; ".join(missing))
     if args.check and stale:

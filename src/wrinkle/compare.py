@@ -90,11 +90,11 @@ def compare_reports(path_a, path_b) -> list[str]:
     error bar: any change of its printed text), a row in one report only. One line each."""
     import xarray as xr
 
-    from wrinkle.docgen import _rows
+    from wrinkle.verify.report import rows_of
 
     with xr.open_dataset(path_a) as da, xr.open_dataset(path_b) as db:
-        ra = {r["id"]: r for r in _rows(da.load())}
-        rb = {r["id"]: r for r in _rows(db.load())}
+        ra = {r["id"]: r for r in rows_of(da.load())}
+        rb = {r["id"]: r for r in rows_of(db.load())}
     out = []
     for rid, a in ra.items():
         b = rb.get(rid)

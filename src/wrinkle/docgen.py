@@ -29,6 +29,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from wrinkle.verify.report import rows_of
+
 ROOT = Path(__file__).resolve().parents[2]
 BLOCK = re.compile(
     r"<!-- (?P<key>[a-z][a-z0-9-]*(?::[^\s>]+)*) -->\n(?P<body>.*?)<!-- /(?P=key) -->", re.S
@@ -56,17 +58,6 @@ def _report(scene, root):
         return ds.load()
 
 
-def _rows(ds):
-    """The report's rows as dicts (numbers as float, text as str), with their number."""
-    cols = {k: (ds[k].dtype.kind == "f", ds[k].values) for k in ds.data_vars}
-    out = []
-    for i, n in enumerate(ds["row"].values):
-        r = {k: float(v[i]) if is_num else str(v[i]) for k, (is_num, v) in cols.items()}
-        r["row"] = int(n)
-        out.append(r)
-    return out
-
-
 def _cell(x) -> str:
     if isinstance(x, float):
         return "" if math.isnan(x) else f"{x:.3g}"
@@ -82,13 +73,13 @@ def gen_layout(root: Path) -> str:
     return package_map()
 
 
-def gen_cli(root: Path) -> str:
-    """Every verb with its help and options (flags, help with range, default)."""
+def gen_cli(root: Path, parser=None) -> str:
+    """Every verb of ``parser`` (:func:`wrinkle.cli.build_parser`, passed in by the ``docs``
+    verb) with its help and options (flags, help with range, default)."""
     import argparse
 
-    from wrinkle.cli import build_parser
-
-    parser = build_parser()
+    if parser is None:
+        raise DocsError("the cli block needs the command line's parser: run wrinkle docs")
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     lines = [
         "Generated from the verb declarations of `wrinkle/cli.py` (`wrinkle VERB --help` prints "
@@ -180,7 +171,7 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
 
     from wrinkle.verify.report import STATUSES
 
-    rows = _rows(_report(scene, root))
+    rows = rows_of(_report(scene, root))
     d = scene_dir(scene, root)
     rel = Path(os.path.relpath(d, doc_dir or root))
     lines = [
@@ -217,7 +208,7 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
 
 
 def gen_report_rows(root: Path, scene: str, pattern: str) -> str:
-    rows = [r for r in _rows(_report(scene, root)) if fnmatch.fnmatchcase(r["id"], pattern)]
+    rows = [r for r in rows_of(_report(scene, root)) if fnmatch.fnmatchcase(r["id"], pattern)]
     if not rows:
         raise DocsError(f"report-rows:{scene}:{pattern}: no row of the {scene} report matches")
     lines = [
@@ -329,9 +320,10 @@ def documents(root: Path = ROOT) -> list[Path]:
     return [root / "README.md"] + sorted((root / "docs").rglob("*.md"))
 
 
-def render(text: str, root: Path = ROOT, only=None, missing=None, doc_dir=None) -> str:
+def render(text: str, root: Path = ROOT, only=None, missing=None, doc_dir=None, parser=None) -> str:
     """``text`` with every block regenerated (``only``: a predicate on the key; ``doc_dir``:
-    the document's folder, which links are relative to). A block whose source is missing
+    the document's folder, which links are relative to; ``parser``: the command line's, for
+    the ``cli`` block). A block whose source is missing
     stays as it is; its message is appended to ``missing`` (a list), or raised where
     ``missing`` is None."""
 
@@ -344,6 +336,8 @@ def render(text: str, root: Path = ROOT, only=None, missing=None, doc_dir=None) 
             raise DocsError(f"unknown generated block {key!r}")
         try:
             kw = {"doc_dir": doc_dir} if name == "glance" else {}
+            if name == "cli":
+                kw = {"parser": parser}
             body = GENERATORS[name](root, *args, **kw)
         except DocsError as exc:
             if missing is None:
@@ -355,7 +349,7 @@ def render(text: str, root: Path = ROOT, only=None, missing=None, doc_dir=None) 
     return BLOCK.sub(one, text)
 
 
-def run(write: bool, root: Path = ROOT, only=None) -> tuple[list[str], list[str]]:
+def run(write: bool, root: Path = ROOT, only=None, parser=None) -> tuple[list[str], list[str]]:
     """Regenerate every document: ``(stale, missing)``, the documents whose blocks changed
     (written if ``write``) and the blocks whose source is missing (left as they are)."""
     from wrinkle.io import write_text
@@ -365,7 +359,7 @@ def run(write: bool, root: Path = ROOT, only=None) -> tuple[list[str], list[str]
         if not path.is_file():
             continue
         text = path.read_text()
-        new = render(text, root, only, missing, doc_dir=path.parent)
+        new = render(text, root, only, missing, doc_dir=path.parent, parser=parser)
         if new != text:
             stale.append(str(path.relative_to(root)))
             if write:

@@ -3,7 +3,7 @@
 import json
 import os
 
-from wrinkle.path.convergence import CANONICAL, FAMILIES
+from wrinkle.path.families import CANONICAL, FAMILIES
 
 R = f"results/{config['scene']}"
 

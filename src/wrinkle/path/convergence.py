@@ -1,16 +1,17 @@
 """Refinement families of the FE discretisation at one bilayer point (``wrinkle convergence``).
 
-A family refines one resolution of the plane-strain model and keeps the others (see
-:data:`FAMILIES`): the element degree ``p`` on one mesh, the mesh level (all densities
-together), the film's element rows, the elements per wavelength, or the substrate's grading
-(first row and growth ratio). Each member explores the observable path (:func:`explore`, no
-crease pathway). Per bifurcation point of that path (``B1``, ``B2``, ..., matched by label):
-``g_f`` per member with its dofs and run time, the eigenmode each member named and whether they
-agree, and, where the three members found the same mode, the family's extrapolated value,
-relative error bar, observed order and contraction (:func:`wrinkle.refinement.study_family`).
-Per branch the point leads onto: the stability verdict per member (a stable child, or none) and
-the verdict that counts, the two finest members' where they agree, else ``unresolved``. A
-subcritical child's fold and restabilisation growths are studied like the points.
+A family refines one resolution of the plane-strain model and keeps the others (the catalogue
+:data:`wrinkle.path.families.FAMILIES`): the element degree ``p`` on one mesh, the mesh level
+(all densities together), the film's element rows, the elements per wavelength, or the
+substrate's grading (first row and growth ratio). Each member explores the observable path
+(:func:`explore`, no crease pathway). Per bifurcation point of that path (``B1``, ``B2``, ...,
+matched by label): ``g_f`` per member with its dofs and run time, the eigenmode each member
+named and whether they agree, and, where the three members found the same mode, the family's
+extrapolated value, relative error bar, observed order and contraction
+(:func:`wrinkle.refinement.study_family`). Per branch the point leads onto: the stability
+verdict per member (a stable child, or none) and the verdict that counts, the two finest
+members' where they agree, else ``unresolved``. A subcritical child's fold and restabilisation
+growths are studied like the points.
 
 Near-ties (:func:`wrinkle.path.explore.tie_choice`): where a member's two stable children
 of a point lose stability with fates that differ, the member's verdict at the kept child's
@@ -27,110 +28,13 @@ import copy
 import math
 import os
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from wrinkle.bilayer import Bilayer
-from wrinkle.fe.mesh import LEVELS, MeshLevel
+from wrinkle.path.families import CANONICAL, MEMBERS, Member, family
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 from wrinkle.phase import TIED, UNRESOLVED, tied_labels
 from wrinkle.refinement import study_family
-
-
-@dataclass(frozen=True)
-class Member:
-    """One discretisation: a mesh density, an element degree, and the family's refinement
-    parameter at it (the abscissa of the observed order)."""
-
-    label: str
-    level: MeshLevel
-    degree: int
-    value: float
-
-    def to_dict(self):
-        return {
-            "label": self.label,
-            "mesh_level": next((k for k, v in LEVELS.items() if v == self.level), None),
-            "degree": self.degree,
-            "value": self.value,
-            "per_wave": self.level.per_wave,
-            "film_rows": self.level.n_film,
-            "first_substrate_row_per_wave": self.level.h0_per_wave,
-            "grading": self.level.grading,
-        }
-
-
-def _on_level3(**changes) -> MeshLevel:
-    return replace(LEVELS[3], **changes)
-
-
-def _family(what, members):
-    return what, tuple(Member(*m) for m in members)
-
-
-#: name -> (what it refines, members coarse to fine). The separated families refine one
-#: density of level 3 at p = 4 by a factor 2 per member (so the Aitken value is Richardson's
-#: with the observed order); their middle member is level 3 at p = 4 (the first substrate
-#: row fixed at level 3's 0.5 h_f for L_crw >= 7.2 h_f, which holds at every point of the
-#: scenes), which is also the p family's middle member.
-FAMILIES = {
-    "p": _family(
-        "element degree p = 3, 4, 5 on mesh level 3",
-        [("3p3", LEVELS[3], 3, 3), ("3p4", LEVELS[3], 4, 4), ("3p5", LEVELS[3], 5, 5)],
-    ),
-    "p6": _family(
-        "element degree p = 4, 5, 6 on mesh level 3 (the p family one degree up: checks its bar)",
-        [("3p4", LEVELS[3], 4, 4), ("3p5", LEVELS[3], 5, 5), ("3p6", LEVELS[3], 6, 6)],
-    ),
-    "h": _family(
-        "mesh levels 2, 3, 4 (all densities together), p = 3",
-        [(f"{lv}p3", LEVELS[lv], 3, LEVELS[lv].per_wave) for lv in (2, 3, 4)],
-    ),
-    "film": _family(
-        "film element rows 1, 2, 4 (first substrate row 0.5 h_f, level 3 otherwise), p = 4",
-        [(f"film{n}", _on_level3(n_film=n, h0_max=0.5), 4, n) for n in (1, 2, 4)],
-    ),
-    "wave": _family(
-        "elements per wavelength 4, 8, 16 (level 3 otherwise), p = 4",
-        [(f"wave{n}", _on_level3(per_wave=n), 4, n) for n in (4, 8, 16)],
-    ),
-    "depth": _family(
-        "substrate rows: first row 1, 0.5, 0.25 h_f growing by 1.5625, 1.25, 1.118 "
-        "(about twice the rows per member; level 3 otherwise), p = 4",
-        [
-            (f"rows{i}", _on_level3(h0_per_wave=1.0, h0_max=h0, grading=q), 4, 1.0 / h0)
-            for i, (h0, q) in enumerate(((1.0, 1.25**2), (0.5, 1.25), (0.25, 1.25**0.5)))
-        ],
-    ),
-}
-
-
-def family(name):
-    """``(description, members)`` of a family name (a one-line refusal for an unknown one)."""
-    try:
-        return FAMILIES[name]
-    except KeyError:
-        raise ValueError(
-            f"--family: unknown refinement family {name!r} (known: {', '.join(FAMILIES)})"
-        ) from None
-
-
-def _members_by_label():
-    """Every family's members by label, and each label's canonical one: the first label of
-    the same discretisation (mesh and degree; ``wave8`` is ``3p4``)."""
-    out, canon = {}, {}
-    for _, members in FAMILIES.values():
-        for m in members:
-            first = out.setdefault(m.label, m)
-            assert (first.level, first.degree) == (m.level, m.degree), f"{m.label}: two meshes"
-            same = next(k for k, v in out.items() if (v.level, v.degree) == (m.level, m.degree))
-            canon[m.label] = same
-    return out, canon
-
-
-#: every family's members by label (p and p6 share 3p4 and 3p5; p and h share 3p3, with
-#: another refinement parameter), and :data:`CANONICAL` label per label: one run of a
-#: discretisation at a point serves every family that has it
-MEMBERS, CANONICAL = _members_by_label()
 
 
 @dataclass(frozen=True)

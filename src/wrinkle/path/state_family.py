@@ -39,14 +39,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from wrinkle.continuation.engine import Params, continuation, correct
-from wrinkle.path.convergence import (
-    CANONICAL,
-    MEMBERS,
-    UNRESOLVED,
-    Point,
-    _quantity,
-    family,
-)
+from wrinkle.path.convergence import UNRESOLVED, Point, _quantity
+from wrinkle.path.families import CANONICAL, MEMBERS, family
 
 logger = logging.getLogger(__name__)
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import html
 
-from wrinkle.verify.report import STATUS_TEXT, STATUSES
+from wrinkle.verify.report import STATUS_TEXT, STATUSES, rows_of
 
 #: colour-blind safe (Okabe-Ito) status colours, light tints for the table cells
 COLOURS = {
@@ -50,9 +50,7 @@ def _table(rows) -> list[str]:
 
 def page(ds, scene: str) -> str:
     """The HTML page of a report dataset (:func:`wrinkle.verify.report.dataset`)."""
-    from wrinkle.docgen import _rows
-
-    rows = _rows(ds)
+    rows = rows_of(ds)
     counts = ", ".join(f"{sum(r['status'] == s for r in rows)} {s}" for s in STATUSES)
     legend = "".join(
         f'<li><span style="background:{COLOURS[s]}">{s}</span>: {html.escape(STATUS_TEXT[s])}</li>'

@@ -433,3 +433,15 @@ def write(rows, out_md, out_nc, cfg):
     write_text(md, out_md)
     write_dataset(ds, out_nc, config=cfg)
     return counts(rows)
+
+
+def rows_of(ds):
+    """The rows of a report dataset (:func:`dataset`, read back) as dicts: numbers as float,
+    text as str, ``row`` the row's number."""
+    cols = {k: (ds[k].dtype.kind == "f", ds[k].values) for k in ds.data_vars}
+    out = []
+    for i, n in enumerate(ds["row"].values):
+        r = {k: float(v[i]) if is_num else str(v[i]) for k, (is_num, v) in cols.items()}
+        r["row"] = int(n)
+        out.append(r)
+    return out
