@@ -81,6 +81,18 @@ def test_noise_estimate_is_the_order_of_the_observed_scatter(level):
 SEEDS = int(os.environ.get("WRINKLE_TEST_SEEDS", "200"))
 
 
+def _assert_every_seed(n, attempt):
+    """``attempt(seed)``: the searches' failed checks for one noise draw (a list of messages);
+    an :class:`EigenError` counts as one. Fails listing the first five failed seeds."""
+    failures = []
+    for seed in range(n):
+        try:
+            failures += [f"seed {seed}: {m}" for m in attempt(seed)]
+        except EigenError as err:
+            failures.append(f"seed {seed}: {err}")
+    assert not failures, f"{len(failures)} of {n} seeds: " + "; ".join(failures[:5])
+
+
 def _noisy(bordered, amplify, under, rng, inertia_seen):
     """``bordered`` made ``amplify`` times noisier than the arithmetic's, its noise estimate
     scaled with it but ``under`` times too small (the scatter exceeds the estimate, so the
@@ -123,25 +135,23 @@ def test_converges_when_the_function_is_far_noisier(monkeypatch, amplify, under)
     intrinsic = 2 * (1 + _scatter_ratio(model, clean)) * clean.noise
     resolution = amplify * clean.noise
     bordered = eigen._bordered
-    failures = []
-    for seed in range(SEEDS):
+
+    def attempt(seed):
         seen = {}
-        monkeypatch.setattr(
-            eigen, "_bordered", _noisy(bordered, amplify, under, np.random.default_rng(seed), seen)
-        )
-        try:
-            r = bracket_root(model, 2, g_ref)
-        except EigenError as err:
-            failures.append(f"seed {seed}: {err}")
-            continue
+        noisy = _noisy(bordered, amplify, under, np.random.default_rng(seed), seen)
+        monkeypatch.setattr(eigen, "_bordered", noisy)
+        r = bracket_root(model, 2, g_ref)
         lo, hi = r.bracket
+        out = []
         if not (lo <= r.g <= hi and seen[lo] + 1 == seen[hi]):
-            failures.append(f"seed {seed}: bracket [{lo!r}, {hi!r}] inertia {seen[lo]}, {seen[hi]}")
+            out.append(f"bracket [{lo!r}, {hi!r}] inertia {seen[lo]}, {seen[hi]}")
         if not 0.75 <= r.noise / resolution <= 1.33:
-            failures.append(f"seed {seed}: resolution {r.noise:.3g}, amplified {resolution:.3g}")
+            out.append(f"resolution {r.noise:.3g}, amplified {resolution:.3g}")
         if not abs(r.g - clean.g) <= 1.25 * (1 + under) * resolution + intrinsic:
-            failures.append(f"seed {seed}: |g - clean| = {abs(r.g - clean.g):.3g}")
-    assert not failures, f"{len(failures)} of {SEEDS} seeds: " + "; ".join(failures[:5])
+            out.append(f"|g - clean| = {abs(r.g - clean.g):.3g}")
+        return out
+
+    _assert_every_seed(SEEDS, attempt)
 
 
 def _synthetic(root, pole, w=1.0):
@@ -195,12 +205,12 @@ def test_a_noisy_function_next_to_a_pole_ends_on_the_root_for_every_seed(
     model, _ = _hard_model(level=0)
     clean = _synthetic(root=1.0, pole=pole)
     lo_win, hi_win = (w * start for w in eigen.SEARCH_WINDOW)
-    failures = []
-    for seed in range(5 * SEEDS):
+
+    def attempt(seed):
         rng = np.random.default_rng(seed)
         outside = []
 
-        def noisy(model, g, c, rng=rng, outside=outside):
+        def noisy(model, g, c):
             e = clean(model, g, c)
             e.noise *= resolution / 1e-14
             e.s += under * e.noise * rng.uniform(-1, 1)
@@ -210,22 +220,21 @@ def test_a_noisy_function_next_to_a_pole_ends_on_the_root_for_every_seed(
             return e
 
         monkeypatch.setattr(eigen, "_bordered", noisy)
-        try:
-            r = bracket_root(model, 2, start)
-        except EigenError as err:
-            failures.append(f"seed {seed}: {err}")
-            continue
+        r = bracket_root(model, 2, start)
         lo, hi = r.bracket
         band = flip * resolution
+        out = []
         if not (lo - band <= 1.0 <= hi + band and lo <= r.g <= hi):
-            failures.append(f"seed {seed}: bracket [{lo!r}, {hi!r}], g {r.g!r}")
+            out.append(f"bracket [{lo!r}, {hi!r}], g {r.g!r}")
         if not 0.75 <= r.noise / resolution <= 1.33:
-            failures.append(f"seed {seed}: resolution {r.noise:.3g}, not {resolution:g}")
+            out.append(f"resolution {r.noise:.3g}, not {resolution:g}")
         if not abs(r.g - 1.0) <= 1.25 * (1 + under) * resolution + band:
-            failures.append(f"seed {seed}: |g - 1| = {abs(r.g - 1):.3g}")
+            out.append(f"|g - 1| = {abs(r.g - 1):.3g}")
         if outside:
-            failures.append(f"seed {seed}: evaluated outside the window at {outside[0]!r}")
-    assert not failures, f"{len(failures)} of {5 * SEEDS} seeds: " + "; ".join(failures[:5])
+            out.append(f"evaluated outside the window at {outside[0]!r}")
+        return out
+
+    _assert_every_seed(5 * SEEDS, attempt)
 
 
 def test_no_root_near_the_guess_fails_with_a_specific_message(monkeypatch):
