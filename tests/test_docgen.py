@@ -85,13 +85,17 @@ def test_a_recorded_run_feeds_the_glance_the_rows_and_the_cost(tmp_path):
     assert docgen.run(write=False, root=tmp_path) == ([], [])
 
 
-def test_a_block_whose_rows_are_gone_or_unknown_is_an_error(tmp_path):
+def test_a_block_without_rows_says_so_and_an_unknown_block_is_an_error(tmp_path):
     _finished_run(tmp_path)
     (tmp_path / "README.md").write_text(
         "<!-- report-rows:t:nothing.* -->\n<!-- /report-rows:t:nothing.* -->\n"
     )
-    stale, missing = docgen.run(write=False, root=tmp_path)
-    assert stale == [] and missing == ["report-rows:t:nothing.*: no row of the t report matches"]
+    stale, missing = docgen.run(write=True, root=tmp_path)
+    assert stale == ["README.md"] and missing == []
+    assert (
+        "No row of the recorded `t` report matches `nothing.*`."
+        in (tmp_path / "README.md").read_text()
+    )
     (tmp_path / "README.md").write_text("<!-- numbers -->\n<!-- /numbers -->\n")
     with pytest.raises(docgen.DocsError, match="unknown generated block 'numbers'"):
         docgen.run(write=False, root=tmp_path)

@@ -209,8 +209,8 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
 
 def gen_report_rows(root: Path, scene: str, pattern: str) -> str:
     rows = [r for r in rows_of(_report(scene, root)) if fnmatch.fnmatchcase(r["id"], pattern)]
-    if not rows:
-        raise DocsError(f"report-rows:{scene}:{pattern}: no row of the {scene} report matches")
+    if not rows:  # rows of an on-demand study (config/scenes/paper-on-demand.yaml)
+        return f"No row of the recorded `{scene}` report matches `{pattern}`.\n"
     lines = [
         "| # | id | quantity | reference | ours | error bar | status |",
         "|---|---|---|---|---|---|---|",
@@ -229,7 +229,9 @@ def gen_report_rows(root: Path, scene: str, pattern: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def gen_run_cost(root: Path, scene: str) -> str:
+def gen_run_cost(root: Path, scene: str, top: str | None = None) -> str:
+    """The run record's headline and its job groups by job time (the ``top`` largest, the
+    rest summed, where ``top`` is given)."""
     path = scene_dir(scene, root) / "run.json"
     if not path.is_file():
         raise DocsError(f"{path.relative_to(root)} is missing: it is written at the end of a run")
@@ -240,8 +242,14 @@ def gen_run_cost(root: Path, scene: str) -> str:
         f"{rec['job_s_in_scene'] / 60:.1f} min of job time; `{rec.get('command') or 'snakemake'}`."
     )
     lines = [head, "", "| jobs | count | job time [s] |", "|---|---|---|"]
-    for g, v in sorted(rec["groups"].items(), key=lambda kv: -kv[1]["job_s"]):
+    groups = sorted(rec["groups"].items(), key=lambda kv: -kv[1]["job_s"])
+    shown = groups if top is None else groups[: int(top)]
+    for g, v in shown:
         lines.append(f"| `{g}` | {v['jobs']} | {v['job_s']:.0f} |")
+    rest = groups[len(shown) :]
+    if rest:
+        jobs, secs = sum(v["jobs"] for _, v in rest), sum(v["job_s"] for _, v in rest)
+        lines.append(f"| {len(rest)} other groups | {jobs} | {secs:.0f} |")
     return "\n".join(lines) + "\n"
 
 
