@@ -269,7 +269,8 @@ def gen_benchmarks(root: Path) -> str:
         for m in rec["measures"]:
             value = "" if m["value"] is None else f"{m['value']:.3g} {m['unit']}".strip()
             met = {True: "yes", False: "**no**", None: ""}[m["met"]]
-            cells = (f"`{rec['command']}`", m["what"], value, m["target"] or "", met, machine)
+            target = f"{m['target']} {m['unit']}".strip() if m["target"] else ""
+            cells = (f"`{rec['command']}`", m["what"], value, target, met, machine)
             lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
 
