@@ -158,6 +158,25 @@ FIGURES = (
     ),
 )
 
+
+def _slug(heading: str) -> str:
+    """A Markdown heading's anchor (GitHub's rule: lower case, spaces to hyphens, other
+    punctuation dropped)."""
+    return re.sub(r"[^a-z0-9 _-]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def _finding_anchors(path: Path) -> list[tuple[str, str]]:
+    """``(heading, anchor)`` of every section of the findings page (none without the page)."""
+    if not path.is_file():
+        return []
+    return [(h, _slug(h)) for h in re.findall(r"^## (.+)$", path.read_text(), re.M)]
+
+
+def anchors_beyond(anchors) -> str | None:
+    """The findings' section on the studies beyond the paper, where a line has no figure's."""
+    return next((a for h, a in anchors if h.lower().startswith("beyond")), None)
+
+
 _WORST = ("differs", "not reproduced", "unresolved", "claim", "reproduced")
 
 
@@ -174,9 +193,11 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
     rows = rows_of(_report(scene, root))
     d = scene_dir(scene, root)
     rel = Path(os.path.relpath(d, doc_dir or root))
+    findings = Path(os.path.relpath(root / "docs" / "findings.md", doc_dir or root))
+    anchors = _finding_anchors(root / "docs" / "findings.md")
     lines = [
-        "| | what | rows | " + " | ".join(STATUSES) + " | worst row |",
-        "|---|---|---|" + "---|" * len(STATUSES) + "---|",
+        "| | what | rows | " + " | ".join(STATUSES) + " | worst row | why |",
+        "|---|---|---|" + "---|" * len(STATUSES) + "---|---|",
     ]
     claimed = set()
     for fig in FIGURES:
@@ -187,10 +208,12 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
         counts = [sum(r["status"] == s for r in mine) for s in STATUSES]
         worst = min(mine, key=lambda r: _WORST.index(r["status"])) if mine else None
         note = f"`{worst['id']}`: {_cell(worst['quantity'])} ({worst['status']})" if worst else ""
+        anchor = next((a for k, a in anchors if k.startswith(fig.key)), anchors_beyond(anchors))
+        why = f"[findings]({findings}#{anchor})" if anchor else ""
         lines.append(
             f"| {name} | {fig.title} | {len(mine)} | "
             + " | ".join(str(c) for c in counts)
-            + f" | {note} |"
+            + f" | {note} | {why} |"
         )
     rest = [r for r in rows if r["row"] not in claimed]
     counts = [sum(r["status"] == s for r in rest) for s in STATUSES]
