@@ -89,7 +89,7 @@ def stage_rows(critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree
         out.append(
             (
                 "asymptotic, first order",
-                "first-order expansion of eps_cr in r_m",
+                "first-order expansion of the critical strain in r_m",
                 float(np.max(err_1)),
                 "vs exact, max over the sweep",
                 float(np.median(critical.runtime_first)),
@@ -99,7 +99,7 @@ def stage_rows(critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree
         out.append(
             (
                 "asymptotic, higher order",
-                "higher-order expansion of eps_cr in r_m",
+                "higher-order expansion of the critical strain in r_m",
                 float(np.max(err_h)),
                 "vs exact, max over the sweep",
                 rt,
@@ -222,10 +222,9 @@ def write(stages, bench, out_md, scene):
 
 
 def plot(stages, stem):
-    from wrinkle.io import save_figure
-    from wrinkle.plots import new_figure
+    from wrinkle.plots import new_figure, save
 
-    fig, ax = new_figure(width=6.4, height=5.2)
+    fig, ax = new_figure(height=5.0)
     a = ax[0, 0]
     for s in stages:
         t, e = (np.asarray(x, float) for x in s[5])
@@ -239,7 +238,6 @@ def plot(stages, stem):
         ylabel="relative error",
         title="every stage: error vs cost (stars: the scene's settings)",
     )
-    a.title.set_fontsize(8)
     # outside the axes: inside it hid the stars of the cheapest stages
-    a.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
-    return save_figure(fig, stem)
+    fig.legend(loc="outside lower center", ncol=2)
+    return save(fig, stem)

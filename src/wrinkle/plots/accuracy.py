@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure
+from wrinkle.io import open_dataset
+from wrinkle.plots import new_figure, save
 
 
 def plot(accuracy_nc, stem):
     ds = open_dataset(accuracy_nc)
-    fig, ax = new_figure(ncols=3, width=3.4, height=3.0)
+    fig, ax = new_figure(ncols=3, height=3.0)
     a, b, c = ax[0]
     r = ds.r_m.values
     for name, st, lab in (
@@ -24,7 +24,7 @@ def plot(accuracy_nc, stem):
     a.loglog(r, 0.3 * r**2, "k--", lw=0.7, label=r"$r_m^2$")
     a.loglog(r, 0.05 * r, "k:", lw=0.7, label=r"$r_m$")
     a.set(xlabel=r"$r_m = \mu_s/\mu_f$", ylabel="abs. error vs exact", title="asymptotic vs exact")
-    a.legend(fontsize=6)
+    a.legend()
     b.loglog(ds.runtime_first, ds.err_eps_first, "b^", mfc="none", label="first order")
     b.loglog(ds.runtime_higher, ds.err_eps_higher, "ro", mfc="none", label="higher order")
     b.axvline(float(np.median(ds.runtime_exact)), color="k", ls="--", label="exact solver (median)")
@@ -33,7 +33,7 @@ def plot(accuracy_nc, stem):
         ylabel=r"error in $\varepsilon_{cr}$",
         title="error vs cost",
     )
-    b.legend(fontsize=6)
+    b.legend()
     for j in range(ds.sizes["point"]):
         err = np.maximum(ds.solver_rel_err_g.values[:, j], 1e-17)
         c.loglog(
@@ -48,5 +48,5 @@ def plot(accuracy_nc, stem):
         )
     c.axhline(1e-10, color="k", ls=":", lw=0.7)
     c.set(xlabel="run time [s]", ylabel=r"rel. error of $g_{f,cr}$", title="exact solver: settings")
-    c.legend(fontsize=6)
-    return save_figure(fig, stem)
+    c.legend()
+    return save(fig, stem)

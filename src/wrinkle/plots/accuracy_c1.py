@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure
+from wrinkle.io import open_dataset
+from wrinkle.plots import new_figure, save
 
 
 def plot(accuracy_nc, stem):
     ds = open_dataset(accuracy_nc)
-    fig, ax = new_figure(ncols=2, width=3.8, height=3.0)
+    fig, ax = new_figure(ncols=2, height=3.0)
     a, b = ax[0]
     n = ds.sizes["level"] - 1  # the finest level is the reference
     for j in range(ds.sizes["point"]):
@@ -29,5 +29,5 @@ def plot(accuracy_nc, stem):
         xlabel="polynomial degree p in $X_2$", ylabel=r"rel. error of $c_1$", title="c1 convergence"
     )
     b.set(xlabel="run time of one c1 [s]", ylabel=r"rel. error of $c_1$", title="error vs cost")
-    a.legend(fontsize=6)
-    return save_figure(fig, stem)
+    a.legend()
+    return save(fig, stem)

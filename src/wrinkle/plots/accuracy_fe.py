@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import matplotlib.ticker
 import numpy as np
 
-from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure
+from wrinkle.io import open_dataset
+from wrinkle.plots import new_figure, save
 
 
 def plot(accuracy_nc, stem):
     ds = open_dataset(accuracy_nc)
-    fig, ax = new_figure(ncols=2, width=3.8, height=3.0)
+    fig, ax = new_figure(ncols=2, height=3.0)
     a, b = ax[0]
     for j in range(ds.sizes["point"]):
         e = np.abs(ds.rel_err.values[:, j])
@@ -28,9 +27,5 @@ def plot(accuracy_nc, stem):
         title=f"observed rate {ds.attrs['rate_vs_dofs']:.2f} (in DOFs)",
     )
     b.set(xlabel="run time, first five points [s]", title="error vs cost")
-    a.legend(fontsize=6)
-    for x in (a, b):  # short, non-overlapping tick labels on the (narrow) log axes
-        x.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
-        x.xaxis.set_minor_locator(matplotlib.ticker.LogLocator(subs=(2.0, 5.0)))
-        x.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
-    return save_figure(fig, stem)
+    a.legend()
+    return save(fig, stem)

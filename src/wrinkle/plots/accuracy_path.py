@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import matplotlib.ticker
 import numpy as np
 
-from wrinkle.io import open_dataset, save_figure
-from wrinkle.plots import new_figure, panel_letters
+from wrinkle.io import open_dataset
+from wrinkle.plots import new_figure, panel_letters, save
 
 
 def plot(accuracy_nc, stem):
     ds = open_dataset(accuracy_nc)
-    fig, ax = new_figure(ncols=2, width=3.8, height=3.0)
+    fig, ax = new_figure(ncols=2, height=3.0)
     a, b = ax[0]
     fac = ds.ds_factor.values
     for f in np.unique(fac):
@@ -33,14 +32,11 @@ def plot(accuracy_nc, stem):
     a.set(
         xlabel="degrees of freedom",
         ylabel=r"$|g_\mathrm{f} - g_\mathrm{ref}|/g_\mathrm{ref}$",
-        title=f"mu_f/mu_s = {ds.attrs['mu_ratio']:g}, L = {ds.attrs['width_over_lcrw']:g} "
-        f"L_crw; ref: {ds.attrs['reference']}",
+        title=rf"$\mu_\mathrm{{f}}/\mu_\mathrm{{s}} = {ds.attrs['mu_ratio']:g}$, "
+        rf"$L = {ds.attrs['width_over_lcrw']:g}\,L_\mathrm{{crw}}$; "
+        f"reference: {ds.attrs['reference']}",
     )
-    a.title.set_fontsize(7)
     b.set(xlabel="exploration run time [s]", title="error vs cost")
-    for axis in (a, b):  # few, unrotated decades: the labels overlapped
-        axis.xaxis.set_major_locator(matplotlib.ticker.LogLocator(numticks=4))
-        axis.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    a.legend(fontsize=6)
+    a.legend()
     panel_letters(ax)
-    return save_figure(fig, stem)
+    return save(fig, stem)

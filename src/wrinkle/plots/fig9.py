@@ -10,7 +10,8 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from wrinkle.io import open_dataset, save_figure
+from wrinkle.io import open_dataset
+from wrinkle.plots import label_points, save, style
 
 
 def _path_panel(a, ds):
@@ -21,31 +22,29 @@ def _path_panel(a, ds):
         if role == "flat":
             continue
         s = br == bid
-        col = "k" if role == "observable" else "0.6"
+        col = style.BLACK if role == "observable" else "0.6"
         a.plot(g[s], amp[s], "-", color=col, lw=0.6)
         st = s & (neg == 0)
         a.plot(np.where(st, g, np.nan), np.where(st, amp, np.nan), "-", color=col, lw=1.8)
+    labels = []
     for j in range(ds.sizes.get("bifurcation", 0)):
         sel = br == int(ds.bif_branch.values[j])
         if sel.any():
             i = np.argmin(np.abs(g[sel] - float(ds.bif_g_f.values[j])))
             a.plot(ds.bif_g_f.values[j], amp[sel][i], "o", mfc="w", mec="k", ms=3.5)
-            a.annotate(
-                str(ds.bif_label.values[j]),
-                (ds.bif_g_f.values[j], amp[sel][i]),
-                fontsize=6,
-                xytext=(2, 2),
-                textcoords="offset points",
-            )
+            labels.append((float(ds.bif_g_f.values[j]), amp[sel][i], str(ds.bif_label.values[j])))
+    label_points(a, labels, fontsize=6.5)
     if ds.sizes.get("stretch_point", 0):
         k, gs, a_s = (ds[v].values for v in ("stretch_find", "stretch_g_f", "stretch_amplitude"))
         for f in np.unique(k):
             s = k == f
             a.plot(gs[s], a_s[s], "-", color=METHOD_COLOUR[_method(ds, int(f))], lw=2.0)
-    a.axvline(float(ds.attrs["g_star"]), color="tab:green", ls=":", lw=0.8)
+    a.axvline(float(ds.attrs["g_star"]), color="k", ls=":", lw=0.8)
 
 
-METHOD_COLOUR = {"homotopy": "tab:green", "deflation": "tab:purple", "both": "tab:blue"}
+#: which searches found a stable state: not phase colours (the states are not phases)
+METHOD_COLOUR = {"homotopy": style.BLUE, "deflation": "#CC79A7", "both": "#009E73"}
+METHOD_NAME = {"homotopy": "homotopy", "deflation": "deflation", "both": "both"}
 
 
 def _method(ds, j):
@@ -88,7 +87,7 @@ def _range(a, y, lo, hi, lo_bar, hi_bar, colour, label, finest=(np.nan, np.nan))
                 capsize=2,
                 lw=0.8,
             )
-    a.text(1.0, y, f" {label}", transform=a.get_yaxis_transform(), fontsize=5.5, va="center")
+    a.text(1.0, y, f" {label}", transform=a.get_yaxis_transform(), fontsize=6, va="center")
 
 
 def _ranges_panel(a, ds, states, ties):
@@ -116,81 +115,106 @@ def _ranges_panel(a, ds, states, ties):
             s_lo, s_hi = float(states.search_g_f_from[j]), float(states.search_g_f_to[j])
             a.plot([s_lo, s_hi], [y + 0.25] * 2, "-", color="0.65", lw=1.0)
             verdict = str(states.verdict.values[j])
-            colour = "tab:green" if verdict == "stable" else "tab:red"
+            colour = style.BLUE if verdict == "stable" else style.PHASE_COLOURS["crease"]
             finest = (float(states.g_f_from[j, -1]), float(states.g_f_to[j, -1]))
             _range(a, y, lo, hi, *bars, colour, f"{states.pattern.values[j]} [{verdict}]", finest)
             y -= 1
-    a.axvline(float(ds.attrs["g_star"]), color="tab:green", ls=":", lw=0.8)
+    a.axvline(float(ds.attrs["g_star"]), color="k", ls=":", lw=0.8)
     a.set_yticks([])
     a.set_xlabel(r"$g_\mathrm{f}$")
     a.set_title(
-        "stable ranges, p = 3, 4, 5 on level 3 extrapolated (+- bar);\n"
-        "grey: the search mesh's range; black: the ties' states",
+        "stable ranges, $p = 3, 4, 5$ extrapolated ($\\pm$ bar);\n"
+        "grey: the search mesh's; black: the ties' states",
         fontsize=7,
     )
+
+
+def _surfaces_panel(b, ds):
+    """The surfaces at the search growth g*: the observable state, then each new state the
+    searches found (coloured by method where stable, grey where not), each labelled above
+    its trace with its pattern, its method and its stable range. Returns the methods whose
+    stable states are drawn."""
+    methods = set()
+    x, y = ds.natural_surface_x.values, ds.natural_surface_y.values
+    step, off = 4.4, 0.0
+    b.plot(x, y - y.max(), "k-", lw=0.9)
+    b.text(x.min(), 0.35, "observable", fontsize=6.5, va="bottom")
+    for j in range(ds.sizes.get("find", 0)):
+        if not bool(ds.find_new.values[j]) or not np.isfinite(ds.find_surface_y.values[j]).all():
+            continue
+        stable = bool(str(ds.find_stable_pattern.values[j]))
+        if not stable and _method(ds, j) == "deflation":
+            continue  # (the deflated searches' unstable states would crowd the panel)
+        off -= step
+        x, y = ds.find_surface_x.values[j], ds.find_surface_y.values[j]
+        colour = METHOD_COLOUR[_method(ds, j)] if stable else "0.55"
+        if stable:
+            methods.add(_method(ds, j))
+        b.plot(x, y - y.max() + off, "-", color=colour, lw=1.0 if stable else 0.6)
+        found = str(ds.find_pattern.values[j])
+        txt = f"{found} [{_method_label(ds, j)}]"
+        if stable:
+            kept = str(ds.find_stable_pattern.values[j])
+            g0, g1 = float(ds.find_g_from.values[j]), float(ds.find_g_to.values[j])
+            also = "" if kept == found else f" as {kept}"
+            txt += f"\nstable{also} {g0:.4f}\N{EN DASH}{g1:.4f}"
+        else:
+            txt += f", {int(ds.find_negative.values[j])} neg."
+        b.text(x.min(), off + 0.3, txt, fontsize=6, va="bottom", linespacing=1.0)
+    b.set_ylim(off - 2.3, 1.9)
+    b.set_yticks([])
+    b.grid(False)
+    b.set_xlabel(r"$x/h_\mathrm{f}$")
+    b.set_title(rf"surfaces at $g^* = {float(ds.attrs['g_star']):.4f}$", fontsize=7)
+    return methods
+
+
+def _legend(fig, methods):
+    from matplotlib.lines import Line2D
+
+    handles = [
+        Line2D([], [], color=style.BLACK, lw=1.8, label="observable path, stable"),
+        Line2D([], [], color=style.BLACK, lw=0.6, label="unstable"),
+        Line2D([], [], color="0.6", lw=1.0, label="other branches"),
+        Line2D([], [], color="k", ls=":", lw=0.8, label="search growth $g^*$"),
+    ]
+    handles += [
+        Line2D([], [], color=c, lw=2.0, label=f"stable off the path, found by {METHOD_NAME[m]}")
+        for m, c in METHOD_COLOUR.items()
+        if m in methods
+    ]
+    handles.append(Line2D([], [], color="0.55", lw=0.6, label="unstable state found"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=3)
 
 
 def plot(ncs, stem, states=(), ties=()):
     n = len(ncs)
     rows = 3 if (states or ties) else 2
     fig, ax = plt.subplots(
-        rows, n, figsize=(3.8 * n, 3.2 * rows), layout="constrained", squeeze=False
+        rows,
+        n,
+        figsize=(style.PAGE, 2.4 + 2.9 * (rows - 1) + 0.7),
+        layout="constrained",
+        squeeze=False,
+        height_ratios=(1.0,) + (1.45,) * (rows - 1),
     )
+    methods = set()
     for k, f in enumerate(ncs):
         ds = open_dataset(f)
-        a, b = ax[0, k], ax[1, k]
+        a = ax[0, k]
         _path_panel(a, ds)
         L = float(ds.attrs["length"]) / float(ds.attrs["L_crw"])
-        a.set_title(f"({'abc'[k % 3]}) L = {L:.0f} L_crw", fontsize=9)
+        a.set_title(rf"({'abc'[k % 3]}) $L = {L:.0f}\,L_\mathrm{{crw}}$", loc="left")
         a.set_xlabel(r"$g_\mathrm{f}$")
-        a.set_ylabel(r"amplitude $/h_\mathrm{f}$")
-        x, y = ds.natural_surface_x.values, ds.natural_surface_y.values
-        off = 0.0
-        b.plot(x, y - y.max(), "k-", lw=0.9)
-        b.text(x.max(), 0.0, " observable", fontsize=6, va="top")
-        nf = ds.sizes.get("find", 0)
-        for j in range(nf):
-            if (
-                not bool(ds.find_new.values[j])
-                or not np.isfinite(ds.find_surface_y.values[j]).all()
-            ):
-                continue
-            stable = bool(str(ds.find_stable_pattern.values[j]))
-            if not stable and _method(ds, j) == "deflation":
-                continue  # (the deflated searches' unstable states would crowd the panel)
-            off -= 3.0
-            x, y = ds.find_surface_x.values[j], ds.find_surface_y.values[j]
-            b.plot(
-                x,
-                y - y.max() + off,
-                "-",
-                color=METHOD_COLOUR[_method(ds, j)] if stable else "0.55",
-                lw=1.0 if stable else 0.6,
-            )
-            txt = f" {ds.find_pattern.values[j]}, neg {int(ds.find_negative.values[j])}"
-            txt += f" [{_method_label(ds, j)}]"
-            if stable:
-                txt += (
-                    f"\n stable ({ds.find_stable_pattern.values[j]}) "
-                    f"{float(ds.find_g_from.values[j]):.4f}-"
-                    f"{float(ds.find_g_to.values[j]):.4f}"
-                )
-            b.text(x.max(), off, txt, fontsize=5.5, va="top")
-        b.set_title(
-            f"surfaces at g* = {float(ds.attrs['g_star']):.4f}\n"
-            "(coloured: stable, new; [H] homotopy, [D] deflation)",
-            fontsize=7,
-        )
-        b.set_xlabel(r"$x/h_\mathrm{f}$")
-        b.set_yticks([])
+        a.set_ylabel(r"amplitude $/h_\mathrm{f}$" if k == 0 else "")
+        methods |= _surfaces_panel(ax[1, k], ds)
         if rows == 3:
             _ranges_panel(ax[2, k], ds, _at_width(states, L), _at_width(ties, L))
     fig.suptitle(
-        r"Fig 9: $\mu_\mathrm{f}/\mu_\mathrm{s}$ = 10, $r_g$ = 2.5; black: observable path "
-        "(thick: stable), grey: other branches; stable states off the path found by the "
-        "homotopy (green), by deflation (purple), by both (blue)",
+        rf"$\mu_\mathrm{{f}}/\mu_\mathrm{{s}} = {float(ds.attrs['mu_ratio']):g}$, "
+        rf"$r_\mathrm{{g}} = {float(ds.attrs['growth_ratio']):g}$; "
+        "[H] homotopy, [D] deflation, [H+D] both",
         fontsize=8,
     )
-    out = save_figure(fig, stem)
-    plt.close(fig)
-    return out
+    _legend(fig, methods)
+    return save(fig, stem)

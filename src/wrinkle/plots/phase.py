@@ -3,21 +3,22 @@
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
-from wrinkle.io import open_dataset, save_figure
+from wrinkle.io import open_dataset
 from wrinkle.phase import PHASES
-from wrinkle.plots import new_figure
+from wrinkle.plots import label_points, new_figure, save, style
 
-COLORS = {
-    "flat": "tab:blue",
-    "sinusoidal": "tab:purple",
-    "period doubling": "tab:green",
-    "period quadrupling": "tab:olive",
-    "anti-symmetric": "tab:orange",
-    "crease": "tab:red",
-    "jump": "0.8",
-    "unresolved": "0.45",
+MU = r"$\mu_\mathrm{f}/\mu_\mathrm{s}"
+ANALYTIC_HATCH = "///"
+#: the colour of a branch of an exploration by its role (its phase where it has one)
+ROLE_COLOURS = {
+    "flat": style.PHASE_COLOURS["flat"],
+    "observable": style.BLACK,
+    "crease-pathway": style.PHASE_COLOURS["crease"],
 }
+OTHER_BRANCH = "0.6"
 
 
 def _edges(x, log):
@@ -32,56 +33,86 @@ def _edges(x, log):
 
 
 def phase_panel(ax, ds, sel, xvar, log, g_max):
-    """Colour the phases of cases ``sel`` (indices) in the (x, g_f) plane."""
+    """Colour the phases of cases ``sel`` (indices) in the (x, g_f) plane; returns the phases
+    drawn and whether an analytic (hatched) case is among them."""
     x = ds[xvar].values[sel]
     order = np.argsort(x)
     sel, x = np.asarray(sel)[order], x[order]
     e = _edges(x, log)
-    used = set()
+    used, analytic = set(), False
     for k, i in enumerate(sel):
+        hatch = ANALYTIC_HATCH if str(ds.source.values[i]) == "analytic" else None
+        analytic |= hatch is not None
         for j in range(ds.sizes["interval"]):
             ph = str(ds.phase.values[i, j])
             if not ph:
                 continue
             a, b = float(ds.g_from.values[i, j]), min(float(ds.g_to.values[i, j]), g_max)
-            hatch = "//" if str(ds.source.values[i]) == "analytic" else None
+            colour = style.phase_colour(ph)
             ax.fill_between(
                 [e[k], e[k + 1]],
                 a,
                 b,
-                color=COLORS.get(ph, "k"),
-                alpha=0.75,
+                facecolor=colour,
+                edgecolor="0.2" if hatch else colour,  # the hatch's colour
                 lw=0,
                 hatch=hatch,
-                label=None if ph in used else ph,
             )
             used.add(ph)
         g = ds.bif_g_f.values[i]
         g = g[np.isfinite(g)]
-        ax.plot(np.full(g.size, x[k]), g, "ko", mfc="w", ms=3.5)
+        ax.plot(np.full(g.size, x[k]), g, "ko", mfc="w", ms=3)
     if log:
         ax.set_xscale("log")
     ax.set_xlim(e[0] if log else max(e[0], 0.0), e[-1])
     ax.set_ylim(0, g_max)
     ax.set_ylabel(r"$g_\mathrm{f}$")
-    handles, labels = ax.get_legend_handles_labels()
-    keep = sorted(
-        range(len(labels)), key=lambda i: PHASES.index(labels[i]) if labels[i] in PHASES else 99
-    )
-    ax.legend(
-        [handles[i] for i in keep],
-        [labels[i] for i in keep],
-        fontsize=6,
-        loc="upper center",
-        bbox_to_anchor=(0.5, -0.14),
-        ncol=4,
-        frameon=False,
-    )
+    ax.grid(False)
+    return used, analytic
+
+
+def phase_legend(fig, used, analytic, ncol=5, loc="outside lower center"):
+    """One legend of the phases ``used`` (in the order of :data:`wrinkle.phase.PHASES`), the
+    bifurcation points and, where drawn, the analytic cases' hatching."""
+    handles = [Patch(color=style.phase_colour(p), label=p) for p in PHASES if p in used]
+    handles += [
+        Line2D([], [], ls="", marker="o", color="k", mfc="w", ms=3, label="bifurcation point")
+    ]
+    if analytic:
+        handles.append(
+            Patch(
+                facecolor="w",
+                edgecolor="k",
+                hatch=ANALYTIC_HATCH,
+                lw=0.5,
+                label="analytic (above the Biot threshold)",
+            )
+        )
+    return fig.legend(handles=handles, loc=loc, ncol=ncol)
+
+
+def branch_legend(fig, roles, loc="outside lower center"):
+    """The legend of :func:`equilibrium_paths`: the colour of each branch role drawn (of
+    ``roles``), stable solid, unstable dashed, the bifurcation points."""
+    names = {
+        "flat": "flat state",
+        "observable": "observable path",
+        "crease-pathway": "crease pathway",
+    }
+    handles = [Line2D([], [], color=ROLE_COLOURS[r], label=names[r]) for r in names if r in roles]
+    if roles - set(names):
+        handles.append(Line2D([], [], color=OTHER_BRANCH, label="other branches"))
+    handles += [
+        Line2D([], [], color="k", ls="-", label="stable"),
+        Line2D([], [], color="k", ls="--", label="unstable"),
+        Line2D([], [], ls="", marker="o", color="k", mfc="w", ms=4, label="bifurcation point"),
+    ]
+    return fig.legend(handles=handles, loc=loc, ncol=4)
 
 
 def equilibrium_paths(ax, path_nc, title):
     """Amplitude vs g_f of every branch of one exploration; stable solid, unstable dashed,
-    bifurcation points as hollow circles."""
+    bifurcation points as hollow circles. Returns the branch roles drawn."""
     ds = open_dataset(path_nc)
     b, g, a, n = (
         ds.branch.values,
@@ -90,46 +121,46 @@ def equilibrium_paths(ax, path_nc, title):
         ds.negative_eigenvalues.values,
     )
     roles = ds.branch_role.values
+    drawn = set()
     for bid in np.unique(b):
         s = b == bid
         role = str(roles[bid])
-        col = {"flat": "tab:blue", "observable": "k", "crease-pathway": "tab:red"}.get(role, "0.6")
+        drawn.add(role)
+        col = ROLE_COLOURS.get(role, OTHER_BRANCH)
         gs, as_, st = g[s], a[s], n[s] == 0
         for mask, ls in ((st, "-"), (~st, "--")):
             y = np.where(mask, as_, np.nan)
             ax.plot(gs, y, ls, color=col, lw=1.0 if role != "probe" else 0.6)
+    labels = []
     for k in range(ds.sizes["bifurcation"]):
         bg = float(ds.bif_g_f.values[k])
         sel = b == int(ds.bif_branch.values[k])
         i = np.argmin(np.abs(g[sel] - bg))
         ax.plot(bg, a[sel][i], "o", mfc="w", mec="k", ms=4)
-        ax.annotate(
-            str(ds.bif_label.values[k]),
-            (bg, a[sel][i]),
-            fontsize=7,
-            xytext=(3, 3),
-            textcoords="offset points",
-        )
+        labels.append((bg, a[sel][i], str(ds.bif_label.values[k])))
+    label_points(ax, labels)
     ax.set_xlabel(r"$g_\mathrm{f}$")
     ax.set_ylabel(r"amplitude $/h_\mathrm{f}$")
-    ax.set_title(title, fontsize=8)
+    ax.set_title(title)
+    return drawn
 
 
 def eigenmodes(ax, path_nc):
     ds = open_dataset(path_nc)
     x = ds.surface_X1.values / float(ds.attrs["length"])
     for k in range(ds.sizes["bifurcation"]):
-        ax.plot(x, ds.bif_eigenmode.values[k] - 2.2 * k, "k-", lw=0.8)
+        ax.plot(x, ds.bif_eigenmode.values[k] - 2.6 * k, "k-", lw=0.8)
         ax.text(
-            1.01,
-            -2.2 * k,
+            0.0,
+            1.15 - 2.6 * k,
             f"{ds.bif_label.values[k]}: {ds.bif_mode.values[k]}",
             fontsize=7,
-            va="center",
+            va="bottom",
         )
+    ax.set_ylim(-2.6 * (ds.sizes["bifurcation"] - 1) - 1.2, 1.9)
     ax.set_yticks([])
+    ax.grid(False)
     ax.set_xlabel(r"$X_1/L$")
-    ax.set_title("critical eigenmodes (surface deflection)", fontsize=8)
 
 
 def plot_fig7(phase_nc, stem, path_ncs, mode_nc=None):
@@ -139,27 +170,30 @@ def plot_fig7(phase_nc, stem, path_ncs, mode_nc=None):
 
     ds = open_dataset(phase_nc)
     n = max(1, len(path_ncs))
-    fig = plt.figure(figsize=(2.6 * max(n, 3), 6.4), layout="constrained")
-    top = ["a"] * (max(n, 3) - 1) + ["c"]
-    mosaic = [top, [f"b{k}" for k in range(n)] + ["."] * (max(n, 3) - n)]
-    ax = fig.subplot_mosaic(mosaic)
+    fig = plt.figure(figsize=(style.PAGE, 6.6), layout="constrained")
+    top, bottom = fig.subfigures(2, 1, height_ratios=(1.15, 1.0))
+    ax = top.subplot_mosaic([["a", "a", "c"]])
     sel = [i for i in range(ds.sizes["case"]) if np.isclose(float(ds.growth_ratio[i]), 1.0)]
     g_max = float(np.nanmax(ds.bif_g_f.values)) * 1.25
-    phase_panel(ax["a"], ds, sel, "mu_ratio", True, g_max)
-    ax["a"].set_xlabel(r"$\mu_\mathrm{f}/\mu_\mathrm{s}$")
+    used, analytic = phase_panel(ax["a"], ds, sel, "mu_ratio", True, g_max)
+    ax["a"].set_xlabel(MU + "$")
     ax["a"].set_title(
-        r"(a) uniform growth, $L = 4L_\mathrm{crw}$, depth $30L_\mathrm{crw}$", fontsize=8
+        r"(a) uniform growth, $L = 4L_\mathrm{crw}$, depth $30L_\mathrm{crw}$", loc="left"
     )
-    for k, f in enumerate(path_ncs):
-        mu = float(open_dataset(f).attrs["mu_ratio"])
-        equilibrium_paths(ax[f"b{k}"], f, f"(b-{k + 1}) mu_f/mu_s = {mu:g}")
+    phase_legend(top, used, analytic, ncol=5)
     if mode_nc is not None:
         eigenmodes(ax["c"], mode_nc)
         mu = float(open_dataset(mode_nc).attrs["mu_ratio"])
-        ax["c"].set_title(f"(c) eigenmodes, mu_f/mu_s = {mu:g}", fontsize=8)
+        ax["c"].set_title(rf"(c) eigenmodes, {MU} = {mu:g}$", loc="left")
     else:
         ax["c"].set_axis_off()
-    return save_figure(fig, stem)
+    paths = bottom.subplots(1, n, squeeze=False)[0]
+    roles = set()
+    for k, f in enumerate(path_ncs):
+        mu = float(open_dataset(f).attrs["mu_ratio"])
+        roles |= equilibrium_paths(paths[k], f, rf"(b-{k + 1}) {MU} = {mu:g}$")
+    branch_legend(bottom, roles)
+    return save(fig, stem)
 
 
 def plot_fig8(phase_nc, stem):
@@ -168,19 +202,31 @@ def plot_fig8(phase_nc, stem):
     ds = open_dataset(phase_nc)
     mu_ratios = [float(m) for m in ds.kink_mu_ratio.values]
     kinks = [float(k) for k in ds.kink_growth_ratio.values]
-    fig, ax = new_figure(ncols=len(mu_ratios), width=4.0, height=3.4)
+    fig, ax = new_figure(ncols=len(mu_ratios), height=3.3)
+    used, analytic = set(), False
     for k, (mu, kink) in enumerate(zip(mu_ratios, kinks, strict=True)):
         a = ax[0, k]
         sel = [i for i in range(ds.sizes["case"]) if np.isclose(float(ds.mu_ratio[i]), mu)]
         g = np.concatenate([ds.g_to.values[sel].ravel(), ds.bif_g_f.values[sel].ravel()])
         fe = [i for i in sel if str(ds.source.values[i]) == "FE"]
         g_max = 1.25 * float(np.nanmax(ds.bif_g_f.values[fe])) if fe else float(np.nanmax(g))
-        phase_panel(a, ds, sel, "growth_ratio", False, g_max)
+        u, an = phase_panel(a, ds, sel, "growth_ratio", False, g_max)
+        used, analytic = used | u, analytic or an
         a.axvline(kink, color="k", ls="--", lw=0.8)
-        a.text(kink, 0.02 * g_max, f" Biot kink {kink:.4g}", fontsize=7, rotation=90, va="bottom")
+        a.annotate(
+            f"Biot kink\n{kink:.4g}",
+            (kink, 0.04 * g_max),
+            xytext=(-4, 0),
+            textcoords="offset points",
+            ha="right",
+            va="bottom",
+            fontsize=6.5,
+            bbox={"boxstyle": "square,pad=0.15", "fc": "w", "ec": "none", "alpha": 0.85},
+        )
         a.set_xlabel(r"$r_\mathrm{g} = g_\mathrm{s}/g_\mathrm{f}$")
-        a.set_title(f"({chr(ord('a') + k)}) mu_f/mu_s = {mu:g}", fontsize=8)
-    return save_figure(fig, stem)
+        a.set_title(f"({chr(ord('a') + k)}) {MU} = {mu:g}$", loc="left")
+    phase_legend(fig, used, analytic, ncol=4)
+    return save(fig, stem)
 
 
 def plot_phase3d(phase_ncs, stem):
@@ -188,7 +234,7 @@ def plot_phase3d(phase_ncs, stem):
     point (of all ``phase_ncs``) is a vertical bar coloured by the observed phase."""
     import matplotlib.pyplot as plt
 
-    fig = plt.figure(figsize=(6.0, 5.0), layout="constrained")
+    fig = plt.figure(figsize=(style.PAGE * 0.75, 4.6), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     used = set()
     dsets = [open_dataset(f) for f in phase_ncs]
@@ -203,19 +249,14 @@ def plot_phase3d(phase_ncs, stem):
             if a >= b:
                 continue
             ax.plot(
-                [x, x],
-                [y, y],
-                [a, b],
-                color=COLORS.get(ph, "k"),
-                lw=4,
-                label=None if ph in used else ph,
-                solid_capstyle="butt",
+                [x, x], [y, y], [a, b], color=style.phase_colour(ph), lw=3.5, solid_capstyle="butt"
             )
             used.add(ph)
-    ax.set_xlabel(r"$\log_{10}\,\mu_\mathrm{f}/\mu_\mathrm{s}$")
-    ax.set_ylabel(r"$r_\mathrm{g}$")
-    ax.set_zlabel(r"$g_\mathrm{f}$")
-    ax.legend(fontsize=7, loc="upper left")
+    ax.set_xlabel(r"$\log_{10}\,\mu_\mathrm{f}/\mu_\mathrm{s}$", labelpad=8)
+    ax.set_ylabel(r"$r_\mathrm{g}$", labelpad=6)
+    ax.set_zlabel(r"$g_\mathrm{f}$", labelpad=6)
+    handles = [Patch(color=style.phase_colour(p), label=p) for p in PHASES if p in used]
+    fig.legend(handles=handles, loc="outside right upper")
     ax.set_zlim(0, g_max)
     ax.view_init(elev=22, azim=-58)
-    return save_figure(fig, stem)
+    return save(fig, stem)
