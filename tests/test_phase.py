@@ -57,6 +57,10 @@ def test_intervals_phases_and_analytic_points(tmp_path):
         "crease",
     ]
     assert ds.g_to.values[i, 3] == pytest.approx(1.0)  # last phase extends to the top
+    # the flat phase starts at g_f = 0 (stable below the exploration's start), the others
+    # where the exploration found them
+    assert ds.g_from.values[i, 0] == 0.0 and ds.g_from.values[0, 0] == 0.0
+    assert ds.g_from.values[i, 1] == pytest.approx(0.12)
     assert [str(p) for p in ds.phase.values[0] if p] == ["flat", "jump"]
     # above the kink: flat up to the exact Biot growth g_B / r_g, then crease
     assert str(ds.source.values[2]) == "analytic"

@@ -98,12 +98,20 @@ def read_run(json_path):
 
 
 def intervals(summary, g_top):
-    """``[(g_from, g_to, phase)]`` of one run, the last interval extended to ``g_top``."""
+    """``[(g_from, g_to, phase)]`` of one run, the last interval extended to ``g_top`` and a
+    first flat interval down to ``g_f = 0``.
+
+    An exploration starts on the flat state at a fraction of the exact critical growth
+    (:func:`wrinkle.path.span.growth_span`); below that growth the flat state is stable by the
+    linear analysis (no wave number of the infinite bilayer is critical, so none of the finite
+    model's is), so the flat phase starts at 0, as the analytic points' does."""
     out = []
     for o in summary["observable_path"]:
         out.append([float(o["g_f_from"]), float(o["g_f_to"]), phase_of(o["pattern"])])
     if out:
         out[-1][1] = max(out[-1][1], g_top)
+        if out[0][2] == "flat":
+            out[0][0] = 0.0
     return [tuple(x) for x in out]
 
 
