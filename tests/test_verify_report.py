@@ -224,3 +224,36 @@ def test_the_html_report_is_one_page_with_every_row_and_the_unreproduced_first(t
     assert first.count("<tr style=") == 4 and everything.count("<tr style=") == 5
     assert first.index("c reference") < first.index("e unresolved") < first.index("b claim")
     assert all(q in everything for q in ("a reproduced", "b claim", "d differs"))
+
+
+def test_each_figure_gets_a_page_of_its_rows_worst_first(tmp_path):
+    from wrinkle.cli import main
+    from wrinkle.verify.figures import FIGURES, slug
+
+    rows = [
+        Row("fe.table2.a", "table 2 a", 1.0, 1.0, REPRODUCED),
+        Row("fe.table2.b", "table 2 b", 1.0, 2.0, DIFFERS),
+        Row("phase.differential.x", "fig 8 x", "yes", "no", UNRESOLVED),
+        Row("accuracy.other", "no figure's", 1.0, 1.0, REPRODUCED),
+    ]
+    nc = tmp_path / "v.nc"
+    write(rows, tmp_path / "v.md", nc, {"scene": "t"})
+    out = tmp_path / "pages"
+    assert main(["verification-html", "--report", str(nc), "--figures-dir", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted(f"{slug(f.key)}.html" for f in FIGURES)
+    table2 = (out / "table-2.html").read_text()
+    assert "2 rows: 1 reproduced, 1 differs" in table2
+    assert table2.index("table 2 b") < table2.index("table 2 a")  # the differing row first
+    assert "fig 8 x" in (out / "fig-8.html").read_text() and "fig 8 x" not in table2
+    assert "computes none of its rows" in (out / "fig-9.html").read_text()
+    assert not any("no figure's" in p.read_text() for p in out.iterdir())
+
+
+def test_the_html_verb_needs_an_output(tmp_path, capsys):
+    from wrinkle.cli import main
+
+    nc = tmp_path / "v.nc"
+    write(_rows(), tmp_path / "v.md", nc, {"scene": "t"})
+    with pytest.raises(SystemExit) as exc:
+        main(["verification-html", "--report", str(nc)])
+    assert "give --out, --figures-dir or both" in str(exc.value)

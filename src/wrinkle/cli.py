@@ -1270,18 +1270,35 @@ def cmd_verify(args):
 
 @verb(
     "verification-html",
-    "the verification report as one HTML page (the reviewer's entry in snakemake --report)",
+    "the verification report as HTML (the reviewer's entry in snakemake --report): the whole "
+    "report, and one page of rows per paper figure and study",
     option("--report", required=True, help="results/<scene>/verification.nc"),
-    option("--out", required=True, help="output HTML file"),
+    option("--out", help="output HTML file: the whole report"),
+    option(
+        "--figures-dir",
+        help="output directory: one page per paper figure and study with its rows",
+    ),
 )
 def cmd_verification_html(args):
-    from wrinkle import io
-    from wrinkle.verify.html import page
+    from pathlib import Path
 
+    from wrinkle import io
+    from wrinkle.verify.html import figure_pages, page
+
+    if not (args.out or args.figures_dir):
+        raise SystemExit("wrinkle verification-html: error: give --out, --figures-dir or both")
     ds = io.open_dataset(args.report)
     scene = json.loads(ds.attrs.get("config", "{}")).get("scene", "?")
-    io.write_text(page(ds, scene), args.out)
-    return {"out": args.out, "rows": int(ds.sizes["row"])}
+    written = []
+    if args.out:
+        io.write_text(page(ds, scene), args.out)
+        written.append(args.out)
+    if args.figures_dir:
+        for name, text in figure_pages(ds, scene).items():
+            target = Path(args.figures_dir) / name
+            io.write_text(text, target)
+            written.append(str(target))
+    return {"out": written, "rows": int(ds.sizes["row"])}
 
 
 @verb(

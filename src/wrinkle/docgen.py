@@ -8,8 +8,9 @@ a generator's name with its arguments after colons:
 - ``cli``: the command-line reference, from the verb declarations of :mod:`wrinkle.cli`;
 - ``verification-counts:SCENE``: the report's rows per status and its defects;
 - ``glance:SCENE``: results at a glance, one row per paper figure or table and per study
-  beyond the paper (:data:`FIGURES`): the status counts of its report rows, the finding of its
-  worst row, and links to its figure and its rows in the recorded run;
+  beyond the paper (:data:`wrinkle.verify.figures.FIGURES`): the status counts of its report
+  rows, the finding of its worst row, and links to its figure and its rows in the recorded
+  run;
 - ``report-rows:SCENE:GLOB``: the report rows whose id matches ``GLOB`` (fnmatch), with
   quantity, reference, ours, error bar and status;
 - ``run-cost:SCENE``: the scene's run record (:mod:`wrinkle.runrecord`): commit, CPU, cores,
@@ -26,9 +27,9 @@ import fnmatch
 import json
 import math
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
+from wrinkle.verify.figures import FIGURES, by_figure, worst_row
 from wrinkle.verify.report import rows_of
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -112,53 +113,6 @@ def gen_verification_counts(root: Path, scene: str) -> str:
     return count_block(_report(scene, root), scene) + "\n"
 
 
-@dataclass(frozen=True)
-class Figure:
-    """One line of the results at a glance: a paper figure or table, or a study beyond it,
-    its report rows (fnmatch patterns over row ids) and its figure in the recorded run."""
-
-    key: str
-    title: str
-    patterns: tuple
-    figure: str | None = None
-
-
-#: the lines of the results at a glance, in the paper's order; a row belongs to the first
-#: line one of whose patterns matches its id (the rest: accuracy studies and limits)
-FIGURES = (
-    Figure(
-        "Fig 3",
-        "critical strain and width against mu_f/mu_s, uniform growth",
-        ("critical.eps_cr.*", "critical.argmin_L_crw.*", "fe.width.*.rg1"),
-        "fig3",
-    ),
-    Figure(
-        "Fig 4",
-        "critical growth against r_g, Biot threshold",
-        ("critical.biot_threshold.*", "fe.width.*"),
-        "fig4",
-    ),
-    Figure(
-        "Fig 5",
-        "critical growth against kh: the local minimum",
-        ("critical.local_minimum.*",),
-        "fig5",
-    ),
-    Figure("Fig 6", "super/subcritical boundary (c1 = 0)", ("c1.*", "fe.verdict.*"), "fig6"),
-    Figure("Table 2", "FE flat-path bifurcations at mu_f/mu_s = 2.5", ("fe.table2.*",), None),
-    Figure("Fig 7", "phase diagram, uniform growth", ("phase.uniform.*", "path.mu*"), "fig7"),
-    Figure("Fig 8", "phase diagram, differential growth", ("phase.differential.*",), "fig8"),
-    Figure("Fig 9", "multistability at L = 5, 6, 7 L_crw", ("multistability.*",), "fig9"),
-    Figure("Bloch", "beyond the paper: the infinite bilayer beyond B1", ("bloch.*",), "bloch"),
-    Figure(
-        "Families",
-        "beyond the paper: converged post-critical numbers, mesh checks",
-        ("path.convergence.*", "path.level_check.*"),
-        None,
-    ),
-)
-
-
 def _slug(heading: str) -> str:
     """A Markdown heading's anchor (GitHub's rule: lower case, spaces to hyphens, other
     punctuation dropped)."""
@@ -177,13 +131,6 @@ def anchors_beyond(anchors) -> str | None:
     return next((a for h, a in anchors if h.lower().startswith("beyond")), None)
 
 
-_WORST = ("differs", "not reproduced", "unresolved", "claim", "reproduced")
-
-
-def _matches(r, fig: Figure) -> bool:
-    return any(fnmatch.fnmatchcase(r["id"], p) for p in fig.patterns)
-
-
 def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
     """The results at a glance of a scene (links relative to ``doc_dir``, default the root)."""
     import os
@@ -199,14 +146,13 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
         "| | what | rows | " + " | ".join(STATUSES) + " | worst row | why |",
         "|---|---|---|" + "---|" * len(STATUSES) + "---|---|",
     ]
-    claimed = set()
+    grouped = by_figure(rows)
     for fig in FIGURES:
-        mine = [r for r in rows if r["row"] not in claimed and _matches(r, fig)]
-        claimed.update(r["row"] for r in mine)
+        mine = grouped[fig.key]
         png = d / "figures" / f"{fig.figure}.png" if fig.figure else None
         name = f"[{fig.key}]({rel}/figures/{fig.figure}.png)" if png and png.is_file() else fig.key
         counts = [sum(r["status"] == s for r in mine) for s in STATUSES]
-        worst = min(mine, key=lambda r: _WORST.index(r["status"])) if mine else None
+        worst = worst_row(mine)
         note = f"`{worst['id']}`: {_cell(worst['quantity'])} ({worst['status']})" if worst else ""
         anchor = next((a for k, a in anchors if k.startswith(fig.key)), anchors_beyond(anchors))
         why = f"[findings]({findings}#{anchor})" if anchor else ""
@@ -215,7 +161,7 @@ def gen_glance(root: Path, scene: str, doc_dir: Path | None = None) -> str:
             + " | ".join(str(c) for c in counts)
             + f" | {note} | {why} |"
         )
-    rest = [r for r in rows if r["row"] not in claimed]
+    rest = grouped[None]
     counts = [sum(r["status"] == s for r in rest) for s in STATUSES]
     lines.append(
         f"| other | accuracy studies, limits | {len(rest)} | "

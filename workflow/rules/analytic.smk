@@ -96,9 +96,7 @@ rule fig3:
         fe=[fe_width_file(m, num(config["fig3"]["growth_ratio"])) for m in FE_FIG3],
     output:
         f"{R}/figures/fig3.pdf",
-        report(
-            f"{R}/figures/fig3.png", caption="../report/fig3.rst", category="Figures"
-        ),
+        figure_report("fig3", "../report/fig3.rst"),
     log:
         f"{R}/logs/fig3.log",
     benchmark:
@@ -115,9 +113,7 @@ rule fig4:
         fe=[fe_width_file(m, r) for m, r in FE_FIG4],
     output:
         f"{R}/figures/fig4.pdf",
-        report(
-            f"{R}/figures/fig4.png", caption="../report/fig4.rst", category="Figures"
-        ),
+        figure_report("fig4", "../report/fig4.rst"),
     log:
         f"{R}/logs/fig4.log",
     benchmark:
@@ -135,9 +131,7 @@ rule fig5:
         ),
     output:
         f"{R}/figures/fig5.pdf",
-        report(
-            f"{R}/figures/fig5.png", caption="../report/fig5.rst", category="Figures"
-        ),
+        figure_report("fig5", "../report/fig5.rst"),
     log:
         f"{R}/logs/fig5.log",
     benchmark:
@@ -213,9 +207,7 @@ rule fig6:
         fe=f"{R}/c1/fe_verdicts.nc",
     output:
         f"{R}/figures/fig6.pdf",
-        report(
-            f"{R}/figures/fig6.png", caption="../report/fig6.rst", category="Figures"
-        ),
+        figure_report("fig6", "../report/fig6.rst"),
     log:
         f"{R}/logs/fig6.log",
     benchmark:

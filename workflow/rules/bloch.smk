@@ -67,9 +67,7 @@ rule bloch:
         BLOCH_FILES,
     output:
         f"{R}/figures/bloch.pdf",
-        report(
-            f"{R}/figures/bloch.png", caption="../report/bloch.rst", category="Figures"
-        ),
+        figure_report("bloch", "../report/bloch.rst"),
     log:
         f"{R}/logs/bloch_plot.log",
     benchmark:

@@ -4,6 +4,7 @@ import json
 import os
 
 from wrinkle.path.families import CANONICAL, FAMILIES
+from wrinkle.verify.figures import FIGURES, slug
 
 R = f"results/{config['scene']}"
 
@@ -31,6 +32,19 @@ def cfg_json(*keys):
     for k in keys:
         sub[k] = config[k]
     return json.dumps(sub, sort_keys=True)
+
+
+def figure_report(figure, caption, group=None):
+    """A figure's PNG in the report, grouped with its report rows (rule ``figure_rows``)
+    under the paper figure or study it belongs to (or ``group``)."""
+    key = group or next(f.key for f in FIGURES if f.figure == figure)
+    return report(
+        f"{R}/figures/{figure}.png",
+        caption=caption,
+        category="Figures",
+        subcategory=key,
+        labels={"figure": key, "shows": "figure"},
+    )
 
 
 def stem(wc, output):

@@ -82,9 +82,7 @@ rule fig7:
         modes=path_file(FIG7_MODES, UNIFORM_RG, W4, "nc"),
     output:
         f"{R}/figures/fig7.pdf",
-        report(
-            f"{R}/figures/fig7.png", caption="../report/fig7.rst", category="Figures"
-        ),
+        figure_report("fig7", "../report/fig7.rst"),
     log:
         f"{R}/logs/fig7.log",
     benchmark:
@@ -101,9 +99,7 @@ rule fig8:
         rules.phase_differential.output,
     output:
         f"{R}/figures/fig8.pdf",
-        report(
-            f"{R}/figures/fig8.png", caption="../report/fig8.rst", category="Figures"
-        ),
+        figure_report("fig8", "../report/fig8.rst"),
     log:
         f"{R}/logs/fig8.log",
     benchmark:
@@ -120,11 +116,7 @@ rule phase3d:
         rules.phase_differential.output,
     output:
         f"{R}/figures/phase3d.pdf",
-        report(
-            f"{R}/figures/phase3d.png",
-            caption="../report/phase3d.rst",
-            category="Figures",
-        ),
+        figure_report("phase3d", "../report/phase3d.rst", "3-D phase diagram"),
     log:
         f"{R}/logs/phase3d.log",
     benchmark:
@@ -347,9 +339,7 @@ rule fig9:
         ties=MS_CONV_FILES if CONV.get("on_demand_in_report") else [],
     output:
         f"{R}/figures/fig9.pdf",
-        report(
-            f"{R}/figures/fig9.png", caption="../report/fig9.rst", category="Figures"
-        ),
+        figure_report("fig9", "../report/fig9.rst"),
     log:
         f"{R}/logs/fig9.log",
     benchmark:

@@ -101,6 +101,31 @@ rule verification_html:
         "wrinkle verification-html --report {input} --out {output} 2> {log}"
 
 
+# Each paper figure's and study's report rows as a page beside its figure in the report
+rule figure_rows:
+    input:
+        f"{R}/verification.nc",
+    output:
+        [
+            report(
+                f"{R}/verification/{slug(f.key)}.html",
+                caption="../report/figure_rows.rst",
+                category="Figures",
+                subcategory=f.key,
+                labels={"figure": f.key, "shows": "report rows"},
+            )
+            for f in FIGURES
+        ],
+    log:
+        f"{R}/logs/figure_rows.log",
+    benchmark:
+        f"{R}/benchmarks/figure_rows.tsv"
+    params:
+        out=lambda wc, output: os.path.dirname(output[0]),
+    shell:
+        "wrinkle verification-html --report {input} --figures-dir {params.out} 2> {log}"
+
+
 # Study summary: error vs run time of every stage at the scene's settings, cost per figure.
 rule summary:
     input:

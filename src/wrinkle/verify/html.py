@@ -1,11 +1,14 @@
-"""The verification report as one self-contained HTML page (for ``snakemake --report``, where
-a Markdown file is only a download): the count line, the status legend, every row that is not
-``reproduced`` first, then all rows, each status in its own colour."""
+"""The verification report as self-contained HTML (for ``snakemake --report``, where a
+Markdown file is only a download): :func:`page`, the whole report (the count line, the status
+legend, every row that is not ``reproduced`` first, then all rows, each status in its own
+colour); :func:`figure_page`, the rows of one paper figure or study
+(:data:`wrinkle.verify.figures.FIGURES`), shown beside that figure in the report."""
 
 from __future__ import annotations
 
 import html
 
+from wrinkle.verify.figures import FIGURES, by_figure, slug
 from wrinkle.verify.report import STATUS_TEXT, STATUSES, rows_of
 
 #: colour-blind safe (Okabe-Ito) status colours, light tints for the table cells
@@ -48,10 +51,49 @@ def _table(rows) -> list[str]:
     return out + ["</table>"]
 
 
+_STYLE = (
+    "<style>body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
+    " td,th{border:1px solid #bbb;padding:2px 4px;vertical-align:top} th{background:#eee}"
+    "</style>"
+)
+
+
+def _counts(rows) -> str:
+    return ", ".join(f"{sum(r['status'] == s for r in rows)} {s}" for s in STATUSES)
+
+
+def figure_page(rows, scene: str, fig) -> str:
+    """The HTML page of one entry ``fig`` of :data:`~wrinkle.verify.figures.FIGURES`: its
+    rows (``rows``, already grouped) with their statuses, the worst first."""
+    order = {s: i for i, s in enumerate(("differs", "not reproduced", "unresolved", "claim"))}
+    picked = sorted(rows, key=lambda r: (order.get(r["status"], 9), r["row"]))
+    head = [
+        "<!DOCTYPE html>",
+        '<html><head><meta charset="utf-8">',
+        f"<title>{html.escape(fig.key)}: report rows, scene {html.escape(scene)}</title>",
+        _STYLE + "</head><body>",
+        f"<h1>{html.escape(fig.key)}: {html.escape(fig.title)}</h1>",
+    ]
+    if not rows:
+        body = [f"<p>The scene <code>{html.escape(scene)}</code> computes none of its rows.</p>"]
+    else:
+        body = [
+            f"<p>{len(rows)} rows: {_counts(rows)}. The whole report, with the meaning of each "
+            "status: the verification report page.</p>"
+        ] + _table(picked)
+    return "\n".join(head + body + ["</body></html>"]) + "\n"
+
+
+def figure_pages(ds, scene: str) -> dict:
+    """``{file name: HTML}`` of every entry of :data:`~wrinkle.verify.figures.FIGURES`."""
+    grouped = by_figure(rows_of(ds))
+    return {f"{slug(f.key)}.html": figure_page(grouped[f.key], scene, f) for f in FIGURES}
+
+
 def page(ds, scene: str) -> str:
     """The HTML page of a report dataset (:func:`wrinkle.verify.report.dataset`)."""
     rows = rows_of(ds)
-    counts = ", ".join(f"{sum(r['status'] == s for r in rows)} {s}" for s in STATUSES)
+    counts = _counts(rows)
     legend = "".join(
         f'<li><span style="background:{COLOURS[s]}">{s}</span>: {html.escape(STATUS_TEXT[s])}</li>'
         for s in STATUSES
@@ -60,9 +102,7 @@ def page(ds, scene: str) -> str:
         "<!DOCTYPE html>",
         '<html><head><meta charset="utf-8">',
         f"<title>Verification report, scene {html.escape(scene)}</title>",
-        "<style>body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
-        " td,th{border:1px solid #bbb;padding:2px 4px;vertical-align:top} th{background:#eee}"
-        "</style></head><body>",
+        _STYLE + "</head><body>",
         f"<h1>Verification report, scene <code>{html.escape(scene)}</code></h1>",
         f"<p>{len(rows)} rows: {counts}; {int(ds.attrs.get('count_defects', 0))} defects (a row "
         "against a closed form, exact solution or second method that is not reproduced).</p>",
