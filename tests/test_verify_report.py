@@ -257,3 +257,93 @@ def test_the_html_verb_needs_an_output(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["verification-html", "--report", str(nc)])
     assert "give --out, --figures-dir or both" in str(exc.value)
+
+
+def test_a_differing_row_says_which_tolerance_it_fails():
+    paper = Printed(0.4090, "0.4090")
+    tol = printed_tolerance(paper)  # 5e-5
+
+    def row(ours, bar, stated):
+        r = Row("x", "q", paper, ours, by_value(paper, ours, tol, bar), tol=tol)
+        r.error, r.error_bar, r.stated_tol = ours - paper, bar, stated
+        return r
+
+    weak = row(0.4105, 1e-5, 0.002)  # 1.5e-3 off: beyond the digits, within 0.002
+    strong = row(0.4120, 1e-5, 0.002)  # 3e-3 off: beyond the stated accuracy
+    bar_decides = row(0.4105, 6e-4, 0.002)  # |error| + bar = 2.1e-3 > 0.002
+    unstated = row(0.4105, 1e-5, None)
+    assert [r.status for r in (weak, strong, bar_decides, unstated)] == [DIFFERS] * 4
+    assert weak.beyond == "printed digits" and weak.within_stated
+    assert strong.beyond == "stated accuracy" and not strong.within_stated
+    assert bar_decides.beyond == "stated accuracy"
+    assert unstated.beyond == "printed digits" and not unstated.within_stated
+    assert row(0.40902, 1e-6, 0.002).beyond == ""  # reproduced: no tolerance failed
+    assert counts([weak, strong, unstated])["within_stated"] == 1
+
+
+def test_paper_numbers_print_with_the_papers_digits():
+    from wrinkle.verify.report import fmt, fmt_like
+
+    paper = Printed(0.4090, "0.4090")
+    assert fmt(paper) == "0.4090" and fmt_like(0.409612345, paper) == "0.409612"
+    assert fmt_like(0.5, Printed(16, "16")) == "0.50" and fmt_like(0.5, 1.0) == "0.5"
+
+
+def test_the_report_has_a_summary_and_a_section_per_figure_with_short_cells(tmp_path):
+    import xarray as xr
+
+    paper = Printed(0.4090, "0.4090")
+    rows = [
+        Row(
+            "fe.table2.rg2.g_f_cr",
+            "Table 2 g_f",
+            paper,
+            0.4105,
+            DIFFERS,
+            tol=5e-5,
+            stated_tol=0.002,
+            error=0.0015,
+            error_bar=1e-5,
+            note="n" * 400,
+        ),
+        Row("fe.table2.rg2.width", "Table 2 L", 1.0, 1.0, REPRODUCED, tol=0.5),
+        Row("critical.eps_cr.mu1.rg1", "eps", 0.458, 0.4581, REPRODUCED, tol=5e-4),
+        Row(
+            "c1.ref",
+            "c1 vs a closed form",
+            1.0,
+            1.0,
+            REPRODUCED,
+            against="reference",
+            evidence=["file.json: " + "1.0 " * 120],
+        ),
+        Row("accuracy.other", "no figure's", 1.0, 1.0, REPRODUCED),
+    ]
+    md = markdown(rows, "t")
+    assert "1 of the differing rows differ beyond the paper's printed digits" in md
+    assert "- **Against the paper**: 4 rows: 3 reproduced, 1 differs; 1 of the differing" in md
+    assert (
+        "- **Against closed forms, exact solutions and second methods**: 1 rows: 1 reproduced; "
+        "0 defects." in md
+    )
+    assert "- [Table 2](#table-2-fe-flat-path-bifurcations-at-mu_fmu_s--25): 2 rows" in md
+    assert "worst: #1 Table 2 g_f (differs (beyond the printed digits))" in md
+    sections = [line for line in md.splitlines() if line.startswith("## ")]
+    assert sections[2:] == [
+        "## Fig 3: critical strain and width against mu_f/mu_s, uniform growth",
+        "## Fig 6: super/subcritical boundary (c1 = 0)",
+        "## Table 2: FE flat-path bifurcations at mu_f/mu_s = 2.5",
+        "## Other rows: accuracy studies and limits",
+    ]
+    table2 = md.split("## Table 2")[1].split("## Other")[0]
+    assert "| 0.4090 | 0.410500 |" in table2 and "| 5e-05 | 0.002 | differs (beyond" in table2
+    assert "- #1 `fe.table2.rg2.g_f_cr`: " + "n" * 400 in table2  # the note in the details
+    cells = [c for line in md.splitlines() if line.startswith("|") for c in line.split(" | ")]
+    assert max(len(c) for c in cells) <= 300
+    assert "Evidence: file.json: 1.0 1.0" in md.split("## Fig 6")[1]  # a long one, in full
+    write(rows, tmp_path / "v.md", tmp_path / "v.nc", {"scene": "t"})
+    ds = xr.open_dataset(tmp_path / "v.nc")
+    assert list(ds.figure.values) == ["Table 2", "Table 2", "Fig 3", "Fig 6", ""]
+    assert float(ds.tolerance[0]) == 5e-5 and float(ds.stated_accuracy[0]) == 0.002
+    assert np.isnan(float(ds.stated_accuracy[1])) and str(ds.reference.values[0]) == "0.4090"
+    assert str(ds.beyond.values[0]) == "printed digits" and str(ds.note.values[0]) == "n" * 400

@@ -107,6 +107,7 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
             r_m,
             tol,
             bar,
+            stated_tol=wnl[0].get("tol"),
             against="literature",
             runtime_s=t,
             note="mu_f/mu_s at nu = "

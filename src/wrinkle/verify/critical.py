@@ -80,6 +80,7 @@ def critical_state_rows(pv, nu):
                     cs.eps_f_cr,
                     tol,
                     bar,
+                    stated_tol=e.get("tol"),
                     runtime_s=time.perf_counter() - t0,
                     note=f"mode {cs.mode}; error bar: change from a 1000x looser root tolerance",
                 )
@@ -149,6 +150,7 @@ def critical_state_rows(pv, nu):
                     thr,
                     tol,
                     bar,
+                    stated_tol=e.get("tol"),
                     runtime_s=time.perf_counter() - t0,
                     note="error bar: change from a 1000x looser root tolerance, plus the tight one",
                 )

@@ -28,9 +28,14 @@ COLUMNS = (
     "ours",
     "error",
     "error_bar",
+    "tolerance",
+    "stated_accuracy",
     "status",
     "evidence",
 )
+
+
+HEADINGS = {"stated_accuracy": "paper's accuracy"}
 
 
 def _cell(v) -> str:
@@ -39,14 +44,24 @@ def _cell(v) -> str:
     return html.escape(str(v))
 
 
+def _value(r, column):
+    """A row's cell (a report written before a column existed: empty); a differing row's
+    status names the tolerance it fails."""
+    if column == "status" and r.get("beyond"):
+        return f"{r['status']} (beyond the {r['beyond']})"
+    return r.get(column, "")
+
+
 def _table(rows) -> list[str]:
     out = [
         "<table>",
-        "<tr>" + "".join(f"<th>{c.replace('_', ' ')}</th>" for c in COLUMNS) + "</tr>",
+        "<tr>"
+        + "".join(f"<th>{HEADINGS.get(c, c.replace('_', ' '))}</th>" for c in COLUMNS)
+        + "</tr>",
     ]
     for r in rows:
         colour = COLOURS.get(r["status"], "#ffffff")
-        cells = "".join(f"<td>{_cell(r[c])}</td>" for c in COLUMNS)
+        cells = "".join(f"<td>{_cell(_value(r, c))}</td>" for c in COLUMNS)
         out.append(f'<tr style="background:{colour}">{cells}</tr>')
     return out + ["</table>"]
 

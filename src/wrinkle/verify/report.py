@@ -6,7 +6,8 @@ behind its status. Statuses (:data:`STATUSES`):
 - ``reproduced``: within the tolerance (for a paper number: half a unit of its last printed
   digit, :func:`printed_tolerance`, unless a reason for a wider one is stated);
 - ``differs``: outside it, and our own error bar is smaller than the difference (for a
-  verdict: our two finest discretisations agree with each other against the reference);
+  post-critical verdict: the two finest members of a refinement family that shows its
+  convergence agree with each other against the reference, :func:`by_family_verdict`);
 - ``unresolved``: our error bar straddles the decision (the two finest discretisations
   disagree, or ours is within its resolution of the decision point);
 - ``not reproduced``: a claim we look for and do not find, where our evidence is not strong
@@ -44,9 +45,11 @@ STATUS_TEXT = {
     REPRODUCED: "within the tolerance (a paper number: half a unit of its last printed digit "
     "unless the row states a reason for a wider one)",
     DIFFERS: "outside the tolerance, and our error bar (the evidence rows) is smaller than the "
-    "difference; for a verdict, our two finest discretisations agree against the reference",
+    "difference; for a post-critical verdict, the two finest members of a converged refinement "
+    "family agree against the reference",
     UNRESOLVED: "our error bar straddles the decision (the two finest discretisations disagree, "
-    "or ours is within its resolution of the decision point)",
+    "no converged refinement family decides a post-critical verdict, or ours is within its "
+    "resolution of the decision point)",
     NOT_REPRODUCED: "a claim we look for and do not find, where our evidence is not strong enough "
     "for `differs` (one discretisation, or a search that cannot prove absence)",
     CLAIM: "a quoted statement with nothing to compute",
@@ -66,6 +69,7 @@ class Row:
     status: str
     against: str = "paper"
     tol: object = None
+    stated_tol: float | None = None
     error: float | None = None
     error_bar: float | None = None
     evidence: list = field(default_factory=list)
@@ -77,6 +81,27 @@ class Row:
             raise ValueError(f"row {self.id}: unknown status {self.status!r}")
         if self.against not in AGAINST:
             raise ValueError(f"row {self.id}: unknown reference kind {self.against!r}")
+
+    @property
+    def beyond(self) -> str:
+        """For a ``differs`` row against a paper number: which tolerance it fails,
+        ``"stated accuracy"`` (beyond the accuracy the paper states: the stronger finding) or
+        ``"printed digits"`` (beyond half a unit of the last printed digit, within the stated
+        accuracy: a weaker one); ``"printed digits"`` too where no accuracy is stated; empty
+        for any other row."""
+        if self.status != DIFFERS or self.error is None:
+            return ""
+        if self.stated_tol is None:
+            return "printed digits"
+        bar = self.error_bar if self.error_bar is not None else 0.0
+        bar = bar if math.isfinite(bar) else 0.0
+        within = abs(float(self.error)) + float(bar) <= float(self.stated_tol)
+        return "printed digits" if within else "stated accuracy"
+
+    @property
+    def within_stated(self) -> bool:
+        """Differs beyond the printed digits but within the paper's stated accuracy."""
+        return self.stated_tol is not None and self.beyond == "printed digits"
 
     @property
     def defect(self) -> bool:
@@ -145,6 +170,30 @@ def by_verdict(claim, levels, can_differ=True):
     if bool(top) == bool(claim):
         return REPRODUCED
     return DIFFERS if len(known) >= 2 and can_differ else NOT_REPRODUCED
+
+
+#: a post-critical verdict is decided only by a refinement family of at least this many
+#: members (a ladder's observed convergence needs three)
+FAMILY_MEMBERS = 3
+
+
+def by_family_verdict(claim, levels, family, can_differ=True):
+    """Status of a yes/no ``claim`` on the post-critical path: decided (:func:`by_verdict`)
+    over the members ``family`` (keys of ``levels``) of a refinement family that shows its
+    convergence, of at least :data:`FAMILY_MEMBERS` members; the two finest decide. Without
+    such a family, unresolved: one discretisation, or the agreement of two members of a
+    ladder that does not show convergence, is not a finding (beyond B1 the 16-node
+    element's levels are percents off the converged growths)."""
+    members = {k: levels[k] for k in family or () if k in levels}
+    if len(members) < FAMILY_MEMBERS:
+        return UNRESOLVED
+    return by_verdict(claim, members, can_differ)
+
+
+def family_decided(levels, family):
+    """Our verdict as :func:`by_family_verdict` decides it (None: unresolved)."""
+    members = {k: levels[k] for k in family or () if k in levels}
+    return decided(members) if len(members) >= FAMILY_MEMBERS else None
 
 
 def decided(levels):
@@ -291,6 +340,10 @@ def _evidence_text(r, number):
 
 
 def fmt(x):
+    """A cell's text: a paper number as printed (``0.4090``, not ``0.409``), floats to six
+    significant digits."""
+    if isinstance(x, Printed):
+        return x.text
     if isinstance(x, bool | np.bool_):
         return str(bool(x))
     if x is None:
@@ -302,10 +355,22 @@ def fmt(x):
     return str(x)
 
 
+def fmt_like(ours, reference):
+    """``ours`` to two more decimals than the paper printed ``reference`` (so that a
+    difference in its last printed digit shows), else as :func:`fmt`."""
+    if isinstance(reference, Printed) and isinstance(ours, float) and math.isfinite(ours):
+        mant, _, exp = reference.text.lower().partition("e")
+        if not exp:
+            decimals = len(mant.split(".")[1]) if "." in mant else 0
+            return f"{ours:.{decimals + 2}f}"
+    return fmt(ours)
+
+
 def counts(rows):
     """``{status: number of rows}`` over :data:`STATUSES`, and the number of defects."""
     out = {s: sum(r.status == s for r in rows) for s in STATUSES}
     out["defects"] = sum(r.defect for r in rows)
+    out["within_stated"] = sum(r.within_stated for r in rows)
     return out
 
 
@@ -315,11 +380,25 @@ def count_line(rows):
         f"{len(rows)} rows: "
         + ", ".join(f"{c[s]} {s}" for s in STATUSES)
         + (f"; {c['defects']} defects (a reference row not reproduced)")
+        + (
+            f"; {c['within_stated']} of the differing rows differ beyond the paper's printed "
+            "digits but within the accuracy it states"
+        )
     )
+
+
+CELL_LIMIT = 300  # characters; longer text goes to the section's details list
 
 
 def _cell(x):
     return fmt(x).replace("|", "/").replace("\n", " ")
+
+
+def _short(text, limit=CELL_LIMIT):
+    """``text`` for a cell: as is up to ``limit`` characters, else cut with a pointer to the
+    details list below the table."""
+    text = _cell(text)
+    return text if len(text) <= limit else text[: limit - 20].rstrip() + "... (details below)"
 
 
 def _first_clause(text, limit=160):
@@ -327,11 +406,37 @@ def _first_clause(text, limit=160):
     return head if len(head) <= limit else head[: limit - 3].rstrip() + "..."
 
 
+def _status_text(r):
+    """The status with the tolerance a ``differs`` row fails (:attr:`Row.beyond`)."""
+    return f"{r.status} (beyond the {r.beyond})" if r.beyond else r.status
+
+
+def _tolerance(r):
+    return "-" if r.tol is None else _cell(r.tol)
+
+
+def _stated(r):
+    return "-" if r.stated_tol is None else _cell(r.stated_tol)
+
+
+def figure_of(rows):
+    """``{row id: figure key or None}`` (:mod:`wrinkle.verify.figures`)."""
+    from wrinkle.verify.figures import by_figure
+
+    d = [{"id": r.id, "row": i, "status": r.status} for i, r in enumerate(rows)]
+    out = {}
+    for key, group in by_figure(d).items():
+        for g in group:
+            out[rows[g["row"]].id] = key
+    return out
+
+
 def reviewer_summary(rows):
     """Markdown lines: every row that is not ``reproduced`` (defects, then differs,
-    unresolved, not reproduced, claim), with its number in the full table and its evidence,
-    before the full table."""
+    unresolved, not reproduced, claim), with its number in the full table, its figure, both
+    tolerances and its evidence, before the sections."""
     number = {r.id: i for i, r in enumerate(rows, 1)}
+    figure = figure_of(rows)
     order = {DIFFERS: 1, UNRESOLVED: 2, NOT_REPRODUCED: 3, CLAIM: 4}
     picked = sorted(
         (r for r in rows if r.status != REPRODUCED),
@@ -341,61 +446,157 @@ def reviewer_summary(rows):
         "",
         "## For the reviewer: every row that is not reproduced",
         "",
-        "| # | status | against | quantity | reference | ours | evidence |",
-        "|---|---|---|---|---|---|---|",
+        "| # | figure | status | against | quantity | reference | ours | tolerance | paper's "
+        "accuracy | error bar | evidence |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in picked:
         ev = _evidence_text(r, number) or _first_clause(r.note)
-        cells = (r.status, r.against, r.quantity, _cell(r.reference), _cell(r.ours), ev)
-        out.append(f"| {number[r.id]} | " + " | ".join(_cell(c) for c in cells) + " |")
+        cells = (
+            figure[r.id] or "other",
+            _status_text(r),
+            r.against,
+            r.quantity,
+            fmt(r.reference),
+            fmt_like(r.ours, r.reference),
+            _tolerance(r),
+            _stated(r),
+            fmt(r.error_bar),
+            ev,
+        )
+        out.append(f"| {number[r.id]} | " + " | ".join(_short(c) for c in cells) + " |")
     if not picked:
-        out.append("| - | - | - | every row is reproduced | - | - | - |")
+        out.append("| - | - | - | - | every row is reproduced | - | - | - | - | - | - |")
+    return out
+
+
+_KINDS = {
+    "paper": "against the paper",
+    "literature": "against the literature",
+    "reference": "against closed forms, exact solutions and second methods",
+    "mesh": "against our own other discretisations",
+}
+
+
+def summary_in_words(rows):
+    """Markdown lines: per kind of reference and per figure, what reproduces, what differs
+    and what stays open, in sentences built from the rows (nothing typed)."""
+    from wrinkle.verify.figures import FIGURES, by_figure, worst_row
+
+    def tally(group):
+        c = {s: sum(r.status == s for r in group) for s in STATUSES}
+        return ", ".join(f"{c[s]} {s}" for s in STATUSES if c[s])
+
+    out = ["", "## Summary", ""]
+    for kind, words in _KINDS.items():
+        group = [r for r in rows if r.against == kind]
+        if not group:
+            continue
+        line = f"- **{words.capitalize()}**: {len(group)} rows: {tally(group)}"
+        weak = sum(r.within_stated for r in group)
+        if weak:
+            line += (
+                f"; {weak} of the differing rows differ beyond the printed digits but within "
+                "the accuracy the paper states"
+            )
+        if kind == "reference":
+            line += f"; {sum(r.defect for r in group)} defects"
+        out.append(line + ".")
+    number = {r.id: i for i, r in enumerate(rows, 1)}
+    grouped = by_figure([{"id": r.id, "status": r.status, "row": number[r.id]} for r in rows])
+    by_number = {number[r.id]: r for r in rows}
+    out += ["", "Per figure (the worst row named):", ""]
+    for fig in FIGURES:
+        group = [by_number[g["row"]] for g in grouped[fig.key]]
+        if not group:
+            continue
+        w = worst_row([{"status": r.status, "row": number[r.id]} for r in group])
+        wr = by_number[w["row"]]
+        out.append(
+            f"- [{fig.key}](#{_anchor(fig)}): {len(group)} rows: {tally(group)}; worst: "
+            f"#{number[wr.id]} {_cell(wr.quantity)} ({_status_text(wr)})."
+        )
+    return out
+
+
+def _anchor(fig):
+    import re
+
+    return re.sub(r"[^a-z0-9 _-]", "", f"{fig.key}: {fig.title}".lower()).replace(" ", "-")
+
+
+_COLUMNS = (
+    "| # | id | quantity | against | reference | ours | error | error bar | tolerance | "
+    "paper's accuracy | status | evidence | run time [s] |",
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+)
+
+
+def _section(title, rows, number):
+    """One figure's (or the rest's) section: its table, then the details list (every note,
+    and every evidence cut in the table)."""
+    out = ["", f"## {title}", "", *_COLUMNS]
+    details = []
+    for r in rows:
+        ev = _evidence_text(r, number)
+        cells = (
+            r.id,
+            r.quantity,
+            r.against,
+            fmt(r.reference),
+            fmt_like(r.ours, r.reference),
+            r.error,
+            r.error_bar,
+            _tolerance(r),
+            _stated(r),
+            _status_text(r),
+            ev,
+            r.runtime_s,
+        )
+        out.append(f"| {number[r.id]} | " + " | ".join(_short(c) for c in cells) + " |")
+        long_ev = len(_cell(ev)) > CELL_LIMIT
+        if r.note or long_ev:
+            text = _cell(r.note) + (f" Evidence: {_cell(ev)}" if long_ev else "")
+            details.append(f"- #{number[r.id]} `{r.id}`: {text.strip()}")
+    if details:
+        out += ["", "Details:", "", *details]
     return out
 
 
 def markdown(rows, scene):
+    from wrinkle.verify.figures import FIGURES
+
     check_ids(rows)
     number = {r.id: i for i, r in enumerate(rows, 1)}
-    lines = [f"# Verification report (scene `{scene}`)", "", count_line(rows) + ".", ""]
-    lines += ["Statuses:", ""] + [f"- `{s}`: {STATUS_TEXT[s]};" for s in STATUSES]
+    lines = [f"# Verification report (scene `{scene}`)", "", count_line(rows) + "."]
+    lines += summary_in_words(rows)
+    lines += ["", "Statuses:", ""] + [f"- `{s}`: {STATUS_TEXT[s]};" for s in STATUSES]
     lines += [
         "",
         "`against`: `paper` (a difference is a finding), `literature` (another publication's "
         "computed number: likewise), `reference` (closed form, exact solution or second "
         "method: a row not reproduced is a defect of ours), `mesh` (our own other "
-        "discretisation). Evidence `#n` names row n.",
+        "discretisation). `tolerance`: half a unit of the paper's last printed digit (or the "
+        "tolerance the row's note gives a reason for); `paper's accuracy`: the accuracy the "
+        "paper states for the number, where it states one; a `differs` row says which it "
+        "fails. Evidence `#n` names row n.",
     ]
     lines += reviewer_summary(rows)
-    lines += [
-        "",
-        "## All rows",
-        "",
-        "| # | id | quantity | against | reference | ours | error | error bar | tol | status "
-        "| evidence | run time [s] | note |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for i, r in enumerate(rows, 1):
-        cells = (
-            r.id,
-            r.quantity,
-            r.against,
-            r.reference,
-            r.ours,
-            r.error,
-            r.error_bar,
-            r.tol,
-            r.status,
-            _evidence_text(r, number),
-            r.runtime_s,
-            r.note,
-        )
-        lines.append(f"| {i} | " + " | ".join(_cell(c) for c in cells) + " |")
+    figure = figure_of(rows)
+    for fig in FIGURES:
+        mine = [r for r in rows if figure[r.id] == fig.key]
+        if mine:
+            lines += _section(f"{fig.key}: {fig.title}", mine, number)
+    rest = [r for r in rows if figure[r.id] is None]
+    if rest:
+        lines += _section("Other rows: accuracy studies and limits", rest, number)
     return "\n".join(lines) + "\n"
 
 
 def dataset(rows):
     """The rows as a CF-style netCDF dataset (strings as variable-length text)."""
     number = {r.id: i for i, r in enumerate(rows, 1)}
+    figure = figure_of(rows)
 
     def text(vals, long_name):
         attrs = {"units": "1", "long_name": long_name}
@@ -410,11 +611,23 @@ def dataset(rows):
             "id": text([r.id for r in rows], "row id"),
             "quantity": text([r.quantity for r in rows], "checked quantity"),
             "against": text([r.against for r in rows], "kind of reference: " + ", ".join(AGAINST)),
-            "reference": text([r.reference for r in rows], "paper or reference value"),
+            "reference": text([r.reference for r in rows], "paper or reference value (as printed)"),
             "ours": text([r.ours for r in rows], "our value"),
             "error": num([r.error for r in rows], "1", "ours - reference"),
             "error_bar": num([r.error_bar for r in rows], "1", "our error bar"),
+            "tolerance": num([r.tol for r in rows], "1", "tolerance of the status decision"),
+            "stated_accuracy": num(
+                [r.stated_tol for r in rows], "1", "the accuracy the paper states (nan: none)"
+            ),
             "status": text([r.status for r in rows], "status: " + ", ".join(STATUSES)),
+            "beyond": text(
+                [r.beyond for r in rows],
+                "a differing row fails: stated accuracy | printed digits (empty: not differs)",
+            ),
+            "figure": text(
+                [figure[r.id] or "" for r in rows], "paper figure or study (empty: other)"
+            ),
+            "note": text([r.note for r in rows], "note: how the row is computed"),
             "evidence": text([_evidence_text(r, number) for r in rows], "evidence (#n: row n)"),
             "runtime_s": num([r.runtime_s for r in rows], "s", "run time of the check"),
         },
