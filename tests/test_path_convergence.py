@@ -226,11 +226,18 @@ def _summary(tmp_path, paths, b2):
             for m, pats in zip(members, paths, strict=True)
         ],
     }
+    b1 = cv._quantity(
+        "B1", [{"g_f": g} for g in (0.1201, 0.12002, 0.12)], members, res["members"], "g_f"
+    )
     q = cv._quantity("B2", [{"g_f": g} for g in b2], members, res["members"], "g_f")
-    res["points"] = [{"name": "B2", "mode": ["period-doubling"] * 3, **q}]
+    res["points"] = [
+        {"name": "B1", "mode": ["sinusoidal"] * 3, **b1},
+        {"name": "B2", "mode": ["period-doubling"] * 3, **q},
+    ]
     stable = ["period-doubling" in p for p in paths]
     res["branches"] = [
-        {"origin": "B2", "stable": stable, "verdict": cv._verdict(stable, [("pd", 1)] * 3)}
+        {"origin": "B1", "stable": [True] * 3, "verdict": cv._verdict([True] * 3, [("s", 1)] * 3)},
+        {"origin": "B2", "stable": stable, "verdict": cv._verdict(stable, [("pd", 1)] * 3)},
     ]
     f = tmp_path / "family~p.json"
     f.write_text(json.dumps(res))
@@ -242,15 +249,17 @@ def test_the_p_family_decides_the_reports_verdicts_at_its_point(tmp_path):
     ``(degree, level)`` keys, its two finest decide (p = 4 and 5 on level 3), and its rows
     put the scene's value against the extrapolated one with the family's bar."""
     from wrinkle.verify import path as vp
-    from wrinkle.verify.report import DIFFERS, REPRODUCED, UNRESOLVED, by_verdict
+    from wrinkle.verify.report import DIFFERS, REPRODUCED, UNRESOLVED, by_family_verdict
 
     sin, pd = "sinusoidal", "period-doubling"
     f = _summary(tmp_path, [[sin], [sin, pd], [sin, pd]], [0.30, 0.29, 0.2875])
     ev = vp.convergence_evidence([f])
-    levels, ids = vp.verdict_levels(ev, 3.5, 1.0, "doubling", 3, False)
+    levels, ids, family = vp.verdict_levels(ev, 3.5, 1.0, "doubling", 3, False)
     assert levels == {(3, 3): False, (4, 3): True, (5, 3): True}
     assert ids == ["#path.convergence.mu3.5.rg1.w4.p"]
-    assert by_verdict(True, levels) == REPRODUCED and by_verdict(False, levels) == DIFFERS
+    assert family == ((3, 3), (4, 3), (5, 3))  # B1, B2 of p = 4, 5 within 1 %: converged
+    assert by_family_verdict(True, levels, family) == REPRODUCED
+    assert by_family_verdict(False, levels, family) == DIFFERS
     assert vp.describe_levels(levels, "doubling").startswith("level 3: ")
     assert "level 3 p = 5: " in vp.describe_levels(levels, "doubling")
     rows = {r.id: r for r in vp.convergence_rows(ev, [], 3)}
@@ -263,8 +272,32 @@ def test_the_p_family_decides_the_reports_verdicts_at_its_point(tmp_path):
     assert rows["path.convergence.mu3.5.rg1.w4.p.B2.branch"].status == UNRESOLVED  # no scene
     # the two finest members disagree: the verdict there is unresolved
     f = _summary(tmp_path, [[sin, pd], [sin, pd], [sin]], [0.30, 0.29, 0.2875])
-    levels, _ = vp.verdict_levels(vp.convergence_evidence([f]), 3.5, 1.0, "doubling", 3, True)
-    assert by_verdict(True, levels) == UNRESOLVED
+    levels, _, family = vp.verdict_levels(
+        vp.convergence_evidence([f]), 3.5, 1.0, "doubling", 3, True
+    )
+    assert by_family_verdict(True, levels, family) == UNRESOLVED
+
+
+@pytest.mark.parametrize(
+    "b2, converged",
+    [((0.30, 0.29, 0.2875), True), ((0.33, 0.30, 0.29), False), ((0.30, None, 0.2875), False)],
+)
+def test_a_family_decides_only_where_it_shows_convergence(tmp_path, b2, converged):
+    """Two finest members agreeing on the verdict are not enough: their growths up to the
+    verdict's points must agree within 1 % (B2 3.3 % apart: an unconverged ladder) and both
+    must have found the point. Unconverged, the verdict is unresolved, whatever it is; the
+    sinusoid rests on B1 only, where the members agree."""
+    from wrinkle.verify import path as vp
+    from wrinkle.verify.report import REPRODUCED, UNRESOLVED, by_family_verdict
+
+    sin, pd = "sinusoidal", "period-doubling"
+    f = _summary(tmp_path, [[sin, pd]] * 3, list(b2))
+    ev = vp.convergence_evidence([f])
+    levels, _, family = vp.verdict_levels(ev, 3.5, 1.0, "doubling", 3, True)
+    assert bool(family) is converged
+    assert by_family_verdict(True, levels, family) == (REPRODUCED if converged else UNRESOLVED)
+    levels, _, family = vp.verdict_levels(ev, 3.5, 1.0, "sinusoidal", 3, True)
+    assert family is None and vp.verdict_status(True, levels, family) == REPRODUCED
 
 
 @pytest.mark.parametrize(
@@ -470,7 +503,9 @@ def test_a_tied_verdict_reaches_every_reader_of_a_run():
     assert structure[2] == ("period-quadrupling", TIED)  # the side-band name, verdict tied
     assert vm.loading_path(d)[1] == TIED
     assert vm.loading_path({"bifurcation_points": pts})[1] is True
-    status, why = vp.sequence_status({3: structure}, [(m, True) for m, _ in structure], 3)
+    status, why = vp.sequence_status(
+        {3: structure}, [(m, True) for m, _ in structure], 3, family=(3,)
+    )
     assert status == UNRESOLVED and "tied children" in why
     assert by_verdict(False, {3: TIED}) == UNRESOLVED
     # a tie that decides the doubling point itself: doubling and after are both tied

@@ -5,6 +5,7 @@ that must give each status it can give, including the ones against us (``differs
 ``not reproduced``, ``unresolved``)."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -174,14 +175,37 @@ def test_table2_rows_on_our_width(tmp_path):
     assert _status(rows, "fe.table2.rg2.065.g_f_cr") == DIFFERS
     # our order is the exact finite-model order, the paper's is not: differs
     assert _status(rows, "fe.table2.rg2.065.waves") == DIFFERS
-    # the FE's own error larger than the gap between the swapped modes: not resolved
-    g = [0.40850, 0.41, 0.41001]
+    # the FE's own error larger than the gap between two modes: the exact order of the same
+    # modes decides, whichever order the FE found (here the FE's points come 4, 3.5, 4.5)
+    g = [0.40850, 0.41001, 0.41]
     ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.410004, 0.410006])
-    assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.waves") == NOT_REPRODUCED
+    r = next(r for r in table2_rows(pv, ds) if r.id == "fe.table2.rg2.065.waves")
+    assert r.status == DIFFERS and r.ours == "4 4.5 3.5 (exact: the FE does not resolve it)"
+    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.410006, 0.410004])
+    assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.waves") == REPRODUCED
     # a large FE error straddles the printed tolerance
     ds = _table2_ds(67.4701, [4, 3.5, 4.5], [0.40904, 0.41, 0.42], [0.40895, 0.409995, 0.41998])
     assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.g_f_cr") == UNRESOLVED
     assert _status(rows, "fe.table2.vs_exact") == REPRODUCED
+
+
+def test_table2_strains_are_one_finding_with_their_growth(tmp_path):
+    """The paper's eps_f, eps_s are checked once, against the strains of its own g_f (no FE
+    involved): no rows of their own per width."""
+    from wrinkle.verify.fe import table2_rows
+
+    pv = _pv(tmp_path, TABLE2)
+    e = pv["table2"][0]
+    ds = _table2_ds(67.4701, [4, 3.5, 4.5], [0.40902, 0.41, 0.42], [0.40901, 0.409995, 0.41998])
+    e["eps_f_cr"], e["eps_s_cr"] = Printed(0.2903, "0.2903"), Printed(0.4579, "0.4579")
+    rows = {r.id: r for r in table2_rows(pv, ds)}
+    assert not any("eps" in i for i in rows)
+    # 0.4090 / 1.4090 = 0.290277 and 2.065 x 0.4090 = 0.844585 -> 0.457895: both printed right
+    assert rows["fe.table2.rg2.065.strains"].status == REPRODUCED
+    assert "eps_f = 0.290" in rows["fe.table2.rg2.065.g_f_cr"].note
+    e["eps_s_cr"] = Printed(0.4590, "0.4590")  # 1.1e-3 off the strain of its g_f
+    rows = {r.id: r for r in table2_rows(pv, ds)}
+    assert rows["fe.table2.rg2.065.strains"].status == DIFFERS
 
 
 def test_fe_verdict_rows_can_fail():
@@ -288,20 +312,29 @@ def _path_rows(tmp_path, base, checks, mu_c1=None, c1_res=None):
     return path_rows(PV_PATH, [base], 3, ev, mu_c1, c1_res), ev
 
 
-def test_a_per_ratio_verdict_is_decided_over_the_levels_at_its_ratio(tmp_path):
+def test_a_post_critical_verdict_without_a_converged_family_is_unresolved(tmp_path):
+    """One discretisation, or the 16-node levels 3 and 4 agreeing, decide nothing on the
+    post-critical path: the rows say unresolved and what would decide them, whatever the
+    verdict (the p family's tests: tests/test_path_convergence.py)."""
+    from wrinkle.verify.path import NO_FAMILY
+
     base = _run_at(tmp_path, 10)
-    # one level: a stable pattern after doubling at 10 (paper: only above 16) is not reproduced
+    # one level: a stable pattern after doubling at 10 (paper: only above 16)
     rows, _ = _path_rows(tmp_path, base, [])
-    assert _status(rows, "path.mu10.after") == NOT_REPRODUCED
-    assert _status(rows, "path.mu10.doubling") == REPRODUCED
-    # level 4 agrees with level 3: differs (level 2, one film element, does not count)
+    for kind in ("after", "doubling"):
+        r = next(r for r in rows if r.id == f"path.mu10.{kind}")
+        assert r.status == UNRESOLVED and NO_FAMILY in r.note
+    # the sinusoid's verdict is decided at B1, converged on every discretisation
+    assert _status(rows, "path.mu10.sinusoidal") == REPRODUCED
+    # level 4 agrees with level 3 (level 2 does not): still unresolved, the levels named
     jump = ["flat", "sinusoidal", "period-doubling", "unstable: jump"]
     coarse = _check(tmp_path, 10, 2, patterns=jump)
     fine = _check(tmp_path, 10, 4)
     rows, _ = _path_rows(tmp_path, base, [coarse, fine])
     r = next(r for r in rows if r.id == "path.mu10.after")
-    assert r.status == DIFFERS and "#path.level_check.mu10.rg1.mesh4" in r.evidence
+    assert r.status == UNRESOLVED and "#path.level_check.mu10.rg1.mesh4" in r.evidence
     assert "level 2: none (jump), level 3: stable branch" in r.note
+    assert r.ours == "yes"  # the finest levels' verdict is shown, not counted
     # level 4 disagrees: unresolved
     fine = _check(tmp_path, 10, 4, patterns=jump, tag="b")
     rows, _ = _path_rows(tmp_path, base, [fine])
@@ -322,22 +355,41 @@ def test_the_sequence_row_decides_the_stability_structure(tmp_path):
     from wrinkle.verify.path import sequence_status
 
     paper = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", False)]
-    assert sequence_status({3: list(paper)}, paper, 3)[0] == REPRODUCED
-    renamed = [("sinusoidal", True), ("period-doubling", True), ("anti-symmetric", False)]
-    status, why = sequence_status({3: renamed}, paper, 3)
-    assert status == REPRODUCED and "mode labels differ: B3 anti-symmetric" in why
+    fam = ((3, 3), (4, 3), (5, 3))
+
+    def members(*structures):  # the scene's run is the p = 3 member
+        return dict(zip(fam, structures, strict=True))
+
+    # without a converged family nothing is decided, agreeing or not
+    assert sequence_status({3: list(paper)}, paper, 3)[0] == UNRESOLVED
     restab = [("sinusoidal", True), ("period-doubling", True), ("period-quadrupling", True)]
-    status, why = sequence_status({3: restab}, paper, 3)
-    assert status == NOT_REPRODUCED and "B3 is stable (paper: unstable)" in why
-    assert sequence_status({3: restab, 4: restab}, paper, 3)[0] == DIFFERS
-    assert sequence_status({3: restab, 4: list(paper)}, paper, 3)[0] == UNRESOLVED
+    status, why = sequence_status({3: restab, 4: restab}, paper, 3)
+    assert status == UNRESOLVED and "B3 is stable on the scene's run (paper: unstable)" in why
+    assert "no refinement family" in why
+    # with one: its two finest decide
+    assert sequence_status(members(paper, paper, paper), paper, fam[0], family=fam)[0] == (
+        REPRODUCED
+    )
+    renamed = [("sinusoidal", True), ("period-doubling", True), ("anti-symmetric", False)]
+    status, why = sequence_status(members(renamed, paper, paper), paper, fam[0], family=fam)
+    assert status == REPRODUCED and "mode labels differ: B3 anti-symmetric" in why
+    assert sequence_status(members(restab, restab, restab), paper, fam[0], family=fam)[0] == (
+        DIFFERS
+    )
+    # p = 3 alone differs, the finer two are the paper's: reproduced (the family overturns it)
+    assert sequence_status(members(restab, paper, paper), paper, fam[0], family=fam)[0] == (
+        REPRODUCED
+    )
+    assert sequence_status(members(paper, restab, paper), paper, fam[0], family=fam)[0] == (
+        UNRESOLVED
+    )
     status, why = sequence_status({3: paper[:2]}, paper, 3, stop="crease")
     assert status == NOT_REPRODUCED and "beyond our exploration's end (stop: crease)" in why
     # from the files: mu = 10, our B3 branch stable on levels 3 and 4
     base = _run_at(tmp_path, 10)
     rows, _ = _path_rows(tmp_path, base, [_check(tmp_path, 10, 4)])
     r = next(r for r in rows if r.id == "path.mu10.sequence")
-    assert r.status == DIFFERS and "level 4: stable" in r.note
+    assert r.status == UNRESOLVED and "level 4: stable" in r.note  # 16-node levels only
 
 
 def test_the_side_band_after_doubling_takes_the_papers_name():
@@ -387,6 +439,25 @@ def test_level_check_rows(tmp_path):
     assert [r.status for r in level_check_rows(ev, CFG)] == [REPRODUCED]
 
 
+def test_the_level_check_compares_the_growths_not_only_the_names(tmp_path):
+    """The same phases and modes with B3 6 % away on the finer level: not a reproduction."""
+    from wrinkle.verify.path import level_check_rows
+
+    base = _run_at(tmp_path, 10)
+    fine = Path(_check(tmp_path, 10, 4))
+    text = fine.read_text()
+    d = json.loads(text[text.index("{") :])
+    d["bifurcation_points"][2]["g_f"] *= 1.06
+    fine.write_text(json.dumps(d))
+    _, ev = _path_rows(tmp_path, base, [str(fine)])
+    (row,) = level_check_rows(ev, CFG)
+    assert row.status == UNRESOLVED and "apart: B3 5.7%" in row.note
+    d["bifurcation_points"][2]["g_f"] /= 1.06 * 1.005  # 0.5 %: within the 1 %
+    fine.write_text(json.dumps(d))
+    _, ev = _path_rows(tmp_path, base, [str(fine)])
+    assert [r.status for r in level_check_rows(ev, CFG)] == [REPRODUCED]
+
+
 def test_level_evidence_needs_the_scene_run_and_a_check(tmp_path):
     from wrinkle.verify.path import level_evidence
 
@@ -430,6 +501,42 @@ def _ev(mu, rg, levels, scene=3):
     return {"point": {"mu_ratio": mu, "growth_ratio": rg}, "level": scene, "by_level": by}
 
 
+def _family(mu, rg, verdicts, converged=True):
+    """A p family's evidence at one point (:func:`wrinkle.verify.path.convergence_evidence`):
+    members p = 3, 4, 5 on level 3 with ``verdicts = [(sinusoidal, doubling, after)]`` (one
+    for all, or one per member), their B1-B3 growths within 0.1 % (``converged``) or 5 %."""
+    keys = [(3, 3), (4, 3), (5, 3)]
+    verdicts = verdicts if len(verdicts) == 3 else verdicts * 3
+    spread = 1e-3 if converged else 5e-2
+    points = [
+        {"name": f"B{k + 1}", "mode": [m] * 3, "g_f": [g * (1 + 2 * spread), g * (1 + spread), g]}
+        for k, (m, g) in enumerate(
+            (("sinusoidal", 0.12), ("period-doubling", 0.2), ("anti-symmetric", 0.25))
+        )
+    ]
+    return {
+        "point": {"mu_ratio": mu, "growth_ratio": rg},
+        "width": 4.0,
+        "members": {
+            k: {"sinusoidal": bool(a), "doubling": bool(b), "after": bool(c)}
+            for k, (a, b, c) in zip(keys, verdicts, strict=True)
+        },
+        "summary": {"points": points},
+    }
+
+
+def _families(cases, **kw):
+    """A converged family at every case of ``cases`` that agrees with the scene's phases."""
+    from wrinkle.verify.path import phase_verdict
+
+    out = []
+    for m, r, phases in cases:
+        pv = [p.replace("-", " ") for p in phases]
+        v = tuple(phase_verdict(pv, k) for k in ("sinusoidal", "period doubling", "after doubling"))
+        out.append(_family(m, r, [v], **kw))
+    return out
+
+
 def _uniform(ds, ev=(), c1=None, kind="doubling"):
     from wrinkle.verify.phase import phase_uniform_rows
 
@@ -437,18 +544,28 @@ def _uniform(ds, ev=(), c1=None, kind="doubling"):
 
 
 def test_a_threshold_is_decided_at_every_computed_ratio():
-    ok = _phases([(2.0, SIN), (3.0, PD), (10.0, PD)])
-    assert _uniform(ok).status == REPRODUCED
-    late = _phases([(2.0, SIN), (2.75, SIN), (3.5, PD), (10.0, PD)])
-    r = _uniform(late)
-    assert r.status == NOT_REPRODUCED and r.ours == "in (2.75, 3.5]"
-    # a finer level confirms no doubling at 2.75: differs; it finds doubling: unresolved
-    assert _uniform(late, [_ev(2.75, 1.0, {3: (1, 0, 0), 4: (1, 0, 0)})]).status == DIFFERS
-    assert _uniform(late, [_ev(2.75, 1.0, {3: (1, 0, 0), 4: (1, 1, 0)})]).status == UNRESOLVED
+    cases = [(2.0, 1.0, SIN), (3.0, 1.0, PD), (10.0, 1.0, PD)]
+    ok = _phases([(m, p) for m, _, p in cases])
+    # one discretisation per point: post-critical, nothing decided
+    r = _uniform(ok)
+    assert r.status == UNRESOLVED and "; unresolved at 2, 3, 10" in r.ours
+    assert _uniform(ok, _families(cases)).status == REPRODUCED
+    assert _uniform(ok, _families(cases, converged=False)).status == UNRESOLVED
+    late_cases = [(2.0, 1.0, SIN), (2.75, 1.0, SIN), (3.5, 1.0, PD), (10.0, 1.0, PD)]
+    late = _phases([(m, p) for m, _, p in late_cases])
+    fams = _families(late_cases)
+    r = _uniform(late, fams)
+    assert r.status == DIFFERS and r.ours == "in (2.75, 3.5]"
+    # the family's finest two disagree at 2.75: unresolved
+    fams[1] = _family(2.75, 1.0, [(1, 0, 0), (1, 0, 0), (1, 1, 0)])
+    assert _uniform(late, fams).status == UNRESOLVED
+    # the 16-node levels 3 and 4 agreeing decide nothing
+    assert _uniform(late, [_ev(2.75, 1.0, {3: (1, 0, 0), 4: (1, 0, 0)})]).status == UNRESOLVED
     # "stable above X" claims every larger ratio: a phase that comes and goes fails
-    gone = _uniform(_phases([(2.0, SIN), (3.0, PD), (10.0, SIN), (14.0, PD)]))
-    assert gone.status == NOT_REPRODUCED and "not at every larger ratio" in gone.ours
-    assert _uniform(_phases([(2.0, SIN), (3.0, SIN)])).ours == "never"
+    gone_cases = [(2.0, 1.0, SIN), (3.0, 1.0, PD), (10.0, 1.0, SIN), (14.0, 1.0, PD)]
+    gone = _uniform(_phases([(m, p) for m, _, p in gone_cases]), _families(gone_cases))
+    assert gone.status == DIFFERS and "not at every larger ratio" in gone.ours
+    assert _uniform(_phases([(2.0, SIN), (3.0, SIN)])).ours.startswith("never")
 
 
 def test_the_sinusoidal_onset_is_decided_by_the_c1_sign_change():
@@ -488,32 +605,34 @@ def test_differential_rows():
 
     cases = [(10.0, 0.0, SIN), (10.0, 1.0, PD), (10.0, 1.5, AFTER), (10.0, 2.5, AFTER)]
     cases += [(2.5, 0.0, SIN), (2.5, 1.0, PD)]
-    rows = _diff(cases)
+    assert _diff(cases)["phase.differential.after.mu10"].status == UNRESOLVED  # no family
+    rows = _diff(cases, ev=_families(cases))
     assert rows["phase.differential.after.mu10"].status == REPRODUCED
     assert rows["phase.differential.after.mu2.5"].status == REPRODUCED
     assert rows["phase.differential.no_doubling_rg0.mu10"].status == REPRODUCED
     # the kinks: without the critical-state row there is no error bar
     assert rows["phase.differential.kink.mu10"].status == NOT_REPRODUCED
-    known = {
-        "critical.biot_threshold.mu10": Row(
-            "critical.biot_threshold.mu10", "q", 6.055, 6.0591, DIFFERS, error_bar=1e-12
-        )
-    }
-    assert _diff(cases, known=known)["phase.differential.kink.mu10"].status == DIFFERS
-    # after doubling at r_g = 1 (paper: from 1.5), confirmed by level 4
+    # the same threshold as the critical-state row: that row's finding, noted there
+    biot = Row("critical.biot_threshold.mu10", "q", 6.055, 6.0591, DIFFERS, error_bar=1e-12)
+    rows = _diff(cases, known={biot.id: biot})
+    assert "phase.differential.kink.mu10" not in rows and "Biot kink" in biot.note
+    # a kink that is not that threshold: its own row, which differs from the paper
+    biot = Row("critical.biot_threshold.mu10", "q", 6.055, 6.0585, DIFFERS, error_bar=1e-12)
+    assert _diff(cases, known={biot.id: biot})["phase.differential.kink.mu10"].status == DIFFERS
+    # after doubling at r_g = 1 (paper: from 1.5), confirmed by the family
     more = cases[:1] + [(10.0, 1.0, AFTER)] + cases[2:]
-    assert _diff(more)["phase.differential.after.mu10"].status == NOT_REPRODUCED
-    ev = [_ev(10.0, 1.0, {3: (1, 1, 1), 4: (1, 1, 1)})]
-    assert _diff(more, ev=ev)["phase.differential.after.mu10"].status == DIFFERS
-    ev = [_ev(10.0, 1.0, {3: (1, 1, 1), 4: (1, 1, 0)})]
+    assert _diff(more, ev=_families(more))["phase.differential.after.mu10"].status == DIFFERS
+    ev = [_ev(10.0, 1.0, {3: (1, 1, 1), 4: (1, 1, 1)})]  # the 16-node levels: not decided
+    assert _diff(more, ev=ev)["phase.differential.after.mu10"].status == UNRESOLVED
+    ev = _families(more)
+    ev[1] = _family(10.0, 1.0, [(1, 1, 1), (1, 1, 1), (1, 1, 0)])
     assert _diff(more, ev=ev)["phase.differential.after.mu10"].status == UNRESOLVED
     # stable period doubling at r_g = 0
     pd0 = [(10.0, 0.0, PD)] + cases[1:]
-    assert _diff(pd0)["phase.differential.no_doubling_rg0.mu10"].status == NOT_REPRODUCED
-    assert (
-        _diff(cases + [(2.5, 2.0, AFTER)])["phase.differential.after.mu2.5"].status
-        == NOT_REPRODUCED
-    )
+    rows = _diff(pd0, ev=_families(pd0))
+    assert rows["phase.differential.no_doubling_rg0.mu10"].status == DIFFERS
+    more = cases + [(2.5, 2.0, AFTER)]
+    assert _diff(more, ev=_families(more))["phase.differential.after.mu2.5"].status == DIFFERS
 
 
 # --- Fig 9 -------------------------------------------------------------------------------

@@ -15,7 +15,9 @@ from wrinkle.verify.report import (
     DIFFERS,
     NOT_REPRODUCED,
     REPRODUCED,
+    UNRESOLVED,
     Row,
+    by_agreement,
     by_verdict,
     error_row,
     printed_tolerance,
@@ -53,41 +55,82 @@ def _table2_width_rows(p, ds, i, sfx, where):
     # the smallest exact gap between neighbours against the FE error: can the FE order be trusted?
     gap = float(np.min(np.diff(np.sort(gx)))) if len(gx) > 1 else np.inf
     fe_err = float(np.max(np.abs(g - gx)))
-    status = _order_status(want, waves, exact_order)
-    if status == DIFFERS and fe_err >= gap:
-        status = NOT_REPRODUCED  # the FE error exceeds the exact gap: order not resolved
+    if fe_err < gap:
+        status, ours = _order_status(want, waves, exact_order), " ".join(f"{w:g}" for w in waves)
+    else:  # the FE error exceeds the exact gap: the exact finite model decides the order
+        status = REPRODUCED if exact_order == want else DIFFERS
+        ours = " ".join(f"{w:g}" for w in exact_order) + " (exact: the FE does not resolve it)"
     rows.append(
         Row(
             f"{tag}.waves",
             f"Table 2, r_g = {rg}: waves of the first five points ({where})",
             " ".join(f"{w:g}" for w in want),
-            " ".join(f"{w:g}" for w in waves),
+            ours,
             status,
             runtime_s=float(ds["runtime" + sfx].values[i]),
             note=f"exact finite-model order {' '.join(f'{w:g}' for w in exact_order)}; smallest "
             f"exact gap {gap:.2e}, max FE error {fe_err:.2e}",
         )
     )
-    for key, var, fx in (
-        ("g_f_cr", "g_f", lambda x: x),
-        ("eps_f_cr", "eps_f", _nominal),
-        ("eps_s_cr", "eps_s", lambda x, r=rg: _nominal(r * x)),
-    ):
-        ours = float(ds[var + sfx].values[i, 0])
-        bar = abs(ours - float(fx(gx[0])))  # the FE's own error, against the exact model
-        tol = printed_tolerance(p[key])
-        rows.append(
-            value_row(
-                f"{tag}.{key}",
-                f"Table 2, r_g = {rg}: {key} of the first point, FE ({where})",
-                p[key],
-                ours,
-                tol,
-                bar,
-                note=f"exact finite model {float(fx(gx[0])):.6f}; error bar: FE - exact",
-            )
+    ours = float(g[0])
+    eps_f, eps_s = float(ds["eps_f" + sfx].values[i, 0]), float(ds["eps_s" + sfx].values[i, 0])
+    rows.append(
+        value_row(
+            f"{tag}.g_f_cr",
+            f"Table 2, r_g = {rg}: g_f_cr of the first point, FE ({where})",
+            p["g_f_cr"],
+            ours,
+            printed_tolerance(p["g_f_cr"]),
+            abs(ours - float(gx[0])),  # the FE's own error, against the exact model
+            stated_tol=TABLE2_STATED["g_f_cr"],
+            note=f"exact finite model {float(gx[0]):.6f}; error bar: FE - exact; its strains "
+            f"eps_f = {eps_f:.6f}, eps_s = {eps_s:.6f} (paper {p['eps_f_cr'].text}, "
+            f"{p['eps_s_cr'].text}: the paper's own strains, row .strains)",
         )
+    )
     return rows
+
+
+def _strains_row(p, tag):
+    """The paper's strains of a Table 2 line against the strains of its own ``g_f``
+    (``eps_f = g/(1+g)``, ``eps_s`` of ``r_g g``): one finding with its ``g_f``, not rows of
+    their own. Consistent (reproduced) where the paper's value, to half a unit of its last
+    digit, and the strain of its ``g_f``, to the strain of half a unit of ``g_f``'s, overlap
+    (:func:`~wrinkle.verify.report.by_agreement`); differs where they do not."""
+    rg, g = p["growth_ratio"], float(p["g_f_cr"])
+    half = printed_tolerance(p["g_f_cr"])
+    worst_row = None
+    parts = []
+    for key, r in (("eps_f_cr", 1.0), ("eps_s_cr", rg)):
+        ours = float(_nominal(r * g))
+        bar = r * half / (1.0 + r * g) ** 2  # d eps / d g times the rounding of g
+        # consistent where the two roundings overlap: the paper's eps to half its last digit,
+        # ours from g to half of g's
+        tol = printed_tolerance(p[key])
+        row = Row("x", "x", p[key], ours, by_agreement(p[key], ours, tol, bar, tol + bar))
+        row.tol, row.error, row.error_bar = tol, ours - float(p[key]), bar
+        parts.append(f"{key}: {p[key].text} vs {ours:.6f} +- {bar:.1e} ({row.status})")
+        if worst_row is None or _RANK[row.status] < _RANK[worst_row.status]:
+            worst_row = row
+    return Row(
+        f"{tag}.strains",
+        f"Table 2, r_g = {rg}: the paper's eps_f, eps_s against the strains of its g_f",
+        f"{p['eps_f_cr'].text} {p['eps_s_cr'].text}",
+        " ".join(f"{float(_nominal(r * g)):.6f}" for r in (1.0, rg)),
+        worst_row.status,
+        tol=worst_row.tol,
+        error=worst_row.error,
+        error_bar=worst_row.error_bar,
+        note="; ".join(parts) + "; the paper's internal consistency (no FE involved)",
+    )
+
+
+_RANK = {DIFFERS: 0, NOT_REPRODUCED: 1, UNRESOLVED: 2, REPRODUCED: 3}
+
+
+#: the accuracy stated for Table 2's numbers: ``reference/paper_values.yaml`` (table2) says
+#: "g_f_cr within 0.002" in a comment, which the loader cannot read
+TABLE2_STATED = {"g_f_cr": 0.002}
 
 
 def _nominal(g):
@@ -120,6 +163,7 @@ def table2_rows(pv, ds):
             )
         )
         rows += _table2_width_rows(p, ds, i, "", "our width")
+        rows.append(_strains_row(p, f"fe.table2.rg{rg:g}"))
         rows += _table2_width_rows(p, ds, i, "_paper_width", "the paper's width")
     rel = np.concatenate(
         [

@@ -19,6 +19,7 @@ from wrinkle.verify.report import (
     UNRESOLVED,
     Row,
     agreement_row,
+    by_family_verdict,
     by_value,
     by_verdict,
     decided,
@@ -248,12 +249,54 @@ def check_id(mu, rg, lev):
     return f"path.level_check.mu{mu:g}.rg{rg:g}.mesh{lev}"
 
 
+#: the observable points a verdict rests on: B1 for the sinusoid, up to B2 for period
+#: doubling, up to B3 for what follows it
+POINTS_OF = {"sinusoidal": 1, "doubling": 2, "after": 3}
+
+#: why a verdict without a converged family stays unresolved, and what would decide it
+NO_FAMILY = (
+    "not decided: no refinement family that shows convergence here (one discretisation, or "
+    "16-node levels that agree but are percents off the converged growths beyond B1); the p "
+    "family at this point (config convergence.points) would decide it"
+)
+
+
+#: the verdicts on the path beyond B1 (the sinusoid's is decided at B1, converged on every
+#: discretisation: the accuracy study's B1 rows against the exact solution)
+POST_CRITICAL = ("doubling", "after")
+
+
+def verdict_status(claim, levels, family):
+    """The status of a verdict row: :func:`~wrinkle.verify.report.by_family_verdict` over the
+    converged family ``family`` for a post-critical verdict, :func:`by_verdict` over the
+    levels where ``family`` is None (a verdict decided at B1)."""
+    return by_verdict(claim, levels) if family is None else by_family_verdict(claim, levels, family)
+
+
+def family_converged(c, n_points):
+    """Whether the p family entry ``c`` (:func:`convergence_evidence`) shows convergence up
+    to its ``n_points``-th observable point: there, its two finest members find the same
+    instability at growths within :data:`CONVERGENCE_TOL` of each other (their difference is
+    the bar of the finest)."""
+    points = c["summary"].get("points", [])[:n_points]
+    if len(c["members"]) < 3 or len(points) < n_points:
+        return False
+    for q in points:
+        (a, b), (ma, mb) = q["g_f"][-2:], q["mode"][-2:]
+        if a is None or b is None or ma != mb or abs(b - a) > CONVERGENCE_TOL * abs(b):
+            return False
+    return True
+
+
 def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
-    """``({(degree, level): verdict}, evidence ids)`` of verdict ``kind`` at ``(mu, rg)``: the
-    level check's levels (16-node elements, degree 3) where it ran there, else the scene's run
-    alone, and the p family's members where it ran there (:func:`convergence_evidence`; its
-    p = 3 member on the scene's level is the scene's run, which explores deeper). The keys
-    sort coarse to fine, so :func:`wrinkle.verify.report.by_verdict` takes the two finest."""
+    """``({(degree, level): verdict}, evidence ids, family)`` of verdict ``kind`` at
+    ``(mu, rg)``: the level check's levels (16-node elements, degree 3) where it ran there,
+    else the scene's run alone, and the p family's members where it ran there
+    (:func:`convergence_evidence`; its p = 3 member on the scene's level is the scene's run,
+    which explores deeper). The keys sort coarse to fine. ``family``: the p family's member
+    keys where it shows convergence up to the verdict's points (:func:`family_converged`),
+    else empty: :func:`wrinkle.verify.report.by_family_verdict` decides over them only; None
+    for the sinusoid (not post-critical, :data:`POST_CRITICAL`): :func:`verdict_status`."""
     e = evidence_at(evidence, mu, rg)
     if e is None:
         levels, ids = {(3, scene_level): scene_value}, []
@@ -262,11 +305,14 @@ def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
         levels = {(3, k): by[k][kind] for k in by}
         ids = ["#" + check_id(mu, rg, k) for k in sorted(by) if k != e["level"]]
     c = convergence_at(evidence, mu, rg)
+    family = () if kind in POST_CRITICAL else None
     if c is not None:
         for k, v in c["members"].items():  # the scene's own run where it is the same mesh
             levels.setdefault(k, v[kind])
         ids.append("#" + convergence_id(mu, rg, c["width"]))
-    return levels, ids
+        if family is not None and family_converged(c, POINTS_OF[kind]):
+            family = tuple(sorted(c["members"]))
+    return levels, ids, family
 
 
 def describe_discretisation(key):
@@ -302,25 +348,35 @@ def c1_resolution(boundary, verdicts, mu_c1):
     return float(verdicts.attrs["delta"]) / abs(slope) if slope else None
 
 
-def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False):
-    """``(status, why)`` of the B1, B2, ... structure ``[(mode, stable branch)]`` per level
-    against the paper's. The first point where the branch's stability differs decides, with
-    the levels that reach it (:func:`wrinkle.verify.report.by_verdict`); mode names that
-    differ are a label, listed in ``why``; the paper's points beyond our exploration's end
-    leave the claim ``not reproduced``, ``unresolved`` where that end lies beyond a tie
+def _level_name(key):
+    return describe_discretisation(key) if isinstance(key, tuple) else f"level {key}"
+
+
+def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False, family=()):
+    """``(status, why)`` of the B1, B2, ... structure ``[(mode, stable branch)]`` per
+    discretisation against the paper's. The first point where the branch's stability differs
+    (on the scene's run, or on a converged family's two finest members) decides, over the
+    members ``family`` of a refinement family that shows convergence
+    (:func:`wrinkle.verify.report.by_family_verdict`: unresolved without one); mode names
+    that differ are a label, listed in ``why``; the paper's points beyond our exploration's
+    end leave the claim ``not reproduced``, ``unresolved`` where that end lies beyond a tie
     (``end_undecided``, :func:`agreed_beyond`: the other child may end elsewhere)."""
     word = {True: "stable", False: "unstable", TIED: TIED_WORDS}
     ours = by_level[scene_level]
     n = min(len(ours), len(paper))
+    fam = [k for k in family if k in by_level]
+    deciders = [scene_level] + sorted(fam)[-2:]
     for k in range(n):
-        if ours[k][1] != paper[k][1]:
+        here = [by_level[d][k][1] for d in deciders if len(by_level[d]) > k]
+        if any(v != paper[k][1] for v in here):
             levels = {lev: s[k][1] for lev, s in by_level.items() if len(s) > k}
-            status = by_verdict(paper[k][1], levels)
-            return status, (
-                f"structure differs: the branch at B{k + 1} is {word[ours[k][1]]} (paper: "
-                f"{word[paper[k][1]]}); "
-                + ", ".join(f"level {lev}: {word[v]}" for lev, v in sorted(levels.items()))
+            status = by_family_verdict(paper[k][1], levels, fam)
+            why = (
+                f"structure differs: the branch at B{k + 1} is {word[ours[k][1]]} on the "
+                f"scene's run (paper: {word[paper[k][1]]}); "
+                + ", ".join(f"{_level_name(lev)}: {word[v]}" for lev, v in sorted(levels.items()))
             )
+            return status, (why if len(fam) >= 3 else f"{why}; {NO_FAMILY}")
     why = []
     names = ", ".join(
         f"B{i + 1} {a} (paper: {b})"
@@ -339,6 +395,8 @@ def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False
             )
             return UNRESOLVED, "; ".join(why)
         return NOT_REPRODUCED, "; ".join(why)
+    if len(fam) < 3:
+        return UNRESOLVED, "; ".join(why + [NO_FAMILY])
     return REPRODUCED, "; ".join(why)
 
 
@@ -369,9 +427,11 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
         base = f"path.mu{m:g}"
         for kind, key in VERDICTS.items():
             claim = m > float(pu[key])
-            levels, ev = verdict_levels(evidence, m, 1.0, kind, scene_level, mine[kind])
-            status = by_verdict(claim, levels)
+            levels, ev, family = verdict_levels(evidence, m, 1.0, kind, scene_level, mine[kind])
+            status = verdict_status(claim, levels, family)
             note = f"paper: above {pu[key]}; {describe_levels(levels, kind)}; stop: {d['stop']}"
+            if family == ():
+                note = f"{NO_FAMILY}; {note}"
             if kind == "sinusoidal" and c1_res is not None and abs(m / mu_c1 - 1) <= c1_res:
                 status = UNRESOLVED
                 ev = ev + ["#c1.sign_change_scene_nu", "#fe.verdict.all"]
@@ -401,10 +461,22 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
             e = evidence_at(evidence, m, 1.0)
             beyond, agreed = agreed_beyond(d)
             tied = tied_points(d) | beyond
-            by = {scene_level: by_structure(pts, tied)}
+            scene_key = (3, scene_level)
+            by = {scene_key: by_structure(pts, tied)}
             if e is not None:
-                by.update({k: v["structure"] for k, v in e["by_level"].items()})
-            status, why = sequence_status(by, paper, scene_level, d.get("stop"), agreed)
+                by.update({(3, k): v["structure"] for k, v in e["by_level"].items()})
+            c = convergence_at(evidence, m, 1.0)
+            family = ()
+            if c is not None and family_converged(c, min(len(pts), len(paper))):
+                structures = family_structures(c)
+                for k, v in structures.items():
+                    by.setdefault(k, v)
+                family = tuple(sorted(structures))
+            status, why = sequence_status(by, paper, scene_key, d.get("stop"), agreed, family)
+            ev = [] if e is None else [f"#{check_id(m, 1.0, k)}" for k in sorted(e["by_level"])]
+            ev = [i for i in ev if i != f"#{check_id(m, 1.0, scene_level)}"]
+            if c is not None:
+                ev.append(f"#{convergence_id(m, 1.0, c['width'])}")
             key = "mu_" + f"{m:g}".replace(".", "p")
             rows.append(
                 Row(
@@ -414,7 +486,7 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
                     _sequence_text(pts, tied),
                     status,
                     runtime_s=d["runtime_s"],
-                    evidence=["#" + check_id(m, 1.0, k) for k in sorted(by) if k != scene_level],
+                    evidence=ev,
                     note="; ".join(x for x in (why, f"paper: {pu.get(key, '')}", NAMING) if x),
                 )
             )
@@ -762,6 +834,19 @@ def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
     )
 
 
+def family_structures(c):
+    """``{(degree, level): [(mode, stable branch)]}`` of the p family entry ``c``'s members
+    over its observable points."""
+    d = c["summary"]
+    keys = [(int(m["degree"]), int(m["mesh_level"])) for m in d["members"]]
+    out = {k: [] for k in keys}
+    for q in d.get("points", []):
+        for k, mode, stable in zip(keys, q["mode"], _stable(q, d), strict=True):
+            if mode is not None:
+                out[k].append((mode, bool(stable)))
+    return out
+
+
 def _stable(q, d):
     b = next(b for b in d["branches"] if b["origin"] == q["name"])
     return b["stable"]
@@ -833,11 +918,32 @@ def _jumps_alike(patterns):
     return ["unstable: jump" if p == "crease" else p for p in patterns]
 
 
+def _observable_points(d):
+    return [p for p in d["bifurcation_points"] if p.get("on_observable_path", True)]
+
+
+def points_apart(a, b, n=None):
+    """Where two runs' observable points (the first ``n``, default those both reach) differ
+    by more than :data:`CONVERGENCE_TOL` in ``g_f`` or in mode: ``["B3 6.1%", "B4 mode
+    anti-symmetric / period-quadrupling"]`` (empty: they agree)."""
+    pa, pb = _observable_points(a), _observable_points(b)
+    n = min(len(pa), len(pb)) if n is None else min(n, len(pa), len(pb))
+    out = []
+    for x, y in zip(pa[:n], pb[:n], strict=True):
+        if x["mode"] != y["mode"]:
+            out.append(f"{x['label']} mode {x['mode']} / {y['mode']}")
+        elif abs(x["g_f"] - y["g_f"]) > CONVERGENCE_TOL * abs(y["g_f"]):
+            out.append(f"{x['label']} {abs(x['g_f'] / y['g_f'] - 1):.1%}")
+    return out
+
+
 def level_check_rows(evidence, cfg):
     """The observable phase sequence of each level-check point at other mesh levels vs the
-    scene's (against ``mesh``): a finer level that agrees reproduces it, one that does not
-    leaves it unresolved; a coarser level that differs where a finer one agrees differs (the
-    coarse mesh is the outlier), unresolved without a finer one."""
+    scene's (against ``mesh``), compared by value: the same phases and, at every observable
+    point both reach, the same mode at growths within :data:`CONVERGENCE_TOL`. A finer level
+    that agrees reproduces it, one that does not leaves it unresolved; a coarser level that
+    differs where a finer one agrees differs (the coarse mesh is the outlier), unresolved
+    without a finer one."""
     w = _check_width(cfg)
     rows = []
     for ev in (e for e in evidence if "by_level" in e):
@@ -848,7 +954,9 @@ def level_check_rows(evidence, cfg):
             n = min(len(a), len(b))
             # the check runs stop where the observable path jumps (no crease pathway): a jump
             # the scene's run followed to self-contact is the same observable
-            return _jumps_alike(a[:n]) == _jumps_alike(b[:n])
+            if _jumps_alike(a[:n]) != _jumps_alike(b[:n]):
+                return False
+            return not points_apart(by[level]["summary"], by[k]["summary"])
 
         def tied(k, by=by, level=level):
             a, b = by[level]["patterns"], by[k]["patterns"]
@@ -879,6 +987,11 @@ def level_check_rows(evidence, cfg):
                     against="mesh",
                     runtime_s=by[lev]["summary"].get("runtime_s", 0.0),
                     note=("coarser mesh; " if lev < level else "")
+                    + (
+                        "apart: " + ", ".join(apart) + "; "
+                        if (apart := points_apart(by[level]["summary"], by[lev]["summary"]))
+                        else ""
+                    )
                     + "observable points g_f, "
                     + _describe(by, level)
                     + "; "

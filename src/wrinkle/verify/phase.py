@@ -6,13 +6,18 @@ from __future__ import annotations
 import numpy as np
 
 from wrinkle.phase import TIED
-from wrinkle.verify.path import VERDICT_WORDS, describe_levels, phase_verdict, verdict_levels
+from wrinkle.verify.path import (
+    VERDICT_WORDS,
+    describe_levels,
+    phase_verdict,
+    verdict_levels,
+    verdict_status,
+)
 from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
     Row,
     by_value,
-    by_verdict,
     decided,
     printed_tolerance,
     value_row,
@@ -69,8 +74,8 @@ def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
     """Per FE case: ``(mu, rg, status, levels)`` of the claim ``claim_of(mu, rg)``."""
     out = []
     for m, r, has in cases:
-        levels, _ = verdict_levels(evidence, m, r, kind, scene_level, has)
-        status = by_verdict(claim_of(m, r), levels)
+        levels, _, family = verdict_levels(evidence, m, r, kind, scene_level, has)
+        status = verdict_status(claim_of(m, r), levels, family)
         if sin_unresolved is not None and sin_unresolved(m):
             status = UNRESOLVED
         out.append((m, r, status, levels))
@@ -91,8 +96,9 @@ def _decided_cases(cases, points):
 
 
 def _unresolved_at(points, name):
-    """``"; unresolved at ..."`` for the points whose finest discretisations disagree."""
-    bad = [name(m, r) for m, r, _, levels in points if decided(levels) is None]
+    """``"; unresolved at ..."`` for the points left unresolved (their finest discretisations
+    disagree, or no converged family decides them)."""
+    bad = [name(m, r) for m, r, status, _ in points if status == UNRESOLVED]
     return f"; unresolved at {', '.join(bad)}" if bad else ""
 
 
@@ -183,7 +189,9 @@ def _sinusoidal_by_c1(row, paper, c1, cases, points):
 
 def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
     """Fig 8: Biot kinks, the r_g range of a stable pattern after doubling at mu_f/mu_s = 10
-    and its absence at 2.5, and no stable period doubling at r_g = 0."""
+    and its absence at 2.5, and no stable period doubling at r_g = 0. A kink equal to the
+    critical-state row's Biot threshold (``known``) is that row's finding: a note there, no
+    row of its own."""
     pd = pv["phase_differential_growth"]
     known = known or {}
     rows = []
@@ -195,6 +203,10 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
             continue
         paper, ours = pd[key], float(kinks[mu])
         same = known.get(f"critical.biot_threshold.mu{mu:g}")
+        if same is not None and abs(float(same.ours) - ours) <= (same.error_bar or 0.0):
+            # one finding, one row: the kink is the Biot threshold of the critical-state row
+            same.note += f"; Fig 8's Biot kink (the phase dataset's): {ours:.6g}, the same"
+            continue
         bar = same.error_bar + abs(same.ours - ours) if same is not None else None
         tol = printed_tolerance(paper)
         rows.append(
@@ -247,7 +259,7 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
         if not cases:
             continue
         ((m, r, has),) = cases
-        levels, ev = verdict_levels(evidence, m, r, "doubling", scene_level, has)
+        levels, ev, family = verdict_levels(evidence, m, r, "doubling", scene_level, has)
         rows.append(
             Row(
                 f"phase.differential.no_doubling_rg0.mu{mu:g}",
@@ -255,7 +267,7 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
                 f"mu_f/mu_s = {mu:g}",
                 "none",
                 {None: "unresolved", True: "present", False: "none"}[decided(levels)],
-                by_verdict(False, levels),
+                verdict_status(False, levels, family),
                 evidence=ev,
                 note=f"{describe_levels(levels, 'doubling')}; paper: disappears as r_g -> "
                 f"{pd['period_doubling_disappears_as_growth_ratio_to']}",
