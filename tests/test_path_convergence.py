@@ -503,9 +503,9 @@ def test_a_tied_verdict_reaches_every_reader_of_a_run():
     assert structure[2] == ("period-quadrupling", TIED)  # the side-band name, verdict tied
     assert vm.loading_path(d)[1] == TIED
     assert vm.loading_path({"bifurcation_points": pts})[1] is True
-    status, why = vp.sequence_status(
-        {3: structure}, [(m, True) for m, _ in structure], 3, family=(3,)
-    )
+    fam = ((3, 3), (4, 3), (5, 3))  # a converged family whose members all see the tie
+    by = dict.fromkeys(fam, structure)
+    status, why = vp.sequence_status(by, [(m, True) for m, _ in structure], fam[0], family=fam)
     assert status == UNRESOLVED and "tied children" in why
     assert by_verdict(False, {3: TIED}) == UNRESOLVED
     # a tie that decides the doubling point itself: doubling and after are both tied
@@ -570,7 +570,7 @@ def test_tied_runs_leave_the_level_check_and_the_thresholds_unresolved(tmp_path)
     assert row.status == UNRESOLVED  # both tied: not "the same sequence"
     # Fig 7's onset bracket leaves a tied point out (it is listed as unresolved)
     cases = [(3.5, 1.0, False), (5.0, 1.0, TIED), (10.0, 1.0, True)]
-    points = [(m, r, "x", {(3, 3): h}) for m, r, h in cases]
+    points = [(m, r, "x", {(3, 3): h}, None) for m, r, h in cases]
     assert vph._decided_cases(cases, points) == [cases[0], cases[2]]
     assert vph.onset_bracket(vph._decided_cases(cases, points)) == ((3.5, 10.0), True)
     # the p family's two finest members both tied after doubling: unresolved, not "agree"

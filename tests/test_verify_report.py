@@ -9,6 +9,7 @@ from wrinkle.verify.report import (
     NOT_REPRODUCED,
     REPRODUCED,
     STATUSES,
+    STRADDLES,
     UNRESOLVED,
     Printed,
     Row,
@@ -270,9 +271,11 @@ def test_a_differing_row_says_which_tolerance_it_fails():
 
     weak = row(0.4105, 1e-5, 0.002)  # 1.5e-3 off: beyond the digits, within 0.002
     strong = row(0.4120, 1e-5, 0.002)  # 3e-3 off: beyond the stated accuracy
-    bar_decides = row(0.4105, 6e-4, 0.002)  # |error| + bar = 2.1e-3 > 0.002
+    straddles = row(0.4105, 6e-4, 0.002)  # |error| + bar = 2.1e-3 > 0.002 > |error| - bar
+    bar_decides = row(0.4120, 6e-4, 0.002)  # |error| - bar = 2.4e-3 > 0.002
     unstated = row(0.4105, 1e-5, None)
-    assert [r.status for r in (weak, strong, bar_decides, unstated)] == [DIFFERS] * 4
+    assert [r.status for r in (weak, strong, straddles, bar_decides, unstated)] == [DIFFERS] * 5
+    assert straddles.beyond == STRADDLES and not straddles.within_stated
     assert weak.beyond == "printed digits" and weak.within_stated
     assert strong.beyond == "stated accuracy" and not strong.within_stated
     assert bar_decides.beyond == "stated accuracy"
@@ -320,7 +323,10 @@ def test_the_report_has_a_summary_and_a_section_per_figure_with_short_cells(tmp_
         Row("accuracy.other", "no figure's", 1.0, 1.0, REPRODUCED),
     ]
     md = markdown(rows, "t")
-    assert "1 of the differing rows differ beyond the paper's printed digits" in md
+    assert (
+        "1 of the differing rows differ beyond the paper's printed digits but within the stated"
+        in md
+    )
     assert "- **Against the paper**: 4 rows: 3 reproduced, 1 differs; 1 of the differing" in md
     assert (
         "- **Against closed forms, exact solutions and second methods**: 1 rows: 1 reproduced; "
@@ -336,7 +342,10 @@ def test_the_report_has_a_summary_and_a_section_per_figure_with_short_cells(tmp_
         "## Other rows: accuracy studies and limits",
     ]
     table2 = md.split("## Table 2")[1].split("## Other")[0]
-    assert "| 0.4090 | 0.410500 |" in table2 and "| 5e-05 | 0.002 | differs (beyond" in table2
+    assert (
+        "| 0.4090 | 0.410500 |" in table2
+        and "| 5e-05 | 0.002 | differs (beyond the printed digits)" in table2
+    )
     assert "- #1 `fe.table2.rg2.g_f_cr`: " + "n" * 400 in table2  # the note in the details
     cells = [c for line in md.splitlines() if line.startswith("|") for c in line.split(" | ")]
     assert max(len(c) for c in cells) <= 300

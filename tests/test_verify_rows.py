@@ -177,11 +177,16 @@ def test_table2_rows_on_our_width(tmp_path):
     assert _status(rows, "fe.table2.rg2.065.waves") == DIFFERS
     # the FE's own error larger than the gap between two modes: the exact order of the same
     # modes decides, whichever order the FE found (here the FE's points come 4, 3.5, 4.5)
-    g = [0.40850, 0.41001, 0.41]
-    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.410004, 0.410006])
+    g = [0.40850, 0.41012, 0.40998]
+    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.41, 0.4101])
     r = next(r for r in table2_rows(pv, ds) if r.id == "fe.table2.rg2.065.waves")
     assert r.status == DIFFERS and r.ours == "4 4.5 3.5 (exact: the FE does not resolve it)"
-    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.410006, 0.410004])
+    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.4101, 0.41])
+    assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.waves") == REPRODUCED
+    # two modes closer than the paper's printed g_f (5e-5) are one point at its precision:
+    # either order reproduces it
+    g = [0.40850, 0.41001, 0.41]
+    ds = _table2_ds(67.5393, [4, 4.5, 3.5], g, [0.40849, 0.410004, 0.410006])
     assert _status(table2_rows(pv, ds), "fe.table2.rg2.065.waves") == REPRODUCED
     # a large FE error straddles the printed tolerance
     ds = _table2_ds(67.4701, [4, 3.5, 4.5], [0.40904, 0.41, 0.42], [0.40895, 0.409995, 0.41998])
@@ -334,7 +339,7 @@ def test_a_post_critical_verdict_without_a_converged_family_is_unresolved(tmp_pa
     r = next(r for r in rows if r.id == "path.mu10.after")
     assert r.status == UNRESOLVED and "#path.level_check.mu10.rg1.mesh4" in r.evidence
     assert "level 2: none (jump), level 3: stable branch" in r.note
-    assert r.ours == "yes"  # the finest levels' verdict is shown, not counted
+    assert r.ours == "unresolved"  # the levels agree, but they decide nothing
     # level 4 disagrees: unresolved
     fine = _check(tmp_path, 10, 4, patterns=jump, tag="b")
     rows, _ = _path_rows(tmp_path, base, [fine])
@@ -383,6 +388,11 @@ def test_the_sequence_row_decides_the_stability_structure(tmp_path):
     assert sequence_status(members(paper, restab, paper), paper, fam[0], family=fam)[0] == (
         UNRESOLVED
     )
+    # the family overturns the scene at B2 and then differs itself at B3: differs, not a
+    # reproduction stopped at the first disagreement
+    b2_off = [("sinusoidal", True), ("period-doubling", False), ("period-quadrupling", False)]
+    status, why = sequence_status(members(b2_off, restab, restab), paper, fam[0], family=fam)
+    assert status == DIFFERS and "branch at B3" in why and "level 3 p = 5: stable" in why
     status, why = sequence_status({3: paper[:2]}, paper, 3, stop="crease")
     assert status == NOT_REPRODUCED and "beyond our exploration's end (stop: crease)" in why
     # from the files: mu = 10, our B3 branch stable on levels 3 and 4

@@ -42,6 +42,20 @@ def _order_status(paper, ours, exact_order):
     return DIFFERS if ours == exact_order and paper != exact_order else NOT_REPRODUCED
 
 
+def _same_up_to_ties(paper, exact, tie):
+    """Whether the order ``paper`` (waves) is the exact one ``exact`` (``[(g_f, waves)]``
+    sorted) but for neighbours closer than ``tie`` in ``g_f`` (half a unit of the paper's
+    printed ``g_f``: at its precision the two are one point), which may come in either order."""
+    if len(paper) != len(exact):
+        return False
+    groups, start = [], 0
+    for k in range(1, len(exact) + 1):
+        if k == len(exact) or exact[k][0] - exact[k - 1][0] >= tie:
+            groups.append((start, k))
+            start = k
+    return all(sorted(paper[a:b]) == sorted(w for _, w in exact[a:b]) for a, b in groups)
+
+
 def _table2_width_rows(p, ds, i, sfx, where):
     """Waves and the first point's g_f, eps_f, eps_s on one width (``sfx``: dataset suffix)."""
     rg = p["growth_ratio"]
@@ -60,6 +74,9 @@ def _table2_width_rows(p, ds, i, sfx, where):
     else:  # the FE error exceeds the exact gap: the exact finite model decides the order
         status = REPRODUCED if exact_order == want else DIFFERS
         ours = " ".join(f"{w:g}" for w in exact_order) + " (exact: the FE does not resolve it)"
+    tie = printed_tolerance(p["g_f_cr"])
+    if status != REPRODUCED and _same_up_to_ties(want, sorted(zip(gx, waves, strict=True)), tie):
+        status = REPRODUCED  # the paper's order is one its own printed digits allow
     rows.append(
         Row(
             f"{tag}.waves",
@@ -69,7 +86,8 @@ def _table2_width_rows(p, ds, i, sfx, where):
             status,
             runtime_s=float(ds["runtime" + sfx].values[i]),
             note=f"exact finite-model order {' '.join(f'{w:g}' for w in exact_order)}; smallest "
-            f"exact gap {gap:.2e}, max FE error {fe_err:.2e}",
+            f"exact gap {gap:.2e}, max FE error {fe_err:.2e}; neighbours closer than "
+            f"{printed_tolerance(p['g_f_cr']):.0e} (the paper's printed g_f) may swap",
         )
     )
     ours = float(g[0])

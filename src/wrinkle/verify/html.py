@@ -35,7 +35,7 @@ COLUMNS = (
 )
 
 
-HEADINGS = {"stated_accuracy": "paper's accuracy"}
+HEADINGS = {"stated_accuracy": "stated accuracy"}
 
 
 def _cell(v) -> str:

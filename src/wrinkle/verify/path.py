@@ -24,6 +24,7 @@ from wrinkle.verify.report import (
     by_verdict,
     decided,
     error_row,
+    family_decided,
     yes_no,
 )
 
@@ -273,6 +274,13 @@ def verdict_status(claim, levels, family):
     return by_verdict(claim, levels) if family is None else by_family_verdict(claim, levels, family)
 
 
+def verdict_of(levels, family):
+    """Our verdict as :func:`verdict_status` decides it (None: unresolved): over the
+    converged family for a post-critical verdict (none without one), over the levels for the
+    sinusoid (``family`` None)."""
+    return decided(levels) if family is None else family_decided(levels, family)
+
+
 def family_converged(c, n_points):
     """Whether the p family entry ``c`` (:func:`convergence_evidence`) shows convergence up
     to its ``n_points``-th observable point: there, its two finest members find the same
@@ -283,7 +291,9 @@ def family_converged(c, n_points):
         return False
     for q in points:
         (a, b), (ma, mb) = q["g_f"][-2:], q["mode"][-2:]
-        if a is None or b is None or ma != mb or abs(b - a) > CONVERGENCE_TOL * abs(b):
+        if a is None or b is None or ma != mb:
+            return False
+        if not abs(b - a) <= CONVERGENCE_TOL * abs(b):  # (a NaN growth: not converged)
             return False
     return True
 
@@ -366,18 +376,26 @@ def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False
     n = min(len(ours), len(paper))
     fam = [k for k in family if k in by_level]
     deciders = [scene_level] + sorted(fam)[-2:]
+    overturned = []
     for k in range(n):
         here = [by_level[d][k][1] for d in deciders if len(by_level[d]) > k]
         if any(v != paper[k][1] for v in here):
             levels = {lev: s[k][1] for lev, s in by_level.items() if len(s) > k}
             status = by_family_verdict(paper[k][1], levels, fam)
+            found = ", ".join(f"{_level_name(lev)}: {word[v]}" for lev, v in sorted(levels.items()))
+            if status == REPRODUCED:  # the family's two finest are the paper's: go on
+                overturned.append(f"B{k + 1} (the scene's run: {word[ours[k][1]]}; {found})")
+                continue
             why = (
                 f"structure differs: the branch at B{k + 1} is {word[ours[k][1]]} on the "
-                f"scene's run (paper: {word[paper[k][1]]}); "
-                + ", ".join(f"{_level_name(lev)}: {word[v]}" for lev, v in sorted(levels.items()))
+                f"scene's run (paper: {word[paper[k][1]]}); {found}"
             )
             return status, (why if len(fam) >= 3 else f"{why}; {NO_FAMILY}")
-    why = []
+    why = (
+        ["the converged family overturns the scene's run at " + "; ".join(overturned)]
+        if overturned
+        else []
+    )
     names = ", ".join(
         f"B{i + 1} {a} (paper: {b})"
         for i, ((a, _), (b, _)) in enumerate(zip(ours[:n], paper[:n], strict=True))
@@ -449,7 +467,7 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
                     f"{base}.{kind}",
                     f"observable path, mu_f/mu_s = {m:g}, L = 4 L_crw: {label}",
                     "yes" if claim else "no",
-                    yes_no(decided(levels)),
+                    yes_no(verdict_of(levels, family)),
                     status,
                     runtime_s=d["runtime_s"],
                     evidence=ev,
@@ -467,7 +485,11 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
                 by.update({(3, k): v["structure"] for k, v in e["by_level"].items()})
             c = convergence_at(evidence, m, 1.0)
             family = ()
-            if c is not None and family_converged(c, min(len(pts), len(paper))):
+            # the family's points are its observable ones: it decides where the scene's
+            # compared points are all observable too (else point k is not the same point)
+            n = min(len(pts), len(paper))
+            aligned = all(q.get("on_observable_path", True) for q in pts[:n])
+            if c is not None and aligned and family_converged(c, n):
                 structures = family_structures(c)
                 for k, v in structures.items():
                     by.setdefault(k, v)
@@ -843,7 +865,7 @@ def family_structures(c):
     for q in d.get("points", []):
         for k, mode, stable in zip(keys, q["mode"], _stable(q, d), strict=True):
             if mode is not None:
-                out[k].append((mode, bool(stable)))
+                out[k].append((mode, stable if stable == TIED else bool(stable)))
     return out
 
 

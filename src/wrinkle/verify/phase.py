@@ -11,6 +11,7 @@ from wrinkle.verify.path import (
     describe_levels,
     phase_verdict,
     verdict_levels,
+    verdict_of,
     verdict_status,
 )
 from wrinkle.verify.report import (
@@ -18,7 +19,6 @@ from wrinkle.verify.report import (
     UNRESOLVED,
     Row,
     by_value,
-    decided,
     printed_tolerance,
     value_row,
     worst,
@@ -71,24 +71,26 @@ def onset_bracket(cases):
 
 
 def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
-    """Per FE case: ``(mu, rg, status, levels)`` of the claim ``claim_of(mu, rg)``."""
+    """Per FE case: ``(mu, rg, status, levels, family)`` of the claim ``claim_of(mu, rg)``
+    (:func:`~wrinkle.verify.path.verdict_levels`)."""
     out = []
     for m, r, has in cases:
         levels, _, family = verdict_levels(evidence, m, r, kind, scene_level, has)
         status = verdict_status(claim_of(m, r), levels, family)
         if sin_unresolved is not None and sin_unresolved(m):
             status = UNRESOLVED
-        out.append((m, r, status, levels))
+        out.append((m, r, status, levels, family))
     return out
 
 
 def _decided_cases(cases, points):
     """``cases`` with each point's verdict replaced by the one that decides it
-    (:func:`~wrinkle.verify.report.decided` over its levels; the scene's where unresolved;
-    left out where that is :data:`~wrinkle.phase.TIED` too: listed as unresolved only)."""
+    (:func:`~wrinkle.verify.path.verdict_of`: over the converged family for a post-critical
+    verdict; the scene's where none decides; left out where that is
+    :data:`~wrinkle.phase.TIED` too: listed as unresolved only)."""
     out = []
-    for (m, r, has), (*_, levels) in zip(cases, points, strict=True):
-        v = decided(levels)
+    for (m, r, has), (*_, levels, family) in zip(cases, points, strict=True):
+        v = verdict_of(levels, family)
         if v is None and has == TIED:
             continue
         out.append((m, r, has if v is None else v))
@@ -98,13 +100,13 @@ def _decided_cases(cases, points):
 def _unresolved_at(points, name):
     """``"; unresolved at ..."`` for the points left unresolved (their finest discretisations
     disagree, or no converged family decides them)."""
-    bad = [name(m, r) for m, r, status, _ in points if status == UNRESOLVED]
+    bad = [name(m, r) for m, r, status, *_ in points if status == UNRESOLVED]
     return f"; unresolved at {', '.join(bad)}" if bad else ""
 
 
 def _point_evidence(points, kind, known, key):
     ev = []
-    for m, r, status, levels in points:
+    for m, r, status, levels, _ in points:
         if status == REPRODUCED:
             continue
         rid = key(m, r)
@@ -132,7 +134,7 @@ def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=(), c1=None):
         if kind == "sinusoidal" and c1 is not None and c1[2] is not None:
             near = lambda m, c1=c1: abs(m / c1[0] - 1) <= c1[2]  # noqa: E731
         points = _points(cases, lambda m, r, p=paper: m > p, kind, evidence, scene_level, near)
-        status = worst(s for *_, s, _ in points)
+        status = worst(p[2] for p in points)
         # the onset on the verdicts that decide each point (the finest discretisations'),
         # the scene's own where they disagree (listed as unresolved)
         br = onset_bracket(_decided_cases(cases, points))
@@ -144,7 +146,7 @@ def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=(), c1=None):
         ours += _unresolved_at(points, lambda m, r: f"{m:g}")
         ev = _point_evidence(points, kind, known, lambda m, r, k=kind: f"path.mu{m:g}.{k}")
         note = "decided at every computed ratio: " + ", ".join(
-            f"{m:g} {s}" for m, _, s, _ in points
+            f"{m:g} {s}" for m, _, s, *_ in points
         )
         label = (
             "a stable pattern after period doubling (paper: period quadrupling)"
@@ -248,10 +250,10 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
                 f"quadrupling) {label}",
                 paper,
                 (str(got) if got else "none") + _unresolved_at(points, lambda m, r: f"r_g {r:g}"),
-                worst(s for *_, s, _ in points),
+                worst(p[2] for p in points),
                 evidence=_point_evidence(points, "after", (), key),
                 note="decided at every computed r_g: "
-                + ", ".join(f"{r:g} {s}" for _, r, s, _ in points),
+                + ", ".join(f"{r:g} {s}" for _, r, s, *_ in points),
             )
         )
     for mu in (10.0, 2.5):
@@ -266,7 +268,7 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
                 f"phase diagram (differential): no stable period doubling at r_g = 0, "
                 f"mu_f/mu_s = {mu:g}",
                 "none",
-                {None: "unresolved", True: "present", False: "none"}[decided(levels)],
+                {None: "unresolved", True: "present", False: "none"}[verdict_of(levels, family)],
                 verdict_status(False, levels, family),
                 evidence=ev,
                 note=f"{describe_levels(levels, 'doubling')}; paper: disappears as r_g -> "

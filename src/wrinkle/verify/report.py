@@ -35,6 +35,8 @@ from wrinkle.io import write_dataset, write_text
 from wrinkle.phase import TIED, UNRESOLVED
 
 REPRODUCED = "reproduced"
+#: a differing row whose error bar straddles the stated accuracy (:attr:`Row.beyond`)
+STRADDLES = "printed digits; the stated accuracy unresolved"
 DIFFERS = "differs"
 NOT_REPRODUCED = "not reproduced"
 CLAIM = "claim"
@@ -84,23 +86,26 @@ class Row:
 
     @property
     def beyond(self) -> str:
-        """For a ``differs`` row against a paper number: which tolerance it fails,
-        ``"stated accuracy"`` (beyond the accuracy the paper states: the stronger finding) or
-        ``"printed digits"`` (beyond half a unit of the last printed digit, within the stated
-        accuracy: a weaker one); ``"printed digits"`` too where no accuracy is stated; empty
-        for any other row."""
+        """For a ``differs`` row: which tolerance it fails. ``"stated accuracy"``: beyond the
+        stated accuracy (``reference/paper_values.yaml``'s ``tol``) with its whole error bar,
+        the stronger finding; ``"printed digits"``: beyond half a unit of the last printed
+        digit but within the stated accuracy with its whole bar (or none stated), a weaker
+        one; :data:`STRADDLES` where the bar straddles the stated accuracy. Empty for any
+        other row."""
         if self.status != DIFFERS or self.error is None:
             return ""
         if self.stated_tol is None:
             return "printed digits"
         bar = self.error_bar if self.error_bar is not None else 0.0
-        bar = bar if math.isfinite(bar) else 0.0
-        within = abs(float(self.error)) + float(bar) <= float(self.stated_tol)
-        return "printed digits" if within else "stated accuracy"
+        bar = float(bar) if math.isfinite(bar) else 0.0
+        err, stated = abs(float(self.error)), float(self.stated_tol)
+        if err - bar > stated:
+            return "stated accuracy"
+        return "printed digits" if err + bar <= stated else STRADDLES
 
     @property
     def within_stated(self) -> bool:
-        """Differs beyond the printed digits but within the paper's stated accuracy."""
+        """Differs beyond the printed digits but within the stated accuracy."""
         return self.stated_tol is not None and self.beyond == "printed digits"
 
     @property
@@ -382,7 +387,7 @@ def count_line(rows):
         + (f"; {c['defects']} defects (a reference row not reproduced)")
         + (
             f"; {c['within_stated']} of the differing rows differ beyond the paper's printed "
-            "digits but within the accuracy it states"
+            "digits but within the stated accuracy"
         )
     )
 
@@ -446,7 +451,7 @@ def reviewer_summary(rows):
         "",
         "## For the reviewer: every row that is not reproduced",
         "",
-        "| # | figure | status | against | quantity | reference | ours | tolerance | paper's "
+        "| # | figure | status | against | quantity | reference | ours | tolerance | stated "
         "accuracy | error bar | evidence |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -497,7 +502,7 @@ def summary_in_words(rows):
         if weak:
             line += (
                 f"; {weak} of the differing rows differ beyond the printed digits but within "
-                "the accuracy the paper states"
+                "the stated accuracy"
             )
         if kind == "reference":
             line += f"; {sum(r.defect for r in group)} defects"
@@ -527,7 +532,7 @@ def _anchor(fig):
 
 _COLUMNS = (
     "| # | id | quantity | against | reference | ours | error | error bar | tolerance | "
-    "paper's accuracy | status | evidence | run time [s] |",
+    "stated accuracy | status | evidence | run time [s] |",
     "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
 )
 
@@ -577,9 +582,10 @@ def markdown(rows, scene):
         "computed number: likewise), `reference` (closed form, exact solution or second "
         "method: a row not reproduced is a defect of ours), `mesh` (our own other "
         "discretisation). `tolerance`: half a unit of the paper's last printed digit (or the "
-        "tolerance the row's note gives a reason for); `paper's accuracy`: the accuracy the "
-        "paper states for the number, where it states one; a `differs` row says which it "
-        "fails. Evidence `#n` names row n.",
+        "tolerance the row's note gives a reason for); `stated accuracy`: the accuracy "
+        "`reference/paper_values.yaml` states for the number (its `tol`: the agreement a "
+        "correct implementation should reach), where it states one; a `differs` row says which "
+        "it fails. Evidence `#n` names row n.",
     ]
     lines += reviewer_summary(rows)
     figure = figure_of(rows)
@@ -615,14 +621,21 @@ def dataset(rows):
             "ours": text([r.ours for r in rows], "our value"),
             "error": num([r.error for r in rows], "1", "ours - reference"),
             "error_bar": num([r.error_bar for r in rows], "1", "our error bar"),
-            "tolerance": num([r.tol for r in rows], "1", "tolerance of the status decision"),
+            "tolerance": num(
+                [r.tol for r in rows],
+                "1",
+                "tolerance of the status decision (nan: none, or one in words: the markdown)",
+            ),
             "stated_accuracy": num(
-                [r.stated_tol for r in rows], "1", "the accuracy the paper states (nan: none)"
+                [r.stated_tol for r in rows],
+                "1",
+                "the stated accuracy, reference/paper_values.yaml tol (nan: none stated)",
             ),
             "status": text([r.status for r in rows], "status: " + ", ".join(STATUSES)),
             "beyond": text(
                 [r.beyond for r in rows],
-                "a differing row fails: stated accuracy | printed digits (empty: not differs)",
+                "the tolerance a differing row fails: stated accuracy | printed digits | "
+                f"{STRADDLES} (empty: not differs)",
             ),
             "figure": text(
                 [figure[r.id] or "" for r in rows], "paper figure or study (empty: other)"
