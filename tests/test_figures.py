@@ -11,12 +11,11 @@ import os
 import re
 import shlex
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pytest
+from conftest import snakemake_dry_run
 
 from wrinkle import plots
 from wrinkle.plots import style
@@ -105,15 +104,8 @@ FIGURE_VERBS = re.compile(r"^wrinkle (plot \S+|summary) ")
 def _figure_commands(scene):
     """The ``wrinkle plot`` and ``wrinkle summary`` commands of a scene, from a dry run that
     forces every job (nothing runs)."""
-    run = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "-p", "--forceall", *SCENES[scene]],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert run.returncode == 0, run.stderr[-2000:]
-    shells = re.findall(r"^Shell command: (.*)$", run.stdout + run.stderr, re.M)
+    text = snakemake_dry_run("-p", "--forceall", *SCENES[scene])
+    shells = re.findall(r"^Shell command: (.*)$", text, re.M)
     return [s.split(" > ")[0] for s in shells if FIGURE_VERBS.match(s)]
 
 

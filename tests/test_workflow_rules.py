@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from conftest import snakemake_dry_run
+
 ROOT = Path(__file__).resolve().parents[1]
 RULE = re.compile(r"^(?:rule|checkpoint)\s+(\w+)\s*:", re.M)
 RUNS = re.compile(r"^\s+(?:shell|run|script|notebook|wrapper):", re.M)
@@ -40,20 +42,9 @@ def test_checker_sees_a_missing_log(tmp_path):
 
 def test_quick_scene_runs_no_fig9_jobs():
     # the quick scene has no Fig 9: its searches and their checks on other meshes are left out
-    import subprocess
-    import sys
 
-    # the interpreter running the tests, so that a venv need not be activated
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "-F", "--nolock"]
-        + ["--configfile", "config/scenes/quick.yaml"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert out.returncode == 0, out.stderr[-2000:]
-    jobs = re.findall(r"^rule (\w+):", out.stdout + out.stderr, re.M)
+    text = snakemake_dry_run("-F", "--configfile", "config/scenes/quick.yaml")
+    jobs = re.findall(r"^rule (\w+):", text, re.M)
     assert "verify" in jobs and "fig5" in jobs
     assert not {"multistability", "multistability_search_check", "path_level_check"} & set(jobs)
 
@@ -95,16 +86,8 @@ def _search_commands(overlay, tmp_path, verb="multistability", targets=()):
     the scene) with ``overlay`` (YAML) merged over the config."""
     f = tmp_path / "overlay.yaml"
     f.write_text(overlay)
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", *targets, "-n", "-F", "-p", "--nolock"]
-        + ["--configfile", str(f)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert out.returncode == 0, out.stderr[-2000:]
-    return sorted(re.findall(rf"wrinkle {verb} .*$", out.stdout + out.stderr, re.M))
+    text = snakemake_dry_run(*targets, "-F", "-p", "--configfile", str(f))
+    return sorted(re.findall(rf"wrinkle {verb} .*$", text, re.M))
 
 
 def test_fig9s_families_do_not_enter_its_searches(tmp_path):
