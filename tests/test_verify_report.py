@@ -282,6 +282,9 @@ def test_a_differing_row_says_which_tolerance_it_fails():
     assert unstated.beyond == "printed digits" and not unstated.within_stated
     assert row(0.40902, 1e-6, 0.002).beyond == ""  # reproduced: no tolerance failed
     assert counts([weak, strong, unstated])["within_stated"] == 1
+    mesh = row(0.4105, 1e-5, None)
+    mesh.against = "mesh"  # our own other discretisation: no printed digits to fail
+    assert mesh.status == DIFFERS and mesh.beyond == ""
 
 
 def test_paper_numbers_print_with_the_papers_digits():

@@ -42,6 +42,8 @@ NOT_REPRODUCED = "not reproduced"
 CLAIM = "claim"
 STATUSES = (REPRODUCED, DIFFERS, UNRESOLVED, NOT_REPRODUCED, CLAIM)
 AGAINST = ("paper", "literature", "reference", "mesh")
+#: the kinds of reference that print a number to some digits
+PUBLISHED = ("paper", "literature")
 
 STATUS_TEXT = {
     REPRODUCED: "within the tolerance (a paper number: half a unit of its last printed digit "
@@ -86,13 +88,14 @@ class Row:
 
     @property
     def beyond(self) -> str:
-        """For a ``differs`` row: which tolerance it fails. ``"stated accuracy"``: beyond the
+        """For a ``differs`` row against a published number (:data:`PUBLISHED`): which
+        tolerance it fails. ``"stated accuracy"``: beyond the
         stated accuracy (``reference/paper_values.yaml``'s ``tol``) with its whole error bar,
         the stronger finding; ``"printed digits"``: beyond half a unit of the last printed
         digit but within the stated accuracy with its whole bar (or none stated), a weaker
         one; :data:`STRADDLES` where the bar straddles the stated accuracy. Empty for any
         other row."""
-        if self.status != DIFFERS or self.error is None:
+        if self.status != DIFFERS or self.error is None or self.against not in PUBLISHED:
             return ""
         if self.stated_tol is None:
             return "printed digits"
