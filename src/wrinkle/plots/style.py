@@ -66,16 +66,6 @@ def phase_colour(phase: str) -> str:
     return PHASE_COLOURS.get(phase, BLACK)
 
 
-def plain_log_axis(axis, ticks=None):
-    """A log axis labelled with plain numbers (``2 3 5 10 20``), never ``3x10^0``: the major
-    ticks at ``ticks`` (those in view) if given, and no minor labels."""
-    if ticks is not None:
-        lo, hi = sorted(axis.get_view_interval())
-        axis.set_ticks([t for t in ticks if lo <= t <= hi])
-    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
-    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-
-
 def tidy_log_axes(fig):
     """Every 2-D log axis of ``fig`` without crowded labels: one spanning less than three
     decades gets plain-number ticks (1, 2, 3, 5 times a power of ten, thinned to at most
