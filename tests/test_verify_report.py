@@ -1,5 +1,7 @@
 """The report's row model and its one status decision (wrinkle.verify.report)."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -126,11 +128,20 @@ def test_dangling_or_duplicate_ids_are_refused():
         check_ids(_rows() + [Row("a", "again", 1, 1, REPRODUCED)])
 
 
+def KIND_WORDS(kinds):  # noqa: N802 (the report's words for each kind of reference)
+    from wrinkle.verify.report import _KINDS
+
+    return [_KINDS[k] for k in kinds]
+
+
 def test_the_report_states_the_vocabulary_and_its_counts(tmp_path):
     md = markdown(_rows(), "t")
-    assert (
-        "5 rows: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim; 1 defects" in md
-    )
+    first = md.splitlines()[2]
+    assert first.startswith("5 findings: against the paper ")
+    assert "against closed forms, exact solutions and second methods " in first
+    assert "1 defects" in first
+    kinds = {r.against for r in _rows()}
+    assert sum(int(re.search(rf"{k} (\d+) \(", first).group(1)) for k in KIND_WORDS(kinds)) == 5
     for s in STATUSES:
         assert f"- `{s}`:" in md
     c = write(_rows(), tmp_path / "v.md", tmp_path / "v.nc", {"scene": "t"})
@@ -326,15 +337,15 @@ def test_the_report_has_a_summary_and_a_section_per_figure_with_short_cells(tmp_
         Row("accuracy.other", "no figure's", 1.0, 1.0, REPRODUCED),
     ]
     md = markdown(rows, "t")
-    assert (
-        "1 of the differing rows differ beyond the paper's printed digits but within the stated"
-        in md
+    assert md.splitlines()[2].startswith(
+        "5 findings: against the paper 4 (3 reproduced, 1 differs; 1 of the 1 differing only "
+        "beyond the printed digits, within the paper's stated accuracy); against closed forms"
     )
-    assert "- **Against the paper**: 4 rows: 3 reproduced, 1 differs; 1 of the differing" in md
-    assert (
-        "- **Against closed forms, exact solutions and second methods**: 1 rows: 1 reproduced; "
-        "0 defects." in md
-    )
+    # the summary in words: what reproduces, each finding that differs, what stays open
+    assert "- **What reproduces**: 3 of the 4 findings against the paper and the literature; " in md
+    assert "1 of the 1 checks against closed forms" in md
+    assert "- **What differs** (1; 1 of them only beyond the printed digits" in md
+    assert "  - #1 Table 2 g_f: ours 0.410500 against 0.4090, beyond the printed digits." in md
     assert "- [Table 2](#table-2-fe-flat-path-bifurcations-at-mu_fmu_s--25): 2 rows" in md
     assert "worst: #1 Table 2 g_f (differs (beyond the printed digits))" in md
     sections = [line for line in md.splitlines() if line.startswith("## ")]

@@ -169,7 +169,8 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
                 C4_TOL,
                 against="reference",
                 runtime_s=time.perf_counter() - t0,
-                note="independent path: only W, no second-order solve",
+                note="a second formulation: C4 fitted to finite-amplitude energy minimisations "
+                "(four amplitudes, four harmonics), only W, no second-order solve",
             )
         )
     # 4. convergence of c1 in the resolution
@@ -185,9 +186,10 @@ def c1_rows(pv, nu, boundary=None, accuracy=None, verdicts=None):
                 e,
                 e,
                 tol,
-                against="reference",
+                against="mesh",
                 runtime_s=float(np.max(accuracy.runtime.values[d])),
-                note="tolerance: 6 significant digits, the digits the report prints",
+                note="tolerance: 6 significant digits, the digits the report prints; the same "
+                "method at its finest resolution (not an independent second method)",
             )
         )
     if boundary is None:

@@ -295,9 +295,10 @@ def accuracy_rows(acc):
             best,
             best,
             tol,
-            against="reference",
+            against="mesh",
             runtime_s=float(np.median(acc.solver_runtime.values[-1])),
-            note="tolerance 1e4 x the root tolerance",
+            note="tolerance 1e4 x the root tolerance; the same solver at its tightest "
+            "settings (not an independent second method)",
         )
     )
     return rows

@@ -18,7 +18,8 @@ behind its status. Statuses (:data:`STATUSES`):
 (another publication's computed number: likewise a finding, not a defect), ``reference``
 (a closed form, an exact solution or a second method: a row there that is not
 ``reproduced`` is a defect of ours, counted on the report's first line, and CI fails on one),
-or ``mesh`` (our own finer or coarser discretisation: the evidence for the paper rows).
+or ``mesh`` (our own other discretisation or setting of the same method: mesh, degree,
+step, solver tolerance; the evidence for the paper rows, not an independent check).
 """
 
 from __future__ import annotations
@@ -383,16 +384,26 @@ def counts(rows):
 
 
 def count_line(rows):
-    c = counts(rows)
-    return (
-        f"{len(rows)} rows: "
-        + ", ".join(f"{c[s]} {s}" for s in STATUSES)
-        + (f"; {c['defects']} defects (a reference row not reproduced)")
-        + (
-            f"; {c['within_stated']} of the differing rows differ beyond the paper's printed "
-            "digits but within the stated accuracy"
-        )
-    )
+    """The report's first line: its findings (one per row: derived numbers are evidence of
+    the row they derive from) counted by kind of reference (:data:`AGAINST`) and status,
+    with how many differ only beyond the printed digits (within the stated accuracy) and
+    the defects."""
+    parts = []
+    for kind, words in _KINDS.items():
+        group = [r for r in rows if r.against == kind]
+        if not group:
+            continue
+        c = counts(group)
+        text = ", ".join(f"{c[s]} {s}" for s in STATUSES if c[s])
+        if c["within_stated"]:
+            text += (
+                f"; {c['within_stated']} of the {c[DIFFERS]} differing only beyond the printed "
+                "digits, within the paper's stated accuracy"
+            )
+        if kind == "reference":
+            text += f"; {c['defects']} defects"
+        parts.append(f"{words} {len(group)} ({text})")
+    return f"{len(rows)} findings: " + "; ".join(parts)
 
 
 CELL_LIMIT = 300  # characters; longer text goes to the section's details list
@@ -482,34 +493,67 @@ _KINDS = {
     "paper": "against the paper",
     "literature": "against the literature",
     "reference": "against closed forms, exact solutions and second methods",
-    "mesh": "against our own other discretisations",
+    "mesh": "against our own other discretisations and settings",
 }
 
 
+def _finding(r, number):
+    """One differing row in words: ``#n quantity: ours against reference (which tolerance it
+    fails)``."""
+    beyond = f", beyond the {r.beyond}" if r.beyond else ""
+
+    def cut(text, limit):
+        text = _cell(text)
+        return text if len(text) <= limit else text[: limit - 3].rstrip() + "..."
+
+    return (
+        f"#{number[r.id]} {cut(r.quantity, 140)}: ours {cut(fmt_like(r.ours, r.reference), 80)} "
+        f"against {cut(fmt(r.reference), 60)}{beyond}"
+    )
+
+
 def summary_in_words(rows):
-    """Markdown lines: per kind of reference and per figure, what reproduces, what differs
-    and what stays open, in sentences built from the rows (nothing typed)."""
+    """Markdown lines: what reproduces, what differs from the paper and the literature (each
+    finding with its row), what stays open, then per figure, in sentences built from the
+    rows (nothing typed)."""
     from wrinkle.verify.figures import FIGURES, by_figure, worst_row
 
     def tally(group):
         c = {s: sum(r.status == s for r in group) for s in STATUSES}
         return ", ".join(f"{c[s]} {s}" for s in STATUSES if c[s])
 
+    number = {r.id: i for i, r in enumerate(rows, 1)}
+    published = [r for r in rows if r.against in PUBLISHED]
+    checks = [r for r in rows if r.against == "reference"]
+    differ = [r for r in published if r.status == DIFFERS]
     out = ["", "## Summary", ""]
-    for kind, words in _KINDS.items():
-        group = [r for r in rows if r.against == kind]
-        if not group:
-            continue
-        line = f"- **{words.capitalize()}**: {len(group)} rows: {tally(group)}"
-        weak = sum(r.within_stated for r in group)
-        if weak:
-            line += (
-                f"; {weak} of the differing rows differ beyond the printed digits but within "
-                "the stated accuracy"
-            )
-        if kind == "reference":
-            line += f"; {sum(r.defect for r in group)} defects"
-        out.append(line + ".")
+    out.append(
+        f"- **What reproduces**: {sum(r.status == REPRODUCED for r in published)} of the "
+        f"{len(published)} findings against the paper and the literature; "
+        f"{sum(r.status == REPRODUCED for r in checks)} of the {len(checks)} checks against "
+        "closed forms, exact solutions and second methods (a check that fails is a defect of "
+        f"ours: {sum(r.defect for r in checks)})."
+    )
+    if differ:
+        out.append(
+            f"- **What differs** ({len(differ)}; {sum(r.within_stated for r in differ)} of "
+            "them only beyond the printed digits, within the paper's stated accuracy; each "
+            "row's error bar is smaller than the difference):"
+        )
+        out += [f"  - {_finding(r, number)}." for r in differ]
+    open_ = [r for r in published if r.status in (UNRESOLVED, NOT_REPRODUCED)]
+    if open_:
+        fig = figure_of(rows)
+        where = {}
+        for r in open_:
+            where.setdefault(fig[r.id] or "other", []).append(r)
+        out.append(
+            f"- **What stays open** ({len(open_)}): "
+            + "; ".join(f"{k}: {tally(v)}" for k, v in where.items())
+            + ". `unresolved`: our evidence straddles the decision (a post-critical verdict "
+            "without a converged refinement family, or two discretisations that disagree); "
+            "`not reproduced`: looked for and not found, where absence cannot be shown."
+        )
     number = {r.id: i for i, r in enumerate(rows, 1)}
     grouped = by_figure([{"id": r.id, "status": r.status, "row": number[r.id]} for r in rows])
     by_number = {number[r.id]: r for r in rows}
@@ -584,7 +628,8 @@ def markdown(rows, scene):
         "`against`: `paper` (a difference is a finding), `literature` (another publication's "
         "computed number: likewise), `reference` (closed form, exact solution or second "
         "method: a row not reproduced is a defect of ours), `mesh` (our own other "
-        "discretisation). `tolerance`: half a unit of the paper's last printed digit (or the "
+        "discretisation or setting of the same method: not an independent check). "
+        "`tolerance`: half a unit of the paper's last printed digit (or the "
         "tolerance the row's note gives a reason for); `stated accuracy`: the accuracy "
         "`reference/paper_values.yaml` states for the number (its `tol`: the agreement a "
         "correct implementation should reach), where it states one; a `differs` row says which "
