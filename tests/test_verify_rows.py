@@ -18,6 +18,7 @@ from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
     Printed,
+    Row,
     load_paper_values,
 )
 
@@ -74,7 +75,8 @@ def test_accuracy_rows_against_the_theory():
     acc["solver_rel_err_g"][-1, 0] = 1e-8
     rows = accuracy_rows(acc)
     assert _status(rows, "accuracy.order_err_kh_first") == DIFFERS
-    assert rows[-1].status == DIFFERS and rows[-1].defect
+    # the same solver at its tightest settings: our own setting, not a second method
+    assert rows[-1].status == DIFFERS and rows[-1].against == "mesh"
 
 
 def test_the_limit_rows_are_reproduced():
@@ -167,7 +169,11 @@ def test_table2_rows_on_our_width(tmp_path):
     assert _status(rows, "fe.table2.rg2.065.width") == REPRODUCED
     assert _status(rows, "fe.table2.rg2.065.waves") == REPRODUCED
     assert _status(rows, "fe.table2.rg2.065.g_f_cr") == REPRODUCED
-    assert _status(rows, "fe.table2.rg2.065.paper_width.g_f_cr") == REPRODUCED
+    assert not any(".paper_width" in r.id for r in rows)  # one row per quantity
+    assert (
+        "on our width L/h_f = 67.4701"
+        in next(r for r in rows if r.id == "fe.table2.rg2.065.g_f_cr").note
+    )
     # our width 67.5393 (0.1 % wider), FE 0.40850: both differ from the paper's numbers
     ds = _table2_ds(67.5393, [4, 4.5, 3.5], [0.40850, 0.41, 0.42], [0.40849, 0.409995, 0.41998])
     rows = table2_rows(pv, ds)
@@ -578,14 +584,27 @@ def test_a_threshold_is_decided_at_every_computed_ratio():
     assert _uniform(_phases([(2.0, SIN), (3.0, SIN)])).ours.startswith("never")
 
 
-def test_the_sinusoidal_onset_is_decided_by_the_c1_sign_change():
+def test_the_sinusoidal_onset_is_evidence_of_the_c1_sign_change():
+    """The same threshold by two routes is one finding (row c1.sign_change_scene_nu): where
+    the FE points agree with the sign change, the FE bracket goes into that row and the
+    phase diagram adds no row; where they disagree, the phase row is unresolved."""
+    from wrinkle.verify.phase import phase_uniform_rows
+
     ds = _phases([(1.5, FLAT), (1.75, FLAT), (1.8, SIN), (2.0, SIN)])
-    r = _uniform(ds, c1=(1.7785, 1e-8, 0.02), kind="sinusoidal")
-    assert r.status == DIFFERS and r.evidence[0] == "#c1.sign_change_scene_nu"
-    assert _uniform(ds, c1=(1.75305, 1e-6, 0.02), kind="sinusoidal").status == REPRODUCED
-    # an FE point outside the resolution that contradicts c1: the methods disagree
+
+    def rows(d, c1):
+        c1_row = Row("c1.sign_change_scene_nu", "c1 sign change", 1.753, c1[0], DIFFERS)
+        out = phase_uniform_rows(PV_PATH, d, 3, (), {c1_row.id: c1_row}, c1)
+        return {r.id: r for r in out}, c1_row
+
+    got, c1_row = rows(ds, (1.7785, 1e-8, 0.02))
+    assert "phase.uniform.sinusoidal" not in got
+    assert "onset of the stable sinusoid in (1.75, 1.8]" in c1_row.note
+    assert c1_row.status == DIFFERS  # the finding is the sign change's own
+    # an FE point outside the resolution that contradicts c1: the routes disagree
     bad = _phases([(1.5, SIN), (1.75, FLAT), (1.8, SIN), (2.0, SIN)])
-    assert _uniform(bad, c1=(1.7785, 1e-8, 0.02), kind="sinusoidal").status == UNRESOLVED
+    got, _ = rows(bad, (1.7785, 1e-8, 0.02))
+    assert got["phase.uniform.sinusoidal"].status == UNRESOLVED
     # without the c1 stage the FE points alone: 1.75 and 1.8 sit either side of 1.753
     assert _uniform(ds, kind="sinusoidal").status == REPRODUCED
 
@@ -696,16 +715,19 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
         for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
     }
     sept = rows["multistability.L7.period-septupling"]
-    assert sept.status == NOT_REPRODUCED and sept.ours == "no"
+    # the 16-node level alone decides nothing: a refinement family would
+    assert sept.status == UNRESOLVED and sept.ours == "no (level 4 only)"
+    assert "decided only by a converged refinement family" in sept.note
     assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept.note
     assert "dents every 7 at 3.5 (neg 1 at g*)" in sept.note
     assert "blocks 9+5 (homotopy, stable 0.1547-0.1828)" in rows["multistability.L7.search"].ours
-    assert rows["multistability.L7.search"].status == CLAIM
+    # a state found on one discretisation: the p family's states would decide
+    assert rows["multistability.L7.search"].status == UNRESOLVED
     # the paper's "adjacent quadrupling + tripling blocks": one dent at 4 / 3 wavelengths
     s2.update(pattern="blocks 4+3", stable_pattern="blocks 4+3", shape="dents every 7 at 3.5")
     off = [{**s2, "stable_at_g_star": True}]
     rows = multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s2], off)], mesh=4)
-    assert _status(rows, "multistability.L7.blocks_4+3") == REPRODUCED
+    assert _status(rows, "multistability.L7.blocks_4+3") == UNRESOLVED
 
 
 def test_fig9_a_search_repeated_on_another_level(tmp_path):
@@ -724,21 +746,19 @@ def test_fig9_a_search_repeated_on_another_level(tmp_path):
         rows = multistability_rows(PV9, [run], mesh=mesh, search_checks=checks)
         return next(r for r in rows if r.id == "multistability.L6.period-tripling")
 
-    assert tripling([]).status == NOT_REPRODUCED
-    # a finer level does not find it stable either: a search cannot prove absence
+    # the 16-node levels are not a refinement family: whatever they find is unresolved, and
+    # the note says what each level found
+    assert tripling([]).status == UNRESOLVED
     r = tripling([check("a", 4, _state(shape, "period-tripling", 1))])
-    assert (
-        r.status == NOT_REPRODUCED and "level 4 search: dents every 3 at 1.5, 4.5: neg 1" in r.note
-    )
-    # a finer level finds it stable, the scene's does not: unresolved
+    assert r.status == UNRESOLVED and "level 4 search: dents every 3 at 1.5, 4.5: neg 1" in r.note
     found = _state(shape, "period-tripling", 0, "period-tripling", g=(0.15, 0.16))
-    assert tripling([check("b", 4, found)]).status == UNRESOLVED
-    # the scene on the finest level (4), the coarser level 3 finds it: unresolved (before:
-    # "levels 3 and 4 agree" whatever level 3 found)
-    assert tripling([check("c", 3, found)], mesh=4).status == UNRESOLVED
-    # found on both
+    r = tripling([check("b", 4, found)])
+    assert r.status == UNRESOLVED and "level 4: found stable" in r.note
+    assert "level 3: not found" in r.note
+    # found on both levels 3 and 4: their agreement is still not a finding
     run = _fig9_run(tmp_path, 6, PTS[:1], [found], [{**found, "stable_at_g_star": True}])
-    assert tripling([check("d", 3, found)], mesh=4).status == REPRODUCED
+    r = tripling([check("d", 3, found)], mesh=4)
+    assert r.status == UNRESOLVED and r.ours == "yes (level 4 only)"
 
 
 def test_fig9_loading_path_on_other_levels(tmp_path):
@@ -787,6 +807,127 @@ def test_fig9_nudging_can_fail(tmp_path):
 
     assert status([nud(0.002, False), nud(0.005, True)]) == REPRODUCED
     assert status([nud(0.002, False), nud(0.005, False)]) == NOT_REPRODUCED
+
+
+def _fig9_family(tmp_path, stable, mode="period-quintupling"):
+    """A p family (p = 3, 4, 5 on level 3) at L = 5 whose tie's other child meets ``mode``
+    with the members' verdicts ``stable``."""
+    members = [
+        {"label": f"3p{p}", "degree": p, "mesh_level": 3, "runtime_s": 1.0} for p in (3, 4, 5)
+    ]
+    oc = {
+        "origin": "B1",
+        "mode": [mode] * 3,
+        "mode_agrees": True,
+        "g_f": [0.1553, 0.15492, 0.154917],
+        "g_f_extrapolated": 0.154917,
+        "error_bar": 1e-5,
+        "contraction": 0.015,
+        "observed_order": 1.0,
+        "stable": list(stable),
+        "verdict": "stable" if all(stable[-2:]) else UNRESOLVED,
+        "ends": [],
+    }
+    fam = {"family": "p", "width_over_lcrw": 5.0, "members": members, "other_children": [oc]}
+    f = tmp_path / f"family{len(list(tmp_path.glob('family*')))}.json"
+    f.write_text(json.dumps(fam))
+    return str(f)
+
+
+def test_fig9_patterns_are_decided_by_the_p_family_only(tmp_path):
+    """Item 1 of the converged-evidence rule on Fig 9: the scene's level alone is
+    unresolved; the p family's two finest members decide, found (reproduced) or not found
+    by either (not reproduced: a search cannot prove absence), split (unresolved)."""
+    from wrinkle.verify.multistability import multistability_rows
+
+    run = _fig9_run(tmp_path, 5, PTS)
+
+    def quint(stable):
+        fam = _fig9_family(tmp_path, stable)
+        rows = multistability_rows(PV9, [run], mesh=4, families=[fam])
+        return next(r for r in rows if r.id == "multistability.L5.period-quintupling")
+
+    alone = {r.id: r for r in multistability_rows(PV9, [run], mesh=4)}
+    assert alone["multistability.L5.period-quintupling"].status == UNRESOLVED
+    r = quint([False, True, True])
+    assert r.status == REPRODUCED and r.ours == "yes"
+    r = quint([True, False, False])
+    assert r.status == NOT_REPRODUCED and r.ours == "no"
+    assert quint([True, True, False]).status == UNRESOLVED
+
+
+def test_fig9_search_rows_reach_every_status(tmp_path):
+    """The search row is computed, not a claim: found and confirmed by the p family's
+    states (reproduced), found on one discretisation (unresolved), the family shows every
+    found state unstable (not reproduced), none found by both methods (not reproduced), by
+    one (unresolved)."""
+    from wrinkle.verify.multistability import search_status
+    from wrinkle.verify.report import Row as R
+
+    homotopy = _state("dents every 5 at 2.5", "period-quintupling", 0, "period-quintupling")
+    deflated = {**homotopy, "shape": "deflation, ...", "method": "deflation"}
+    d = {"search": [homotopy, deflated], "deflation_searches": 3}
+    fam_row = lambda st: R("m.L5.states.x.find0.stable", "q", "yes", "yes", st, "mesh")  # noqa: E731
+    assert search_status(d, [homotopy], [fam_row(REPRODUCED)], 4)[0] == REPRODUCED
+    assert search_status(d, [homotopy], [], 4)[0] == UNRESOLVED
+    assert search_status(d, [homotopy], [fam_row(UNRESOLVED)], 4)[0] == UNRESOLVED
+    assert search_status(d, [homotopy], [fam_row(DIFFERS)], 4)[0] == NOT_REPRODUCED
+    status, why = search_status(d, [], [], 4)
+    assert status == NOT_REPRODUCED and "none found by homotopy and deflation" in why
+    status, why = search_status({"search": [homotopy]}, [], [], 4)
+    assert status == UNRESOLVED and "only homotopy search ran" in why
+
+
+def test_fig9_nudging_is_decided_per_traction():
+    from wrinkle.verify.multistability import nudging_row
+
+    def nud(delta, lands, corr=0.9):
+        return {
+            "shape": "s",
+            "target": "t",
+            "delta": delta,
+            "lands": lands,
+            "corr_target": corr,
+            "corr_natural": 0.1,
+        }
+
+    def row(*n):
+        return nudging_row(5.0, "s", {"nudging": list(n), "runtime_s": 1.0}, 4)
+
+    r = row(nud(0.002, False), nud(0.005, True))
+    assert r.status == REPRODUCED and r.ours == "lands from traction 0.005 mu_s"
+    assert "0.002 mu_s: does not land" in r.note and "0.005 mu_s: lands" in r.note
+    assert row(nud(0.002, False), nud(0.005, False)).status == NOT_REPRODUCED
+    # the imperfect loading at 0.005 did not reach the target's growth: undecided
+    r = row(nud(0.002, False), nud(0.005, False, float("nan")))
+    assert r.status == UNRESOLVED and "0.005 mu_s: undecided" in r.note
+
+
+def test_fig9_search_states_on_the_family_can_differ():
+    """A search state the p family's two finest members find with its pattern and never
+    stable: the scene's stable state is the mesh's (differs); a follow stopped by its
+    budget is checked one-sided against where the search stopped."""
+    from wrinkle.verify.multistability import _past_the_stop, _state_status
+    from wrinkle.verify.report import Row as R
+
+    s = {"verdict": "stable", "pattern": "p5", "member_pattern": ["p5"] * 3, "found": [1, 1, 1]}
+    assert _state_status(s) == REPRODUCED
+    s.update(verdict=UNRESOLVED, found=[True, False, False])
+    assert _state_status(s) == DIFFERS
+    s.update(member_pattern=["p5", None, "p5"])
+    assert _state_status(s) == UNRESOLVED
+
+    def stop(end, ext, at):
+        row = R("x", "q", "-", "-", UNRESOLVED, "mesh", tol=1e-2)
+        q = {"g_f_extrapolated": ext, "error_bar": 1e-5}
+        _past_the_stop(row, end, at, q, "its step budget")
+        return row.status
+
+    assert stop("to", 0.190, 0.189) == REPRODUCED  # the family's end beyond the stop
+    assert stop("to", 0.170, 0.189) == DIFFERS  # it ends where the search saw it stable
+    assert stop("to", 0.18713, 0.189) == UNRESOLVED  # on the tolerance's edge
+    assert stop("from", 0.150, 0.155) == REPRODUCED
+    assert stop("from", 0.170, 0.155) == DIFFERS
 
 
 def test_fig9_helpers():
@@ -858,7 +999,7 @@ def test_fig9_rows_take_the_union_of_both_searches_with_each_states_method(tmp_p
         r.id: r
         for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
     }
-    assert rows["multistability.L7.blocks_4+3"].ours == "yes"
+    assert rows["multistability.L7.blocks_4+3"].ours == "yes (level 4 only)"
     search = rows["multistability.L7.search"]
     assert "blocks 4+3 (deflation, stable 0.1540-0.1700)" in search.ours
     assert "1 dent patterns, 1 states found by deflation" in search.quantity
@@ -901,3 +1042,26 @@ def test_fig9_search_row_names_both_methods_and_the_coarser_deflated_search(tmp_
     assert "homotopy 1200 s, deflation 400 s (33 deflated searches, 1965 factorisations)" in (
         search.note
     )
+
+
+def test_a_family_converges_only_where_its_bars_resolve_the_order_of_the_points():
+    """The bar excludes the other outcome: the two finest members within 1 % of each other
+    at every point up to the verdict's, and the neighbouring points' bars smaller than the
+    gap between them (the stretch between B2 and B3 that a doubling verdict is about)."""
+    from wrinkle.verify.path import family_converged
+
+    c = _family(10.0, 1.0, [(1, 1, 0)])
+    assert family_converged(c, 2) and family_converged(c, 3)
+    pts = c["summary"]["points"]
+    # B3 0.2 % above B2, each with a 0.3 % bar: the order of B2 and B3 is not resolved
+    pts[2]["g_f"] = [0.2004 * 1.006, 0.2004 * 1.003, 0.2004]
+    assert family_converged(c, 1) and not family_converged(c, 2)
+    # a larger gap resolves it
+    pts[2]["g_f"] = [0.21 * 1.006, 0.21 * 1.003, 0.21]
+    assert family_converged(c, 2)
+    # the two finest find different modes, or 2 % apart: not converged
+    pts[1]["mode"] = ["period-doubling"] * 2 + ["anti-symmetric"]
+    assert not family_converged(c, 2)
+    pts[1]["mode"] = ["period-doubling"] * 3
+    pts[1]["g_f"] = [0.2, 0.204, 0.2]
+    assert not family_converged(c, 2)

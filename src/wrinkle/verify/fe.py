@@ -20,6 +20,7 @@ from wrinkle.verify.report import (
     by_agreement,
     by_verdict,
     error_row,
+    fmt,
     printed_tolerance,
     value_row,
 )
@@ -157,10 +158,27 @@ def _nominal(g):
     return nominal_strain(g)
 
 
+def _with_other_width(at_paper, at_ours, width):
+    """One finding per Table 2 quantity: the row on the paper's width (the model the paper
+    computed), with the same quantity on our width ``L = 4 L_crw`` (``width``, from our exact
+    L_crw) as its evidence in the note, not a row of its own."""
+    at_paper.id = at_paper.id.replace(".paper_width", "")
+    at_paper.note += (
+        f"; on our width L/h_f = {width:.4f} (4 x our exact L_crw): {fmt(at_ours.ours)}, "
+        f"{at_ours.status}"
+        + (
+            ""
+            if at_ours.status == at_paper.status
+            else " (the width difference changes the status)"
+        )
+    )
+    return at_paper
+
+
 def table2_rows(pv, ds):
-    """Table 2 on our width L = 4 L_crw (the paper's construction, from our exact L_crw),
-    a row comparing that width with the paper's, and the same comparison on the paper's width
-    (a second, labelled comparison)."""
+    """Table 2: a row comparing our width L = 4 L_crw (the paper's construction, from our
+    exact L_crw) with the paper's, then per quantity one row on the paper's width (the model
+    the paper computed; where the dataset has it), with our width's value as its evidence."""
     rows = []
     for i, p in enumerate(pv["table2"]):
         rg = p["growth_ratio"]
@@ -180,9 +198,13 @@ def table2_rows(pv, ds):
                 "location of a smooth minimum to sqrt(eps)",
             )
         )
-        rows += _table2_width_rows(p, ds, i, "", "our width")
+        ours_w = _table2_width_rows(p, ds, i, "", "our width")
+        if "g_f_paper_width" in ds:
+            paper_w = _table2_width_rows(p, ds, i, "_paper_width", "the paper's width")
+            rows += [_with_other_width(a, b, L) for a, b in zip(paper_w, ours_w, strict=True)]
+        else:
+            rows += ours_w
         rows.append(_strains_row(p, f"fe.table2.rg{rg:g}"))
-        rows += _table2_width_rows(p, ds, i, "_paper_width", "the paper's width")
     rel = np.concatenate(
         [
             (ds["g_f" + s].values / ds["g_f_exact" + s].values - 1).ravel()

@@ -11,14 +11,15 @@ import numpy as np
 from wrinkle.phase import PERIOD_NAMES, TIED
 from wrinkle.verify.path import load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
-    CLAIM,
     DIFFERS,
+    FAMILY_MEMBERS,
     NOT_REPRODUCED,
     REPRODUCED,
     UNRESOLVED,
     Row,
+    by_family_verdict,
     by_verdict,
-    decided,
+    family_decided,
     yes_no,
 )
 
@@ -328,6 +329,22 @@ def with_family(levels, mesh, fam, name):
     return out, (3, mesh)
 
 
+#: why a Fig 9 state's row is unresolved without a p family at its width
+UNDECIDED_WITHOUT_FAMILY = (
+    "decided only by a converged refinement family (the p family at this width, "
+    "config/scenes/paper-on-demand.yaml): the 16-node levels' agreement is not a finding; "
+)
+
+
+def family_members(fam, name):
+    """The keys ``(p, level)`` of the p family's members (``fam``; None: none) that give a
+    verdict on the states of pattern ``name`` (:func:`family_flags`): the discretisations
+    :func:`wrinkle.verify.report.by_family_verdict` decides over."""
+    if fam is None:
+        return []
+    return [k for k, v in family_flags(fam, name).items() if v is not None]
+
+
 def _scene_tie(d, origin, mode):
     """The scene's own tie at ``origin`` whose other child meets ``mode`` (None if none)."""
     return next(
@@ -485,7 +502,7 @@ def state_rows(w, st, mesh):
     for s in st["states"]:
         rid = state_id(w, s)
         what = f"the {s['pattern']} state of the search ({s['shape']})"
-        status = REPRODUCED if s["verdict"] == "stable" else UNRESOLVED
+        status = _state_status(s)
         rows.append(
             Row(
                 f"{rid}.stable",
@@ -530,18 +547,129 @@ def state_rows(w, st, mesh):
                 ref_resolution=step or 0.0,
             )
             if reason not in SEARCH_ENDS and q["g_f_extrapolated"] is not None:
-                # the search's follow stopped before the stretch ended: no reference value
-                row.status = CLAIM
-                row.note += (
-                    f"; the search's stretch stops here for {reason or 'its step budget'} "
-                    "(not an end of it): no reference to compare"
-                )
+                _past_the_stop(row, end, s[f"search_g_f_{end}"], q, reason, step or 0.0)
             rows.append(row)
     return rows
 
 
 #: why a search's stable stretch ends where its end is one (the others: its follow stopped)
 SEARCH_ENDS = ("stability lost", "restabilised")
+
+
+def _state_status(s):
+    """A search state followed on the p family (``s``): reproduced where the two finest
+    members find it stable somewhere with the search's pattern; differs where both find the
+    state with that pattern and never stable (the scene's stable state is the mesh's); else
+    unresolved (a member that does not find it from the transferred state does not show it
+    absent)."""
+    if s["verdict"] == "stable":
+        return REPRODUCED
+    pats, found = s["member_pattern"][-2:], s["found"][-2:]
+    if len(pats) == 2 and all(p == s["pattern"] for p in pats) and not any(found):
+        return DIFFERS
+    return UNRESOLVED
+
+
+def _past_the_stop(row, end, stop, q, reason, step=0.0):
+    """A stable stretch's end where the search's follow stopped before it (``reason``: its
+    step budget, a failed step), not at an end: the search saw the state stable up to
+    ``stop``, so the family's end must lie beyond it, within the row's tolerance (``to``: at
+    or above, ``from``: at or below). Reproduced where the family's value +- bar does,
+    differs where it lies wholly on the wrong side (the family ends the stretch where the
+    search still found it stable), else unresolved. Tolerance as
+    :func:`wrinkle.verify.path.family_value_row`'s: the relative one or the search's
+    continuation ``step`` there, the larger."""
+    ext, bar = q["g_f_extrapolated"], q["error_bar"] * abs(q["g_f_extrapolated"])
+    tol = max(row.tol * abs(ext), step)
+    short = (stop - ext) if end == "to" else (ext - stop)  # > 0: on the wrong side
+    if short + bar <= tol:
+        row.status = REPRODUCED
+    elif short - bar > tol:
+        row.status = DIFFERS
+    else:
+        row.status = UNRESOLVED
+    row.reference = f"beyond {stop:.6f}"
+    row.error = -short / ext
+    side = "at or above" if end == "to" else "at or below"
+    row.note += (
+        f"; the search's stretch stops at {stop:.6f} for {reason or 'its step budget'}, not "
+        f"at an end of it: the family's end must lie {side} that (one-sided, within the "
+        "tolerance)"
+    )
+
+
+def search_methods(d):
+    """The searches that ran in the run ``d``: ``homotopy`` (dent layouts), ``deflation``."""
+    srch = d.get("search", [])
+    out = ["homotopy"] if any(by_homotopy(f) for f in srch) else []
+    if d.get("deflation_searches") or any(not by_homotopy(f) for f in srch):
+        out.append("deflation")
+    return out
+
+
+def search_status(d, new, st_rows, mesh):
+    """``(status, why)`` of a search row against the paper's claim that stable states exist
+    off the natural path. States found (``new``): reproduced where the p family (``st_rows``,
+    :func:`state_rows`) finds one of them stable with its pattern, not reproduced where it
+    shows every one unstable, else unresolved (one discretisation, or the 16-node levels'
+    agreement, is not a finding). None found: not reproduced after both methods (a search
+    cannot prove absence: never ``differs``), unresolved after one."""
+    ran = search_methods(d)
+    if not new:
+        if len(ran) == 2:
+            return NOT_REPRODUCED, (
+                f"none found by {' and '.join(ran)} on level {mesh} (a search cannot prove "
+                "absence); "
+            )
+        return UNRESOLVED, f"none found, but only {' and '.join(ran) or 'no'} search ran; "
+    verdicts = [r.status for r in st_rows if r.id.endswith(".stable")]
+    if REPRODUCED in verdicts:
+        return REPRODUCED, "the p family finds a state of the search stable (rows cited); "
+    if verdicts and all(v == DIFFERS for v in verdicts):
+        return NOT_REPRODUCED, "the p family finds every state of the search unstable; "
+    return UNRESOLVED, (
+        f"found by {' and '.join(ran)} on level {mesh}; "
+        + ("the p family does not decide them; " if verdicts else UNDECIDED_WITHOUT_FAMILY)
+    )
+
+
+def nudging_row(w, shape, d, mesh):
+    """Modal nudging of one dent layout (``shape``) at width ``w``, decided per traction:
+    at each, the imperfect loading lands on the target state (removing the imperfection at
+    ``g*`` returns it), does not land, or is undecided (the imperfect loading did not reach
+    the target's growth). Reproduced where one traction lands; unresolved where none lands
+    and one is undecided; not reproduced where every traction's loading ends elsewhere (on
+    the one discretisation ``mesh``: never ``differs``)."""
+    nud = [n for n in d["nudging"] if n["shape"] == shape]
+
+    def outcome(n):
+        if n["lands"]:
+            return "lands"
+        return "undecided" if not np.isfinite(n["corr_target"]) else "does not land"
+
+    got = {n["delta"]: outcome(n) for n in nud}
+    landed = [t for t, o in got.items() if o == "lands"]
+    if landed:
+        status, ours = REPRODUCED, f"lands from traction {min(landed):g} mu_s"
+    elif "undecided" in got.values():
+        status, ours = UNRESOLVED, "undecided"
+    else:
+        status, ours = NOT_REPRODUCED, "does not land"
+    return Row(
+        f"{_w_id(w)}.nudging.{shape.replace(' ', '_')}",
+        f"modal nudging, L = {w:g} L_crw: a dent imperfection ({shape}) steers the "
+        f"loading path onto the stable {nud[0]['target']} state off the natural path",
+        "the paper's idea (Sec 5.3): it steers",
+        ours,
+        status,
+        runtime_s=d["runtime_s"],
+        note=f"level {mesh}; per traction (ascending, up to the first that lands): "
+        + "; ".join(
+            f"{n['delta']:g} mu_s: {got[n['delta']]} (corr target {n['corr_target']:.3f} / "
+            f"natural {n['corr_natural']:.3f})"
+            for n in nud
+        ),
+    )
 
 
 def _family_range(st, f):
@@ -570,14 +698,14 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
     """Fig 9 rows. ``paths``: the runs ``.../width~W.json`` on mesh level ``mesh``;
     ``checks``: the loading path of the same widths on other levels
     (``.../width~W/mesh~K.json``); ``search_checks``: searches repeated on other levels
-    (``.../width~W/mesh~K/blocks~B.json``). A paper pattern is decided over the levels that
-    looked for it (:func:`pattern_levels`, :func:`wrinkle.verify.report.by_verdict`): a
-    search that does not find a state cannot prove it absent, so a pattern not found on any
-    level is ``not reproduced``, found on one of the two finest only ``unresolved``.
-    ``families``: the p families at the widths (``wrinkle convergence --tie-states``): their
-    rows (:func:`family_rows`), and their members' verdicts on the states the ties' other
-    children meet join the levels (:func:`family_flags`; level 3 at p = 4, 5 is finer than
-    the scene's level 4 at p = 3). ``states``: the search's states followed on the p family
+    (``.../width~W/mesh~K/blocks~B.json``). A paper pattern is decided by a refinement
+    family only (:func:`wrinkle.verify.report.by_family_verdict`): ``families``, the p
+    families at the widths (``wrinkle convergence --tie-states``), whose members' verdicts on
+    the states the ties' other children meet (:func:`family_flags`) join the levels that
+    looked for it (:func:`pattern_levels`); the two finest decide. A search that does not
+    find a state cannot prove it absent: a pattern neither of them finds is ``not
+    reproduced``; without a family (the 16-node levels alone) ``unresolved``. The families'
+    own rows: :func:`family_rows`. ``states``: the search's states followed on the p family
     (``wrinkle search-states``), their rows (:func:`state_rows`) and their ranges in the
     search's row."""
     ms = pv["multistability"]
@@ -612,16 +740,21 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
             levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
             levels, scene_key = with_family(levels, mesh, fam, name)
             label = f"{name} (adjacent quadrupling + tripling)" if "+" in name else name
-            status = by_verdict(True, levels, can_differ=False)
+            family = family_members(fam, name)
+            status = by_family_verdict(True, levels, family, can_differ=False)
             found_here = bool(levels.get(scene_key))
             why = "" if found_here else f"not found stable: {why_not_stable(d, name, w)}; "
+            if status == UNRESOLVED and len(family) < FAMILY_MEMBERS:
+                why += UNDECIDED_WITHOUT_FAMILY
             rows.append(
                 Row(
                     f"{_w_id(w)}.{name.replace(' ', '_')}",
                     f"multistability, L = {w:g} L_crw: stable {label}",
                     "yes",
-                    # with the family: the two finest discretisations' verdict
-                    ("yes" if found_here else "no") if fam is None else yes_no(decided(levels)),
+                    # with the family: the two finest members' verdict
+                    f"{'yes' if found_here else 'no'} (level {mesh} only)"
+                    if len(family) < FAMILY_MEMBERS
+                    else yes_no(family_decided(levels, family)),
                     status,
                     runtime_s=d["runtime_s"],
                     evidence=["#" + r.id for r in check_rows + fam_rows],
@@ -638,24 +771,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
             )
         rows += fam_rows + st_rows
         for shape in sorted({n["shape"] for n in d.get("nudging", [])}):
-            nud = [n for n in d["nudging"] if n["shape"] == shape]
-            landed = [n["delta"] for n in nud if n["lands"]]
-            rows.append(
-                Row(
-                    f"{_w_id(w)}.nudging.{shape.replace(' ', '_')}",
-                    f"modal nudging, L = {w:g} L_crw: a dent imperfection ({shape}) steers the "
-                    f"loading path onto the stable {nud[0]['target']} state off the natural path",
-                    "the paper's idea (Sec 5.3): it steers",
-                    f"lands from traction {min(landed):g} mu_s" if landed else "does not land",
-                    REPRODUCED if landed else NOT_REPRODUCED,
-                    runtime_s=d["runtime_s"],
-                    note="; ".join(
-                        f"traction {n['delta']:g}: lands {n['lands']}, corr target "
-                        f"{n['corr_target']:.3f} / natural {n['corr_natural']:.3f}"
-                        for n in nud
-                    ),
-                )
-            )
+            rows.append(nudging_row(w, shape, d, mesh))
         srch = d.get("search", [])
         if srch:
             keep = {(s["shape"], s["g_f_from"]) for s in d["stable_off_observable_path"]}
@@ -664,6 +780,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                 for f in srch
                 if f["new"] and f.get("stable_pattern") and (f["shape"], f["g_f_from"]) in keep
             ]
+            status, why = search_status(d, new, st_rows, mesh)
             rows.append(
                 Row(
                     f"{_w_id(w)}.search",
@@ -679,10 +796,10 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                         for f in new
                     )
                     or "none",
-                    CLAIM,
+                    status,
                     runtime_s=d["runtime_s"],
                     evidence=["#" + r.id for r in st_rows if r.id.endswith(".stable")],
-                    note="the paper names no states to compare beyond the rows above; "
+                    note=why
                     + (f"cost: {_costs(d)}; " if _costs(d) else "")
                     + "; ".join(
                         f"{f['shape']}: "

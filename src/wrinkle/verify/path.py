@@ -283,19 +283,29 @@ def verdict_of(levels, family):
 
 def family_converged(c, n_points):
     """Whether the p family entry ``c`` (:func:`convergence_evidence`) shows convergence up
-    to its ``n_points``-th observable point: there, its two finest members find the same
-    instability at growths within :data:`CONVERGENCE_TOL` of each other (their difference is
-    the bar of the finest)."""
-    points = c["summary"].get("points", [])[:n_points]
+    to its ``n_points``-th observable point, with a bar that excludes the other outcome:
+    there, its two finest members find the same instability at growths within
+    :data:`CONVERGENCE_TOL` of each other (their difference is the bar of the finest), and
+    the bars of neighbouring points (up to the next one, whose place ends the stretch the
+    verdict is about) are smaller than the gap between them: the order of the events, which
+    decides a branch's stability between them, is resolved."""
+    points = c["summary"].get("points", [])
     if len(c["members"]) < 3 or len(points) < n_points:
         return False
-    for q in points:
+    bars = []
+    for q in points[:n_points]:
         (a, b), (ma, mb) = q["g_f"][-2:], q["mode"][-2:]
         if a is None or b is None or ma != mb:
             return False
         if not abs(b - a) <= CONVERGENCE_TOL * abs(b):  # (a NaN growth: not converged)
             return False
-    return True
+        bars.append((b, abs(b - a)))
+    nxt = points[n_points]["g_f"][-2:] if len(points) > n_points else None
+    if nxt is not None and None not in nxt:
+        bars.append((nxt[1], abs(nxt[1] - nxt[0])))
+    return all(
+        abs(g2 - g1) > e1 + e2 for (g1, e1), (g2, e2) in zip(bars[:-1], bars[1:], strict=True)
+    )
 
 
 def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
@@ -929,8 +939,9 @@ def path_accuracy_rows(ds, cfg):
                 spread,
                 spread,
                 1e-6,
-                against="reference",
-                note="pinpointing to 1e-10 relative makes the located points step-independent",
+                against="mesh",
+                note="pinpointing to 1e-10 relative makes the located points step-independent; "
+                "the same method at other steps (not an independent second method)",
             )
         )
     return rows

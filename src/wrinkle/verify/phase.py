@@ -18,7 +18,6 @@ from wrinkle.verify.report import (
     REPRODUCED,
     UNRESOLVED,
     Row,
-    by_value,
     printed_tolerance,
     value_row,
     worst,
@@ -118,14 +117,16 @@ def _point_evidence(points, kind, known, key):
     return ev
 
 
-def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=(), c1=None):
+def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=None, c1=None):
     """Fig 7(a): the stiffness ratios above which each stable pattern is observed at r_g = 1.
     The claim "stable X above T" is decided at every computed ratio (above T: X stable; below:
     not), over the levels the level check has there (:func:`by_verdict`); the row takes the
     worst (:func:`wrinkle.verify.report.worst`). ``c1``: ``(mu_c1, error bar, resolution)``
-    of the c1 sign change, the sharper second method for the sinusoidal onset: its value
-    decides that row where the FE points outside the resolution agree with it."""
+    of the c1 sign change, the sharper second route to the sinusoidal onset: where the FE
+    points outside its resolution agree with it, the FE onset becomes evidence of the sign
+    change's row (:func:`_sinusoidal_by_c1`)."""
     pu = pv["phase_uniform_growth"]
+    known = known or {}
     rows = []
     for kind, phase in PHASE_OF_VERDICT.items():
         paper = pu[THRESHOLD_KEYS[kind]]
@@ -163,29 +164,37 @@ def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=(), c1=None):
             note=note,
         )
         if kind == "sinusoidal" and c1 is not None:
-            row = _sinusoidal_by_c1(row, paper, c1, cases, points)
-        rows.append(row)
+            row = _sinusoidal_by_c1(row, c1, cases, known)
+        if row is not None:
+            rows.append(row)
     return rows
 
 
-def _sinusoidal_by_c1(row, paper, c1, cases, points):
-    """The sinusoidal onset decided by the c1 sign change (value +- error bar against the
-    paper's printed digits) where every FE point outside the resolution agrees with it;
-    unresolved where one does not (the two methods disagree)."""
-    mu_c1, bar, res = c1
+def _sinusoidal_by_c1(row, c1, cases, known):
+    """The FE onset of the stable sinusoid against the c1 sign change, the same threshold by
+    a second, sharper route (``known``'s row ``c1.sign_change_scene_nu`` holds the finding
+    against the paper's value). Where every FE point outside the sign change's resolution
+    agrees with it, the FE onset is evidence of that row, not a finding of its own: its
+    bracket goes into that row's note and evidence and None is returned. Where one does not,
+    the two routes disagree: the row is returned ``unresolved``."""
+    mu_c1, _, res = c1
     far = [(m, has) for m, _, has in cases if res is None or abs(m / mu_c1 - 1) > res]
     agree = all(has == (m > mu_c1) for m, has in far)
-    tol = printed_tolerance(paper)
-    row.ours = f"{mu_c1:.5f} (c1 sign change; FE onset {row.ours})"
-    row.error, row.error_bar, row.tol = mu_c1 - paper, bar, tol
-    row.status = by_value(paper, mu_c1, tol, bar) if agree else UNRESOLVED
-    row.evidence = ["#c1.sign_change_scene_nu"] + row.evidence
+    within = "" if res is None else f" outside its resolution ({res:.1%})"
+    target = known.get("c1.sign_change_scene_nu")
+    if agree and target is not None:
+        target.note += (
+            f"; Fig 7(a): the FE explorations put the onset of the stable sinusoid {row.ours} "
+            f"and agree with the sign change{within} ({row.note})"
+        )
+        target.evidence += [e for e in row.evidence if e not in target.evidence]
+        return None
+    row.status = UNRESOLVED if not agree else row.status
+    row.evidence = ["#c1.sign_change_scene_nu"] * (target is not None) + row.evidence
     row.note = (
-        f"FE points {'agree' if agree else 'disagree'} with the c1 sign change outside its "
-        f"resolution ({res:.1%}); "
-        if res is not None
-        else ""
-    ) + row.note
+        f"the c1 sign change {mu_c1:.5f}: the FE points "
+        f"{'agree' if agree else 'disagree'} with it{within}; " + row.note
+    )
     return row
 
 
