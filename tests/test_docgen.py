@@ -82,7 +82,17 @@ def test_a_recorded_run_feeds_the_glance_the_rows_and_the_cost(tmp_path):
     assert "| 3 | `phase.differential.kink.mu10` | Fig 8 kink | 6.055 | 6.059 |" in text
     cost = (rec / "README.md").read_text()
     assert "3 jobs" in cost and "| `fe_width` | 2 | 16 |" in cost
+    assert "built again" not in cost
     assert docgen.run(write=False, root=tmp_path) == ([], [])
+    # a report built again from the run's outputs by a later commit says so
+    import xarray as xr
+
+    ds = xr.load_dataset(rec / "verification.nc")
+    ds.attrs["git_commit"] = "f" * 40
+    ds.to_netcdf(rec / "verification.nc")
+    docgen.run(write=True, root=tmp_path)
+    cost = (rec / "README.md").read_text()
+    assert "Its report was built again from this run's outputs at commit `ffffffffffff`" in cost
 
 
 def test_a_block_without_rows_says_so_and_an_unknown_block_is_an_error(tmp_path):

@@ -198,6 +198,14 @@ def gen_report_rows(root: Path, scene: str, pattern: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _report_commit(path):
+    """The commit that wrote a report dataset (its ``git_commit`` attribute; None if none)."""
+    import xarray as xr
+
+    with xr.open_dataset(path) as ds:
+        return ds.attrs.get("git_commit")
+
+
 def gen_run_cost(root: Path, scene: str, top: str | None = None) -> str:
     """The run record's headline and its job groups by job time (the ``top`` largest, the
     rest summed, where ``top`` is given)."""
@@ -210,6 +218,14 @@ def gen_run_cost(root: Path, scene: str, top: str | None = None) -> str:
         f"{rec['wall_s'] / 60:.1f} min wall on {rec['cores']} cores ({rec['cpu_model']}), "
         f"{rec['job_s_in_scene'] / 60:.1f} min of job time; `{rec.get('command') or 'snakemake'}`."
     )
+    report = scene_dir(scene, root) / "verification.nc"
+    by = _report_commit(report) if report.is_file() else None
+    if by and by != rec["git_commit"]:
+        head += (
+            f" Its report was built again from this run's outputs at commit `{by[:12]}` "
+            "(`snakemake --forcerun verify`: the same computed results, the later rules of "
+            "`wrinkle.verify`, CHANGELOG.md)."
+        )
     lines = [head, "", "| jobs | count | job time [s] |", "|---|---|---|"]
     groups = sorted(rec["groups"].items(), key=lambda kv: -kv[1]["job_s"])
     shown = groups if top is None else groups[: int(top)]
