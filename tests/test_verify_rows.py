@@ -12,7 +12,6 @@ import pytest
 import xarray as xr
 
 from wrinkle.verify.report import (
-    CLAIM,
     DIFFERS,
     NOT_REPRODUCED,
     REPRODUCED,
@@ -1065,3 +1064,86 @@ def test_a_family_converges_only_where_its_bars_resolve_the_order_of_the_points(
     pts[1]["mode"] = ["period-doubling"] * 3
     pts[1]["g_f"] = [0.2, 0.204, 0.2]
     assert not family_converged(c, 2)
+
+
+def _path_accuracy_ds():
+    """The path accuracy study at one point: levels 3 and 4 (the finest, ds factor 0.5)."""
+    g_b2 = np.array([[0.1199, 0.23305], [0.1199, 0.23160]])
+    return xr.Dataset(
+        {
+            "level": (("setting",), [3, 4]),
+            "ds_factor": (("setting",), [1.0, 0.5]),
+            "runtime": (("setting",), [6.4, 30.0]),
+            "g_f": (("setting", "point"), g_b2),
+            "rel_err": (("setting", "point"), g_b2 / g_b2[1] - 1.0),
+            "rel_err_b1_exact": (("setting",), [2.4e-5, 1e-6]),
+        },
+        attrs={
+            "mu_ratio": 10.0,
+            "growth_ratio": 1.0,
+            "width_over_lcrw": 2.0,
+            "reference": "level 4, ds factor 0.5",
+        },
+    )
+
+
+def test_the_path_accuracy_b2_row_is_against_the_converged_value_where_one_exists(tmp_path):
+    """Against the ladder's finest member the level-3 B2 error is understated (0.63 %); the
+    infinite bilayer's converged B2 shows the whole error (1.86 %, over the 1 % tolerance)."""
+    from wrinkle.verify.bloch import converged_b2
+    from wrinkle.verify.path import path_accuracy_rows
+
+    ds, cfg = _path_accuracy_ds(), {"path": {"mesh": 3}}
+    alone = next(r for r in path_accuracy_rows(ds, cfg) if r.id == "path.accuracy.b2")
+    assert alone.status == REPRODUCED and "understates" in alone.note
+    conv = (0.22880, 7e-6, "the infinite bilayer's B2 (Bloch)")
+    r = next(r for r in path_accuracy_rows(ds, cfg, conv) if r.id == "path.accuracy.b2")
+    assert r.status == DIFFERS and "relative error +1.86e-02" in r.note
+    near = (0.2320, 7e-6, "x")
+    assert next(r for r in path_accuracy_rows(ds, cfg, near) if r.id.endswith("b2")).status == (
+        REPRODUCED
+    )
+    # the Bloch point's period doubling and bar, found by its point
+    b = xr.Dataset(
+        attrs={
+            "bloch": json.dumps(
+                {
+                    "mu_ratio": 10.0,
+                    "growth_ratio": 1.0,
+                    "period_doubling_g_f": 0.2288,
+                    "error_estimate": 3e-5,
+                }
+            )
+        }
+    )
+    b.to_netcdf(tmp_path / "b.nc")
+    g, bar, _ = converged_b2([str(tmp_path / "b.nc")], 10.0, 1.0)
+    assert g == 0.2288 and bar == pytest.approx(3e-5 * 0.2288)
+    assert converged_b2([str(tmp_path / "b.nc")], 2.5, 1.0) is None
+
+
+def test_the_summary_gives_b2_against_the_converged_value_where_one_exists(tmp_path):
+    from wrinkle.summary import stage_rows
+
+    ds = _path_accuracy_ds()
+    b = xr.Dataset(
+        attrs={
+            "bloch": json.dumps(
+                {
+                    "mu_ratio": 10.0,
+                    "growth_ratio": 1.0,
+                    "period_doubling_g_f": 0.2288,
+                    "error_estimate": 3e-5,
+                }
+            )
+        }
+    )
+    b.to_netcdf(tmp_path / "b.nc")
+    (b2,) = [s for s in stage_rows(path=ds, mesh=3) if s[0].startswith("path: B2")]
+    assert b2[3] == "vs the finest mesh" and b2[2] == pytest.approx(0.23305 / 0.2316 - 1)
+    (b2,) = [
+        s
+        for s in stage_rows(path=ds, mesh=3, bloch=[str(tmp_path / "b.nc")])
+        if s[0].startswith("path: B2")
+    ]
+    assert "converged" in b2[3] and b2[2] == pytest.approx(0.23305 / 0.2288 - 1)

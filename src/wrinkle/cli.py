@@ -1218,6 +1218,12 @@ def cmd_bloch(args):
     option("--path"),
     option("--fe-level", "mesh_level", default=3),
     MESH.but(default=2, help="mesh level of the explorations"),
+    option(
+        "--bloch",
+        nargs="*",
+        default=[],
+        help="Bloch points (wrinkle bloch): the converged B2 of the path's accuracy point",
+    ),
     option("--benchmarks", required=True, help="the scene's benchmarks directory"),
     option("--scene", default="?"),
     OUT_MD,
@@ -1237,6 +1243,7 @@ def cmd_summary(args):
         opt(args.path),
         fe_level=args.fe_level,
         mesh=args.mesh,
+        bloch=args.bloch,
     )
     bench = summary.benchmark_table(args.benchmarks)
     total = summary.write(stages, bench, args.out_md, args.scene)

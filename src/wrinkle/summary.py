@@ -7,7 +7,8 @@ Stages and their error measures (all relative):
 * exact (Stroh) critical state: root/minimiser error vs the tightest solve (max over points);
 * c1 (Koiter, Lagrange degree p): difference to the finest degree (max over points);
 * FE flat-path eigenvalues: vs the exact finite-model (finite-depth Stroh) reference;
-* path following: B1 vs the exact finite-model eigenvalue, B2 vs the finest mesh.
+* path following: B1 vs the exact finite-model eigenvalue, B2 vs the infinite bilayer's
+  converged value where a Bloch point is there, else vs the finest mesh.
 """
 
 from __future__ import annotations
@@ -77,9 +78,14 @@ def benchmark_table(bench_dir):
     return rows
 
 
-def stage_rows(critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree=7, mesh=2):
+def stage_rows(
+    critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree=7, mesh=2, bloch=()
+):
     """``[(stage, setting, error, error measure, run time per evaluation [s], curve)]`` with
-    ``curve = (runtimes, errors)`` of the stage's sweep."""
+    ``curve = (runtimes, errors)`` of the stage's sweep. ``bloch``: Bloch points; where one
+    is at the path study's point, B2's error is against the infinite bilayer's converged
+    period doubling (:func:`wrinkle.verify.bloch.converged_b2`), not the sweep's finest
+    member (which understates it)."""
     out = []
     if critical is not None:
         ex = critical.eps_exact.values
@@ -164,15 +170,24 @@ def stage_rows(critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree
                 )
             )
             if path.sizes["point"] > 1:
-                e2 = np.abs(path.rel_err.values[sel, 1])
+                from wrinkle.verify.bloch import converged_b2
+
+                conv = converged_b2(bloch, path.attrs["mu_ratio"], path.attrs["growth_ratio"])
+                if conv is None:
+                    e2, e2_i = path.rel_err.values[sel, 1], path.rel_err.values[i, 1]
+                    measure = "vs the finest mesh"
+                else:
+                    e2 = path.g_f.values[sel, 1] / conv[0] - 1.0
+                    e2_i = path.g_f.values[i, 1] / conv[0] - 1.0
+                    measure = "vs the converged value (the infinite bilayer's, Bloch)"
                 out.append(
                     (
                         "path: B2 (period doubling)",
                         f"mesh level {mesh}",
-                        float(abs(path.rel_err.values[i, 1])),
-                        "vs the finest mesh",
+                        float(abs(e2_i)),
+                        measure,
                         float(path.runtime.values[i]),
-                        (t, e2),
+                        (t, np.abs(e2)),
                     )
                 )
     return out

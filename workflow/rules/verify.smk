@@ -133,6 +133,7 @@ rule summary:
         c1=rules.accuracy_c1_data.output[0],
         fe=rules.accuracy_fe_data.output[0],
         path=rules.accuracy_path_data.output[0],
+        bloch=BLOCH_FILES,
         # after everything else, so that every benchmark file exists
         done=[rules.verify.output.md]
         + (rules.fig7.output if UNIFORM else [])
@@ -157,6 +158,6 @@ rule summary:
         scene=config["scene"],
     shell:
         "wrinkle summary --critical {input.critical} --c1 {input.c1} --fe {input.fe} "
-        "--path {input.path} --fe-level {params.level} --mesh {params.mesh} "
+        "--path {input.path} --bloch {input.bloch} --fe-level {params.level} --mesh {params.mesh} "
         "--benchmarks {params.bench} --scene {params.scene} --out-md {output.md} "
         "--stem {params.stem} --json > {log} 2>&1"

@@ -133,7 +133,10 @@ def build(paper_values_path, inputs, cfg):
         )
     acc_path = _open(files, "accuracy_path")
     if acc_path is not None:
-        rows += path.path_accuracy_rows(acc_path, cfg)
+        conv = bloch.converged_b2(
+            files.get("bloch", []), acc_path.attrs["mu_ratio"], acc_path.attrs["growth_ratio"]
+        )
+        rows += path.path_accuracy_rows(acc_path, cfg, conv)
     known = {r.id: r for r in rows}
     uniform = _open(files, "phase_uniform")
     if uniform is not None:

@@ -57,6 +57,21 @@ def _label(info):
     return f"mu_f/mu_s = {info['mu_ratio']:g}, r_g = {info['growth_ratio']:g}"
 
 
+def converged_b2(bloch_paths, mu_ratio, growth_ratio):
+    """``(g_f, bar, source)`` of the infinite bilayer's period doubling at ``(mu_ratio,
+    growth_ratio)`` among the Bloch points ``bloch_paths`` (its harmonics/degree/depth
+    families' bar, absolute), or None where no point is there: the converged B2 of an FE
+    model whose width admits ``q = k/2``."""
+    for p in bloch_paths:
+        info, _ = _info(p)
+        if math.isclose(info["mu_ratio"], mu_ratio) and math.isclose(
+            info["growth_ratio"], growth_ratio
+        ):
+            g = float(info["period_doubling_g_f"])
+            return g, float(info["error_estimate"]) * g, "the infinite bilayer's B2 (Bloch)"
+    return None
+
+
 def point_rows(path, nu) -> list[Row]:
     """The rows of one Bloch point that need nothing else."""
     info, ds = _info(path)

@@ -25,6 +25,7 @@ from wrinkle.verify.report import (
     decided,
     error_row,
     family_decided,
+    value_row,
     yes_no,
 )
 
@@ -262,6 +263,14 @@ NO_FAMILY = (
 )
 
 
+#: why a verdict stays unresolved where a p family ran but does not decide it
+NOT_CONVERGED = (
+    "not decided: the p family here does not show convergence up to this verdict's points "
+    "(its two finest members more than 1 % apart or with other modes, or bars that do not "
+    "resolve the order of neighbouring points: wrinkle.verify.path.family_converged)"
+)
+
+
 #: the verdicts on the path beyond B1 (the sinusoid's is decided at B1, converged on every
 #: discretisation: the accuracy study's B1 rows against the exact solution)
 POST_CRITICAL = ("doubling", "after")
@@ -459,7 +468,8 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
             status = verdict_status(claim, levels, family)
             note = f"paper: above {pu[key]}; {describe_levels(levels, kind)}; stop: {d['stop']}"
             if family == ():
-                note = f"{NO_FAMILY}; {note}"
+                here = convergence_at(evidence, m, 1.0) is not None
+                note = f"{NOT_CONVERGED if here else NO_FAMILY}; {note}"
             if kind == "sinusoidal" and c1_res is not None and abs(m / mu_c1 - 1) <= c1_res:
                 status = UNRESOLVED
                 ev = ev + ["#c1.sign_change_scene_nu", "#fe.verdict.all"]
@@ -884,9 +894,11 @@ def _stable(q, d):
     return b["stable"]
 
 
-def path_accuracy_rows(ds, cfg):
-    """The path stage against the exact finite-model eigenvalue (B1) and against its finest
-    mesh / smallest step (B2), at the mesh level the scene's explorations use."""
+def path_accuracy_rows(ds, cfg, converged=None):
+    """The path stage against the exact finite-model eigenvalue (B1) and, for B2, against its
+    converged value ``converged`` = ``(g_f, bar, source)`` where one exists at the point (the
+    infinite bilayer's period doubling, :func:`wrinkle.verify.bloch.converged_b2`), else
+    against its finest mesh / smallest step, at the mesh level the scene's explorations use."""
     level = int(cfg.get("path", {}).get("mesh", 2))
     rows = []
     lev, fac = ds.level.values, ds.ds_factor.values
@@ -915,8 +927,9 @@ def path_accuracy_rows(ds, cfg):
     )
     if ds.sizes["point"] > 1:
         e = float(ds.rel_err.values[i, 1])
-        rows.append(
-            error_row(
+        finest = f"relative; against the finest member ({ds.attrs['reference']}): {e:.2e}"
+        if converged is None:
+            row = error_row(
                 "path.accuracy.b2",
                 f"path: B2 (period doubling) g_f vs finest mesh, smallest step ({where})",
                 0.0,
@@ -925,9 +938,26 @@ def path_accuracy_rows(ds, cfg):
                 1e-2,
                 against="mesh",
                 runtime_s=rt,
-                note=f"relative; reference {ds.attrs['reference']}",
+                note=finest + " (a ladder's finest member understates the error: no "
+                "converged value at this point)",
             )
-        )
+        else:
+            value, bar, source = converged
+            g = float(ds.g_f.values[i, 1])
+            e_conv = g / value - 1.0
+            row = value_row(
+                "path.accuracy.b2",
+                f"path: B2 (period doubling) g_f against its converged value ({where})",
+                value,
+                g,
+                1e-2 * value,
+                bar,
+                against="mesh",
+                runtime_s=rt,
+                note=f"relative error {e_conv:+.2e} against {source} (+- {bar:.1e}); "
+                f"{finest}, which understates it",
+            )
+        rows.append(row)
     steps = np.flatnonzero(lev == lev.max())
     if steps.size > 1:
         spread = float(np.nanmax(np.abs(ds.rel_err.values[steps, :])))
