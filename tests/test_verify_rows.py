@@ -1064,6 +1064,12 @@ def test_a_family_converges_only_where_its_bars_resolve_the_order_of_the_points(
     pts[1]["mode"] = ["period-doubling"] * 3
     pts[1]["g_f"] = [0.2, 0.204, 0.2]
     assert not family_converged(c, 2)
+    # no member reaches a second point (no doubling in the span): B1 decides
+    del pts[1:]
+    assert family_converged(c, 2)
+    # a point the finest member does not reach: not converged
+    pts.append({"name": "B2", "mode": ["period-doubling"] * 3, "g_f": [0.2, 0.2, None]})
+    assert not family_converged(c, 2)
 
 
 def _path_accuracy_ds():

@@ -297,9 +297,11 @@ def family_converged(c, n_points):
     :data:`CONVERGENCE_TOL` of each other (their difference is the bar of the finest), and
     the bars of neighbouring points (up to the next one, whose place ends the stretch the
     verdict is about) are smaller than the gap between them: the order of the events, which
-    decides a branch's stability between them, is resolved."""
+    decides a branch's stability between them, is resolved. Where no member reaches the
+    ``n_points``-th point (the family agrees that the path has no such point in its span,
+    e.g. no period doubling at ``r_g = 0``), the points it has decide."""
     points = c["summary"].get("points", [])
-    if len(c["members"]) < 3 or len(points) < n_points:
+    if len(c["members"]) < 3 or not points:
         return False
     bars = []
     for q in points[:n_points]:
