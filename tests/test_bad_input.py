@@ -45,9 +45,9 @@ def _required(verb, sp, tmp):
     for a in sp._actions:
         if not (a.required or (not a.option_strings and a.dest != "help")):
             continue
-        if a.dest in cli.OUTPUT_ARGS:
+        if a.dest in cli.core.OUTPUT_ARGS:
             val = [str(tmp / f"out_{a.dest}")]
-        elif a.dest in cli.INPUT_FILE_ARGS or a.dest == "inputs":
+        elif a.dest in cli.core.INPUT_FILE_ARGS or a.dest == "inputs":
             val = ["k=" + str(data)] if verb == "verify" else [str(data)]
         elif a.dest == "benchmarks":
             val = [str(tmp)]
@@ -168,13 +168,13 @@ def test_library_refusals_exit_2_with_one_line(tmp_path, capsys):
 
 
 def test_c1_above_the_biot_threshold_is_labelled(capsys):
-    out = cli.cmd_c1(cli.parse(["c1", "--mu-ratio", "10", "--growth-ratio", "6.07"]))
+    out = cli.analytic.cmd_c1(cli.parse(["c1", "--mu-ratio", "10", "--growth-ratio", "6.07"]))
     assert out["critical_mode"] == "biot" and out["supercritical"] is None
     assert out["g_f_cr"] < out["g_f_local"] and "Biot mode is critical" in out["note"]
-    out = cli.cmd_c1(cli.parse(["c1", "--mu-ratio", "10", "--growth-ratio", "1"]))
+    out = cli.analytic.cmd_c1(cli.parse(["c1", "--mu-ratio", "10", "--growth-ratio", "1"]))
     assert out["critical_mode"] == "sinusoidal" and out["supercritical"] is True
     assert not out["nu_beyond_resolved_limit"]
-    out = cli.cmd_c1(
+    out = cli.analytic.cmd_c1(
         cli.parse(["c1", "--mu-ratio", "10", "--growth-ratio", "1", "--nu", "0.4999999"])
     )
     assert out["nu_beyond_resolved_limit"]

@@ -41,4 +41,4 @@ def test_the_bilayer_options_are_declared_once():
         assert len(flags) == len(set(flags)), v.name
         if "--mu-ratio" in flags and "--growth-ratio" in flags:
             mu = next(o for o in v.options if o.flag == "--mu-ratio")
-            assert mu is cli.MU_RATIO
+            assert mu is cli.core.MU_RATIO

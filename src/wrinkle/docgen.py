@@ -83,7 +83,7 @@ def gen_cli(root: Path, parser=None) -> str:
         raise DocsError("the cli block needs the command line's parser: run wrinkle docs")
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     lines = [
-        "Generated from the verb declarations of `wrinkle/cli.py` (`wrinkle VERB --help` prints "
+        "Generated from the verb declarations of `wrinkle/cli/` (`wrinkle VERB --help` prints "
         "the same). Every verb takes `--json` (JSON on stdout), `-q` / `-v` before the verb.",
         "",
     ]

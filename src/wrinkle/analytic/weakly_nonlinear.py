@@ -29,6 +29,7 @@ its smallest eigenvalue) and converges to the exact Stroh value; ``c1`` converge
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from dataclasses import asdict, dataclass
@@ -427,3 +428,52 @@ def transition_point(nu=0.49, res: Resolution = DEFAULT_RES, bracket=(2.0, 30.0)
         )
     m = brentq(h, lo, hi, xtol=xtol, rtol=1e-10)
     return m, c1_boundary(m, nu, res)
+
+
+_SUMMARY_KEYS = (
+    "mu_ratio",
+    "growth_ratio",
+    "nu",
+    "c1",
+    "g_f_cr",
+    "kh_cr",
+    "supercritical",
+    "normalisation",
+    "g_f_cr_discrete",
+    "C4",
+    "dE2_dg",
+    "resolution",
+    "runtime_s",
+)
+
+
+def c1_summary(bilayer: Bilayer) -> dict:
+    """The JSON summary of ``wrinkle c1``: :func:`c1_coefficient` of the sinusoidal branch at
+    the local minimum, labelled with the globally critical mode (``critical_mode``). Above
+    the Biot threshold the Biot mode bifurcates first: ``g_f_cr`` is then the Biot growth and
+    ``supercritical`` None (c1 is not the bilayer's verdict), the sinusoidal branch's values
+    moved to ``g_f_local`` / ``supercritical_local`` with a ``note``.
+    ``nu_beyond_resolved_limit``: ``1 - 2 nu`` below :data:`NU_GAP_RESOLVED` (logged)."""
+    r = c1_coefficient(bilayer)
+    cs = crit.critical_state(bilayer)
+    near = 1 - 2 * bilayer.nu < NU_GAP_RESOLVED
+    if near:
+        logging.getLogger(__name__).warning(
+            "nu = %s: 1 - 2 nu < %g, closer to 1/2 than c1 is resolved (rounding of the "
+            "volumetric terms); c1 may be off by more than 1e-4 relative",
+            bilayer.nu,
+            NU_GAP_RESOLVED,
+        )
+    out = {k: getattr(r, k) for k in _SUMMARY_KEYS}
+    out["critical_mode"] = cs.mode
+    out["nu_beyond_resolved_limit"] = near
+    if cs.mode == "biot":
+        out["g_f_local"] = out.pop("g_f_cr")
+        out["supercritical_local"] = out.pop("supercritical")
+        out["g_f_cr"] = cs.g_f_cr
+        out["supercritical"] = None
+        out["note"] = (
+            f"above the Biot threshold: the Biot mode is critical at g_f = {cs.g_f_cr:.6g}, "
+            f"below the local minimum {r.g_f_cr:.6g}; c1 describes the sinusoidal branch there"
+        )
+    return out

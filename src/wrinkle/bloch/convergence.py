@@ -107,6 +107,44 @@ class BlochAnalysis:
         out["families"] = [f.to_dict() for f in self.families]
         return out
 
+    def summary(self) -> dict:
+        """The JSON summary of ``wrinkle bloch`` (:data:`SUMMARY_KEYS`, then the refinement
+        families)."""
+        d = self.to_dict()
+        return {**{k: d[k] for k in SUMMARY_KEYS}, "families": d["families"]}
+
+
+#: the keys of :meth:`BlochAnalysis.summary`, in its order
+SUMMARY_KEYS = (
+    "mu_ratio",
+    "growth_ratio",
+    "nu",
+    "g_f_cr",
+    "g_f_cr_exact",
+    "kh_cr",
+    "period_doubling_g_f",
+    "period_doubling_centre",
+    "period_doubling_g_f_classes",
+    "period_doubling_stable_to",
+    "period_doubling_amplitude",
+    "first_instability_g_f",
+    "first_instability_q_over_k",
+    "first_instability_mode",
+    "quadrupling_g_f",
+    "side_band_g_f",
+    "side_band_q_over_k",
+    "map_error_at_half",
+    "map_error_refined",
+    "map_resolution",
+    "refined_boundary",
+    "c1_branch",
+    "c1_branch_spread",
+    "error_estimate",
+    "converged",
+    "resolution",
+    "runtime_s",
+)
+
 
 def analyse(
     bilayer: Bilayer,

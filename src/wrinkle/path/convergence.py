@@ -25,6 +25,7 @@ mode) a tie whose fates differ is never resolved.
 from __future__ import annotations
 
 import copy
+import logging
 import math
 import os
 import time
@@ -35,6 +36,8 @@ from wrinkle.path.families import CANONICAL, MEMBERS, Member, family
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 from wrinkle.phase import TIED, UNRESOLVED, tied_labels
 from wrinkle.refinement import study_family
+
+logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,7 @@ def run_member(point: Point, member: Member) -> dict:
     """One member's observable path: its points and their branches' verdicts, dofs, time."""
     from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.explore import explore
+    from wrinkle.path.formats import member_summary
 
     loc, _, model, prob = exploration_problem(
         point.bilayer,
@@ -78,42 +82,17 @@ def run_member(point: Point, member: Member) -> dict:
         log=None,
         tie_states=point.tie_states,
     )
-    return {
-        "dofs": model.ndof,
-        "runtime_s": time.perf_counter() - t0,
-        "stop": ex.stop,
-        "ties": ex.ties,
-        "observable_path": [
-            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable
-        ],
-        "observable_path_kept": [
-            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in ex.observable_kept
-        ],
-        "points": [
-            {
-                "name": r.label,
-                "g_f": r.g_f,
-                "mode": r.mode,
-                "waves": r.waves,
-                "kind": r.kind,
-                "stable_branch": r.stable_branch,
-                "fold_g_f": r.fold_g_f,
-                "restabilises_g_f": r.restabilises_g_f,
-            }
-            for r in ex.points
-            if r.on_observable_path
-        ],
-    }
+    return member_summary(ex, model, time.perf_counter() - t0)
 
 
 def _run(args):
     return run_member(*args)
 
 
-def member_run(point: Point, label: str) -> dict:
+def member_run(point: Point, label: str, log=False) -> dict:
     """One member's run (:func:`run_member`) with what identifies it (the member and the
     point), JSON-ready: a job of its own (``wrinkle convergence --member``), combined into
-    a family by :func:`study` (``runs``)."""
+    a family by :func:`study` (``runs``). ``log``: one line with its points."""
     from dataclasses import asdict
 
     if label not in MEMBERS:
@@ -122,6 +101,8 @@ def member_run(point: Point, label: str) -> dict:
     run = run_member(point, MEMBERS[label])
     member = MEMBERS[label].to_dict()
     del member["value"]  # a family's refinement parameter, not the run's: each family has its own
+    if log:
+        logger.info(f"{label}: " + ", ".join(f"{p['name']} {p['g_f']:.6f}" for p in run["points"]))
     return {"member": member, "point": asdict(point), **run}
 
 
@@ -384,12 +365,25 @@ def other_children(runs, fam):
     return out
 
 
-def study(point: Point, family_name="p", workers=1, members=None, runs=None) -> dict:
+def study(point: Point, family_name="p", workers=1, members=None, runs=None, log=False) -> dict:
     """Every observable point's ``g_f`` over the family's members, extrapolated with its error
     bar, and every branch's verdict (see the module docstring); ``members`` overrides the
     family's (a test's coarse family); ``runs``: the members' runs done already
     (:func:`member_run`, one job each), in the family's order; the study's ``runtime_s`` is
-    then the sum of theirs. JSON-ready."""
+    then the sum of theirs. ``log``: one line per point. JSON-ready."""
+    out = _study(point, family_name, workers, members, runs)
+    if log:
+        for p in out["points"]:
+            ext = p["g_f_extrapolated"]
+            logger.info(
+                f"{p['name']:4s} {'/'.join(str(m) for m in p['mode']):48s} "
+                + " ".join("-" if x is None else f"{x:.6f}" for x in p["g_f"])
+                + ("" if ext is None else f"  -> {ext:.6f} +- {p['error_bar']:.1e}")
+            )
+    return out
+
+
+def _study(point: Point, family_name, workers, members, runs) -> dict:
     what, fam = family(family_name) if members is None else ("given members", tuple(members))
     jobs = [(point, m) for m in fam]
     t0 = time.perf_counter()

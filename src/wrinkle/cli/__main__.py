@@ -1,0 +1,5 @@
+"""``python -m wrinkle.cli``: the ``wrinkle`` command."""
+
+from wrinkle.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,339 @@
+"""Verbs of the post-critical stage: the exploration (``path``), the multistability search,
+the refinement families and their search states, and the path accuracy study."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from wrinkle.cli.core import (
+    BILAYER,
+    CONFIG,
+    DEPTH,
+    LEVELS,
+    MAX_DEPTH,
+    MESH,
+    OUT,
+    OUT_OPTIONAL,
+    WIDTH,
+    WORKERS,
+    _config_arg,
+    _save,
+    dent_layout,
+    log,
+    verb,
+)
+from wrinkle.options import option
+from wrinkle.path.families import FAMILIES, MEMBERS
+from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
+
+
+@verb(
+    "accuracy-path",
+    "path-following error vs mesh and step size",
+    BILAYER,
+    WIDTH.but(required=False, default=2.0),
+    LEVELS.but(default=[1, 2, 3]),
+    option("--ds-factors", "positive", nargs="+", default=[0.5, 1.0, 2.0]),
+    MAX_DEPTH.but(default=2),
+    OUT,
+    CONFIG,
+)
+def cmd_accuracy_path(args):
+    from wrinkle.path.accuracy import path_accuracy
+
+    t = time.perf_counter()
+    ds = path_accuracy(
+        args.bilayer,
+        args.width_over_lcrw,
+        tuple(args.levels),
+        tuple(args.ds_factors),
+        args.max_depth,
+    )
+    _save(ds, args, runtime_s=time.perf_counter() - t)
+    return {
+        "out": args.out,
+        "reference": ds.attrs["reference"],
+        "max_rel_err": float(np.nanmax(np.abs(ds.rel_err.values))),
+        "runtime_s": time.perf_counter() - t,
+    }
+
+
+def _point_args(args):
+    """A refinement family's point: ``(mu_f/mu_s, r_g, L/L_crw, nu, depth/L_crw)``."""
+    return args.mu_ratio, args.growth_ratio, args.width_over_lcrw, args.nu, args.depth_over_lcrw
+
+
+def _member_runs(paths):
+    """The member runs (JSON of ``--member``) of ``--members``: a bad one is one line."""
+    from wrinkle import io
+
+    try:
+        return [io.load_summary(f) for f in paths]
+    except ValueError as exc:
+        raise ValueError(f"--members: {exc}") from None
+
+
+def _exploration_problem(args):
+    """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` / ``--depth-over-lcrw``
+    / ``--mesh`` (default level if None), L_crw from the exact local minimum."""
+    from wrinkle.fe.element import DEFAULT_DEGREE
+    from wrinkle.fe.mesh import DEFAULT_LEVEL
+    from wrinkle.path.bilayer import exploration_problem
+
+    return exploration_problem(
+        args.bilayer,
+        args.width_over_lcrw,
+        args.depth_over_lcrw,
+        DEFAULT_LEVEL if args.mesh is None else args.mesh,
+        getattr(args, "degree", None) or DEFAULT_DEGREE,
+    )
+
+
+def _check_layouts(args):
+    """A bad ``--layout`` fails before the exploration, in one line."""
+    from wrinkle.path.search import dent_patterns
+
+    try:
+        dent_patterns(args.width_over_lcrw, args.blocks, layouts=args.layout)
+    except ValueError as exc:
+        raise ValueError(f"--layout: {exc}") from None
+
+
+@verb(
+    "multistability",
+    "stable states off the observable path (imperfection homotopy and/or deflation) and modal "
+    "nudging",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    MESH.but(default=2, help=None),
+    option(
+        "--blocks",
+        "block",
+        nargs="+",
+        default=[3, 4, 5, 6, 7],
+        help="dent spacings (wavelengths) of the search's imperfection patterns",
+    ),
+    option(
+        "--layout",
+        type=dent_layout,
+        action="append",
+        default=[],
+        help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
+        "(repeatable)",
+    ),
+    option("--delta", "delta", default=0.01, help="dent traction / mu_s"),
+    option(
+        "--method",
+        choices=("homotopy", "deflation", "both"),
+        default="homotopy",
+        help="the search: imperfection homotopy of the dent layouts, deflated Newton, or both",
+    ),
+    option(
+        "--deflation-at",
+        "stretch_fraction",
+        nargs="+",
+        default=[0.5, 1.25],
+        help="growths of the deflated searches, fractions of the observable path's last stable "
+        "stretch from its start (0.5: g*; above 1: beyond its end)",
+    ),
+    option("--deflation-modes", "soft_modes", default=4),
+    option(
+        "--nudge",
+        "delta",
+        nargs="*",
+        default=[0.002, 0.005],
+        help="dent tractions / mu_s of the nudging check",
+    ),
+    OUT,
+    CONFIG,
+)
+def cmd_multistability(args):
+    from wrinkle.path.formats import multistability_dataset, multistability_summary
+    from wrinkle.path.search import multistability
+
+    _check_layouts(args)
+    loc, Lcrw, model, prob = _exploration_problem(args)
+    t = time.perf_counter()
+    res = multistability(
+        prob,
+        *growth_span(loc.g_f),
+        blocks=args.blocks,
+        delta=args.delta,
+        nudge_deltas=args.nudge,
+        layouts=args.layout,
+        method=args.method,
+        deflation_at=args.deflation_at,
+        deflation_modes=args.deflation_modes,
+    )
+    ds = multistability_dataset(res, prob)
+    ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
+    _save(ds, args, runtime_s=time.perf_counter() - t)
+    return multistability_summary(res, time.perf_counter() - t)
+
+
+@verb(
+    "search-states",
+    "the stable states a multistability search kept, followed on a refinement family: both "
+    "ends of each one's stable stretch extrapolated with an error bar",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    option(
+        "--states",
+        required=True,
+        help="the search's netCDF (wrinkle multistability --out) with its kept states",
+    ),
+    option(
+        "--family",
+        choices=tuple(FAMILIES),
+        default="p",
+        help="the refinement family (see wrinkle convergence --family)",
+    ),
+    option(
+        "--member",
+        choices=tuple(MEMBERS),
+        default=None,
+        help="follow the states on this one member and print its run (--json); with --out "
+        "write its states (the next member's --seed)",
+    ),
+    option(
+        "--seed",
+        default=None,
+        help="with --member: the previous member's states (its --out); a state starts there "
+        "where that member found it, else from the search's",
+    ),
+    option(
+        "--members",
+        nargs="+",
+        default=None,
+        help="the family's member runs (JSON of --member, in the family's order): combine them",
+    ),
+    OUT_OPTIONAL,
+    CONFIG,
+)
+def cmd_search_states(args):
+    from wrinkle import io
+    from wrinkle.path.convergence import Point
+    from wrinkle.path.state_family import member_run, study, to_dataset
+
+    point = Point(*_point_args(args))
+    if (args.member is None) == (args.members is None):
+        raise ValueError("give one of --member (a member's run) and --members (combine runs)")
+    if args.member is not None:  # logs each state followed
+        return member_run(point, args.member, args.states, args.seed, args.out)
+    res = study(point, args.family, _member_runs(args.members))
+    if args.out:
+        io.write_dataset(
+            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
+        )
+    return res
+
+
+@verb(
+    "convergence",
+    "a refinement family of the FE discretisation: every observable bifurcation point "
+    "extrapolated with its error bar, every branch's verdict (unresolved where the two "
+    "finest members differ)",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    option(
+        "--family",
+        choices=tuple(FAMILIES),
+        default="p",
+        help="; ".join(f"{k}: {v[0]}" for k, v in FAMILIES.items()),
+    ),
+    MAX_DEPTH.but(default=3, help="observable bifurcation points to switch at"),
+    option(
+        "--tie-states",
+        action="store_true",
+        help="follow the stable state a tie's other child meets to its own loss of stability "
+        "(its stable range; Fig 9)",
+    ),
+    WORKERS.but(default=1),
+    option(
+        "--member",
+        choices=tuple(MEMBERS),
+        default=None,
+        help="run this one member only and print its run (--json; a job of its own)",
+    ),
+    option(
+        "--members",
+        nargs="+",
+        default=None,
+        help="the family's member runs (JSON of --member, in the family's order): combine "
+        "them instead of running",
+    ),
+    OUT_OPTIONAL,
+    CONFIG,
+)
+def cmd_convergence(args):
+    from wrinkle import io
+    from wrinkle.path.convergence import Point, member_run, study, to_dataset
+
+    point = Point(*_point_args(args), args.max_depth, tie_states=args.tie_states)
+    if args.member is not None:  # logs its points
+        return member_run(point, args.member, log=True)
+    runs = None if args.members is None else _member_runs(args.members)
+    res = study(point, args.family, workers=args.workers, runs=runs, log=True)
+    if args.out:
+        io.write_dataset(
+            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
+        )
+    return res
+
+
+@verb(
+    "path",
+    "observable path with branch switching -> netCDF + summary",
+    BILAYER,
+    WIDTH,
+    DEPTH,
+    MESH.but(help=None),
+    option(
+        "--degree",
+        "element_degree",
+        default=None,
+        help="FE element degree p (default 3, the 16-node element)",
+    ),
+    MAX_DEPTH.but(default=6, help="bifurcation points to switch at"),
+    option(
+        "--no-crease-pathway",
+        action="store_true",
+        help="stop where the observable path ends (do not follow the unstable pathway)",
+    ),
+    option("--max-steps", "max_steps", default=150, help="step budget per branch"),
+    option(
+        "--growth-max-factor",
+        "positive",
+        default=GROWTH_MAX_FACTOR,
+        help="stop at g_f = max(factor * g_f,cr, --growth-max)",
+    ),
+    option("--growth-max", "positive", default=GROWTH_MAX, help="see --growth-max-factor"),
+    OUT,
+    CONFIG,
+)
+def cmd_path(args):
+    from wrinkle import io
+    from wrinkle.path.explore import explore
+    from wrinkle.path.formats import exploration_dataset, exploration_summary, log_exploration
+
+    loc, Lcrw, model, prob = _exploration_problem(args)
+    log.info("model: L = %.4f h_f, depth %.1f h_f, %d dofs", model.length, model.depth, model.ndof)
+    ex = explore(
+        prob,
+        *growth_span(loc.g_f, args.growth_max_factor, args.growth_max),
+        max_depth=args.max_depth,
+        max_steps=args.max_steps,
+        crease_pathway=not args.no_crease_pathway,
+    )
+    ds = exploration_dataset(ex, prob)
+    ds.attrs.update(
+        mesh_level=model.level, element_degree=model.degree, L_crw=Lcrw, g_f_cr_exact=loc.g_f
+    )
+    io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
+    log_exploration(ex)
+    return exploration_summary(ex, model, Lcrw)
