@@ -241,9 +241,10 @@ def test_the_study_extrapolates_both_ends_and_decides_on_the_two_finest():
 
 def test_bad_states_input_is_one_line(tmp_path, capsys):
     base = ["search-states", "--mu-ratio", "10", "--growth-ratio", "2.5", "--width-over-lcrw"]
-    rc = main([*base, "5", "--states", str(tmp_path / "none.nc"), "--member", "3p4"])
+    with pytest.raises(SystemExit) as e:  # checked with the arguments, before any work
+        main([*base, "5", "--states", str(tmp_path / "none.nc"), "--member", "3p4"])
     err = capsys.readouterr().err
-    assert rc == 1 and err.count("\n") == 1 and "--states: no such file" in err
+    assert e.value.code == 2 and err.count("\n") == 1 and "none.nc': no such file" in err
     xr.Dataset({"find_g": ("find", [0.1])}).to_netcdf(tmp_path / "old.nc")
     rc = main([*base, "5", "--states", str(tmp_path / "old.nc"), "--member", "3p4"])
     err = capsys.readouterr().err
@@ -255,9 +256,10 @@ def test_bad_states_input_is_one_line(tmp_path, capsys):
         main([*base, "5", "--states", str(tmp_path / "old.nc"), "--seed", "x.nc"])
     err = capsys.readouterr().err
     assert e.value.code == 2 and err.count("\n") == 1 and "--seed: only with --member" in err
-    rc = main([*base, "5", "--states", str(tmp_path / "old.nc"), "--member", "3p4", "--seed", "x"])
+    with pytest.raises(SystemExit) as e:
+        main([*base, "5", "--states", str(tmp_path / "old.nc"), "--member", "3p4", "--seed", "x"])
     err = capsys.readouterr().err
-    assert rc == 1 and err.count("\n") == 1 and "--seed: no such file" in err
+    assert e.value.code == 2 and err.count("\n") == 1 and "--seed 'x': no such file" in err
     rc = main(
         [
             *base,
@@ -273,7 +275,9 @@ def test_bad_states_input_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 1 and err.count("\n") == 1 and "keeps no states" in err
     (tmp_path / "a.json").write_text(json.dumps(_run("3p3", (0.1, 0.2))))
-    rc = main([*base, "5", "--states", "x", "--members", str(tmp_path / "a.json")])
+    rc = main(
+        [*base, "5", "--states", str(tmp_path / "old.nc"), "--members", str(tmp_path / "a.json")]
+    )
     err = capsys.readouterr().err
     assert rc == 1 and err.count("\n") == 1 and "members are 3p3, 3p4, 3p5" in err
 
@@ -282,8 +286,8 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     """The report's rows of a followed state: stable (the two finest decide), both ends
     against the level-4 search's, tolerance 1 % or the search's step there (the larger):
     a range end 22 % off differs, one within the step is reproduced, one the members end
-    differently is unresolved, one where the search's follow stopped has nothing to compare
-    (a claim, with its bar); the search's claim row carries the family's range."""
+    differently is unresolved, one where the search's follow stopped is checked one-sided
+    (the family's end beyond the stop); the search's row carries the family's range."""
     from wrinkle.path.convergence import Point
     from wrinkle.verify import multistability as vm
 
@@ -304,7 +308,12 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "reproduced"
     st["states"][0]["search_ends"] = ["restabilised", ""]  # its follow ran out of steps
     to = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.to"]
-    assert to.status == "claim" and "not an end" in to.note and to.error_bar is not None
+    # one-sided: the family's end (0.1551) must lie at or above where the search stopped
+    assert to.status == "reproduced" and "not at an end" in to.note and to.error_bar is not None
+    st["states"][0]["search_g_f_to"] = 0.1600  # the search saw it stable 3 % beyond
+    to = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.to"]
+    assert to.status == "differs" and to.reference == "beyond 0.160000"
+    st["states"][0]["search_g_f_to"] = 0.15512
     runs[2]["states"][0]["member"]["to_kind"] = "limit"
     st = study(Point(10.0, 2.5, 5.0), "p", runs)
     rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}

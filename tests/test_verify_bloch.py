@@ -14,7 +14,7 @@ from wrinkle.bloch.convergence import analyse
 from wrinkle.bloch.dataset import to_dataset
 from wrinkle.io import write_dataset
 from wrinkle.verify import bloch as vb
-from wrinkle.verify.report import DIFFERS, REPRODUCED, by_agreement, by_value
+from wrinkle.verify.report import DIFFERS, REPRODUCED, UNRESOLVED, by_agreement, by_value
 
 REF = Resolution(harmonics=4, degree=4, film_elements=2, substrate_elements=6, depth=16.0)
 FAMILIES = {"harmonics": (2, 3, 4), "degree": (2, 3, 4), "depth": (10.0, 13.0, 16.0)}
@@ -53,6 +53,11 @@ def test_point_rows_decide_by_their_tolerances(coarse):
     assert half.error == pytest.approx(a.map_error_at_half)
     assert quarter.error == pytest.approx(a.map_error_refined[0.25])
     assert quarter.reference == pytest.approx(a.refined_boundary[0.25])
+    # away from q = k/2 the pinpointed crossing has no bar of its own: a map beyond its
+    # tolerance is unresolved, never a finding against the reference
+    tol_ok = abs(quarter.error) <= vb.MAP_TOL
+    assert quarter.status == (REPRODUCED if tol_ok else UNRESOLVED)
+    assert half.status in (REPRODUCED, DIFFERS)
 
 
 def _fe(tmp_path, width, ladder):

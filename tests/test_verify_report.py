@@ -370,3 +370,24 @@ def test_the_report_has_a_summary_and_a_section_per_figure_with_short_cells(tmp_
     assert float(ds.tolerance[0]) == 5e-5 and float(ds.stated_accuracy[0]) == 0.002
     assert np.isnan(float(ds.stated_accuracy[1])) and str(ds.reference.values[0]) == "0.4090"
     assert str(ds.beyond.values[0]) == "printed digits" and str(ds.note.values[0]) == "n" * 400
+
+
+def test_an_evidence_row_is_shown_but_not_counted_as_a_finding():
+    """A per-point check of a threshold (or the same number by a second route) is evidence
+    of the finding it supports: in its section, marked, and out of the counts."""
+    rows = [
+        Row("phase.uniform.doubling", "threshold", 2.5, "in (3.5, 5]", DIFFERS),
+        Row("path.mu2.75.doubling", "at 2.75", "yes", "no", DIFFERS),
+        Row("path.mu10.doubling", "at 10", "yes", "yes", REPRODUCED),
+    ]
+    for r in rows[1:]:
+        r.evidence_of = "phase.uniform.doubling"
+    c = counts(rows)
+    assert c[DIFFERS] == 1 and c[REPRODUCED] == 0 and c["evidence_rows"] == 2
+    md = markdown(rows, "t")
+    first = md.splitlines()[2]
+    assert first.startswith("1 findings: against the paper 1 (1 differs)")
+    assert "and 2 rows of evidence of other rows (not counted)" in first
+    assert "| differs (evidence of #1) |" in md
+    reviewer = md.split("## For the reviewer")[1].split("\n## ")[0]
+    assert "at 2.75" not in reviewer  # the reviewer's table lists findings

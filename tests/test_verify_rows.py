@@ -580,7 +580,12 @@ def test_a_threshold_is_decided_at_every_computed_ratio():
     gone_cases = [(2.0, 1.0, SIN), (3.0, 1.0, PD), (10.0, 1.0, SIN), (14.0, 1.0, PD)]
     gone = _uniform(_phases([(m, p) for m, _, p in gone_cases]), _families(gone_cases))
     assert gone.status == DIFFERS and "not at every larger ratio" in gone.ours
-    assert _uniform(_phases([(2.0, SIN), (3.0, SIN)])).ours.startswith("never")
+    # no stable doubling anywhere: "never" where a converged family decides each ratio, "not
+    # decided" on one discretisation (the scene's own verdicts are not a finding)
+    none = [(2.0, 1.0, SIN), (3.0, 1.0, SIN)]
+    flat = _phases([(m, p) for m, _, p in none])
+    assert _uniform(flat).ours.startswith("not decided")
+    assert _uniform(flat, _families(none)).ours.startswith("never")
 
 
 def test_the_sinusoidal_onset_is_evidence_of_the_c1_sign_change():
@@ -715,7 +720,7 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
     }
     sept = rows["multistability.L7.period-septupling"]
     # the 16-node level alone decides nothing: a refinement family would
-    assert sept.status == UNRESOLVED and sept.ours == "no (level 4 only)"
+    assert sept.status == UNRESOLVED and sept.ours == "no (16-node levels only)"
     assert "decided only by a converged refinement family" in sept.note
     assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept.note
     assert "dents every 7 at 3.5 (neg 1 at g*)" in sept.note
@@ -757,7 +762,7 @@ def test_fig9_a_search_repeated_on_another_level(tmp_path):
     # found on both levels 3 and 4: their agreement is still not a finding
     run = _fig9_run(tmp_path, 6, PTS[:1], [found], [{**found, "stable_at_g_star": True}])
     r = tripling([check("d", 3, found)], mesh=4)
-    assert r.status == UNRESOLVED and r.ours == "yes (level 4 only)"
+    assert r.status == UNRESOLVED and r.ours == "yes (16-node levels only)"
 
 
 def test_fig9_loading_path_on_other_levels(tmp_path):
@@ -788,24 +793,30 @@ def test_fig9_loading_path_on_other_levels(tmp_path):
 
 
 def test_fig9_nudging_can_fail(tmp_path):
+    """Through multistability_rows: the p family at the width decides whether the target
+    state is stable; then the tractions decide the row."""
     from wrinkle.verify.multistability import multistability_rows
 
     def nud(delta, lands):
         return {
             "shape": "dents every 5 at 2.5",
-            "target": "blocks 7+5",
+            "target": "period-quintupling",
             "delta": delta,
             "lands": lands,
             "corr_target": 0.9,
             "corr_natural": 0.1,
         }
 
-    def status(nudging):
-        rows = multistability_rows(PV9, [_fig9_run(tmp_path, 5, PTS, nudging=nudging)], mesh=4)
+    fam = _fig9_family(tmp_path, [True, True, True])
+
+    def status(nudging, families=(fam,)):
+        run = _fig9_run(tmp_path, 5, PTS, nudging=nudging)
+        rows = multistability_rows(PV9, [run], mesh=4, families=list(families))
         return next(r for r in rows if ".nudging." in r.id).status
 
     assert status([nud(0.002, False), nud(0.005, True)]) == REPRODUCED
     assert status([nud(0.002, False), nud(0.005, False)]) == NOT_REPRODUCED
+    assert status([nud(0.002, False), nud(0.005, True)], families=()) == UNRESOLVED
 
 
 def _fig9_family(tmp_path, stable, mode="period-quintupling"):
@@ -857,27 +868,31 @@ def test_fig9_patterns_are_decided_by_the_p_family_only(tmp_path):
 
 def test_fig9_search_rows_reach_every_status(tmp_path):
     """The search row is computed, not a claim: found and confirmed by the p family's
-    states (reproduced), found on one discretisation (unresolved), the family shows every
-    found state unstable (not reproduced), none found by both methods (not reproduced), by
-    one (unresolved)."""
+    followed states (reproduced), found on one discretisation or not confirmed
+    (unresolved), none found by both methods (not reproduced), by one (unresolved)."""
     from wrinkle.verify.multistability import search_status
-    from wrinkle.verify.report import Row as R
 
     homotopy = _state("dents every 5 at 2.5", "period-quintupling", 0, "period-quintupling")
     deflated = {**homotopy, "shape": "deflation, ...", "method": "deflation"}
     d = {"search": [homotopy, deflated], "deflation_searches": 3}
-    fam_row = lambda st: R("m.L5.states.x.find0.stable", "q", "yes", "yes", st, "mesh")  # noqa: E731
-    assert search_status(d, [homotopy], [fam_row(REPRODUCED)], 4)[0] == REPRODUCED
-    assert search_status(d, [homotopy], [], 4)[0] == UNRESOLVED
-    assert search_status(d, [homotopy], [fam_row(UNRESOLVED)], 4)[0] == UNRESOLVED
-    assert search_status(d, [homotopy], [fam_row(DIFFERS)], 4)[0] == NOT_REPRODUCED
-    status, why = search_status(d, [], [], 4)
+
+    def st(verdict, shape="dents every 5 at 2.5"):
+        return {"states": [{"shape": shape, "pattern": "period-quintupling", "verdict": verdict}]}
+
+    assert search_status(d, [homotopy], st("stable"), 4)[0] == REPRODUCED
+    assert search_status(d, [homotopy], None, 4)[0] == UNRESOLVED
+    assert search_status(d, [homotopy], st(UNRESOLVED), 4)[0] == UNRESOLVED
+    # a followed state of another find does not confirm this one
+    assert search_status(d, [homotopy], st("stable", "other"), 4)[0] == UNRESOLVED
+    status, why = search_status(d, [], None, 4)
     assert status == NOT_REPRODUCED and "none found by homotopy and deflation" in why
-    status, why = search_status({"search": [homotopy]}, [], [], 4)
+    status, why = search_status({"search": [homotopy]}, [], None, 4)
     assert status == UNRESOLVED and "only homotopy search ran" in why
 
 
 def test_fig9_nudging_is_decided_per_traction():
+    """Per traction: lands, does not land, undecided; the row decides only where a
+    refinement family shows the target state stable, else unresolved."""
     from wrinkle.verify.multistability import nudging_row
 
     def nud(delta, lands, corr=0.9):
@@ -890,8 +905,8 @@ def test_fig9_nudging_is_decided_per_traction():
             "corr_natural": 0.1,
         }
 
-    def row(*n):
-        return nudging_row(5.0, "s", {"nudging": list(n), "runtime_s": 1.0}, 4)
+    def row(*n, target=REPRODUCED):
+        return nudging_row(5.0, "s", {"nudging": list(n), "runtime_s": 1.0}, 4, target)
 
     r = row(nud(0.002, False), nud(0.005, True))
     assert r.status == REPRODUCED and r.ours == "lands from traction 0.005 mu_s"
@@ -900,21 +915,22 @@ def test_fig9_nudging_is_decided_per_traction():
     # the imperfect loading at 0.005 did not reach the target's growth: undecided
     r = row(nud(0.002, False), nud(0.005, False, float("nan")))
     assert r.status == UNRESOLVED and "0.005 mu_s: undecided" in r.note
+    # the target state on one discretisation only: landing on it decides nothing
+    r = row(nud(0.002, True), target=None)
+    assert r.status == UNRESOLVED and "not shown stable by a refinement family" in r.note
+    assert row(nud(0.002, True), target=UNRESOLVED).status == UNRESOLVED
 
 
-def test_fig9_search_states_on_the_family_can_differ():
-    """A search state the p family's two finest members find with its pattern and never
-    stable: the scene's stable state is the mesh's (differs); a follow stopped by its
-    budget is checked one-sided against where the search stopped."""
+def test_fig9_search_states_on_the_family_and_a_stopped_stretch():
+    """A search state is reproduced where the p family's two finest find it stable; a follow
+    stopped by its budget is checked one-sided against where the search stopped, and can
+    differ."""
     from wrinkle.verify.multistability import _past_the_stop, _state_status
     from wrinkle.verify.report import Row as R
 
-    s = {"verdict": "stable", "pattern": "p5", "member_pattern": ["p5"] * 3, "found": [1, 1, 1]}
-    assert _state_status(s) == REPRODUCED
-    s.update(verdict=UNRESOLVED, found=[True, False, False])
-    assert _state_status(s) == DIFFERS
-    s.update(member_pattern=["p5", None, "p5"])
-    assert _state_status(s) == UNRESOLVED
+    assert _state_status({"verdict": "stable"}) == REPRODUCED
+    # a member that does not find it stable shows it neither absent nor unstable
+    assert _state_status({"verdict": UNRESOLVED}) == UNRESOLVED
 
     def stop(end, ext, at):
         row = R("x", "q", "-", "-", UNRESOLVED, "mesh", tol=1e-2)
@@ -998,7 +1014,7 @@ def test_fig9_rows_take_the_union_of_both_searches_with_each_states_method(tmp_p
         r.id: r
         for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
     }
-    assert rows["multistability.L7.blocks_4+3"].ours == "yes (level 4 only)"
+    assert rows["multistability.L7.blocks_4+3"].ours == "yes (16-node levels only)"
     search = rows["multistability.L7.search"]
     assert "blocks 4+3 (deflation, stable 0.1540-0.1700)" in search.ours
     assert "1 dent patterns, 1 states found by deflation" in search.quantity

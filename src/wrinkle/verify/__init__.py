@@ -160,4 +160,8 @@ def build(paper_values_path, inputs, cfg):
         rows += bloch.point_rows(p, nu)
     if files.get("bloch") and files.get("bloch_fe"):
         rows += bloch.fe_rows(files["bloch"], files["bloch_fe"])
+    ids = {r.id for r in rows}
+    for r in rows:  # evidence of a row this scene does not build: a finding of its own
+        if r.evidence_of not in ids:
+            r.evidence_of = ""
     return rows

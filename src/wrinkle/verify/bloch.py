@@ -156,6 +156,15 @@ def point_rows(path, nu) -> list[Row]:
                 ),
             )
         )
+        if suffix and rows[-1].status == DIFFERS:
+            # the pinpointed crossing away from q = k/2 has no refinement family of its own:
+            # which of the two is off is not shown
+            rows[-1].status = UNRESOLVED
+            rows[-1].note += (
+                "; unresolved: the pinpointed crossing has no error bar of its own (B2's "
+                "families bound q = k/2 only), so a difference beyond the map's tolerance "
+                "does not say which of the two is off"
+            )
     return rows
 
 

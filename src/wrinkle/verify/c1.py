@@ -81,6 +81,7 @@ def literature_sign_row(m_lit, nu_lit, c4_koiter, c4_direct, m_root, runtime_s=0
         error=c4_direct,
         error_bar=bar,
         runtime_s=runtime_s,
+        evidence_of="c1.sign_change_incompressible",
         note=f"our sign change at this nu: {m_root:.6f}; from nu = {nu_lit} to 1/2 the trend "
         "moves it by the difference between this value and the extrapolated limit (row "
         "c1.sign_change_incompressible)",
@@ -297,6 +298,7 @@ def transition_rows(quoted, tm, tr, bar, nu, verdicts=None, runtime_s=0.0):
             error=gap,
             tol=delta,
             evidence=[f"#fe.verdict.mu{m:g}", "#c1.meets_biot"],
+            evidence_of="c1.meets_biot",
             note=f"FE branch (L = {verdicts.attrs.get('width_over_lcrw', '?')} L_crw) "
             f"{'super' if fe_agrees else 'not super'} at "
             f"r_g = {lo:.4f} and {'sub' if fe_agrees else 'not sub'} at {hi:.4f} (+-{delta:.0%} "

@@ -32,7 +32,7 @@ BIOT_1963 = "0.456311"
 #: a tolerance wider than the printed digits, with the paper values file's own reason
 WIDER = {
     "argmin_mu_ratio_of_L_crw": "paper_values.yaml: read off a coarsely sampled curve; the "
-    "minimum is shallow",
+    "minimum is shallow; the row fails the printed digit, the stated accuracy says by how much",
 }
 
 
@@ -100,18 +100,20 @@ def critical_state_rows(pv, nu):
                 options={"xatol": xatol},
             )
             paper = e["argmin_mu_ratio_of_L_crw"]
+            tol = printed_tolerance(paper)
             rows.append(
                 Row(
                     f"critical.argmin_L_crw.rg{rg:g}",
                     what,
                     paper,
                     float(res.x),
-                    by_value(paper, res.x, e["tol"], xatol),
-                    tol=e["tol"],
+                    by_value(paper, res.x, tol, xatol),
+                    tol=tol,
+                    stated_tol=e["tol"],
                     error=float(res.x) - paper,
                     error_bar=xatol,
                     runtime_s=t,
-                    note=f"tolerance {e['tol']} ({WIDER['argmin_mu_ratio_of_L_crw']}); "
+                    note=f"stated accuracy {e['tol']} ({WIDER['argmin_mu_ratio_of_L_crw']}); "
                     f"min L_crw/h_f = {2 * math.pi / -res.fun:.4f}; error bar: minimiser xatol",
                 )
             )

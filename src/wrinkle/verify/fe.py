@@ -141,6 +141,7 @@ def _strains_row(p, tag):
         error=worst_row.error,
         error_bar=worst_row.error_bar,
         note="; ".join(parts) + "; the paper's internal consistency (no FE involved)",
+        evidence_of=f"{tag}.g_f_cr",
     )
 
 

@@ -300,6 +300,21 @@ def _family_at(families, w):
     return None
 
 
+def _child_converged(o):
+    """A tie's other child in a p family whose members all meet the same mode, the two
+    finest at onsets within :data:`~wrinkle.verify.path.CONVERGENCE_TOL` of each other: only
+    such a child's verdicts decide (a family that does not converge there is no finding)."""
+    from wrinkle.verify.path import CONVERGENCE_TOL
+
+    a, b = (o.get("g_f") or [None, None])[-2:]
+    return (
+        bool(o.get("mode_agrees"))
+        and a is not None
+        and b is not None
+        and abs(b - a) <= CONVERGENCE_TOL * abs(b)
+    )
+
+
 def family_flags(c, name):
     """``{(degree, mesh level): a stable state named name}`` of a p family (``c``): per
     member, True where a tie's other child meets a stable branch of that pattern, False where
@@ -307,8 +322,8 @@ def family_flags(c, name):
     route does not look for it there).
     Keys sort as the members' accuracy, with the scene's meshes at p = 3 as ``(3, level)``."""
     out = {}
+    oc = [o for o in c.get("other_children", []) if _child_converged(o)]
     for i, m in enumerate(c["members"]):
-        oc = c.get("other_children", [])
         flags = [o["stable"][i] for o in oc if o["mode"][i] == name]
         key = (int(m["degree"]), int(m["mesh_level"]))
         out[key] = True if True in flags else (False if False in flags else None)
@@ -334,6 +349,15 @@ UNDECIDED_WITHOUT_FAMILY = (
     "decided only by a converged refinement family (the p family at this width, "
     "config/scenes/paper-on-demand.yaml): the 16-node levels' agreement is not a finding; "
 )
+
+
+def _family_status(fam, name):
+    """The p family's own status of a stable ``name`` state (:func:`by_family_verdict` over
+    its converged members' flags; None without a family)."""
+    if fam is None:
+        return None
+    flags = family_flags(fam, name)
+    return by_family_verdict(True, flags, [k for k, v in flags.items() if v is not None])
 
 
 def family_members(fam, name):
@@ -558,16 +582,11 @@ SEARCH_ENDS = ("stability lost", "restabilised")
 
 def _state_status(s):
     """A search state followed on the p family (``s``): reproduced where the two finest
-    members find it stable somewhere with the search's pattern; differs where both find the
-    state with that pattern and never stable (the scene's stable state is the mesh's); else
-    unresolved (a member that does not find it from the transferred state does not show it
-    absent)."""
-    if s["verdict"] == "stable":
-        return REPRODUCED
-    pats, found = s["member_pattern"][-2:], s["found"][-2:]
-    if len(pats) == 2 and all(p == s["pattern"] for p in pats) and not any(found):
-        return DIFFERS
-    return UNRESOLVED
+    members find it stable somewhere with the search's pattern, else unresolved. A member
+    that does not find it stable (Newton fails from the transferred state, lands on another
+    pattern, or finds no stable point near it) shows it neither absent nor unstable, which
+    ``differs`` would need: the follow records no such proof."""
+    return REPRODUCED if s["verdict"] == "stable" else UNRESOLVED
 
 
 def _past_the_stop(row, end, stop, q, reason, step=0.0):
@@ -589,7 +608,7 @@ def _past_the_stop(row, end, stop, q, reason, step=0.0):
     else:
         row.status = UNRESOLVED
     row.reference = f"beyond {stop:.6f}"
-    row.error = -short / ext
+    row.error = short / ext  # (reference - ours) / ours, as the family rows
     side = "at or above" if end == "to" else "at or below"
     row.note += (
         f"; the search's stretch stops at {stop:.6f} for {reason or 'its step budget'}, not "
@@ -607,13 +626,14 @@ def search_methods(d):
     return out
 
 
-def search_status(d, new, st_rows, mesh):
+def search_status(d, new, st, mesh):
     """``(status, why)`` of a search row against the paper's claim that stable states exist
-    off the natural path. States found (``new``): reproduced where the p family (``st_rows``,
-    :func:`state_rows`) finds one of them stable with its pattern, not reproduced where it
-    shows every one unstable, else unresolved (one discretisation, or the 16-node levels'
-    agreement, is not a finding). None found: not reproduced after both methods (a search
-    cannot prove absence: never ``differs``), unresolved after one."""
+    off the natural path. States found (``new``): reproduced where the p family's followed
+    states (``st``, ``wrinkle search-states``; None: not run) find one of them stable with
+    its pattern (:func:`_state_status`, matched by shape and pattern), else unresolved (one
+    discretisation, or the 16-node levels' agreement, is not a finding). None found: not
+    reproduced after both methods (a search cannot prove absence: never ``differs``),
+    unresolved after one."""
     ran = search_methods(d)
     if not new:
         if len(ran) == 2:
@@ -622,24 +642,28 @@ def search_status(d, new, st_rows, mesh):
                 "absence); "
             )
         return UNRESOLVED, f"none found, but only {' and '.join(ran) or 'no'} search ran; "
-    verdicts = [r.status for r in st_rows if r.id.endswith(".stable")]
+    keys = {(f["shape"], f.get("stable_pattern")) for f in new}
+    verdicts = [
+        _state_status(x) for x in (st or {}).get("states", []) if (x["shape"], x["pattern"]) in keys
+    ]
     if REPRODUCED in verdicts:
         return REPRODUCED, "the p family finds a state of the search stable (rows cited); "
-    if verdicts and all(v == DIFFERS for v in verdicts):
-        return NOT_REPRODUCED, "the p family finds every state of the search unstable; "
     return UNRESOLVED, (
         f"found by {' and '.join(ran)} on level {mesh}; "
         + ("the p family does not decide them; " if verdicts else UNDECIDED_WITHOUT_FAMILY)
     )
 
 
-def nudging_row(w, shape, d, mesh):
+def nudging_row(w, shape, d, mesh, target_stable=None):
     """Modal nudging of one dent layout (``shape``) at width ``w``, decided per traction:
     at each, the imperfect loading lands on the target state (removing the imperfection at
     ``g*`` returns it), does not land, or is undecided (the imperfect loading did not reach
-    the target's growth). Reproduced where one traction lands; unresolved where none lands
-    and one is undecided; not reproduced where every traction's loading ends elsewhere (on
-    the one discretisation ``mesh``: never ``differs``)."""
+    the target's growth). Landing on a state is a post-critical verdict of the scene's
+    discretisation ``mesh``: it decides the row only where a refinement family shows the
+    target state stable (``target_stable``: :func:`by_family_verdict`'s status of the target
+    pattern, None without a family). There: reproduced where one traction lands, not
+    reproduced where every traction's loading ends elsewhere (a larger one may land: never
+    ``differs``), unresolved where one is undecided. Elsewhere unresolved."""
     nud = [n for n in d["nudging"] if n["shape"] == shape]
 
     def outcome(n):
@@ -655,6 +679,14 @@ def nudging_row(w, shape, d, mesh):
         status, ours = UNRESOLVED, "undecided"
     else:
         status, ours = NOT_REPRODUCED, "does not land"
+    why = ""
+    if target_stable != REPRODUCED:
+        status = UNRESOLVED
+        why = (
+            f"the target {nud[0]['target']} is not shown stable by a refinement family "
+            f"({target_stable or 'none ran at this width'}): its state, and landing on it, are "
+            f"level {mesh}'s only; "
+        )
     return Row(
         f"{_w_id(w)}.nudging.{shape.replace(' ', '_')}",
         f"modal nudging, L = {w:g} L_crw: a dent imperfection ({shape}) steers the "
@@ -663,7 +695,8 @@ def nudging_row(w, shape, d, mesh):
         ours,
         status,
         runtime_s=d["runtime_s"],
-        note=f"level {mesh}; per traction (ascending, up to the first that lands): "
+        note=why
+        + f"level {mesh}; per traction (ascending, up to the first that lands): "
         + "; ".join(
             f"{n['delta']:g} mu_s: {got[n['delta']]} (corr target {n['corr_target']:.3f} / "
             f"natural {n['corr_natural']:.3f})"
@@ -752,7 +785,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                     f"multistability, L = {w:g} L_crw: stable {label}",
                     "yes",
                     # with the family: the two finest members' verdict
-                    f"{'yes' if found_here else 'no'} (level {mesh} only)"
+                    f"{'yes' if found_here else 'no'} (16-node levels only)"
                     if len(family) < FAMILY_MEMBERS
                     else yes_no(family_decided(levels, family)),
                     status,
@@ -771,7 +804,8 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
             )
         rows += fam_rows + st_rows
         for shape in sorted({n["shape"] for n in d.get("nudging", [])}):
-            rows.append(nudging_row(w, shape, d, mesh))
+            target = next(n["target"] for n in d["nudging"] if n["shape"] == shape)
+            rows.append(nudging_row(w, shape, d, mesh, _family_status(fam, target)))
         srch = d.get("search", [])
         if srch:
             keep = {(s["shape"], s["g_f_from"]) for s in d["stable_off_observable_path"]}
@@ -780,7 +814,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                 for f in srch
                 if f["new"] and f.get("stable_pattern") and (f["shape"], f["g_f_from"]) in keep
             ]
-            status, why = search_status(d, new, st_rows, mesh)
+            status, why = search_status(d, new, st, mesh)
             rows.append(
                 Row(
                     f"{_w_id(w)}.search",

@@ -297,17 +297,23 @@ def family_converged(c, n_points):
     :data:`CONVERGENCE_TOL` of each other (their difference is the bar of the finest), and
     the bars of neighbouring points (up to the next one, whose place ends the stretch the
     verdict is about) are smaller than the gap between them: the order of the events, which
-    decides a branch's stability between them, is resolved. Where no member reaches the
-    ``n_points``-th point (the family agrees that the path has no such point in its span,
-    e.g. no period doubling at ``r_g = 0``), the points it has decide."""
+    decides a branch's stability between them, is resolved; every member finds each point
+    with the same mode (so that the point is extrapolated: a family of three). Where no
+    member reaches the ``n_points``-th point and every member ran to the growth limit (the
+    family agrees that the path has no such point in its span, e.g. no period doubling at
+    ``r_g = 0``), the points it has decide."""
     points = c["summary"].get("points", [])
     if len(c["members"]) < 3 or not points:
         return False
+    if len(points) < n_points and not all(
+        m.get("stop", PARAMETER_LIMIT) == PARAMETER_LIMIT for m in c["summary"].get("members", [])
+    ):
+        return False  # a member stopped short (step budget, depth): no point is not "none"
     bars = []
     for q in points[:n_points]:
-        (a, b), (ma, mb) = q["g_f"][-2:], q["mode"][-2:]
-        if a is None or b is None or ma != mb:
-            return False
+        (a, b) = q["g_f"][-2:]
+        if a is None or b is None or len(set(q["mode"])) != 1:
+            return False  # every member the same mode: an extrapolation exists
         if not abs(b - a) <= CONVERGENCE_TOL * abs(b):  # (a NaN growth: not converged)
             return False
         bars.append((b, abs(b - a)))
@@ -494,6 +500,7 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
                     runtime_s=d["runtime_s"],
                     evidence=ev,
                     note=note,
+                    evidence_of=f"phase.uniform.{kind}",  # a point of Fig 7(a)'s threshold
                 )
             )
         if m in PAPER_SEQUENCES:
@@ -564,6 +571,9 @@ def _crease_row(pu, d, m, base):
         + (f"{last['label']} {last['mode']}" if last else "none"),
     )
 
+
+#: a run that ended at the end of its growth span (not its step budget or depth)
+PARAMETER_LIMIT = "parameter limit"
 
 #: the scene's discretisation against the p family's converged value: as the path accuracy
 #: study's B2 row (relative)

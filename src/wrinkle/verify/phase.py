@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from wrinkle.phase import TIED
 from wrinkle.verify.path import (
     VERDICT_WORDS,
     describe_levels,
@@ -85,15 +84,25 @@ def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
 def _decided_cases(cases, points):
     """``cases`` with each point's verdict replaced by the one that decides it
     (:func:`~wrinkle.verify.path.verdict_of`: over the converged family for a post-critical
-    verdict; the scene's where none decides; left out where that is
-    :data:`~wrinkle.phase.TIED` too: listed as unresolved only)."""
+    verdict), the points nothing decides left out (listed as unresolved only: the scene's
+    own verdict there is not a finding)."""
     out = []
-    for (m, r, has), (*_, levels, family) in zip(cases, points, strict=True):
+    for (m, r, _), (*_, levels, family) in zip(cases, points, strict=True):
         v = verdict_of(levels, family)
-        if v is None and has == TIED:
-            continue
-        out.append((m, r, has if v is None else v))
+        if v is not None:
+            out.append((m, r, v))
     return out
+
+
+def _none_at(decided, points, name, word):
+    """The text where no decided point has the pattern: ``word`` ("never", "none") where
+    every point is decided, ``"none at ..."`` naming the decided ones where some are not,
+    ``"not decided"`` where none is."""
+    if not decided:
+        return "not decided"
+    if len(decided) == len(points):
+        return word
+    return "none at " + ", ".join(name(m, r) for m, r, _ in decided)
 
 
 def _unresolved_at(points, name):
@@ -136,11 +145,12 @@ def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=None, c1=None):
             near = lambda m, c1=c1: abs(m / c1[0] - 1) <= c1[2]  # noqa: E731
         points = _points(cases, lambda m, r, p=paper: m > p, kind, evidence, scene_level, near)
         status = worst(p[2] for p in points)
-        # the onset on the verdicts that decide each point (the finest discretisations'),
-        # the scene's own where they disagree (listed as unresolved)
-        br = onset_bracket(_decided_cases(cases, points))
+        # the onset on the verdicts that decide each point (the finest discretisations');
+        # the points nothing decides are listed as unresolved
+        decided = _decided_cases(cases, points)
+        br = onset_bracket(decided)
         if br is None:
-            ours = "never"
+            ours = _none_at(decided, points, lambda m, r: f"{m:g}", "never")
         else:
             (lo, hi), monotone = br
             ours = f"in ({lo}, {hi}]" + ("" if monotone else ", not at every larger ratio")
@@ -188,6 +198,9 @@ def _sinusoidal_by_c1(row, c1, cases, known):
             f"and agree with the sign change{within} ({row.note})"
         )
         target.evidence += [e for e in row.evidence if e not in target.evidence]
+        for r in known.values():  # the per-ratio rows are then evidence of the sign change
+            if r.evidence_of == row.id:
+                r.evidence_of = target.id
         return None
     row.status = UNRESOLVED if not agree else row.status
     row.evidence = ["#c1.sign_change_scene_nu"] * (target is not None) + row.evidence
@@ -251,14 +264,16 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
         if not cases:
             continue
         points = _points(cases, claim_of, "after", evidence, scene_level)
-        got = [r for _, r, has in _decided_cases(cases, points) if has]
+        decided = _decided_cases(cases, points)
+        got = [r for _, r, has in decided if has]
         rows.append(
             Row(
                 f"phase.differential.after.mu{mu:g}",
                 "phase diagram (differential): stable pattern after doubling (paper: "
                 f"quadrupling) {label}",
                 paper,
-                (str(got) if got else "none") + _unresolved_at(points, lambda m, r: f"r_g {r:g}"),
+                (str(got) if got else _none_at(decided, points, lambda m, r: f"r_g {r:g}", "none"))
+                + _unresolved_at(points, lambda m, r: f"r_g {r:g}"),
                 worst(p[2] for p in points),
                 evidence=_point_evidence(points, "after", (), key),
                 note="decided at every computed r_g: "

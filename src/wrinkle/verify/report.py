@@ -80,6 +80,9 @@ class Row:
     evidence: list = field(default_factory=list)
     note: str = ""
     runtime_s: float = 0.0
+    #: the id of the row this one is evidence of (a per-point check of a threshold, the same
+    #: number by a second route): shown in its section, not counted as a finding
+    evidence_of: str = ""
 
     def __post_init__(self):
         if self.status not in STATUSES:
@@ -98,6 +101,8 @@ class Row:
         other row."""
         if self.status != DIFFERS or self.error is None or self.against not in PUBLISHED:
             return ""
+        if not isinstance(self.tol, int | float) or isinstance(self.tol, bool):
+            return ""  # decided by a bracket or a verdict, not against printed digits
         if self.stated_tol is None:
             return "printed digits"
         bar = self.error_bar if self.error_bar is not None else 0.0
@@ -375,11 +380,20 @@ def fmt_like(ours, reference):
     return fmt(ours)
 
 
+def findings(rows):
+    """The rows that are findings of their own (not evidence of another row)."""
+    return [r for r in rows if not r.evidence_of]
+
+
 def counts(rows):
-    """``{status: number of rows}`` over :data:`STATUSES`, and the number of defects."""
-    out = {s: sum(r.status == s for r in rows) for s in STATUSES}
+    """``{status: number of findings}`` over :data:`STATUSES` (:func:`findings`), the number
+    of defects (over every row: a failed check is a defect wherever it stands), of findings
+    that differ only beyond the printed digits, and of evidence rows."""
+    own = findings(rows)
+    out = {s: sum(r.status == s for r in own) for s in STATUSES}
     out["defects"] = sum(r.defect for r in rows)
-    out["within_stated"] = sum(r.within_stated for r in rows)
+    out["within_stated"] = sum(r.within_stated for r in own)
+    out["evidence_rows"] = len(rows) - len(own)
     return out
 
 
@@ -389,8 +403,9 @@ def count_line(rows):
     with how many differ only beyond the printed digits (within the stated accuracy) and
     the defects."""
     parts = []
+    own = findings(rows)
     for kind, words in _KINDS.items():
-        group = [r for r in rows if r.against == kind]
+        group = [r for r in own if r.against == kind]
         if not group:
             continue
         c = counts(group)
@@ -403,7 +418,12 @@ def count_line(rows):
         if kind == "reference":
             text += f"; {c['defects']} defects"
         parts.append(f"{words} {len(group)} ({text})")
-    return f"{len(rows)} findings: " + "; ".join(parts)
+    extra = len(rows) - len(own)
+    return (
+        f"{len(own)} findings: "
+        + "; ".join(parts)
+        + (f"; and {extra} rows of evidence of other rows (not counted)" if extra else "")
+    )
 
 
 CELL_LIMIT = 300  # characters; longer text goes to the section's details list
@@ -425,9 +445,13 @@ def _first_clause(text, limit=160):
     return head if len(head) <= limit else head[: limit - 3].rstrip() + "..."
 
 
-def _status_text(r):
-    """The status with the tolerance a ``differs`` row fails (:attr:`Row.beyond`)."""
-    return f"{r.status} (beyond the {r.beyond})" if r.beyond else r.status
+def _status_text(r, number=None):
+    """The status with the tolerance a ``differs`` row fails (:attr:`Row.beyond`), and the
+    row an evidence row is evidence of (``number``: row id -> its number)."""
+    text = f"{r.status} (beyond the {r.beyond})" if r.beyond else r.status
+    if r.evidence_of and number is not None and r.evidence_of in number:
+        text += f" (evidence of #{number[r.evidence_of]})"
+    return text
 
 
 def _tolerance(r):
@@ -458,7 +482,7 @@ def reviewer_summary(rows):
     figure = figure_of(rows)
     order = {DIFFERS: 1, UNRESOLVED: 2, NOT_REPRODUCED: 3, CLAIM: 4}
     picked = sorted(
-        (r for r in rows if r.status != REPRODUCED),
+        (r for r in findings(rows) if r.status != REPRODUCED),
         key=lambda r: (0 if r.defect else order[r.status], number[r.id]),
     )
     out = [
@@ -523,8 +547,8 @@ def summary_in_words(rows):
         return ", ".join(f"{c[s]} {s}" for s in STATUSES if c[s])
 
     number = {r.id: i for i, r in enumerate(rows, 1)}
-    published = [r for r in rows if r.against in PUBLISHED]
-    checks = [r for r in rows if r.against == "reference"]
+    published = [r for r in findings(rows) if r.against in PUBLISHED]
+    checks = [r for r in findings(rows) if r.against == "reference"]
     differ = [r for r in published if r.status == DIFFERS]
     out = ["", "## Summary", ""]
     out.append(
@@ -538,7 +562,8 @@ def summary_in_words(rows):
         out.append(
             f"- **What differs** ({len(differ)}; {sum(r.within_stated for r in differ)} of "
             "them only beyond the printed digits, within the paper's stated accuracy; each "
-            "row's error bar is smaller than the difference):"
+            "decided by evidence stronger than the difference: an error bar smaller than it, or "
+            "a converged refinement family):"
         )
         out += [f"  - {_finding(r, number)}." for r in differ]
     open_ = [r for r in published if r.status in (UNRESOLVED, NOT_REPRODUCED)]
@@ -601,7 +626,7 @@ def _section(title, rows, number):
             r.error_bar,
             _tolerance(r),
             _stated(r),
-            _status_text(r),
+            _status_text(r, number),
             ev,
             r.runtime_s,
         )
@@ -689,6 +714,10 @@ def dataset(rows):
                 [figure[r.id] or "" for r in rows], "paper figure or study (empty: other)"
             ),
             "note": text([r.note for r in rows], "note: how the row is computed"),
+            "evidence_of": text(
+                [r.evidence_of for r in rows],
+                "the row this one is evidence of (empty: a finding of its own)",
+            ),
             "evidence": text([_evidence_text(r, number) for r in rows], "evidence (#n: row n)"),
             "runtime_s": num([r.runtime_s for r in rows], "s", "run time of the check"),
         },
