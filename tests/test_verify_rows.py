@@ -1109,6 +1109,12 @@ def _path_accuracy_ds():
     )
 
 
+def _bloch_point(path):
+    """A Bloch point's file with its period doubling 0.2288 +- 3e-5 relative (mu 10, r_g 1)."""
+    info = {"mu_ratio": 10.0, "growth_ratio": 1.0, "period_doubling_g_f": 0.2288}
+    xr.Dataset(attrs={"bloch": json.dumps({**info, "error_estimate": 3e-5})}).to_netcdf(path)
+
+
 def test_the_path_accuracy_b2_row_is_against_the_converged_value_where_one_exists(tmp_path):
     """Against the ladder's finest member the level-3 B2 error is understated (0.63 %); the
     infinite bilayer's converged B2 shows the whole error (1.86 %, over the 1 % tolerance)."""
@@ -1126,19 +1132,7 @@ def test_the_path_accuracy_b2_row_is_against_the_converged_value_where_one_exist
         REPRODUCED
     )
     # the Bloch point's period doubling and bar, found by its point
-    b = xr.Dataset(
-        attrs={
-            "bloch": json.dumps(
-                {
-                    "mu_ratio": 10.0,
-                    "growth_ratio": 1.0,
-                    "period_doubling_g_f": 0.2288,
-                    "error_estimate": 3e-5,
-                }
-            )
-        }
-    )
-    b.to_netcdf(tmp_path / "b.nc")
+    _bloch_point(tmp_path / "b.nc")
     g, bar, _ = converged_b2([str(tmp_path / "b.nc")], 10.0, 1.0)
     assert g == 0.2288 and bar == pytest.approx(3e-5 * 0.2288)
     assert converged_b2([str(tmp_path / "b.nc")], 2.5, 1.0) is None
@@ -1148,19 +1142,7 @@ def test_the_summary_gives_b2_against_the_converged_value_where_one_exists(tmp_p
     from wrinkle.summary import stage_rows
 
     ds = _path_accuracy_ds()
-    b = xr.Dataset(
-        attrs={
-            "bloch": json.dumps(
-                {
-                    "mu_ratio": 10.0,
-                    "growth_ratio": 1.0,
-                    "period_doubling_g_f": 0.2288,
-                    "error_estimate": 3e-5,
-                }
-            )
-        }
-    )
-    b.to_netcdf(tmp_path / "b.nc")
+    _bloch_point(tmp_path / "b.nc")
     (b2,) = [s for s in stage_rows(path=ds, mesh=3) if s[0].startswith("path: B2")]
     assert b2[3] == "vs the finest mesh" and b2[2] == pytest.approx(0.23305 / 0.2316 - 1)
     (b2,) = [

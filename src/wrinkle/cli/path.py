@@ -65,6 +65,17 @@ def _point_args(args):
     return args.mu_ratio, args.growth_ratio, args.width_over_lcrw, args.nu, args.depth_over_lcrw
 
 
+def _with_dataset(res, to_dataset, args):
+    """A family study's result, its dataset written to ``--out`` where one is given."""
+    from wrinkle import io
+
+    if args.out:
+        io.write_dataset(
+            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
+        )
+    return res
+
+
 def _member_runs(paths):
     """The member runs (JSON of ``--member``) of ``--members``: a bad one is one line."""
     from wrinkle import io
@@ -215,7 +226,6 @@ def cmd_multistability(args):
     CONFIG,
 )
 def cmd_search_states(args):
-    from wrinkle import io
     from wrinkle.path.convergence import Point
     from wrinkle.path.state_family import member_run, study, to_dataset
 
@@ -225,11 +235,7 @@ def cmd_search_states(args):
     if args.member is not None:  # logs each state followed
         return member_run(point, args.member, args.states, args.seed, args.out)
     res = study(point, args.family, _member_runs(args.members))
-    if args.out:
-        io.write_dataset(
-            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
-        )
-    return res
+    return _with_dataset(res, to_dataset, args)
 
 
 @verb(
@@ -271,7 +277,6 @@ def cmd_search_states(args):
     CONFIG,
 )
 def cmd_convergence(args):
-    from wrinkle import io
     from wrinkle.path.convergence import Point, member_run, study, to_dataset
 
     point = Point(*_point_args(args), args.max_depth, tie_states=args.tie_states)
@@ -279,11 +284,7 @@ def cmd_convergence(args):
         return member_run(point, args.member, log=True)
     runs = None if args.members is None else _member_runs(args.members)
     res = study(point, args.family, workers=args.workers, runs=runs, log=True)
-    if args.out:
-        io.write_dataset(
-            to_dataset(res), args.out, config=_config_arg(args), runtime_s=res["runtime_s"]
-        )
-    return res
+    return _with_dataset(res, to_dataset, args)
 
 
 @verb(
