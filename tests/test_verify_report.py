@@ -168,7 +168,7 @@ def test_the_docs_counts_come_from_the_report(tmp_path):
 
     block = count_block(dataset(_rows()), "t")
     assert (
-        "5 rows: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim; 1 defects"
+        "5 findings: 1 reproduced, 2 differs, 1 unresolved, 0 not reproduced, 1 claim; 1 defects"
         in block
     )
     write(_rows(), tmp_path / "results/t/v.md", tmp_path / "results/t/verification.nc", {})

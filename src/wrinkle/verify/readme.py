@@ -7,13 +7,15 @@ from wrinkle.verify.report import STATUSES
 
 
 def count_block(ds, scene):
-    """Markdown of a report dataset's counts: rows per status and the defects."""
-    n = ds.sizes["row"]
+    """Markdown of a report dataset's counts: findings per status (the rows that are not
+    evidence of another), the evidence rows and the defects."""
     c = {s: int(ds.attrs[f"count_{s.replace(' ', '_')}"]) for s in STATUSES}
     parts = ", ".join(f"{c[s]} {s}" for s in STATUSES)
+    evidence = int(ds.attrs.get("count_evidence_rows", 0))
     defects = int(ds.attrs["count_defects"])
     return (
-        f"`results/{scene}/verification.md`: {n} rows: {parts}; {defects} defects (a row "
-        "against a closed form, exact solution or second method that is not reproduced); "
-        "written by `wrinkle docs` from the report."
+        f"`results/{scene}/verification.md`: {sum(c.values())} findings: {parts}"
+        + (f" (and {evidence} rows of evidence of other findings)" if evidence else "")
+        + f"; {defects} defects (a row against a closed form, exact solution or second method "
+        "that is not reproduced); written by `wrinkle docs` from the report."
     )
