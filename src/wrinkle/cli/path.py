@@ -102,6 +102,19 @@ def _exploration_problem(args):
     )
 
 
+def _search_settings(args):
+    """The multistability search's settings from its options."""
+    return dict(
+        blocks=args.blocks,
+        delta=args.delta,
+        nudge_deltas=args.nudge,
+        layouts=args.layout,
+        method=args.method,
+        deflation_at=args.deflation_at,
+        deflation_modes=args.deflation_modes,
+    )
+
+
 def _check_layouts(args):
     """A bad ``--layout`` fails before the exploration, in one line."""
     from wrinkle.path.search import dent_patterns
@@ -168,17 +181,7 @@ def cmd_multistability(args):
     _check_layouts(args)
     loc, Lcrw, model, prob = _exploration_problem(args)
     t = time.perf_counter()
-    res = multistability(
-        prob,
-        *growth_span(loc.g_f),
-        blocks=args.blocks,
-        delta=args.delta,
-        nudge_deltas=args.nudge,
-        layouts=args.layout,
-        method=args.method,
-        deflation_at=args.deflation_at,
-        deflation_modes=args.deflation_modes,
-    )
+    res = multistability(prob, *growth_span(loc.g_f), **_search_settings(args))
     ds = multistability_dataset(res, prob)
     ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
     _save(ds, args, runtime_s=time.perf_counter() - t)
