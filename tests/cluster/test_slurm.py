@@ -61,11 +61,20 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster(tmp_path):
         capture_output=True,
         text=True,
     )
-    # equal but for the verification report's provenance and a round-off-level Bloch family
-    # order (observed at 1e-10 bars): every stage output within 1e-9
+    # equal to 1e-9 but for a Bloch refinement family whose differences are at round-off
+    # (the depth family's bar is ~5e-10 relative: its ratio and observed order are noise, and
+    # so are the digits of them that the report's evidence text prints); its bar itself
+    # within 1e-5 relative
     bad = [
         line
         for line in out.stdout.splitlines()
         if line and not line.startswith(" 0.00e+00") and "files compared" not in line
     ]
-    assert all("bloch/" in line and "family_observed_order" in line for line in bad), bad
+    for line in bad:
+        if line.split()[1] == "verification.nc":
+            assert line.split("[")[1].rstrip("]").split()[0] == "evidence", line
+            continue
+        assert line.split()[1].startswith("bloch/"), line
+        worst = dict(re.findall(r"(\w+) ([\d.e+-]+)", line.split("[")[1]))
+        assert set(worst) <= {"family_ratio", "family_observed_order", "family_error_bar"}, line
+        assert float(worst.get("family_error_bar", 0)) < 1e-5, line
