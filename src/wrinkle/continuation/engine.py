@@ -32,6 +32,10 @@ from wrinkle.continuation.problem import Problem, SolveError
 EPS = float(np.finfo(float).eps)  # the engine depends on numpy and scipy only
 
 
+#: why a branch ended at the end of its parameter span (not its step budget or a failure)
+PARAMETER_LIMIT = "parameter limit"
+
+
 @dataclass
 class Params:
     """Continuation settings (defaults suit O(1)-scaled problems)."""
@@ -586,7 +590,7 @@ def continuation(
         if progress is not None:
             progress(len(pts) - 1, new)
         if not (prm.p_min <= new.p <= prm.p_max):
-            stop = "parameter limit"
+            stop = PARAMETER_LIMIT
             break
         # predictor-error control: the corrector displacement grows like ds^2 (curvature),
         # so ds * sqrt(target/ratio) aims at |displacement| = target * ds; the Newton count

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.phase import PERIOD_NAMES, TIED
-from wrinkle.verify.path import load_summary, mesh_level, num_str, tied_points
+from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
     DIFFERS,
     FAMILY_MEMBERS,
@@ -304,8 +304,6 @@ def _child_converged(o):
     """A tie's other child in a p family whose members all meet the same mode, the two
     finest at onsets within :data:`~wrinkle.verify.path.CONVERGENCE_TOL` of each other: only
     such a child's verdicts decide (a family that does not converge there is no finding)."""
-    from wrinkle.verify.path import CONVERGENCE_TOL
-
     a, b = (o.get("g_f") or [None, None])[-2:]
     return (
         bool(o.get("mode_agrees"))

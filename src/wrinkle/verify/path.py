@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wrinkle.continuation.engine import PARAMETER_LIMIT
 from wrinkle.io import load_summary  # noqa: F401 (read by the other verify modules from here)
 from wrinkle.phase import TIED, TIED_PATTERN, first_decided, phase_of, tied_labels
 from wrinkle.verify.report import (
@@ -571,9 +572,6 @@ def _crease_row(pu, d, m, base):
         + (f"{last['label']} {last['mode']}" if last else "none"),
     )
 
-
-#: a run that ended at the end of its growth span (not its step budget or depth)
-PARAMETER_LIMIT = "parameter limit"
 
 #: the scene's discretisation against the p family's converged value: as the path accuracy
 #: study's B2 row (relative)
