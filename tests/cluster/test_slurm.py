@@ -1,25 +1,34 @@
 """The workflow on a real one-node SLURM cluster (tests/cluster/start-slurm.sh), on demand:
-``WRINKLE_SLURM=1 python -m pytest tests/cluster`` (root, apt; about ten minutes). The quick
-scene runs twice from fresh clones of this repository, once locally and once with every job
-submitted through ``sbatch`` (``--profile workflow/profiles/slurm``); the two result trees
-must be equal (``python -m wrinkle.compare``), the run's log must name each job's SLURM id,
-and SLURM's accounting must list every job completed."""
+``WRINKLE_SLURM=1 python -m pytest tests/cluster`` (root, apt; about fifteen minutes). The quick
+scene runs from fresh clones of this repository, once locally and once with every job
+submitted through ``sbatch`` (``--profile workflow/profiles/slurm``) with three faults
+(``tests/cluster/faults.py``): a job cancelled with ``scancel`` mid-run is resubmitted and
+completes; a job over its ``runtime`` and one over its ``mem_mb`` are reported by rule with
+SLURM's state; the next run, with the workflow's own resources, runs only those and what
+depends on them. The two result trees must then be equal (``python -m wrinkle.compare``), the
+log must name each job's SLURM id, and the rules' resources must cover what SLURM's accounting
+measured (``wrinkle.cluster``). With ``WRINKLE_SLURM_RECORD=DIR`` the accounting is kept in
+``DIR/sacct.txt`` (``docs/results/cluster``: the docs' resource table)."""
 
 from __future__ import annotations
 
+import json
 import os
 import re
+import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
+
+from wrinkle import cluster
 
 ROOT = Path(__file__).resolve().parents[2]
 START = ROOT / "tests" / "cluster" / "start-slurm.sh"
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("WRINKLE_SLURM") != "1",
-    reason="a real SLURM cluster: set WRINKLE_SLURM=1 (root, apt; about ten minutes)",
+    reason="a real SLURM cluster: set WRINKLE_SLURM=1 (root, apt; about fifteen minutes)",
 )
 
 
@@ -38,26 +47,61 @@ def _run(cmd, cwd, log, env=None):
         return subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, env=env).returncode
 
 
-def test_the_quick_scene_through_a_one_node_slurm_cluster(tmp_path):
-    scene = ["--configfile", "config/scenes/quick.yaml"]
+def _errors(log):
+    """``{rule: message}`` of the ``Error in rule`` blocks of a Snakemake log."""
+    return dict(re.findall(r"Error in rule (\w+):\n\s+message: ([^\n]*)", log))
+
+
+def _job_stats(log):
+    """The rules of a Snakemake log's first ``Job stats`` table."""
+    table = log.split("Job stats:", 1)[1].split("total", 1)[0]
+    return {line.split()[0] for line in table.splitlines()[3:] if line.strip()}
+
+
+def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     local = _clone(tmp_path, "local")
+    scene = ["--configfile", "config/scenes/quick.yaml"]
     assert _run(["snakemake", "-c2", *scene], local, tmp_path / "local.log") == 0
-    cluster = _clone(tmp_path, "cluster")
-    check = (
-        "snakemake --profile workflow/profiles/slurm --configfile config/scenes/quick.yaml && "
-        "sacct -n -X -P -o JobID,JobName,State > ../sacct.txt"
-    )
+    repo = _clone(tmp_path, "cluster")
+    out = tmp_path / "out"
     env = {**os.environ, "WRINKLE_SLURM_DIR": str(tmp_path / "slurm")}  # its own database
-    rc = _run([str(START), "--", "bash", "-c", check], cluster, tmp_path / "cluster.log", env)
-    log = (tmp_path / "cluster.log").read_text()
-    assert rc == 0, log[-3000:]
-    ids = set(re.findall(r"submitted with SLURM jobid (\d+)", log))
-    states = [line.split("|") for line in (cluster.parent / "sacct.txt").read_text().split()]
-    assert states and all(s[2] == "COMPLETED" for s in states), states
-    assert len(ids) >= len(states) > 10, (len(ids), len(states))
+    cmd = [str(START), "--", "python", "tests/cluster/faults.py", str(out)]
+    rc = _run(cmd, repo, tmp_path / "cluster.log", env)
+    assert rc == 0, (tmp_path / "cluster.log").read_text()[-3000:]
+    status = json.loads((out / "status.json").read_text())
+    run1, run2 = ((out / f"run{i}.log").read_text() for i in (1, 2))
+    record = os.environ.get("WRINKLE_SLURM_RECORD")
+    if record:
+        Path(record).mkdir(parents=True, exist_ok=True)
+        shutil.copy(out / "sacct.txt", Path(record) / "sacct.txt")
+
+    # run 1: the cancelled job is resubmitted and completes; the two jobs over their limits are
+    # named by rule with SLURM's state (each tried twice: retries 1), the run fails
+    cancelled = (out / "cancelled").read_text().split()[0]
+    errors = _errors(run1)
+    assert status["run1"] != 0, run1[-3000:]
+    assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in run1, errors
+    assert "Trying to restart job" in run1
+    assert (repo / "results/quick/table2.md").is_file()
+    assert "'TIMEOUT'" in errors.get("bloch_point", ""), errors
+    assert "'OUT_OF_MEMORY'" in errors.get("c1", ""), errors
+    # run 2: only the failed rules and what depends on them
+    assert status["run2"] == 0, run2[-3000:]
+    again = _job_stats(run2)
+    assert {"bloch_point", "c1"} <= again, again
+    assert not again & {"table2", "path", "fe_width", "critical_uniform"}, again
+    ids = set(re.findall(r"submitted with SLURM jobid (\d+)", run1 + run2))
+    costs = cluster.parse_sacct((out / "sacct.txt").read_text())
+    assert len(ids) == sum(c.jobs + len(c.failed) for c in costs.values()) > 10, (ids, costs)
+    assert set(costs["bloch_point"].failed) == {"TIMEOUT"}, costs["bloch_point"]
+    assert set(costs["c1"].failed) == {"OUT_OF_MEMORY"}, costs["c1"]
+    assert costs["table2"].failed == ["CANCELLED by 0"], costs["table2"]
+    assert all(not c.failed for r, c in costs.items() if r not in ("bloch_point", "c1", "table2"))
+    assert not cluster.check(costs, cluster.profile_resources(repo))
+
     out = subprocess.run(
         ["python", "-m", "wrinkle.compare", str(local / "results/quick"), "results/quick"],
-        cwd=cluster,
+        cwd=repo,
         capture_output=True,
         text=True,
     )

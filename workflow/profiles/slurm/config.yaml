@@ -11,7 +11,13 @@ latency-wait: 60              # shared file systems can show outputs late on the
 printshellcmds: true
 rerun-incomplete: true
 keep-going: true              # one failed parameter point does not stop the others
-retries: 1                    # resubmit a failed job once (e.g. a node failure)
+retries: 1                    # resubmit a failed job once (e.g. a node failure, a scancel)
+# Job states from squeue, not sacct: the plugin (2.8.0) matches the state it reads exactly, and
+# sacct reports a cancelled job as "CANCELLED by <uid>", so with sacct a job killed by scancel
+# is taken to be running forever and the run never ends (environment-notes.md). squeue reports
+# "CANCELLED"; it keeps finished jobs for the cluster's MinJobAge (300 s by default), longer
+# than the plugin's polling interval (at most 180 s).
+slurm-status-command: squeue
 
 # Defaults for every rule (runtime in minutes, memory in MB). cpus_per_task follows the rule's
 # `threads:` (1 unless the rule says otherwise), so 2-thread rules ask for 2 CPUs.
