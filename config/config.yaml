@@ -44,6 +44,9 @@ path:                         # explorations, L = 4 L_crw, depth 30 L_crw (Figs 
        analytic_growth_ratios: [6.5, 7.0, 8.0]}
     - {mu_ratio: 2.5, growth_ratios: [0.0, 0.5, 1.0, 1.5, 2.0],
        analytic_growth_ratios: [2.2, 2.5, 3.0]}
+  grid:                       # the 3-D diagram's boundary surfaces: an exploration per point of
+    mu_ratios: []             # mu_ratios x growth_ratios (none here: config/scenes/dense.yaml)
+    growth_ratios: []
 accuracy_path:                # path-following error vs mesh level and step size (run time)
   mu_ratio: 10.0
   growth_ratio: 1.0

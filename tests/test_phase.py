@@ -95,3 +95,33 @@ def test_benchmark_table_maps_jobs_to_figures(tmp_path):
     assert rows["path/mu_ratio~10/growth_ratio~2/width~4"][4] == "Fig 8"
     assert rows["fig3"][4] == "Fig 3" and rows["accuracy_fe"][4] == "accuracy studies"
     assert np.isclose(sum(r[2] for r in rows.values()), 152.0)
+
+
+def test_a_grid_of_explorations_gives_boundary_surfaces(tmp_path):
+    """The 3-D diagram's surfaces: on a full (mu_f/mu_s, r_g) grid each boundary k is the g_f
+    where every point leaves its k-th phase, nan where a point's path ends earlier; the
+    Figs 7-8 lines (one r_g, or a ragged set) are no grid; the figure is drawn with them."""
+    from wrinkle.plots.phase import boundary_surfaces, grid_of, plot_phase3d
+
+    files = []
+    for mu in (2.5, 10.0):
+        for rg in (0.0, 0.5, 1.0):
+            g1 = 0.1 * mu**-0.5 * (1 + rg)  # any smooth onset
+            obs = [(0.0, g1, "flat"), (g1, 2 * g1, "sinusoidal")]
+            if mu == 10.0:  # the stiff ratio doubles before it creases
+                obs.append((2 * g1, 3 * g1, "period-doubling"))
+            files.append(_run(tmp_path, mu, rg, obs, [(g1, "sinusoidal")]))
+    ds = phase_dataset(files)
+    mus, rgs, case = grid_of(ds)
+    assert list(mus) == [2.5, 10.0] and list(rgs) == [0.0, 0.5, 1.0]
+    (onset, entered), (second, then) = boundary_surfaces(ds, case)
+    expected = 0.1 * np.array([[2.5], [10.0]]) ** -0.5 * (1 + rgs)
+    assert onset == pytest.approx(expected, rel=1e-12)
+    assert set(entered.ravel()) == {"sinusoidal"}
+    assert np.isnan(second[0]).all() and second[1] == pytest.approx(2 * expected[1])
+    assert set(then[1]) == {"period doubling"} and set(then[0]) == {""}
+    assert grid_of(phase_dataset(files[:5])) is None  # one point missing: no full grid
+    assert grid_of(phase_dataset(files[2::3])) is None  # one r_g
+    ds.to_netcdf(tmp_path / "grid.nc")
+    plot_phase3d([tmp_path / "grid.nc"], tmp_path / "phase3d")
+    assert (tmp_path / "phase3d.png").stat().st_size > 0

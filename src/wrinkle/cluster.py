@@ -106,7 +106,7 @@ def profile_resources(root: Path) -> dict[str, dict]:
 
 
 def _short(rule, what, asked, need, unit):
-    return f"{rule}: {what} {asked:.0f} below {need:.0f} {unit} (the measured cost with its margin)"
+    return f"{rule}: {what} {asked:g} below {need:.4g} {unit} (the measured cost with its margin)"
 
 
 def check(costs: dict[str, RuleCost], resources: dict[str, dict] | None = None) -> list[str]:

@@ -260,7 +260,84 @@ def gen_benchmarks(root: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+CLUSTER_RECORD = "docs/results/cluster/sacct.txt"
+
+
+def _cluster_costs(root):
+    from wrinkle import cluster
+
+    path = root / CLUSTER_RECORD
+    if not path.is_file():
+        raise DocsError(f"{CLUSTER_RECORD} is missing: WRINKLE_SLURM_RECORD of tests/cluster")
+    return cluster.parse_sacct(path.read_text())
+
+
+def gen_cluster_resources(root: Path) -> str:
+    """Per rule, what its jobs cost on the one-node SLURM cluster (the recorded accounting,
+    ``docs/results/cluster/sacct.txt``) against what they asked for, and the check of the
+    workflow profile's resources against it."""
+    from wrinkle import cluster
+
+    costs = _cluster_costs(root)
+    failed = {r: c.failed for r, c in costs.items() if c.failed}
+    bad = cluster.check(costs) + cluster.check(costs, cluster.profile_resources(root))
+    verdict = (
+        "every rule's resources cover its measured cost with the margins"
+        if not bad
+        else "below the margins: " + "; ".join(bad)
+    )
+    text = (
+        f"{sum(c.jobs for c in costs.values())} completed jobs of {len(costs)} rules "
+        f"(margins: memory x{cluster.MEM_MARGIN}, time x{cluster.TIME_MARGIN}): {verdict}. "
+        + (
+            "Jobs that did not complete (the faults): "
+            + ", ".join(f"`{r}` {', '.join(sorted(set(f)))}" for r, f in failed.items())
+            + ".\n\n"
+            if failed
+            else "\n\n"
+        )
+    )
+    return text + cluster.table(costs)
+
+
+def gen_dense_cost(root: Path) -> str:
+    """What the dense scene's grid (``config/scenes/dense.yaml``) adds to the paper scene: its
+    new explorations at the recorded paper run's mean cost per exploration."""
+    import yaml
+
+    dense = yaml.safe_load((root / "config/scenes/dense.yaml").read_text())["path"]["grid"]
+    paper = yaml.safe_load((root / "config/config.yaml").read_text())["path"]
+    have = {
+        (float(m), float(paper["uniform"]["growth_ratio"])) for m in paper["uniform"]["mu_ratios"]
+    }
+    have |= {
+        (float(d["mu_ratio"]), float(r)) for d in paper["differential"] for r in d["growth_ratios"]
+    }
+    grid = [(float(m), float(r)) for m in dense["mu_ratios"] for r in dense["growth_ratios"]]
+    new = [p for p in grid if p not in have]
+    rec = json.loads((scene_dir("paper", root) / "run.json").read_text())
+    path = rec["groups"]["path"]
+    mean = path["job_s"] / path["jobs"]
+    hours = len(new) * mean / 3600
+    line = (
+        f"The grid has {len(grid)} points ({len(dense['mu_ratios'])} stiffness ratios x "
+        f"{len(dense['growth_ratios'])} growth ratios); {len(grid) - len(new)} of them are "
+        f"explorations of the paper scene already. The other {len(new)} cost {hours:.2f} "
+        f"core-hours at the recorded paper run's mean of {mean:.0f} s per exploration "
+        f"({path['jobs']} `path` jobs, {rec['cpu_model']}; one core each)"
+    )
+    cost = _cluster_costs(root).get("path") if (root / CLUSTER_RECORD).is_file() else None
+    if cost and cost.jobs:
+        line += (
+            f"; on the one-node cluster {cost.jobs} of them took at most {cost.longest_s:.0f} s "
+            f"and {cost.peak_rss_mb:.0f} MB each"
+        )
+    return line + ".\n"
+
+
 GENERATORS = {
+    "cluster-resources": gen_cluster_resources,
+    "dense-cost": gen_dense_cost,
     "layout": gen_layout,
     "cli": gen_cli,
     "verification-counts": gen_verification_counts,

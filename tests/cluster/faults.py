@@ -4,12 +4,13 @@ of this repository inside ``tests/cluster/start-slurm.sh`` (``test_slurm.py`` do
     python tests/cluster/faults.py OUT
 
 Run 1 (``OUT/run1.log``) submits the scene with two rules' resources set too small on the
-command line (``bloch_point`` one minute of ``runtime``, ``c1`` 300 MB of ``mem_mb``: each needs
-more) and cancels the ``table2`` job with ``scancel`` once it has run a few seconds (its SLURM
-id in ``OUT/cancelled``). Run 2 (``OUT/run2.log``) submits the scene again with the
-workflow's own resources. Afterwards SLURM's accounting of every job of both runs is written to
-``OUT/sacct.txt`` (``sacct --parsable2``: the fields of ``wrinkle.cluster.SACCT_FIELDS``) and
-the exit codes of the two runs to ``OUT/status.json``. The checks are the test's.
+command line over the workflow profile's (``bloch_point`` one minute of ``runtime``, ``c1``
+300 MB of ``mem_mb``: each needs more) and cancels the ``table2`` job with ``scancel`` once
+it has run a few seconds (its SLURM id in ``OUT/cancelled``). Run 2 (``OUT/run2.log``)
+submits the scene again with the workflow's own resources. Afterwards SLURM's accounting of
+every job of both runs is written to ``OUT/sacct.txt`` (``sacct --parsable2``: the fields of
+``wrinkle.cluster.SACCT_FIELDS``) and the exit codes of the two runs to ``OUT/status.json``.
+The checks are the test's.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+import yaml
 
 from wrinkle.cluster import SACCT_FIELDS
 
@@ -30,7 +33,21 @@ SCENE = [
     "config/scenes/quick.yaml",
 ]
 #: too small on purpose: bloch_point runs about 1.5 min, c1 peaks at about 650 MB
-FAULTS = ["--set-resources", "bloch_point:runtime=1", "c1:mem_mb=300"]
+FAULTS = {"bloch_point": {"runtime": 1}, "c1": {"mem_mb": 300}}
+
+
+def set_resources(faults):
+    """``--set-resources`` of the workflow profile's per-rule resources with ``faults`` over
+    them (on the command line the option replaces the profile's list whole)."""
+    profile = yaml.safe_load(Path("workflow/profiles/default/config.yaml").read_text())
+    rules = {r: dict(v) for r, v in profile["set-resources"].items()}
+    for rule, res in faults.items():
+        rules.setdefault(rule, {}).update(res)
+    return ["--set-resources"] + [
+        f"{r}:{k}={v}" for r, res in rules.items() for k, v in res.items()
+    ]
+
+
 CANCELLED_RULE = "table2"  # runs about 20 s: cancelled mid-run
 CANCEL_AFTER_S = 3
 
@@ -72,7 +89,7 @@ def run_with_cancel(cmd, log, out):
 def main(out: Path) -> int:
     out.mkdir(parents=True, exist_ok=True)
     start = time.strftime("%Y-%m-%dT%H:%M:%S")
-    status = {"run1": run_with_cancel([*SCENE, *FAULTS], out / "run1.log", out)}
+    status = {"run1": run_with_cancel([*SCENE, *set_resources(FAULTS)], out / "run1.log", out)}
     with open(out / "run2.log", "w") as f:
         status["run2"] = subprocess.run(SCENE, stdout=f, stderr=subprocess.STDOUT).returncode
     fields = ",".join(SACCT_FIELDS)

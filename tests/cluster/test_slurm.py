@@ -1,5 +1,5 @@
 """The workflow on a real one-node SLURM cluster (tests/cluster/start-slurm.sh), on demand:
-``WRINKLE_SLURM=1 python -m pytest tests/cluster`` (root, apt; about fifteen minutes). The quick
+``WRINKLE_SLURM=1 python -m pytest tests/cluster`` (root, apt; about 25 minutes). The quick
 scene runs from fresh clones of this repository, once locally and once with every job
 submitted through ``sbatch`` (``--profile workflow/profiles/slurm``) with three faults
 (``tests/cluster/faults.py``): a job cancelled with ``scancel`` mid-run is resubmitted and
@@ -7,7 +7,8 @@ completes; a job over its ``runtime`` and one over its ``mem_mb`` are reported b
 SLURM's state; the next run, with the workflow's own resources, runs only those and what
 depends on them. The two result trees must then be equal (``python -m wrinkle.compare``), the
 log must name each job's SLURM id, and the rules' resources must cover what SLURM's accounting
-measured (``wrinkle.cluster``). With ``WRINKLE_SLURM_RECORD=DIR`` the accounting is kept in
+measured (``wrinkle.cluster``). Then four points of the dense 3-D diagram's grid and two of the
+paper scene's larger jobs run on the same cluster (``tests/cluster/dense-points.sh``). With ``WRINKLE_SLURM_RECORD=DIR`` the accounting is kept in
 ``DIR/sacct.txt`` (``docs/results/cluster``: the docs' resource table)."""
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ START = ROOT / "tests" / "cluster" / "start-slurm.sh"
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("WRINKLE_SLURM") != "1",
-    reason="a real SLURM cluster: set WRINKLE_SLURM=1 (root, apt; about fifteen minutes)",
+    reason="a real SLURM cluster: set WRINKLE_SLURM=1 (root, apt; about 25 minutes)",
 )
 
 
@@ -65,7 +66,8 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     repo = _clone(tmp_path, "cluster")
     out = tmp_path / "out"
     env = {**os.environ, "WRINKLE_SLURM_DIR": str(tmp_path / "slurm")}  # its own database
-    cmd = [str(START), "--", "python", "tests/cluster/faults.py", str(out)]
+    then = f"python tests/cluster/faults.py {out} && tests/cluster/dense-points.sh {out}"
+    cmd = [str(START), "--", "bash", "-c", then]
     rc = _run(cmd, repo, tmp_path / "cluster.log", env)
     assert rc == 0, (tmp_path / "cluster.log").read_text()[-3000:]
     status = json.loads((out / "status.json").read_text())
@@ -83,8 +85,12 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in run1, errors
     assert "Trying to restart job" in run1
     assert (repo / "results/quick/table2.md").is_file()
-    assert "'TIMEOUT'" in errors.get("bloch_point", ""), errors
-    assert "'OUT_OF_MEMORY'" in errors.get("c1", ""), errors
+    assert "SLURM status is: 'TIMEOUT'" in errors.get("bloch_point", ""), errors
+    assert "DUE TO TIME LIMIT" in run1  # SLURM's reason, from its log (show-failed-logs)
+    # a cluster with cgroups reports OUT_OF_MEMORY; this one (memory from /proc, the step
+    # killed by OverMemoryKill) FAILED, with SLURM's reason in its log
+    assert re.search(r"SLURM status is: '(OUT_OF_MEMORY|FAILED)'", errors.get("c1", "")), errors
+    assert "exceeded memory limit" in run1
     # run 2: only the failed rules and what depends on them
     assert status["run2"] == 0, run2[-3000:]
     again = _job_stats(run2)
@@ -94,10 +100,15 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     costs = cluster.parse_sacct((out / "sacct.txt").read_text())
     assert len(ids) == sum(c.jobs + len(c.failed) for c in costs.values()) > 10, (ids, costs)
     assert set(costs["bloch_point"].failed) == {"TIMEOUT"}, costs["bloch_point"]
-    assert set(costs["c1"].failed) == {"OUT_OF_MEMORY"}, costs["c1"]
+    assert set(costs["c1"].failed) <= {"OUT_OF_MEMORY", "FAILED"}, costs["c1"]
     assert costs["table2"].failed == ["CANCELLED by 0"], costs["table2"]
     assert all(not c.failed for r, c in costs.items() if r not in ("bloch_point", "c1", "table2"))
     assert not cluster.check(costs, cluster.profile_resources(repo))
+    # the dense scene's route: its grid points and two of the paper scene's larger jobs
+    dense = (out / "dense.log").read_text()
+    assert "submitted with SLURM jobid" in dense
+    assert len(list((repo / "results/paper/path").rglob("width~4.json"))) == 4
+    assert costs["path"].jobs == 4 and not costs["path"].failed
 
     out = subprocess.run(
         ["python", "-m", "wrinkle.compare", str(local / "results/quick"), "results/quick"],

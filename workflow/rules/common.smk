@@ -88,6 +88,10 @@ DIFF_RUNS = [(num(p["mu_ratio"]), num(r)) for p in DIFF for r in p["growth_ratio
 DIFF_ANALYTIC = [
     f"{num(p['mu_ratio'])}:{num(r)}" for p in DIFF for r in p["analytic_growth_ratios"]
 ]
+GRID_CFG = PATH_CFG.get("grid") or {"mu_ratios": [], "growth_ratios": []}
+GRID_RUNS = [
+    (num(m), num(r)) for m in GRID_CFG["mu_ratios"] for r in GRID_CFG["growth_ratios"]
+]
 FIG7_PATHS = [num(m) for m in PATH_CFG["fig7_paths"]]
 FIG7_MODES = num(PATH_CFG["fig7_modes"])
 # runs listed for the verification report (uniform growth, L = 4 L_crw)

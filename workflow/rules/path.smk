@@ -75,6 +75,23 @@ rule phase_differential:
         "--nu {params.nu} --out {output} --config {params.cfg:q} --json > {log} 2>&1"
 
 
+rule phase_grid:
+    input:
+        [path_file(m, r, W4, "json") for m, r in GRID_RUNS],
+    output:
+        f"{R}/phase/grid.nc",
+    log:
+        f"{R}/logs/phase_grid.log",
+    benchmark:
+        f"{R}/benchmarks/phase_grid.tsv"
+    params:
+        nu=config["nu"],
+        cfg=cfg_json("path"),
+    shell:
+        "wrinkle phase {input} --nu {params.nu} --out {output} --config {params.cfg:q} "
+        "--json > {log} 2>&1"
+
+
 rule fig7:
     input:
         phase=rules.phase_uniform.output,
@@ -114,6 +131,7 @@ rule phase3d:
     input:
         rules.phase_uniform.output,
         rules.phase_differential.output,
+        rules.phase_grid.output if GRID_RUNS else [],
     output:
         f"{R}/figures/phase3d.pdf",
         figure_report("phase3d", "../report/phase3d.rst", "3-D phase diagram"),

@@ -165,6 +165,16 @@ properties:
               type: array
               items: {$ref: "#/$defs/growth_ratio"}
               description: above the Biot kink (analytic data, as in the paper)
+      grid:
+        type: object
+        additionalProperties: false
+        required: [mu_ratios, growth_ratios]
+        description: >-
+          explorations on the grid mu_ratios x growth_ratios (below every ratio's Biot
+          threshold), drawn as phase-boundary surfaces in the 3-D diagram (empty: none)
+        properties:
+          mu_ratios: {type: array, items: {$ref: "#/$defs/mu_ratio"}}
+          growth_ratios: {type: array, items: {$ref: "#/$defs/growth_ratio"}}
   accuracy_path:
     type: object
     additionalProperties: false

@@ -229,9 +229,69 @@ def plot_fig8(phase_nc, stem):
     return save(fig, stem)
 
 
+def grid_of(ds):
+    """``(mu_ratios, growth_ratios, case)`` where the FE cases of a phase dataset fill the full
+    product of at least 2 stiffness ratios and 2 growth ratios (``case[i, j]`` the case at
+    ``mu_ratios[i]``, ``growth_ratios[j]``), else None."""
+    fe = [i for i in range(ds.sizes["case"]) if str(ds.source.values[i]) == "FE"]
+    at = {(float(ds.mu_ratio[i]), float(ds.growth_ratio[i])): i for i in fe}
+    mus, rgs = sorted({m for m, _ in at}), sorted({r for _, r in at})
+    if len(mus) < 2 or len(rgs) < 2 or len(at) != len(mus) * len(rgs):
+        return None
+    return np.array(mus), np.array(rgs), np.array([[at[m, r] for r in rgs] for m in mus])
+
+
+def boundary_surfaces(ds, case):
+    """The phase boundaries over a grid (:func:`grid_of`): for each ``k``, the growth ``g_f``
+    at which the observable path leaves its ``k``-th phase (``nan`` where it ends earlier: the
+    last interval of a case runs to the top of the diagram, not to a boundary) and the phase
+    entered there; ``[(g[i, j], phase[i, j])]`` for every ``k`` with at least one boundary."""
+    g_to, phase = ds.g_to.values, ds.phase.values
+    surfaces = []
+    for k in range(ds.sizes["interval"] - 1):
+        g = np.full(case.shape, np.nan)
+        entered = np.full(case.shape, "", dtype=object)
+        for idx, c in np.ndenumerate(case):
+            if str(phase[c, k + 1]):
+                g[idx], entered[idx] = g_to[c, k], str(phase[c, k + 1])
+        if np.isfinite(g).any():
+            surfaces.append((g, entered))
+    return surfaces
+
+
+def _draw_surfaces(ax, ds, used):
+    """The boundary surfaces of a grid dataset on the 3-D axes (each quad coloured by the
+    phase entered at its first corner); the phases drawn added to ``used``."""
+    from matplotlib.colors import to_rgba
+
+    grid = grid_of(ds)
+    if grid is None:
+        return
+    mus, rgs, case = grid
+    x, y = np.meshgrid(np.log10(mus), rgs, indexing="ij")
+    for g, entered in boundary_surfaces(ds, case):
+        colours = np.empty(g.shape + (4,))
+        for idx, ph in np.ndenumerate(entered):
+            colours[idx] = to_rgba(style.phase_colour(ph) if ph else "w", alpha=0.45 if ph else 0)
+        used |= {ph for ph in entered.ravel() if ph}
+        ax.plot_surface(
+            x,
+            y,
+            np.ma.masked_invalid(g),
+            facecolors=colours,
+            shade=False,
+            lw=0.3,
+            edgecolor="0.35",
+            rstride=1,
+            cstride=1,
+        )
+
+
 def plot_phase3d(phase_ncs, stem):
     """The (mu_f/mu_s, r_g, g_f) phase diagram as stacked slices: every computed parameter
-    point (of all ``phase_ncs``) is a vertical bar coloured by the observed phase."""
+    point (of all ``phase_ncs``) is a vertical bar coloured by the observed phase; where a
+    dataset's explorations fill a (mu_f/mu_s, r_g) grid (``path.grid``, phase/grid.nc), its
+    phase boundaries are drawn as surfaces over it, each coloured by the phase entered."""
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=(style.PAGE * 0.75, 4.6), layout="constrained")
@@ -239,6 +299,8 @@ def plot_phase3d(phase_ncs, stem):
     used = set()
     dsets = [open_dataset(f) for f in phase_ncs]
     g_max = 1.25 * max(float(np.nanmax(d.bif_g_f.values)) for d in dsets)
+    for ds in dsets:
+        _draw_surfaces(ax, ds, used)
     for ds, i in ((d, i) for d in dsets for i in range(d.sizes["case"])):
         x, y = np.log10(float(ds.mu_ratio[i])), float(ds.growth_ratio[i])
         for j in range(ds.sizes["interval"]):

@@ -18,6 +18,10 @@ retries: 1                    # resubmit a failed job once (e.g. a node failure,
 # "CANCELLED"; it keeps finished jobs for the cluster's MinJobAge (300 s by default), longer
 # than the plugin's polling interval (at most 180 s).
 slurm-status-command: squeue
+# a failed job's log printed with its error, the SLURM log among them: with squeue the error
+# names SLURM's state (TIMEOUT, OUT_OF_MEMORY, FAILED), the log SLURM's reason ("exceeded
+# memory limit (... > ...), being killed", "CANCELLED ... DUE TO TIME LIMIT")
+show-failed-logs: true
 
 # Defaults for every rule (runtime in minutes, memory in MB). cpus_per_task follows the rule's
 # `threads:` (1 unless the rule says otherwise), so 2-thread rules ask for 2 CPUs.
