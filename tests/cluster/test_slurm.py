@@ -8,8 +8,9 @@ SLURM's state; the next run, with the workflow's own resources, runs only those 
 depends on them. The two result trees must then be equal (``python -m wrinkle.compare``), the
 log must name each job's SLURM id, and the rules' resources must cover what SLURM's accounting
 measured (``wrinkle.cluster``). Then four points of the dense 3-D diagram's grid and two of the
-paper scene's larger jobs run on the same cluster (``tests/cluster/dense-points.sh``). With ``WRINKLE_SLURM_RECORD=DIR`` the accounting is kept in
-``DIR/sacct.txt`` (``docs/results/cluster``: the docs' resource table)."""
+paper scene's larger jobs run on the same cluster (``tests/cluster/dense-points.sh``). With
+``WRINKLE_SLURM_RECORD=DIR`` the accounting is kept in ``DIR/sacct.txt``
+(``docs/results/cluster``: the docs' resource table)."""
 
 from __future__ import annotations
 
