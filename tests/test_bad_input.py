@@ -275,3 +275,16 @@ def test_version_help_and_quiet(capsys):
     assert logging.getLogger().level == logging.WARNING
     assert cli.main(["-v", "critical", "--mu-ratio", "10", "--growth-ratio", "1"]) == 0
     assert logging.getLogger().level == logging.DEBUG
+
+
+def test_the_dense_grid_is_checked_against_the_biot_threshold():
+    """config/scenes/dense.yaml validates; a growth ratio at or above a grid ratio's Biot
+    threshold (1.3786 at mu_f/mu_s = 1.5, nu = 0.49) is refused in one line naming the
+    field."""
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    dense = yaml.safe_load((ROOT / "config" / "scenes" / "dense.yaml").read_text())
+    cfg["path"]["grid"] = dense["path"]["grid"]
+    validate_config(copy.deepcopy(cfg), SCHEMA)
+    cfg["path"]["grid"]["growth_ratios"].append(1.4)
+    with pytest.raises(ConfigError, match=r"^path.grid.growth_ratios: 1.4 is not below .* 1.379"):
+        validate_config(cfg, SCHEMA)

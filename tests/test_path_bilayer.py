@@ -187,8 +187,8 @@ def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
     # 2.5e-2 apart; the tie tolerance is 1e-2), not a rounding-level one.
     from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.explore import explore
+    from wrinkle.path.patterns import TIED_PATTERN
     from wrinkle.path.span import growth_span
-    from wrinkle.phase import TIED_PATTERN
 
     loc, _, _, prob = exploration_problem(Bilayer(10.0, 2.0, NU), 4, 30, 3, 3)
     ex = explore(prob, *growth_span(loc.g_f), max_depth=4, log=None, crease_pathway=False)

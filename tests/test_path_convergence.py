@@ -354,7 +354,7 @@ def _tie(gap, kept, other, decides="B3", g=0.25):
 
 def test_tie_choice_and_the_observable_path_beyond_an_unresolved_tie():
     from wrinkle.path.explore import TIE_RTOL, mark_tied, tie_choice
-    from wrinkle.phase import TIED_PATTERN
+    from wrinkle.path.patterns import TIED_PATTERN
 
     assert tie_choice(_tie(3e-2, "jump", "stable branch")) == "resolved"
     assert tie_choice(_tie(5e-7, "jump", "jump")) == "agrees"
@@ -391,7 +391,7 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     branch stable, the other's not): B3 moves 0.8 % between the two finest members, so neither
     gap resolves which child is physical, and the verdicts at B3 and B4 are unresolved; with
     gaps of 3 % they stand."""
-    from wrinkle.phase import TIED
+    from wrinkle.path.patterns import TIED
 
     members = [families.Member(f"3p{p}", LEVELS[3], p, p) for p in (3, 4, 5)]
     b3 = {"3p3": 0.2600, "3p4": 0.25795, "3p5": 0.25592}
@@ -481,7 +481,7 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
 
 def test_a_tied_verdict_reaches_every_reader_of_a_run():
     """The sequence, the loading path of Fig 9 and the phase verdicts read the run's ties."""
-    from wrinkle.phase import TIED
+    from wrinkle.path.patterns import TIED
     from wrinkle.verify import multistability as vm
     from wrinkle.verify import path as vp
     from wrinkle.verify.report import UNRESOLVED, by_verdict
@@ -553,7 +553,7 @@ def test_the_sequence_beyond_an_agreed_tie_is_undecided():
 
 
 def test_tied_runs_leave_the_level_check_and_the_thresholds_unresolved(tmp_path):
-    from wrinkle.phase import TIED, TIED_PATTERN
+    from wrinkle.path.patterns import TIED, TIED_PATTERN
     from wrinkle.verify import path as vp
     from wrinkle.verify import phase as vph
     from wrinkle.verify.report import UNRESOLVED

@@ -8,15 +8,12 @@ import pytest
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.patterns import block_name, dent_patterns, dents_of_profile, shape_label
 from wrinkle.path.search import (
     Imperfect,
-    block_name,
     dent_load,
-    dent_patterns,
-    dents_of_profile,
     load_imperfect,
     remove_imperfection,
-    shape_label,
     stable_stretch_ends,
 )
 
@@ -127,7 +124,8 @@ def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small
     is known. With the shifted wrinkle deflated too, it is not returned again. Seeds: 4 soft
     modes x 2 shifts; which seed lands where depends on the rounding (on an AMD EPYC the 2
     modes at shift 1 alone, enough on an AVX-512 Xeon, end on other states)."""
-    from wrinkle.path.search import deflation_search, same_pattern
+    from wrinkle.path.patterns import same_pattern
+    from wrinkle.path.search import deflation_search
 
     obs = [p for p in two_wave_path["observable"].points if p.stable]
     mid = obs[len(obs) // 2]

@@ -81,7 +81,25 @@ def validate_config(config: dict, schema_path) -> dict:
     k = config["fig5"]["kh"]
     if k["min"] >= k["max"]:
         raise ConfigError(f"fig5.kh: min ({k['min']}) must be < max ({k['max']})")
+    _check_grid(config["path"].get("grid"), config["nu"])
     return config
+
+
+def _check_grid(grid, nu):
+    """The 3-D diagram's grid explores below every ratio's Biot threshold (above it the flat
+    state fails by the Biot mode, the analytic crease of Fig 8, which no exploration follows)."""
+    if not grid or not grid["growth_ratios"]:
+        return
+    from wrinkle.analytic.critical import biot_threshold
+
+    top = max(grid["growth_ratios"])
+    for m in grid["mu_ratios"]:
+        kink = biot_threshold(m, nu)
+        if kink is not None and top >= kink:
+            raise ConfigError(
+                f"path.grid.growth_ratios: {top:g} is not below the Biot threshold {kink:.4g} "
+                f"of mu_ratio {m:g} (the explorations hold below it)"
+            )
 
 
 def _type_text(node, defs):

@@ -14,7 +14,7 @@ the mid-width: after period doubling it is the 3.5/4.5-wave side-band modulation
 one-hump amplitude modulation over the 4 waves, which the paper calls period quadrupling; see
 README, "Naming of the modes"), ``jump`` (unstable beyond the last observable point, no
 crease reached by the pathway) and ``unresolved`` (beyond a point whose verdict hangs on
-which of two near-tied children is followed, :data:`TIED`).
+which of two near-tied children is followed, :data:`wrinkle.path.patterns.TIED`).
 """
 
 from __future__ import annotations
@@ -24,25 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-#: name of a pattern whose period is n wavelengths of the first wrinkle (eigenmodes, search finds)
-PERIOD_NAMES = {
-    1: "sinusoidal",
-    2: "period-doubling",
-    3: "period-tripling",
-    4: "period-quadrupling",
-    5: "period-quintupling",
-    6: "period-sextupling",
-    7: "period-septupling",
-    8: "period-octupling",
-}
-
-#: a verdict that the discretisation does not decide (rows, refinement families, ties)
-UNRESOLVED = "unresolved"
-#: a verdict that hangs on which of two near-tied children of a point is followed
-#: (:func:`wrinkle.path.explore.tie_choice`): reached, but not decided by the discretisation
-TIED = "tied"
-#: the observable-path pattern beyond a point whose verdict is :data:`TIED`
-TIED_PATTERN = "unresolved: tied children"
+from wrinkle.path.patterns import TIED_PATTERN
 
 PHASES = [
     "flat",
@@ -65,21 +47,6 @@ _PATTERN_TO_PHASE = {
     "unstable: jump": "jump",
     TIED_PATTERN: "unresolved",
 }
-
-
-def first_decided(labels, ties, choice):
-    """Index in ``labels`` (observable points, in order) of the first point a tie with this
-    ``choice`` decides, or None."""
-    at = [t.get("decides") for t in ties if t.get("choice") == choice]
-    return min((labels.index(a) for a in at if a in labels), default=None)
-
-
-def tied_labels(labels, ties):
-    """The observable points (``labels``, in order) whose verdict is :data:`TIED`: the point
-    the first unresolved tie decides and every later one (they lie on the kept child's path,
-    which is what the tie leaves undecided)."""
-    first = first_decided(labels, ties, UNRESOLVED)
-    return set() if first is None else set(labels[first:])
 
 
 def phase_of(pattern):

@@ -117,7 +117,7 @@ def _search_settings(args):
 
 def _check_layouts(args):
     """A bad ``--layout`` fails before the exploration, in one line."""
-    from wrinkle.path.search import dent_patterns
+    from wrinkle.path.patterns import dent_patterns
 
     try:
         dent_patterns(args.width_over_lcrw, args.blocks, layouts=args.layout)

@@ -33,8 +33,8 @@ from dataclasses import dataclass
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.path.families import CANONICAL, MEMBERS, Member, family
+from wrinkle.path.patterns import TIED, UNRESOLVED, tied_labels
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
-from wrinkle.phase import TIED, UNRESOLVED, tied_labels
 from wrinkle.refinement import study_family
 
 logger = logging.getLogger(__name__)
@@ -220,7 +220,7 @@ def _settle_ties(runs, points):
     at the point each one decides (:func:`member_error`; unknown: never resolved); the
     study's choice is written into the tie (``choice``, with ``tolerance``; the member's own
     in ``choice_in_member``). Returns per member the set of point names whose verdict is
-    tied (:func:`wrinkle.phase.tied_labels`); a member's observable path beyond the first is
+    tied (:func:`wrinkle.path.patterns.tied_labels`); a member's observable path beyond the first is
     relabelled (:func:`wrinkle.path.explore.mark_tied`)."""
     from wrinkle.path.explore import mark_tied, tie_choice
 

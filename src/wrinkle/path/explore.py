@@ -51,7 +51,7 @@ import numpy as np
 
 from wrinkle.continuation.engine import Branch, Params, continuation, switch
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.phase import PERIOD_NAMES, TIED_PATTERN, UNRESOLVED
+from wrinkle.path.patterns import PERIOD_NAMES, TIED_PATTERN, UNRESOLVED
 from wrinkle.prestate import nominal_strain
 
 logger = logging.getLogger(__name__)

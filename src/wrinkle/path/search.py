@@ -42,51 +42,17 @@ from wrinkle.continuation.engine import Params, continuation, correct
 from wrinkle.continuation.problem import Problem
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import explore, surface_amplitude
-from wrinkle.phase import PERIOD_NAMES
+from wrinkle.path.patterns import (
+    block_name,
+    correlation,
+    dent_patterns,
+    dents,
+    same_pattern,
+    shape_label,
+    surface_deflection,
+)
 
 logger = logging.getLogger(__name__)
-
-
-def dent_pattern(n_waves, block, offset):
-    """Dent positions (units of the wavelength) on ``[0, n_waves]``: ``offset + block i``.
-
-    >>> dent_pattern(6, 3, 1.5), dent_pattern(6, 4, 0.0), dent_pattern(7, 7, 3.5)
-    ([1.5, 4.5], [0.0, 4.0], [3.5])
-    """
-    pos, x = [], float(offset)
-    while x <= n_waves + 1e-9:
-        pos.append(x)
-        x += block
-    return pos
-
-
-def dent_patterns(n_waves, blocks, offsets=(0.5,), layouts=()):
-    """The search family: for every block length ``n`` (and ``n = n_waves``: one dent per
-    model, the paper's ``N``-tupling at ``L = N L_crw``), dents every ``n`` wavelengths from
-    ``offset n`` (``0.5``: half a block from the end, the dent centred in its block; ``0``:
-    at the end). Both placements continue the pattern across the sliding end ``X1 = 0``.
-    ``layouts``: further dent positions, e.g. ``[0, 4, 7]`` at ``L = 7 L_crw`` (adjacent
-    blocks of 4 and 3), returned with block ``None``.
-
-    >>> dent_patterns(7, (7,), layouts=([0, 4, 7],))
-    [(7, [3.5]), (None, [0.0, 4.0, 7.0])]
-    """
-    out = []
-    nw = int(round(n_waves)) if abs(n_waves - round(n_waves)) < 1e-9 else None
-    for n in sorted(set(blocks) | ({nw} if nw else set())):
-        if n > n_waves + 1e-9:  # a block longer than the model
-            continue
-        for off in (f * n for f in offsets):
-            pos = dent_pattern(n_waves, n, off)
-            if pos and (n, pos) not in out:
-                out.append((n, pos))
-    for lay in layouts:
-        pos = sorted(float(x) for x in lay)
-        if not pos or pos[0] < -1e-9 or pos[-1] > n_waves + 1e-9:
-            raise ValueError(f"dent layout {list(lay)} is not inside [0, {n_waves:g}] wavelengths")
-        if all(p != pos for _, p in out):
-            out.append((None, pos))
-    return out
 
 
 def dent_load(prob: BilayerProblem, dents_at, width=0.25):
@@ -149,97 +115,6 @@ class Imperfect(Problem):
 
     def to_x(self, u):
         return self.prob.to_x(u)
-
-
-def surface_deflection(prob: BilayerProblem, x, g):
-    m = prob.model
-    return m.surface_profile(prob.to_u(x) - m.flat_state(g))
-
-
-def same_pattern(prob: BilayerProblem, x, y, g, tol=1e-4):
-    """``"identical"``, ``"mirror"`` or ``None``: two states at the same growth compared by
-    their deviation from the flat state (the flat state's norm would hide any wrinkle)."""
-    flat = prob.to_x(prob.model.flat_state(g))
-    a, b = x - flat, y - flat
-    scale = tol * max(math.sqrt(prob.inner(a, a)), math.sqrt(prob.inner(b, b)), 1e-300)
-    if math.sqrt(prob.inner(a - b, a - b)) < scale:
-        return "identical"
-    mb = prob.mirror(y) - flat
-    if math.sqrt(prob.inner(a - mb, a - mb)) < scale:
-        return "mirror"
-    return None
-
-
-def correlation(a, b):
-    a, b = a - a.mean(), b - b.mean()
-    return float(a @ b / math.sqrt((a @ a) * (b @ b) or 1.0))
-
-
-def dents(prob: BilayerProblem, x, g, wavelength):
-    """:func:`dents_of_profile` of a state's surface deflection."""
-    X1, w = surface_deflection(prob, x, g)
-    return dents_of_profile(X1, w, prob.model.length, wavelength)
-
-
-def dents_of_profile(X1, w, length, wavelength):
-    """Positions (units of the wrinkle wavelength) of the dents of a surface deflection
-    ``w(X1)`` on ``[0, length]``, and the lengths of the building blocks between them.
-
-    Troughs are the local minima of ``w``; a dent is a trough deeper than the midpoint between
-    the shallowest and the deepest trough (every trough if they are within 5 % of the
-    amplitude: a uniform wrinkle). Blocks: the spacings of consecutive dents and, at a sliding
-    end, twice the distance to the end (the dent of the mirror image).
-
-    >>> X1 = np.linspace(0, 6, 601); w = np.cos(2 * np.pi * X1)
-    >>> dents_of_profile(X1, w - 0.5 * np.exp(-((X1 - 3.5) / 0.3) ** 2), 6, 1)[1]
-    [7.0, 5.0]
-    """
-    X1, w = np.asarray(X1), np.asarray(w)
-    idx = list(np.flatnonzero((w[1:-1] < w[:-2]) & (w[1:-1] <= w[2:])) + 1)
-    mean = w.mean()  # an end is a trough only below the mean (sliding end: zero slope)
-    if w[0] < w[1] and w[0] < mean:
-        idx.insert(0, 0)
-    if w[-1] < w[-2] and w[-1] < mean:
-        idx.append(len(w) - 1)
-    if not idx:
-        return [], []
-    t = w[idx]
-    amp = 0.5 * (w.max() - w.min()) or 1.0
-    if t.max() - t.min() < 0.05 * amp:
-        pos = X1[idx] / wavelength
-    else:
-        pos = X1[[i for i in idx if w[i] < 0.5 * (t.max() + t.min())]] / wavelength
-    Lw = length / wavelength
-    blocks = list(np.diff(pos))
-    if pos[0] > 1e-6 * Lw:
-        blocks.insert(0, 2 * pos[0])
-    if Lw - pos[-1] > 1e-6 * Lw:
-        blocks.append(2 * (Lw - pos[-1]))
-    return [float(p) for p in pos], [float(b) for b in blocks]
-
-
-def block_name(blocks):
-    """The pattern of a state from its building blocks (:func:`dents_of_profile`), in the
-    names of :func:`~wrinkle.path.explore.mode_name`: ``"period-tripling"`` for equal blocks of
-    3 wavelengths, ``"blocks 4+3"`` for adjacent blocks of 4 and 3. Blocks are rounded to the
-    nearest half wavelength (a dent located on the mesh's surface nodes is off by a node
-    spacing): a mirror-symmetric state with dents at 0, 3.5, 7 has ``"blocks 3.5"``, not 4+3.
-
-    >>> block_name([3.04, 2.96, 3.0]), block_name([3.52, 3.48]), block_name([4.1, 2.9])
-    ('period-tripling', 'blocks 3.5', 'blocks 4+3')
-    """
-    if not blocks:
-        return "none"
-    r = sorted({round(2 * b) / 2 for b in blocks if round(2 * b) > 0}, reverse=True)
-    if len(r) == 1 and r[0] == int(r[0]):
-        n = int(r[0])
-        return PERIOD_NAMES.get(n, f"period-{n}-tupling")
-    return "blocks " + "+".join(f"{v:g}" for v in r)
-
-
-def shape_label(block, pos):
-    at = ", ".join(f"{p:g}" for p in pos)
-    return f"dents at {at}" if block is None else f"dents every {block:g} at {at}"
 
 
 @dataclass

@@ -260,7 +260,7 @@ LADDER = (0.0, 1e-4, -1e-4, 3e-4, -3e-4, 1e-3, -1e-3, 3e-3, -3e-3, 1e-2, -1e-2)
 
 
 def _pattern(prob, x, g, wavelength):
-    from wrinkle.path.search import block_name, dents
+    from wrinkle.path.patterns import block_name, dents
 
     return block_name(dents(prob, x, g, wavelength or prob.model.wavelength)[1])
 
@@ -316,14 +316,14 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
     ``{found, negative_at_g, g_f_from, g_f_to, g_f_from_resolution, g_f_to_resolution,
     from_kind, to_kind, pattern, dents, runtime_s}`` (a resolution: a turn's standard error,
     None for a pinpointed end); ``pattern``: the state's building blocks at the stretch's end
-    away from a turn, else its middle (:func:`wrinkle.path.search.block_name`);
+    away from a turn, else its middle (:func:`wrinkle.path.patterns.block_name`);
     ``g_f_corrected``: the growth Newton converged at. ``found`` False: no equilibrium from
     ``x`` near ``g`` (``why``), or no stable point near it. ``keep``: also ``kept = (g_f, x)``,
     the stable point the follow started from (the corrected state, or the stable point nearest
     it), which seeds the next member (:func:`member_run`): the search's growth stays the anchor
     along the chain, inside every member's stretch where the stretches shrink with p (the middle
     of the 3+2's at L = 5 on p = 3, 0.166, lies beyond p = 4's end, 0.160)."""
-    from wrinkle.path.search import block_name, dents
+    from wrinkle.path.patterns import block_name, dents
 
     t0 = time.perf_counter()
     out = {

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wrinkle.phase import PERIOD_NAMES, TIED
+from wrinkle.path.patterns import PERIOD_NAMES, TIED
 from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
     DIFFERS,
@@ -40,10 +40,10 @@ def off_path_only(d, rel=1e-3):
 
 
 def aimed_at(shape, width):
-    """The pattern a search's dent layout aims at (:func:`wrinkle.path.search.block_name` of
+    """The pattern a search's dent layout aims at (:func:`wrinkle.path.patterns.block_name` of
     its blocks, a dent's distance to a sliding end counted twice): ``"dents every 5 at 2.5"``
     in a model of 5 wavelengths -> ``"period-quintupling"``."""
-    from wrinkle.path.search import block_name
+    from wrinkle.path.patterns import block_name
 
     pos = [float(v) for v in shape.split(" at ")[1].split(",")]
     return block_name([2 * pos[0], *np.diff(pos), 2 * (width - pos[-1])])

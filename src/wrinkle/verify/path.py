@@ -12,7 +12,8 @@ import numpy as np
 
 from wrinkle.continuation.engine import PARAMETER_LIMIT
 from wrinkle.io import load_summary  # noqa: F401 (read by the other verify modules from here)
-from wrinkle.phase import TIED, TIED_PATTERN, first_decided, phase_of, tied_labels
+from wrinkle.path.patterns import TIED, TIED_PATTERN, first_decided, tied_labels
+from wrinkle.phase import phase_of
 from wrinkle.verify.report import (
     DIFFERS,
     NOT_REPRODUCED,
@@ -100,7 +101,7 @@ def _after(phases):
 def phase_verdict(phases, phase):
     """Phase ``phase`` observed on the observable path (phase names, :mod:`wrinkle.phase`;
     ``"after doubling"``: a stable pattern follows period doubling): True where it is observed
-    before any ``unresolved`` interval, :data:`~wrinkle.phase.TIED` where that interval (the
+    before any ``unresolved`` interval, :data:`~wrinkle.path.patterns.TIED` where that interval (the
     path hangs on which of two near-tied children is followed) comes first, else False."""
     found = _after if phase == "after doubling" else (lambda ph: phase in ph)
     if "unresolved" not in phases:
@@ -121,7 +122,7 @@ def observable_verdicts(summary):
 
 def tied_points(summary):
     """Labels of the observable points whose verdict hangs on a near-tie of two children (the
-    run's unresolved ties, :func:`wrinkle.phase.tied_labels`)."""
+    run's unresolved ties, :func:`wrinkle.path.patterns.tied_labels`)."""
     labels = [
         p["label"] for p in summary["bifurcation_points"] if p.get("on_observable_path", True)
     ]

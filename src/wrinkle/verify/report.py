@@ -33,7 +33,7 @@ import xarray as xr
 import yaml
 
 from wrinkle.io import write_dataset, write_text
-from wrinkle.phase import TIED, UNRESOLVED
+from wrinkle.path.patterns import TIED, UNRESOLVED
 
 REPRODUCED = "reproduced"
 #: a differing row whose error bar straddles the stated accuracy (:attr:`Row.beyond`)
@@ -171,7 +171,7 @@ def by_verdict(claim, levels, can_differ=True):
     they disagree -> unresolved; they agree with the claim -> reproduced; they agree against
     it -> differs (``not reproduced`` where ``can_differ`` is false: a search that does not
     find a state cannot prove it absent). One level only: reproduced or not reproduced.
-    A level whose verdict is :data:`wrinkle.phase.TIED` (it hangs on which of two near-tied
+    A level whose verdict is :data:`wrinkle.path.patterns.TIED` (it hangs on which of two near-tied
     children is followed) among the two finest -> unresolved."""
     known = sorted((k, v) for k, v in levels.items() if v is not None)
     if not known:
@@ -213,7 +213,7 @@ def family_decided(levels, family):
 def decided(levels):
     """Our verdict from ``{discretisation: verdict}`` as :func:`by_verdict` decides it: the
     finest discretisation's where the two finest with a verdict agree (or only one has one),
-    ``None`` where they disagree, one of them is :data:`wrinkle.phase.TIED` or none has one
+    ``None`` where they disagree, one of them is :data:`wrinkle.path.patterns.TIED` or none has one
     (unresolved)."""
     known = sorted((k, v) for k, v in levels.items() if v is not None)
     if not known or (len(known) >= 2 and bool(known[-2][1]) != bool(known[-1][1])):
