@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from wrinkle.continuation.problem import Problem, SolveError
+from wrinkle.continuation.problem import Problem, SolveError, Stop
 
 EPS = float(np.finfo(float).eps)  # the engine depends on numpy and scipy only
 
@@ -93,12 +93,18 @@ class Event:
     index: int = 0  # accepted-point index after which it lies
     old_tangent: np.ndarray | None = field(repr=False, default=None)
 
+    @property
+    def destabilising(self) -> bool:
+        """Stability lost here: no negative eigenvalue before the event, some after."""
+        return self.negative_before == 0 and self.negative_after > 0
+
 
 @dataclass
 class Branch:
     points: list
     events: list
     stop: str  # why the continuation ended
+    stop_kind: str = ""  # the kind of a problem's stop criterion that ended it (Stop.kind)
 
     @property
     def p(self):
@@ -384,7 +390,7 @@ def _destabilising(e):
 
 def _ends(prm):
     def until(e):
-        if prm.stop_at_instability and e.negative_before == 0 and e.negative_after > 0:
+        if prm.stop_at_instability and e.destabilising:
             return True
         return prm.stop_at_bifurcation and _destabilising(e)
 
@@ -532,7 +538,7 @@ def continuation(
     last_fac = fac
     events = []
     ds = prm.ds
-    stop = "step budget"
+    stop, stop_kind = "step budget", ""
     attempts = 0
     while len(pts) - 1 < prm.max_steps:
         attempts += 1
@@ -541,7 +547,7 @@ def continuation(
             break
         msg = problem.check(pts[-1].u, pts[-1].p)
         if msg:
-            stop = msg
+            stop, stop_kind = (msg.message, msg.kind) if isinstance(msg, Stop) else (msg, "check")
             break
         res = _step(problem, pts[-1], ds, prm, last_fac)
         ratio = np.inf
@@ -579,9 +585,7 @@ def continuation(
             events.extend(new_events)
         pts.append(new)
         last_fac = new_fac
-        if prm.stop_at_instability and any(
-            e.negative_before == 0 and e.negative_after > 0 for e in new_events
-        ):
+        if prm.stop_at_instability and any(e.destabilising for e in new_events):
             stop = "stability lost"
             break
         if prm.stop_at_bifurcation and any(_destabilising(e) for e in new_events):
@@ -599,7 +603,7 @@ def continuation(
         if it > prm.max_refactorisations:  # the chord iterations kept stalling: shorter steps
             f = min(f, 0.7)
         ds = min(prm.ds_max, ds * f)
-    return Branch(points=pts, events=events, stop=stop)
+    return Branch(points=pts, events=events, stop=stop, stop_kind=stop_kind)
 
 
 def same_state(problem: Problem, u, v, tol=1e-6):
@@ -607,8 +611,7 @@ def same_state(problem: Problem, u, v, tol=1e-6):
     scale = tol * max(1.0, float(np.linalg.norm(u)))
     if np.linalg.norm(u - v) < scale:
         return "identical"
-    mirror = getattr(problem, "mirror", None)
-    if mirror is not None and np.linalg.norm(mirror(u) - v) < scale:
+    if problem.mirror is not None and np.linalg.norm(problem.mirror(u) - v) < scale:
         return "mirror"
     return None
 

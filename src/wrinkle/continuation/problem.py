@@ -16,6 +16,15 @@ class SolveError(RuntimeError):
     :mod:`wrinkle.path.bilayer`)."""
 
 
+@dataclass(frozen=True)
+class Stop:
+    """A stop criterion met (what :meth:`Problem.check` returns to stop): its ``kind``, which
+    the caller tests (e.g. ``"crease"``), and the ``message`` the branch's ``stop`` gives."""
+
+    kind: str
+    message: str
+
+
 class Problem:
     """Subclass and implement :meth:`residual` and :meth:`jacobian`; :meth:`dp` defaults to a
     central difference, :meth:`factorise` to the dense symmetric eigen-decomposition (a
@@ -24,6 +33,10 @@ class Problem:
     dp_step = 1e-7
     #: diagonal weights of the arclength metric ``<a, b> = sum_i w_i a_i b_i`` (None: 1)
     weights = None
+    #: optional hook: ``mirror(u)``, the state's image under the problem's reflection symmetry
+    #: (None: no symmetry; :func:`~wrinkle.continuation.engine.same_state` then compares
+    #: states directly only); a problem with a symmetry defines it as a method
+    mirror = None
 
     def inner(self, a, b):
         """The arclength inner product of two displacement-like vectors."""
@@ -53,7 +66,8 @@ class Problem:
         return None
 
     def check(self, u, p):
-        """Hook for stop criteria (e.g. element inversion); return a message to stop."""
+        """Hook for stop criteria (e.g. element inversion): a :class:`Stop` (or a message) to
+        stop, None to go on."""
         return None
 
     def factorise(self, J) -> Factorised:

@@ -21,11 +21,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from wrinkle.bilayer import Bilayer
-from wrinkle.continuation.problem import Factorised, Problem, SolveError
+from wrinkle.continuation.problem import Factorised, Problem, SolveError, Stop
 from wrinkle.fe.linalg import FactorisationError
 from wrinkle.fe.linalg import factorise as fe_factorise
 from wrinkle.fe.model import BilayerModel
 from wrinkle.rounding import residual_level
+
+#: the stop kind of a branch that ends in self-contact of the free surface
+CREASE = "crease"
 
 
 class BilayerProblem(Problem):
@@ -99,10 +102,13 @@ class BilayerProblem(Problem):
         return residual_level(K, self.to_u(x))
 
     def check(self, x, g):
+        """Stop at element inversion (``det F <= 0`` at an integration point) or at a crease
+        (:func:`self_contact`, stop kind :data:`CREASE`)."""
         jmin = self._evaluate(x, g, False)["min_det_F"]
         if not jmin > 0:
-            return f"element inversion (det F = {jmin:.3g})"
-        return self_contact(self.model, self.to_u(x))
+            return Stop("element inversion", f"element inversion (det F = {jmin:.3g})")
+        contact = self_contact(self.model, self.to_u(x))
+        return None if contact is None else Stop(CREASE, contact)
 
     def surface_amplitude(self, x, g, waves):
         """Amplitude of ``cos(2 pi waves X1/L)`` in the top deflection relative to the flat

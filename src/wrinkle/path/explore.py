@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wrinkle.continuation.engine import Branch, Params, continuation, switch
-from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.bilayer import CREASE, BilayerProblem
 from wrinkle.path.patterns import PERIOD_NAMES, TIED_PATTERN, UNRESOLVED
 from wrinkle.prestate import nominal_strain
 
@@ -290,6 +290,7 @@ def explore(
     cur, parent_waves, pattern, g_from, observable = 0, None, "flat", g_start, True
     past_antisymmetric = False
     pending = []  # (tie, other child's branch) waiting for the kept child's next point
+    followed = {}  # id(child) -> its branch, where a child was followed before it is chosen
 
     def settle(fate):
         """The kept child's fate at its next point; the other child's is probed only where
@@ -333,7 +334,7 @@ def explore(
             if observable:
                 out.observable.append((g_from, float(br.points[-1].p), pattern))
             out.stop = br.stop
-            out.crease = br.stop.startswith("self-contact")
+            out.crease = br.stop_kind == CREASE
             break
         rec = BifurcationRecord.from_event(
             prob, ev, f"B{len(out.points) + 1}", cur, parent_waves, observable
@@ -368,8 +369,10 @@ def explore(
             # two distinct stable children: at B1 the half-wavelength-shifted copies, beyond it
             # the +-phi children (e.g. a doubled pattern shifted by one wavelength), which the
             # finite model's ends make distinct; the solver's sign must not pick the branch
-            first, others = _first_to_destabilise(stable, sub, follow, len(out.branches))
-            g_first = _loss_of_stability(first._followed)
+            first, followed[id(first)], others = _first_to_destabilise(
+                stable, sub, follow, len(out.branches)
+            )
+            g_first = _loss_of_stability(followed[id(first)])
             for _k, br_k, _t, g_k in others:
                 both = math.isfinite(g_first) and math.isfinite(g_k)
                 tie = {
@@ -425,7 +428,7 @@ def explore(
         sub.stop_at_bifurcation = not observable and not past_antisymmetric
         t0 = time.perf_counter()
         nid = len(out.branches)
-        nxt = getattr(chosen, "_followed", None)
+        nxt = followed.pop(id(chosen), None)
         if nxt is None:
             nxt = follow(chosen.points[-1], sub, nid)
             nxt.points = chosen.points[:-1] + nxt.points
@@ -469,7 +472,7 @@ def mark_tied(observable, ties, g_end=None):
 def _loss_event(branch):
     """The branch's first event where it loses stability (no negative eigenvalue before, some
     after), or None."""
-    return next((e for e in branch.events if e.negative_before == 0 and e.negative_after > 0), None)
+    return next((e for e in branch.events if e.destabilising), None)
 
 
 def _loss_of_stability(branch):
@@ -531,7 +534,7 @@ def _state_ends(prob, stable, sub, parent_waves, g_end, g_scale, amp_step, ds_fa
         t0 = time.perf_counter()
         br = continuation(prob, k.points[-1].u, k.points[-1].p, sub, t0=k.points[-1].tangent)
         events = k.events + br.events
-        ev = next((e for e in events if e.negative_before == 0 and e.negative_after > 0), None)
+        ev = next((e for e in events if e.destabilising), None)
         name, waves, outcome = None, None, STABLE_TO_END
         if ev is not None:
             name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
@@ -614,8 +617,8 @@ def restabilisation(branch):
 def _first_to_destabilise(stable, sub, follow, next_id):
     """Follow each stable child to its loss of stability. The one that loses it first is the
     physical wrinkle's (the infinite bilayer admits the perturbations of both copies); it is
-    returned with its followed branch attached (``_followed``), the others as
-    ``(child, branch, run time, g_f where it loses stability)``."""
+    returned with its followed branch, the others as ``(child, branch, run time, g_f where it
+    loses stability)``."""
     runs = []
     for j, k in enumerate(stable):
         t0 = time.perf_counter()
@@ -624,9 +627,7 @@ def _first_to_destabilise(stable, sub, follow, next_id):
         br.events = k.events + br.events
         runs.append((_loss_of_stability(br), j, br, time.perf_counter() - t0))
     runs.sort(key=lambda r: (r[0], r[1]))
-    first = stable[runs[0][1]]
-    first._followed = runs[0][2]
-    return first, [(stable[r[1]], r[2], r[3], r[0]) for r in runs[1:]]
+    return stable[runs[0][1]], runs[0][2], [(stable[r[1]], r[2], r[3], r[0]) for r in runs[1:]]
 
 
 def observable_path(

@@ -558,11 +558,7 @@ def stable_stretch_ends(ex, branch_record, stable_points):
     starts_stable = origin is not None and len(pts) > 1 and pts[1].stable
     g_a = origin.g_f if starts_stable else stable_points[0].p
     loss = next(
-        (
-            e.p
-            for e in branch_record.branch.events
-            if e.negative_before == 0 and e.negative_after > 0 and e.p > g_a
-        ),
+        (e.p for e in branch_record.branch.events if e.destabilising and e.p > g_a),
         None,
     )
     return float(g_a), float(stable_points[-1].p if loss is None else loss)

@@ -199,7 +199,7 @@ def stretch_end(prob, br):
     tolerance), ``"turn"`` (:func:`_turn`, stable on both sides, resolution the vertex's
     standard error, :func:`_refined_turn`), or the branch's stop reason with None (the end was
     not reached)."""
-    ev = next((e for e in br.events if e.negative_before == 0 and e.negative_after > 0), None)
+    ev = next((e for e in br.events if e.destabilising), None)
     stable = br.points if ev is None else br.points[: ev.index + 1]
     turn = _turn(prob, stable)
     if turn is not None and (ev is None or turn[0] < ev.index):
