@@ -11,8 +11,9 @@ from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.mesh import LEVELS, bilayer_mesh
 from wrinkle.io import write_dataset
+from wrinkle.path import budget, families
 from wrinkle.path import convergence as cv
-from wrinkle.path import families
+from wrinkle.path.family_dataset import to_dataset
 
 
 def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
@@ -37,7 +38,7 @@ def test_b1_of_a_p_family_brackets_the_exact_finite_model(tmp_path):
     assert [m["degree"] for m in res["members"]] == [2, 3, 4]
     assert res["members"][0]["dofs"] < res["members"][2]["dofs"]
     json.dumps(res)  # JSON-ready
-    ds = cv.to_dataset(res)
+    ds = to_dataset(res)
     assert ds["g_f"].shape == (1, 3) and ds["g_f"].attrs["units"] == "1"
     write_dataset(ds, tmp_path / "family~p.nc", runtime_s=res["runtime_s"])  # CF-checked
 
@@ -226,10 +227,10 @@ def _summary(tmp_path, paths, b2):
             for m, pats in zip(members, paths, strict=True)
         ],
     }
-    b1 = cv._quantity(
+    b1 = cv.family_quantity(
         "B1", [{"g_f": g} for g in (0.1201, 0.12002, 0.12)], members, res["members"], "g_f"
     )
-    q = cv._quantity("B2", [{"g_f": g} for g in b2], members, res["members"], "g_f")
+    q = cv.family_quantity("B2", [{"g_f": g} for g in b2], members, res["members"], "g_f")
     res["points"] = [
         {"name": "B1", "mode": ["sinusoidal"] * 3, **b1},
         {"name": "B2", "mode": ["period-doubling"] * 3, **q},
@@ -428,7 +429,7 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     tol = res["members"][2]["ties"][0]["tolerance"]
     assert tol == pytest.approx((0.25795 - 0.25592) / 0.25592)  # B3 not extrapolated (p3 mode)
     assert res["members"][2]["observable_path"][-1]["pattern"] == "unresolved: tied children"
-    ds = cv.to_dataset(res)
+    ds = to_dataset(res)
     assert int(ds.stable_branch.sel(point="B3").values[0]) == -2
     # the report reads the members' observable verdicts: "after doubling" is tied there
     from wrinkle.verify import path as vp
@@ -645,7 +646,7 @@ def test_the_error_budget_adds_the_separated_families_corrections():
     depth = fam("depth", [0.2000001, mid, 0.2], 0.2, 1e-9, verdict="unstable")
     g = mid + (0.19989 - mid) + (0.19994 - mid)
     p_at = lambda x, b: fam("p", [0.202, 0.1999, x], x, b)  # noqa: E731
-    (row,) = cv.error_budget([film, wave, depth, p_at(g + 2e-6, 5e-6)])
+    (row,) = budget.error_budget([film, wave, depth, p_at(g + 2e-6, 5e-6)])
     assert row["budget"][0] == pytest.approx(g) and row["budget"][1] == pytest.approx(3.001e-6)
     assert row["agree"] == "agree" and row["p_bar_holds"] is True
     assert row["verdicts"] == {
@@ -654,27 +655,27 @@ def test_the_error_budget_adds_the_separated_families_corrections():
         "depth": "unstable",
         "p": "stable",
     }
-    table = cv.budget_table({(10.0, 2.5, 4.0): [film, wave, depth, p_at(g + 2e-6, 5e-6)]})
+    table = budget.budget_table({(10.0, 2.5, 4.0): [film, wave, depth, p_at(g + 2e-6, 5e-6)]})
     assert "B2 (period-doubling)" in table and f"{g:.7f}" in table
-    (row,) = cv.error_budget([film, wave, depth, p_at(g + 1e-5, 5e-6)])  # beyond both bars
+    (row,) = budget.error_budget([film, wave, depth, p_at(g + 1e-5, 5e-6)])  # beyond both bars
     assert row["agree"] == "differs" and row["p_bar_holds"] is False
-    (row,) = cv.error_budget([film, wave, depth, p_at(g + 1e-5, 5e-5)])  # bars > 1e-4 g
+    (row,) = budget.error_budget([film, wave, depth, p_at(g + 1e-5, 5e-5)])  # bars > 1e-4 g
     assert row["agree"] == "unresolved" and row["p_bar_holds"] is True
     p = p_at(g, 5e-6)
     p["points"][0]["mode"] = ["anti-symmetric"] * 3
-    assert "agree" not in cv.error_budget([film, wave, depth, p])[0]  # another instability
-    assert cv.error_budget([film, depth, p])[0]["why"] == "no wave family"
+    assert "agree" not in budget.error_budget([film, wave, depth, p])[0]  # another instability
+    assert budget.error_budget([film, depth, p])[0]["why"] == "no wave family"
     # the wave family's coarsest names another mode: its finest member, 3x the last change
     two = fam("wave", [0.205, mid, 0.19995], None, None, mode=["anti-symmetric", pd, pd])
-    (row,) = cv.error_budget([film, two, depth])
+    (row,) = budget.error_budget([film, two, depth])
     assert row["how"]["wave"] == "two finest" and row["bars"]["wave"] == pytest.approx(1.5e-4)
     assert row["budget"][0] == pytest.approx(0.19989 + 0.19995 - mid)
     other = fam("wave", [0.205, mid, 0.19995], None, None, mode=[pd, pd, "anti-symmetric"])
-    assert "different modes" in cv.error_budget([film, other, depth])[0]["why"]
+    assert "different modes" in budget.error_budget([film, other, depth])[0]["why"]
     slow = fam("wave", [0.205, mid, 0.19995], 0.19995, 5e-2, asymptotic=False)
-    assert "not asymptotic" in cv.error_budget([film, slow, depth])[0]["why"]
+    assert "not asymptotic" in budget.error_budget([film, slow, depth])[0]["why"]
     moved = fam("wave", [0.205, mid * (1 + 1e-6), 0.19995], 0.19994, 2e-6)
-    assert cv.error_budget([film, moved, depth])[0]["why"] == "the middle members differ"
+    assert budget.error_budget([film, moved, depth])[0]["why"] == "the middle members differ"
 
 
 def test_only_a_family_of_degrees_gets_the_bar_floor(monkeypatch, capsys):
@@ -827,7 +828,7 @@ def test_the_states_a_ties_other_child_meets_get_an_onset_and_ends_with_bars(mon
     ties["c"][0]["other"]["states"][0]["outcome"] = "stable branch"  # the later-ending one
     (oc,) = cv.study(point, members=members)["other_children"]
     assert oc["end_outcomes"][2] == ["jump", "stable branch"]
-    ds = cv.to_dataset(cv.study(point, members=members))
+    ds = to_dataset(cv.study(point, members=members))
     assert float(ds["range_end_g_f_extrapolated"].sel(other_child="B1 other child")) == (
         pytest.approx(0.26)
     )

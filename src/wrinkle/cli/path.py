@@ -280,7 +280,8 @@ def cmd_search_states(args):
     CONFIG,
 )
 def cmd_convergence(args):
-    from wrinkle.path.convergence import Point, member_run, study, to_dataset
+    from wrinkle.path.convergence import Point, member_run, study
+    from wrinkle.path.family_dataset import to_dataset
 
     point = Point(*_point_args(args), args.max_depth, tie_states=args.tie_states)
     if args.member is not None:  # logs its points

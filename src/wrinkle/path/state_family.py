@@ -39,8 +39,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from wrinkle.continuation.engine import Params, continuation, correct
-from wrinkle.path.convergence import UNRESOLVED, Point, _quantity
+from wrinkle.path.convergence import Point, family_quantity
 from wrinkle.path.families import CANONICAL, MEMBERS, family
+from wrinkle.path.patterns import UNRESOLVED
 
 logger = logging.getLogger(__name__)
 
@@ -592,7 +593,7 @@ def _stable_verdict(found):
 
 def study(point: Point, family_name, runs) -> dict:
     """Per kept state (matched over the members by its find), both ends of its stable
-    stretch per member, extrapolated (:func:`wrinkle.convergence._quantity`) where every
+    stretch per member, extrapolated (:func:`wrinkle.path.convergence.family_quantity`) where every
     member found it stable with the search's pattern and the two finest end it the same way
     (``kinds_agree``), with the verdict of :func:`_stable_verdict`. JSON-ready."""
     what, fam = family(family_name)
@@ -633,7 +634,7 @@ def study(point: Point, family_name, runs) -> dict:
         for end in ("from", "to"):
             kinds = [m[f"{end}_kind"] for m in ms]
             vals = [{"g": m[f"g_f_{end}"]} if ok else None for m, ok in zip(ms, same, strict=True)]
-            q = _quantity(f"{s['pattern']} {end}", vals, fam, runs, "g")
+            q = family_quantity(f"{s['pattern']} {end}", vals, fam, runs, "g")
             agree = all(same) and kinds[-1] == kinds[-2] and kinds[-1] in KINDS
             if not agree:
                 q.update(g_f_extrapolated=None, error_bar=None, observed_order=None)

@@ -588,7 +588,7 @@ def member_values(labels, values, modes):
 
 
 def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not, ref_resolution=0.0):
-    """A family's extrapolated ``g_f`` (``q``: :func:`wrinkle.path.convergence._quantity`)
+    """A family's extrapolated ``g_f`` (``q``: :func:`wrinkle.path.convergence.family_quantity`)
     against ``ref``, +- its bar, tolerance :data:`CONVERGENCE_TOL` or ``ref``'s own resolution
     ``ref_resolution`` (absolute; e.g. a continuation step), the larger (against the mesh);
     ``unresolved`` where it is not extrapolated (``why_not``, with how far apart the two
@@ -762,17 +762,17 @@ BUDGET_STATUS = {"agree": REPRODUCED, "unresolved": UNRESOLVED, "differs": DIFFE
 
 
 def budget_rows(files):
-    """The separated families' error budget (:func:`wrinkle.path.convergence.error_budget`)
+    """The separated families' error budget (:func:`wrinkle.path.budget.error_budget`)
     as rows, per bilayer point where the film, wave and depth families ran
     (``wrinkle convergence --family NAME`` summaries in ``files``, with the p family's):
     per observable point the summed corrections +- their bar against the p family's
     extrapolated value +- its bar (``reproduced`` where they agree within both bars and those
-    are within :data:`~wrinkle.path.convergence.BUDGET_TOL`, ``unresolved`` where only wider
+    are within :data:`~wrinkle.path.budget.BUDGET_TOL`, ``unresolved`` where only wider
     bars overlap or no sum or no p value exists, ``differs`` where they lie apart), and the
     stability of the branch born there in the four families (``reproduced`` where all four
     give the p family's decided verdict). Against ``mesh``: the two routes extrapolate one
     discretisation ladder (they share its middle mesh), they are not independent models."""
-    from wrinkle.path.convergence import BUDGET_TOL, SEPARATED, error_budget
+    from wrinkle.path.budget import BUDGET_TOL, SEPARATED, error_budget
 
     rows = []
     fams = ("p", *SEPARATED)
