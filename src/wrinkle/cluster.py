@@ -95,10 +95,10 @@ def parse_sacct(text: str) -> dict[str, RuleCost]:
 
 
 def profile_resources(root: Path) -> dict[str, dict]:
-    """Per rule listed in the workflow profile's ``set-resources``
-    (``workflow/profiles/default/config.yaml``, read with any ``--profile``), its ``runtime``
-    [min] and ``mem_mb`` where given."""
-    rules = yaml.safe_load((root / "workflow/profiles/default/config.yaml").read_text())
+    """Per rule listed in the SLURM profile's ``set-resources``
+    (``workflow/profiles/slurm/config.yaml``), its ``runtime`` [min] and ``mem_mb`` where
+    given."""
+    rules = yaml.safe_load((root / "workflow/profiles/slurm/config.yaml").read_text())
     return {
         rule: {k: float(v) for k, v in res.items() if k in ("runtime", "mem_mb")}
         for rule, res in (rules.get("set-resources") or {}).items()

@@ -4,7 +4,7 @@ of this repository inside ``tests/cluster/start-slurm.sh`` (``test_slurm.py`` do
     python tests/cluster/faults.py OUT
 
 Run 1 (``OUT/run1.log``) submits the scene with two rules' resources set too small on the
-command line over the workflow profile's (``bloch_point`` one minute of ``runtime``, ``c1``
+command line over the profile's (``bloch_point`` one minute of ``runtime``, ``c1``
 300 MB of ``mem_mb``: each needs more) and cancels the ``table2`` job with ``scancel`` once
 it has run a few seconds (its SLURM id in ``OUT/cancelled``). Run 2 (``OUT/run2.log``)
 submits the scene again with the workflow's own resources. Afterwards SLURM's accounting of
@@ -37,9 +37,9 @@ FAULTS = {"bloch_point": {"runtime": 1}, "c1": {"mem_mb": 300}}
 
 
 def set_resources(faults):
-    """``--set-resources`` of the workflow profile's per-rule resources with ``faults`` over
-    them (on the command line the option replaces the profile's list whole)."""
-    profile = yaml.safe_load(Path("workflow/profiles/default/config.yaml").read_text())
+    """``--set-resources`` of the SLURM profile's per-rule resources with ``faults`` over them
+    (on the command line the option replaces the profile's list whole)."""
+    profile = yaml.safe_load(Path("workflow/profiles/slurm/config.yaml").read_text())
     rules = {r: dict(v) for r, v in profile["set-resources"].items()}
     for rule, res in faults.items():
         rules.setdefault(rule, {}).update(res)

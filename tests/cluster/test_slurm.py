@@ -86,18 +86,23 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in run1, errors
     assert "Trying to restart job" in run1
     assert (repo / "results/quick/table2.md").is_file()
+    # past its limit a job is TIMEOUT; SLURM kills it at its next check of the limits (every
+    # 30 s or so): the quick scene's bloch job (about 70 s) may end before it is killed
     assert "SLURM status is: 'TIMEOUT'" in errors.get("bloch_point", ""), errors
-    assert "DUE TO TIME LIMIT" in run1  # SLURM's reason, from its log (show-failed-logs)
     # a cluster with cgroups reports OUT_OF_MEMORY; this one (memory from /proc, the step
     # killed by OverMemoryKill) FAILED, with SLURM's reason in its log
     assert re.search(r"SLURM status is: '(OUT_OF_MEMORY|FAILED)'", errors.get("c1", "")), errors
-    assert "exceeded memory limit" in run1
+    # SLURM's reason is in the job's SLURM log, which the error names (show-failed-logs shows
+    # it too, unless the rule's own log is empty: Snakemake stops at the first empty log)
+    slurm_log = re.search(r"Error in rule c1:.*?log: [^\n]*?(\S+/slurm_logs/\S+\.log)", run1, re.S)
+    assert "exceeded memory limit" in Path(slurm_log.group(1)).read_text()
     # run 2: only the failed rules and what depends on them
     assert status["run2"] == 0, run2[-3000:]
     again = _job_stats(run2)
     assert {"bloch_point", "c1"} <= again, again
     assert not again & {"table2", "path", "fe_width", "critical_uniform"}, again
-    ids = set(re.findall(r"submitted with SLURM jobid (\d+)", run1 + run2))
+    dense = (out / "dense.log").read_text()
+    ids = set(re.findall(r"submitted with SLURM jobid (\d+)", run1 + run2 + dense))
     costs = cluster.parse_sacct((out / "sacct.txt").read_text())
     assert len(ids) == sum(c.jobs + len(c.failed) for c in costs.values()) > 10, (ids, costs)
     assert set(costs["bloch_point"].failed) == {"TIMEOUT"}, costs["bloch_point"]
@@ -106,7 +111,6 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     assert all(not c.failed for r, c in costs.items() if r not in ("bloch_point", "c1", "table2"))
     assert not cluster.check(costs, cluster.profile_resources(repo))
     # the dense scene's route: its grid points and two of the paper scene's larger jobs
-    dense = (out / "dense.log").read_text()
     assert "submitted with SLURM jobid" in dense
     assert len(list((repo / "results/paper/path").rglob("width~4.json"))) == 4
     assert costs["path"].jobs == 4 and not costs["path"].failed
