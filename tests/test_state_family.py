@@ -10,8 +10,9 @@ import xarray as xr
 from wrinkle.bilayer import Bilayer
 from wrinkle.cli import main
 from wrinkle.fe.model import BilayerModel
+from wrinkle.fe.transfer import lagrange_rows, transfer
 from wrinkle.path.bilayer import BilayerProblem
-from wrinkle.path.state_family import follow_state, lagrange_rows, study, transfer
+from wrinkle.path.state_family import follow_state, study
 
 SIZE = {"length": 20.0, "depth": 60.0, "wavelength": 10.0}
 
@@ -134,7 +135,8 @@ def test_a_member_seeds_the_next_one_degree_up(shifted_copy, tmp_path):
     that seed, the state ends where p = 4's own exploration pinpoints its loss of stability
     (the tie's other child), not where p = 3's does; a seed of other states is refused."""
     from wrinkle.path.explore import explore
-    from wrinkle.path.state_family import member_dataset, seed_states
+    from wrinkle.path.family_dataset import member_dataset
+    from wrinkle.path.state_family import seed_states
 
     prob, ex, stable = shifted_copy
     mid = stable[len(stable) // 2]

@@ -230,7 +230,8 @@ def cmd_multistability(args):
 )
 def cmd_search_states(args):
     from wrinkle.path.convergence import Point
-    from wrinkle.path.state_family import member_run, study, to_dataset
+    from wrinkle.path.family_dataset import states_dataset
+    from wrinkle.path.state_family import member_run, study
 
     point = Point(*_point_args(args))
     if (args.member is None) == (args.members is None):
@@ -238,7 +239,7 @@ def cmd_search_states(args):
     if args.member is not None:  # logs each state followed
         return member_run(point, args.member, args.states, args.seed, args.out)
     res = study(point, args.family, _member_runs(args.members))
-    return _with_dataset(res, to_dataset, args)
+    return _with_dataset(res, states_dataset, args)
 
 
 @verb(

@@ -2,9 +2,13 @@
 observable bifurcation point and member, ``g_f``, mode, dofs and run time, the extrapolated
 value with its bar and observed order, the branch verdicts (stable, unstable, tied), and the
 other children's fates (:func:`wrinkle.path.convergence.other_children`); CF-style, over
-``(point, member)``."""
+``(point, member)``. And the search states' families (:mod:`wrinkle.path.state_family`): a
+member's kept states (:func:`member_dataset`) and the study's stretch ends per state and
+member (:func:`states_dataset`)."""
 
 from __future__ import annotations
+
+import numpy as np
 
 from wrinkle.path.patterns import TIED
 
@@ -233,3 +237,123 @@ def _other_children_dataset(oc, labels):
             ),
         },
     )
+
+
+# --- the search states' families (wrinkle.path.state_family)
+
+
+def member_dataset(run, kept, model, prob):
+    """A member run's states found with the search's pattern, each at the stable point its
+    follow started from (:func:`follow_state` ``keep``), as nodal displacements on the
+    member's node grid: the next member's seeds (:func:`seed_states`)."""
+    import xarray as xr
+
+    from wrinkle.datasets import variable
+
+    m = model
+    grid = (m.mesh.y.size, m.mesh.x.size, 2)
+    finds = sorted(kept)
+    U = np.zeros((len(finds), *grid))
+    for n, k in enumerate(finds):
+        U[n] = m.full_displacement(prob.to_u(kept[k][1])).reshape(grid)
+    by_find = {s["find"]: s for s in run["states"]}
+    deg = {"element_degree": m.degree}
+    ds = xr.Dataset(
+        {
+            "state_g": variable(("find",), [kept[k][0] for k in finds], "1", "g_f of the state"),
+            "state_u": (
+                ("find", "node_row", "node_col", "component"),
+                U,
+                {"units": "1", "long_name": "state: nodal displacement / h_f", **deg},
+            ),
+            "pattern": variable(
+                ("find",), [by_find[k]["pattern"] for k in finds], "1", "search's pattern"
+            ),
+            "node_x": variable(("node_col",), m.mesh.x, "1", "node column X1 / h_f"),
+            "node_y": variable(("node_row",), m.mesh.y, "1", "node row X2 / h_f"),
+        },
+        coords={"find": ("find", np.array(finds, int), {"units": "1", "long_name": "search find"})},
+    )
+    ds.attrs.update(
+        title="a member's followed search states (seeds of the next member)",
+        member=run["member"]["label"],
+        source=str(run["source"]["path"]),
+    )
+    return ds
+
+
+def states_dataset(res: dict):
+    """The study as a CF-style dataset over ``(state, member)``."""
+    import xarray as xr
+
+    from wrinkle.datasets import variable
+
+    def num(x):
+        return np.nan if x is None else float(x)
+
+    st = res["states"]
+    labels = [m["label"] for m in res["members"]]
+
+    def per_member(rows, long_name):
+        """A text variable over (state, member) from one list per state."""
+        text = np.array([[str(v) for v in r] for r in rows], dtype=object)
+        return variable(("state", "member"), text.reshape(len(st), len(labels)), "1", long_name)
+
+    data = {}
+    for end, word in (("from", "start"), ("to", "end")):
+        q = [s[end] for s in st]
+        data[f"g_f_{end}"] = variable(
+            ("state", "member"),
+            np.array([[num(x) for x in e["g_f"]] for e in q]).reshape(len(st), len(labels)),
+            "1",
+            f"g_f at the {word} of the state's stable stretch",
+        )
+        data[f"{end}_kind"] = per_member(
+            [e["kind"] for e in q],
+            f"what the stretch's {word} is (limit, bifurcation, turn, or why not reached)",
+        )
+        for key, long in (
+            ("g_f_extrapolated", f"extrapolated g_f at the stretch's {word}"),
+            ("error_bar", f"relative error bar of the stretch's {word}"),
+            ("observed_order", f"observed order of the stretch's {word}"),
+            ("contraction", f"contraction d2/d1 of the {word}'s differences"),
+        ):
+            data[f"{end}_{key}"] = variable(("state",), [num(e[key]) for e in q], "1", long)
+        data[f"search_g_f_{end}"] = variable(
+            ("state",),
+            [num(s[f"search_g_f_{end}"]) for s in st],
+            "1",
+            f"g_f at the {word} of the stretch on the search's mesh (continuation steps)",
+        )
+    data["pattern"] = variable(("state",), [s["pattern"] for s in st], "1", "search's pattern")
+    data["member_pattern"] = per_member(
+        [s["member_pattern"] for s in st], "pattern on the member's stable stretch"
+    )
+    data["member_start"] = per_member(
+        [s["member_start"] for s in st],
+        "where the member's follow started (seed: the previous member's state; search)",
+    )
+    data["verdict"] = variable(
+        ("state",), [s["verdict"] for s in st], "1", "stable somewhere: two finest members"
+    )
+    data["dofs"] = variable(("member",), [m["dofs"] for m in res["members"]], "1", "dofs")
+    data["runtime"] = variable(
+        ("member",), [m["runtime_s"] for m in res["members"]], "s", "member run time"
+    )
+    ds = xr.Dataset(
+        data,
+        coords={
+            "state": ("state", [s["shape"] for s in st], {"long_name": "search", "units": "1"}),
+            "member": ("member", labels, {"long_name": "discretisation", "units": "1"}),
+        },
+    )
+    ds.attrs.update(
+        title="the search's stable states followed on a refinement family",
+        family=res["family"],
+        refines=res["refines"],
+        mu_ratio=res["mu_ratio"],
+        growth_ratio=res["growth_ratio"],
+        width_over_lcrw=res["width_over_lcrw"],
+        source=str(res["source"]["path"]),
+    )
+    return ds

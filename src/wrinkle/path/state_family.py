@@ -36,14 +36,18 @@ import math
 import time
 
 import numpy as np
-import scipy.sparse as sp
 
 from wrinkle.continuation.engine import Params, continuation, correct
+from wrinkle.fe.transfer import transfer
 from wrinkle.path.convergence import Point, family_quantity
 from wrinkle.path.families import CANONICAL, MEMBERS, family
+from wrinkle.path.family_dataset import member_dataset
 from wrinkle.path.patterns import UNRESOLVED
 
 logger = logging.getLogger(__name__)
+
+#: the ends a stretch can have that locate a point (not "parameter limit" / "step budget")
+KINDS = ("limit", "bifurcation", "turn")
 
 #: steps each way along an unstable state's branch in search of a stable point
 SEEK_STEPS = 30
@@ -51,63 +55,6 @@ SEEK_STEPS = 30
 #: taken in chunks (:func:`_follow`)
 FOLLOW_STEPS = 150
 CHUNK_STEPS = 15
-
-
-def lagrange_rows(nodes, degree, at):
-    """The matrix ``P`` with ``P @ f(nodes) = f(at)`` for every piecewise polynomial ``f`` of
-    ``degree`` on the elements ``nodes[::degree]`` (continuous Lagrange, ``degree + 1`` nodes
-    per element): sparse ``(len(at), len(nodes))``. A point outside ``[nodes[0], nodes[-1]]``
-    gets its nearest element's polynomial.
-
-    >>> x = np.array([0.0, 0.5, 1.0, 1.5, 2.0])
-    >>> np.round(lagrange_rows(x, 2, np.array([0.25, 1.75])) @ x**2, 12)
-    array([0.0625, 3.0625])
-    """
-    nodes, at = np.asarray(nodes, float), np.asarray(at, float)
-    p = int(degree)
-    if p < 1 or (nodes.size - 1) % p:
-        raise ValueError(f"{nodes.size} nodes are not elements of degree {p}")
-    edges = nodes[::p]
-    e = np.clip(np.searchsorted(edges, at, side="right") - 1, 0, edges.size - 2)
-    cols = p * e[:, None] + np.arange(p + 1)
-    local = nodes[cols]
-    basis = np.ones_like(local)
-    for a in range(p + 1):
-        for b in range(p + 1):
-            if a != b:
-                basis[:, a] *= (at - local[:, b]) / (local[:, a] - local[:, b])
-    rows = np.repeat(np.arange(at.size), p + 1)
-    return sp.csr_matrix((basis.ravel(), (rows, cols.ravel())), shape=(at.size, nodes.size))
-
-
-def transfer(U, node_x, node_y, degree, model):
-    """The free-dof displacement vector of ``model`` interpolating the nodal field ``U``
-    (``(node_row, node_col, component)`` on the tensor grid ``node_y`` x ``node_x`` of a mesh
-    of ``degree``): ``P_y U_c P_x^T`` per component (:func:`lagrange_rows`). The field is a
-    tensor product of piecewise polynomials, so this is exact wherever ``model``'s elements
-    contain it (the same element edges, a degree at least ``degree``). Constrained dofs are 0
-    in both: the constraints sit on the domain's edges, where both meshes have nodes."""
-    m = model.mesh
-    U = np.asarray(U, float)
-    if U.shape != (len(node_y), len(node_x), 2):
-        raise ValueError(f"field of shape {U.shape} is not on a {len(node_y)} x {len(node_x)} grid")
-    if not (
-        math.isclose(node_x[-1], m.x[-1], rel_tol=1e-9)
-        and math.isclose(node_y[0], m.y[0], rel_tol=1e-9)
-        and math.isclose(node_y[-1], m.y[-1], rel_tol=1e-9)
-    ):
-        raise ValueError(
-            f"the state's domain (width {node_x[-1]:.6g}, bottom {node_y[0]:.6g}) is not the "
-            f"model's (width {m.x[-1]:.6g}, bottom {m.y[0]:.6g})"
-        )
-    Px = lagrange_rows(node_x, degree, m.x)
-    Py = lagrange_rows(node_y, degree, m.y)
-    out = np.stack([Py @ (Px @ U[:, :, c].T).T for c in range(2)], axis=-1)
-    full = out.reshape(-1, 2)
-    free = model.node_dof >= 0
-    u = np.zeros(model.ndof)
-    u[model.node_dof[free]] = full[free]
-    return u
 
 
 def _params(span, max_steps, stop_at_instability, detect=True):
@@ -450,46 +397,6 @@ def seed_states(ds, states):
     return seeds, grid
 
 
-def member_dataset(run, kept, model, prob):
-    """A member run's states found with the search's pattern, each at the stable point its
-    follow started from (:func:`follow_state` ``keep``), as nodal displacements on the
-    member's node grid: the next member's seeds (:func:`seed_states`)."""
-    import xarray as xr
-
-    from wrinkle.datasets import variable
-
-    m = model
-    grid = (m.mesh.y.size, m.mesh.x.size, 2)
-    finds = sorted(kept)
-    U = np.zeros((len(finds), *grid))
-    for n, k in enumerate(finds):
-        U[n] = m.full_displacement(prob.to_u(kept[k][1])).reshape(grid)
-    by_find = {s["find"]: s for s in run["states"]}
-    deg = {"element_degree": m.degree}
-    ds = xr.Dataset(
-        {
-            "state_g": variable(("find",), [kept[k][0] for k in finds], "1", "g_f of the state"),
-            "state_u": (
-                ("find", "node_row", "node_col", "component"),
-                U,
-                {"units": "1", "long_name": "state: nodal displacement / h_f", **deg},
-            ),
-            "pattern": variable(
-                ("find",), [by_find[k]["pattern"] for k in finds], "1", "search's pattern"
-            ),
-            "node_x": variable(("node_col",), m.mesh.x, "1", "node column X1 / h_f"),
-            "node_y": variable(("node_row",), m.mesh.y, "1", "node row X2 / h_f"),
-        },
-        coords={"find": ("find", np.array(finds, int), {"units": "1", "long_name": "search find"})},
-    )
-    ds.attrs.update(
-        title="a member's followed search states (seeds of the next member)",
-        member=run["member"]["label"],
-        source=str(run["source"]["path"]),
-    )
-    return ds
-
-
 def _starts(s, grid, seeds, seed_grid):
     """Where a state's follow on a member starts, in turn: the previous member's state (a
     seed, exact on the same mesh one degree up), then the search's."""
@@ -655,84 +562,3 @@ def study(point: Point, family_name, runs) -> dict:
         "states": out,
         "runtime_s": sum(r["runtime_s"] for r in runs),
     }
-
-
-#: the ends a stretch can have that locate a point (not "parameter limit" / "step budget")
-KINDS = ("limit", "bifurcation", "turn")
-
-
-def to_dataset(res: dict):
-    """The study as a CF-style dataset over ``(state, member)``."""
-    import xarray as xr
-
-    from wrinkle.datasets import variable
-
-    def num(x):
-        return np.nan if x is None else float(x)
-
-    st = res["states"]
-    labels = [m["label"] for m in res["members"]]
-
-    def per_member(rows, long_name):
-        """A text variable over (state, member) from one list per state."""
-        text = np.array([[str(v) for v in r] for r in rows], dtype=object)
-        return variable(("state", "member"), text.reshape(len(st), len(labels)), "1", long_name)
-
-    data = {}
-    for end, word in (("from", "start"), ("to", "end")):
-        q = [s[end] for s in st]
-        data[f"g_f_{end}"] = variable(
-            ("state", "member"),
-            np.array([[num(x) for x in e["g_f"]] for e in q]).reshape(len(st), len(labels)),
-            "1",
-            f"g_f at the {word} of the state's stable stretch",
-        )
-        data[f"{end}_kind"] = per_member(
-            [e["kind"] for e in q],
-            f"what the stretch's {word} is (limit, bifurcation, turn, or why not reached)",
-        )
-        for key, long in (
-            ("g_f_extrapolated", f"extrapolated g_f at the stretch's {word}"),
-            ("error_bar", f"relative error bar of the stretch's {word}"),
-            ("observed_order", f"observed order of the stretch's {word}"),
-            ("contraction", f"contraction d2/d1 of the {word}'s differences"),
-        ):
-            data[f"{end}_{key}"] = variable(("state",), [num(e[key]) for e in q], "1", long)
-        data[f"search_g_f_{end}"] = variable(
-            ("state",),
-            [num(s[f"search_g_f_{end}"]) for s in st],
-            "1",
-            f"g_f at the {word} of the stretch on the search's mesh (continuation steps)",
-        )
-    data["pattern"] = variable(("state",), [s["pattern"] for s in st], "1", "search's pattern")
-    data["member_pattern"] = per_member(
-        [s["member_pattern"] for s in st], "pattern on the member's stable stretch"
-    )
-    data["member_start"] = per_member(
-        [s["member_start"] for s in st],
-        "where the member's follow started (seed: the previous member's state; search)",
-    )
-    data["verdict"] = variable(
-        ("state",), [s["verdict"] for s in st], "1", "stable somewhere: two finest members"
-    )
-    data["dofs"] = variable(("member",), [m["dofs"] for m in res["members"]], "1", "dofs")
-    data["runtime"] = variable(
-        ("member",), [m["runtime_s"] for m in res["members"]], "s", "member run time"
-    )
-    ds = xr.Dataset(
-        data,
-        coords={
-            "state": ("state", [s["shape"] for s in st], {"long_name": "search", "units": "1"}),
-            "member": ("member", labels, {"long_name": "discretisation", "units": "1"}),
-        },
-    )
-    ds.attrs.update(
-        title="the search's stable states followed on a refinement family",
-        family=res["family"],
-        refines=res["refines"],
-        mu_ratio=res["mu_ratio"],
-        growth_ratio=res["growth_ratio"],
-        width_over_lcrw=res["width_over_lcrw"],
-        source=str(res["source"]["path"]),
-    )
-    return ds
