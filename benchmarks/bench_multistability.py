@@ -18,7 +18,7 @@ import sys
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.element import DEFAULT_DEGREE
 from wrinkle.path.bilayer import exploration_problem
-from wrinkle.path.search import multistability
+from wrinkle.path.multistability import multistability
 from wrinkle.path.span import growth_span
 
 

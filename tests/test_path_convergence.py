@@ -354,8 +354,7 @@ def _tie(gap, kept, other, decides="B3", g=0.25):
 
 
 def test_tie_choice_and_the_observable_path_beyond_an_unresolved_tie():
-    from wrinkle.path.explore import TIE_RTOL, mark_tied, tie_choice
-    from wrinkle.path.patterns import TIED_PATTERN
+    from wrinkle.path.patterns import TIE_RTOL, TIED_PATTERN, mark_tied, tie_choice
 
     assert tie_choice(_tie(3e-2, "jump", "stable branch")) == "resolved"
     assert tie_choice(_tie(5e-7, "jump", "jump")) == "agrees"
@@ -442,7 +441,7 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     assert by_verdict(True, {(3, 3): TIED, (4, 3): True, (5, 3): True}) == "reproduced"
     # a member whose own exploration tied its path (gap below TIE_RTOL) but whose gap the
     # family resolves: its kept path comes back (the study re-decides on the path before ties)
-    from wrinkle.path.explore import mark_tied, tie_choice
+    from wrinkle.path.patterns import mark_tied, tie_choice
 
     def run_tied_in_member(point, member):
         r = run_with({"3p3": 5e-3, "3p4": 5e-3, "3p5": 5e-3})(point, member)

@@ -6,15 +6,16 @@ import numpy as np
 import pytest
 
 from wrinkle.bilayer import Bilayer
+from wrinkle.continuation.engine import Event
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
+from wrinkle.path.multistability import stable_stretch_ends
 from wrinkle.path.patterns import block_name, dent_patterns, dents_of_profile, shape_label
 from wrinkle.path.search import (
     Imperfect,
     dent_load,
     load_imperfect,
     remove_imperfection,
-    stable_stretch_ends,
 )
 
 X = np.linspace(0.0, 7.0, 1401)  # 7 wavelengths of unit length, troughs at 0.5, 1.5, ...
@@ -182,7 +183,7 @@ def test_deflation_finds_the_shifted_wrinkle_from_the_observable_one_alone(small
 def _branch(grid, g_loss, origin="B2"):
     """A branch starting at ``grid[0]`` (its origin point), stable up to ``g_loss``."""
     pts = [NS(p=g, stable=g < g_loss) for g in grid]
-    ev = NS(p=g_loss, negative_before=0, negative_after=1)
+    ev = Event(kind="bifurcation", p=g_loss, u=None, negative_before=0, negative_after=1)
     return NS(origin=origin, branch=NS(points=pts, events=[ev]))
 
 

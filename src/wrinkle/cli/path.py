@@ -176,7 +176,7 @@ def _check_layouts(args):
 )
 def cmd_multistability(args):
     from wrinkle.path.formats import multistability_dataset, multistability_summary
-    from wrinkle.path.search import multistability
+    from wrinkle.path.multistability import multistability
 
     _check_layouts(args)
     loc, Lcrw, model, prob = _exploration_problem(args)

@@ -13,7 +13,7 @@ verdict per member (a stable child, or none) and the verdict that counts, the tw
 members' where they agree, else ``unresolved``. A subcritical child's fold and restabilisation
 growths are studied like the points.
 
-Near-ties (:func:`wrinkle.path.explore.tie_choice`): where a member's two stable children
+Near-ties (:func:`wrinkle.path.patterns.tie_choice`): where a member's two stable children
 of a point lose stability with fates that differ, the member's verdict at the kept child's
 next point counts only if their gap exceeds the family's error estimate of that member's
 ``g_f`` there (:func:`member_error`); otherwise it, and the member's verdicts at every later
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.path.families import CANONICAL, MEMBERS, Member, family
-from wrinkle.path.patterns import TIED, UNRESOLVED, tied_labels
+from wrinkle.path.patterns import TIED, UNRESOLVED, mark_tied, tie_choice, tied_labels
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 from wrinkle.refinement import study_family
 
@@ -221,9 +221,7 @@ def _settle_ties(runs, points):
     study's choice is written into the tie (``choice``, with ``tolerance``; the member's own
     in ``choice_in_member``). Returns per member the set of point names whose verdict is
     tied (:func:`wrinkle.path.patterns.tied_labels`); a member's observable path beyond the first is
-    relabelled (:func:`wrinkle.path.explore.mark_tied`)."""
-    from wrinkle.path.explore import mark_tied, tie_choice
-
+    relabelled (:func:`wrinkle.path.patterns.mark_tied`)."""
     by_name = {q["name"]: q for q in points}
     out = []
     for i, r in enumerate(runs):

@@ -51,7 +51,7 @@ import numpy as np
 
 from wrinkle.continuation.engine import Branch, Params, continuation, switch
 from wrinkle.path.bilayer import CREASE, BilayerProblem
-from wrinkle.path.patterns import PERIOD_NAMES, TIED_PATTERN, UNRESOLVED
+from wrinkle.path.patterns import PERIOD_NAMES, TIE_RTOL, mark_tied, tie_choice
 from wrinkle.prestate import nominal_strain
 
 logger = logging.getLogger(__name__)
@@ -151,43 +151,7 @@ class Exploration:
     ties: list = field(default_factory=list)
 
 
-#: two stable children that lose stability closer than this (relative) are tied in a single
-#: exploration, which has no error estimate of its own: the one gap measured over degrees
-#: moved by 7e-3 (mu_f/mu_s = 5: 7.8e-3 at p = 4, 8.5e-4 at p = 5, level 3) and B3 itself by
-#: 4e-3 .. 1.6e-2 from p = 3 to p = 4 at the decisive points. The refinement families decide
-#: their members' ties against their own error estimate instead (:mod:`wrinkle.path.convergence`)
-TIE_RTOL = 1e-2
 STABLE_TO_END = "stable to the end"
-
-
-def same_fate(a, b):
-    """Two fates (:meth:`BifurcationRecord.fate`) alike: kind, mode, waves and outcome."""
-    waves = a["waves"] == b["waves"] or (
-        a["waves"] is not None and b["waves"] is not None and abs(a["waves"] - b["waves"]) < 1e-9
-    )
-    return waves and all(a[k] == b[k] for k in ("kind", "mode", "outcome"))
-
-
-def tie_choice(tie, rtol=TIE_RTOL):
-    """``resolved`` (the kept child loses stability first by more than ``rtol``, or the other
-    never does), ``agrees`` (tied, but both children meet the same outcome and, where that is
-    a stable branch, the same point, :func:`same_fate`: the phase after it is the same; two
-    jumps at points of different modes agree, the tie records ``same_mode: False``),
-    ``unresolved`` (tied and the phases after differ) or ``not probed`` (the exploration ended
-    at the kept child's next point)."""
-    if tie["kept_loses_at"] is not None and tie["other_loses_at"] is None:
-        return "resolved"
-    if tie["gap"] is not None and tie["gap"] > rtol:
-        return "resolved"
-    kept, other = tie["kept"], tie["other"]
-    if kept is None or other is None or "not probed" in (kept["outcome"], other["outcome"]):
-        return "not probed"
-    tie["same_mode"] = same_fate(kept, other)
-    if kept["outcome"] == other["outcome"] and (
-        kept["outcome"] != "stable branch" or tie["same_mode"]
-    ):
-        return "agrees"
-    return UNRESOLVED
 
 
 def mode_name(prob: BilayerProblem, phi, parent_waves):
@@ -452,21 +416,6 @@ def explore(
     out.observable = mark_tied(out.observable, out.ties, g_end)
     out.runtime_s = time.perf_counter() - t_all
     return out
-
-
-def mark_tied(observable, ties, g_end=None):
-    """The observable path ``[(g_from, g_to, pattern)]`` with everything beyond the point an
-    unresolved tie decides merged into one interval of pattern :data:`TIED_PATTERN` up to
-    ``g_end`` (default: the path's end): which child's path the system follows there is not
-    decided."""
-    at = [t["kept"]["g_f"] for t in ties if t["choice"] == UNRESOLVED and t.get("kept")]
-    at = [g for g in at if g is not None]
-    if not at or not observable:
-        return observable
-    g = min(at)
-    keep = [o for o in observable if o[0] < g]
-    top = max([o[1] for o in observable] + ([g_end] if g_end is not None else []))
-    return keep + [(g, top, TIED_PATTERN)]
 
 
 def _loss_event(branch):

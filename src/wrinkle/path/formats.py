@@ -21,7 +21,8 @@ import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import Exploration, surface_amplitude
-from wrinkle.path.search import Found, Multistability
+from wrinkle.path.multistability import Multistability
+from wrinkle.path.search import Found
 
 logger = logging.getLogger(__name__)
 

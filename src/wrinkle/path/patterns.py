@@ -8,7 +8,8 @@ the building blocks between its dents (:func:`dents_of_profile`, :func:`block_na
 two states at one growth are the same pattern, its mirror image or different
 (:func:`same_pattern`). A verdict the discretisation does not decide is :data:`UNRESOLVED`;
 one that hangs on which of two near-tied children of a point is followed is :data:`TIED`,
-and the observable path beyond it :data:`TIED_PATTERN` (:func:`tied_labels`).
+and the observable path beyond it :data:`TIED_PATTERN` (:func:`tie_choice`,
+:func:`mark_tied`, :func:`tied_labels`).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ PERIOD_NAMES = {
 #: a verdict that the discretisation does not decide (rows, refinement families, ties)
 UNRESOLVED = "unresolved"
 #: a verdict that hangs on which of two near-tied children of a point is followed
-#: (:func:`wrinkle.path.explore.tie_choice`): reached, but not decided by the discretisation
+#: (:func:`tie_choice`): reached, but not decided by the discretisation
 TIED = "tied"
 #: the observable-path pattern beyond a point whose verdict is :data:`TIED`
 TIED_PATTERN = "unresolved: tied children"
@@ -55,6 +56,60 @@ def tied_labels(labels, ties):
     which is what the tie leaves undecided)."""
     first = first_decided(labels, ties, UNRESOLVED)
     return set() if first is None else set(labels[first:])
+
+
+#: two stable children that lose stability closer than this (relative) are tied in a single
+#: exploration, which has no error estimate of its own: the one gap measured over degrees
+#: moved by 7e-3 (mu_f/mu_s = 5: 7.8e-3 at p = 4, 8.5e-4 at p = 5, level 3) and B3 itself by
+#: 4e-3 .. 1.6e-2 from p = 3 to p = 4 at the decisive points. The refinement families decide
+#: their members' ties against their own error estimate instead (:mod:`wrinkle.path.convergence`)
+TIE_RTOL = 1e-2
+
+
+def same_fate(a, b):
+    """Two fates (:meth:`wrinkle.path.explore.BifurcationRecord.fate`) alike: kind, mode,
+    waves and outcome."""
+    waves = a["waves"] == b["waves"] or (
+        a["waves"] is not None and b["waves"] is not None and abs(a["waves"] - b["waves"]) < 1e-9
+    )
+    return waves and all(a[k] == b[k] for k in ("kind", "mode", "outcome"))
+
+
+def tie_choice(tie, rtol=TIE_RTOL):
+    """``resolved`` (the kept child loses stability first by more than ``rtol``, or the other
+    never does), ``agrees`` (tied, but both children meet the same outcome and, where that is
+    a stable branch, the same point, :func:`same_fate`: the phase after it is the same; two
+    jumps at points of different modes agree, the tie records ``same_mode: False``),
+    ``unresolved`` (tied and the phases after differ) or ``not probed`` (the exploration ended
+    at the kept child's next point)."""
+    if tie["kept_loses_at"] is not None and tie["other_loses_at"] is None:
+        return "resolved"
+    if tie["gap"] is not None and tie["gap"] > rtol:
+        return "resolved"
+    kept, other = tie["kept"], tie["other"]
+    if kept is None or other is None or "not probed" in (kept["outcome"], other["outcome"]):
+        return "not probed"
+    tie["same_mode"] = same_fate(kept, other)
+    if kept["outcome"] == other["outcome"] and (
+        kept["outcome"] != "stable branch" or tie["same_mode"]
+    ):
+        return "agrees"
+    return UNRESOLVED
+
+
+def mark_tied(observable, ties, g_end=None):
+    """The observable path ``[(g_from, g_to, pattern)]`` with everything beyond the point an
+    unresolved tie decides merged into one interval of pattern :data:`TIED_PATTERN` up to
+    ``g_end`` (default: the path's end): which child's path the system follows there is not
+    decided."""
+    at = [t["kept"]["g_f"] for t in ties if t["choice"] == UNRESOLVED and t.get("kept")]
+    at = [g for g in at if g is not None]
+    if not at or not observable:
+        return observable
+    g = min(at)
+    keep = [o for o in observable if o[0] < g]
+    top = max([o[1] for o in observable] + ([g_end] if g_end is not None else []))
+    return keep + [(g, top, TIED_PATTERN)]
 
 
 def dent_pattern(n_waves, block, offset):

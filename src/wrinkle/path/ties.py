@@ -3,7 +3,7 @@
 Reads the ``ties`` of every ``wrinkle path / multistability --json`` summary and of every
 member of a ``wrinkle convergence --json`` summary under a directory (not the members' own
 ``--member`` runs, whose ties a family re-decides)
-(:func:`wrinkle.path.explore.tie_choice`): the run, the point with two stable children and the
+(:func:`wrinkle.path.patterns.tie_choice`): the run, the point with two stable children and the
 point the tie decides, the relative gap of the two children's losses of stability, the
 tolerance it was decided with, both fates (mode, waves, outcome) and the choice (in a family
 also the member's own).

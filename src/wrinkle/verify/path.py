@@ -132,7 +132,7 @@ def tied_points(summary):
 def agreed_beyond(summary):
     """``(labels, agreed)``: the observable points beyond the next point of a near-tie the
     run called ``agrees`` (both children meet the same fate at that next point,
-    :func:`wrinkle.path.explore.tie_choice`), and whether there is such a tie. Which child
+    :func:`wrinkle.path.patterns.tie_choice`), and whether there is such a tie. Which child
     was kept there is not decided (measured: at mu_f/mu_s = 50 the children of B2 lose
     stability 7.8e-11 apart, and a rounding-level change of the kernels swapped them), and
     the tie was compared at its next point only: the points beyond it, and where the
