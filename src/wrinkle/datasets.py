@@ -15,7 +15,13 @@ def optional(x):
 
 
 def variable(dims, data, units, long_name, **extra):
+    """One data variable of an xarray Dataset: ``(dims, values, {units, long_name, ...})``."""
     return (dims, np.asarray(data), {"units": units, "long_name": long_name, **extra})
+
+
+def number(x):
+    """``x`` as a float, ``None`` (a JSON null) as nan."""
+    return np.nan if x is None else float(x)
 
 
 def state_fields(states):

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wrinkle.datasets import variable
 from wrinkle.path.patterns import TIED_PATTERN
 
 PHASES = [
@@ -136,40 +137,37 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
             if p.get("restabilises_g_f") is not None:
                 bfold[i, j], bre[i, j] = p["fold_g_f"], p["restabilises_g_f"]
 
-    def v(dims, data, units, long_name):
-        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
-
     return xr.Dataset(
         {
-            "mu_ratio": v(("case",), [c[0] for c in cases], "1", "mu_f/mu_s"),
-            "growth_ratio": v(("case",), [c[1] for c in cases], "1", "r_g = g_s/g_f"),
-            "width_over_lcrw": v(("case",), [c[2] for c in cases], "1", "L / L_crw"),
-            "source": v(
+            "mu_ratio": variable(("case",), [c[0] for c in cases], "1", "mu_f/mu_s"),
+            "growth_ratio": variable(("case",), [c[1] for c in cases], "1", "r_g = g_s/g_f"),
+            "width_over_lcrw": variable(("case",), [c[2] for c in cases], "1", "L / L_crw"),
+            "source": variable(
                 ("case",),
                 np.array([c[3] for c in cases], dtype=object),
                 "1",
                 "FE exploration | analytic (above the Biot threshold)",
             ),
-            "runtime": v(("case",), [c[6] for c in cases], "s", "exploration run time"),
-            "g_from": v(("case", "interval"), g0, "1", "g_f at the start of the phase"),
-            "g_to": v(("case", "interval"), g1, "1", "g_f at the end of the phase"),
-            "phase": v(("case", "interval"), ph, "1", "observed phase"),
-            "bif_g_f": v(("case", "point"), bg, "1", "observable bifurcation points"),
-            "bif_mode": v(("case", "point"), bm, "1", "their eigenmodes"),
-            "bif_fold_g_f": v(
+            "runtime": variable(("case",), [c[6] for c in cases], "s", "exploration run time"),
+            "g_from": variable(("case", "interval"), g0, "1", "g_f at the start of the phase"),
+            "g_to": variable(("case", "interval"), g1, "1", "g_f at the end of the phase"),
+            "phase": variable(("case", "interval"), ph, "1", "observed phase"),
+            "bif_g_f": variable(("case", "point"), bg, "1", "observable bifurcation points"),
+            "bif_mode": variable(("case", "point"), bm, "1", "their eigenmodes"),
+            "bif_fold_g_f": variable(
                 ("case", "point"),
                 bfold,
                 "1",
                 "subcritical point: g_f of the fold of its followed branch (nan: none)",
             ),
-            "bif_restabilises_g_f": v(
+            "bif_restabilises_g_f": variable(
                 ("case", "point"),
                 bre,
                 "1",
                 "subcritical point: g_f where its followed branch turns stable (nan: never)",
             ),
-            "kink_mu_ratio": v(("kink",), list(kinks), "1", "mu_f/mu_s of the Biot kink"),
-            "kink_growth_ratio": v(
+            "kink_mu_ratio": variable(("kink",), list(kinks), "1", "mu_f/mu_s of the Biot kink"),
+            "kink_growth_ratio": variable(
                 ("kink",),
                 [np.nan if k is None else k for k in kinks.values()],
                 "1",

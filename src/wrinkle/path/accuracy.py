@@ -16,6 +16,7 @@ import numpy as np
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.bilayer import Bilayer
+from wrinkle.datasets import variable
 from wrinkle.fe.model import BilayerModel
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import explore, surface_amplitude
@@ -70,23 +71,22 @@ def path_accuracy(
     err = (G - np.asarray(ref[4])) / np.asarray(ref[4])
     err_b1_exact = np.array([r[4][0] / r[6] - 1 for r in rows])
 
-    def v(dims, data, units, long_name):
-        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
-
     return xr.Dataset(
         {
-            "level": v(("setting",), [r[0] for r in rows], "1", "FE mesh level"),
-            "ds_factor": v(("setting",), [r[1] for r in rows], "1", "step-size factor"),
-            "dofs": v(("setting",), [r[2] for r in rows], "1", "degrees of freedom"),
-            "runtime": v(("setting",), [r[3] for r in rows], "s", "exploration run time"),
-            "g_f": v(("setting", "point"), G, "1", "pinpointed g_f of B1, B2, ..."),
-            "rel_err": v(
+            "level": variable(("setting",), [r[0] for r in rows], "1", "FE mesh level"),
+            "ds_factor": variable(("setting",), [r[1] for r in rows], "1", "step-size factor"),
+            "dofs": variable(("setting",), [r[2] for r in rows], "1", "degrees of freedom"),
+            "runtime": variable(("setting",), [r[3] for r in rows], "s", "exploration run time"),
+            "g_f": variable(("setting", "point"), G, "1", "pinpointed g_f of B1, B2, ..."),
+            "rel_err": variable(
                 ("setting", "point"), err, "1", "relative error vs finest mesh, smallest step"
             ),
-            "rel_err_b1_exact": v(
+            "rel_err_b1_exact": variable(
                 ("setting",), err_b1_exact, "1", "B1 error vs the exact finite-model eigenvalue"
             ),
-            "amplitude_end": v(("setting",), [r[5] for r in rows], "1", "final amplitude / h_f"),
+            "amplitude_end": variable(
+                ("setting",), [r[5] for r in rows], "1", "final amplitude / h_f"
+            ),
         },
         attrs={
             "title": "path-following: pinpointed growth vs mesh level and step size",

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wrinkle.datasets import number, variable
 from wrinkle.path.patterns import TIED
 
 
@@ -18,15 +19,10 @@ def to_dataset(res: dict):
     import numpy as np
     import xarray as xr
 
-    from wrinkle.datasets import variable
-
-    def num(x):
-        return np.nan if x is None else float(x)
-
     pts = res["points"]
     labels = [m["label"] for m in res["members"]]
     n = len(labels)
-    g = np.array([[num(x) for x in p["g_f"]] for p in pts], float).reshape(len(pts), n)
+    g = np.array([[number(x) for x in p["g_f"]] for p in pts], float).reshape(len(pts), n)
     code = {None: -1, TIED: -2}
     stable = np.array(
         [[code[s] if s in code else int(s) for s in b["stable"]] for b in res["branches"]],
@@ -38,14 +34,14 @@ def to_dataset(res: dict):
             "g_f": variable(("point", "member"), g, "1", "pinpointed film growth g_f"),
             "mode": variable(("point", "member"), modes, "1", "eigenmode named by the member"),
             "g_f_extrapolated": variable(
-                ("point",), [num(p["g_f_extrapolated"]) for p in pts], "1", "extrapolated g_f"
+                ("point",), [number(p["g_f_extrapolated"]) for p in pts], "1", "extrapolated g_f"
             ),
             "error_bar": variable(
-                ("point",), [num(p["error_bar"]) for p in pts], "1", "relative error bar of g_f"
+                ("point",), [number(p["error_bar"]) for p in pts], "1", "relative error bar of g_f"
             ),
             "observed_order": variable(
                 ("point",),
-                [num(p["observed_order"]) for p in pts],
+                [number(p["observed_order"]) for p in pts],
                 "1",
                 "observed order in the family's refinement parameter",
             ),
@@ -67,7 +63,7 @@ def to_dataset(res: dict):
             ),
             "contraction": variable(
                 ("point",),
-                [num(p["contraction"]) for p in pts],
+                [number(p["contraction"]) for p in pts],
                 "1",
                 "contraction d2/d1 of the differences between members",
             ),
@@ -127,11 +123,6 @@ def _other_children_dataset(oc, labels):
     import numpy as np
     import xarray as xr
 
-    from wrinkle.datasets import variable
-
-    def num(x):
-        return np.nan if x is None else float(x)
-
     n, m = len(labels), len(oc)
     k = max([len(c["ends"]) for c in oc] + [1])
     end = np.full((m, k, n), np.nan)
@@ -139,8 +130,8 @@ def _other_children_dataset(oc, labels):
     end_mode = np.full((m, k), "", dtype=object)
     for i, c in enumerate(oc):
         for j, e in enumerate(c["ends"]):
-            end[i, j] = [num(x) for x in e["g_f"]]
-            end_ext[i, j], end_bar[i, j] = num(e["g_f_extrapolated"]), num(e["error_bar"])
+            end[i, j] = [number(x) for x in e["g_f"]]
+            end_ext[i, j], end_bar[i, j] = number(e["g_f_extrapolated"]), number(e["error_bar"])
             end_mode[i, j] = e["end_mode"]
     none = {"g_f": [None] * n, "g_f_extrapolated": None, "error_bar": None}
     last = [c.get("range_end") or none for c in oc]
@@ -149,7 +140,7 @@ def _other_children_dataset(oc, labels):
         {
             "onset_g_f": variable(
                 dims,
-                np.array([[num(x) for x in c["g_f"]] for c in oc], float).reshape(m, n),
+                np.array([[number(x) for x in c["g_f"]] for c in oc], float).reshape(m, n),
                 "1",
                 "g_f where the other stable child loses stability (the states' onset)",
             ),
@@ -161,13 +152,13 @@ def _other_children_dataset(oc, labels):
             ),
             "onset_g_f_extrapolated": variable(
                 ("other_child",),
-                [num(c["g_f_extrapolated"]) for c in oc],
+                [number(c["g_f_extrapolated"]) for c in oc],
                 "1",
                 "extrapolated onset g_f",
             ),
             "onset_error_bar": variable(
                 ("other_child",),
-                [num(c["error_bar"]) for c in oc],
+                [number(c["error_bar"]) for c in oc],
                 "1",
                 "relative error bar of the onset g_f",
             ),
@@ -201,19 +192,19 @@ def _other_children_dataset(oc, labels):
             ),
             "range_end_g_f": variable(
                 dims,
-                np.array([[num(x) for x in e["g_f"]] for e in last], float).reshape(m, n),
+                np.array([[number(x) for x in e["g_f"]] for e in last], float).reshape(m, n),
                 "1",
                 "g_f where the last of the states born at the onset loses stability",
             ),
             "range_end_g_f_extrapolated": variable(
                 ("other_child",),
-                [num(e["g_f_extrapolated"]) for e in last],
+                [number(e["g_f_extrapolated"]) for e in last],
                 "1",
                 "extrapolated end of the states' stable range",
             ),
             "range_end_error_bar": variable(
                 ("other_child",),
-                [num(e["error_bar"]) for e in last],
+                [number(e["error_bar"]) for e in last],
                 "1",
                 "relative error bar of the end of the states' stable range",
             ),
@@ -247,8 +238,6 @@ def member_dataset(run, kept, model, prob):
     follow started from (:func:`follow_state` ``keep``), as nodal displacements on the
     member's node grid: the next member's seeds (:func:`seed_states`)."""
     import xarray as xr
-
-    from wrinkle.datasets import variable
 
     m = model
     grid = (m.mesh.y.size, m.mesh.x.size, 2)
@@ -286,11 +275,6 @@ def states_dataset(res: dict):
     """The study as a CF-style dataset over ``(state, member)``."""
     import xarray as xr
 
-    from wrinkle.datasets import variable
-
-    def num(x):
-        return np.nan if x is None else float(x)
-
     st = res["states"]
     labels = [m["label"] for m in res["members"]]
 
@@ -304,7 +288,7 @@ def states_dataset(res: dict):
         q = [s[end] for s in st]
         data[f"g_f_{end}"] = variable(
             ("state", "member"),
-            np.array([[num(x) for x in e["g_f"]] for e in q]).reshape(len(st), len(labels)),
+            np.array([[number(x) for x in e["g_f"]] for e in q]).reshape(len(st), len(labels)),
             "1",
             f"g_f at the {word} of the state's stable stretch",
         )
@@ -318,10 +302,10 @@ def states_dataset(res: dict):
             ("observed_order", f"observed order of the stretch's {word}"),
             ("contraction", f"contraction d2/d1 of the {word}'s differences"),
         ):
-            data[f"{end}_{key}"] = variable(("state",), [num(e[key]) for e in q], "1", long)
+            data[f"{end}_{key}"] = variable(("state",), [number(e[key]) for e in q], "1", long)
         data[f"search_g_f_{end}"] = variable(
             ("state",),
-            [num(s[f"search_g_f_{end}"]) for s in st],
+            [number(s[f"search_g_f_{end}"]) for s in st],
             "1",
             f"g_f at the {word} of the stretch on the search's mesh (continuation steps)",
         )

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from wrinkle.datasets import variable
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import Exploration, surface_amplitude
 from wrinkle.path.multistability import Multistability
@@ -205,10 +206,6 @@ def exploration_dataset(ex: Exploration, prob: BilayerProblem):
     P = ex.points
     B = ex.branches
 
-    def var(dim, data, units, long_name):
-        dims = (dim,) if isinstance(dim, str) else dim
-        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
-
     def text(seq):
         return np.array(list(seq), dtype=object)
 
@@ -223,69 +220,73 @@ def exploration_dataset(ex: Exploration, prob: BilayerProblem):
         end_x[k], end_y[k] = deformed(b.branch.points[-1].u)
     ds = xr.Dataset(
         {
-            "branch": var("point", bid, "1", "branch id (0 = flat path)"),
-            "g_f": var("point", g, "1", "film growth factor"),
-            "arclength": var("point", s, "1", "arclength along the branch (scaled unknowns)"),
-            "amplitude": var("point", amp, "1", "half peak-to-peak surface deflection / h_f"),
-            "energy": var("point", energy, "1", "total energy per unit depth (mu_f h_f^2)"),
-            "negative_eigenvalues": var("point", neg, "1", "inertia of the tangent"),
-            "branch_parent": var("branch_id", [b.parent for b in B], "1", "parent branch id"),
-            "branch_origin": var(
+            "branch": variable("point", bid, "1", "branch id (0 = flat path)"),
+            "g_f": variable("point", g, "1", "film growth factor"),
+            "arclength": variable("point", s, "1", "arclength along the branch (scaled unknowns)"),
+            "amplitude": variable("point", amp, "1", "half peak-to-peak surface deflection / h_f"),
+            "energy": variable("point", energy, "1", "total energy per unit depth (mu_f h_f^2)"),
+            "negative_eigenvalues": variable("point", neg, "1", "inertia of the tangent"),
+            "branch_parent": variable("branch_id", [b.parent for b in B], "1", "parent branch id"),
+            "branch_origin": variable(
                 "branch_id", text(b.origin for b in B), "1", "bifurcation point it starts from"
             ),
-            "branch_role": var(
+            "branch_role": variable(
                 "branch_id",
                 text(b.role for b in B),
                 "1",
                 "flat | observable | crease-pathway | probe",
             ),
-            "branch_stop": var("branch_id", text(b.stop for b in B), "1", "why it ended"),
-            "branch_runtime": var("branch_id", [b.runtime_s for b in B], "s", "run time"),
-            "branch_end_x": var(
+            "branch_stop": variable("branch_id", text(b.stop for b in B), "1", "why it ended"),
+            "branch_runtime": variable("branch_id", [b.runtime_s for b in B], "s", "run time"),
+            "branch_end_x": variable(
                 ("branch_id", "surface_node"),
                 end_x,
                 "1",
                 "deformed surface x at the branch end / h_f",
             ),
-            "branch_end_y": var(
+            "branch_end_y": variable(
                 ("branch_id", "surface_node"),
                 end_y,
                 "1",
                 "deformed surface y at the branch end / h_f",
             ),
-            "bif_g_f": var("bifurcation", [r.g_f for r in P], "1", "bifurcation growth"),
-            "bif_eps_f": var("bifurcation", [r.eps_f for r in P], "1", "film nominal strain"),
-            "bif_eps_s": var("bifurcation", [r.eps_s for r in P], "1", "substrate strain"),
-            "bif_waves": var("bifurcation", [r.waves for r in P], "1", "eigenmode waves"),
-            "bif_kind": var("bifurcation", text(r.kind for r in P), "1", "bifurcation | limit"),
-            "bif_mode": var("bifurcation", text(r.mode for r in P), "1", "eigenmode name"),
-            "bif_label": var("bifurcation", text(r.label for r in P), "1", "label"),
-            "bif_branch": var("bifurcation", [r.branch for r in P], "1", "branch it lies on"),
-            "bif_observable": var(
+            "bif_g_f": variable("bifurcation", [r.g_f for r in P], "1", "bifurcation growth"),
+            "bif_eps_f": variable("bifurcation", [r.eps_f for r in P], "1", "film nominal strain"),
+            "bif_eps_s": variable("bifurcation", [r.eps_s for r in P], "1", "substrate strain"),
+            "bif_waves": variable("bifurcation", [r.waves for r in P], "1", "eigenmode waves"),
+            "bif_kind": variable(
+                "bifurcation", text(r.kind for r in P), "1", "bifurcation | limit"
+            ),
+            "bif_mode": variable("bifurcation", text(r.mode for r in P), "1", "eigenmode name"),
+            "bif_label": variable("bifurcation", text(r.label for r in P), "1", "label"),
+            "bif_branch": variable("bifurcation", [r.branch for r in P], "1", "branch it lies on"),
+            "bif_observable": variable(
                 "bifurcation",
                 [bool(r.on_observable_path) for r in P],
                 "1",
                 "on the observable path",
             ),
-            "bif_stable_child": var(
+            "bif_stable_child": variable(
                 "bifurcation", [bool(r.stable_branch) for r in P], "1", "a child is stable"
             ),
-            "bif_eigenmode": var(
+            "bif_eigenmode": variable(
                 ("bifurcation", "surface_node"),
                 bif_phi,
                 "1",
                 "eigenvector surface deflection (max |.| = 1)",
             ),
-            "bif_surface_x": var(
+            "bif_surface_x": variable(
                 ("bifurcation", "surface_node"), bif_x, "1", "deformed surface x at the point / h_f"
             ),
-            "bif_surface_y": var(
+            "bif_surface_y": variable(
                 ("bifurcation", "surface_node"), bif_y, "1", "deformed surface y at the point / h_f"
             ),
-            "surface_X1": var("surface_node", X1, "1", "reference X1 of the surface nodes / h_f"),
-            "obs_from": var("interval", [o[0] for o in ex.observable], "1", "g_f from"),
-            "obs_to": var("interval", [o[1] for o in ex.observable], "1", "g_f to"),
-            "obs_pattern": var(
+            "surface_X1": variable(
+                "surface_node", X1, "1", "reference X1 of the surface nodes / h_f"
+            ),
+            "obs_from": variable("interval", [o[0] for o in ex.observable], "1", "g_f from"),
+            "obs_to": variable("interval", [o[1] for o in ex.observable], "1", "g_f to"),
+            "obs_pattern": variable(
                 "interval", text(o[2] for o in ex.observable), "1", "observed pattern"
             ),
         }
@@ -321,57 +322,68 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
     sp = [(k, g, a) for k, f in enumerate(F) for g, a in f.stretch]
     N = res.nudging
 
-    def v(dims, data, units, long_name):
-        return (dims, np.asarray(data), {"units": units, "long_name": long_name})
-
     def s(data):
         return np.array([str(x) for x in data], dtype=object)
 
     ds = ds.assign(
-        find_shape=v(("find",), s(f.shape for f in F), "1", "imperfection (dent pattern)"),
-        find_method=v(("find",), s(f.method for f in F), "1", "search that found it"),
-        find_also_found_by=v(
+        find_shape=variable(("find",), s(f.shape for f in F), "1", "imperfection (dent pattern)"),
+        find_method=variable(("find",), s(f.method for f in F), "1", "search that found it"),
+        find_also_found_by=variable(
             ("find",), s(f.also_found_by for f in F), "1", "the other search found it too"
         ),
-        find_g=v(("find",), [f.g for f in F], "1", "g_f of the search that found it"),
-        find_dents_imposed=v(
+        find_g=variable(("find",), [f.g for f in F], "1", "g_f of the search that found it"),
+        find_dents_imposed=variable(
             ("find",), s(f.dents_imposed for f in F), "1", "imperfection dents / wavelength"
         ),
-        find_loading_stable=v(
+        find_loading_stable=variable(
             ("find",), [f.loaded_stable for f in F], "1", "imperfect loading stable throughout"
         ),
-        find_negative=v(("find",), [f.negative for f in F], "1", "negative eigenvalues at g*"),
-        find_new=v(("find",), [f.new for f in F], "1", "not the observable state (or a mirror)"),
-        find_same_as=v(("find",), s(f.same_as for f in F), "1", "known state it equals"),
-        find_pattern=v(("find",), s(f.name for f in F), "1", "pattern by building blocks"),
-        find_dents=v(
+        find_negative=variable(
+            ("find",), [f.negative for f in F], "1", "negative eigenvalues at g*"
+        ),
+        find_new=variable(
+            ("find",), [f.new for f in F], "1", "not the observable state (or a mirror)"
+        ),
+        find_same_as=variable(("find",), s(f.same_as for f in F), "1", "known state it equals"),
+        find_pattern=variable(("find",), s(f.name for f in F), "1", "pattern by building blocks"),
+        find_dents=variable(
             ("find",),
             s(np.round(f.dents, 2).tolist() for f in F),
             "1",
             "dent positions / wavelength",
         ),
-        find_fold_delta=v(
+        find_fold_delta=variable(
             ("find",),
             [np.nan if f.delta_fold is None else f.delta_fold for f in F],
             "1",
             "homotopy fold (no perfect state)",
         ),
-        find_stable_pattern=v(
+        find_stable_pattern=variable(
             ("find",), s(f.stable_pattern for f in F), "1", "pattern on the stable stretch"
         ),
-        find_g_from=v(("find",), [f.g_from for f in F], "1", "stable from g_f"),
-        find_g_to=v(("find",), [f.g_to for f in F], "1", "stable to g_f"),
-        find_ends=v(("find",), s(" / ".join(f.ends) for f in F), "1", "why the stretch ends"),
-        find_surface_x=v(("find", "surface_node"), sx, "1", "deformed surface x / h_f at g*"),
-        find_surface_y=v(("find", "surface_node"), sy, "1", "deformed surface y / h_f at g*"),
-        stretch_find=v(("stretch_point",), [p[0] for p in sp], "1", "find of the point"),
-        stretch_g_f=v(("stretch_point",), [p[1] for p in sp], "1", "g_f"),
-        stretch_amplitude=v(("stretch_point",), [p[2] for p in sp], "1", "amplitude / h_f"),
-        nudge_shape=v(("nudge",), s(n["shape"] for n in N), "1", "imperfection shape"),
-        nudge_delta=v(("nudge",), [n["delta"] for n in N], "1", "imperfection size"),
-        nudge_lands=v(("nudge",), [n["lands"] for n in N], "1", "loading ends on the target"),
-        nudge_corr_target=v(("nudge",), [n["corr_target"] for n in N], "1", "corr. with target"),
-        nudge_corr_natural=v(
+        find_g_from=variable(("find",), [f.g_from for f in F], "1", "stable from g_f"),
+        find_g_to=variable(("find",), [f.g_to for f in F], "1", "stable to g_f"),
+        find_ends=variable(
+            ("find",), s(" / ".join(f.ends) for f in F), "1", "why the stretch ends"
+        ),
+        find_surface_x=variable(
+            ("find", "surface_node"), sx, "1", "deformed surface x / h_f at g*"
+        ),
+        find_surface_y=variable(
+            ("find", "surface_node"), sy, "1", "deformed surface y / h_f at g*"
+        ),
+        stretch_find=variable(("stretch_point",), [p[0] for p in sp], "1", "find of the point"),
+        stretch_g_f=variable(("stretch_point",), [p[1] for p in sp], "1", "g_f"),
+        stretch_amplitude=variable(("stretch_point",), [p[2] for p in sp], "1", "amplitude / h_f"),
+        nudge_shape=variable(("nudge",), s(n["shape"] for n in N), "1", "imperfection shape"),
+        nudge_delta=variable(("nudge",), [n["delta"] for n in N], "1", "imperfection size"),
+        nudge_lands=variable(
+            ("nudge",), [n["lands"] for n in N], "1", "loading ends on the target"
+        ),
+        nudge_corr_target=variable(
+            ("nudge",), [n["corr_target"] for n in N], "1", "corr. with target"
+        ),
+        nudge_corr_natural=variable(
             ("nudge",), [n["corr_natural"] for n in N], "1", "corr. with the natural pattern"
         ),
     )
@@ -379,13 +391,13 @@ def multistability_dataset(res: Multistability, prob: BilayerProblem):
     top = m.top_nodes()
     U = m.full_displacement(prob.to_u(res.natural))
     ds = ds.assign(
-        natural_surface_x=v(
+        natural_surface_x=variable(
             ("surface_node",),
             m.X[top, 0] + U[top, 0],
             "1",
             "observable state at g*: deformed surface x / h_f",
         ),
-        natural_surface_y=v(
+        natural_surface_y=variable(
             ("surface_node",),
             m.X[top, 1] + U[top, 1],
             "1",
