@@ -125,11 +125,7 @@ def test_the_quick_scene_through_a_one_node_slurm_cluster_with_faults(tmp_path):
     # (the depth family's bar is ~5e-10 relative: its ratio and observed order are noise, and
     # so are the digits of them that the report's evidence text prints); its bar itself
     # within 1e-5 relative
-    bad = [
-        line
-        for line in out.stdout.splitlines()
-        if line and not line.startswith(" 0.00e+00") and "files compared" not in line
-    ]
+    bad = [line for line in out.stdout.splitlines() if "[" in line]  # a variable above 1e-9
     for line in bad:
         if line.split()[1] == "verification.nc":
             assert line.split("[")[1].rstrip("]").split()[0] == "evidence", line
