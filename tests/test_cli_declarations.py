@@ -42,3 +42,17 @@ def test_the_bilayer_options_are_declared_once():
         if "--mu-ratio" in flags and "--growth-ratio" in flags:
             mu = next(o for o in v.options if o.flag == "--mu-ratio")
             assert mu is cli.core.MU_RATIO
+
+
+def test_the_options_and_the_material_import_nothing_of_the_path_stage():
+    """The option declarations (with the config schema's family names) and the bilayer's
+    material sit below the path stage: importing them loads no ``wrinkle.path`` module."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, wrinkle.options, wrinkle.bilayer; wrinkle.options.schema_defs(); "
+        "print(sorted(m for m in sys.modules if m.startswith('wrinkle.path')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

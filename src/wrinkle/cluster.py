@@ -34,12 +34,13 @@ _UNITS = {"K": 1 / 1024, "M": 1.0, "G": 1024.0, "T": 1024.0**2}
 @dataclass
 class RuleCost:
     """One rule's completed jobs on the cluster: how many, the peak resident memory [MB], the
-    longest run time [s] and the largest memory [MB] and time limit [min] they asked for; the
-    states of its jobs that did not complete."""
+    longest and the summed run time [s], and the largest memory [MB] and time limit [min] they
+    asked for; the states of its jobs that did not complete."""
 
     jobs: int = 0
     peak_rss_mb: float = 0.0
     longest_s: float = 0.0
+    total_s: float = 0.0
     asked_mem_mb: float = 0.0
     asked_runtime_min: float = 0.0
     failed: list[str] = field(default_factory=list)
@@ -89,6 +90,7 @@ def parse_sacct(text: str) -> dict[str, RuleCost]:
         cost.jobs += 1
         cost.peak_rss_mb = max(cost.peak_rss_mb, steps.get(job, 0.0), rss_mb(row["MaxRSS"]))
         cost.longest_s = max(cost.longest_s, float(row["ElapsedRaw"] or 0))
+        cost.total_s += float(row["ElapsedRaw"] or 0)
         cost.asked_mem_mb = max(cost.asked_mem_mb, rss_mb(row["ReqMem"]))
         cost.asked_runtime_min = max(cost.asked_runtime_min, float(row["TimelimitRaw"] or 0))
     return dict(sorted(costs.items()))

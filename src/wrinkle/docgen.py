@@ -318,19 +318,20 @@ def gen_dense_cost(root: Path) -> str:
     rec = json.loads((scene_dir("paper", root) / "run.json").read_text())
     path = rec["groups"]["path"]
     mean = path["job_s"] / path["jobs"]
-    hours = len(new) * mean / 3600
     line = (
         f"The grid has {len(grid)} points ({len(dense['mu_ratios'])} stiffness ratios x "
         f"{len(dense['growth_ratios'])} growth ratios); {len(grid) - len(new)} of them are "
-        f"explorations of the paper scene already. The other {len(new)} cost {hours:.2f} "
-        f"core-hours at the recorded paper run's mean of {mean:.0f} s per exploration "
-        f"({path['jobs']} `path` jobs, {rec['cpu_model']}; one core each)"
+        f"explorations of the paper scene already. The other {len(new)} cost "
+        f"{len(new) * mean / 3600:.2f} core-hours at the recorded paper run's mean of "
+        f"{mean:.0f} s per exploration ({path['jobs']} `path` jobs, one core each)"
     )
     cost = _cluster_costs(root).get("path") if (root / CLUSTER_RECORD).is_file() else None
     if cost and cost.jobs:
+        at = cost.total_s / cost.jobs
         line += (
-            f"; on the one-node cluster {cost.jobs} of them took at most {cost.longest_s:.0f} s "
-            f"and {cost.peak_rss_mb:.0f} MB each"
+            f"; at the mean of the {cost.jobs} grid points run on the one-node cluster "
+            f"({at:.0f} s, at most {cost.longest_s:.0f} s and {cost.peak_rss_mb:.0f} MB each) "
+            f"{len(new) * at / 3600:.2f} core-hours"
         )
     return line + ".\n"
 

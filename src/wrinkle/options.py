@@ -144,8 +144,8 @@ def option(flag, quantity=None, **kw) -> Option:
 
 def schema_defs() -> dict:
     """The ``$defs`` of the config schema generated from the declarations (and the names of
-    the FE refinement families, :data:`wrinkle.path.families.FAMILIES`)."""
-    from wrinkle.path.families import FAMILIES
+    the FE refinement families, :data:`wrinkle.fe.families.FAMILIES`)."""
+    from wrinkle.fe.families import FAMILIES
 
     defs = {name: q.schema() for name, q in QUANTITIES.items()}
     defs["refinement_family"] = {

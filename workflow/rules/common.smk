@@ -3,7 +3,7 @@
 import json
 import os
 
-from wrinkle.path.families import CANONICAL, FAMILIES
+from wrinkle.fe.families import CANONICAL, FAMILIES
 from wrinkle.verify.figures import FIGURES, slug
 
 R = f"results/{config['scene']}"

@@ -24,8 +24,8 @@ from wrinkle.cli.core import (
     log,
     verb,
 )
+from wrinkle.fe.families import FAMILIES, MEMBERS
 from wrinkle.options import option
-from wrinkle.path.families import FAMILIES, MEMBERS
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 
 

@@ -4,8 +4,8 @@ the FE model's failures into the engine's ``SolveError``), :mod:`~wrinkle.path.e
 (observable path and branch tree), :mod:`~wrinkle.path.patterns` (the names of patterns,
 ties and verdicts), :mod:`~wrinkle.path.search` (stable states off the path: imperfection
 homotopy, deflation), :mod:`~wrinkle.path.multistability` (Fig 9's study at one width, with
-nudging), the refinement families (:mod:`~wrinkle.path.families`,
-:mod:`~wrinkle.path.convergence`, :mod:`~wrinkle.path.state_family`, their datasets
+nudging), the refinement families (catalogue :mod:`wrinkle.fe.families`,
+studies :mod:`~wrinkle.path.convergence`, :mod:`~wrinkle.path.state_family`, their datasets
 :mod:`~wrinkle.path.family_dataset` and tables :mod:`~wrinkle.path.budget`), the results'
 formats (:mod:`~wrinkle.path.formats`), :mod:`~wrinkle.path.span` (the growth span an
 exploration covers), :mod:`~wrinkle.path.verdict` (super/subcritical from the FE), and

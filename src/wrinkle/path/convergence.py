@@ -1,7 +1,7 @@
 """Refinement families of the FE discretisation at one bilayer point (``wrinkle convergence``).
 
 A family refines one resolution of the plane-strain model and keeps the others (the catalogue
-:data:`wrinkle.path.families.FAMILIES`): the element degree ``p`` on one mesh, the mesh level
+:data:`wrinkle.fe.families.FAMILIES`): the element degree ``p`` on one mesh, the mesh level
 (all densities together), the film's element rows, the elements per wavelength, or the
 substrate's grading (first row and growth ratio). Each member explores the observable path
 (:func:`explore`, no crease pathway). Per bifurcation point of that path (``B1``, ``B2``, ...,
@@ -32,7 +32,7 @@ import time
 from dataclasses import dataclass
 
 from wrinkle.bilayer import Bilayer
-from wrinkle.path.families import CANONICAL, MEMBERS, Member, family
+from wrinkle.fe.families import CANONICAL, MEMBERS, Member, family
 from wrinkle.path.patterns import TIED, UNRESOLVED, mark_tied, tie_choice, tied_labels
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 from wrinkle.refinement import study_family

@@ -38,9 +38,9 @@ import time
 import numpy as np
 
 from wrinkle.continuation.engine import Params, continuation, correct
+from wrinkle.fe.families import CANONICAL, MEMBERS, family
 from wrinkle.fe.transfer import transfer
 from wrinkle.path.convergence import Point, family_quantity
-from wrinkle.path.families import CANONICAL, MEMBERS, family
 from wrinkle.path.family_dataset import member_dataset
 from wrinkle.path.patterns import UNRESOLVED
 
