@@ -9,9 +9,10 @@ import pytest
 from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.bilayer import Bilayer
+from wrinkle.fe import families
 from wrinkle.fe.mesh import LEVELS, bilayer_mesh
 from wrinkle.io import write_dataset
-from wrinkle.path import budget, families
+from wrinkle.path import budget
 from wrinkle.path import convergence as cv
 from wrinkle.path.family_dataset import to_dataset
 
