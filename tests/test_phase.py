@@ -123,5 +123,6 @@ def test_a_grid_of_explorations_gives_boundary_surfaces(tmp_path):
     assert grid_of(phase_dataset(files[:5])) is None  # one point missing: no full grid
     assert grid_of(phase_dataset(files[2::3])) is None  # one r_g
     ds.to_netcdf(tmp_path / "grid.nc")
-    plot_phase3d([tmp_path / "grid.nc"], tmp_path / "phase3d")
+    phase_dataset(files[2::3]).to_netcdf(tmp_path / "line.nc")  # a Fig 7 line beside it
+    plot_phase3d([tmp_path / "line.nc", tmp_path / "grid.nc"], tmp_path / "phase3d")
     assert (tmp_path / "phase3d.png").stat().st_size > 0

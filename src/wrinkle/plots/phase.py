@@ -289,17 +289,20 @@ def _draw_surfaces(ax, ds, used):
 
 def plot_phase3d(phase_ncs, stem):
     """The (mu_f/mu_s, r_g, g_f) phase diagram as stacked slices: every computed parameter
-    point (of all ``phase_ncs``) is a vertical bar coloured by the observed phase; where a
-    dataset's explorations fill a (mu_f/mu_s, r_g) grid (``path.grid``, phase/grid.nc), its
-    phase boundaries are drawn as surfaces over it, each coloured by the phase entered."""
+    point is a vertical bar coloured by the observed phase. Where a dataset's explorations
+    fill a (mu_f/mu_s, r_g) grid (``path.grid``, phase/grid.nc), the diagram is that grid's:
+    its points' bars and its phase boundaries as surfaces over it, each coloured by the phase
+    entered (the lines of Figs 7-8, to r_g = 8, would squeeze the grid into a strip)."""
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=(style.PAGE * 0.75, 4.6), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     used = set()
     dsets = [open_dataset(f) for f in phase_ncs]
+    grids = [d for d in dsets if grid_of(d) is not None]
+    dsets = grids or dsets
     g_max = 1.25 * max(float(np.nanmax(d.bif_g_f.values)) for d in dsets)
-    for ds in dsets:
+    for ds in grids:
         _draw_surfaces(ax, ds, used)
     for ds, i in ((d, i) for d in dsets for i in range(d.sizes["case"])):
         x, y = np.log10(float(ds.mu_ratio[i])), float(ds.growth_ratio[i])
