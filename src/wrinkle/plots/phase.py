@@ -259,14 +259,12 @@ def boundary_surfaces(ds, case):
     return surfaces
 
 
-def _draw_surfaces(ax, ds, used):
-    """The boundary surfaces of a grid dataset on the 3-D axes (each quad coloured by the
-    phase entered at its first corner); the phases drawn added to ``used``."""
+def _draw_surfaces(ax, ds, grid, used):
+    """The boundary surfaces of a grid dataset (``grid``: :func:`grid_of`) on the 3-D axes
+    (each quad coloured by the phase entered at its first corner); the phases drawn added to
+    ``used``."""
     from matplotlib.colors import to_rgba
 
-    grid = grid_of(ds)
-    if grid is None:
-        return
     mus, rgs, case = grid
     x, y = np.meshgrid(np.log10(mus), rgs, indexing="ij")
     for g, entered in boundary_surfaces(ds, case):
@@ -299,11 +297,11 @@ def plot_phase3d(phase_ncs, stem):
     ax = fig.add_subplot(projection="3d")
     used = set()
     dsets = [open_dataset(f) for f in phase_ncs]
-    grids = [d for d in dsets if grid_of(d) is not None]
-    dsets = grids or dsets
+    grids = [(d, g) for d in dsets if (g := grid_of(d)) is not None]
+    dsets = [d for d, _ in grids] or dsets
     g_max = 1.25 * max(float(np.nanmax(d.bif_g_f.values)) for d in dsets)
-    for ds in grids:
-        _draw_surfaces(ax, ds, used)
+    for ds, grid in grids:
+        _draw_surfaces(ax, ds, grid, used)
     for ds, i in ((d, i) for d in dsets for i in range(d.sizes["case"])):
         x, y = np.log10(float(ds.mu_ratio[i])), float(ds.growth_ratio[i])
         for j in range(ds.sizes["interval"]):
