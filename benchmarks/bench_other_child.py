@@ -19,6 +19,7 @@ import time
 import wrinkle.path.explore as ex_mod
 from wrinkle.bilayer import Bilayer
 from wrinkle.path.bilayer import exploration_problem
+from wrinkle.path.follow import Steps
 from wrinkle.path.span import growth_span
 
 
@@ -47,7 +48,7 @@ def main(mu, rg, width, level, degree, amp_step=0.02):
             continue
         ev = lost[0]
         rec = ex_mod.BifurcationRecord.from_event(prob, ev, "next", b.id, ex.points[0].waves, True)
-        kids, _ = ex_mod.probe_children(prob, ev, rec.waves, g1, g1 - g0, True, amp_step)
+        kids, _ = ex_mod.probe_children(prob, ev, rec.waves, Steps(g0, g1, amp_step=amp_step), True)
         out["other_children"].append(
             {
                 "origin": b.origin,

@@ -106,6 +106,61 @@ def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
     assert r["g_f_to"] == pytest.approx(tie["other_loses_at"], rel=1e-6)
 
 
+def test_the_search_ends_a_new_state_as_the_state_families_and_the_exploration_do(shifted_copy):
+    """One follow of a stable stretch (wrinkle.path.follow) for the search, the state families
+    and the exploration: the shifted wrinkle classified as a new state (only the observable
+    one known) gets the stretch :func:`follow_state` gets from the same point, to rounding
+    (the same steps; bound 1e-12 relative), ending at B1's turn and at the loss of stability
+    the exploration's tie pinpoints (the same bounds as above)."""
+    from wrinkle.path.search import Found, classify
+
+    prob, ex, stable = shifted_copy
+    b1 = next(p for p in ex.points if p.label == "B1").g_f
+    tie = next(t for t in ex.ties if t["origin"] == "B1")
+    mid = stable[len(stable) // 2]
+    f = classify(prob, Found("test", mid.p, mid.u), mid.u, [], (0.05, 0.3))
+    r = follow_state(prob, mid.u, mid.p, (0.05, 0.3))
+    assert f.new and f.negative == 0 and f.ends == ("turn", "stability lost")
+    assert f.g_from == pytest.approx(r["g_f_from"], rel=1e-12)
+    assert f.g_to == pytest.approx(r["g_f_to"], rel=1e-12)
+    assert abs(f.g_from - b1) <= max(5e-6 * b1, 3 * r["g_f_from_resolution"])
+    assert f.g_to == pytest.approx(tie["other_loses_at"], rel=1e-6)
+    assert f.stretch_states[0][0] >= f.g_from and f.stretch_states[-1][0] <= f.g_to
+
+
+def test_a_state_met_by_a_ties_other_child_ends_at_the_fold_fine_steps_find(shifted_copy):
+    """The exploration's follow of a state off the path (``tie_states``: the stable child
+    where the shifted wrinkle loses stability, followed by wrinkle.path.follow) ends at a
+    fold: against the largest growth of a fine walk through it (steps 1e-4 and 1e-5, no
+    detection). At the fold the tangent stiffness is singular along the branch, so the
+    points' growth scatters by 1.4e-7 relative between step sizes (measured, AMD EPYC):
+    bound 1e-6."""
+    from wrinkle.continuation.engine import Params, continuation
+    from wrinkle.path.explore import BifurcationRecord, explore, probe_children
+    from wrinkle.path.follow import Steps, follow_stable_stretch
+
+    prob, ex, _ = shifted_copy
+    ex = explore(prob, 0.05, 0.3, max_depth=3, log=None, crease_pathway=False, tie_states=True)
+    state = ex.ties[0]["other"]["states"][0]
+    assert (state["kind"], state["stop"]) == ("limit", "stability lost")
+    other = next(b for b in ex.branches if b.role == "shifted copy").branch
+    ev = next(e for e in other.events if e.destabilising)
+    assert state["g_f_from"] == pytest.approx(ev.p, rel=1e-3)
+    steps = Steps(0.05, 0.3)
+    waves = BifurcationRecord.from_event(prob, ev, "", -1, 2.0, True).waves
+    kid = next(k for k in probe_children(prob, ev, waves, steps, True)[0] if k.points[-1].stable)
+    last = kid.points[-1]
+    end = follow_stable_stretch(prob, last.u, last.p, steps, t0=last.tangent)
+    assert end.g_f == state["g_f_to"]
+    a = end.branch.points[-2]
+    for h in (1e-4, 1e-5):
+        n = int(3 * (end.g_f - a.p + 0.003) / h) + 50
+        prm = Params(ds=h, ds_max=h, ds_min=1e-3 * h, detect=False, max_steps=n)
+        prm.corrector_ratio = prm.max_corrector_ratio = 1e9  # fixed steps
+        fine = max(q.p for q in continuation(prob, a.u, a.p, prm, t0=a.tangent).points)
+        assert state["g_f_to"] == pytest.approx(fine, rel=1e-6)
+
+
 def test_a_state_transferred_to_another_mesh_is_followed_there(shifted_copy):
     """The level-1 state on level 2 (interpolated, then corrected): its ends are level 2's,
     as level 2's exploration pinpoints them, not level 1's."""
@@ -308,7 +363,7 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     assert rows[f"{rid}.to"].status == "reproduced" and rows[f"{rid}.from"].status == "differs"
     st["states"][0]["search_step_from"] = 3e-3  # ... but not within the search's step
     assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "reproduced"
-    st["states"][0]["search_ends"] = ["restabilised", ""]  # its follow ran out of steps
+    st["states"][0]["search_ends"] = ["stability lost", "step budget"]  # its follow ran out
     to = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.to"]
     # one-sided: the family's end (0.1551) must lie at or above where the search stopped
     assert to.status == "reproduced" and "not at an end" in to.note and to.error_bar is not None

@@ -152,6 +152,15 @@ def correct(problem: Problem, u, p, t, prm: Params, anchor=None, fac0=None, rp0=
         return None
 
 
+def solve_at(problem: Problem, u, p, newton_maxit=25, newton_tol=Params.newton_tol):
+    """Newton at fixed ``p`` from ``u`` (the corrector with the constraint ``dp = 0``):
+    ``(u, p, iterations, factorisation, rp)`` as :func:`correct`, or None where it fails."""
+    u = np.asarray(u, float)
+    e_p = np.append(np.zeros(len(u)), 1.0)
+    prm = Params(newton_maxit=newton_maxit, newton_tol=newton_tol)
+    return correct(problem, u, p, e_p, prm)
+
+
 def stop_tolerances(problem: Problem, u, p, r_tol, nr, floor=None, stalled=False):
     """The corrector's stop on ``|R|`` and on the arclength condition ``|N|``, neither below
     what the arithmetic resolves: ``|R| <= max(r_tol, 2 floor)`` with the problem's rounding

@@ -49,8 +49,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wrinkle.continuation.engine import Branch, Params, continuation, switch
+from wrinkle.continuation.engine import Branch, continuation, switch
 from wrinkle.path.bilayer import CREASE, BilayerProblem
+from wrinkle.path.follow import Steps, follow_stable_stretch
 from wrinkle.path.patterns import PERIOD_NAMES, TIE_RTOL, mark_tied, tie_choice
 from wrinkle.prestate import nominal_strain
 
@@ -219,7 +220,6 @@ def explore(
     :class:`Exploration`."""
     t_all = time.perf_counter()
     out = Exploration()
-    g_scale = g_end - g_start
 
     # step lines on a terminal; in a job's log file only the bifurcation points (-v: both)
     step_level = logging.INFO if sys.stderr.isatty() else logging.DEBUG
@@ -238,17 +238,10 @@ def explore(
             prob, start_pt.u, start_pt.p, prm, t0=start_pt.tangent, progress=progress(bid)
         )
 
-    prm_flat = Params(
-        ds=0.02 * g_scale * ds_factor,
-        ds_max=0.05 * g_scale * ds_factor,
-        p_min=0.0,
-        p_max=g_end,
-        max_steps=max_steps,
-        stop_at_instability=True,
-    )
+    steps = Steps(g_start, g_end, ds_factor, amp_step, max_steps)
     t0 = time.perf_counter()
     br = continuation(
-        prob, prob.to_x(prob.model.flat_state(g_start)), g_start, prm_flat, progress=progress(0)
+        prob, prob.to_x(prob.model.flat_state(g_start)), g_start, steps.flat(), progress=progress(0)
     )
     out.branches.append(BranchRecord(0, -1, "", "flat", br, time.perf_counter() - t0))
     cur, parent_waves, pattern, g_from, observable = 0, None, "flat", g_start, True
@@ -264,15 +257,7 @@ def explore(
             if fate is not None and fate["outcome"] != "not probed":
                 t0 = time.perf_counter()
                 t["other"] = _fate_at_loss(
-                    prob,
-                    br_k,
-                    parent_waves,
-                    g_end,
-                    g_scale,
-                    amp_step,
-                    ds_factor,
-                    max_steps,
-                    follow_states=tie_states,
+                    prob, br_k, parent_waves, steps, follow_states=tie_states
                 )
                 t["other_runtime_s"] = time.perf_counter() - t0
             t["choice"] = tie_choice(t, tie_rtol)
@@ -320,9 +305,7 @@ def explore(
             out.stop = "limit point" if ev.kind != "bifurcation" else "max depth"
             break
         t0 = time.perf_counter()
-        kids, sub = probe_children(
-            prob, ev, waves, g_end, g_scale, observable, amp_step, ds_factor, max_steps
-        )
+        kids, sub = probe_children(prob, ev, waves, steps, observable)
         first_wrinkle = observable and parent_waves is None
         t_probe = (time.perf_counter() - t0) / max(1, len(kids))
         rec.skipped = list(kids.skipped)
@@ -437,17 +420,7 @@ def _finite_or_none(x):
     return float(x) if math.isfinite(x) else None
 
 
-def _fate_at_loss(
-    prob,
-    branch,
-    parent_waves,
-    g_end,
-    g_scale,
-    amp_step,
-    ds_factor,
-    max_steps,
-    follow_states=False,
-):
+def _fate_at_loss(prob, branch, parent_waves, steps: Steps, follow_states=False):
     """The fate of a stable branch followed to its loss of stability
     (:meth:`BifurcationRecord.fate` of the point there, its children probed with
     :func:`probe_children` as the kept child's are); ``follow_states``: each stable child is
@@ -456,67 +429,65 @@ def _fate_at_loss(
     if ev is None:
         return _stable_to_end()
     rec = BifurcationRecord.from_event(prob, ev, "", -1, parent_waves, True)
-    stable, sub = [], None
+    stable = []
     if ev.kind == "bifurcation":
-        kids, sub = probe_children(
-            prob, ev, rec.waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
-        )
+        kids, _ = probe_children(prob, ev, rec.waves, steps, True)
         stable = [k for k in kids if len(k.points) > 1 and k.points[-1].stable]
         rec.stable_branch = bool(stable)
     fate = rec.fate()
     if follow_states and stable:
-        fate["states"] = _state_ends(
-            prob, stable, sub, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps
-        )
+        fate["states"] = _state_ends(prob, stable, parent_waves, steps)
     return fate
 
 
-def _state_ends(prob, stable, sub, parent_waves, g_end, g_scale, amp_step, ds_factor, max_steps):
+def _state_ends(prob, stable, parent_waves, steps: Steps):
     """Each stable child (a state off the observable path) followed from its first probe
-    steps to where it loses stability (``stop_at_instability``), that point pinpointed, its
-    eigenmode named against ``parent_waves`` and its own children probed there
-    (:func:`probe_children`: a stable one, or the state's end is a jump). Per child
-    ``{g_f_from, g_f_to, mode, waves, kind, outcome, stop, runtime_s}``, ``g_f_to`` None
-    where it stays stable to the end of the span."""
+    steps to the end of its stable stretch (:func:`follow_stable_stretch`): at a loss of
+    stability, that point's eigenmode named against ``parent_waves`` and its own children
+    probed there (:func:`probe_children`: a stable one, or the state's end is a jump). Per
+    child ``{g_f_from, g_f_to, mode, waves, kind, outcome, stop, runtime_s}``, ``g_f_to``
+    None where it stays stable to the end of the span (``kind`` ``"none"``; ``"turn"``: its
+    branch turns back in ``g_f``, stable, at ``g_f_to``)."""
     out = []
     for k in stable:
         t0 = time.perf_counter()
-        br = continuation(prob, k.points[-1].u, k.points[-1].p, sub, t0=k.points[-1].tangent)
-        events = k.events + br.events
-        ev = next((e for e in events if e.destabilising), None)
-        name, waves, outcome = None, None, STABLE_TO_END
+        ev = next((e for e in k.events if e.destabilising), None)
+        stop, end = "stability lost", None
+        if ev is None:
+            last = k.points[-1]
+            end = follow_stable_stretch(prob, last.u, last.p, steps, t0=last.tangent)
+            ev, stop = end.event, end.branch.stop
+        name, waves, outcome, kind, g_to = None, None, STABLE_TO_END, "none", None
         if ev is not None:
             name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
-            outcome = "jump"
+            outcome, kind, g_to = "jump", ev.kind, float(ev.p)
+        elif end is not None and end.kind == "turn":
+            kind, g_to = "turn", end.g_f
         if ev is not None and ev.kind == "bifurcation":
-            kids, _ = probe_children(
-                prob, ev, waves, g_end, g_scale, True, amp_step, ds_factor, max_steps
-            )
+            kids, _ = probe_children(prob, ev, waves, steps, True)
             if any(len(c.points) > 1 and c.points[-1].stable for c in kids):
                 outcome = "stable branch"
         out.append(
             {
                 "g_f_from": float(k.points[0].p),
-                "g_f_to": None if ev is None else float(ev.p),
+                "g_f_to": g_to,
                 "mode": name,
                 "waves": waves,
-                "kind": "none" if ev is None else ev.kind,
+                "kind": kind,
                 "outcome": outcome,
-                "stop": br.stop,
+                "stop": stop,
                 "runtime_s": time.perf_counter() - t0,
             }
         )
     return out
 
 
-def probe_children(
-    prob, ev, waves, g_end, g_scale, observable, amp_step=0.02, ds_factor=1.0, max_steps=150
-):
+def probe_children(prob, ev, waves, steps: Steps, observable):
     """The children of the bifurcation event ``ev`` probed for 3 steps each (``switch``), and
-    the step settings a child is then followed with: a first step of surface amplitude
-    ~``amp_step`` (``waves``: the pattern the amplitude is measured against), growing to the
-    flat-path scale ``0.05 g_scale``; up to ``g_end``. Retried twice 5x closer to the point
-    where no child converged. Returns ``(children, Params)``.
+    the step settings a child is then followed with (:meth:`Steps.branch`: a first step of
+    surface amplitude ~``amp_step``, ``waves`` the pattern the amplitude is measured against).
+    Retried twice 5x closer to the point where no child converged. Returns
+    ``(children, Params)``.
 
     Off the flat path the +-phi wrinkles of an integer wave number are the same periodic
     wrinkle shifted by half a wavelength (equal growth and energy), but the sliding ends admit
@@ -526,18 +497,8 @@ def probe_children(
     "same growth and energy" is no test there. On the observable path (``observable``) only
     equal or mirrored states are skipped; on the crease pathway symmetric copies too."""
     per = abs(prob.surface_amplitude(ev.u + ev.null_vectors[0], ev.p, waves)) or 1.0
-    # on a wrinkled branch the arclength is dominated by g_f
-    sub = Params(
-        ds=amp_step / per * ds_factor,
-        ds_max=0.05 * g_scale * ds_factor,
-        ds_min=1e-12,
-        p_min=0.0,
-        p_max=g_end,
-        max_steps=max_steps,
-        stop_at_instability=observable,
-        stop_at_bifurcation=not observable,
-    )
-    eps = amp_step / per * ds_factor
+    sub = steps.branch(per, observable)
+    eps = sub.ds
     for _ in range(3):  # no child converged: retry closer to the point
         kids = switch(
             prob, ev, sub, eps=eps, max_steps=3, energy=None if observable else _energy(prob)

@@ -1,21 +1,14 @@
 """The search's stable states followed on a refinement family (``wrinkle search-states``).
 
 The search (:mod:`wrinkle.path.search`) finds states off the observable path on one mesh and
-gives their stable stretches from its continuation steps, on that mesh only: an end is the
-last stable point before an unstable one, not pinpointed, and nothing says how much of the
-stretch is the mesh's. Here each state the search kept (``find_state_u`` of its dataset, at
-the growth ``find_state_g``) is carried to every member of a family by :func:`transfer`
-(exact where the member's space contains the source's: a higher degree on the same mesh; an
-interpolant otherwise), corrected there by Newton at that growth, and followed both ways in
-``g_f`` to the ends of its stable stretch (:func:`follow_state`). An end is
-
-- ``"limit"`` / ``"bifurcation"``: an eigenvalue of the tangent stiffness turns negative
-  there (inertia), the point pinpointed by the continuation engine;
-- ``"turn"``: the branch turns back in ``g_f`` while staying stable. That is a branch born at
-  a supercritical pitchfork of another state, followed through the pitchfork onto its mirror
-  image, where ``g_f(s)`` has a minimum (no eigenvalue crosses zero). The vertex of the
-  parabola through the three points around the turn locates it. By symmetry ``g_f(s)`` is
-  even in ``s`` about the pitchfork, so the vertex is off by O(ds^4).
+follows their stable stretches there (:func:`wrinkle.path.follow.stable_stretch`); nothing
+says how much of a stretch is the mesh's. Here each state the search kept (``find_state_u``
+of its dataset, at the growth ``find_state_g``) is carried to every member of a family by
+:func:`transfer` (exact where the member's space contains the source's: a higher degree on
+the same mesh; an interpolant otherwise), corrected there by Newton at that growth, and
+followed both ways in ``g_f`` to the ends of its stable stretch (:func:`follow_state`), as
+the search follows it: an end is a pinpointed loss of stability (``"limit"`` /
+``"bifurcation"``) or a turn in ``g_f`` (``"turn"``, :mod:`wrinkle.path.follow`).
 
 Where the corrected state is unstable (the stretch moved on this discretisation), the
 nearest stable point along its branch, within a few steps each way, starts the stretch.
@@ -37,168 +30,15 @@ import time
 
 import numpy as np
 
-from wrinkle.continuation.engine import Params, continuation, correct
+from wrinkle.continuation.engine import solve_at
 from wrinkle.fe.families import CANONICAL, MEMBERS, family
 from wrinkle.fe.transfer import transfer
 from wrinkle.path.convergence import Point, family_quantity
 from wrinkle.path.family_dataset import member_dataset
+from wrinkle.path.follow import KINDS, SEEK_STEPS, Steps, nearest_stable, stable_stretch
 from wrinkle.path.patterns import UNRESOLVED
 
 logger = logging.getLogger(__name__)
-
-#: the ends a stretch can have that locate a point (not "parameter limit" / "step budget")
-KINDS = ("limit", "bifurcation", "turn")
-
-#: steps each way along an unstable state's branch in search of a stable point
-SEEK_STEPS = 30
-#: steps each way along the stable stretch (the continuation stops at its loss of stability),
-#: taken in chunks (:func:`_follow`)
-FOLLOW_STEPS = 150
-CHUNK_STEPS = 15
-
-
-def _params(span, max_steps, stop_at_instability, detect=True):
-    g0, g1 = span
-    w = g1 - g0
-    # on a wrinkled branch the arclength is dominated by g_f; the stretches can be 1e-3 of
-    # the span wide, so the first step is well inside one
-    return Params(
-        ds=2e-4 * w,
-        ds_max=0.01 * w,
-        ds_min=1e-12,
-        p_min=g0,
-        p_max=g1,
-        max_steps=max_steps,
-        stop_at_instability=stop_at_instability,
-        detect=detect,
-    )
-
-
-def _arclength(prob, pts):
-    s = [0.0]
-    for a, b in zip(pts[:-1], pts[1:], strict=True):
-        du = b.u - a.u
-        s.append(s[-1] + math.sqrt(prob.inner(du, du) + (b.p - a.p) ** 2))
-    return np.array(s)
-
-
-def _turn(prob, pts):
-    """The first turn of ``g_f`` along the points (index ``j`` of the extreme point) and the
-    vertex of the parabola ``g_f(s)`` through points ``j - 1, j, j + 1``; None if none."""
-    p = np.array([q.p for q in pts])
-    d = np.diff(p)
-    j = next((i for i in range(1, len(d)) if d[i - 1] * d[i] < 0), None)
-    if j is None:
-        return None
-    s = _arclength(prob, pts[j - 1 : j + 2])
-    a, b, c = np.polyfit(s, p[j - 1 : j + 2], 2)
-    return j, float(c - b * b / (4 * a)) if a != 0 else float(p[j])
-
-
-def _vertex(s, g):
-    """Vertex ``g_f`` of the least-squares parabola ``g_f(s)`` through the points and its
-    standard error from the fit's covariance (``nan`` through three points, which fit
-    exactly): ``v = c0 - c1^2 / (4 c2)``, ``dv = (c1^2 / (4 c2^2), -c1 / (2 c2), 1)``;
-    ``(nan, nan)`` for a straight line (no vertex)."""
-    if len(s) > 3:
-        c, cov = np.polyfit(s, g, 2, cov=True)
-    else:
-        c, cov = np.polyfit(s, g, 2), None
-    c2, c1, c0 = c
-    if c2 == 0:
-        return math.nan, math.nan
-    v = c0 - c1 * c1 / (4 * c2)
-    if cov is None:
-        return float(v), math.nan
-    dv = np.array([c1 * c1 / (4 * c2 * c2), -c1 / (2 * c2), 1.0])
-    return float(v), float(math.sqrt(max(0.0, dv @ cov @ dv)))
-
-
-def _refined_turn(prob, pts, j, vertex):
-    """:func:`_turn`'s vertex again from steps of an eighth of the bracket
-    ``[s_{j-1}, s_{j+1}]``: the least-squares parabola ``g_f(s)`` through them, with its
-    standard error (:func:`_vertex`); ``(vertex, nan)`` where the refinement fails. A parabola
-    through the first, long steps (up to 1 % of the span) is off by up to 1e-5 of g_f. Steps
-    much shorter than an eighth do not help: at a pitchfork the tangent stiffness is nearly
-    singular along the branch, so the corrector's residual tolerance leaves the points'
-    growth uncertain there (1e-6 to 2e-5 of g_f in the test of tests/test_state_family.py,
-    depending on the CPU's rounding), and more, shorter steps only sample that noise: the
-    standard error says how far the vertex is resolved."""
-    a = pts[j - 1]
-    s = _arclength(prob, pts[j - 1 : j + 2])
-    h = (s[2] - s[0]) / 8
-    prm = Params(ds=h, ds_max=h, ds_min=1e-3 * h, detect=False, max_steps=10)
-    try:
-        br = continuation(prob, a.u, a.p, prm, t0=a.tangent)
-    except RuntimeError:
-        return vertex, math.nan
-    pp = np.array([q.p for q in br.points])
-    ss = _arclength(prob, br.points)
-    if len(pp) < 5 or _turn(prob, br.points) is None:
-        return vertex, math.nan
-    v, err = _vertex(ss, pp)
-    return (v, err) if math.isfinite(v) else (vertex, math.nan)
-
-
-def stretch_end(prob, br):
-    """Where the stable stretch of ``br`` (followed from a stable point with
-    ``stop_at_instability``) ends: ``(g_f or None, kind, resolution)``, kind ``"limit"`` /
-    ``"bifurcation"`` (pinpointed loss of stability, resolution ``nan``: the pinpointing's
-    tolerance), ``"turn"`` (:func:`_turn`, stable on both sides, resolution the vertex's
-    standard error, :func:`_refined_turn`), or the branch's stop reason with None (the end was
-    not reached)."""
-    ev = next((e for e in br.events if e.destabilising), None)
-    stable = br.points if ev is None else br.points[: ev.index + 1]
-    turn = _turn(prob, stable)
-    if turn is not None and (ev is None or turn[0] < ev.index):
-        vertex, resolution = _refined_turn(prob, stable, *turn)
-        return vertex, "turn", resolution
-    if ev is not None:
-        return float(ev.p), ev.kind, math.nan
-    return None, br.stop, math.nan
-
-
-def _follow(prob, x, g, span, direction):
-    """The stable stretch through ``(x, g)`` in ``direction``, in chunks of
-    :data:`CHUNK_STEPS` steps up to :data:`FOLLOW_STEPS`, ending at the first chunk that
-    reaches the stretch's end (a loss of stability, a turn, a limit of the span): a turn
-    followed on would trace the mirror image's stretch as well."""
-    from wrinkle.continuation.engine import Branch
-
-    prm = _params(span, CHUNK_STEPS, True)
-    br = continuation(prob, x, g, prm, direction=direction)
-    out = Branch(points=list(br.points), events=list(br.events), stop=br.stop)
-    while (
-        out.stop == "step budget"
-        and len(out.points) <= FOLLOW_STEPS
-        and _turn(prob, out.points) is None
-    ):
-        last = out.points[-1]
-        br = continuation(prob, last.u, last.p, prm, t0=last.tangent)
-        for ev in br.events:
-            ev.index += len(out.points) - 1
-        out.points += br.points[1:]
-        out.events += br.events
-        out.stop = br.stop
-    return out
-
-
-def _nearest_stable(prob, x, g, span):
-    """The stable point nearest ``(x, g)`` along its branch (within :data:`SEEK_STEPS` each
-    way, the nearer in ``g_f``), or None."""
-    best = None
-    for direction in (-1.0, 1.0):
-        try:
-            # each point's inertia is known without pinpointing its changes
-            prm = _params(span, SEEK_STEPS, False, detect=False)
-            br = continuation(prob, x, g, prm, direction=direction)
-        except RuntimeError:
-            continue
-        q = next((q for q in br.points if q.stable), None)
-        if q is not None and (best is None or abs(q.p - g) < abs(best.p - g)):
-            best = q
-    return best
-
 
 #: relative offsets of the growths a transferred state is corrected at, in turn, where Newton
 #: at its own growth fails or lands on another pattern: the state need not exist there on
@@ -233,10 +73,9 @@ def _corrected(prob, x, g, pattern=None, wavelength=None):
     first one of
     ``pattern`` (any, without one), else the first one found; the engine's ``correct``
     result ``(x, g, iterations, factorisation, _)`` or None."""
-    e_p = np.append(np.zeros(len(x)), 1.0)
 
     def newton(gr):
-        return correct(prob, x, gr, e_p, Params(newton_maxit=25))
+        return solve_at(prob, x, gr)
 
     def homotopy(gr):
         return _homotopy(prob, x, gr)
@@ -260,7 +99,8 @@ def _corrected(prob, x, g, pattern=None, wavelength=None):
 def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
     """A state ``x`` near equilibrium at ``g_f = g`` (e.g. :func:`transfer`\\ ed) corrected there
     (:func:`_corrected`: nearby growths where that fails or lands on another pattern than
-    ``pattern``) and followed both ways to the ends of its stable stretch (:func:`stretch_end`):
+    ``pattern``) and followed both ways to the ends of its stable stretch
+    (:func:`wrinkle.path.follow.stable_stretch`):
     ``{found, negative_at_g, g_f_from, g_f_to, g_f_from_resolution, g_f_to_resolution,
     from_kind, to_kind, pattern, dents, runtime_s}`` (a resolution: a turn's standard error,
     None for a pinpointed end); ``pattern``: the state's building blocks at the stretch's end
@@ -296,34 +136,31 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
     x, g, _, fac, _ = got
     out["g_f_corrected"] = g
     out["negative_at_g"] = int(fac.negative)
+    steps = Steps(*span)
     if fac.negative:
-        q = _nearest_stable(prob, x, g, span)
+        q = nearest_stable(prob, x, g, steps)
         if q is None:
             out.update(why=f"unstable at {g:.6g}, no stable point within {SEEK_STEPS} steps")
             out["runtime_s"] = time.perf_counter() - t0
             return out
         x, g = q.u, q.p
     start = (float(g), np.array(x, float))
-    ends, pts = [], []
-    for direction in (-1.0, 1.0):
-        br = _follow(prob, x, g, span, direction)
-        ends.append(stretch_end(prob, br))
-        pts += [q for q in br.points if q.stable]
-    (lo, lo_kind, lo_res), (hi, hi_kind, hi_res) = ends
+    st = stable_stretch(prob, x, g, steps)
+    lo, hi = st.low, st.high
     # named away from a turn: a state born at a pitchfork has a modulation growing from 0
     # there, and a stretch of 1e-3 of g_f (Fig 9's quintupling on level 3 at p = 5) is too
     # short for it to show at its middle (its troughs read 3+2 there)
-    pts.sort(key=lambda q: q.p)
-    at = pts[-1] if lo_kind == "turn" else pts[0] if hi_kind == "turn" else pts[len(pts) // 2]
+    pts = st.points
+    at = pts[-1] if lo.kind == "turn" else pts[0] if hi.kind == "turn" else pts[len(pts) // 2]
     d, blocks = dents(prob, at.u, at.p, wavelength or prob.model.wavelength)
     out.update(
         found=True,
-        g_f_from=lo,
-        g_f_to=hi,
-        g_f_from_resolution=None if math.isnan(lo_res) else lo_res,
-        g_f_to_resolution=None if math.isnan(hi_res) else hi_res,
-        from_kind=lo_kind,
-        to_kind=hi_kind,
+        g_f_from=lo.g_f,
+        g_f_to=hi.g_f,
+        g_f_from_resolution=None if math.isnan(lo.resolution) else lo.resolution,
+        g_f_to_resolution=None if math.isnan(hi.resolution) else hi.resolution,
+        from_kind=lo.kind,
+        to_kind=hi.kind,
         pattern=block_name(blocks),
         dents=[round(v, 3) for v in d],
         runtime_s=time.perf_counter() - t0,
@@ -358,8 +195,8 @@ def kept_states(ds):
                 "g": g,
                 "g_f_from": float(ds.find_g_from[k]),
                 "g_f_to": float(ds.find_g_to[k]),
-                # why the search's stretch ends there ("stability lost", "restabilised": an
-                # end; "", "step budget", "parameter limit": its follow stopped first)
+                # why the search's stretch ends there (wrinkle.path.follow.LOCATED: an end;
+                # "step budget", "parameter limit": its follow stopped first)
                 "search_ends": str(ds.find_ends[k].values).split(" / "),
                 # the search's continuation step at each end: its ends' resolution
                 "search_step_from": float(st[1] - st[0]) if len(st) > 1 else None,

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wrinkle.path.follow import LOCATED
 from wrinkle.path.patterns import PERIOD_NAMES, TIED
 from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
@@ -575,7 +576,7 @@ def state_rows(w, st, mesh):
 
 
 #: why a search's stable stretch ends where its end is one (the others: its follow stopped)
-SEARCH_ENDS = ("stability lost", "restabilised")
+SEARCH_ENDS = LOCATED
 
 
 def _state_status(s):
