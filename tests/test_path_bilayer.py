@@ -168,10 +168,10 @@ def test_the_child_followed_after_doubling_does_not_depend_on_the_eigenvector_si
     # the two children's losses are recorded: 3.2 % apart (0.161589 vs 0.156606, measured on
     # an AMD EPYC), so the kept one's B3 decides; B1's copies are resolved as well
     tie_b1, tie = ex_a.ties
-    assert (tie_b1["origin"], tie_b1["decides"], tie_b1["choice"]) == ("B1", "B2", "resolved")
-    assert (tie["origin"], tie["decides"], tie["choice"]) == ("B2", "B3", "resolved")
-    assert tie["gap"] == pytest.approx(0.161589 / 0.156606 - 1, rel=1e-3)
-    assert tie["other"] is None  # B3 is the last point (max depth): nothing probed after it
+    assert (tie_b1.origin, tie_b1.decides, tie_b1.choice) == ("B1", "B2", "resolved")
+    assert (tie.origin, tie.decides, tie.choice) == ("B2", "B3", "resolved")
+    assert tie.gap == pytest.approx(0.161589 / 0.156606 - 1, rel=1e-3)
+    assert tie.other is None  # B3 is the last point (max depth): nothing probed after it
 
 
 def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
@@ -194,11 +194,11 @@ def test_a_near_tie_of_the_two_children_leaves_the_path_after_b3_unresolved():
     ex = explore(prob, *growth_span(loc.g_f), max_depth=4, log=None, crease_pathway=False)
     assert [p.mode for p in ex.points[:3]] == ["sinusoidal", "period-doubling", "anti-symmetric"]
     tie_b1, tie = ex.ties
-    assert tie_b1["decides"] == "B2" and tie_b1["choice"] == "resolved"  # 2.5 % apart
-    assert tie["decides"] == "B3" and abs(tie["gap"]) < 1e-4
-    assert tie["other"]["g_f"] == pytest.approx(ex.points[2].g_f, rel=1e-4)
-    assert {tie["kept"]["outcome"], tie["other"]["outcome"]} == {"stable branch", "jump"}
-    assert tie["choice"] == "unresolved"
+    assert tie_b1.decides == "B2" and tie_b1.choice == "resolved"  # 2.5 % apart
+    assert tie.decides == "B3" and abs(tie.gap) < 1e-4
+    assert tie.other["g_f"] == pytest.approx(ex.points[2].g_f, rel=1e-4)
+    assert {tie.kept["outcome"], tie.other["outcome"]} == {"stable branch", "jump"}
+    assert tie.choice == "unresolved"
     assert ex.observable[-1][0] == ex.points[2].g_f and ex.observable[-1][2] == TIED_PATTERN
 
 
@@ -217,8 +217,8 @@ def test_the_states_b1s_other_child_meets_are_followed_to_their_loss_of_stabilit
         prob, *growth_span(loc.g_f), max_depth=4, log=None, crease_pathway=False, tie_states=True
     )
     (tie,) = ex.ties
-    other = tie["other"]
-    assert tie["origin"] == "B1" and tie["decides"] == "B2"
+    other = tie.other
+    assert tie.origin == "B1" and tie.decides == "B2"
     assert (other["mode"], other["outcome"]) == ("period-quintupling", "stable branch")
     assert other["g_f"] == pytest.approx(0.1552587, rel=1e-5)  # the search's onset
     ends = sorted(s["g_f_to"] for s in other["states"])

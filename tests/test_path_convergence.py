@@ -354,36 +354,43 @@ def _tie(gap, kept, other, decides="B3", g=0.25):
     }
 
 
-def test_tie_choice_and_the_observable_path_beyond_an_unresolved_tie():
-    from wrinkle.path.patterns import TIE_RTOL, TIED_PATTERN, mark_tied, tie_choice
+def test_a_ties_choice_and_the_observable_path_beyond_an_unresolved_tie():
+    from wrinkle.path.patterns import TIE_RTOL, TIED_PATTERN, Tie, mark_tied
 
-    assert tie_choice(_tie(3e-2, "jump", "stable branch")) == "resolved"
-    assert tie_choice(_tie(5e-7, "jump", "jump")) == "agrees"
-    assert tie_choice(_tie(5e-7, "jump", "stable branch")) == "unresolved"
-    assert tie_choice(_tie(0.5 * TIE_RTOL, "not probed", "jump")) == "not probed"
+    def choice(d, rtol=TIE_RTOL):
+        return Tie.from_dict(d).decide(rtol)
+
+    assert choice(_tie(3e-2, "jump", "stable branch")) == "resolved"
+    assert choice(_tie(5e-7, "jump", "jump")) == "agrees"
+    assert choice(_tie(5e-7, "jump", "stable branch")) == "unresolved"
+    assert choice(_tie(0.5 * TIE_RTOL, "not probed", "jump")) == "not probed"
     # two jumps at points of different modes: the same phase after (a jump), labels differ
-    t = _tie(5e-7, "jump", "jump")
-    t["other"]["mode"], t["other"]["waves"] = "period-quadrupling", 1.0
-    assert tie_choice(t) == "agrees" and t["same_mode"] is False
+    t = Tie.from_dict(_tie(5e-7, "jump", "jump"))
+    t.other["mode"], t.other["waves"] = "period-quadrupling", 1.0
+    assert t.decide() == "agrees" and t.same_mode is False
     # two stable branches of different modes: the phase after differs
     t = _tie(5e-7, "stable branch", "stable branch")
     t["other"]["mode"] = "period-quintupling"
-    assert tie_choice(t) == "unresolved"
+    assert choice(t) == "unresolved"
     # the other child never loses stability: resolved, whatever the tolerance
     t = _tie(5e-7, "jump", "stable branch")
     t["other_loses_at"] = t["gap"] = None
-    assert tie_choice(t, rtol=1.0) == "resolved"
+    assert choice(t, rtol=1.0) == "resolved"
     # a larger tolerance (a family's error estimate) turns a resolved gap into a tie
-    assert tie_choice(_tie(3e-3, "jump", "stable branch"), rtol=8e-3) == "unresolved"
-    assert tie_choice(_tie(3e-3, "jump", "stable branch"), rtol=1e-3) == "resolved"
+    assert choice(_tie(3e-3, "jump", "stable branch"), rtol=8e-3) == "unresolved"
+    assert choice(_tie(3e-3, "jump", "stable branch"), rtol=1e-3) == "resolved"
     obs = [(0.1, 0.2, "sinusoidal"), (0.2, 0.25, "period-doubling"), (0.25, 0.4, "unstable: jump")]
-    t = _tie(5e-7, "jump", "stable branch")
-    t["choice"] = tie_choice(t)
+    t = Tie.from_dict(_tie(5e-7, "jump", "stable branch"))
+    t.choice = t.decide()
     assert mark_tied(obs, [t]) == obs[:2] + [(0.25, 0.4, TIED_PATTERN)]
     # at a limit point the path ends there: the tied interval runs to the growth limit
     assert mark_tied(obs[:2], [t], g_end=0.45) == obs[:2] + [(0.25, 0.45, TIED_PATTERN)]
-    t["choice"] = "agrees"
+    t.choice = "agrees"
     assert mark_tied(obs, [t]) == obs
+    # the JSON form: what explore writes, read back whole; the optional keys only where set
+    d = Tie.from_dict(_tie(5e-7, "jump", "jump")).to_dict()
+    assert d == {**_tie(5e-7, "jump", "jump"), "tolerance": TIE_RTOL}
+    assert Tie.from_dict(t.to_dict()) == t and "choice_in_member" not in t.to_dict()
 
 
 def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monkeypatch):
@@ -442,12 +449,13 @@ def test_a_near_tie_within_the_familys_error_leaves_the_verdict_unresolved(monke
     assert by_verdict(True, {(3, 3): TIED, (4, 3): True, (5, 3): True}) == "reproduced"
     # a member whose own exploration tied its path (gap below TIE_RTOL) but whose gap the
     # family resolves: its kept path comes back (the study re-decides on the path before ties)
-    from wrinkle.path.patterns import mark_tied, tie_choice
+    from wrinkle.path.patterns import Tie, mark_tied
 
     def run_tied_in_member(point, member):
         r = run_with({"3p3": 5e-3, "3p4": 5e-3, "3p5": 5e-3})(point, member)
-        t = r["ties"][0]
-        t["choice"] = tie_choice(t)  # 5e-3 < TIE_RTOL: unresolved in the member
+        t = Tie.from_dict(r["ties"][0])
+        t.choice = t.decide()  # 5e-3 < TIE_RTOL: unresolved in the member
+        r["ties"][0] = t.to_dict()
         obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in r["observable_path"]]
         r["observable_path_kept"] = r["observable_path"]
         r["observable_path"] = [

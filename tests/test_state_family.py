@@ -95,7 +95,7 @@ def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
     point the tangent is nearly singular too (bound 1e-6)."""
     prob, ex, stable = shifted_copy
     b1 = next(p for p in ex.points if p.label == "B1").g_f
-    tie = next(t for t in ex.ties if t["origin"] == "B1")
+    tie = next(t for t in ex.ties if t.origin == "B1")
     mid = stable[len(stable) // 2]
     r = follow_state(prob, mid.u, mid.p, (0.05, 0.3))
     assert r["found"] and r["negative_at_g"] == 0 and r["pattern"] == "sinusoidal"
@@ -103,7 +103,7 @@ def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
     resolution = r["g_f_from_resolution"]
     assert resolution is not None and 0 < resolution < 2e-5 * b1
     assert abs(r["g_f_from"] - b1) <= max(5e-6 * b1, 3 * resolution)
-    assert r["g_f_to"] == pytest.approx(tie["other_loses_at"], rel=1e-6)
+    assert r["g_f_to"] == pytest.approx(tie.other_loses_at, rel=1e-6)
 
 
 def test_the_search_ends_a_new_state_as_the_state_families_and_the_exploration_do(shifted_copy):
@@ -116,7 +116,7 @@ def test_the_search_ends_a_new_state_as_the_state_families_and_the_exploration_d
 
     prob, ex, stable = shifted_copy
     b1 = next(p for p in ex.points if p.label == "B1").g_f
-    tie = next(t for t in ex.ties if t["origin"] == "B1")
+    tie = next(t for t in ex.ties if t.origin == "B1")
     mid = stable[len(stable) // 2]
     f = classify(prob, Found("test", mid.p, mid.u), mid.u, [], (0.05, 0.3))
     r = follow_state(prob, mid.u, mid.p, (0.05, 0.3))
@@ -124,7 +124,7 @@ def test_the_search_ends_a_new_state_as_the_state_families_and_the_exploration_d
     assert f.g_from == pytest.approx(r["g_f_from"], rel=1e-12)
     assert f.g_to == pytest.approx(r["g_f_to"], rel=1e-12)
     assert abs(f.g_from - b1) <= max(5e-6 * b1, 3 * r["g_f_from_resolution"])
-    assert f.g_to == pytest.approx(tie["other_loses_at"], rel=1e-6)
+    assert f.g_to == pytest.approx(tie.other_loses_at, rel=1e-6)
     assert f.stretch_states[0][0] >= f.g_from and f.stretch_states[-1][0] <= f.g_to
 
 
@@ -141,7 +141,7 @@ def test_a_state_met_by_a_ties_other_child_ends_at_the_fold_fine_steps_find(shif
 
     prob, ex, _ = shifted_copy
     ex = explore(prob, 0.05, 0.3, max_depth=3, log=None, crease_pathway=False, tie_states=True)
-    state = ex.ties[0]["other"]["states"][0]
+    state = ex.ties[0].other["states"][0]
     assert (state["kind"], state["stop"]) == ("limit", "stability lost")
     other = next(b for b in ex.branches if b.role == "shifted copy").branch
     ev = next(e for e in other.events if e.destabilising)
@@ -174,8 +174,8 @@ def test_a_state_transferred_to_another_mesh_is_followed_there(shifted_copy):
     x = p2.to_x(transfer(U, m1.mesh.x, m1.mesh.y, 3, m2))
     r = follow_state(p2, x, mid.p, (0.05, 0.3))
     ex2 = explore(p2, 0.05, 0.3, max_depth=2, log=None, crease_pathway=False)
-    tie1 = next(t for t in ex.ties if t["origin"] == "B1")["other_loses_at"]
-    tie2 = next(t for t in ex2.ties if t["origin"] == "B1")["other_loses_at"]
+    tie1 = next(t for t in ex.ties if t.origin == "B1").other_loses_at
+    tie2 = next(t for t in ex2.ties if t.origin == "B1").other_loses_at
     assert abs(tie2 - tie1) > 1e-4 * tie1  # the levels differ beyond the tolerances below
     assert r["found"] and r["pattern"] == "sinusoidal"
     assert r["g_f_to"] == pytest.approx(tie2, rel=1e-6)
@@ -216,8 +216,8 @@ def test_a_member_seeds_the_next_one_degree_up(shifted_copy, tmp_path):
     y = p4.to_x(transfer(seeds[3][1], grid["node_x"], grid["node_y"], 3, p4.model))
     r4 = follow_state(p4, y, g, (0.05, 0.3))
     ex4 = explore(p4, 0.05, 0.3, max_depth=2, log=None, crease_pathway=False)
-    tie3 = next(t for t in ex.ties if t["origin"] == "B1")["other_loses_at"]
-    tie4 = next(t for t in ex4.ties if t["origin"] == "B1")["other_loses_at"]
+    tie3 = next(t for t in ex.ties if t.origin == "B1").other_loses_at
+    tie4 = next(t for t in ex4.ties if t.origin == "B1").other_loses_at
     assert abs(tie4 - tie3) > 1e-5 * tie3  # the degrees differ beyond the tolerance below
     assert r4["found"] and r4["pattern"] == "sinusoidal" and r4["to_kind"] == "bifurcation"
     assert r4["g_f_to"] == pytest.approx(tie4, rel=1e-6)

@@ -13,7 +13,7 @@ verdict per member (a stable child, or none) and the verdict that counts, the tw
 members' where they agree, else ``unresolved``. A subcritical child's fold and restabilisation
 growths are studied like the points.
 
-Near-ties (:func:`wrinkle.path.patterns.tie_choice`): where a member's two stable children
+Near-ties (:class:`wrinkle.path.patterns.Tie`): where a member's two stable children
 of a point lose stability with fates that differ, the member's verdict at the kept child's
 next point counts only if their gap exceeds the family's error estimate of that member's
 ``g_f`` there (:func:`member_error`); otherwise it, and the member's verdicts at every later
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.families import CANONICAL, MEMBERS, Member, family
-from wrinkle.path.patterns import TIED, UNRESOLVED, mark_tied, tie_choice, tied_labels
+from wrinkle.path.patterns import TIED, UNRESOLVED, mark_tied, tied_labels, ties_of
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 from wrinkle.refinement import study_family
 
@@ -225,17 +225,19 @@ def _settle_ties(runs, points):
     by_name = {q["name"]: q for q in points}
     out = []
     for i, r in enumerate(runs):
-        for t in r.get("ties", []):
-            t.setdefault("choice_in_member", t.get("choice"))
-            tol = member_error(by_name.get(t.get("decides")), i)
-            t["tolerance"] = tol
-            t["choice"] = tie_choice(t, math.inf if tol is None else tol)
-        undecided = tied_labels([p["name"] for p in r["points"]], r.get("ties", []))
+        ties = ties_of(r)
+        for t in ties:
+            if t.choice_in_member is None:
+                t.choice_in_member = t.choice
+            t.tolerance = member_error(by_name.get(t.decides), i)
+            t.choice = t.decide(math.inf if t.tolerance is None else t.tolerance)
+        if "ties" in r:
+            r["ties"] = [t.to_dict() for t in ties]
+        undecided = tied_labels([p["name"] for p in r["points"]], ties)
         kept = r.get("observable_path_kept", r["observable_path"])  # before the member's ties
         obs = [(o["g_f_from"], o["g_f_to"], o["pattern"]) for o in kept]
         r["observable_path"] = [
-            {"g_f_from": a, "g_f_to": b, "pattern": c}
-            for a, b, c in mark_tied(obs, r.get("ties", []))
+            {"g_f_from": a, "g_f_to": b, "pattern": c} for a, b, c in mark_tied(obs, ties)
         ]
         out.append(undecided)
     return out
@@ -310,19 +312,14 @@ def other_children(runs, fam):
     (``range_end``, :func:`_range_end`): the stable range ``[onset, range_end]`` with an
     error bar on both ends; per member what each state meets there (``end_outcomes``: a
     stable branch, or a jump)."""
+    ties = [ties_of(r) for r in runs]
     origins = []
-    for r in runs:
-        for t in r.get("ties", []):
-            if t.get("other") and t["origin"] not in origins:
-                origins.append(t["origin"])
+    for t in (t for member in ties for t in member):
+        if t.other and t.origin not in origins:
+            origins.append(t.origin)
     out = []
     for o in origins:
-        per = [
-            next(
-                (t["other"] for t in r.get("ties", []) if t["origin"] == o and t.get("other")), None
-            )
-            for r in runs
-        ]
+        per = [next((t.other for t in mine if t.origin == o and t.other), None) for mine in ties]
         onset = [None if f is None or f.get("g_f") is None else f for f in per]
         flags = [_fate_flag(f) for f in per]
         ends = [_state_ends(f) for f in per]

@@ -27,7 +27,7 @@ child's own loss of stability is probed too, once the kept child's next point ha
 compared with the one the other child meets. Where the two lose stability within
 ``tie_rtol`` (relative) of each other and their fates differ, which child is physical is not
 decided by the discretisation: the verdict at that next point and every later one is
-``tied`` and the observable path beyond it ``unresolved: tied children`` (:func:`tie_choice`,
+``tied`` and the observable path beyond it ``unresolved: tied children`` (:meth:`Tie.decide`,
 :func:`mark_tied`; the refinement families re-decide it against their own error estimate of
 that growth). Only the next point is compared: the branches born there may still part later
 (e.g. one ending in self-contact, the other at a fold).
@@ -52,7 +52,7 @@ import numpy as np
 from wrinkle.continuation.engine import Branch, continuation, switch
 from wrinkle.path.bilayer import CREASE, BilayerProblem
 from wrinkle.path.follow import Steps, follow_stable_stretch
-from wrinkle.path.patterns import PERIOD_NAMES, TIE_RTOL, mark_tied, tie_choice
+from wrinkle.path.patterns import PERIOD_NAMES, TIE_RTOL, Tie, mark_tied
 from wrinkle.prestate import nominal_strain
 
 logger = logging.getLogger(__name__)
@@ -148,7 +148,7 @@ class Exploration:
     crease: bool = False
     runtime_s: float = 0.0
     # per point with two stable children: the two children's losses of stability, their
-    # gap and fates (see the module docstring, :func:`tie_choice`)
+    # gap and fates (:class:`~wrinkle.path.patterns.Tie`, see the module docstring)
     ties: list = field(default_factory=list)
 
 
@@ -214,7 +214,7 @@ def explore(
     """Observable path from ``g_start`` (flat) to ``g_end``, then (``crease_pathway``) the
     unstable pathway to the crease; at most ``max_depth`` bifurcation points are switched at.
     ``ds_factor`` scales every step-size setting (the path accuracy study varies it);
-    ``tie_rtol``: see :func:`tie_choice`; ``tie_states``: where the other child of a tie meets
+    ``tie_rtol``: see :meth:`Tie.decide`; ``tie_states``: where the other child of a tie meets
     a stable branch, that state is followed to its own loss of stability too (its stable
     range, the ``states`` of the tie's ``other`` fate: :func:`_state_ends`). Returns an
     :class:`Exploration`."""
@@ -253,14 +253,12 @@ def explore(
         """The kept child's fate at its next point; the other child's is probed only where
         the kept one's was (not at the exploration's last point)."""
         for t, br_k in pending:
-            t["kept"] = fate
+            t.kept = fate
             if fate is not None and fate["outcome"] != "not probed":
                 t0 = time.perf_counter()
-                t["other"] = _fate_at_loss(
-                    prob, br_k, parent_waves, steps, follow_states=tie_states
-                )
-                t["other_runtime_s"] = time.perf_counter() - t0
-            t["choice"] = tie_choice(t, tie_rtol)
+                t.other = _fate_at_loss(prob, br_k, parent_waves, steps, follow_states=tie_states)
+                t.other_runtime_s = time.perf_counter() - t0
+            t.choice = t.decide(tie_rtol)
         pending.clear()
 
     while True:
@@ -299,7 +297,7 @@ def explore(
                 f"{'observable path' if observable else 'unstable pathway'})"
             )
         for t, _ in pending:
-            t["decides"] = rec.label
+            t.decides = rec.label
         if ev.kind != "bifurcation" or len(out.points) >= max_depth:
             settle(rec.fate())
             out.stop = "limit point" if ev.kind != "bifurcation" else "max depth"
@@ -322,19 +320,15 @@ def explore(
             g_first = _loss_of_stability(followed[id(first)])
             for _k, br_k, _t, g_k in others:
                 both = math.isfinite(g_first) and math.isfinite(g_k)
-                tie = {
-                    "origin": rec.label,
-                    "origin_mode": rec.mode,
-                    "g_f": rec.g_f,
-                    "kept_loses_at": _finite_or_none(g_first),
-                    "other_loses_at": _finite_or_none(g_k),
-                    "gap": (g_k - g_first) / g_first if both else None,
-                    "tolerance": tie_rtol,
-                    "kept": None,
-                    "other": None,
-                    "decides": None,
-                    "choice": None,
-                }
+                tie = Tie(
+                    origin=rec.label,
+                    origin_mode=rec.mode,
+                    g_f=rec.g_f,
+                    kept_loses_at=_finite_or_none(g_first),
+                    other_loses_at=_finite_or_none(g_k),
+                    gap=(g_k - g_first) / g_first if both else None,
+                    tolerance=tie_rtol,
+                )
                 out.ties.append(tie)
                 pending.append((tie, br_k))
             role, what = (

@@ -40,7 +40,7 @@ def exploration_summary(ex: Exploration, model, L_crw) -> dict:
     the discretisation (``dofs``, ``mesh_level``, ``element_degree``) with ``L_crw_over_hf``."""
     return {
         "bifurcation_points": [r.to_dict() for r in ex.points],
-        "ties": ex.ties,
+        "ties": [t.to_dict() for t in ex.ties],
         "observable_path": _intervals(ex.observable),
         "stop": ex.stop,
         "crease": ex.crease,
@@ -79,10 +79,10 @@ def log_exploration(ex: Exploration):
         )
     for t in ex.ties:
         logger.info(
-            f"{t['origin']}: the two stable children lose stability at {t['kept_loses_at']} / "
-            f"{t['other_loses_at']} (gap {t['gap']}); at {t['decides']}: kept "
-            f"{(t['kept'] or {}).get('outcome')}, other {(t['other'] or {}).get('outcome')}: "
-            f"{t['choice']}"
+            f"{t.origin}: the two stable children lose stability at {t.kept_loses_at} / "
+            f"{t.other_loses_at} (gap {t.gap}); at {t.decides}: kept "
+            f"{(t.kept or {}).get('outcome')}, other {(t.other or {}).get('outcome')}: "
+            f"{t.choice}"
         )
 
 
@@ -94,7 +94,7 @@ def member_summary(ex: Exploration, model, runtime_s) -> dict:
         "dofs": model.ndof,
         "runtime_s": runtime_s,
         "stop": ex.stop,
-        "ties": ex.ties,
+        "ties": [t.to_dict() for t in ex.ties],
         "observable_path": _intervals(ex.observable),
         "observable_path_kept": _intervals(ex.observable_kept),
         "points": [
@@ -144,7 +144,7 @@ def multistability_summary(res: Multistability, runtime_s) -> dict:
     return {
         "g_star": res.g_star,
         "bifurcation_points": [p.to_dict() for p in ex.points],
-        "ties": ex.ties,
+        "ties": [t.to_dict() for t in ex.ties],
         "search": [_find_summary(f) for f in res.finds],
         "stable_off_observable_path": [
             {
@@ -301,7 +301,7 @@ def exploration_dataset(ex: Exploration, prob: BilayerProblem):
         mu_ratio=m.mu_ratio,
         growth_ratio=m.growth_ratio,
         nu=m.nu,
-        ties=json.dumps(ex.ties),
+        ties=json.dumps([t.to_dict() for t in ex.ties]),
         title="branch tree of the growing bilayer (continuation with branch switching)",
     )
     return ds

@@ -8,13 +8,14 @@ the building blocks between its dents (:func:`dents_of_profile`, :func:`block_na
 two states at one growth are the same pattern, its mirror image or different
 (:func:`same_pattern`). A verdict the discretisation does not decide is :data:`UNRESOLVED`;
 one that hangs on which of two near-tied children of a point is followed is :data:`TIED`,
-and the observable path beyond it :data:`TIED_PATTERN` (:func:`tie_choice`,
+and the observable path beyond it :data:`TIED_PATTERN` (:class:`Tie`,
 :func:`mark_tied`, :func:`tied_labels`).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import asdict, dataclass, fields
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -37,16 +38,96 @@ PERIOD_NAMES = {
 #: a verdict that the discretisation does not decide (rows, refinement families, ties)
 UNRESOLVED = "unresolved"
 #: a verdict that hangs on which of two near-tied children of a point is followed
-#: (:func:`tie_choice`): reached, but not decided by the discretisation
+#: (:meth:`Tie.decide`): reached, but not decided by the discretisation
 TIED = "tied"
 #: the observable-path pattern beyond a point whose verdict is :data:`TIED`
 TIED_PATTERN = "unresolved: tied children"
 
 
+#: two stable children that lose stability closer than this (relative) are tied in a single
+#: exploration, which has no error estimate of its own: the one gap measured over degrees
+#: moved by 7e-3 (mu_f/mu_s = 5: 7.8e-3 at p = 4, 8.5e-4 at p = 5, level 3) and B3 itself by
+#: 4e-3 .. 1.6e-2 from p = 3 to p = 4 at the decisive points. The refinement families decide
+#: their members' ties against their own error estimate instead (:mod:`wrinkle.path.convergence`)
+TIE_RTOL = 1e-2
+
+
+@dataclass
+class Tie:
+    """Two stable children of the observable point ``origin`` (mode ``origin_mode``, at
+    ``g_f``): the exploration keeps the one that loses stability first (at
+    ``kept_loses_at``), the other loses it at ``other_loses_at`` (None: never, within the
+    span); ``gap`` is ``(other - kept) / kept`` (None unless both are finite). At their losses
+    of stability each child meets a fate (``kept``, ``other``:
+    :meth:`wrinkle.path.explore.BifurcationRecord.fate`, a dict ``{g_f, kind, mode, waves,
+    outcome}``, the other's with ``states`` where those were followed); ``decides`` is the
+    observable point the kept child meets, ``choice`` the tie's verdict (:meth:`decide`)
+    against ``tolerance``, ``same_mode`` whether both fates are alike (:func:`same_fate`).
+    A refinement family re-decides its members' ties against its own error estimate, keeping
+    the member's verdict in ``choice_in_member``. The JSON summaries carry :meth:`to_dict`;
+    readers take :meth:`from_dict` (:func:`ties_of`)."""
+
+    origin: str
+    origin_mode: str | None = None
+    g_f: float | None = None
+    kept_loses_at: float | None = None
+    other_loses_at: float | None = None
+    gap: float | None = None
+    tolerance: float | None = TIE_RTOL
+    kept: dict | None = None
+    other: dict | None = None
+    decides: str | None = None
+    choice: str | None = None
+    other_runtime_s: float | None = None
+    same_mode: bool | None = None
+    choice_in_member: str | None = None
+
+    #: keys written only where set
+    OPTIONAL = ("other_runtime_s", "same_mode", "choice_in_member")
+
+    def decide(self, rtol=TIE_RTOL) -> str:
+        """``resolved`` (the kept child loses stability first by more than ``rtol``, or the
+        other never does), ``agrees`` (tied, but both children meet the same outcome and,
+        where that is a stable branch, the same point, :func:`same_fate`: the phase after it
+        is the same; two jumps at points of different modes agree, with ``same_mode``
+        False), ``unresolved`` (tied and the phases after differ) or ``not probed`` (the
+        exploration ended at the kept child's next point)."""
+        if self.kept_loses_at is not None and self.other_loses_at is None:
+            return "resolved"
+        if self.gap is not None and self.gap > rtol:
+            return "resolved"
+        kept, other = self.kept, self.other
+        if kept is None or other is None or "not probed" in (kept["outcome"], other["outcome"]):
+            return "not probed"
+        self.same_mode = same_fate(kept, other)
+        if kept["outcome"] == other["outcome"] and (
+            kept["outcome"] != "stable branch" or self.same_mode
+        ):
+            return "agrees"
+        return UNRESOLVED
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for k in self.OPTIONAL:
+            if d[k] is None:
+                del d[k]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> Tie:
+        known = {f.name for f in fields(cls)}
+        return cls(**{k: v for k, v in d.items() if k in known})
+
+
+def ties_of(summary: dict) -> list[Tie]:
+    """The ties of a run's JSON summary (its ``ties``, empty where it has none)."""
+    return [Tie.from_dict(t) for t in summary.get("ties") or []]
+
+
 def first_decided(labels, ties, choice):
-    """Index in ``labels`` (observable points, in order) of the first point a tie with this
-    ``choice`` decides, or None."""
-    at = [t.get("decides") for t in ties if t.get("choice") == choice]
+    """Index in ``labels`` (observable points, in order) of the first point a tie
+    (:class:`Tie`) with this ``choice`` decides, or None."""
+    at = [t.decides for t in ties if t.choice == choice]
     return min((labels.index(a) for a in at if a in labels), default=None)
 
 
@@ -58,14 +139,6 @@ def tied_labels(labels, ties):
     return set() if first is None else set(labels[first:])
 
 
-#: two stable children that lose stability closer than this (relative) are tied in a single
-#: exploration, which has no error estimate of its own: the one gap measured over degrees
-#: moved by 7e-3 (mu_f/mu_s = 5: 7.8e-3 at p = 4, 8.5e-4 at p = 5, level 3) and B3 itself by
-#: 4e-3 .. 1.6e-2 from p = 3 to p = 4 at the decisive points. The refinement families decide
-#: their members' ties against their own error estimate instead (:mod:`wrinkle.path.convergence`)
-TIE_RTOL = 1e-2
-
-
 def same_fate(a, b):
     """Two fates (:meth:`wrinkle.path.explore.BifurcationRecord.fate`) alike: kind, mode,
     waves and outcome."""
@@ -75,34 +148,12 @@ def same_fate(a, b):
     return waves and all(a[k] == b[k] for k in ("kind", "mode", "outcome"))
 
 
-def tie_choice(tie, rtol=TIE_RTOL):
-    """``resolved`` (the kept child loses stability first by more than ``rtol``, or the other
-    never does), ``agrees`` (tied, but both children meet the same outcome and, where that is
-    a stable branch, the same point, :func:`same_fate`: the phase after it is the same; two
-    jumps at points of different modes agree, the tie records ``same_mode: False``),
-    ``unresolved`` (tied and the phases after differ) or ``not probed`` (the exploration ended
-    at the kept child's next point)."""
-    if tie["kept_loses_at"] is not None and tie["other_loses_at"] is None:
-        return "resolved"
-    if tie["gap"] is not None and tie["gap"] > rtol:
-        return "resolved"
-    kept, other = tie["kept"], tie["other"]
-    if kept is None or other is None or "not probed" in (kept["outcome"], other["outcome"]):
-        return "not probed"
-    tie["same_mode"] = same_fate(kept, other)
-    if kept["outcome"] == other["outcome"] and (
-        kept["outcome"] != "stable branch" or tie["same_mode"]
-    ):
-        return "agrees"
-    return UNRESOLVED
-
-
 def mark_tied(observable, ties, g_end=None):
     """The observable path ``[(g_from, g_to, pattern)]`` with everything beyond the point an
-    unresolved tie decides merged into one interval of pattern :data:`TIED_PATTERN` up to
-    ``g_end`` (default: the path's end): which child's path the system follows there is not
-    decided."""
-    at = [t["kept"]["g_f"] for t in ties if t["choice"] == UNRESOLVED and t.get("kept")]
+    unresolved tie (:class:`Tie`) decides merged into one interval of pattern
+    :data:`TIED_PATTERN` up to ``g_end`` (default: the path's end): which child's path the
+    system follows there is not decided."""
+    at = [t.kept["g_f"] for t in ties if t.choice == UNRESOLVED and t.kept]
     at = [g for g in at if g is not None]
     if not at or not observable:
         return observable

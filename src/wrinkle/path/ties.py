@@ -3,7 +3,7 @@
 Reads the ``ties`` of every ``wrinkle path / multistability --json`` summary and of every
 member of a ``wrinkle convergence --json`` summary under a directory (not the members' own
 ``--member`` runs, whose ties a family re-decides)
-(:func:`wrinkle.path.patterns.tie_choice`): the run, the point with two stable children and the
+(:class:`wrinkle.path.patterns.Tie`): the run, the point with two stable children and the
 point the tie decides, the relative gap of the two children's losses of stability, the
 tolerance it was decided with, both fates (mode, waves, outcome) and the choice (in a family
 also the member's own).
@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from wrinkle.io import load_summary
+from wrinkle.path.patterns import ties_of
 
 
 def _fate(f):
@@ -32,26 +33,26 @@ def tie_rows(root) -> list[dict]:
             continue
         if not isinstance(d, dict) or ("member" in d and "members" not in d):
             continue  # a family member's own run: its ties are listed with its family's
-        runs = [(str(p.relative_to(root)), d.get("ties", []))]
+        runs = [(str(p.relative_to(root)), ties_of(d))]
         members = d.get("members")
         if isinstance(members, list):
             runs += [
-                (f"{p.relative_to(root)}:{m.get('label')}", m.get("ties", []))
+                (f"{p.relative_to(root)}:{m.get('label')}", ties_of(m))
                 for m in members
                 if isinstance(m, dict)
             ]
         for name, ties in runs:
-            for t in ties or []:
+            for t in ties:
                 out.append(
                     {
                         "run": name,
-                        "at": f"{t['origin']}->{t.get('decides')}",
-                        "gap": t.get("gap"),
-                        "tolerance": t.get("tolerance"),
-                        "kept": _fate(t.get("kept")),
-                        "other": _fate(t.get("other")),
-                        "choice": t.get("choice"),
-                        "choice_in_member": t.get("choice_in_member", ""),
+                        "at": f"{t.origin}->{t.decides}",
+                        "gap": t.gap,
+                        "tolerance": t.tolerance,
+                        "kept": _fate(t.kept),
+                        "other": _fate(t.other),
+                        "choice": t.choice,
+                        "choice_in_member": t.choice_in_member or "",
                     }
                 )
     return out

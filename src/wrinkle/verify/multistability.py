@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.path.follow import LOCATED
-from wrinkle.path.patterns import PERIOD_NAMES, TIED
+from wrinkle.path.patterns import PERIOD_NAMES, TIED, ties_of
 from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
     DIFFERS,
@@ -126,11 +126,9 @@ def tie_states(d, name):
     stable children meets at its own loss of stability (the run's ties, probed as the loading
     path's points are): ``["B1 other child: period-quintupling at 0.1553, stable branch"]``."""
     return [
-        f"{t['origin']} other child: {name} at {t['other']['g_f']:.4f}, stable branch"
-        for t in d.get("ties", [])
-        if t.get("other")
-        and t["other"]["mode"] == name
-        and t["other"]["outcome"] == "stable branch"
+        f"{t.origin} other child: {name} at {t.other['g_f']:.4f}, stable branch"
+        for t in ties_of(d)
+        if t.other and t.other["mode"] == name and t.other["outcome"] == "stable branch"
     ]
 
 
@@ -371,11 +369,7 @@ def family_members(fam, name):
 def _scene_tie(d, origin, mode):
     """The scene's own tie at ``origin`` whose other child meets ``mode`` (None if none)."""
     return next(
-        (
-            t
-            for t in d.get("ties", [])
-            if t["origin"] == origin and t.get("other") and t["other"]["mode"] == mode
-        ),
+        (t for t in ties_of(d) if t.origin == origin and t.other and t.other["mode"] == mode),
         None,
     )
 
@@ -429,7 +423,7 @@ def family_rows(d, w, c, mesh):
         base = f"{_w_id(w)}.p.{o['origin']}_other_child"
         tie = _scene_tie(d, o["origin"], name)
         if tie is not None and o["mode_agrees"]:
-            ref, src = tie["other"]["g_f"], f"the scene's level {mesh}"
+            ref, src = tie.other["g_f"], f"the scene's level {mesh}"
         else:
             ref, src = o["g_f"][0], "the family's p = 3 member"
         rows.append(
@@ -444,7 +438,7 @@ def family_rows(d, w, c, mesh):
             )
         )
         word = {True: "stable", False: "unstable", None: "no verdict"}
-        mine = None if tie is None else tie["other"]["outcome"] == "stable branch"
+        mine = None if tie is None else tie.other["outcome"] == "stable branch"
         flags = {
             (int(m["degree"]), int(m["mesh_level"])): f
             for m, f in zip(c["members"], o["stable"], strict=True)
@@ -471,7 +465,7 @@ def family_rows(d, w, c, mesh):
         last = o.get("range_end")
         if last is None:
             continue
-        state = _search_state(d, name, None if tie is None else tie["other"]["g_f"])
+        state = _search_state(d, name, None if tie is None else tie.other["g_f"])
         if state is not None:
             ref, src = state["g_f_to"], f"the scene's level {mesh} search ({state['shape']})"
         else:

@@ -12,7 +12,7 @@ import numpy as np
 
 from wrinkle.continuation.engine import PARAMETER_LIMIT
 from wrinkle.io import load_summary  # noqa: F401 (read by the other verify modules from here)
-from wrinkle.path.patterns import TIED, TIED_PATTERN, first_decided, tied_labels
+from wrinkle.path.patterns import TIED, TIED_PATTERN, first_decided, tied_labels, ties_of
 from wrinkle.phase import phase_of
 from wrinkle.verify.report import (
     DIFFERS,
@@ -126,13 +126,13 @@ def tied_points(summary):
     labels = [
         p["label"] for p in summary["bifurcation_points"] if p.get("on_observable_path", True)
     ]
-    return tied_labels(labels, summary.get("ties", []))
+    return tied_labels(labels, ties_of(summary))
 
 
 def agreed_beyond(summary):
     """``(labels, agreed)``: the observable points beyond the next point of a near-tie the
     run called ``agrees`` (both children meet the same fate at that next point,
-    :func:`wrinkle.path.patterns.tie_choice`), and whether there is such a tie. Which child
+    :meth:`wrinkle.path.patterns.Tie.decide`), and whether there is such a tie. Which child
     was kept there is not decided (measured: at mu_f/mu_s = 50 the children of B2 lose
     stability 7.8e-11 apart, and a rounding-level change of the kernels swapped them), and
     the tie was compared at its next point only: the points beyond it, and where the
@@ -140,7 +140,7 @@ def agreed_beyond(summary):
     labels = [
         p["label"] for p in summary["bifurcation_points"] if p.get("on_observable_path", True)
     ]
-    first = first_decided(labels, summary.get("ties", []), "agrees")
+    first = first_decided(labels, ties_of(summary), "agrees")
     return (set(), False) if first is None else (set(labels[first + 1 :]), True)
 
 
