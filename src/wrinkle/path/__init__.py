@@ -1,7 +1,8 @@
 """The bilayer's explorations on the continuation engine (:mod:`wrinkle.continuation`):
 :mod:`~wrinkle.path.bilayer` (the FE model as a continuation problem, the adapter that turns
 the FE model's failures into the engine's ``SolveError``), :mod:`~wrinkle.path.explore`
-(observable path and branch tree), :mod:`~wrinkle.path.patterns` (the names of patterns,
+(observable path and branch tree), :mod:`~wrinkle.path.follow` (the step settings of every
+follow, and the one follow of a stable stretch), :mod:`~wrinkle.path.patterns` (the names of patterns,
 ties and verdicts), :mod:`~wrinkle.path.search` (stable states off the path: imperfection
 homotopy, deflation), :mod:`~wrinkle.path.multistability` (Fig 9's study at one width, with
 nudging), the refinement families (catalogue :mod:`wrinkle.fe.families`,
