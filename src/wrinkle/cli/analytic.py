@@ -254,9 +254,9 @@ def cmd_c1_curve(args):
     CONFIG,
 )
 def cmd_fe_verdicts(args):
-    from wrinkle.path import studies
+    from wrinkle.path.criticality import fe_verdicts
 
-    ds = studies.fe_verdicts(args.mu_ratios, args.nu, args.delta, args.workers)
+    ds = fe_verdicts(args.mu_ratios, args.nu, args.delta, args.workers)
     _save(ds, args)
     return {"out": args.out, "runtime_s": ds.attrs["runtime_s"]}
 
