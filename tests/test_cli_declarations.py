@@ -44,6 +44,24 @@ def test_the_bilayer_options_are_declared_once():
             assert mu is cli.core.MU_RATIO
 
 
+def test_the_path_stage_follows_in_g_f_with_the_one_step_policy():
+    """The exploration, the search's classification and the state families build no
+    continuation settings of their own (``Params(``) and write no follow of a stable stretch
+    of their own (``stop_at_instability=``): both come from wrinkle.path.follow, so a
+    follow's steps and ends are one definition. (The search's imperfect loading and its
+    homotopy in ``delta`` are continuations of other problems.)"""
+    from pathlib import Path
+
+    import wrinkle.path as path
+
+    root = Path(path.__file__).parent
+    for name in ("explore.py", "state_family.py", "multistability.py"):
+        text = (root / name).read_text()
+        assert "Params(" not in text and "stop_at_instability=" not in text, name
+    search = (root / "search.py").read_text()
+    assert search.count("Params(") == 2 and "stop_at_instability" not in search
+
+
 def test_the_options_and_the_material_import_nothing_of_the_path_stage():
     """The option declarations (with the config schema's family names) and the bilayer's
     material sit below the path stage: importing them loads no ``wrinkle.path`` module."""
