@@ -341,10 +341,11 @@ def test_bad_states_input_is_one_line(tmp_path, capsys):
 
 def test_a_search_states_rows_can_come_out_against_the_search():
     """The report's rows of a followed state: stable (the two finest decide), both ends
-    against the level-4 search's, tolerance 1 % or the search's step there (the larger):
-    a range end 22 % off differs, one within the step is reproduced, one the members end
+    against the level-4 search's, tolerance 1 %: a range end 22 % off differs, one 1.2 % off
+    differs whatever the search's step there (its ends are pinpointed), one the members end
     differently is unresolved, one where the search's follow stopped is checked one-sided
-    (the family's end beyond the stop); the search's row carries the family's range."""
+    (the family's end beyond the stop, within 1 % or the search's last step there); the
+    search's row carries the family's range."""
     from wrinkle.path.convergence import Point
     from wrinkle.verify import multistability as vm
 
@@ -361,8 +362,11 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     st["states"][0]["search_g_f_from"] = 0.1530  # 1.2 % below: differs at 1 % ...
     rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}
     assert rows[f"{rid}.to"].status == "reproduced" and rows[f"{rid}.from"].status == "differs"
-    st["states"][0]["search_step_from"] = 3e-3  # ... but not within the search's step
-    assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "reproduced"
+    st["states"][0]["search_step_from"] = 3e-3  # a pinpointed end: the step is no slack
+    assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "differs"
+    st["states"][0]["search_ends"] = ["step budget", "stability lost"]  # its follow stopped:
+    from_ = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"]  # one-sided, within
+    assert from_.status == "reproduced" and "not at an end" in from_.note  # its last step
     st["states"][0]["search_ends"] = ["stability lost", "step budget"]  # its follow ran out
     to = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.to"]
     # one-sided: the family's end (0.1551) must lie at or above where the search stopped

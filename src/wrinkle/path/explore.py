@@ -215,7 +215,7 @@ def explore(
     unstable pathway to the crease; at most ``max_depth`` bifurcation points are switched at.
     ``ds_factor`` scales every step-size setting (the path accuracy study varies it);
     ``tie_rtol``: see :meth:`Tie.decide`; ``tie_states``: where the other child of a tie meets
-    a stable branch, that state is followed to its own loss of stability too (its stable
+    a stable branch, that state is followed to the end of its stable stretch too (its stable
     range, the ``states`` of the tie's ``other`` fate: :func:`_state_ends`). Returns an
     :class:`Exploration`."""
     t_all = time.perf_counter()
@@ -440,8 +440,9 @@ def _state_ends(prob, stable, parent_waves, steps: Steps):
     stability, that point's eigenmode named against ``parent_waves`` and its own children
     probed there (:func:`probe_children`: a stable one, or the state's end is a jump). Per
     child ``{g_f_from, g_f_to, mode, waves, kind, outcome, stop, runtime_s}``, ``g_f_to``
-    None where it stays stable to the end of the span (``kind`` ``"none"``; ``"turn"``: its
-    branch turns back in ``g_f``, stable, at ``g_f_to``)."""
+    None where it stays stable to the end of the span (``kind`` ``"none"``); ``kind`` and
+    ``outcome`` ``"turn"`` where its branch turns back in ``g_f``, stable, at ``g_f_to`` (no
+    mode: a family never extrapolates it as a loss of stability)."""
     out = []
     for k in stable:
         t0 = time.perf_counter()
@@ -455,8 +456,8 @@ def _state_ends(prob, stable, parent_waves, steps: Steps):
         if ev is not None:
             name, waves = mode_name(prob, ev.null_vectors[0], parent_waves)
             outcome, kind, g_to = "jump", ev.kind, float(ev.p)
-        elif end is not None and end.kind == "turn":
-            kind, g_to = "turn", end.g_f
+        elif end is not None and end.kind == "turn":  # no mode: never extrapolated as a loss
+            outcome, kind, g_to = "turn", "turn", end.g_f
         if ev is not None and ev.kind == "bifurcation":
             kids, _ = probe_children(prob, ev, waves, steps, True)
             if any(len(c.points) > 1 and c.points[-1].stable for c in kids):

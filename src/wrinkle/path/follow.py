@@ -45,10 +45,12 @@ CHUNK_STEPS = 15
 
 @dataclass(frozen=True)
 class Steps:
-    """The step settings of the path stage's follows over the growth span
-    ``[g_start, g_end]`` (width ``w``): every continuation of the exploration, the search and
-    the state families takes its :class:`~wrinkle.continuation.engine.Params` from here.
-    ``ds_factor`` scales the exploration's step sizes (the path accuracy study varies it),
+    """The step settings of the path stage's follows in ``g_f`` over the growth span
+    ``[g_start, g_end]`` (width ``w``): the exploration's branches and every follow of a
+    stable stretch (the exploration's, the search's, the state families') take their
+    :class:`~wrinkle.continuation.engine.Params` from here; the search's continuations of
+    its imperfect problems and the refinement of a turn (:func:`_refined_turn`) are set
+    where they are. ``ds_factor`` scales every step size (the path accuracy study varies it),
     ``amp_step`` is the first step off a bifurcation point in surface amplitude / ``h_f``,
     ``max_steps`` the exploration's budget per branch. On a wrinkled branch the arclength is
     dominated by ``g_f``, so steps are set as fractions of ``w``."""
@@ -104,7 +106,7 @@ class Steps:
         return self._along(SEEK_STEPS, stop_at_instability=False, detect=False)
 
     def _along(self, max_steps, **kw) -> Params:
-        w = self.width
+        w = self.width * self.ds_factor
         return Params(
             ds=2e-4 * w,
             ds_max=0.01 * w,
@@ -170,7 +172,7 @@ def follow_stable_stretch(prob, x, g, steps: Steps, direction=1.0, t0=None) -> S
     while (
         out.stop == "step budget"
         and len(out.points) <= FOLLOW_STEPS
-        and _turn(prob, out.points) is None
+        and _turn(prob, out.points, vertex=False) is None
     ):
         last = out.points[-1]
         br = continuation(prob, last.u, last.p, prm, t0=last.tangent)
@@ -187,7 +189,7 @@ def stable_stretch(prob, x, g, steps: Steps) -> StableStretch:
     (:func:`follow_stable_stretch`)."""
     low = follow_stable_stretch(prob, x, g, steps, -1.0)
     high = follow_stable_stretch(prob, x, g, steps, 1.0)
-    pts = sorted(_stable_part(low) + _stable_part(high)[1:], key=lambda q: q.p)
+    pts = sorted(_stable_part(prob, low) + _stable_part(prob, high)[1:], key=lambda q: q.p)
     return StableStretch(low, high, pts)
 
 
@@ -222,12 +224,17 @@ def stretch_end(prob, br) -> StretchEnd:
     return StretchEnd(None, br.stop, math.nan, None, br)
 
 
-def _stable_part(end: StretchEnd):
-    """The followed branch's stable points up to the end (not the mirror side of a turn)."""
+def _stable_part(prob, end: StretchEnd):
+    """The followed branch's stable points up to the end: at a turn, up to its vertex (the
+    extreme point ``j`` where it lies before the vertex of the parabola ``g_f(s)`` through
+    ``j - 1, j, j + 1``), not onto the mirror side."""
     pts = end.branch.points
     if end.kind == "turn":
-        j = _turn(None, pts, vertex=False)
-        pts = pts[: j + 1]
+        j = _turn(prob, pts, vertex=False)
+        s = _arclength(prob, pts[j - 1 : j + 2])
+        c2, c1, _ = np.polyfit(s, [q.p for q in pts[j - 1 : j + 2]], 2)
+        before = c2 == 0 or s[1] <= -c1 / (2 * c2)
+        pts = pts[: j + 1] if before else pts[:j]
     return [q for q in pts if q.stable]
 
 

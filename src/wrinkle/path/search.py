@@ -249,9 +249,12 @@ def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w
         if f.negative == 0:
             st = stable_stretch(prob, x0, g_star, steps)
             f.stable_pattern = f.name
+            # (the follow re-corrects the start: empty where it came back unstable)
+            st = st if st.points else None
         else:  # unstable at g*: does its branch restabilise nearby?
             q = nearest_stable(prob, x0, g_star, steps)
             st = None if q is None else stable_stretch(prob, q.u, q.p, steps)
+            st = st if st is not None and st.points else None
             mid = None if st is None else st.points[len(st.points) // 2]
             if mid is not None and on_path is not None and on_path(mid.u, mid.p):
                 f.same_as = "observable (where its branch is stable)"

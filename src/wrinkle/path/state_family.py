@@ -146,6 +146,10 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
         x, g = q.u, q.p
     start = (float(g), np.array(x, float))
     st = stable_stretch(prob, x, g, steps)
+    if not st.points:
+        out.update(why=f"the stable state at {g:.6g} came back unstable where re-corrected")
+        out["runtime_s"] = time.perf_counter() - t0
+        return out
     lo, hi = st.low, st.high
     # named away from a turn: a state born at a pitchfork has a modulation growing from 0
     # there, and a stretch of 1e-3 of g_f (Fig 9's quintupling on level 3 at p = 5) is too
@@ -198,7 +202,8 @@ def kept_states(ds):
                 # why the search's stretch ends there (wrinkle.path.follow.LOCATED: an end;
                 # "step budget", "parameter limit": its follow stopped first)
                 "search_ends": str(ds.find_ends[k].values).split(" / "),
-                # the search's continuation step at each end: its ends' resolution
+                # the spacing of the search's stretch points at each end: a row's tolerance
+                # where the search's follow stopped before the end (its ends are pinpointed)
                 "search_step_from": float(st[1] - st[0]) if len(st) > 1 else None,
                 "search_step_to": float(st[-1] - st[-2]) if len(st) > 1 else None,
                 "U": np.asarray(ds.find_state_u[k].values),
