@@ -92,6 +92,17 @@ convergence:                  # FE refinement families (`snakemake -c2 convergen
   on_demand_in_report: false  # true: the on-demand families as report rows (p6's check of
                               # the p bar, the error budget); the default target then builds
                               # them (about an hour more)
+discretisation:               # post-critical error against run time (`snakemake -c2 discretisation`,
+                              # on demand): every member of the families at the points against
+                              # the reference family's extrapolation; the cheapest within target
+  points:
+    - {mu_ratio: 10.0, growth_ratio: 1.0, width: 4}   # uniform growth, stiff film
+    - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # uniform growth, soft film
+    - {mu_ratio: 10.0, growth_ratio: 2.5, width: 5}   # differential growth by the Biot kink;
+                              # Fig 9's states (the ties' other children, --tie-states)
+  families: [h, p4h, p5h, p5wave, p]
+  reference: p6               # p = 4, 5, 6 on level 3
+  target: 0.001
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

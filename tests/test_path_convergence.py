@@ -157,6 +157,11 @@ def test_families_refine_one_resolution_each(wavelength):
     base = features(families.Member("3p4", LEVELS[3], 4, 4))
     expect = {"p": set(), "p6": set(), "h": {"columns", "film", "substrate"}}
     expect.update(film={"film"}, wave={"columns"}, depth={"substrate"})
+    # the discretisation study's candidates: levels at p = 4 (level 3 adds a film row), at
+    # p = 5 (levels 0-2: one film row each), elements per wavelength at p = 5
+    expect.update(p4h={"columns", "film", "substrate"}, p5h={"columns", "substrate"})
+    expect.update(p5wave={"columns"})
+    candidates = {"p4h": 4, "p5h": 5, "p5wave": 5}
     for name, (what, members) in families.FAMILIES.items():
         assert len(members) == 3 and what
         vals = [m.value for m in members]
@@ -171,6 +176,8 @@ def test_families_refine_one_resolution_each(wavelength):
             assert degrees == [4, 5, 6]
         elif name == "h":
             assert degrees == [3, 3, 3]
+        elif name in candidates:
+            assert degrees == [candidates[name]] * 3
         else:
             assert degrees == [4, 4, 4] and f[1] == base, name
             assert vals[1] / vals[0] == vals[2] / vals[1] == 2.0

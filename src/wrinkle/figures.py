@@ -23,6 +23,7 @@ _DRAW = {
     "accuracy-c1": ("accuracy_c1", "plot", ("one",)),
     "accuracy-fe": ("accuracy_fe", "plot", ("one",)),
     "accuracy-path": ("accuracy_path", "plot", ("one",)),
+    "discretisation": ("discretisation", "plot", ("one",)),
 }
 
 #: the figures ``wrinkle plot`` draws, in its help's order

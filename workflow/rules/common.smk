@@ -181,6 +181,15 @@ CONV_ON_DEMAND = (
     if CONV.get("on_demand_in_report")
     else []
 )
+# the discretisation study (target `discretisation`, on demand): the families' studies at its
+# points, the reference's too (rules convergence_member, convergence_point)
+DISC = config.get("discretisation", {"points": [], "families": [], "reference": "p6"})
+DISC_FILES = [
+    f"{R}/convergence/mu_ratio~{num(p['mu_ratio'])}/growth_ratio~{num(p['growth_ratio'])}/"
+    f"width~{num(p['width'])}/family~{f}.json"
+    for p in DISC["points"]
+    for f in dict.fromkeys(DISC["families"] + [DISC["reference"]])
+]
 # Fig 9's families at each width: the states the ties' other children meet, followed to their
 # loss of stability (--tie-states); in the report with `on_demand_in_report`
 MS_CONV_POINTS = (

@@ -136,3 +136,47 @@ rule search_states:
         "--nu {params.nu} --states {input.states} --family {wildcards.family} "
         "--members {input.members} --out {output.nc} --config {params.cfg:q} --json "
         "> {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
+
+
+# Which discretisation is the cheapest within the target after B1: every member of the
+# configured families at the study's points against the reference family's extrapolation,
+# error against run time (target `discretisation`, on demand)
+rule discretisation_data:
+    input:
+        DISC_FILES,
+    output:
+        nc=f"{R}/accuracy/discretisation.nc",
+        json=f"{R}/accuracy/discretisation.json",
+    log:
+        f"{R}/logs/discretisation.log",
+    benchmark:
+        f"{R}/benchmarks/discretisation.tsv"
+    params:
+        d=DISC,
+        cfg=json.dumps(
+            {"scene": config["scene"], "discretisation": DISC}, sort_keys=True
+        ),
+    shell:
+        "wrinkle discretisation-study --families {input} --reference {params.d[reference]} "
+        "--target {params.d[target]} --out {output.nc} --config {params.cfg:q} --json "
+        "> {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
+
+
+rule discretisation:
+    input:
+        rules.discretisation_data.output.nc,
+    output:
+        f"{R}/accuracy/discretisation.pdf",
+        report(
+            f"{R}/accuracy/discretisation.png",
+            caption="../report/discretisation.rst",
+            category="Accuracy studies",
+        ),
+    log:
+        f"{R}/logs/discretisation_plot.log",
+    benchmark:
+        f"{R}/benchmarks/discretisation_plot.tsv"
+    params:
+        stem=stem,
+    shell:
+        "wrinkle plot discretisation {input} --stem {params.stem} > {log} 2>&1"

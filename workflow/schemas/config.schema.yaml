@@ -301,6 +301,36 @@ properties:
         description: the on-demand families feed the verification report too (p6, the p
           family's bar checked one degree up; film, wave, depth, their error budget against
           the p family), so the default target builds them (about an hour more on 2 cores)
+  discretisation:
+    type: object
+    additionalProperties: false
+    required: [points, families, reference, target]
+    description: post-critical error against run time over the refinement families' members
+      at decisive points, and the cheapest discretisation within the target (target
+      discretisation, on demand; rule discretisation_data)
+    properties:
+      points:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [mu_ratio, growth_ratio, width]
+          properties:
+            mu_ratio: {$ref: "#/$defs/mu_ratio"}
+            growth_ratio: {$ref: "#/$defs/growth_ratio"}
+            width: {$ref: "#/$defs/width_over_lcrw"}
+      families:
+        type: array
+        minItems: 1
+        description: the candidates' families (every member is a candidate)
+        items: {$ref: "#/$defs/refinement_family"}
+      reference:
+        $ref: "#/$defs/refinement_family"
+        description: the family whose extrapolated values the candidates are measured against
+      target:
+        $ref: "#/$defs/positive"
+        description: relative error bar (error plus the reference's bar) to choose within
   multistability:
     type: object
     additionalProperties: false

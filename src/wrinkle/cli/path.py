@@ -1,5 +1,6 @@
 """Verbs of the post-critical stage: the exploration (``path``), the multistability search,
-the refinement families and their search states, and the path accuracy study."""
+the refinement families and their search states, the path accuracy study and the
+discretisation study."""
 
 from __future__ import annotations
 
@@ -60,6 +61,33 @@ def cmd_accuracy_path(args):
     }
 
 
+@verb(
+    "discretisation-study",
+    "post-critical error against run time over the refinement families' members at the study's "
+    "points, and the cheapest discretisation within the target",
+    option(
+        "--families",
+        nargs="+",
+        required=True,
+        help="refinement-family studies (JSON of wrinkle convergence --members), at one or "
+        "more points; one of them per point the reference family",
+    ),
+    option("--reference", choices=tuple(FAMILIES), default="p6", help="the reference family"),
+    option("--target", "positive", default=1e-3, help="relative error bar to choose within"),
+    OUT,
+    CONFIG,
+)
+def cmd_discretisation_study(args):
+    from wrinkle.path.discretisation import choose, point_label, study
+
+    runs = _member_runs(args.families, "--families")
+    if any(not isinstance(d, dict) or "members" not in d or "family" not in d for d in runs):
+        raise ValueError("--families: not a family study (wrinkle convergence --members --json)")
+    ds = study({(point_label(d), d["family"]): d for d in runs}, args.reference)
+    _save(ds, args)
+    return {"out": args.out, **choose(ds, args.target)}
+
+
 def _point_args(args):
     """A refinement family's point: ``(mu_f/mu_s, r_g, L/L_crw, nu, depth/L_crw)``."""
     return args.mu_ratio, args.growth_ratio, args.width_over_lcrw, args.nu, args.depth_over_lcrw
@@ -76,14 +104,15 @@ def _with_dataset(res, to_dataset, args):
     return res
 
 
-def _member_runs(paths):
-    """The member runs (JSON of ``--member``) of ``--members``: a bad one is one line."""
+def _member_runs(paths, flag="--members"):
+    """The JSON summaries given to ``flag`` (member runs of ``--member``, or family
+    studies): a bad one is one line naming the flag."""
     from wrinkle import io
 
     try:
         return [io.load_summary(f) for f in paths]
     except ValueError as exc:
-        raise ValueError(f"--members: {exc}") from None
+        raise ValueError(f"{flag}: {exc}") from None
 
 
 def _exploration_problem(args):

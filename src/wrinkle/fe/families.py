@@ -67,6 +67,20 @@ FAMILIES = {
         "elements per wavelength 4, 8, 16 (level 3 otherwise), p = 4",
         [(f"wave{n}", _on_level3(per_wave=n), 4, n) for n in (4, 8, 16)],
     ),
+    # the discretisation study's candidates (wrinkle.path.discretisation): degree 4 and 5 on
+    # coarser levels, and degree 5 with fewer elements per wavelength at level 3's two film rows
+    "p4h": _family(
+        "mesh levels 1, 2, 3 (all densities together), p = 4",
+        [(f"{lv}p4", LEVELS[lv], 4, LEVELS[lv].per_wave) for lv in (1, 2, 3)],
+    ),
+    "p5h": _family(
+        "mesh levels 0, 1, 2 (all densities together), p = 5",
+        [(f"{lv}p5", LEVELS[lv], 5, LEVELS[lv].per_wave) for lv in (0, 1, 2)],
+    ),
+    "p5wave": _family(
+        "elements per wavelength 4, 5, 6 (level 3 otherwise: two film rows), p = 5",
+        [(f"wave{n}p5", _on_level3(per_wave=n), 5, n) for n in (4, 5, 6)],
+    ),
     "depth": _family(
         "substrate rows: first row 1, 0.5, 0.25 h_f growing by 1.5625, 1.25, 1.118 "
         "(about twice the rows per member; level 3 otherwise), p = 4",
