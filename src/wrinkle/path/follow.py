@@ -37,6 +37,8 @@ LOCATED = ("stability lost", "turn")
 
 #: steps each way along an unstable state's branch in search of a stable point
 SEEK_STEPS = 30
+#: steps each way along an unstable state's branch in search of where it restabilises
+RESTABILISE_STEPS = 25
 #: steps each way along the stable stretch (the continuation stops at its loss of stability),
 #: taken in chunks of CHUNK_STEPS (:func:`follow_stable_stretch`)
 FOLLOW_STEPS = 150
@@ -104,6 +106,22 @@ class Steps:
         """Along an unstable state's branch in search of a stable point: each point's inertia
         is known without pinpointing its changes."""
         return self._along(SEEK_STEPS, stop_at_instability=False, detect=False)
+
+    def restabilise(self) -> Params:
+        """Along an unstable state's branch in search of where it restabilises, farther than
+        :meth:`seek` (25 steps of 0.3 % of ``w`` growing to 2 %: up to ~40 % of the span away;
+        a state found unstable by a search may restabilise past a fold of its branch), each
+        point's inertia known without pinpointing."""
+        w = self.width * self.ds_factor
+        return Params(
+            ds=0.003 * w,
+            ds_max=0.02 * w,
+            ds_min=1e-12,
+            p_min=self.g_start,
+            p_max=self.g_end,
+            max_steps=RESTABILISE_STEPS,
+            detect=False,
+        )
 
     def _along(self, max_steps, **kw) -> Params:
         w = self.width * self.ds_factor
@@ -206,6 +224,22 @@ def nearest_stable(prob, x, g, steps: Steps):
         if q is not None and (best is None or abs(q.p - g) < abs(best.p - g)):
             best = q
     return best
+
+
+def first_stable(prob, x, g, steps: Steps):
+    """The first stable point along the branch of the unstable ``(x, g)`` where it
+    restabilises (:meth:`Steps.restabilise`), increasing ``g_f`` first, then decreasing; None
+    where it does not within the steps. (:func:`nearest_stable` looks for the nearest one a
+    few short steps each way: a state that moved on another discretisation.)"""
+    for direction in (1.0, -1.0):
+        try:
+            br = continuation(prob, x, g, steps.restabilise(), direction=direction)
+        except RuntimeError:
+            continue
+        q = next((q for q in br.points if q.stable), None)
+        if q is not None:
+            return q
+    return None
 
 
 def stretch_end(prob, br) -> StretchEnd:

@@ -42,7 +42,7 @@ from wrinkle.continuation.engine import Params, continuation, solve_at
 from wrinkle.continuation.problem import Problem
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import surface_amplitude
-from wrinkle.path.follow import Steps, nearest_stable, stable_stretch
+from wrinkle.path.follow import Steps, first_stable, stable_stretch
 from wrinkle.path.patterns import (
     block_name,
     correlation,
@@ -252,7 +252,7 @@ def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w
             # (the follow re-corrects the start: empty where it came back unstable)
             st = st if st.points else None
         else:  # unstable at g*: does its branch restabilise nearby?
-            q = nearest_stable(prob, x0, g_star, steps)
+            q = first_stable(prob, x0, g_star, steps)
             st = None if q is None else stable_stretch(prob, q.u, q.p, steps)
             st = st if st is not None and st.points else None
             mid = None if st is None else st.points[len(st.points) // 2]
