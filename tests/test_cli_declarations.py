@@ -45,11 +45,12 @@ def test_the_bilayer_options_are_declared_once():
 
 
 def test_the_path_stage_follows_in_g_f_with_the_one_step_policy():
-    """The exploration, the search's classification and the state families build no
-    continuation settings of their own (``Params(``) and write no follow of a stable stretch
-    of their own (``stop_at_instability=``): both come from wrinkle.path.follow, so a
-    follow's steps and ends are one definition. (The search's imperfect loading and its
-    homotopy in ``delta`` are continuations of other problems.)"""
+    """The exploration, Fig 9's study and the state families build no continuation settings
+    of their own (``Params(``) and write no follow of a stable stretch of their own
+    (``stop_at_instability=``): both come from wrinkle.path.follow, so a follow's steps and
+    ends are one definition. (The search keeps its own follow of a stretch: its coarse
+    steps cross a turn of a branch that the state families stop at, which joins two stable
+    sheets at L = 6; docs/methods/multistability.md, Limits.)"""
     from pathlib import Path
 
     import wrinkle.path as path
@@ -58,8 +59,6 @@ def test_the_path_stage_follows_in_g_f_with_the_one_step_policy():
     for name in ("explore.py", "state_family.py", "multistability.py"):
         text = (root / name).read_text()
         assert "Params(" not in text and "stop_at_instability=" not in text, name
-    search = (root / "search.py").read_text()
-    assert search.count("Params(") == 2 and "stop_at_instability" not in search
 
 
 def test_the_options_and_the_material_import_nothing_of_the_path_stage():

@@ -106,28 +106,6 @@ def test_a_followed_state_ends_where_the_exploration_pinpoints_it(shifted_copy):
     assert r["g_f_to"] == pytest.approx(tie.other_loses_at, rel=1e-6)
 
 
-def test_the_search_ends_a_new_state_as_the_state_families_and_the_exploration_do(shifted_copy):
-    """One follow of a stable stretch (wrinkle.path.follow) for the search, the state families
-    and the exploration: the shifted wrinkle classified as a new state (only the observable
-    one known) gets the stretch :func:`follow_state` gets from the same point, to rounding
-    (the same steps; bound 1e-12 relative), ending at B1's turn and at the loss of stability
-    the exploration's tie pinpoints (the same bounds as above)."""
-    from wrinkle.path.search import Found, classify
-
-    prob, ex, stable = shifted_copy
-    b1 = next(p for p in ex.points if p.label == "B1").g_f
-    tie = next(t for t in ex.ties if t.origin == "B1")
-    mid = stable[len(stable) // 2]
-    f = classify(prob, Found("test", mid.p, mid.u), mid.u, [], (0.05, 0.3))
-    r = follow_state(prob, mid.u, mid.p, (0.05, 0.3))
-    assert f.new and f.negative == 0 and f.ends == ("turn", "stability lost")
-    assert f.g_from == pytest.approx(r["g_f_from"], rel=1e-12)
-    assert f.g_to == pytest.approx(r["g_f_to"], rel=1e-12)
-    assert abs(f.g_from - b1) <= max(5e-6 * b1, 3 * r["g_f_from_resolution"])
-    assert f.g_to == pytest.approx(tie.other_loses_at, rel=1e-6)
-    assert f.stretch_states[0][0] >= f.g_from and f.stretch_states[-1][0] <= f.g_to
-
-
 def test_a_state_met_by_a_ties_other_child_ends_at_the_fold_fine_steps_find(shifted_copy):
     """The exploration's follow of a state off the path (``tie_states``: the stable child
     where the shifted wrinkle loses stability, followed by wrinkle.path.follow) ends at a
@@ -341,11 +319,10 @@ def test_bad_states_input_is_one_line(tmp_path, capsys):
 
 def test_a_search_states_rows_can_come_out_against_the_search():
     """The report's rows of a followed state: stable (the two finest decide), both ends
-    against the level-4 search's, tolerance 1 %: a range end 22 % off differs, one 1.2 % off
-    differs whatever the search's step there (its ends are pinpointed), one the members end
+    against the level-4 search's, tolerance 1 % or the search's step there (the larger):
+    a range end 22 % off differs, one within the step is reproduced, one the members end
     differently is unresolved, one where the search's follow stopped is checked one-sided
-    (the family's end beyond the stop, within 1 % or the search's last step there); the
-    search's row carries the family's range."""
+    (the family's end beyond the stop); the search's row carries the family's range."""
     from wrinkle.path.convergence import Point
     from wrinkle.verify import multistability as vm
 
@@ -362,12 +339,9 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     st["states"][0]["search_g_f_from"] = 0.1530  # 1.2 % below: differs at 1 % ...
     rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}
     assert rows[f"{rid}.to"].status == "reproduced" and rows[f"{rid}.from"].status == "differs"
-    st["states"][0]["search_step_from"] = 3e-3  # a pinpointed end: the step is no slack
-    assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "differs"
-    st["states"][0]["search_ends"] = ["step budget", "stability lost"]  # its follow stopped:
-    from_ = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"]  # one-sided, within
-    assert from_.status == "reproduced" and "not at an end" in from_.note  # its last step
-    st["states"][0]["search_ends"] = ["stability lost", "step budget"]  # its follow ran out
+    st["states"][0]["search_step_from"] = 3e-3  # ... but not within the search's step
+    assert {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.from"].status == "reproduced"
+    st["states"][0]["search_ends"] = ["restabilised", ""]  # its follow ran out of steps
     to = {r.id: r for r in vm.state_rows(5.0, st, 4)}[f"{rid}.to"]
     # one-sided: the family's end (0.1551) must lie at or above where the search stopped
     assert to.status == "reproduced" and "not at an end" in to.note and to.error_bar is not None

@@ -1,9 +1,10 @@
 """Following a branch in ``g_f``: the step settings of every follow of the path stage
 (:class:`Steps`, one policy over the exploration's growth span) and the one way a stable
 stretch is followed to its ends (:func:`follow_stable_stretch`, both ways:
-:func:`stable_stretch`), used by the exploration (the states a tie's other child meets), the
-multistability search (every state it finds) and the state families (a search's state on
-another discretisation).
+:func:`stable_stretch`), used by the exploration (the states a tie's other child meets) and
+the state families (a search's state on another discretisation). The multistability search
+keeps its own coarser follow: a turn is not always a mirror image (below), and the search's
+follow crosses it.
 
 A stretch is followed in chunks of :data:`CHUNK_STEPS` continuation steps up to
 :data:`FOLLOW_STEPS`, with ``stop_at_instability``; it ends
@@ -16,7 +17,10 @@ A stretch is followed in chunks of :data:`CHUNK_STEPS` continuation steps up to
   parabola through the three points around the turn locates it (:func:`_refined_turn`). By
   symmetry ``g_f(s)`` is even in ``s`` about the pitchfork, so the vertex is off by O(ds^4).
   Followed on, the branch would trace the mirror image's stretch as well: the chunks stop
-  there;
+  there. A turn can also join two different stable sheets of one branch: at Fig 9's
+  L = 6 L_crw (level 4) a state stable over 0.154955-0.154981 turns at 0.154955 onto the
+  stable period-sextupling, stable to 0.1604; there the stretch of the state followed ends
+  at the turn, and the sheet beyond is another state;
 - else where the follow stopped (the span's limit, the step budget, a failed step): no end.
 """
 
@@ -37,8 +41,6 @@ LOCATED = ("stability lost", "turn")
 
 #: steps each way along an unstable state's branch in search of a stable point
 SEEK_STEPS = 30
-#: steps each way along an unstable state's branch in search of where it restabilises
-RESTABILISE_STEPS = 25
 #: steps each way along the stable stretch (the continuation stops at its loss of stability),
 #: taken in chunks of CHUNK_STEPS (:func:`follow_stable_stretch`)
 FOLLOW_STEPS = 150
@@ -49,11 +51,11 @@ CHUNK_STEPS = 15
 class Steps:
     """The step settings of the path stage's follows in ``g_f`` over the growth span
     ``[g_start, g_end]`` (width ``w``): the exploration's branches and every follow of a
-    stable stretch (the exploration's, the search's, the state families') take their
-    :class:`~wrinkle.continuation.engine.Params` from here; the search's continuations of
-    its imperfect problems and the refinement of a turn (:func:`_refined_turn`) are set
-    where they are. ``ds_factor`` scales every step size (the path accuracy study varies it),
-    ``amp_step`` is the first step off a bifurcation point in surface amplitude / ``h_f``,
+    stable stretch (the exploration's, the state families') take their
+    :class:`~wrinkle.continuation.engine.Params` from here; the search's continuations and
+    the refinement of a turn (:func:`_refined_turn`) are set where they are. ``ds_factor``
+    scales every step size (the path accuracy study varies it), ``amp_step`` is the first
+    step off a bifurcation point in surface amplitude / ``h_f``,
     ``max_steps`` the exploration's budget per branch. On a wrinkled branch the arclength is
     dominated by ``g_f``, so steps are set as fractions of ``w``."""
 
@@ -107,22 +109,6 @@ class Steps:
         is known without pinpointing its changes."""
         return self._along(SEEK_STEPS, stop_at_instability=False, detect=False)
 
-    def restabilise(self) -> Params:
-        """Along an unstable state's branch in search of where it restabilises, farther than
-        :meth:`seek` (25 steps of 0.3 % of ``w`` growing to 2 %: up to ~40 % of the span away;
-        a state found unstable by a search may restabilise past a fold of its branch), each
-        point's inertia known without pinpointing."""
-        w = self.width * self.ds_factor
-        return Params(
-            ds=0.003 * w,
-            ds_max=0.02 * w,
-            ds_min=1e-12,
-            p_min=self.g_start,
-            p_max=self.g_end,
-            max_steps=RESTABILISE_STEPS,
-            detect=False,
-        )
-
     def _along(self, max_steps, **kw) -> Params:
         w = self.width * self.ds_factor
         return Params(
@@ -155,7 +141,7 @@ class StretchEnd:
 
     @property
     def reason(self) -> str:
-        """Why the stretch ends here, as a search's dataset says it (``find_ends``): one of
+        """Why the stretch ends here, in a search's words (``find_ends``): one of
         :data:`LOCATED`, else where the follow stopped first."""
         return "stability lost" if self.kind in ("limit", "bifurcation") else self.kind
 
@@ -224,22 +210,6 @@ def nearest_stable(prob, x, g, steps: Steps):
         if q is not None and (best is None or abs(q.p - g) < abs(best.p - g)):
             best = q
     return best
-
-
-def first_stable(prob, x, g, steps: Steps):
-    """The first stable point along the branch of the unstable ``(x, g)`` where it
-    restabilises (:meth:`Steps.restabilise`), increasing ``g_f`` first, then decreasing; None
-    where it does not within the steps. (:func:`nearest_stable` looks for the nearest one a
-    few short steps each way: a state that moved on another discretisation.)"""
-    for direction in (1.0, -1.0):
-        try:
-            br = continuation(prob, x, g, steps.restabilise(), direction=direction)
-        except RuntimeError:
-            continue
-        q = next((q for q in br.points if q.stable), None)
-        if q is not None:
-            return q
-    return None
 
 
 def stretch_end(prob, br) -> StretchEnd:

@@ -199,11 +199,11 @@ def kept_states(ds):
                 "g": g,
                 "g_f_from": float(ds.find_g_from[k]),
                 "g_f_to": float(ds.find_g_to[k]),
-                # why the search's stretch ends there (wrinkle.path.follow.LOCATED: an end;
-                # "step budget", "parameter limit": its follow stopped first)
+                # why the search's stretch ends there ("stability lost", "restabilised": an
+                # end; "", "step budget", "parameter limit": its follow stopped first)
                 "search_ends": str(ds.find_ends[k].values).split(" / "),
-                # the spacing of the search's stretch points at each end: a row's tolerance
-                # where the search's follow stopped before the end (its ends are pinpointed)
+                # the search's continuation step at each end: its ends' resolution (its
+                # stretch is the last stable steps, not pinpointed ends)
                 "search_step_from": float(st[1] - st[0]) if len(st) > 1 else None,
                 "search_step_to": float(st[-1] - st[-2]) if len(st) > 1 else None,
                 "U": np.asarray(ds.find_state_u[k].values),

@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 
-from wrinkle.path.follow import LOCATED
 from wrinkle.path.patterns import PERIOD_NAMES, TIED, ties_of
 from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
@@ -507,9 +506,8 @@ def state_rows(w, st, mesh):
     """Per state the scene's search kept at width ``w`` (level ``mesh``), followed on the p
     family (``st``: :func:`wrinkle.path.state_family.study`): whether it is stable somewhere
     on the two finest members with the search's pattern, and both ends of its stable
-    stretch, extrapolated +- bar, against the search's ends (tolerance: 1 %; where the
-    search's follow stopped before an end, one-sided, 1 % or its last step there, the
-    larger). Against ``mesh``."""
+    stretch, extrapolated +- bar, against the search's ends (tolerance: 1 % or the search's
+    continuation step there, the larger). Against ``mesh``."""
     from wrinkle.verify.path import family_value_row, member_values
 
     labels = [m["label"] for m in st["members"]]
@@ -549,10 +547,8 @@ def state_rows(w, st, mesh):
         )
         for i, (end, word_end) in enumerate((("from", "start"), ("to", "end"))):
             q = s[end]
+            step = s.get(f"search_step_{end}")
             reason = (s.get("search_ends") or ["stability lost"] * 2)[i]
-            # a pinpointed end (or a turn's vertex) has no step resolution; where the
-            # search's follow stopped first, its last step is the one-sided check's slack
-            step = None if reason in SEARCH_ENDS else s.get(f"search_step_{end}")
             row = family_value_row(
                 f"{rid}.{end}",
                 f"FE p family, {where}: the {word_end} of {what}'s stable stretch, against "
@@ -573,7 +569,7 @@ def state_rows(w, st, mesh):
 
 
 #: why a search's stable stretch ends where its end is one (the others: its follow stopped)
-SEARCH_ENDS = LOCATED
+SEARCH_ENDS = ("stability lost", "restabilised")
 
 
 def _state_status(s):
