@@ -36,9 +36,6 @@ from wrinkle.continuation.engine import Branch, Params, continuation
 #: the ends a stretch can have that locate a point (not "parameter limit" / "step budget")
 KINDS = ("limit", "bifurcation", "turn")
 
-#: the reasons (:attr:`StretchEnd.reason`) of a stretch's ends that locate them
-LOCATED = ("stability lost", "turn")
-
 #: steps each way along an unstable state's branch in search of a stable point
 SEEK_STEPS = 30
 #: steps each way along the stable stretch (the continuation stops at its loss of stability),
@@ -134,16 +131,6 @@ class StretchEnd:
     resolution: float
     event: object = None
     branch: Branch = field(default=None, repr=False)
-
-    @property
-    def located(self) -> bool:
-        return self.kind in KINDS
-
-    @property
-    def reason(self) -> str:
-        """Why the stretch ends here, in a search's words (``find_ends``): one of
-        :data:`LOCATED`, else where the follow stopped first."""
-        return "stability lost" if self.kind in ("limit", "bifurcation") else self.kind
 
 
 @dataclass
