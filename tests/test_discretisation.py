@@ -125,3 +125,28 @@ def test_the_study_figure_is_in_the_house_style(tmp_path, monkeypatch):
     io.write_dataset(study(_studies()), tmp_path / "study.nc")
     files = plot(tmp_path / "study.nc", tmp_path / "study")
     assert all(f.exists() for f in map(type(tmp_path), files))
+
+
+def test_a_recorded_study_renders_its_choice_and_the_old_discretisations_errors(tmp_path):
+    """`wrinkle docs --record-study discretisation` copies the study from results/paper; its
+    block names the chosen candidate and prints the 16-node level 3's errors beside it."""
+    from wrinkle import docgen, io
+
+    src = tmp_path / "results" / "paper" / "accuracy"
+    src.mkdir(parents=True)
+    ds = study(_studies())
+    with pytest.raises(docgen.DocsError, match="no finished discretisation study"):
+        docgen.record_study("discretisation", tmp_path)
+    io.write_dataset(ds, src / "discretisation.nc")
+    (src / "discretisation.json").write_text(json.dumps(choose(ds, 1e-3)))
+    (src / "discretisation.png").write_bytes(b"png")
+    with pytest.raises(docgen.DocsError, match="not one of"):
+        docgen.record_study("elsewhere", tmp_path)
+    docgen.record_study("discretisation", tmp_path)
+    text = docgen.gen_discretisation(tmp_path)
+    assert "Chosen: **`wave4p5`**" in text
+    assert "| **`wave4p5`** | p5wave | 5 | 4 | 2 | 1 | 15 | 7.0e-04 |" in text
+    assert "| `3p3` | h | 5 | 4 | 2 | 1 | 20 | misses a quantity |" in text  # (the fixture: p 5)
+    # B2 at the point: wave4p5 +5e-4 and 3p3 +2e-3 against the reference's 0.2
+    assert "| mu10_rg1_L4 | B2 | 0.200000 | 2.0e-04 | +5.0e-04 | +2.0e-03 |" in text
+    assert "| mu10_rg1_L4 | B3 | 0.300000 | 5.0e-04 | +0.0e+00 | another mode / absent |" in text

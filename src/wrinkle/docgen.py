@@ -15,7 +15,9 @@ a generator's name with its arguments after colons:
   quantity, reference, ours, error bar and status;
 - ``run-cost:SCENE``: the scene's run record (:mod:`wrinkle.runrecord`): commit, CPU, cores,
   wall time, jobs, job seconds per group;
-- ``benchmarks``: the stored benchmark outputs ``benchmarks/results/*.json``.
+- ``benchmarks``: the stored benchmark outputs ``benchmarks/results/*.json``;
+- ``discretisation``: the recorded discretisation study (``wrinkle docs --record-study
+  discretisation``, :data:`STUDIES`): the candidates' error against run time and the choice.
 
 A scene's outputs are read from the recorded run ``docs/results/SCENE/`` where one is
 committed, else from ``results/SCENE/`` (the quick scene, built by CI before the check).
@@ -336,6 +338,111 @@ def gen_dense_cost(root: Path) -> str:
     return line + ".\n"
 
 
+#: the on-demand studies a recorded study keeps (``docs/results/studies/NAME/``), read from
+#: the paper scene's outputs: name -> files under ``results/paper/``
+STUDIES = {
+    "discretisation": (
+        "accuracy/discretisation.json",
+        "accuracy/discretisation.nc",
+        "accuracy/discretisation.png",
+    ),
+}
+STUDY_SCENE = "paper"
+
+
+def study_dir(name: str, root: Path = ROOT) -> Path:
+    return root / RECORDED / "studies" / name
+
+
+def gen_discretisation(root: Path) -> str:
+    """The recorded discretisation study (:mod:`wrinkle.path.discretisation`): per candidate
+    its family, degree, mesh, largest dofs and run time over the points and its worst
+    ``|error| + reference bar``; the choice; per point and quantity the reference and the
+    errors of the chosen candidate and of the 16-node level 3 (``3p3``)."""
+    import numpy as np
+    import xarray as xr
+
+    d = study_dir("discretisation", root)
+    if not (d / "discretisation.json").is_file():
+        raise DocsError("no recorded discretisation study (wrinkle docs --record-study)")
+    pick = json.loads((d / "discretisation.json").read_text())
+    with xr.open_dataset(d / "discretisation.nc") as ds:
+        ds = ds.load()
+    chosen = pick["chosen"]
+    lines = [
+        f"Target: relative error plus the reference's bar at most {pick['target']:g} at every "
+        f"quantity of every point; reference family `{ds.attrs.get('reference', '')}`. Chosen: "
+        + (f"**`{chosen}`**." if chosen else "none (" + _undecidable(pick) + ")."),
+        "",
+        "| candidate | family | p | elements per wavelength | film rows | dofs (largest) "
+        "| run time (largest) [s] | worst error + bar |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    per = pick["per_candidate"]
+    for c in sorted(per, key=lambda c: per[c]["cost_s"]):
+        j = list(ds.candidate.values).index(c)
+        w = per[c]["worst"]
+        cells = (
+            f"**`{c}`**" if c == chosen else f"`{c}`",
+            str(ds.family.values[j]),
+            f"{int(ds.degree.values[j])}",
+            f"{int(ds.per_wave.values[j])}",
+            f"{int(ds.film_rows.values[j])}",
+            f"{int(np.nanmax(ds.dofs.values[:, j])):,}",
+            f"{per[c]['cost_s']:.0f}",
+            "misses a quantity" if not math.isfinite(w) else f"{w:.1e}",
+        )
+        lines.append("| " + " | ".join(cells) + " |")
+    cols = [c for c in (chosen, "3p3") if c and c in ds.candidate.values]
+    lines += [
+        "",
+        "| point | quantity | reference `g_f` | bar (rel.) | "
+        + " | ".join(f"`{c}` error" for c in cols)
+        + " |",
+        "|---|---|---|---|" + "---|" * len(cols),
+    ]
+    for i, pt in enumerate(ds.point.values):
+        for k, q in enumerate(ds.quantity.values):
+            ref = float(ds.reference_g_f.values[i, k])
+            if not math.isfinite(ref):
+                continue
+            errs = []
+            for c in cols:
+                e = float(ds.rel_error.values[i, list(ds.candidate.values).index(c), k])
+                errs.append(f"{e:+.1e}" if math.isfinite(e) else "another mode / absent")
+            cells = (str(pt), str(q), f"{ref:.6f}", f"{ds.reference_error_bar.values[i, k]:.1e}")
+            lines.append("| " + " | ".join(cells + tuple(errs)) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _undecidable(pick):
+    return "; ".join(f"{p} {q}" for p, q in pick["undecidable"]) or "no candidate within it"
+
+
+def record_study(name: str, root: Path = ROOT) -> Path:
+    """Copy an on-demand study's outputs (:data:`STUDIES`) from ``results/paper/`` to the
+    recorded study ``docs/results/studies/NAME/`` (replacing it whole)."""
+    import shutil
+
+    if name not in STUDIES:
+        raise DocsError(f"--record-study: {name!r} is not one of {', '.join(STUDIES)}")
+    src, dst = root / "results" / STUDY_SCENE, study_dir(name, root)
+    missing = [f for f in STUDIES[name] if not (src / f).is_file()]
+    if missing:
+        raise DocsError(
+            f"results/{STUDY_SCENE} has no finished {name} study: {', '.join(missing)} missing "
+            f"(snakemake -c2 {name})"
+        )
+    tmp = dst.with_name(f".{name}.tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    for f in STUDIES[name]:
+        shutil.copy2(src / f, tmp / Path(f).name)
+    shutil.rmtree(dst, ignore_errors=True)
+    tmp.rename(dst)
+    return dst
+
+
 GENERATORS = {
     "cluster-resources": gen_cluster_resources,
     "dense-cost": gen_dense_cost,
@@ -346,6 +453,7 @@ GENERATORS = {
     "report-rows": gen_report_rows,
     "run-cost": gen_run_cost,
     "benchmarks": gen_benchmarks,
+    "discretisation": gen_discretisation,
 }
 
 

@@ -194,14 +194,22 @@ def cmd_verification_html(args):
         metavar="SCENE",
         help="first copy the finished run results/SCENE to the recorded run docs/results/SCENE",
     ),
+    option(
+        "--record-study",
+        metavar="NAME",
+        help="first copy an on-demand study's outputs (discretisation) from results/paper to "
+        "docs/results/studies/NAME",
+    ),
 )
 def cmd_docs(args):
     from wrinkle import docgen
 
-    if args.record and args.check:
-        raise ValueError("--record writes; it cannot go with --check")
+    if (args.record or args.record_study) and args.check:
+        raise ValueError("--record / --record-study write; they cannot go with --check")
     if args.record:
         docgen.record(args.record)
+    if args.record_study:
+        docgen.record_study(args.record_study)
     stale, missing = docgen.run(write=not args.check, parser=build_parser())
     if missing:
         raise ValueError("cannot generate: " + "; ".join(missing))
