@@ -100,9 +100,11 @@ discretisation:               # post-critical error against run time (`snakemake
     - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # uniform growth, soft film
     - {mu_ratio: 10.0, growth_ratio: 2.5, width: 5}   # differential growth by the Biot kink;
                               # Fig 9's states (the ties' other children, --tie-states)
-  families: [h, p4h, p5h, p5wave, p]
+  families: [h, p4h, p5h, p5wave, p, w6p]
   reference: p6               # p = 4, 5, 6 on level 3
   target: 0.001
+  bar_family: w6p             # p = 4, 5, 6 at 6 per wavelength: the chosen's per-point bars,
+                              # checked against the reference
 multistability:               # Fig 9: stable states off the loading path + modal nudging
   mu_ratio: 10.0
   growth_ratio: 2.5

@@ -150,3 +150,32 @@ def test_a_recorded_study_renders_its_choice_and_the_old_discretisations_errors(
     # B2 at the point: wave4p5 +5e-4 and 3p3 +2e-3 against the reference's 0.2
     assert "| mu10_rg1_L4 | B2 | 0.200000 | 2.0e-04 | +5.0e-04 | +2.0e-03 |" in text
     assert "| mu10_rg1_L4 | B3 | 0.300000 | 5.0e-04 | +0.0e+00 | another mode / absent |" in text
+
+
+def test_the_per_point_bars_are_checked_against_the_reference():
+    """The cheap bar |g_p - g_(p-1)| covers B2 (error 2.5e-4 within 2.75e-3 + 2e-4) but not B1
+    (error 2e-4 against a bar of 1e-4 + 1e-6: ratio 1.99); the family's own bar covers B2."""
+    from wrinkle.path.discretisation import bar_check
+
+    s, d = "sinusoidal", "period-doubling"
+    fams = _studies()
+    w6 = _family(
+        "w6p",
+        [
+            ("wave6p4", 30, {"B1": (0.10001, s), "B2": (0.2006, d)}),
+            ("wave6p5", 40, {"B1": (0.10002, s), "B2": (0.20005, d)}),
+            ("wave6p6", 60, {"B1": (0.10002, s), "B2": (0.20001, d)}),
+        ],
+        {"B2": (0.20001, 1e-4)},
+    )
+    fams[(point_label(w6), "w6p")] = w6
+    got = bar_check(fams, "w6p")
+    assert got["middle"] == "wave6p5" and got["cheap_covers"] == [1, 2]
+    b1, b2 = sorted(got["rows"], key=lambda r: r["quantity"])
+    assert b1["cheap_bar"] == pytest.approx(1e-4) and not b1["cheap_covers"]
+    assert b2["mid_error"] == pytest.approx(2.5e-4) and b2["cheap_covers"]
+    assert b2["family_error"] == pytest.approx(5e-5) and b2["family_covers"]
+    assert b1["family_covers"] is None and got["family_covers"] == [1, 1]
+    assert got["worst_cheap_ratio"] == pytest.approx(1.99)
+    with pytest.raises(ValueError, match="no 'p5wave' family beside|three members"):
+        bar_check({k: v for k, v in fams.items() if k[1] != "p5wave"}, "p5wave")

@@ -412,7 +412,47 @@ def gen_discretisation(root: Path) -> str:
                 errs.append(f"{e:+.1e}" if math.isfinite(e) else "another mode / absent")
             cells = (str(pt), str(q), f"{ref:.6f}", f"{ds.reference_error_bar.values[i, k]:.1e}")
             lines.append("| " + " | ".join(cells + tuple(errs)) + " |")
+    if pick.get("bar_check"):
+        lines += ["", *_bar_check(pick["bar_check"])]
     return "\n".join(lines) + "\n"
+
+
+def _bar_check(bc):
+    """The per-point bars' check (:func:`wrinkle.path.discretisation.bar_check`) as lines."""
+
+    def e(x):
+        return "" if x is None else f"{x:+.1e}"
+
+    def b(x):
+        return "" if x is None else f"{x:.1e}"
+
+    def yes(x):
+        return {True: "yes", False: "**no**", None: ""}[x]
+
+    c, f = bc["cheap_covers"], bc["family_covers"]
+    out = [
+        f"Per-point bars of `{bc['middle']}` from its family `{bc['family']}` against the "
+        f"reference: the cheap bar (one degree down on the same mesh) covers {c[0]} of {c[1]} "
+        f"quantities (worst error over bar {bc['worst_cheap_ratio']:.2f}), the family's own "
+        f"extrapolation {f[0]} of {f[1]}.",
+        "",
+        "| point | quantity | error | cheap bar | covers | family's value: error | its bar "
+        "| covers |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in bc["rows"]:
+        cells = (
+            r["point"],
+            r["quantity"],
+            e(r["mid_error"]),
+            b(r["cheap_bar"]),
+            yes(r["cheap_covers"]),
+            e(r["family_error"]),
+            b(r["family_bar"]),
+            yes(r["family_covers"]),
+        )
+        out.append("| " + " | ".join(cells) + " |")
+    return out
 
 
 def _undecidable(pick):

@@ -153,12 +153,14 @@ rule discretisation_data:
         f"{R}/benchmarks/discretisation.tsv"
     params:
         d=DISC,
+        bar=f"--bar-family {DISC['bar_family']}" if DISC.get("bar_family") else "",
         cfg=json.dumps(
             {"scene": config["scene"], "discretisation": DISC}, sort_keys=True
         ),
     shell:
         "wrinkle discretisation-study --families {input} --reference {params.d[reference]} "
-        "--target {params.d[target]} --out {output.nc} --config {params.cfg:q} --json "
+        "--target {params.d[target]} {params.bar} --out {output.nc} --config {params.cfg:q} "
+        "--json "
         "> {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
 

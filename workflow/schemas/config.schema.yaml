@@ -331,6 +331,11 @@ properties:
       target:
         $ref: "#/$defs/positive"
         description: relative error bar (error plus the reference's bar) to choose within
+      bar_family:
+        $ref: "#/$defs/refinement_family"
+        description: a family p - 1, p, p + 1 on one mesh (among the families) whose
+          per-point bars (one degree down; its own extrapolation's) are checked against the
+          reference
   multistability:
     type: object
     additionalProperties: false

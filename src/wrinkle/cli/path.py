@@ -74,18 +74,27 @@ def cmd_accuracy_path(args):
     ),
     option("--reference", choices=tuple(FAMILIES), default="p6", help="the reference family"),
     option("--target", "positive", default=1e-3, help="relative error bar to choose within"),
+    option(
+        "--bar-family",
+        choices=tuple(FAMILIES),
+        default=None,
+        help="a family p - 1, p, p + 1 on one mesh whose per-point bars are checked against "
+        "the reference (its studies among --families)",
+    ),
     OUT,
     CONFIG,
 )
 def cmd_discretisation_study(args):
-    from wrinkle.path.discretisation import choose, point_label, study
+    from wrinkle.path.discretisation import bar_check, choose, point_label, study
 
     runs = _member_runs(args.families, "--families")
     if any(not isinstance(d, dict) or "members" not in d or "family" not in d for d in runs):
         raise ValueError("--families: not a family study (wrinkle convergence --members --json)")
-    ds = study({(point_label(d), d["family"]): d for d in runs}, args.reference)
+    fams = {(point_label(d), d["family"]): d for d in runs}
+    ds = study(fams, args.reference)
+    check = bar_check(fams, args.bar_family, args.reference) if args.bar_family else None
     _save(ds, args)
-    return {"out": args.out, **choose(ds, args.target)}
+    return {"out": args.out, **choose(ds, args.target), "bar_check": check}
 
 
 def _point_args(args):

@@ -81,6 +81,13 @@ FAMILIES = {
         "elements per wavelength 4, 5, 6 (level 3 otherwise: two film rows), p = 5",
         [(f"wave{n}p5", _on_level3(per_wave=n), 5, n) for n in (4, 5, 6)],
     ),
+    # the production mesh of the post-critical stage (the discretisation study's choice at
+    # p = 5) with p - 1 and p + 1 on it: the cheap per-point bar and its out-of-sample check
+    "w6p": _family(
+        "element degree p = 4, 5, 6 at 6 elements per wavelength (level 3 otherwise: two film "
+        "rows)",
+        [(f"wave6p{p}", _on_level3(per_wave=6), p, p) for p in (4, 5, 6)],
+    ),
     "depth": _family(
         "substrate rows: first row 1, 0.5, 0.25 h_f growing by 1.5625, 1.25, 1.118 "
         "(about twice the rows per member; level 3 otherwise), p = 4",

@@ -20,6 +20,17 @@ misses a quantity the reference has (another mode, or not reached) is not chosen
 whose reference bar alone exceeds the target cannot certify any candidate: then nothing is
 chosen, and the candidate that would be on the other quantities is reported beside the
 quantities that do not decide.
+
+:func:`bar_check` tests a per-point error bar out of sample: a family of three degrees
+``p - 1, p, p + 1`` on one mesh (``w6p``: the chosen mesh), whose middle member is the
+candidate. Two bars of the middle member's value, each against the reference's value:
+
+- the cheap bar ``|g_p - g_{p-1}|`` (one extra run, one degree down, on the same mesh);
+- the family's own bar (its extrapolation's, :mod:`wrinkle.refinement`) of its extrapolated
+  value (two extra runs).
+
+A bar covers a quantity where the error it bounds is within it plus the reference's bar
+(``|g - g_ref| <= bar + b_ref``, all relative): a bar that does not is not conservative there.
 """
 
 from __future__ import annotations
@@ -181,4 +192,63 @@ def choose(ds, target=TARGET) -> dict:
         "on_decidable": best,
         "undecidable": undecidable,
         "per_candidate": per,
+    }
+
+
+def bar_check(families: dict, family: str, reference=REFERENCE):
+    """Per ``(point, quantity)`` of the reference where ``family`` (three members on one mesh,
+    degrees ``p - 1, p, p + 1``) has the quantity: the middle member's relative error
+    (``mid_error``) and cheap bar ``|g_p - g_{p-1}| / g_ref`` (``cheap_bar``), the family's
+    extrapolated value's relative error (``family_error``) and bar (``family_bar``, None
+    where it does not extrapolate), the reference's bar, and whether each bar covers
+    (:mod:`module docstring <wrinkle.path.discretisation>`):
+    ``{family, middle, rows: [...], cheap_covers, family_covers, worst_cheap_ratio}``
+    (``*_covers``: covered / checked; ``worst_cheap_ratio``: the largest
+    ``(|error| - b_ref) / cheap_bar``, above 1 where the cheap bar is not conservative)."""
+    rows, middle = [], None
+    for (p, fam), d in sorted(families.items()):
+        if fam != family or (p, reference) not in families:
+            continue
+        if len(d["members"]) != 3:
+            raise ValueError(f"--bar-family: {family!r} needs three members (p - 1, p, p + 1)")
+        middle = d["members"][1]["label"]
+        ref, own = quantities(families[(p, reference)]), quantities(d)
+        for q, r in ref.items():
+            e = own.get(q)
+            g_ref, b_ref = r.get("g_f_extrapolated"), r.get("error_bar")
+            if not g_ref or e is None or None in e["g_f"][:2]:
+                continue
+            if _mode(e, 1) != _mode(r, -1) or _mode(e, 0) != _mode(r, -1):
+                continue  # another mode on the family: no bar to check
+            lo, mid = e["g_f"][0], e["g_f"][1]
+            ext, fbar = e.get("g_f_extrapolated"), e.get("error_bar")
+            row = {
+                "point": p,
+                "quantity": q,
+                "reference_error_bar": b_ref,
+                "mid_error": (mid - g_ref) / g_ref,
+                "cheap_bar": abs(mid - lo) / abs(g_ref),
+                "family_error": None if ext is None else (ext - g_ref) / g_ref,
+                "family_bar": fbar,
+            }
+            row["cheap_covers"] = abs(row["mid_error"]) <= row["cheap_bar"] + b_ref
+            row["family_covers"] = (
+                None if ext is None or fbar is None else abs(row["family_error"]) <= fbar + b_ref
+            )
+            rows.append(row)
+    if not rows:
+        raise ValueError(f"--bar-family: no {family!r} family beside the reference's points")
+    fam = [r["family_covers"] for r in rows if r["family_covers"] is not None]
+    ratios = [
+        (abs(r["mid_error"]) - r["reference_error_bar"]) / r["cheap_bar"]
+        for r in rows
+        if r["cheap_bar"] > 0
+    ]
+    return {
+        "family": family,
+        "middle": middle,
+        "rows": rows,
+        "cheap_covers": [sum(r["cheap_covers"] for r in rows), len(rows)],
+        "family_covers": [sum(fam), len(fam)],
+        "worst_cheap_ratio": max(ratios) if ratios else math.inf,
     }
