@@ -161,6 +161,7 @@ def test_families_refine_one_resolution_each(wavelength):
     # p = 5 (levels 0-2: one film row each), elements per wavelength at p = 5
     expect.update(p4h={"columns", "film", "substrate"}, p5h={"columns", "substrate"})
     expect.update(p5wave={"columns"})
+    expect.update(w6p=set())  # p = 4, 5, 6 on one mesh (6 elements per wavelength)
     candidates = {"p4h": 4, "p5h": 5, "p5wave": 5}
     for name, (what, members) in families.FAMILIES.items():
         assert len(members) == 3 and what
@@ -172,7 +173,7 @@ def test_families_refine_one_resolution_each(wavelength):
         degrees = [m.degree for m in members]
         if name == "p":
             assert degrees == [3, 4, 5]
-        elif name == "p6":
+        elif name in ("p6", "w6p"):
             assert degrees == [4, 5, 6]
         elif name == "h":
             assert degrees == [3, 3, 3]
