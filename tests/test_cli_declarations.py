@@ -46,19 +46,38 @@ def test_the_bilayer_options_are_declared_once():
 
 def test_the_path_stage_follows_in_g_f_with_the_one_step_policy():
     """The exploration, Fig 9's study and the state families build no continuation settings
-    of their own (``Params(``) and write no follow of a stable stretch of their own
-    (``stop_at_instability=``): both come from wrinkle.path.follow, so a follow's steps and
-    ends are one definition. (The search keeps its own follow of a stretch: its coarse
-    steps cross a turn of a branch that the state families stop at, which joins two stable
-    sheets at L = 6; docs/methods/multistability.md, Limits.)"""
+    of their own (``Params(``), and none of them nor the search writes a follow of a stable
+    stretch of its own (``stop_at_instability=``): both come from wrinkle.path.follow, so a
+    follow's steps and ends are one definition. (The search's own settings are those of its
+    imperfect problems' continuations: loading, and the homotopy in the dent traction.)"""
     from pathlib import Path
 
     import wrinkle.path as path
 
     root = Path(path.__file__).parent
-    for name in ("explore.py", "state_family.py", "multistability.py"):
+    for name in ("explore.py", "state_family.py", "multistability.py", "search.py"):
         text = (root / name).read_text()
-        assert "Params(" not in text and "stop_at_instability=" not in text, name
+        assert "stop_at_instability=" not in text, name
+        assert name == "search.py" or "Params(" not in text, name
+
+
+#: the longest body a verb's run function may have: parse, call the library, write
+VERB_BODY_LINES = 20
+
+
+def test_every_verb_is_a_thin_call_of_the_library():
+    """No verb's run function (docstring aside) is longer than VERB_BODY_LINES lines."""
+    import ast
+    import inspect
+    import textwrap
+
+    for name, v in cli.VERBS.items():
+        fn = ast.parse(textwrap.dedent(inspect.getsource(v.run))).body[0]
+        body = fn.body
+        if isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+            body = body[1:]
+        lines = body[-1].end_lineno - body[0].lineno + 1
+        assert lines <= VERB_BODY_LINES, f"{name}: {lines} lines"
 
 
 def test_the_options_and_the_material_import_nothing_of_the_path_stage():
