@@ -1,37 +1,26 @@
 """Following a branch in ``g_f``: the step settings of every follow of the path stage
 (:class:`Steps`, one policy over the exploration's growth span) and the one way a stable
 stretch is followed to its ends (:func:`follow_stable_stretch`, both ways:
-:func:`stable_stretch`), used by the exploration (the states a tie's other child meets), the
-multistability search (every new state it finds) and the state families (a search's state on
-another discretisation).
+:func:`stable_stretch`), used by the exploration (the states a tie's other child meets) and
+the state families (a search's state on another discretisation). The multistability search
+keeps its own coarser follow: a turn is not always a mirror image (below), and the search's
+follow crosses it.
 
 A stretch is followed in chunks of :data:`CHUNK_STEPS` continuation steps up to
 :data:`FOLLOW_STEPS`, with ``stop_at_instability``; it ends
 
 - ``"limit"`` / ``"bifurcation"``: an eigenvalue of the tangent stiffness turns negative
   there (inertia), the point pinpointed by the continuation engine;
-- ``"turn"``: the branch turns back in ``g_f`` while staying stable onto its own mirror image
-  (:func:`_mirror_turn`). That is a branch born at a supercritical pitchfork of another state,
-  followed through the pitchfork, where ``g_f(s)`` has a minimum (no eigenvalue crosses zero).
-  The vertex of the parabola through the three points around the turn locates it
-  (:func:`_refined_turn`). By symmetry ``g_f(s)`` is even in ``s`` about the pitchfork, so the
-  vertex is off by O(ds^4). Followed on, the branch would trace the mirror image's stretch as
-  well: the chunks stop there.
-- A turn that is not onto the mirror image joins two stable sheets of one state, and the
-  follow crosses it: the stretch is both sheets, from the lowest to the highest ``g_f`` they
-  reach, and the crossed turn's vertex (refined) is an end where it is the lowest or highest
-  (:attr:`StableStretch.lowest`). At Fig 9's L = 6 L_crw (level 4) a mirror-symmetric state
-  stable over 0.154955-0.154981 turns at 0.154955, symmetric, onto the stable
-  period-sextupling, stable to 0.1604: one stretch, 0.154955-0.1604.
-
-The mirror test at the extreme point ``j`` of a turn. Through a pitchfork at arclength ``s*``
-the branch's state at ``2 s* - s`` is the mirror image ``M x(s)`` of its state at ``s``: the
-state at the pitchfork is symmetric and the branch's unit tangent there antisymmetric
-(``M t = -t``), so ``|x_j - M x_j| = 2 |s_j - s*| + O(|s_j - s*|^3)``, within twice the chord
-``s_{j+1} - s_{j-1}`` (:data:`MIRROR_CHORDS`), and ``t_j`` nearer antisymmetric than symmetric
-(``|t_j + M t_j| < |t_j - M t_j|``, its ``u`` part). A state of another sheet is a pattern's
-amplitude away from its image, and a fold of a symmetric branch (the L = 6 turn) has a
-symmetric tangent. A problem without a mirror stops at every turn.
+- ``"turn"``: the branch turns back in ``g_f`` while staying stable. That is a branch born at
+  a supercritical pitchfork of another state, followed through the pitchfork onto its mirror
+  image, where ``g_f(s)`` has a minimum (no eigenvalue crosses zero). The vertex of the
+  parabola through the three points around the turn locates it (:func:`_refined_turn`). By
+  symmetry ``g_f(s)`` is even in ``s`` about the pitchfork, so the vertex is off by O(ds^4).
+  Followed on, the branch would trace the mirror image's stretch as well: the chunks stop
+  there. A turn can also join two different stable sheets of one branch: at Fig 9's
+  L = 6 L_crw (level 4) a state stable over 0.154955-0.154981 turns at 0.154955 onto the
+  stable period-sextupling, stable to 0.1604; there the stretch of the state followed ends
+  at the turn, and the sheet beyond is another state;
 - else where the follow stopped (the span's limit, the step budget, a failed step): no end.
 """
 
@@ -53,19 +42,15 @@ SEEK_STEPS = 30
 #: taken in chunks of CHUNK_STEPS (:func:`follow_stable_stretch`)
 FOLLOW_STEPS = 150
 CHUNK_STEPS = 15
-#: a turn is onto the mirror image where the extreme point is within this many chords
-#: ``s_{j+1} - s_{j-1}`` of its own mirror image (:func:`_mirror_turn`)
-MIRROR_CHORDS = 2.0
 
 
 @dataclass(frozen=True)
 class Steps:
     """The step settings of the path stage's follows in ``g_f`` over the growth span
     ``[g_start, g_end]`` (width ``w``): the exploration's branches and every follow of a
-    stable stretch (the exploration's, the search's, the state families') take their
-    :class:`~wrinkle.continuation.engine.Params` from here; the search's continuations of its
-    imperfect problems and the refinement of a turn (:func:`_refined_turn`) are set where
-    they are. ``ds_factor``
+    stable stretch (the exploration's, the state families') take their
+    :class:`~wrinkle.continuation.engine.Params` from here; the search's continuations and
+    the refinement of a turn (:func:`_refined_turn`) are set where they are. ``ds_factor``
     scales every step size (the path accuracy study varies it), ``amp_step`` is the first
     step off a bifurcation point in surface amplitude / ``h_f``,
     ``max_steps`` the exploration's budget per branch. On a wrinkled branch the arclength is
@@ -139,55 +124,32 @@ class StretchEnd:
     """Where a stable stretch followed one way ends: ``g_f`` (None where the follow stopped
     first), ``kind`` (one of :data:`KINDS`, else the follow's stop reason), ``resolution``
     (a turn's standard error; ``nan`` for a pinpointed end), the ``event`` where stability is
-    lost (None at a turn or without an end), the ``branch`` followed and the turns onto
-    another sheet it ``crossed`` before the end (each a ``"turn"`` :class:`StretchEnd`)."""
+    lost (None at a turn or without an end) and the ``branch`` followed."""
 
     g_f: float | None
     kind: str
     resolution: float
     event: object = None
     branch: Branch = field(default=None, repr=False)
-    crossed: list = field(default_factory=list, repr=False)
 
 
 @dataclass
 class StableStretch:
-    """A stable stretch followed both ways (:func:`stable_stretch`): the ends of the follow
-    towards lower (``low``) and higher (``high``) ``g_f`` and its stable ``points`` along the
-    branch, from ``low``'s end to ``high``'s (in order of ``g_f`` unless a turn onto another
-    sheet was crossed)."""
+    """A stable stretch followed both ways (:func:`stable_stretch`): its ``low`` and ``high``
+    ends and its stable ``points`` in order of ``g_f``."""
 
     low: StretchEnd
     high: StretchEnd
     points: list = field(repr=False)
 
-    def _candidates(self):
-        """Every end that can bound the stretch in ``g_f`` with its growth: the two follows'
-        ends (where one stopped first, its last stable point's) and the crossed turns."""
-        out = []
-        for end, last in ((self.low, self.points[0]), (self.high, self.points[-1])):
-            out.append((end.g_f if end.g_f is not None else float(last.p), end))
-            out += [(t.g_f, t) for t in end.crossed]
-        return out
-
-    @property
-    def lowest(self) -> StretchEnd:
-        """The end at the stretch's lowest ``g_f``: ``low`` unless a crossed turn lies lower
-        (or the other follow ends lower, beyond a crossed turn)."""
-        return min(self._candidates(), key=lambda c: c[0])[1]
-
-    @property
-    def highest(self) -> StretchEnd:
-        return max(self._candidates(), key=lambda c: c[0])[1]
-
     @property
     def g_from(self) -> float:
-        """The lowest end, else (the follow stopped first) the lowest stable point reached."""
-        return min(c[0] for c in self._candidates())
+        """The low end, else the lowest stable point reached."""
+        return self.low.g_f if self.low.g_f is not None else float(self.points[0].p)
 
     @property
     def g_to(self) -> float:
-        return max(c[0] for c in self._candidates())
+        return self.high.g_f if self.high.g_f is not None else float(self.points[-1].p)
 
 
 def follow_stable_stretch(prob, x, g, steps: Steps, direction=1.0, t0=None) -> StretchEnd:
@@ -201,7 +163,7 @@ def follow_stable_stretch(prob, x, g, steps: Steps, direction=1.0, t0=None) -> S
     while (
         out.stop == "step budget"
         and len(out.points) <= FOLLOW_STEPS
-        and _mirror_turn(prob, out.points) is None
+        and _turn(prob, out.points, vertex=False) is None
     ):
         last = out.points[-1]
         br = continuation(prob, last.u, last.p, prm, t0=last.tangent)
@@ -218,7 +180,7 @@ def stable_stretch(prob, x, g, steps: Steps) -> StableStretch:
     (:func:`follow_stable_stretch`)."""
     low = follow_stable_stretch(prob, x, g, steps, -1.0)
     high = follow_stable_stretch(prob, x, g, steps, 1.0)
-    pts = _stable_part(prob, low)[::-1] + _stable_part(prob, high)[1:]
+    pts = sorted(_stable_part(prob, low) + _stable_part(prob, high)[1:], key=lambda q: q.p)
     return StableStretch(low, high, pts)
 
 
@@ -239,25 +201,18 @@ def nearest_stable(prob, x, g, steps: Steps):
 
 def stretch_end(prob, br) -> StretchEnd:
     """Where the stable stretch of ``br`` (followed from a stable point with
-    ``stop_at_instability``) ends: a turn onto the mirror image before the first loss of
-    stability (the vertex refined, :func:`_refined_turn`), else that loss (pinpointed), else
-    the branch's stop reason with ``g_f`` None; the turns onto another sheet before the end
-    ``crossed``, their vertices refined."""
+    ``stop_at_instability``) ends: a turn before the first loss of stability (the vertex
+    refined, :func:`_refined_turn`), else that loss (pinpointed), else the branch's stop
+    reason with ``g_f`` None."""
     ev = next((e for e in br.events if e.destabilising), None)
     stable = br.points if ev is None else br.points[: ev.index + 1]
-    j = _mirror_turn(prob, stable)
-    crossed = []
-    for i in _turns(stable):
-        if j is not None and i >= j:
-            break
-        vertex, resolution = _refined_turn(prob, stable, i, _vertex_at(prob, stable, i))
-        crossed.append(StretchEnd(vertex, "turn", resolution))
-    if j is not None and (ev is None or j < ev.index):
-        vertex, resolution = _refined_turn(prob, stable, j, _vertex_at(prob, stable, j))
-        return StretchEnd(vertex, "turn", resolution, None, br, crossed)
+    turn = _turn(prob, stable)
+    if turn is not None and (ev is None or turn[0] < ev.index):
+        vertex, resolution = _refined_turn(prob, stable, *turn)
+        return StretchEnd(vertex, "turn", resolution, None, br)
     if ev is not None:
-        return StretchEnd(float(ev.p), ev.kind, math.nan, ev, br, crossed)
-    return StretchEnd(None, br.stop, math.nan, None, br, crossed)
+        return StretchEnd(float(ev.p), ev.kind, math.nan, ev, br)
+    return StretchEnd(None, br.stop, math.nan, None, br)
 
 
 def _stable_part(prob, end: StretchEnd):
@@ -266,7 +221,7 @@ def _stable_part(prob, end: StretchEnd):
     ``j - 1, j, j + 1``), not onto the mirror side."""
     pts = end.branch.points
     if end.kind == "turn":
-        j = _mirror_turn(prob, pts)
+        j = _turn(prob, pts, vertex=False)
         s = _arclength(prob, pts[j - 1 : j + 2])
         c2, c1, _ = np.polyfit(s, [q.p for q in pts[j - 1 : j + 2]], 2)
         before = c2 == 0 or s[1] <= -c1 / (2 * c2)
@@ -282,39 +237,18 @@ def _arclength(prob, pts):
     return np.array(s)
 
 
-def _turns(pts):
-    """The indices ``j`` of the extreme points where ``g_f`` turns along the points."""
-    d = np.diff([q.p for q in pts])
-    return [i for i in range(1, len(d)) if d[i - 1] * d[i] < 0]
-
-
-def _mirror_turn(prob, pts):
-    """The first turn along the points onto the branch's own mirror image (index of its
-    extreme point ``j``), or None: ``|x_j - M x_j| <= MIRROR_CHORDS (s_{j+1} - s_{j-1})`` and
-    ``|t_j + M t_j| < |t_j - M t_j|`` in the problem's arclength norm (the module's mirror
-    test). Without a mirror every turn is one."""
-    for j in _turns(pts):
-        if prob.mirror is None:
-            return j
-        x, t = np.asarray(pts[j].u), np.asarray(pts[j].tangent[:-1])
-        chord = _arclength(prob, pts[j - 1 : j + 2])[-1]
-        mt = prob.mirror(t)
-        if _norm(prob, x - prob.mirror(x)) <= MIRROR_CHORDS * chord and _norm(prob, t + mt) < _norm(
-            prob, t - mt
-        ):
-            return j
-    return None
-
-
-def _norm(prob, v):
-    return math.sqrt(max(prob.inner(v, v), 0.0))
-
-
-def _vertex_at(prob, pts, j):
-    """The vertex of the parabola ``g_f(s)`` through points ``j - 1, j, j + 1``."""
+def _turn(prob, pts, vertex=True):
+    """The first turn of ``g_f`` along the points (index ``j`` of the extreme point) and the
+    vertex of the parabola ``g_f(s)`` through points ``j - 1, j, j + 1``; None if none
+    (``vertex`` False: ``j`` alone)."""
+    p = np.array([q.p for q in pts])
+    d = np.diff(p)
+    j = next((i for i in range(1, len(d)) if d[i - 1] * d[i] < 0), None)
+    if j is None or not vertex:
+        return j
     s = _arclength(prob, pts[j - 1 : j + 2])
-    a, b, c = np.polyfit(s, [q.p for q in pts[j - 1 : j + 2]], 2)
-    return float(c - b * b / (4 * a)) if a != 0 else float(pts[j].p)
+    a, b, c = np.polyfit(s, p[j - 1 : j + 2], 2)
+    return j, float(c - b * b / (4 * a)) if a != 0 else float(p[j])
 
 
 def _vertex(s, g):
@@ -356,7 +290,7 @@ def _refined_turn(prob, pts, j, vertex):
         return vertex, math.nan
     pp = np.array([q.p for q in br.points])
     ss = _arclength(prob, br.points)
-    if len(pp) < 5 or not _turns(br.points):
+    if len(pp) < 5 or _turn(prob, br.points) is None:
         return vertex, math.nan
     v, err = _vertex(ss, pp)
     return (v, err) if math.isfinite(v) else (vertex, math.nan)

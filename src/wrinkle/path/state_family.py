@@ -150,18 +150,12 @@ def follow_state(prob, x, g, span, wavelength=None, pattern=None, keep=False):
         out.update(why=f"the stable state at {g:.6g} came back unstable where re-corrected")
         out["runtime_s"] = time.perf_counter() - t0
         return out
-    lo, hi = st.lowest, st.highest
+    lo, hi = st.low, st.high
     # named away from a turn: a state born at a pitchfork has a modulation growing from 0
     # there, and a stretch of 1e-3 of g_f (Fig 9's quintupling on level 3 at p = 5) is too
     # short for it to show at its middle (its troughs read 3+2 there)
     pts = st.points
-    at = (
-        pts[-1]
-        if st.low.kind == "turn"
-        else pts[0]
-        if st.high.kind == "turn"
-        else pts[len(pts) // 2]
-    )
+    at = pts[-1] if lo.kind == "turn" else pts[0] if hi.kind == "turn" else pts[len(pts) // 2]
     d, blocks = dents(prob, at.u, at.p, wavelength or prob.model.wavelength)
     out.update(
         found=True,
@@ -205,11 +199,11 @@ def kept_states(ds):
                 "g": g,
                 "g_f_from": float(ds.find_g_from[k]),
                 "g_f_to": float(ds.find_g_to[k]),
-                # why the search's stretch ends there (wrinkle.path.follow.KINDS: located;
-                # "step budget", "parameter limit", ...: its follow stopped first)
+                # why the search's stretch ends there ("stability lost", "restabilised": an
+                # end; "", "step budget", "parameter limit": its follow stopped first)
                 "search_ends": str(ds.find_ends[k].values).split(" / "),
-                # the search's continuation step at each end: the resolution of an end where
-                # its follow stopped first
+                # the search's continuation step at each end: its ends' resolution (its
+                # stretch is the last stable steps, not pinpointed ends)
                 "search_step_from": float(st[1] - st[0]) if len(st) > 1 else None,
                 "search_step_to": float(st[-1] - st[-2]) if len(st) > 1 else None,
                 "U": np.asarray(ds.find_state_u[k].values),
