@@ -348,6 +348,8 @@ STUDIES = {
     ),
 }
 STUDY_SCENE = "paper"
+#: the discretisation of the scene's explorations (16-node, level 3): the comparison column
+SCENE_EXPLORATIONS = "3p3"
 
 
 def study_dir(name: str, root: Path = ROOT) -> Path:
@@ -358,7 +360,8 @@ def gen_discretisation(root: Path) -> str:
     """The recorded discretisation study (:mod:`wrinkle.path.discretisation`): per candidate
     its family, degree, mesh, largest dofs and run time over the points and its worst
     ``|error| + reference bar``; the choice; per point and quantity the reference and the
-    errors of the chosen candidate and of the 16-node level 3 (``3p3``)."""
+    errors of the chosen candidate and of the scene's explorations' discretisation
+    (:data:`SCENE_EXPLORATIONS`)."""
     import numpy as np
     import xarray as xr
 
@@ -369,6 +372,7 @@ def gen_discretisation(root: Path) -> str:
     with xr.open_dataset(d / "discretisation.nc") as ds:
         ds = ds.load()
     chosen = pick["chosen"]
+    cands = [str(c) for c in ds.candidate.values]
     lines = [
         f"Target: relative error plus the reference's bar at most {pick['target']:g} at every "
         f"quantity of every point; reference family `{ds.attrs.get('reference', '')}`. Chosen: "
@@ -380,7 +384,7 @@ def gen_discretisation(root: Path) -> str:
     ]
     per = pick["per_candidate"]
     for c in sorted(per, key=lambda c: per[c]["cost_s"]):
-        j = list(ds.candidate.values).index(c)
+        j = cands.index(c)
         w = per[c]["worst"]
         cells = (
             f"**`{c}`**" if c == chosen else f"`{c}`",
@@ -393,7 +397,7 @@ def gen_discretisation(root: Path) -> str:
             "misses a quantity" if not math.isfinite(w) else f"{w:.1e}",
         )
         lines.append("| " + " | ".join(cells) + " |")
-    cols = [c for c in (chosen, "3p3") if c and c in ds.candidate.values]
+    cols = [c for c in (chosen, SCENE_EXPLORATIONS) if c and c in cands]
     lines += [
         "",
         "| point | quantity | reference `g_f` | bar (rel.) | "
@@ -408,7 +412,7 @@ def gen_discretisation(root: Path) -> str:
                 continue
             errs = []
             for c in cols:
-                e = float(ds.rel_error.values[i, list(ds.candidate.values).index(c), k])
+                e = float(ds.rel_error.values[i, cands.index(c), k])
                 errs.append(f"{e:+.1e}" if math.isfinite(e) else "another mode / absent")
             cells = (str(pt), str(q), f"{ref:.6f}", f"{ds.reference_error_bar.values[i, k]:.1e}")
             lines.append("| " + " | ".join(cells + tuple(errs)) + " |")
@@ -473,14 +477,26 @@ def record_study(name: str, root: Path = ROOT) -> Path:
             f"results/{STUDY_SCENE} has no finished {name} study: {', '.join(missing)} missing "
             f"(snakemake -c2 {name})"
         )
-    tmp = dst.with_name(f".{name}.tmp")
+
+    def fill(tmp):
+        for f in STUDIES[name]:
+            shutil.copy2(src / f, tmp / Path(f).name)
+
+    _replace_whole(dst, fill)
+    return dst
+
+
+def _replace_whole(dst: Path, fill):
+    """Replace the directory ``dst`` whole by what ``fill(tmp)`` writes into a fresh sibling
+    ``tmp``, renamed into place once complete: no half-written record."""
+    import shutil
+
+    tmp = dst.with_name(f".{dst.name}.tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
-    for f in STUDIES[name]:
-        shutil.copy2(src / f, tmp / Path(f).name)
+    fill(tmp)
     shutil.rmtree(dst, ignore_errors=True)
     tmp.rename(dst)
-    return dst
 
 
 GENERATORS = {
@@ -513,25 +529,25 @@ def record(scene: str, root: Path = ROOT) -> Path:
     missing = [f for f in RECORD_FILES if not (src / f).is_file()]
     if missing:
         raise DocsError(f"results/{scene} is not a finished run: {', '.join(missing)} missing")
-    tmp = dst.with_name(f".{scene}.tmp")
-    shutil.rmtree(tmp, ignore_errors=True)
-    (tmp / "figures").mkdir(parents=True)
-    for f in RECORD_FILES:
-        shutil.copy2(src / f, tmp / f)
-    for png in sorted((src / "figures").glob("*.png")):
-        shutil.copy2(png, tmp / "figures" / png.name)
-    (tmp / "README.md").write_text(
-        f"# Recorded run of the {scene} scene\n\n"
-        f"A finished run from a fresh clone, committed so that its figures and report can be\n"
-        f"read without running it (`wrinkle docs --record {scene}` refreshes it). Compare your\n"
-        f"own run with it: `python -m wrinkle.compare --report {RECORDED}/{scene} "
-        f"results/{scene}`.\n\n"
-        f"[Verification report](verification.md), [Table 2](table2.md), "
-        f"[error against run time](summary.md), [figures](figures/).\n\n"
-        f"<!-- run-cost:{scene} -->\n<!-- /run-cost:{scene} -->\n"
-    )
-    shutil.rmtree(dst, ignore_errors=True)
-    tmp.rename(dst)
+
+    def fill(tmp):
+        (tmp / "figures").mkdir()
+        for f in RECORD_FILES:
+            shutil.copy2(src / f, tmp / f)
+        for png in sorted((src / "figures").glob("*.png")):
+            shutil.copy2(png, tmp / "figures" / png.name)
+        (tmp / "README.md").write_text(
+            f"# Recorded run of the {scene} scene\n\n"
+            f"A finished run from a fresh clone, committed so that its figures and report can "
+            f"be\nread without running it (`wrinkle docs --record {scene}` refreshes it). "
+            f"Compare your\nown run with it: `python -m wrinkle.compare --report "
+            f"{RECORDED}/{scene} results/{scene}`.\n\n"
+            f"[Verification report](verification.md), [Table 2](table2.md), "
+            f"[error against run time](summary.md), [figures](figures/).\n\n"
+            f"<!-- run-cost:{scene} -->\n<!-- /run-cost:{scene} -->\n"
+        )
+
+    _replace_whole(dst, fill)
     return dst
 
 

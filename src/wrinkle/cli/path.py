@@ -27,6 +27,7 @@ from wrinkle.cli.core import (
 )
 from wrinkle.fe.families import FAMILIES, MEMBERS
 from wrinkle.options import option
+from wrinkle.path.discretisation import REFERENCE, TARGET
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
 
 
@@ -72,8 +73,8 @@ def cmd_accuracy_path(args):
         help="refinement-family studies (JSON of wrinkle convergence --members), at one or "
         "more points; one of them per point the reference family",
     ),
-    option("--reference", choices=tuple(FAMILIES), default="p6", help="the reference family"),
-    option("--target", "positive", default=1e-3, help="relative error bar to choose within"),
+    option("--reference", choices=tuple(FAMILIES), default=REFERENCE, help="the reference family"),
+    option("--target", "positive", default=TARGET, help="relative error bar to choose within"),
     option(
         "--bar-family",
         choices=tuple(FAMILIES),
