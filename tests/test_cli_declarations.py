@@ -46,19 +46,21 @@ def test_the_bilayer_options_are_declared_once():
 
 def test_the_path_stage_follows_in_g_f_with_the_one_step_policy():
     """The exploration, Fig 9's study and the state families build no continuation settings
-    of their own (``Params(``) and write no follow of a stable stretch of their own
-    (``stop_at_instability=``): both come from wrinkle.path.follow, so a follow's steps and
-    ends are one definition. (The search keeps its own follow of a stretch: its coarse
-    steps cross a turn of a branch that the state families stop at, which joins two stable
-    sheets at L = 6; docs/methods/multistability.md, Limits.)"""
+    of their own (``Params(``), and none of them or the search writes a follow of a stable
+    stretch of its own (``stop_at_instability=``): the steps and the ends of every follow in
+    ``g_f`` come from wrinkle.path.follow, one definition. (The search's own settings are
+    for its homotopies: the imperfect loading and the removal of the imperfection.)"""
     from pathlib import Path
 
     import wrinkle.path as path
 
     root = Path(path.__file__).parent
-    for name in ("explore.py", "state_family.py", "multistability.py"):
+    for name in ("explore.py", "state_family.py", "multistability.py", "search.py"):
         text = (root / name).read_text()
-        assert "Params(" not in text and "stop_at_instability=" not in text, name
+        assert "stop_at_instability=" not in text, name
+        assert name == "search.py" or "Params(" not in text, name
+    search = (root / "search.py").read_text()
+    assert "from wrinkle.path.follow import" in search and "def stable_stretch" not in search
 
 
 #: the longest body a verb's run function may have: parse, call the library, write

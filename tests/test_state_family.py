@@ -355,3 +355,35 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     assert rows[f"{rid}.to"].status == "unresolved" and rows[f"{rid}.stable"].status == "reproduced"
     find = {"shape": "dents every 5 at 2.5", "stable_pattern": "period-quintupling"}
     assert vm._family_range(st, find) == "; p family: 0.154900 +- 2e-04 to not extrapolated"
+
+
+def test_the_search_takes_the_sheet_past_a_turn_as_another_state(shifted_copy):
+    """The search follows its states with wrinkle.path.follow: the shifted wrinkle followed
+    from the middle of its stretch ends at its turn at B1 (its branch passes the pitchfork
+    onto the observable wrinkle) instead of joining the two. ``past_turns`` takes the sheet
+    beyond the turn as a candidate: against the observable state it is that state; with
+    nothing known it is a new state whose own stretch starts at the same turn and ends where
+    the exploration pinpoints the observable path's loss of stability (B2). Bounds: B1 as in
+    the test above (the turn's vertex at a nearly singular tangent); B2 1e-6 (pinpointed
+    both times, from other steps)."""
+    from wrinkle.path.search import Found, classify, corrected_nearest, past_turns
+
+    prob, ex, stable = shifted_copy
+    b1, b2 = (next(p for p in ex.points if p.label == lab).g_f for lab in ("B1", "B2"))
+    mid = stable[len(stable) // 2]
+    f = classify(prob, Found(shape="shifted", g=mid.p, x=mid.u), mid.u, [], (0.05, 0.3))
+    assert f.new and f.ends == ("turn", "bifurcation") and len(f.turns) == 1
+    tol = max(5e-6 * b1, 3 * f.turns[0].resolution)
+    assert abs(f.g_from - b1) <= tol
+    obs = {b.role: b.branch for b in ex.branches}["observable"]
+    path = [(p.p, p.u) for p in obs.points if p.stable]
+
+    def observable(g):
+        return [("observable", corrected_nearest(prob, path, g))]
+
+    (c,) = past_turns(prob, [f], observable, (0.05, 0.3))
+    assert c.g > f.g_from and not c.new and c.same_as == "observable"
+    (c,) = past_turns(prob, [f], lambda g: [], (0.05, 0.3))
+    assert c.new and c.negative == 0 and c.name == "sinusoidal" and c.method == "homotopy"
+    assert c.ends == ("turn", "bifurcation") and abs(c.g_from - b1) <= tol
+    assert c.g_to == pytest.approx(b2, rel=1e-6)

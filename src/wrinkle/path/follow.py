@@ -1,10 +1,9 @@
 """Following a branch in ``g_f``: the step settings of every follow of the path stage
 (:class:`Steps`, one policy over the exploration's growth span) and the one way a stable
 stretch is followed to its ends (:func:`follow_stable_stretch`, both ways:
-:func:`stable_stretch`), used by the exploration (the states a tie's other child meets) and
-the state families (a search's state on another discretisation). The multistability search
-keeps its own coarser follow: a turn is not always a mirror image (below), and the search's
-follow crosses it.
+:func:`stable_stretch`), used by the exploration (the states a tie's other child meets), the
+multistability search (its states' stable ranges; past a turn, :func:`beyond_turn`, another
+state) and the state families (a search's state on another discretisation).
 
 A stretch is followed in chunks of :data:`CHUNK_STEPS` continuation steps up to
 :data:`FOLLOW_STEPS`, with ``stop_at_instability``; it ends
@@ -19,8 +18,9 @@ A stretch is followed in chunks of :data:`CHUNK_STEPS` continuation steps up to
   Followed on, the branch would trace the mirror image's stretch as well: the chunks stop
   there. A turn can also join two different stable sheets of one branch: at Fig 9's
   L = 6 L_crw (level 4) a state stable over 0.154955-0.154981 turns at 0.154955 onto the
-  stable period-sextupling, stable to 0.1604; there the stretch of the state followed ends
-  at the turn, and the sheet beyond is another state;
+  stable period-sextupling, stable to 0.1604. Either way the stretch of the state followed
+  ends at the turn, and the sheet beyond is another state (the search classifies it:
+  :func:`wrinkle.path.search.past_turns`);
 - else where the follow stopped (the span's limit, the step budget, a failed step): no end.
 """
 
@@ -197,6 +197,23 @@ def nearest_stable(prob, x, g, steps: Steps):
         if q is not None and (best is None or abs(q.p - g) < abs(best.p - g)):
             best = q
     return best
+
+
+def beyond_turn(prob, end: StretchEnd):
+    """The stable point farthest past the turn that ends a followed stretch (``end``, kind
+    ``"turn"``) that the follow reached, along the contiguous stable points after the turn's
+    extreme point; None where there is none (or the end is no turn). The sheet it lies on is
+    another state: the followed state's mirror image, or another state of its branch."""
+    if end.kind != "turn":
+        return None
+    pts = end.branch.points
+    j = _turn(prob, pts, vertex=False)
+    past = None
+    for q in pts[j + 1 :]:
+        if not q.stable:
+            break
+        past = q
+    return past
 
 
 def stretch_end(prob, br) -> StretchEnd:

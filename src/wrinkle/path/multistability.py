@@ -23,6 +23,7 @@ from wrinkle.path.search import (
     dent_load,
     imperfection_search,
     load_imperfect,
+    past_turns,
     remove_imperfection,
 )
 
@@ -78,8 +79,9 @@ def multistability(
     there, competing stable states are sought at the same growth), ``"deflation"``
     (:func:`deflation_search` at the growths ``deflation_at``, fractions of that stretch
     from its start: 0.5 is ``g*``, above 1 beyond its end, along the observable branch),
-    or ``"both"`` (independently; :func:`cross_check` marks the states both found). Then the
-    nudging check of every new stable homotopy state: load the bilayer with that state's
+    or ``"both"`` (independently; :func:`cross_check` marks the states both found). The
+    sheets past the turns that end the new states' stretches are classified as further
+    candidates (:func:`past_turns`). Then the nudging check of every new stable homotopy state: load the bilayer with that state's
     imperfection at the sizes ``nudge_deltas`` in ascending order, up to the first that
     lands (removing the imperfection at ``g*`` returns the state: the loading ended in its
     basin)."""
@@ -169,10 +171,11 @@ def multistability(
             stats=out.deflation_cost,
         )
         out.deflation_runtime_s = time.perf_counter() - t_d
-        cross_check(prob, out.finds)
+    out.finds += past_turns(prob, out.finds, known_at, (g_start, g_end), on_path)
+    cross_check(prob, out.finds)  # (a no-op unless both methods ran)
     w_n = surface_deflection(prob, x_star, g_star)[1]
     for f in out.finds:
-        if not (f.new and f.negative == 0) or f.method != "homotopy":  # (needs the dents)
+        if not (f.new and f.negative == 0 and f.method == "homotopy" and f.dents_imposed):
             continue
         F = dent_load(prob, f.dents_imposed)
         w_t = surface_deflection(prob, f.x, f.g)[1]

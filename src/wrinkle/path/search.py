@@ -16,7 +16,9 @@ the deflection only through the wrinkle's own curvature). For each pattern the s
    compares the state with those already known (the observable path's, earlier finds and
    their mirror images, by the deflection from the flat state);
 4. follows every new stable state in ``g_f`` both ways (perfect bilayer) to the ends of its
-   stable stretch.
+   stable stretch (:func:`wrinkle.path.follow.stable_stretch`; an unstable one from the
+   stable point nearest it on its branch): pinpointed losses of stability, or turns of the
+   branch in ``g_f``, past which lies another state (:func:`past_turns`).
 
 A new stable state is an equilibrium of the perfect system (residual 1e-10), stable by the
 inertia and different from the observable path's state at the same growth: the natural loading
@@ -42,6 +44,7 @@ from wrinkle.continuation.engine import Params, continuation, solve_at
 from wrinkle.continuation.problem import Problem
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import surface_amplitude
+from wrinkle.path.follow import Steps, beyond_turn, nearest_stable, stable_stretch
 from wrinkle.path.patterns import (
     block_name,
     correlation,
@@ -144,6 +147,7 @@ class Found:
     also_found_by: str = ""  # the other method, where it found the same state too
     factorisations: int = 0  # of the deflated search that found it
     stretch_states: list = field(default_factory=list, repr=False)  # (g, x) on the stretch
+    turns: list = field(default_factory=list, repr=False)  # StretchEnds of kind "turn"
 
     @property
     def name(self):
@@ -221,58 +225,6 @@ def remove_imperfection(prob, F, delta0, g, x):
     return (None, float(ps.min())) if out is None else (out[0], None)
 
 
-def _growth_params(g_min, g_max, max_steps, ds=None, **kw):
-    """Continuation in ``g_f`` on ``[g_min, g_max]`` along a wrinkled branch."""
-    span = g_max - g_min
-    return Params(
-        ds=ds or 0.003 * span,
-        ds_max=0.02 * span,
-        ds_min=1e-12,
-        p_min=g_min,
-        p_max=g_max,
-        max_steps=max_steps,
-        **kw,
-    )
-
-
-def stable_stretch(prob: BilayerProblem, x, g, g_min, g_max, max_steps=60, ds=None):
-    """Follow a stable state of the perfect bilayer both ways in ``g_f`` until it loses
-    stability: ``(g_from, g_to, (end reason low, end reason high), [(g, x), ...])``."""
-    prm = _growth_params(g_min, g_max, max_steps, ds=ds, stop_at_instability=True)
-    lo = continuation(prob, x, g, prm, direction=-1.0)
-    hi = continuation(prob, x, g, prm, direction=1.0)
-    pts = [p for p in lo.points[::-1] if p.stable] + [p for p in hi.points[1:] if p.stable]
-    return (
-        min(p.p for p in pts),
-        max(p.p for p in pts),
-        (lo.stop, hi.stop),
-        pts,
-    )
-
-
-def restabilised(prob: BilayerProblem, x, g, g_min, g_max, max_steps=25):
-    """Follow an unstable state of the perfect bilayer both ways in ``g_f`` for
-    ``max_steps``; the first contiguous stretch of stable points (empty if none), in order of
-    ``g_f``. The stretch ends where the branch turns in ``g_f`` (a fold, or a supercritical
-    pitchfork passed through, as at B1, onto the mirror sheet: another state)."""
-    prm = _growth_params(g_min, g_max, max_steps, detect=False)
-    for direction in (1.0, -1.0):
-        try:
-            br = continuation(prob, x, g, prm, direction=direction)
-        except RuntimeError:
-            continue
-        run = []
-        for p in br.points:
-            turned = len(run) >= 2 and (p.p - run[-1].p) * (run[-1].p - run[-2].p) < 0
-            if p.stable and not turned:
-                run.append(p)
-            elif run:
-                break
-        if run:
-            return sorted(run, key=lambda p: p.p)
-    return []
-
-
 def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w_nat=None):
     """Fill ``f`` from a state ``x0`` of the perfect bilayer at ``f.g``: its inertia, dents and
     pattern, the known state it equals (``known``: ``(label, x)``, a new state is appended),
@@ -296,30 +248,60 @@ def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w
     f.new = not f.same_as
     if f.new:
         known.append((f.shape, x0))
+        steps = Steps(g_lo, g_hi)
         if f.negative == 0:
-            lo, hi, ends, pts = stable_stretch(prob, x0, g_star, g_lo, g_hi)
-            f.g_from, f.g_to, f.ends = lo, hi, ends
-            f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
-            f.stretch_states = [(p.p, p.u) for p in pts]
+            st = stable_stretch(prob, x0, g_star, steps)
             f.stable_pattern = f.name
         else:  # unstable at g*: does its branch restabilise nearby?
-            pts = restabilised(prob, x0, g_star, g_lo, g_hi)
-            mid = pts[len(pts) // 2] if pts else None
+            q = nearest_stable(prob, x0, g_star, steps)
+            st = None if q is None else stable_stretch(prob, q.u, q.p, steps)
+            mid = st.points[len(st.points) // 2] if st is not None and st.points else None
             if mid is not None and on_path is not None and on_path(mid.u, mid.p):
                 f.same_as = "observable (where its branch is stable)"
-                f.new, pts = False, []
-            if pts:
-                f.g_from, f.g_to = pts[0].p, pts[-1].p
-                f.ends = ("restabilised", "")
-                f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in pts]
-                f.stretch_states = [(p.p, p.u) for p in pts]
+                f.new, st = False, None
+            if mid is not None and st is not None:
                 f.stable_elsewhere = True
-                mid = pts[len(pts) // 2]
                 f.stable_pattern = block_name(dents(prob, mid.u, mid.p, wl)[1])
+        if st is not None and st.points:  # (the follow re-corrects its start: may be unstable)
+            f.g_from, f.g_to = st.g_from, st.g_to
+            f.ends = (st.low.kind, st.high.kind)
+            f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in st.points]
+            f.stretch_states = [(p.p, p.u) for p in st.points]
+            f.turns = [e for e in (st.low, st.high) if e.kind == "turn"]
     U = m.full_displacement(prob.to_u(x0))
     top = m.top_nodes()
     f.surface = (m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1])
     return f
+
+
+def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
+    """The states past the turns that end the new finds' stable stretches. A stretch ends
+    where its branch turns in ``g_f`` while stable (:mod:`wrinkle.path.follow`): the stable
+    sheet beyond is another state, the find's own mirror image, a known state (past B1, the
+    shifted wrinkle's branch turns onto the observable one) or a new state. Each is taken at
+    the farthest stable point the follow reached past the turn (growth ``g``) and classified
+    like any find (:func:`classify`: against ``known_at(g)``, the observable state first, and
+    the finds continued to ``g`` along their stretches, with their mirror images); a new one
+    is followed to its own ends. One level: a turn of such a state is an end of its stretch
+    only. Returns the new :class:`Found` (the method of the find whose turn it lies past,
+    shape ``"past the turn at g_f = ... of <its shape>"``, no dents imposed)."""
+    out = []
+    for f in [f for f in finds if f.new and f.turns]:
+        for end in f.turns:
+            q = beyond_turn(prob, end)
+            if q is None:
+                continue
+            g = float(q.p)
+            known = list(known_at(g))
+            for h in [*finds, *out]:
+                y = _state_at(prob, h, g)
+                if y is not None:
+                    known.append((h.shape, y))
+            w_nat = surface_deflection(prob, known[0][1], g)[1] if known else None
+            c = Found(shape=f"past the turn at g_f = {end.g_f:.6f} of {f.shape}", g=g, x=q.u)
+            c.method = f.method
+            out.append(classify(prob, c, q.u, known, g_range, on_path, w_nat))
+    return out
 
 
 def imperfection_search(

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wrinkle.path.follow import KINDS
 from wrinkle.path.patterns import PERIOD_NAMES, TIED, ties_of
 from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
@@ -547,8 +548,10 @@ def state_rows(w, st, mesh):
         )
         for i, (end, word_end) in enumerate((("from", "start"), ("to", "end"))):
             q = s[end]
-            step = s.get(f"search_step_{end}")
             reason = (s.get("search_ends") or ["stability lost"] * 2)[i]
+            # a located end (pinpointed, or a turn's vertex) has no step resolution; where
+            # the search's follow stopped first, its last step is the one-sided check's slack
+            step = None if reason in KINDS else s.get(f"search_step_{end}")
             row = family_value_row(
                 f"{rid}.{end}",
                 f"FE p family, {where}: the {word_end} of {what}'s stable stretch, against "
@@ -568,8 +571,10 @@ def state_rows(w, st, mesh):
     return rows
 
 
-#: why a search's stable stretch ends where its end is one (the others: its follow stopped)
-SEARCH_ENDS = ("stability lost", "restabilised")
+#: why a search's stable stretch ends where its end is one (the others: its follow stopped);
+#: "stability lost" and "restabilised": ends of the searches of earlier runs, which followed
+#: in coarse steps (resolution: the last step)
+SEARCH_ENDS = (*KINDS, "stability lost", "restabilised")
 
 
 def _state_status(s):
