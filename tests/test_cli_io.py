@@ -118,6 +118,9 @@ MULTI += ["--out", "x.nc"]
             "--kh",
         ),
         (MULTI + ["--layout", "0,4,8"], "--layout"),  # outside the 7-wavelength model
+        (MULTI + ["--discretisation", "wave7p5"], "--discretisation"),  # not in the catalogue
+        (MULTI + ["--discretisation", "wave6p5", "--degree", "4"], "--discretisation"),
+        (MULTI + ["--discretisation", "wave6p5", "--mesh", "3"], "--discretisation"),
         (MULTI + ["--layout", "0,x"], "--layout"),
         # files: refused before computing (unwritable or invalid --out, missing inputs)
         (["fe-width", "--mu-ratio", "10", "--growth-ratio", "1", "--out", "/sys/F.nc"], "--out"),
@@ -266,3 +269,28 @@ def test_verify_inputs_are_checked_per_path(tmp_path):
     assert preflight(ns) is None
     ns.inputs = [f"w={a},{tmp_path / 'b.nc'}"]
     assert "b.nc" in preflight(ns)
+
+
+def test_a_named_discretisation_is_its_mesh_and_degree(capsys):
+    """``--discretisation 3p4`` runs what ``--mesh 3 --degree 4`` runs (the same eigenvalue to
+    the last digit) and records its name; ``wave6p5`` (6 elements per wavelength, off the
+    ladder of mesh levels) records no ladder level."""
+    from wrinkle.fe.families import discretisation, identity
+
+    eig = ["fe-eigen", "--mu-ratio", "10", "--growth-ratio", "1", "--length", "12"]
+    eig += ["--depth", "40", "--modes", "1", "--json"]
+    runs = [
+        json.loads(run_cli(capsys, *eig, *extra)[1])
+        for extra in (["--discretisation", "3p4"], ["--mesh", "3", "--degree", "4"])
+    ]
+    assert runs[0]["modes"][0]["g_f"] == runs[1]["modes"][0]["g_f"]
+    assert runs[0]["discretisation"] == runs[1]["discretisation"] == "3p4"
+    assert (runs[0]["mesh_level"], runs[0]["element_degree"]) == (3, 4)
+    assert identity(3, 3) == {"discretisation": "3p3", "mesh_level": 3, "element_degree": 3}
+    assert identity(discretisation("wave8").level, 4)["discretisation"] == "3p4"  # canonical
+    assert identity(discretisation("wave6p5").level, 5) == {
+        "discretisation": "wave6p5",
+        "mesh_level": None,
+        "element_degree": 5,
+    }
+    assert identity(0, 6)["discretisation"] == "0p6"  # a ladder level outside the catalogue

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.bilayer import Bilayer
+from wrinkle.fe.families import MEMBERS, discretisation
 from wrinkle.options import QUANTITIES, converter, option
 
 log = logging.getLogger("wrinkle")
@@ -126,6 +127,22 @@ CONFIG = option("--config")
 WIDTH = option("--width-over-lcrw", "width_over_lcrw", required=True)
 DEPTH = option("--depth-over-lcrw", "depth_over_lcrw", default=30.0)
 MESH = option("--mesh", "mesh_level", default=None, help="mesh level 0-4")
+DEGREE = option(
+    "--degree",
+    "element_degree",
+    default=None,
+    help="FE element degree p (default 3, the 16-node element)",
+)
+DISCRETISATION = option(
+    "--discretisation",
+    choices=tuple(MEMBERS),
+    default=None,
+    help="a named discretisation (mesh and element degree) of the refinement families' "
+    "catalogue, e.g. 3p3 (16-node, level 3) or wave6p5 (p = 5, 6 elements per wavelength); "
+    "instead of --mesh / --degree",
+)
+#: how every FE verb names its discretisation: a mesh level and a degree, or a catalogue name
+FE_DISCRETISATION = (MESH, DEGREE, DISCRETISATION)
 WORKERS = option("--workers", "workers", default=2)
 MAX_DEPTH = option("--max-depth", "max_depth")
 MU_MIN = option("--mu-min", "mu_ratio")
@@ -331,11 +348,30 @@ def inconsistent(args) -> str | None:
             return "--member runs one member (its JSON on stdout): not with --out or --members"
     elif getattr(args, "seed", None) is not None:
         return "--seed: only with --member (a member's run)"
+    if getattr(args, "discretisation", None) is not None:
+        given = dict(next(o for o in VERBS[args.verb].options if o.flag == "--mesh").kw)
+        if args.mesh != given.get("default") or getattr(args, "degree", None) is not None:
+            return "--discretisation names the mesh and the degree: not with --mesh or --degree"
     for lo, hi in ORDERED:
         a, b = getattr(args, lo, None), getattr(args, hi, None)
         if a is not None and b is not None and not a < b:
             return f"--{lo.replace('_', '-')} ({a:g}) must be < --{hi.replace('_', '-')} ({b:g})"
     return None
+
+
+def fe_discretisation(args, default_level=None):
+    """``(mesh level, element degree)`` of an FE verb: ``--discretisation``'s catalogue member
+    (its :class:`~wrinkle.fe.mesh.MeshLevel` and degree), else ``--mesh`` (``default_level``
+    where None, the library's default where that is None too) and ``--degree`` (3 where
+    None)."""
+    from wrinkle.fe.element import DEFAULT_DEGREE
+    from wrinkle.fe.mesh import DEFAULT_LEVEL
+
+    if getattr(args, "discretisation", None) is not None:
+        m = discretisation(args.discretisation)
+        return m.level, m.degree
+    level = args.mesh if args.mesh is not None else default_level
+    return (DEFAULT_LEVEL if level is None else level), (args.degree or DEFAULT_DEGREE)
 
 
 def parse(argv=None):

@@ -8,7 +8,10 @@ import time
 from wrinkle.cli.core import (
     BILAYER,
     CONFIG,
+    DEGREE,
     DEPTH,
+    DISCRETISATION,
+    FE_DISCRETISATION,
     LEVELS,
     MESH,
     NU,
@@ -19,6 +22,7 @@ from wrinkle.cli.core import (
     PAPER_VALUES,
     _config_arg,
     _save,
+    fe_discretisation,
     verb,
 )
 from wrinkle.options import option
@@ -31,32 +35,27 @@ from wrinkle.options import option
     option("--length", "length", required=True, help="L/h_f"),
     option("--depth", "depth", required=True, help="h_s/h_f"),
     option("--modes", "modes", default=5),
-    MESH,
+    *FE_DISCRETISATION,
 )
 def cmd_fe_eigen(args):
     from wrinkle.fe.eigen import fe_eigen
 
-    return fe_eigen(
-        args.bilayer,
-        args.length,
-        args.depth,
-        args.modes,
-        args.mesh,
-    )
+    level, degree = fe_discretisation(args)
+    return fe_eigen(args.bilayer, args.length, args.depth, args.modes, level, degree=degree)
 
 
 @verb(
     "fe-width",
     "FE width minimisation: L_crw and the critical state",
     BILAYER,
-    MESH,
+    *FE_DISCRETISATION,
     OUT_OPTIONAL,
     CONFIG,
 )
 def cmd_fe_width(args):
     from wrinkle.fe import studies
 
-    ds = studies.fe_width_point(args.bilayer, args.mesh)
+    ds = studies.fe_width_point(args.bilayer, *fe_discretisation(args))
     if args.out:
         _save(ds, args)
     out = {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu}
@@ -72,6 +71,8 @@ def cmd_fe_width(args):
     NU,
     DEPTH,
     MESH.but(help=None),
+    DEGREE,
+    DISCRETISATION,
     OUT_MD,
     OUT_NC,
     CONFIG,
@@ -84,13 +85,15 @@ def cmd_table2(args):
     pv = load_paper_values(args.paper_values)
     paper = pv["table2"]
     t = time.perf_counter()
+    level, degree = fe_discretisation(args)
     ds = studies.table2(
         2.5,
         [r["growth_ratio"] for r in paper],
         [r["L_over_hf"] for r in paper],
         args.nu,
-        args.mesh,
+        level,
         depth_over_lcrw=args.depth_over_lcrw,
+        degree=degree,
     )
     io.write_dataset(ds, args.out_nc, config=_config_arg(args), runtime_s=time.perf_counter() - t)
     io.write_text(table2_markdown(ds, paper), args.out_md)
@@ -101,9 +104,9 @@ def table2_markdown(ds, paper_rows):
     lines = [
         "# Table 2: first five flat-path bifurcation points (mu_f/mu_s = 2.5)",
         "",
-        "FE (16-node, default mesh) beside the paper, on our width L = 4 L_crw (L_crw from our "
-        "exact local minimum) and on the paper's width; `exact` is the finite-depth Stroh value "
-        "of the same finite model (depth 30 L_crw).",
+        f"FE (discretisation {ds.attrs['discretisation']}) beside the paper, on our width "
+        "L = 4 L_crw (L_crw from our exact local minimum) and on the paper's width; `exact` is "
+        "the finite-depth Stroh value of the same finite model (depth 30 L_crw).",
         "",
         "| g_s/g_f | width | L/h_f | | g_f,cr | eps_f,cr | eps_s,cr | waves (1st..5th) |",
         "|---|---|---|---|---|---|---|---|",

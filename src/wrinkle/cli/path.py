@@ -11,7 +11,9 @@ import numpy as np
 from wrinkle.cli.core import (
     BILAYER,
     CONFIG,
+    DEGREE,
     DEPTH,
+    DISCRETISATION,
     LEVELS,
     MAX_DEPTH,
     MESH,
@@ -22,10 +24,11 @@ from wrinkle.cli.core import (
     _config_arg,
     _save,
     dent_layout,
+    fe_discretisation,
     log,
     verb,
 )
-from wrinkle.fe.families import FAMILIES, MEMBERS
+from wrinkle.fe.families import FAMILIES, MEMBERS, identity_attrs
 from wrinkle.options import option
 from wrinkle.path.discretisation import REFERENCE, TARGET
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
@@ -126,18 +129,13 @@ def _member_runs(paths, flag="--members"):
 
 
 def _exploration_problem(args):
-    """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` / ``--depth-over-lcrw``
-    / ``--mesh`` (default level if None), L_crw from the exact local minimum."""
-    from wrinkle.fe.element import DEFAULT_DEGREE
-    from wrinkle.fe.mesh import DEFAULT_LEVEL
+    """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` /
+    ``--depth-over-lcrw`` and the discretisation (:func:`~wrinkle.cli.core.fe_discretisation`),
+    L_crw from the exact local minimum."""
     from wrinkle.path.bilayer import exploration_problem
 
     return exploration_problem(
-        args.bilayer,
-        args.width_over_lcrw,
-        args.depth_over_lcrw,
-        DEFAULT_LEVEL if args.mesh is None else args.mesh,
-        getattr(args, "degree", None) or DEFAULT_DEGREE,
+        args.bilayer, args.width_over_lcrw, args.depth_over_lcrw, *fe_discretisation(args)
     )
 
 
@@ -172,6 +170,8 @@ def _check_layouts(args):
     WIDTH,
     DEPTH,
     MESH.but(default=2, help=None),
+    DEGREE,
+    DISCRETISATION,
     option(
         "--blocks",
         "block",
@@ -222,7 +222,7 @@ def cmd_multistability(args):
     t = time.perf_counter()
     res = multistability(prob, *growth_span(loc.g_f), **_search_settings(args))
     ds = multistability_dataset(res, prob)
-    ds.attrs.update(mesh_level=model.level, L_crw=Lcrw)
+    ds.attrs.update(**identity_attrs(model.level, model.degree), L_crw=Lcrw)
     _save(ds, args, runtime_s=time.perf_counter() - t)
     return multistability_summary(res, time.perf_counter() - t)
 
@@ -338,12 +338,8 @@ def cmd_convergence(args):
     WIDTH,
     DEPTH,
     MESH.but(help=None),
-    option(
-        "--degree",
-        "element_degree",
-        default=None,
-        help="FE element degree p (default 3, the 16-node element)",
-    ),
+    DEGREE,
+    DISCRETISATION,
     MAX_DEPTH.but(default=6, help="bifurcation points to switch at"),
     option(
         "--no-crease-pathway",
@@ -376,9 +372,7 @@ def cmd_path(args):
         crease_pathway=not args.no_crease_pathway,
     )
     ds = exploration_dataset(ex, prob)
-    ds.attrs.update(
-        mesh_level=model.level, element_degree=model.degree, L_crw=Lcrw, g_f_cr_exact=loc.g_f
-    )
+    ds.attrs.update(**identity_attrs(model.level, model.degree), L_crw=Lcrw, g_f_cr_exact=loc.g_f)
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
     log_exploration(ex)
     return exploration_summary(ex, model, Lcrw)

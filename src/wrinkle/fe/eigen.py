@@ -54,6 +54,7 @@ import numpy as np
 
 from wrinkle.analytic.finite_depth import flat_path_spectrum
 from wrinkle.bilayer import Bilayer
+from wrinkle.fe.element import DEFAULT_DEGREE
 from wrinkle.fe.linalg import factorise
 from wrinkle.fe.model import BilayerModel
 from wrinkle.prestate import nominal_strain
@@ -448,8 +449,9 @@ def flat_bifurcations(model: BilayerModel, count=5, check=True):
     return modes
 
 
-def fe_eigen(bilayer: Bilayer, length, depth, modes=5, level=None, wavelength=None):
-    """CLI-level driver: model, first ``modes`` flat-path points, dofs and run time."""
+def fe_eigen(bilayer: Bilayer, length, depth, modes=5, level=None, wavelength=None, degree=None):
+    """CLI-level driver: model (mesh ``level``, element ``degree``; None: the defaults), its
+    first ``modes`` flat-path points, the discretisation, dofs and run time."""
     from wrinkle.analytic.critical import local_minimum
     from wrinkle.fe.mesh import DEFAULT_LEVEL
 
@@ -459,7 +461,12 @@ def fe_eigen(bilayer: Bilayer, length, depth, modes=5, level=None, wavelength=No
         wavelength = 2 * math.pi / loc.kh if loc is not None else length / 4
         wavelength = min(wavelength, length)
     model = BilayerModel(
-        bilayer, length, depth, wavelength, DEFAULT_LEVEL if level is None else level
+        bilayer,
+        length,
+        depth,
+        wavelength,
+        DEFAULT_LEVEL if level is None else level,
+        degree=degree or DEFAULT_DEGREE,
     )
     pts = flat_bifurcations(model, modes)
     return {
@@ -469,6 +476,7 @@ def fe_eigen(bilayer: Bilayer, length, depth, modes=5, level=None, wavelength=No
         "length": length,
         "depth": depth,
         "modes": [p.to_dict() for p in pts],
+        **model.identity,
         "dofs": model.ndof,
         "elements": len(model.mesh.conn),
         "runtime_s": time.perf_counter() - t0,

@@ -126,3 +126,35 @@ def _members_by_label():
 #: another refinement parameter), and :data:`CANONICAL` label per label: one run of a
 #: discretisation at a point serves every family that has it
 MEMBERS, CANONICAL = _members_by_label()
+
+
+def discretisation(name) -> Member:
+    """The catalogue's discretisation ``name`` (a member label, e.g. ``3p3``, ``wave6p5``);
+    a one-line refusal for an unknown one."""
+    try:
+        return MEMBERS[name]
+    except KeyError:
+        raise ValueError(
+            f"--discretisation: unknown discretisation {name!r} (known: {', '.join(MEMBERS)})"
+        ) from None
+
+
+def identity(level, degree) -> dict:
+    """How datasets and summaries name a discretisation (mesh ``level``: a ladder level
+    ``k`` of :data:`~wrinkle.fe.mesh.LEVELS` or a :class:`~wrinkle.fe.mesh.MeshLevel`, element
+    ``degree``): ``discretisation``, the catalogue's label for this mesh and degree (its
+    canonical one: ``wave8`` is ``3p4``), else ``<k>p<degree>`` for a ladder level, else
+    ``""``; ``mesh_level``, the ladder level ``k`` or None for a mesh off the ladder (as
+    ``wave6p5``'s 6 elements per wavelength); ``element_degree``."""
+    lv = LEVELS[level] if isinstance(level, int) else level
+    k = level if isinstance(level, int) else next((j for j, v in LEVELS.items() if v == lv), None)
+    label = next((k for k, m in MEMBERS.items() if (m.level, m.degree) == (lv, degree)), "")
+    label = CANONICAL.get(label, label)
+    if not label and k is not None:
+        label = f"{k}p{degree}"
+    return {"discretisation": label, "mesh_level": k, "element_degree": int(degree)}
+
+
+def identity_attrs(level, degree) -> dict:
+    """:func:`identity` for netCDF attributes: ``mesh_level`` left out where it is None."""
+    return {k: v for k, v in identity(level, degree).items() if v is not None}

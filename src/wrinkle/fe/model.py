@@ -18,6 +18,7 @@ import scipy.sparse as sp
 
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.element import DEFAULT_DEGREE, check_degree, reference_element
+from wrinkle.fe.families import identity
 from wrinkle.fe.kernels import element_blocks, element_dr_dg, scatter_add, scatter_vec
 from wrinkle.fe.mesh import DEFAULT_LEVEL, bilayer_mesh
 from wrinkle.material import lame_lambda
@@ -59,6 +60,12 @@ class BilayerModel:
         self.el_dofs = num[m.conn].reshape(len(m.conn), 2 * m.conn.shape[1])
         self.X = X
         self._pattern()
+
+    @property
+    def identity(self) -> dict:
+        """The discretisation's name, ladder level and degree
+        (:func:`wrinkle.fe.families.identity`)."""
+        return identity(self.level, self.degree)
 
     @property
     def mu_ratio(self):

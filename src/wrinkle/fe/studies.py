@@ -12,16 +12,21 @@ from wrinkle.bilayer import Bilayer
 from wrinkle.datasets import (
     variable,
 )
+from wrinkle.fe.element import DEFAULT_DEGREE
+from wrinkle.fe.families import identity_attrs
+from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.prestate import nominal_strain
 
 
 # --- FE stage --------------------------------------------------------------------------------
-def fe_width_point(bilayer: Bilayer, level=None) -> xr.Dataset:
-    """One FE width-minimisation result (a Fig 3 triangle or Fig 4 square)."""
-    from wrinkle.fe.mesh import DEFAULT_LEVEL
+def fe_width_point(bilayer: Bilayer, level=None, degree=None) -> xr.Dataset:
+    """One FE width-minimisation result (a Fig 3 triangle or Fig 4 square) on mesh
+    ``level`` with elements of ``degree`` (None: the defaults)."""
     from wrinkle.fe.width import fe_width
 
-    r = fe_width(bilayer, DEFAULT_LEVEL if level is None else level)
+    r = fe_width(
+        bilayer, DEFAULT_LEVEL if level is None else level, degree=degree or DEFAULT_DEGREE
+    )
     names = {
         "L_crw_over_hf": "FE critical wavelength (minimising width / 1 wave)",
         "L_crw_error": "error bound of the minimiser: stencils h and 2h + rounding (fe.width)",
@@ -40,7 +45,8 @@ def fe_width_point(bilayer: Bilayer, level=None) -> xr.Dataset:
         mu_ratio=bilayer.mu_ratio,
         growth_ratio=bilayer.growth_ratio,
         nu=bilayer.nu,
-        level=int(r["level"]),
+        **{k: r[k] for k in ("discretisation", "element_degree")},
+        **({"level": r["mesh_level"]} if r["mesh_level"] is not None else {}),
         dofs=int(r["dofs"]),
         evaluations=r["evaluations"],
         runtime_s=r["runtime_s"],
@@ -49,10 +55,10 @@ def fe_width_point(bilayer: Bilayer, level=None) -> xr.Dataset:
     return ds
 
 
-def _flat_path_points(bilayer: Bilayer, L, depth, count, level):
+def _flat_path_points(bilayer: Bilayer, L, depth, count, level, degree=None):
     from wrinkle.fe.eigen import fe_eigen
 
-    out = fe_eigen(bilayer, L, depth, count, level)
+    out = fe_eigen(bilayer, L, depth, count, level, degree=degree)
     m = out["modes"]
     return (
         [x["g_f"] for x in m],
@@ -64,7 +70,14 @@ def _flat_path_points(bilayer: Bilayer, L, depth, count, level):
 
 
 def table2(
-    mu_ratio, growth_ratios, paper_widths, nu=0.49, level=None, count=5, depth_over_lcrw=30.0
+    mu_ratio,
+    growth_ratios,
+    paper_widths,
+    nu=0.49,
+    level=None,
+    count=5,
+    depth_over_lcrw=30.0,
+    degree=None,
 ):
     """Table 2: the first ``count`` flat-path bifurcation points of the FE model of width
     ``L = 4 L_crw`` (``L_crw = 2 pi / kh`` of our exact local minimum) and depth
@@ -86,7 +99,7 @@ def table2(
         l_crw.append(2 * np.pi / loc.kh)
         for w, L in (("ours", 4 * l_crw[-1]), ("paper", float(paper_widths[i]))):
             g, gr, wv, t, nd = _flat_path_points(
-                Bilayer(mu_ratio, rg, nu), L, depth_over_lcrw * L / 4, count, level
+                Bilayer(mu_ratio, rg, nu), L, depth_over_lcrw * L / 4, count, level, degree
             )
             out[w]["g"][i], out[w]["gr"][i], out[w]["waves"][i] = g, gr, wv
             rt[w].append(t)
@@ -137,6 +150,7 @@ def table2(
         mu_ratio=float(mu_ratio),
         nu=float(nu),
         depth_over_lcrw=float(depth_over_lcrw),
+        **identity_attrs(DEFAULT_LEVEL if level is None else level, degree or DEFAULT_DEGREE),
         title="Table 2: flat-path bifurcation points",
     )
     return ds

@@ -32,6 +32,8 @@ from wrinkle.analytic.critical import sinusoidal_minimum
 from wrinkle.analytic.finite_depth import modal_growths
 from wrinkle.bilayer import Bilayer
 from wrinkle.fe.eigen import bracket_root
+from wrinkle.fe.element import DEFAULT_DEGREE
+from wrinkle.fe.families import identity
 from wrinkle.fe.mesh import DEFAULT_LEVEL
 from wrinkle.fe.model import BilayerModel
 from wrinkle.prestate import nominal_strain
@@ -44,18 +46,18 @@ class WidthError(RuntimeError):
     pass
 
 
-def one_wave_root(bilayer: Bilayer, L, level=DEFAULT_LEVEL):
+def one_wave_root(bilayer: Bilayer, L, level=DEFAULT_LEVEL, degree=DEFAULT_DEGREE):
     """The located one-wave flat-path point of a width-``L`` model (:class:`FlatRoot`), the
-    exact finite-model value and the model's dofs."""
+    exact finite-model value and the model's dofs (mesh ``level``, element ``degree``)."""
     depth = DEPTH_PER_WIDTH * L
-    model = BilayerModel(bilayer, L, depth, L, level)
+    model = BilayerModel(bilayer, L, depth, L, level, degree=degree)
     g_ref = modal_growths(2, L, depth, bilayer)[0]
     return bracket_root(model, 2, g_ref), g_ref, model.ndof
 
 
-def one_wave_growth(bilayer: Bilayer, L, level=DEFAULT_LEVEL):
+def one_wave_growth(bilayer: Bilayer, L, level=DEFAULT_LEVEL, degree=DEFAULT_DEGREE):
     """FE bifurcation growth of the one-wave mode of a width-``L`` model."""
-    root, g_ref, ndof = one_wave_root(bilayer, L, level)
+    root, g_ref, ndof = one_wave_root(bilayer, L, level, degree)
     return root.g, g_ref, ndof
 
 
@@ -109,14 +111,19 @@ def stencil_minimiser(f, x0, h, recentre=2):
     return x0 * (1 + fine), x0 * (abs(fine - coarse) + noise_fine)
 
 
-def fe_width(bilayer: Bilayer, level=DEFAULT_LEVEL, xatol=1e-3):
+def fe_width(bilayer: Bilayer, level=DEFAULT_LEVEL, xatol=1e-3, degree=DEFAULT_DEGREE):
+    """``L_crw``: the width ``L`` of a one-wave model (depth ``DEPTH_PER_WIDTH L``) that
+    minimises its one-wave flat-path growth ``g_f(L)`` (bounded Brent on ``[0.85, 1.2]`` of
+    the exact ``L_crw``, to ``xatol``, then :func:`stencil_minimiser`), on mesh ``level``
+    with elements of ``degree``; the summary with the discretisation's
+    :func:`~wrinkle.fe.families.identity`."""
     t0 = time.perf_counter()
     loc, L0 = sinusoidal_minimum(bilayer, "width minimisation")
     cache = {}
 
     def f(s):
         if s not in cache:
-            cache[s] = one_wave_root(bilayer, s * L0, level)
+            cache[s] = one_wave_root(bilayer, s * L0, level, degree)
         return cache[s][0].g
 
     def g_and_noise(s):
@@ -125,7 +132,7 @@ def fe_width(bilayer: Bilayer, level=DEFAULT_LEVEL, xatol=1e-3):
 
     res = minimize_scalar(f, bounds=(0.85, 1.2), method="bounded", options={"xatol": xatol})
     s_cr, s_err = stencil_minimiser(g_and_noise, res.x, STENCIL_STEP)
-    root, g_ref, ndof = one_wave_root(bilayer, s_cr * L0, level)
+    root, g_ref, ndof = one_wave_root(bilayer, s_cr * L0, level, degree)
     g = root.g
     return {
         "mu_ratio": bilayer.mu_ratio,
@@ -142,6 +149,6 @@ def fe_width(bilayer: Bilayer, level=DEFAULT_LEVEL, xatol=1e-3):
         "g_f_cr_exact": loc.g_f,
         "evaluations": len(cache) + 1,
         "dofs": ndof,
-        "level": level,
+        **identity(level, degree),
         "runtime_s": time.perf_counter() - t0,
     }

@@ -37,7 +37,8 @@ def exploration_summary(ex: Exploration, model, L_crw) -> dict:
     """The JSON summary of ``wrinkle path``: every bifurcation point
     (:meth:`~wrinkle.path.explore.BifurcationRecord.to_dict`), the near-ties, the observable
     path's intervals, why and whether it reached the crease, every branch of the tree, and
-    the discretisation (``dofs``, ``mesh_level``, ``element_degree``) with ``L_crw_over_hf``."""
+    the discretisation (``dofs`` and :attr:`~wrinkle.fe.model.BilayerModel.identity`:
+    ``discretisation``, ``mesh_level``, ``element_degree``) with ``L_crw_over_hf``."""
     return {
         "bifurcation_points": [r.to_dict() for r in ex.points],
         "ties": [t.to_dict() for t in ex.ties],
@@ -59,8 +60,7 @@ def exploration_summary(ex: Exploration, model, L_crw) -> dict:
             for b in ex.branches
         ],
         "dofs": model.ndof,
-        "mesh_level": model.level,
-        "element_degree": model.degree,
+        **model.identity,
         "L_crw_over_hf": L_crw,
         "runtime_s": ex.runtime_s,
     }

@@ -73,18 +73,17 @@ def multistability(
     deflation_at=(0.5, 1.25),
     deflation_modes=4,
 ):
-    """Observable path, then the search for stable states off it by ``method``:
-    ``"homotopy"`` (:func:`imperfection_search` of ``blocks``, ``layouts`` at ``g*`` = the
-    middle of the last stable stretch of the observable path: the natural pattern is stable
-    there, competing stable states are sought at the same growth), ``"deflation"``
-    (:func:`deflation_search` at the growths ``deflation_at``, fractions of that stretch
-    from its start: 0.5 is ``g*``, above 1 beyond its end, along the observable branch),
-    or ``"both"`` (independently; :func:`cross_check` marks the states both found). The
-    sheets past the turns that end the new states' stretches are classified as further
-    candidates (:func:`past_turns`). Then the nudging check of every new stable homotopy state: load the bilayer with that state's
-    imperfection at the sizes ``nudge_deltas`` in ascending order, up to the first that
-    lands (removing the imperfection at ``g*`` returns the state: the loading ended in its
-    basin)."""
+    """Observable path, then the search for stable states off it by ``method``: ``"homotopy"``
+    (:func:`imperfection_search` of ``blocks``, ``layouts`` at ``g*`` = the middle of the last
+    stable stretch of the observable path: the natural pattern is stable there, competing stable
+    states are sought at the same growth), ``"deflation"`` (:func:`deflation_search` at the
+    growths ``deflation_at``, fractions of that stretch from its start: 0.5 is ``g*``, above 1
+    beyond its end, along the observable branch), or ``"both"`` (independently;
+    :func:`cross_check` marks the states both found). The sheets past the turns that end the new
+    states' stretches are classified as further candidates (:func:`past_turns`). Then the
+    nudging check of every new stable homotopy state: load the bilayer with that state's
+    imperfection at the sizes ``nudge_deltas`` in ascending order, up to the first that lands
+    (removing the imperfection at ``g*`` returns the state: the loading ended in its basin)."""
 
     t0 = time.perf_counter()
     # imperfect systems are loaded from well below the first bifurcation point
