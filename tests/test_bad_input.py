@@ -47,7 +47,7 @@ def _required(verb, sp, tmp):
             continue
         if a.dest in cli.core.OUTPUT_ARGS:
             val = [str(tmp / f"out_{a.dest}")]
-        elif a.dest in cli.core.INPUT_FILE_ARGS or a.dest == "inputs":
+        elif a.dest in cli.core.INPUT_FILE_ARGS or a.dest in cli.core.INPUT_LIST_ARGS:
             val = ["k=" + str(data)] if verb == "verify" else [str(data)]
         elif a.dest == "benchmarks":
             val = [str(tmp)]

@@ -93,13 +93,22 @@ def _search_commands(overlay, tmp_path, verb="multistability", targets=()):
 def test_fig9s_families_do_not_enter_its_searches(tmp_path):
     # the families at Fig 9's widths are jobs of their own: setting them (or the checks on
     # other meshes) must not change the searches' commands, so not rerun their 30 min
-    base = _search_commands("scene: paper\n", tmp_path)
-    assert len(base) == 3  # the 3 searches (their repeats on level 3 are on demand)
+    verbs = "multistability(?:-part|-merge)?"
+    base = _search_commands("scene: paper\n", tmp_path, verbs)
+    # the 3 searches (their repeats on level 3 are on demand), each in parts: the
+    # exploration, one part per dent layout (3 at L = 5, 4 at 6, 5 at 7 with the paper's
+    # 4 + 3 layout) and one for the deflated searches, and their merge
+    assert sum("--part explore " in c for c in base) == 3
+    assert sum("multistability-merge " in c for c in base) == 3
+    assert sum("--part homotopy-" in c for c in base) == 12
+    assert sum("--part deflation " in c for c in base) == 3 and len(base) == 21
     other = "scene: paper\nmultistability:\n  families: []\n  check_meshes: []\n"
-    assert _search_commands(other, tmp_path) == base
+    assert _search_commands(other, tmp_path, verbs) == base
     on_demand = (ROOT / "config/scenes/paper-on-demand.yaml").read_text()
-    more = _search_commands(on_demand, tmp_path)
-    assert len(more) == 8 and set(base) < set(more)  # + 3 deflated and 2 aimed repeats
+    more = _search_commands(on_demand, tmp_path, verbs)
+    # + 3 deflated and 2 aimed repeats, one job each
+    assert len(more) == 26 and set(base) < set(more)
+    assert sum(c.startswith("wrinkle multistability --") for c in more) == 5
 
 
 def test_fig9s_search_states_are_followed_on_the_p_family_on_demand(tmp_path):

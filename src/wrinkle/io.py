@@ -15,6 +15,7 @@ import contextlib
 import datetime as _dt
 import json
 import os
+import pickle
 import subprocess
 import tempfile
 from pathlib import Path
@@ -150,3 +151,31 @@ def load_summary(p) -> dict:
         return json.loads(t[t.index("{") :])
     except (OSError, ValueError) as exc:
         raise ValueError(f"{p}: not a readable run summary ({exc})") from None
+
+
+def write_pickle(obj, path, kind: str, key: dict) -> Path:
+    """Write an intermediate result of one workflow run atomically: ``obj`` with its
+    ``kind`` and the ``key`` of the problem it belongs to (:func:`load_pickle` checks both).
+    Only for files this code wrote in the same run (a pickle runs code when loaded)."""
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            pickle.dump({"kind": kind, "key": key, "value": obj}, fh, protocol=5)
+    return Path(path)
+
+
+def load_pickle(path, kind: str, key: dict, flag: str):
+    """The object :func:`write_pickle` wrote to ``path``; a file of another kind, or of
+    another problem than ``key``, raises ValueError naming ``flag`` and the first field that
+    differs."""
+    try:
+        with open(path, "rb") as fh:
+            d = pickle.load(fh)
+    except (OSError, pickle.UnpicklingError, EOFError) as exc:
+        raise ValueError(f"{flag}: {path}: not readable ({exc})") from None
+    if not isinstance(d, dict) or d.get("kind") != kind:
+        got = d.get("kind") if isinstance(d, dict) else type(d).__name__
+        raise ValueError(f"{flag}: {path}: a {got!r}, not a {kind!r}")
+    for k, v in key.items():
+        if d["key"].get(k) != v:
+            raise ValueError(f"{flag}: {path}: computed for {k} = {d['key'].get(k)!r}, not {v!r}")
+    return d["value"]

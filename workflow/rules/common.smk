@@ -238,6 +238,39 @@ MULTI_RUN = {
 }
 
 
+def search_layouts(w):
+    """The further dent layouts of the search at width ``w`` (its config entries)."""
+    return [lay["dents"] for lay in MULTI.get("layouts", []) if num(lay["width"]) == w]
+
+
+def search_part_names(w):
+    """The parts of the search at width ``w``: one per dent layout, one for deflation."""
+    from wrinkle.path.multistability import search_parts
+
+    return search_parts(float(w), MULTI["blocks"], search_layouts(w), MULTI["method"])
+
+
+def search_options(wc):
+    """The options every part of the search at width ``wc.w`` and their merge share (the
+    width itself aside)."""
+    m = MULTI_RUN
+    return " ".join(
+        [
+            f"--mu-ratio {num(m['mu_ratio'])} --growth-ratio {num(m['growth_ratio'])}",
+            f"--nu {config['nu']} --mesh {m['mesh']}",
+            "--blocks " + " ".join(num(b) for b in m["blocks"]),
+            *(
+                "--layout " + ",".join(num(x) for x in lay)
+                for lay in search_layouts(wc.w)
+            ),
+            f"--method {m['method']}",
+            "--deflation-at " + " ".join(num(t) for t in m["deflation_at"]),
+            f"--deflation-modes {m['deflation_modes']} --delta {num(m['delta'])}",
+            "--nudge " + " ".join(num(d) for d in m["nudge"]),
+        ]
+    )
+
+
 def multistability_search_check_files():
     """Fig 9 searches repeated on another mesh for some dent spacings (rule below), for the
     scene's Fig 9 widths only (a scene without Fig 9 runs none)."""

@@ -234,7 +234,59 @@ rule accuracy_path:
         "wrinkle plot accuracy-path {input} --stem {params.stem} > {log} 2>&1"
 
 
+# Fig 9's search at one width, in parts spread over jobs: the exploration (the observable
+# path and g*), one job per dent layout of the homotopy and one for the deflated searches,
+# merged into what one `wrinkle multistability` job writes (wrinkle.path.multistability).
+# Every part's file is an intermediate of this run (temp).
+rule multistability_explore:
+    output:
+        temp(f"{R}/multistability/width~{{w}}/explore.pkl"),
+    log:
+        f"{R}/logs/multistability/width~{{w}}/explore.log",
+    benchmark:
+        f"{R}/benchmarks/multistability/width~{{w}}/explore.tsv"
+    priority: 10
+    resources:
+        mem_mb=3000,
+        runtime=30,
+    params:
+        search=search_options,
+    shell:
+        "wrinkle multistability-part {params.search} --width-over-lcrw {wildcards.w} "
+        "--part explore --out {output} --json > {log} 2>&1"
+
+
+rule multistability_part:
+    input:
+        f"{R}/multistability/width~{{w}}/explore.pkl",
+    output:
+        temp(f"{R}/multistability/width~{{w}}/part~{{part}}.pkl"),
+    log:
+        f"{R}/logs/multistability/width~{{w}}/part~{{part}}.log",
+    benchmark:
+        f"{R}/benchmarks/multistability/width~{{w}}/part~{{part}}.tsv"
+    wildcard_constraints:
+        part=r"homotopy-\d+|deflation",
+    # the longest jobs of the scene: start them first so that the explorations fill the other
+    # core instead of leaving a tail
+    priority: 10
+    resources:
+        mem_mb=4500,
+        runtime=30,
+    params:
+        search=search_options,
+    shell:
+        "wrinkle multistability-part {params.search} --width-over-lcrw {wildcards.w} "
+        "--part {wildcards.part} --exploration {input} --out {output} --json > {log} 2>&1"
+
+
 rule multistability:
+    input:
+        exploration=f"{R}/multistability/width~{{w}}/explore.pkl",
+        parts=lambda wc: [
+            f"{R}/multistability/width~{wc.w}/part~{p}.pkl"
+            for p in search_part_names(wc.w)
+        ],
     output:
         nc=f"{R}/multistability/width~{{w}}.nc",
         json=f"{R}/multistability/width~{{w}}.json",
@@ -242,23 +294,12 @@ rule multistability:
         f"{R}/logs/multistability/width~{{w}}.log",
     benchmark:
         f"{R}/benchmarks/multistability/width~{{w}}.tsv"
-    # the longest jobs of the scene: start them first so that the explorations fill the other
-    # core instead of leaving a 20-min tail
     priority: 10
     resources:
         mem_mb=4500,
-        runtime=90,
+        runtime=30,
     params:
-        m=MULTI_RUN,
-        nudge=" ".join(num(d) for d in MULTI["nudge"]),
-        deflation_at=" ".join(num(t) for t in MULTI["deflation_at"]),
-        blocks=" ".join(num(b) for b in MULTI["blocks"]),
-        layouts=lambda wc: " ".join(
-            "--layout " + ",".join(num(x) for x in lay["dents"])
-            for lay in MULTI.get("layouts", [])
-            if num(lay["width"]) == wc.w
-        ),
-        nu=config["nu"],
+        search=search_options,
         cfg=lambda wc: json.dumps(
             {
                 "scene": config["scene"],
@@ -269,13 +310,10 @@ rule multistability:
             sort_keys=True,
         ),
     shell:
-        "wrinkle multistability --mu-ratio {params.m[mu_ratio]} "
-        "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
-        "--nu {params.nu} --mesh {params.m[mesh]} --blocks {params.blocks} {params.layouts} "
-        "--method {params.m[method]} --deflation-at {params.deflation_at} "
-        "--deflation-modes {params.m[deflation_modes]} "
-        "--delta {params.m[delta]} --nudge {params.nudge} --out {output.nc} --config {params.cfg:q} "
-        "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
+        "wrinkle multistability-merge {params.search} --width-over-lcrw {wildcards.w} "
+        "--exploration {input.exploration} --parts {input.parts} --out {output.nc} "
+        "--config {params.cfg:q} --json > {output.json}.tmp 2> {log} && "
+        "mv {output.json}.tmp {output.json}"
 
 
 # A search repeated on a finer mesh for the dent spacings whose states the verdicts rest on

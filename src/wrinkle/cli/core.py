@@ -276,8 +276,14 @@ INPUT_FILE_ARGS = (
     "readme",
     "states",
     "seed",
+    "exploration",
 )
-INPUT_LIST_ARGS = ("inputs", "fe", "members")  # paths, or key=path[,path...] (verify; may be empty)
+INPUT_LIST_ARGS = (
+    "inputs",
+    "fe",
+    "members",
+    "parts",
+)  # paths, or key=path[,path...] (verify; may be empty)
 
 
 def _unwritable(path) -> str | None:

@@ -23,7 +23,6 @@ from wrinkle.cli.core import (
     WORKERS,
     _config_arg,
     _save,
-    dent_layout,
     fe_discretisation,
     log,
     verb,
@@ -137,94 +136,6 @@ def _exploration_problem(args):
     return exploration_problem(
         args.bilayer, args.width_over_lcrw, args.depth_over_lcrw, *fe_discretisation(args)
     )
-
-
-def _search_settings(args):
-    """The multistability search's settings from its options."""
-    return dict(
-        blocks=args.blocks,
-        delta=args.delta,
-        nudge_deltas=args.nudge,
-        layouts=args.layout,
-        method=args.method,
-        deflation_at=args.deflation_at,
-        deflation_modes=args.deflation_modes,
-    )
-
-
-def _check_layouts(args):
-    """A bad ``--layout`` fails before the exploration, in one line."""
-    from wrinkle.path.patterns import dent_patterns
-
-    try:
-        dent_patterns(args.width_over_lcrw, args.blocks, layouts=args.layout)
-    except ValueError as exc:
-        raise ValueError(f"--layout: {exc}") from None
-
-
-@verb(
-    "multistability",
-    "stable states off the observable path (imperfection homotopy and/or deflation) and modal "
-    "nudging",
-    BILAYER,
-    WIDTH,
-    DEPTH,
-    MESH.but(default=2, help=None),
-    DEGREE,
-    DISCRETISATION,
-    option(
-        "--blocks",
-        "block",
-        nargs="+",
-        default=[3, 4, 5, 6, 7],
-        help="dent spacings (wavelengths) of the search's imperfection patterns",
-    ),
-    option(
-        "--layout",
-        type=dent_layout,
-        action="append",
-        default=[],
-        help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
-        "(repeatable)",
-    ),
-    option("--delta", "delta", default=0.01, help="dent traction / mu_s"),
-    option(
-        "--method",
-        choices=("homotopy", "deflation", "both"),
-        default="homotopy",
-        help="the search: imperfection homotopy of the dent layouts, deflated Newton, or both",
-    ),
-    option(
-        "--deflation-at",
-        "stretch_fraction",
-        nargs="+",
-        default=[0.5, 1.25],
-        help="growths of the deflated searches, fractions of the observable path's last stable "
-        "stretch from its start (0.5: g*; above 1: beyond its end)",
-    ),
-    option("--deflation-modes", "soft_modes", default=4),
-    option(
-        "--nudge",
-        "delta",
-        nargs="*",
-        default=[0.002, 0.005],
-        help="dent tractions / mu_s of the nudging check",
-    ),
-    OUT,
-    CONFIG,
-)
-def cmd_multistability(args):
-    from wrinkle.path.formats import multistability_dataset, multistability_summary
-    from wrinkle.path.multistability import multistability
-
-    _check_layouts(args)
-    loc, Lcrw, model, prob = _exploration_problem(args)
-    t = time.perf_counter()
-    res = multistability(prob, *growth_span(loc.g_f), **_search_settings(args))
-    ds = multistability_dataset(res, prob)
-    ds.attrs.update(**identity_attrs(model.level, model.degree), L_crw=Lcrw)
-    _save(ds, args, runtime_s=time.perf_counter() - t)
-    return multistability_summary(res, time.perf_counter() - t)
 
 
 @verb(

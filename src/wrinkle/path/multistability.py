@@ -1,7 +1,15 @@
 """The multistability study of Fig 9 at one width: the observable path (:func:`explore`),
 then the searches for stable states off it (:mod:`wrinkle.path.search`: imperfection homotopy
 and deflation) at growths chosen on its last stable stretch, the cross-check of the two
-methods and the nudging check of every new state (:func:`multistability`)."""
+methods and the nudging check of every new state (:func:`multistability`).
+
+The search runs in parts that share only the exploration (:class:`Setting`): one per dent
+layout of the homotopy and one for the deflated searches (:func:`search_parts`,
+:func:`run_part`), merged in their order (:func:`merge`). So one width's search can be
+spread over jobs (the workflow's ``multistability_part``) and give what one job gives: a part
+compares its states with the known ones only, and the merge marks a homotopy state equal to
+an earlier layout's as one job's classification would have, then takes the sheets past the
+turns and cross-checks the two methods over all parts."""
 
 from __future__ import annotations
 
@@ -15,8 +23,14 @@ import numpy as np
 
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import explore
-from wrinkle.path.patterns import correlation, same_pattern, surface_deflection
+from wrinkle.path.patterns import (
+    correlation,
+    dent_patterns,
+    same_pattern,
+    surface_deflection,
+)
 from wrinkle.path.search import (
+    Found,
     corrected_nearest,
     cross_check,
     deflation_search,
@@ -60,6 +74,270 @@ class Multistability:
     deflation_cost: dict = field(default_factory=dict)  # searches, factorisations
 
 
+#: why a state unstable at g* is no new state: its branch is stable on the observable path
+ELSEWHERE = "observable (where its branch is stable)"
+
+
+@dataclass
+class Setting:
+    """What every part of one width's search shares: the ``exploration`` over the growth
+    span ``[g_start, g_end]``, the observable path's last stable stretch ``[g_a, g_b]``, the
+    target growth ``g_star`` in its middle and the observable state ``natural`` there;
+    imperfect systems are loaded from ``g_load = 0.4 g_start`` (well below B1)."""
+
+    exploration: object
+    g_start: float
+    g_end: float
+    g_a: float
+    g_b: float
+    g_star: float
+    natural: np.ndarray = field(repr=False)
+
+    @property
+    def g_load(self) -> float:
+        return 0.4 * self.g_start
+
+    def _observable(self):
+        return [b for b in self.exploration.branches if b.role == "observable"][-1]
+
+    def known_at(self, prob, g):
+        """The observable state at ``g`` (first), the half-wavelength-shifted sinusoid and the
+        other stable child of a later point (followed by the exploration: on the tree)."""
+        x = self.natural if g == self.g_star else _near(prob, self._observable().branch, g)
+        out = [] if x is None else [("observable", x)]
+        for b in self.exploration.branches:
+            kept = b.role in ("shifted copy", "other child") and out
+            y = _near(prob, b.branch, g) if kept else None
+            if y is not None:
+                name = (
+                    "shifted sinusoid" if b.role == "shifted copy" else f"other child of {b.origin}"
+                )
+                out.append((name, y))
+        return out
+
+    def on_path(self, prob, x, g):
+        """Whether the state ``x`` at ``g`` is the observable path's (or the flat path's)."""
+        pts = [
+            (p.p, p.u)
+            for b in self.exploration.branches
+            if b.role in ("observable", "flat")
+            for p in b.branch.points
+            if p.stable
+        ]
+        y = corrected_nearest(prob, pts, g)
+        return y is not None and same_pattern(prob, x, y, g, 1e-3) is not None
+
+
+def _near(prob, branch, g):
+    """A state of the branch at ``g``, corrected from its nearest point (None outside)."""
+    pts = branch.points
+    if not pts or not (min(p.p for p in pts) <= g <= max(p.p for p in pts)):
+        return None
+    return corrected_nearest(prob, [(p.p, p.u) for p in pts], g)
+
+
+def setting(prob: BilayerProblem, g_start, g_end, log=sys.stderr, ex=None) -> Setting:
+    """The observable path over ``[g_start, g_end]`` (``ex``: an exploration of it already
+    run) and the search's target growth ``g*``: the middle of its last stable stretch, where
+    the natural pattern is stable and competing stable states are sought."""
+    if ex is None:
+        ex = explore(prob, g_start, g_end, max_depth=4, log=log, crease_pathway=False)
+    obs = [b for b in ex.branches if b.role == "observable"]
+    stab = [p for p in (obs[-1].branch.points if obs else []) if p.stable]
+    if not stab:
+        raise RuntimeError("the observable path has no stable wrinkled stretch to search from")
+    g_a, g_b = stable_stretch_ends(ex, obs[-1], stab)
+    g_star = g_a + 0.5 * (g_b - g_a)
+    x_star = corrected_nearest(prob, [(p.p, p.u) for p in stab], g_star)
+    if x_star is None:
+        raise RuntimeError(
+            f"Newton at g* = {g_star:.6f} from the nearest stable point of the observable path "
+            "did not converge"
+        )
+    if log:
+        logger.info(f"search at g* = {g_star:.6f} (stable stretch {g_a:.6f}-{g_b:.6f})")
+    return Setting(ex, g_start, g_end, g_a, g_b, g_star, x_star)
+
+
+def search_parts(n_waves, blocks=(3, 4, 5, 6, 7), layouts=(), method="homotopy"):
+    """The parts of one width's search (``n_waves`` wavelengths): ``homotopy-K`` for the
+    ``K``-th dent layout of :func:`~wrinkle.path.patterns.dent_patterns`, ``deflation`` for
+    the deflated searches, in the order one job runs them."""
+    out = []
+    if method in ("homotopy", "both"):
+        out += [
+            f"homotopy-{k}" for k in range(len(dent_patterns(n_waves, blocks, layouts=layouts)))
+        ]
+    if method in ("deflation", "both"):
+        out.append("deflation")
+    return out
+
+
+@dataclass
+class Part:
+    """One part's result: its ``finds``, the nudging records of its new homotopy states,
+    its run time, and for the deflation part the searches' cost."""
+
+    name: str
+    finds: list
+    nudging: list
+    runtime_s: float
+    deflation_cost: dict = field(default_factory=dict)
+
+
+def run_part(
+    prob: BilayerProblem,
+    s: Setting,
+    part,
+    blocks=(3, 4, 5, 6, 7),
+    delta=0.01,
+    nudge_deltas=(0.002, 0.005),
+    log=sys.stderr,
+    layouts=(),
+    deflation_at=(0.5, 1.25),
+    deflation_modes=4,
+) -> Part:
+    """The part ``part`` of :func:`search_parts`: ``homotopy-K``, the imperfection homotopy
+    of the ``K``-th dent layout (:func:`imperfection_search`) and the nudging check of its
+    state if that is new and stable (:func:`nudge`); ``deflation``, the deflated searches at
+    the growths ``deflation_at`` (fractions of the last stable stretch from its start: 0.5 is
+    ``g*``, above 1 beyond its end, along the observable branch)."""
+    t0 = time.perf_counter()
+    span = (s.g_start, s.g_end)
+
+    def known_at(g):
+        return s.known_at(prob, g)
+
+    def on_path(x, g):
+        return s.on_path(prob, x, g)
+
+    if part == "deflation":
+        cost = {}
+        finds = deflation_search(
+            prob,
+            [s.g_a + t * (s.g_b - s.g_a) for t in deflation_at],
+            known_at,
+            span,
+            on_path=on_path,
+            modes=deflation_modes,
+            log=log,
+            stats=cost,
+        )
+        return Part(part, finds, [], time.perf_counter() - t0, cost)
+    kind, _, k = part.partition("-")
+    if kind != "homotopy" or not k.isdigit():
+        raise ValueError(f"--part: {part!r} is not homotopy-K or deflation")
+    finds = imperfection_search(
+        prob,
+        s.g_star,
+        s.g_load,
+        known_at(s.g_star),
+        blocks,
+        delta,
+        span,
+        log,
+        on_path=on_path,
+        layouts=layouts,
+        only=[int(k)],
+    )
+    records = [r for f in finds for r in nudge(prob, s, f, nudge_deltas, log)]
+    return Part(part, finds, records, time.perf_counter() - t0)
+
+
+def nudge(prob: BilayerProblem, s: Setting, f: Found, nudge_deltas, log=sys.stderr):
+    """The nudging check of a new stable homotopy state ``f`` (else no records): load the
+    bilayer with its imperfection at the sizes ``nudge_deltas`` in ascending order, up to the
+    first that lands (removing the imperfection at ``g*`` returns the state: the loading
+    ended in its basin)."""
+    if not (f.new and f.negative == 0 and f.method == "homotopy" and f.dents_imposed):
+        return []
+    F = dent_load(prob, f.dents_imposed)
+    w_t = surface_deflection(prob, f.x, f.g)[1]
+    w_n = surface_deflection(prob, s.natural, s.g_star)[1]
+    out = []
+    for d in sorted(nudge_deltas):
+        x_imp, br = load_imperfect(prob, F, d, s.g_load, f.g)
+        rec = {
+            "shape": f.shape,
+            "target": f.name,
+            "delta": float(d),
+            "lands": False,
+            "loading_stable": bool(br is not None and all(p.stable for p in br.points)),
+            "corr_target": math.nan,
+            "corr_natural": math.nan,
+        }
+        if x_imp is not None:
+            w = surface_deflection(prob, x_imp, f.g)[1]
+            rec["corr_target"], rec["corr_natural"] = correlation(w, w_t), correlation(w, w_n)
+            x0, _ = remove_imperfection(prob, F, d, f.g, x_imp)
+            rec["lands"] = x0 is not None and same_pattern(prob, x0, f.x, f.g, 1e-3) is not None
+        out.append(rec)
+        if log:
+            logger.info(
+                f"nudge {f.shape}, delta {d:g}: lands {rec['lands']}, corr target "
+                f"{rec['corr_target']:.3f}, natural {rec['corr_natural']:.3f}"
+            )
+        if rec["lands"]:  # sizes ascend: the smallest that lands is the answer
+            break
+    return out
+
+
+def merge(prob: BilayerProblem, s: Setting, parts, runtime_s=0.0) -> Multistability:
+    """One width's search from its parts, in :func:`search_parts` order: a new homotopy
+    state equal to an earlier layout's (or its mirror image) at ``g*`` becomes "same as" it,
+    its stretch and nudging dropped, as one job's classification makes it; then the sheets
+    past the turns of the new states' stretches (:func:`past_turns`) and the cross-check of
+    the two methods (:func:`cross_check`). ``runtime_s``: the exploration's and the
+    merge's share is added to it."""
+    t0 = time.perf_counter()
+    out = Multistability(exploration=s.exploration, g_star=s.g_star, natural=s.natural)
+    keyed = []  # the homotopy states one job would have compared later layouts with
+    dropped = set()
+    for part in parts:
+        for f in part.finds:
+            if f.method == "homotopy" and (f.new or f.same_as == ELSEWHERE):
+                rel, label = next(
+                    (
+                        (r, h.shape)
+                        for h in keyed
+                        if (r := same_pattern(prob, f.x, h.x, s.g_star)) is not None
+                    ),
+                    (None, ""),
+                )
+                if rel is None:
+                    keyed.append(f)
+                else:
+                    _same_as(f, label if rel == "identical" else f"mirror of {label}")
+                    dropped.add(f.shape)
+            out.finds.append(f)
+        out.nudging += [r for r in part.nudging if r["shape"] not in dropped]
+    hom = [p for p in parts if p.name != "deflation"]
+    defl = [p for p in parts if p.name == "deflation"]
+    out.homotopy_runtime_s = sum(p.runtime_s for p in hom) if hom else math.nan
+    out.deflation_runtime_s = sum(p.runtime_s for p in defl) if defl else math.nan
+    for p in defl:
+        out.deflation_cost = p.deflation_cost
+    out.finds += past_turns(
+        prob,
+        out.finds,
+        lambda g: s.known_at(prob, g),
+        (s.g_start, s.g_end),
+        lambda x, g: s.on_path(prob, x, g),
+    )
+    cross_check(prob, out.finds)  # (a no-op unless both methods ran)
+    out.runtime_s = runtime_s + sum(p.runtime_s for p in parts) + time.perf_counter() - t0
+    s.exploration.runtime_s = out.runtime_s
+    return out
+
+
+def _same_as(f: Found, label):
+    """``f`` as :func:`classify` leaves a state equal to a known one: no stretch."""
+    f.same_as, f.new = label, False
+    f.g_from = f.g_to = math.nan
+    f.ends, f.stretch, f.stretch_states, f.turns = ("", ""), [], [], []
+    f.stable_pattern, f.stable_elsewhere = "", False
+
+
 def multistability(
     prob: BilayerProblem,
     g_start,
@@ -73,135 +351,23 @@ def multistability(
     deflation_at=(0.5, 1.25),
     deflation_modes=4,
 ):
-    """Observable path, then the search for stable states off it by ``method``: ``"homotopy"``
-    (:func:`imperfection_search` of ``blocks``, ``layouts`` at ``g*`` = the middle of the last
-    stable stretch of the observable path: the natural pattern is stable there, competing stable
-    states are sought at the same growth), ``"deflation"`` (:func:`deflation_search` at the
-    growths ``deflation_at``, fractions of that stretch from its start: 0.5 is ``g*``, above 1
-    beyond its end, along the observable branch), or ``"both"`` (independently;
-    :func:`cross_check` marks the states both found). The sheets past the turns that end the new
-    states' stretches are classified as further candidates (:func:`past_turns`). Then the
-    nudging check of every new stable homotopy state: load the bilayer with that state's
-    imperfection at the sizes ``nudge_deltas`` in ascending order, up to the first that lands
-    (removing the imperfection at ``g*`` returns the state: the loading ended in its basin)."""
-
+    """Observable path, then the search for stable states off it by ``method``:
+    ``"homotopy"`` (:func:`imperfection_search` of ``blocks``, ``layouts`` at ``g*``),
+    ``"deflation"`` (:func:`deflation_search` at the growths ``deflation_at``) or
+    ``"both"`` (independently; :func:`cross_check` marks the states both found), with the
+    nudging check of every new stable homotopy state: every part of :func:`search_parts` in
+    one process (:func:`setting`, :func:`run_part`, :func:`merge`)."""
     t0 = time.perf_counter()
-    # imperfect systems are loaded from well below the first bifurcation point
-    g_load = 0.4 * g_start
-    ex = explore(prob, g_start, g_end, max_depth=4, log=log, crease_pathway=False)
-    obs = [b for b in ex.branches if b.role == "observable"]
-    stab = [p for p in (obs[-1].branch.points if obs else []) if p.stable]
-    if not stab:
-        raise RuntimeError("the observable path has no stable wrinkled stretch to search from")
-    g_a, g_b = stable_stretch_ends(ex, obs[-1], stab)
-    g_star = g_a + 0.5 * (g_b - g_a)
-    x_star = corrected_nearest(prob, [(p.p, p.u) for p in stab], g_star)
-    if x_star is None:
-        raise RuntimeError(
-            f"Newton at g* = {g_star:.6f} from the nearest stable point of the observable path "
-            "did not converge"
-        )
-    out = Multistability(exploration=ex, g_star=g_star, natural=x_star)
-    if log:
-        logger.info(f"search at g* = {g_star:.6f} (stable stretch {g_a:.6f}-{g_b:.6f})")
-
-    def near_state(branch_points, g):
-        """A state of the branch at ``g``, corrected from its nearest point (None outside)."""
-        if not branch_points or not (
-            min(p.p for p in branch_points) <= g <= max(p.p for p in branch_points)
-        ):
-            return None
-        return corrected_nearest(prob, [(p.p, p.u) for p in branch_points], g)
-
-    def known_at(g):
-        """The observable state at ``g`` (first), the half-wavelength-shifted sinusoid and the
-        other stable child of a later point (followed by the exploration: on the tree)."""
-        x = x_star if g == g_star else near_state(obs[-1].branch.points, g)
-        out = [] if x is None else [("observable", x)]
-        for b in ex.branches:
-            kept = b.role in ("shifted copy", "other child") and out
-            y = near_state(b.branch.points, g) if kept else None
-            if y is not None:
-                name = (
-                    "shifted sinusoid" if b.role == "shifted copy" else f"other child of {b.origin}"
-                )
-                out.append((name, y))
-        return out
-
-    known = known_at(g_star)
-    obs_pts = [
-        p
-        for b in ex.branches
-        if b.role in ("observable", "flat")
-        for p in b.branch.points
-        if p.stable
-    ]
-
-    def on_path(x, g):
-        y = corrected_nearest(prob, [(p.p, p.u) for p in obs_pts], g)
-        return y is not None and same_pattern(prob, x, y, g, 1e-3) is not None
-
-    if method in ("homotopy", "both"):
-        t_h = time.perf_counter()
-        out.finds = imperfection_search(
-            prob,
-            g_star,
-            g_load,
-            known,
-            blocks,
-            delta,
-            (g_start, g_end),
-            log,
-            on_path=on_path,
-            layouts=layouts,
-        )
-        out.homotopy_runtime_s = time.perf_counter() - t_h
-    if method in ("deflation", "both"):
-        t_d = time.perf_counter()
-        g_values = [g_a + t * (g_b - g_a) for t in deflation_at]
-        out.finds += deflation_search(
-            prob,
-            g_values,
-            known_at,
-            (g_start, g_end),
-            on_path=on_path,
-            modes=deflation_modes,
-            log=log,
-            stats=out.deflation_cost,
-        )
-        out.deflation_runtime_s = time.perf_counter() - t_d
-    out.finds += past_turns(prob, out.finds, known_at, (g_start, g_end), on_path)
-    cross_check(prob, out.finds)  # (a no-op unless both methods ran)
-    w_n = surface_deflection(prob, x_star, g_star)[1]
-    for f in out.finds:
-        if not (f.new and f.negative == 0 and f.method == "homotopy" and f.dents_imposed):
-            continue
-        F = dent_load(prob, f.dents_imposed)
-        w_t = surface_deflection(prob, f.x, f.g)[1]
-        for d in sorted(nudge_deltas):
-            x_imp, br = load_imperfect(prob, F, d, g_load, f.g)
-            rec = {
-                "shape": f.shape,
-                "target": f.name,
-                "delta": float(d),
-                "lands": False,
-                "loading_stable": bool(br is not None and all(p.stable for p in br.points)),
-                "corr_target": math.nan,
-                "corr_natural": math.nan,
-            }
-            if x_imp is not None:
-                w = surface_deflection(prob, x_imp, f.g)[1]
-                rec["corr_target"], rec["corr_natural"] = correlation(w, w_t), correlation(w, w_n)
-                x0, _ = remove_imperfection(prob, F, d, f.g, x_imp)
-                rec["lands"] = x0 is not None and same_pattern(prob, x0, f.x, f.g, 1e-3) is not None
-            out.nudging.append(rec)
-            if log:
-                logger.info(
-                    f"nudge {f.shape}, delta {d:g}: lands {rec['lands']}, corr target "
-                    f"{rec['corr_target']:.3f}, natural {rec['corr_natural']:.3f}"
-                )
-            if rec["lands"]:  # sizes ascend: the smallest that lands is the answer
-                break
-    out.runtime_s = time.perf_counter() - t0
-    ex.runtime_s = out.runtime_s
-    return out
+    s = setting(prob, g_start, g_end, log)
+    opts = dict(
+        blocks=blocks,
+        delta=delta,
+        nudge_deltas=nudge_deltas,
+        log=log,
+        layouts=layouts,
+        deflation_at=deflation_at,
+        deflation_modes=deflation_modes,
+    )
+    n_waves = prob.model.length / prob.model.wavelength
+    parts = [run_part(prob, s, p, **opts) for p in search_parts(n_waves, blocks, layouts, method)]
+    return merge(prob, s, parts, time.perf_counter() - t0 - sum(p.runtime_s for p in parts))

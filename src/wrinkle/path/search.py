@@ -121,6 +121,17 @@ class Imperfect(Problem):
 
 
 @dataclass
+class Turn:
+    """A turn of a state's branch in ``g_f`` that ends its stable stretch: the vertex ``g_f``,
+    its standard error ``resolution``, and ``past``, the stable point farthest past it that
+    the follow reached (:func:`wrinkle.path.follow.beyond_turn`): another state's."""
+
+    g_f: float
+    resolution: float
+    past: object = field(repr=False)
+
+
+@dataclass
 class Found:
     shape: str  # e.g. "dents every 3 at 1.5, 4.5", see shape_label
     g: float
@@ -147,7 +158,7 @@ class Found:
     also_found_by: str = ""  # the other method, where it found the same state too
     factorisations: int = 0  # of the deflated search that found it
     stretch_states: list = field(default_factory=list, repr=False)  # (g, x) on the stretch
-    turns: list = field(default_factory=list, repr=False)  # StretchEnds of kind "turn"
+    turns: list = field(default_factory=list, repr=False)  # Turn: where the stretch turns
 
     @property
     def name(self):
@@ -267,7 +278,11 @@ def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w
             f.ends = (st.low.kind, st.high.kind)
             f.stretch = [(p.p, surface_amplitude(prob, p.u, p.p)) for p in st.points]
             f.stretch_states = [(p.p, p.u) for p in st.points]
-            f.turns = [e for e in (st.low, st.high) if e.kind == "turn"]
+            f.turns = [
+                Turn(e.g_f, e.resolution, q)
+                for e in (st.low, st.high)
+                if (q := beyond_turn(prob, e)) is not None
+            ]
     U = m.full_displacement(prob.to_u(x0))
     top = m.top_nodes()
     f.surface = (m.X[top, 0] + U[top, 0], m.X[top, 1] + U[top, 1])
@@ -287,10 +302,8 @@ def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
     shape ``"past the turn at g_f = ... of <its shape>"``, no dents imposed)."""
     out = []
     for f in [f for f in finds if f.new and f.turns]:
-        for end in f.turns:
-            q = beyond_turn(prob, end)
-            if q is None:
-                continue
+        for turn in f.turns:
+            q = turn.past
             g = float(q.p)
             known = list(known_at(g))
             for h in [*finds, *out]:
@@ -298,7 +311,7 @@ def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
                 if y is not None:
                     known.append((h.shape, y))
             w_nat = surface_deflection(prob, known[0][1], g)[1] if known else None
-            c = Found(shape=f"past the turn at g_f = {end.g_f:.6f} of {f.shape}", g=g, x=q.u)
+            c = Found(shape=f"past the turn at g_f = {turn.g_f:.6f} of {f.shape}", g=g, x=q.u)
             c.method = f.method
             out.append(classify(prob, c, q.u, known, g_range, on_path, w_nat))
     return out
@@ -315,8 +328,10 @@ def imperfection_search(
     log=sys.stderr,
     on_path=None,
     layouts=(),
+    only=None,
 ):
-    """Run the search at target growth ``g_star`` over :func:`dent_patterns` of ``blocks``,
+    """Run the search at target growth ``g_star`` over :func:`dent_patterns` of ``blocks``
+    (``only``: the patterns of these indices into that list, in its order),
     loading from ``g_load``. ``known``: ``(label, x)`` states of the perfect bilayer at
     ``g_star`` (the observable path's first); ``g_range``: growth limits of the stable
     stretches; ``on_path(x, g)``: whether a state at another growth is the observable
@@ -330,7 +345,8 @@ def imperfection_search(
     x_nat = known[0][1] if known else None
     w_nat = surface_deflection(prob, x_nat, g_star)[1] if x_nat is not None else None
     finds = []
-    for block, pos in dent_patterns(n_waves, blocks, layouts=layouts):
+    patterns = dent_patterns(n_waves, blocks, layouts=layouts)
+    for block, pos in [patterns[k] for k in (range(len(patterns)) if only is None else only)]:
         shape = shape_label(block, pos)
         t0 = time.perf_counter()
         F = dent_load(prob, pos)

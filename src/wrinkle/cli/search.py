@@ -1,0 +1,194 @@
+"""Verbs of Fig 9's multistability search at one width: the search in one process
+(``multistability``), or in parts that a workflow spreads over jobs (``multistability-part``:
+the exploration, one dent layout, the deflated searches) merged into the same outputs
+(``multistability-merge``; :mod:`wrinkle.path.multistability`)."""
+
+from __future__ import annotations
+
+import time
+
+from wrinkle.cli.core import (
+    BILAYER,
+    CONFIG,
+    DEGREE,
+    DEPTH,
+    DISCRETISATION,
+    MESH,
+    OUT,
+    WIDTH,
+    _save,
+    dent_layout,
+    verb,
+)
+from wrinkle.cli.path import _exploration_problem
+from wrinkle.fe.families import identity_attrs
+from wrinkle.options import option
+from wrinkle.path.span import growth_span
+
+#: the problem of a width's search (its parts and their merge must name the same one)
+PROBLEM = (*BILAYER, WIDTH, DEPTH, MESH.but(default=2, help=None), DEGREE, DISCRETISATION)
+
+#: the search's settings
+SEARCH = (
+    option(
+        "--blocks",
+        "block",
+        nargs="+",
+        default=[3, 4, 5, 6, 7],
+        help="dent spacings (wavelengths) of the search's imperfection patterns",
+    ),
+    option(
+        "--layout",
+        type=dent_layout,
+        action="append",
+        default=[],
+        help="a further dent layout of the search, positions in wavelengths, e.g. 0,4,7 "
+        "(repeatable)",
+    ),
+    option("--delta", "delta", default=0.01, help="dent traction / mu_s"),
+    option(
+        "--method",
+        choices=("homotopy", "deflation", "both"),
+        default="homotopy",
+        help="the search: imperfection homotopy of the dent layouts, deflated Newton, or both",
+    ),
+    option(
+        "--deflation-at",
+        "stretch_fraction",
+        nargs="+",
+        default=[0.5, 1.25],
+        help="growths of the deflated searches, fractions of the observable path's last stable "
+        "stretch from its start (0.5: g*; above 1: beyond its end)",
+    ),
+    option("--deflation-modes", "soft_modes", default=4),
+    option(
+        "--nudge",
+        "delta",
+        nargs="*",
+        default=[0.002, 0.005],
+        help="dent tractions / mu_s of the nudging check",
+    ),
+)
+
+
+def _part_settings(args):
+    """The settings of a part of the search (:func:`wrinkle.path.multistability.run_part`)."""
+    return dict(
+        blocks=args.blocks,
+        delta=args.delta,
+        nudge_deltas=args.nudge,
+        layouts=args.layout,
+        deflation_at=args.deflation_at,
+        deflation_modes=args.deflation_modes,
+    )
+
+
+def _parts(args):
+    """The parts of this width's search; a bad ``--layout`` fails here, in one line."""
+    from wrinkle.path.multistability import search_parts
+
+    try:
+        return search_parts(args.width_over_lcrw, args.blocks, args.layout, args.method)
+    except ValueError as exc:
+        raise ValueError(f"--layout: {exc}") from None
+
+
+def _key(args, model):
+    """What a part's file must share with its merge: the problem and the search's settings."""
+    return {
+        "mu_ratio": args.mu_ratio,
+        "growth_ratio": args.growth_ratio,
+        "nu": args.nu,
+        "width_over_lcrw": args.width_over_lcrw,
+        "depth_over_lcrw": args.depth_over_lcrw,
+        **model.identity,
+        **_part_settings(args),
+        "method": args.method,
+    }
+
+
+def _write(res, prob, model, Lcrw, args):
+    """The search's dataset to ``--out`` and its JSON summary."""
+    from wrinkle.path.formats import multistability_dataset, multistability_summary
+
+    ds = multistability_dataset(res, prob)
+    ds.attrs.update(**identity_attrs(model.level, model.degree), L_crw=Lcrw)
+    _save(ds, args, runtime_s=res.runtime_s)
+    return multistability_summary(res, res.runtime_s)
+
+
+@verb(
+    "multistability",
+    "stable states off the observable path (imperfection homotopy and/or deflation) and modal "
+    "nudging",
+    *PROBLEM,
+    *SEARCH,
+    OUT,
+    CONFIG,
+)
+def cmd_multistability(args):
+    from wrinkle.path.multistability import multistability
+
+    _parts(args)
+    loc, Lcrw, model, prob = _exploration_problem(args)
+    settings = {**_part_settings(args), "method": args.method}
+    res = multistability(prob, *growth_span(loc.g_f), **settings)
+    return _write(res, prob, model, Lcrw, args)
+
+
+@verb(
+    "multistability-part",
+    "one part of a width's search (explore: the observable path and g*; homotopy-K: the K-th "
+    "dent layout; deflation: the deflated searches) -> a file for multistability-merge",
+    *PROBLEM,
+    *SEARCH,
+    option("--part", required=True, help="explore, homotopy-K (K from 0) or deflation"),
+    option("--exploration", default=None, help="the explore part's file (every other part)"),
+    OUT,
+)
+def cmd_multistability_part(args):
+    from wrinkle import io
+    from wrinkle.path import multistability as ms
+
+    parts = _parts(args)
+    if args.part not in ("explore", *parts):
+        raise ValueError(f"--part: {args.part!r} is not one of explore, {', '.join(parts)}")
+    if (args.part == "explore") != (args.exploration is None):
+        raise ValueError("--exploration: the explore part's file, for every other part")
+    loc, Lcrw, model, prob = _exploration_problem(args)
+    key, t = _key(args, model), time.perf_counter()
+    if args.part == "explore":
+        out, kind = ms.setting(prob, *growth_span(loc.g_f)), "multistability setting"
+    else:
+        s = io.load_pickle(args.exploration, "multistability setting", key, "--exploration")
+        out, kind = ms.run_part(prob, s, args.part, **_part_settings(args)), "multistability part"
+    io.write_pickle(out, args.out, kind, {**key, "part": args.part})
+    return {"part": args.part, "out": args.out, "runtime_s": time.perf_counter() - t}
+
+
+@verb(
+    "multistability-merge",
+    "a width's search from its parts (multistability-part), in their order: the outputs of "
+    "multistability",
+    *PROBLEM,
+    *SEARCH,
+    option("--exploration", required=True, help="the explore part's file"),
+    option("--parts", nargs="+", required=True, help="every other part's file, in any order"),
+    OUT,
+    CONFIG,
+)
+def cmd_multistability_merge(args):
+    from wrinkle import io
+    from wrinkle.path.multistability import merge
+
+    loc, Lcrw, model, prob = _exploration_problem(args)
+    key = _key(args, model)
+    s = io.load_pickle(args.exploration, "multistability setting", key, "--exploration")
+    got = {}
+    for q in args.parts:
+        part = io.load_pickle(q, "multistability part", key, "--parts")
+        got[part.name] = part
+    if missing := [p for p in _parts(args) if p not in got]:
+        raise ValueError(f"--parts: no file of part {', '.join(missing)}")
+    res = merge(prob, s, [got[p] for p in _parts(args)], s.exploration.runtime_s)
+    return _write(res, prob, model, Lcrw, args)

@@ -1,0 +1,82 @@
+"""Fig 9's search in parts (one job per dent layout, merged): the merge gives one job's
+classification, and refuses parts of another problem or a missing part."""
+
+import json
+import math
+
+import pytest
+
+from wrinkle import io
+from wrinkle.cli import main
+
+#: a 3-wavelength model on mesh level 0: the dents centred in the model and the layout at
+#: 1.4 wavelengths land on one period-tripling state (about a minute in all)
+PROBLEM = ["--mu-ratio", "10", "--growth-ratio", "2.5", "--width-over-lcrw", "3"]
+PROBLEM += ["--depth-over-lcrw", "10", "--mesh", "0"]
+SEARCH = ["--blocks", "3", "--layout", "1.4", "--method", "homotopy", "--nudge", "0.005"]
+
+
+@pytest.fixture(scope="module")
+def parts(tmp_path_factory):
+    d = tmp_path_factory.mktemp("parts")
+    part = ["multistability-part", *PROBLEM, *SEARCH]
+    assert main([*part, "--part", "explore", "--out", str(d / "e.pkl")]) == 0
+    for k in (0, 1):
+        args = ["--part", f"homotopy-{k}", "--exploration", str(d / "e.pkl")]
+        assert main([*part, *args, "--out", str(d / f"p{k}.pkl")]) == 0
+    return d
+
+
+def test_the_merged_parts_are_one_jobs_search(parts, capsys):
+    """Each part compares its state with the known ones only, so both parts find the
+    period-tripling new; merged, the second layout's state is "same as" the first's, without
+    a stretch or a nudging record of its own: what one job's search (the states compared with
+    the earlier layouts' as it goes, wrinkle.path.search.imperfection_search) gives."""
+    from wrinkle.path.bilayer import exploration_problem
+    from wrinkle.path.search import imperfection_search
+
+    merge = ["multistability-merge", *PROBLEM, *SEARCH, "--exploration", str(parts / "e.pkl")]
+    merge += ["--parts", str(parts / "p1.pkl"), str(parts / "p0.pkl")]  # (any order)
+    capsys.readouterr()
+    assert main([*merge, "--out", str(parts / "m.nc"), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    first, second = d["search"]
+    assert first["new"] and first["pattern"] == "period-tripling"
+    assert not second["new"] and second["same_as"] == first["shape"]
+    assert math.isnan(second["g_f_from"]) and math.isnan(second["g_f_to"])
+    assert [n["shape"] for n in d["nudging"]] == [first["shape"]]
+    assert io.open_dataset(parts / "m.nc").attrs["discretisation"] == "0p3"
+
+    from wrinkle.bilayer import Bilayer
+
+    s = io.load_pickle(parts / "e.pkl", "multistability setting", {}, "--exploration")
+    *_, prob = exploration_problem(Bilayer(10.0, 2.5), 3.0, 10.0, 0, 3)
+    one = imperfection_search(
+        prob,
+        s.g_star,
+        s.g_load,
+        s.known_at(prob, s.g_star),
+        (3,),
+        0.01,
+        (s.g_start, s.g_end),
+        None,
+        on_path=lambda x, g: s.on_path(prob, x, g),
+        layouts=([1.4],),
+    )
+    assert [(f.new, f.same_as, f.name) for f in one] == [
+        (f["new"], f["same_as"], f["pattern"]) for f in (first, second)
+    ]
+    assert one[0].g_from == pytest.approx(first["g_f_from"], rel=1e-12)
+    assert one[0].g_to == pytest.approx(first["g_f_to"], rel=1e-12)
+
+
+def test_the_merge_refuses_a_missing_part_or_another_problems(parts, tmp_path, capsys):
+    merge = ["multistability-merge", *PROBLEM, *SEARCH, "--exploration", str(parts / "e.pkl")]
+    out = ["--out", str(tmp_path / "m.nc")]
+    assert main([*merge, "--parts", str(parts / "p0.pkl"), *out]) == 1
+    assert "--parts: no file of part homotopy-1" in capsys.readouterr().err
+    wide = [*merge[:6], "4", *merge[7:]]  # --width-over-lcrw 4
+    assert main([*wide, "--parts", str(parts / "p0.pkl"), str(parts / "p1.pkl"), *out]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "computed for width_over_lcrw = 3.0, not 4.0" in err[0]
+    assert not (tmp_path / "m.nc").exists()
