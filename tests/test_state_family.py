@@ -362,8 +362,9 @@ def test_the_search_takes_the_sheet_past_a_turn_as_another_state(shifted_copy):
     from the middle of its stretch ends at its turn at B1 (its branch passes the pitchfork
     onto the observable wrinkle) instead of joining the two. ``past_turns`` takes the sheet
     beyond the turn as a candidate: against the observable state it is that state; with
-    nothing known it is a new state whose own stretch starts at the same turn and ends where
-    the exploration pinpoints the observable path's loss of stability (B2). Bounds: B1 as in
+    nothing known it is a new state whose own stretch starts at the same turn (not followed
+    back through it: stretch_past_turn) and ends where the exploration pinpoints the
+    observable path's loss of stability (B2). Bounds: B1 as in
     the test above (the turn's vertex at a nearly singular tangent); B2 1e-6 (pinpointed
     both times, from other steps)."""
     from wrinkle.path.search import Found, classify, corrected_nearest, past_turns
@@ -385,5 +386,5 @@ def test_the_search_takes_the_sheet_past_a_turn_as_another_state(shifted_copy):
     assert c.g > f.g_from and not c.new and c.same_as == "observable"
     (c,) = past_turns(prob, [f], lambda g: [], (0.05, 0.3))
     assert c.new and c.negative == 0 and c.name == "sinusoidal" and c.method == "homotopy"
-    assert c.ends == ("turn", "bifurcation") and abs(c.g_from - b1) <= tol
+    assert c.ends == ("turn", "bifurcation") and c.g_from == f.g_from  # the one turn
     assert c.g_to == pytest.approx(b2, rel=1e-6)

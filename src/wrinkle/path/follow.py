@@ -203,8 +203,9 @@ def beyond_turn(prob, end: StretchEnd):
     """The stable point farthest past the turn that ends a followed stretch (``end``, kind
     ``"turn"``) that the follow reached, along the contiguous stable points after the turn's
     extreme point; None where there is none (or the end is no turn). The sheet it lies on is
-    another state: the followed state's mirror image, or another state of its branch."""
-    if end.kind != "turn":
+    another state: the followed state's mirror image, or another state of its branch. (A
+    turn not followed here, as the one a sheet past a turn starts at, has no branch: None.)"""
+    if end.kind != "turn" or end.branch is None:
         return None
     pts = end.branch.points
     j = _turn(prob, pts, vertex=False)
@@ -214,6 +215,20 @@ def beyond_turn(prob, end: StretchEnd):
             break
         past = q
     return past
+
+
+def stretch_past_turn(prob, g_turn, resolution, q, steps: Steps) -> StableStretch:
+    """The stable stretch of the sheet past a turn at ``g_turn`` (vertex, with its standard
+    error ``resolution``): from the turn, an end of it, through ``q`` (:func:`beyond_turn`),
+    followed on the way the follow went there (``q``'s tangent) to its other end. Not
+    followed back: a sheet as short as one step (at Fig 9's L = 6, 3e-5 of g_f) would be
+    stepped over, and the follow would run on through the turn without seeing it."""
+    far = follow_stable_stretch(prob, q.u, q.p, steps, t0=q.tangent)
+    near = StretchEnd(float(g_turn), "turn", resolution)
+    pts = sorted(_stable_part(prob, far), key=lambda p: p.p)
+    g_far = far.g_f if far.g_f is not None else float(far.branch.points[-1].p)
+    low, high = (near, far) if g_far >= g_turn else (far, near)
+    return StableStretch(low, high, pts)
 
 
 def stretch_end(prob, br) -> StretchEnd:

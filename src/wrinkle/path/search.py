@@ -44,7 +44,13 @@ from wrinkle.continuation.engine import Params, continuation, solve_at
 from wrinkle.continuation.problem import Problem
 from wrinkle.path.bilayer import BilayerProblem
 from wrinkle.path.explore import surface_amplitude
-from wrinkle.path.follow import Steps, beyond_turn, nearest_stable, stable_stretch
+from wrinkle.path.follow import (
+    Steps,
+    beyond_turn,
+    nearest_stable,
+    stable_stretch,
+    stretch_past_turn,
+)
 from wrinkle.path.patterns import (
     block_name,
     correlation,
@@ -236,12 +242,15 @@ def remove_imperfection(prob, F, delta0, g, x):
     return (None, float(ps.min())) if out is None else (out[0], None)
 
 
-def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w_nat=None):
+def classify(
+    prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w_nat=None, follow=None
+):
     """Fill ``f`` from a state ``x0`` of the perfect bilayer at ``f.g``: its inertia, dents and
     pattern, the known state it equals (``known``: ``(label, x)``, a new state is appended),
-    and for a new state its stable stretch in ``g_f`` within ``g_range`` or, unstable at
-    ``f.g``, the stretch where its branch restabilises (unless that is the observable path's,
-    ``on_path(x, g)``); the deformed surface."""
+    and for a new state its stable stretch in ``g_f`` within ``g_range`` (``follow(steps)``
+    where given, else followed both ways from ``x0``) or, unstable at ``f.g``, the stretch
+    where its branch restabilises (unless that is the observable path's, ``on_path(x, g)``);
+    the deformed surface."""
     m = prob.model
     wl = m.wavelength
     g_star = f.g
@@ -261,7 +270,7 @@ def classify(prob: BilayerProblem, f: Found, x0, known, g_range, on_path=None, w
         known.append((f.shape, x0))
         steps = Steps(g_lo, g_hi)
         if f.negative == 0:
-            st = stable_stretch(prob, x0, g_star, steps)
+            st = follow(steps) if follow else stable_stretch(prob, x0, g_star, steps)
             f.stable_pattern = f.name
         else:  # unstable at g*: does its branch restabilise nearby?
             q = nearest_stable(prob, x0, g_star, steps)
@@ -296,10 +305,11 @@ def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
     shifted wrinkle's branch turns onto the observable one) or a new state. Each is taken at
     the farthest stable point the follow reached past the turn (growth ``g``) and classified
     like any find (:func:`classify`: against ``known_at(g)``, the observable state first, and
-    the finds continued to ``g`` along their stretches, with their mirror images); a new one
-    is followed to its own ends. One level: a turn of such a state is an end of its stretch
-    only. Returns the new :class:`Found` (the method of the find whose turn it lies past,
-    shape ``"past the turn at g_f = ... of <its shape>"``, no dents imposed)."""
+    the finds continued to ``g`` along their stretches, with their mirror images); a new
+    one's stretch starts at the turn and is followed on from that point to its other end
+    (:func:`~wrinkle.path.follow.stretch_past_turn`). One level: a turn of such a state is
+    an end of its stretch only. Returns the new :class:`Found` (the method of the find whose
+    turn it lies past, shape ``"past the turn at g_f = ... of <its shape>"``, no dents imposed)."""
     out = []
     for f in [f for f in finds if f.new and f.turns]:
         for turn in f.turns:
@@ -313,7 +323,11 @@ def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
             w_nat = surface_deflection(prob, known[0][1], g)[1] if known else None
             c = Found(shape=f"past the turn at g_f = {turn.g_f:.6f} of {f.shape}", g=g, x=q.u)
             c.method = f.method
-            out.append(classify(prob, c, q.u, known, g_range, on_path, w_nat))
+
+            def past(steps, turn=turn):
+                return stretch_past_turn(prob, turn.g_f, turn.resolution, turn.past, steps)
+
+            out.append(classify(prob, c, q.u, known, g_range, on_path, w_nat, past))
     return out
 
 
