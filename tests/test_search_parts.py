@@ -80,3 +80,24 @@ def test_the_merge_refuses_a_missing_part_or_another_problems(parts, tmp_path, c
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "computed for width_over_lcrw = 3.0, not 4.0" in err[0]
     assert not (tmp_path / "m.nc").exists()
+
+
+def test_one_job_writes_what_the_merged_parts_write(parts, capsys):
+    """``wrinkle multistability`` (every part in one process) and the parts' merge: the same
+    states, ranges, ends and nudging records (run times aside)."""
+    merge = ["multistability-merge", *PROBLEM, *SEARCH, "--exploration", str(parts / "e.pkl")]
+    merge += ["--parts", str(parts / "p0.pkl"), str(parts / "p1.pkl")]
+    runs = []
+    for argv in (merge, ["multistability", *PROBLEM, *SEARCH]):
+        capsys.readouterr()
+        assert main([*argv, "--out", str(parts / "x.nc"), "--json"]) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+
+    def kept(d):
+        return (
+            [{k: v for k, v in f.items() if "runtime" not in k} for f in d["search"]],
+            d["nudging"],
+            d["g_star"],
+        )
+
+    assert repr(kept(runs[0])) == repr(kept(runs[1]))  # (repr: NaN equal to NaN)
