@@ -6,6 +6,7 @@ the exploration, one dent layout, the deflated searches) merged into the same ou
 from __future__ import annotations
 
 import time
+from dataclasses import asdict
 
 from wrinkle.cli.core import (
     BILAYER,
@@ -71,15 +72,17 @@ SEARCH = (
 )
 
 
-def _part_settings(args):
-    """The settings of a part of the search (:func:`wrinkle.path.multistability.run_part`)."""
-    return dict(
-        blocks=args.blocks,
-        delta=args.delta,
-        nudge_deltas=args.nudge,
-        layouts=args.layout,
-        deflation_at=args.deflation_at,
-        deflation_modes=args.deflation_modes,
+def _settings(args):
+    """The search's settings (:class:`wrinkle.path.multistability.SearchSettings`)."""
+    from wrinkle.path.multistability import SearchSettings
+
+    return SearchSettings(
+        tuple(args.blocks),
+        args.delta,
+        tuple(args.nudge),
+        tuple(tuple(x) for x in args.layout),
+        tuple(args.deflation_at),
+        args.deflation_modes,
     )
 
 
@@ -102,7 +105,7 @@ def _key(args, model):
         "width_over_lcrw": args.width_over_lcrw,
         "depth_over_lcrw": args.depth_over_lcrw,
         **model.identity,
-        **_part_settings(args),
+        **asdict(_settings(args)),
         "method": args.method,
     }
 
@@ -131,8 +134,7 @@ def cmd_multistability(args):
 
     _parts(args)
     loc, Lcrw, model, prob = _exploration_problem(args)
-    settings = {**_part_settings(args), "method": args.method}
-    res = multistability(prob, *growth_span(loc.g_f), **settings)
+    res = multistability(prob, *growth_span(loc.g_f), _settings(args), args.method)
     return _write(res, prob, model, Lcrw, args)
 
 
@@ -161,7 +163,7 @@ def cmd_multistability_part(args):
         out, kind = ms.setting(prob, *growth_span(loc.g_f)), "multistability setting"
     else:
         s = io.load_pickle(args.exploration, "multistability setting", key, "--exploration")
-        out, kind = ms.run_part(prob, s, args.part, **_part_settings(args)), "multistability part"
+        out, kind = ms.run_part(prob, s, args.part, _settings(args)), "multistability part"
     io.write_pickle(out, args.out, kind, {**key, "part": args.part})
     return {"part": args.part, "out": args.out, "runtime_s": time.perf_counter() - t}
 

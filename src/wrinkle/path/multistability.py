@@ -185,23 +185,30 @@ class Part:
     deflation_cost: dict = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class SearchSettings:
+    """The settings of one width's search, declared once: the dent spacings ``blocks`` (in
+    wavelengths) and the further ``layouts`` of the homotopy, its dent traction ``delta``
+    (/ ``mu_s``), the nudging check's smaller tractions ``nudge_deltas``, and the growths of
+    the deflated searches ``deflation_at`` (fractions of the observable path's last stable
+    stretch from its start: 0.5 is ``g*``, above 1 beyond its end) seeded along the
+    ``deflation_modes`` softest eigenvectors."""
+
+    blocks: tuple = (3, 4, 5, 6, 7)
+    delta: float = 0.01
+    nudge_deltas: tuple = (0.002, 0.005)
+    layouts: tuple = ()
+    deflation_at: tuple = (0.5, 1.25)
+    deflation_modes: int = 4
+
+
 def run_part(
-    prob: BilayerProblem,
-    s: Setting,
-    part,
-    blocks=(3, 4, 5, 6, 7),
-    delta=0.01,
-    nudge_deltas=(0.002, 0.005),
-    log=sys.stderr,
-    layouts=(),
-    deflation_at=(0.5, 1.25),
-    deflation_modes=4,
+    prob: BilayerProblem, s: Setting, part, opts: SearchSettings = SearchSettings(), log=sys.stderr
 ) -> Part:
-    """The part ``part`` of :func:`search_parts`: ``homotopy-K``, the imperfection homotopy
-    of the ``K``-th dent layout (:func:`imperfection_search`) and the nudging check of its
-    state if that is new and stable (:func:`nudge`); ``deflation``, the deflated searches at
-    the growths ``deflation_at`` (fractions of the last stable stretch from its start: 0.5 is
-    ``g*``, above 1 beyond its end, along the observable branch)."""
+    """The part ``part`` of :func:`search_parts` with the settings ``opts``: ``homotopy-K``,
+    the imperfection homotopy of the ``K``-th dent layout (:func:`imperfection_search`) and
+    the nudging check of its state if that is new and stable (:func:`nudge`); ``deflation``,
+    the deflated searches (along the observable branch)."""
     t0 = time.perf_counter()
     span = (s.g_start, s.g_end)
 
@@ -215,11 +222,11 @@ def run_part(
         cost = {}
         finds = deflation_search(
             prob,
-            [s.g_a + t * (s.g_b - s.g_a) for t in deflation_at],
+            [s.g_a + t * (s.g_b - s.g_a) for t in opts.deflation_at],
             known_at,
             span,
             on_path=on_path,
-            modes=deflation_modes,
+            modes=opts.deflation_modes,
             log=log,
             stats=cost,
         )
@@ -232,15 +239,15 @@ def run_part(
         s.g_star,
         s.g_load,
         known_at(s.g_star),
-        blocks,
-        delta,
+        opts.blocks,
+        opts.delta,
         span,
         log,
         on_path=on_path,
-        layouts=layouts,
+        layouts=opts.layouts,
         only=[int(k)],
     )
-    records = [r for f in finds for r in nudge(prob, s, f, nudge_deltas, log)]
+    records = [r for f in finds for r in nudge(prob, s, f, opts.nudge_deltas, log)]
     return Part(part, finds, records, time.perf_counter() - t0)
 
 
@@ -342,32 +349,19 @@ def multistability(
     prob: BilayerProblem,
     g_start,
     g_end,
-    blocks=(3, 4, 5, 6, 7),
-    delta=0.01,
-    nudge_deltas=(0.002, 0.005),
-    log=sys.stderr,
-    layouts=(),
+    opts: SearchSettings = SearchSettings(),
     method="homotopy",
-    deflation_at=(0.5, 1.25),
-    deflation_modes=4,
+    log=sys.stderr,
 ):
-    """Observable path, then the search for stable states off it by ``method``:
-    ``"homotopy"`` (:func:`imperfection_search` of ``blocks``, ``layouts`` at ``g*``),
-    ``"deflation"`` (:func:`deflation_search` at the growths ``deflation_at``) or
-    ``"both"`` (independently; :func:`cross_check` marks the states both found), with the
-    nudging check of every new stable homotopy state: every part of :func:`search_parts` in
-    one process (:func:`setting`, :func:`run_part`, :func:`merge`)."""
+    """Observable path, then the search for stable states off it by ``method`` with the
+    settings ``opts``: ``"homotopy"`` (:func:`imperfection_search` of the dent layouts at
+    ``g*``), ``"deflation"`` (:func:`deflation_search`) or ``"both"`` (independently;
+    :func:`cross_check` marks the states both found), with the nudging check of every new
+    stable homotopy state: every part of :func:`search_parts` in one process
+    (:func:`setting`, :func:`run_part`, :func:`merge`)."""
     t0 = time.perf_counter()
     s = setting(prob, g_start, g_end, log)
-    opts = dict(
-        blocks=blocks,
-        delta=delta,
-        nudge_deltas=nudge_deltas,
-        log=log,
-        layouts=layouts,
-        deflation_at=deflation_at,
-        deflation_modes=deflation_modes,
-    )
     n_waves = prob.model.length / prob.model.wavelength
-    parts = [run_part(prob, s, p, **opts) for p in search_parts(n_waves, blocks, layouts, method)]
+    names = search_parts(n_waves, opts.blocks, opts.layouts, method)
+    parts = [run_part(prob, s, p, opts, log) for p in names]
     return merge(prob, s, parts, time.perf_counter() - t0 - sum(p.runtime_s for p in parts))
