@@ -732,6 +732,18 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
     off = [{**s2, "stable_at_g_star": True}]
     rows = multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s2], off)], mesh=4)
     assert _status(rows, "multistability.L7.blocks_4+3") == UNRESOLVED
+    # a state past the turn of a layout's stretch is a state of the search, aimed at nothing
+    past = _state("past the turn at g_f = 0.154955 of dents every 7 at 3.5", "blocks 3+2", 0)
+    past.update(stable_pattern="blocks 3+2", g_f_from=0.154955, g_f_to=0.1604)
+    off = [{**past, "stable_at_g_star": False}]
+    rows = {
+        r.id: r
+        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, past], off)], mesh=4)
+    }
+    assert "(1 dent patterns, 1 past a turn of their stretches)" in (
+        rows["multistability.L7.search"].quantity
+    )
+    assert "blocks 3+2 (homotopy, stable 0.1550-0.1604)" in rows["multistability.L7.search"].ours
 
 
 def test_fig9_a_search_repeated_on_another_level(tmp_path):

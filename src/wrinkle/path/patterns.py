@@ -119,6 +119,11 @@ class Tie:
         return cls(**{k: v for k, v in d.items() if k in known})
 
 
+#: how the shape of a search's state past a turn begins
+#: (:func:`wrinkle.path.search.past_turns`): it has no dent layout
+PAST_TURN = "past the turn"
+
+
 def ties_of(summary: dict) -> list[Tie]:
     """The ties of a run's JSON summary (its ``ties``, empty where it has none)."""
     return [Tie.from_dict(t) for t in summary.get("ties") or []]

@@ -52,6 +52,7 @@ from wrinkle.path.follow import (
     stretch_past_turn,
 )
 from wrinkle.path.patterns import (
+    PAST_TURN,
     block_name,
     correlation,
     dent_patterns,
@@ -321,7 +322,7 @@ def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
                 if y is not None:
                     known.append((h.shape, y))
             w_nat = surface_deflection(prob, known[0][1], g)[1] if known else None
-            c = Found(shape=f"past the turn at g_f = {turn.g_f:.6f} of {f.shape}", g=g, x=q.u)
+            c = Found(shape=f"{PAST_TURN} at g_f = {turn.g_f:.6f} of {f.shape}", g=g, x=q.u)
             c.method = f.method
 
             def past(steps, turn=turn):

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.path.follow import KINDS
-from wrinkle.path.patterns import PERIOD_NAMES, TIED, ties_of
+from wrinkle.path.patterns import PAST_TURN, PERIOD_NAMES, TIED, ties_of
 from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
 from wrinkle.verify.report import (
     DIFFERS,
@@ -51,8 +51,14 @@ def aimed_at(shape, width):
 
 
 def by_homotopy(f):
-    """A search state found by the imperfection homotopy (a dent layout), not by deflation."""
+    """A search state found by the imperfection homotopy (a dent layout, or past the turn
+    of one's stretch), not by deflation."""
     return f.get("method", "homotopy") == "homotopy"
+
+
+def by_layout(f):
+    """A search state of a dent layout (not one past a turn: it has no layout)."""
+    return by_homotopy(f) and not f["shape"].startswith(PAST_TURN)
 
 
 def aimed_outcomes(d, name, width):
@@ -66,7 +72,7 @@ def aimed_outcomes(d, name, width):
             + (f", same as {f['same_as']})" if f["same_as"] else ")")
         )
         for f in d.get("search", [])
-        if by_homotopy(f) and aimed_at(f["shape"], width) == name
+        if by_layout(f) and aimed_at(f["shape"], width) == name
     ]
 
 
@@ -196,10 +202,13 @@ def _on_other_levels(f, search_checks):
 
 
 def _searches(srch):
-    n_h = sum(by_homotopy(f) for f in srch)
+    n_h = sum(by_layout(f) for f in srch)
+    n_d = sum(not by_homotopy(f) for f in srch)
     parts = [f"{n_h} dent patterns"] if n_h else []
-    if len(srch) > n_h:
-        parts.append(f"{len(srch) - n_h} states found by deflation")
+    if n_d:
+        parts.append(f"{n_d} states found by deflation")
+    if len(srch) > n_h + n_d:
+        parts.append(f"{len(srch) - n_h - n_d} past a turn of their stretches")
     return ", ".join(parts)
 
 
@@ -265,9 +274,7 @@ def pattern_levels(name, d, w, mesh, path_levels, search_checks):
             levels[k] = True
             notes += [f"level {k}: {x}" for x in tied]
     aims = {
-        f["shape"]
-        for f in d.get("search", [])
-        if by_homotopy(f) and aimed_at(f["shape"], w) == name
+        f["shape"] for f in d.get("search", []) if by_layout(f) and aimed_at(f["shape"], w) == name
     }
     for q in search_checks:
         k, c = mesh_level(q), load_summary(q)
