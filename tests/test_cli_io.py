@@ -121,6 +121,7 @@ MULTI += ["--out", "x.nc"]
         (MULTI + ["--discretisation", "wave7p5"], "--discretisation"),  # not in the catalogue
         (MULTI + ["--discretisation", "wave6p5", "--degree", "4"], "--discretisation"),
         (MULTI + ["--discretisation", "wave6p5", "--mesh", "3"], "--discretisation"),
+        (MULTI + ["--discretisation", "wave6p5", "--mesh", "2"], "--discretisation"),
         (MULTI + ["--layout", "0,x"], "--layout"),
         # files: refused before computing (unwritable or invalid --out, missing inputs)
         (["fe-width", "--mu-ratio", "10", "--growth-ratio", "1", "--out", "/sys/F.nc"], "--out"),

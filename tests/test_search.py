@@ -212,3 +212,22 @@ def test_a_stretch_that_starts_unstable_starts_at_its_first_stable_point():
     br.branch.events, br.branch.points[-1].stable = [], True
     stab = [q for q in br.branch.points if q.stable]
     assert stable_stretch_ends(ex, br, stab) == (0.152, 0.153)
+
+
+def test_the_point_past_a_turn_stays_on_the_sheet_past_it():
+    """``beyond_turn``: the farthest stable point after the turn that ends a stretch and
+    before the branch turns again (the chunk that met the turn ran on: a sheet can be a step
+    long), none past an unstable point; no point for a turn that was not followed."""
+    from wrinkle.path.follow import StretchEnd, beyond_turn
+
+    def end(ps, stable=None):
+        stable = stable or [True] * len(ps)
+        pts = [NS(p=p, stable=s) for p, s in zip(ps, stable, strict=True)]
+        return StretchEnd(0.3, "turn", 0.0, None, NS(points=pts))
+
+    assert beyond_turn(None, end([0.5, 0.4, 0.3, 0.35, 0.4, 0.38, 0.36])).p == 0.35
+    assert beyond_turn(None, end([0.5, 0.4, 0.3, 0.35, 0.4, 0.45])).p == 0.45
+    unstable = [True, True, True, True, False, True]
+    assert beyond_turn(None, end([0.5, 0.4, 0.3, 0.35, 0.4, 0.45], unstable)).p == 0.35
+    assert beyond_turn(None, StretchEnd(0.3, "turn", 0.0)) is None
+    assert beyond_turn(None, StretchEnd(0.3, "limit", float("nan"))) is None

@@ -3,6 +3,7 @@ classification, and refuses parts of another problem or a missing part."""
 
 import json
 import math
+import pickle
 
 import pytest
 
@@ -79,12 +80,32 @@ def test_the_merge_refuses_a_missing_part_or_another_problems(parts, tmp_path, c
     assert main([*wide, "--parts", str(parts / "p0.pkl"), str(parts / "p1.pkl"), *out]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "computed for width_over_lcrw = 3.0, not 4.0" in err[0]
+    twice = ["--parts", str(parts / "p0.pkl"), str(parts / "p0.pkl"), str(parts / "p1.pkl")]
+    assert main([*merge, *twice, *out]) == 1
+    assert "--parts: two files of part homotopy-0" in capsys.readouterr().err
+    # a part of another exploration of the same problem (its g*) is not merged
+    other = tmp_path / "e2.pkl"
+    s = io.load_pickle(parts / "e.pkl", "multistability setting", {}, "--exploration")
+    s.g_star *= 1.001
+    with open(parts / "e.pkl", "rb") as fh:
+        d = pickle.load(fh)
+    io.write_pickle(s, other, d["kind"], {**d["key"], "g_star": s.g_star})
+    alien = [*merge[: merge.index("--exploration") + 1], str(other)]
+    alien += ["--parts", str(parts / "p0.pkl"), str(parts / "p1.pkl")]
+    assert main([*alien, *out]) == 1
+    assert "computed for g_star" in capsys.readouterr().err
+    bad = tmp_path / "bad.pkl"
+    bad.write_bytes(b"not a pickle")
+    assert main([*merge, "--parts", str(bad), *out]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--parts" in err[0] and "not readable" in err[0]
     assert not (tmp_path / "m.nc").exists()
 
 
 def test_one_job_writes_what_the_merged_parts_write(parts, capsys):
-    """``wrinkle multistability`` (every part in one process) and the parts' merge: the same
-    states, ranges, ends and nudging records (run times aside)."""
+    """``wrinkle multistability`` (every part in one process, no files between them) and the
+    parts' merge from their files: the same states, ranges, ends and nudging records (run
+    times aside). (Both merge: the one-job semantics are the test above's.)"""
     merge = ["multistability-merge", *PROBLEM, *SEARCH, "--exploration", str(parts / "e.pkl")]
     merge += ["--parts", str(parts / "p0.pkl"), str(parts / "p1.pkl")]
     runs = []

@@ -170,9 +170,9 @@ def load_pickle(path, kind: str, key: dict, flag: str):
     try:
         with open(path, "rb") as fh:
             d = pickle.load(fh)
-    except (OSError, pickle.UnpicklingError, EOFError) as exc:
-        raise ValueError(f"{flag}: {path}: not readable ({exc})") from None
-    if not isinstance(d, dict) or d.get("kind") != kind:
+    except Exception as exc:  # (a file of other code: any class or module it names may be gone)
+        raise ValueError(f"{flag}: {path}: not readable ({type(exc).__name__}: {exc})") from None
+    if not isinstance(d, dict) or d.get("kind") != kind or not isinstance(d.get("key"), dict):
         got = d.get("kind") if isinstance(d, dict) else type(d).__name__
         raise ValueError(f"{flag}: {path}: a {got!r}, not a {kind!r}")
     for k, v in key.items():

@@ -127,14 +127,15 @@ def _member_runs(paths, flag="--members"):
         raise ValueError(f"{flag}: {exc}") from None
 
 
-def _exploration_problem(args):
+def _exploration_problem(args, default_level=None):
     """``(local minimum, L_crw, model, problem)`` of ``--width-over-lcrw`` /
-    ``--depth-over-lcrw`` and the discretisation (:func:`~wrinkle.cli.core.fe_discretisation`),
-    L_crw from the exact local minimum."""
+    ``--depth-over-lcrw`` and the discretisation (:func:`~wrinkle.cli.core.fe_discretisation`,
+    ``default_level`` without one), L_crw from the exact local minimum."""
     from wrinkle.path.bilayer import exploration_problem
 
+    level, degree = fe_discretisation(args, default_level)
     return exploration_problem(
-        args.bilayer, args.width_over_lcrw, args.depth_over_lcrw, *fe_discretisation(args)
+        args.bilayer, args.width_over_lcrw, args.depth_over_lcrw, level, degree
     )
 
 

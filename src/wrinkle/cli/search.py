@@ -26,8 +26,17 @@ from wrinkle.fe.families import identity_attrs
 from wrinkle.options import option
 from wrinkle.path.span import growth_span
 
+#: the search's mesh level where neither --mesh nor --discretisation is given
+SEARCH_LEVEL = 2
 #: the problem of a width's search (its parts and their merge must name the same one)
-PROBLEM = (*BILAYER, WIDTH, DEPTH, MESH.but(default=2, help=None), DEGREE, DISCRETISATION)
+PROBLEM = (
+    *BILAYER,
+    WIDTH,
+    DEPTH,
+    MESH.but(help=f"mesh level 0-4 (default {SEARCH_LEVEL})"),
+    DEGREE,
+    DISCRETISATION,
+)
 
 #: the search's settings
 SEARCH = (
@@ -133,7 +142,7 @@ def cmd_multistability(args):
     from wrinkle.path.multistability import multistability
 
     _parts(args)
-    loc, Lcrw, model, prob = _exploration_problem(args)
+    loc, Lcrw, model, prob = _exploration_problem(args, SEARCH_LEVEL)
     res = multistability(prob, *growth_span(loc.g_f), _settings(args), args.method)
     return _write(res, prob, model, Lcrw, args)
 
@@ -157,14 +166,16 @@ def cmd_multistability_part(args):
         raise ValueError(f"--part: {args.part!r} is not one of explore, {', '.join(parts)}")
     if (args.part == "explore") != (args.exploration is None):
         raise ValueError("--exploration: the explore part's file, for every other part")
-    loc, Lcrw, model, prob = _exploration_problem(args)
+    loc, Lcrw, model, prob = _exploration_problem(args, SEARCH_LEVEL)
     key, t = _key(args, model), time.perf_counter()
     if args.part == "explore":
         out, kind = ms.setting(prob, *growth_span(loc.g_f)), "multistability setting"
     else:
         s = io.load_pickle(args.exploration, "multistability setting", key, "--exploration")
         out, kind = ms.run_part(prob, s, args.part, _settings(args)), "multistability part"
-    io.write_pickle(out, args.out, kind, {**key, "part": args.part})
+    # a part belongs to the exploration it ran on (its g*), not only to the problem
+    key.update(part=args.part, g_star=(out if args.part == "explore" else s).g_star)
+    io.write_pickle(out, args.out, kind, key)
     return {"part": args.part, "out": args.out, "runtime_s": time.perf_counter() - t}
 
 
@@ -183,12 +194,14 @@ def cmd_multistability_merge(args):
     from wrinkle import io
     from wrinkle.path.multistability import merge
 
-    loc, Lcrw, model, prob = _exploration_problem(args)
+    loc, Lcrw, model, prob = _exploration_problem(args, SEARCH_LEVEL)
     key = _key(args, model)
     s = io.load_pickle(args.exploration, "multistability setting", key, "--exploration")
     got = {}
     for q in args.parts:
-        part = io.load_pickle(q, "multistability part", key, "--parts")
+        part = io.load_pickle(q, "multistability part", {**key, "g_star": s.g_star}, "--parts")
+        if part.name in got:
+            raise ValueError(f"--parts: two files of part {part.name}")
         got[part.name] = part
     if missing := [p for p in _parts(args) if p not in got]:
         raise ValueError(f"--parts: no file of part {', '.join(missing)}")

@@ -5,6 +5,7 @@ and the command line read the family names from here."""
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, replace
 
 from wrinkle.fe.mesh import LEVELS, MeshLevel
@@ -146,8 +147,9 @@ def identity(level, degree) -> dict:
     canonical one: ``wave8`` is ``3p4``), else ``<k>p<degree>`` for a ladder level, else
     ``""``; ``mesh_level``, the ladder level ``k`` or None for a mesh off the ladder (as
     ``wave6p5``'s 6 elements per wavelength); ``element_degree``."""
-    lv = LEVELS[level] if isinstance(level, int) else level
-    k = level if isinstance(level, int) else next((j for j, v in LEVELS.items() if v == lv), None)
+    on_ladder = isinstance(level, numbers.Integral)
+    lv = LEVELS[int(level)] if on_ladder else level
+    k = int(level) if on_ladder else next((j for j, v in LEVELS.items() if v == lv), None)
     label = next((k for k, m in MEMBERS.items() if (m.level, m.degree) == (lv, degree)), "")
     label = CANONICAL.get(label, label)
     if not label and k is not None:

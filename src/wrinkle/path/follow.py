@@ -202,15 +202,17 @@ def nearest_stable(prob, x, g, steps: Steps):
 def beyond_turn(prob, end: StretchEnd):
     """The stable point farthest past the turn that ends a followed stretch (``end``, kind
     ``"turn"``) that the follow reached, along the contiguous stable points after the turn's
-    extreme point; None where there is none (or the end is no turn). The sheet it lies on is
+    extreme point and before the next turn (the chunk that met the turn ran on; a sheet can be
+    one step long); None where there is none (or the end is no turn). The sheet it lies on is
     another state: the followed state's mirror image, or another state of its branch. (A
     turn not followed here, as the one a sheet past a turn starts at, has no branch: None.)"""
     if end.kind != "turn" or end.branch is None:
         return None
     pts = end.branch.points
     j = _turn(prob, pts, vertex=False)
+    nxt = _turn(prob, pts[j:], vertex=False)  # the next extreme point, from j on
     past = None
-    for q in pts[j + 1 :]:
+    for q in pts[j + 1 : len(pts) if nxt is None else j + nxt]:
         if not q.stable:
             break
         past = q

@@ -183,6 +183,7 @@ class Part:
     nudging: list
     runtime_s: float
     deflation_cost: dict = field(default_factory=dict)
+    nudging_s: float = 0.0  # the nudging check's share of runtime_s
 
 
 @dataclass(frozen=True)
@@ -247,8 +248,10 @@ def run_part(
         layouts=opts.layouts,
         only=[int(k)],
     )
+    t1 = time.perf_counter()
     records = [r for f in finds for r in nudge(prob, s, f, opts.nudge_deltas, log)]
-    return Part(part, finds, records, time.perf_counter() - t0)
+    t2 = time.perf_counter()
+    return Part(part, finds, records, t2 - t0, nudging_s=t2 - t1)
 
 
 def nudge(prob: BilayerProblem, s: Setting, f: Found, nudge_deltas, log=sys.stderr):
@@ -320,7 +323,7 @@ def merge(prob: BilayerProblem, s: Setting, parts, runtime_s=0.0) -> Multistabil
         out.nudging += [r for r in part.nudging if r["shape"] not in dropped]
     hom = [p for p in parts if p.name != "deflation"]
     defl = [p for p in parts if p.name == "deflation"]
-    out.homotopy_runtime_s = sum(p.runtime_s for p in hom) if hom else math.nan
+    out.homotopy_runtime_s = sum(p.runtime_s - p.nudging_s for p in hom) if hom else math.nan
     out.deflation_runtime_s = sum(p.runtime_s for p in defl) if defl else math.nan
     for p in defl:
         out.deflation_cost = p.deflation_cost

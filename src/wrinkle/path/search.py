@@ -300,26 +300,29 @@ def classify(
 
 
 def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
-    """The states past the turns that end the new finds' stable stretches. A stretch ends
-    where its branch turns in ``g_f`` while stable (:mod:`wrinkle.path.follow`): the stable
-    sheet beyond is another state, the find's own mirror image, a known state (past B1, the
-    shifted wrinkle's branch turns onto the observable one) or a new state. Each is taken at
-    the farthest stable point the follow reached past the turn (growth ``g``) and classified
-    like any find (:func:`classify`: against ``known_at(g)``, the observable state first, and
-    the finds continued to ``g`` along their stretches, with their mirror images); a new
-    one's stretch starts at the turn and is followed on from that point to its other end
-    (:func:`~wrinkle.path.follow.stretch_past_turn`). One level: a turn of such a state is
-    an end of its stretch only. Returns the new :class:`Found` (the method of the find whose
-    turn it lies past, shape ``"past the turn at g_f = ... of <its shape>"``, no dents imposed)."""
+    """The states past the turns that end the new finds' stable stretches. A stretch ends where
+    its branch turns in ``g_f`` while stable (:mod:`wrinkle.path.follow`): the stable sheet
+    beyond is another state, the find's own mirror image, a known state (past B1, the shifted
+    wrinkle's branch turns onto the observable one) or a new state. Each is taken at the
+    farthest stable point the follow reached past the turn (growth ``g``) and classified like
+    any find (:func:`classify`: against ``known_at(g)``, the observable state first, and the
+    finds of the same method continued to ``g`` along their stretches, with their mirror images;
+    the other method's are for :func:`cross_check`); a new one's stretch starts at the turn and
+    is followed on from that point to its other end
+    (:func:`~wrinkle.path.follow.stretch_past_turn`). One level: a turn of such a state is an
+    end of its stretch only. Returns the new :class:`Found` (the method of the find whose turn
+    it lies past, shape ``"past the turn at g_f = ... of <its shape>"``, no dents imposed)."""
     out = []
     for f in [f for f in finds if f.new and f.turns]:
         for turn in f.turns:
             q = turn.past
             g = float(q.p)
             known = list(known_at(g))
-            for h in [*finds, *out]:
+            for h in [h for h in [*finds, *out] if h.method == f.method]:
                 y = _state_at(prob, h, g)
-                if y is not None:
+                # the find itself only as its mirror image: near its turn, Newton at fixed g
+                # from its own stretch can land on the sheet past it
+                if y is not None and (h is not f or same_pattern(prob, q.u, y, g) == "mirror"):
                     known.append((h.shape, y))
             w_nat = surface_deflection(prob, known[0][1], g)[1] if known else None
             c = Found(shape=f"{PAST_TURN} at g_f = {turn.g_f:.6f} of {f.shape}", g=g, x=q.u)
