@@ -27,7 +27,7 @@ from wrinkle.cli.core import (
     log,
     verb,
 )
-from wrinkle.fe.families import FAMILIES, MEMBERS, identity_attrs
+from wrinkle.fe.families import FAMILIES, MEMBERS, PRODUCTION, identity_attrs
 from wrinkle.options import option
 from wrinkle.path.discretisation import REFERENCE, TARGET
 from wrinkle.path.span import GROWTH_MAX, GROWTH_MAX_FACTOR, growth_span
@@ -266,25 +266,38 @@ def cmd_convergence(args):
         help="stop at g_f = max(factor * g_f,cr, --growth-max)",
     ),
     option("--growth-max", "positive", default=GROWTH_MAX, help="see --growth-max-factor"),
+    option(
+        "--bar",
+        choices=("auto", "none", *MEMBERS),
+        default="auto",
+        help="explore the observable path once more on this discretisation: every observable "
+        "point's relative error bar |g - g_bar| / |g| and every branch verdict decided by "
+        "both (the summary's bars); auto: the production's p - 1 for the production "
+        f"discretisation ({PRODUCTION}, the default), none otherwise",
+    ),
     OUT,
     CONFIG,
 )
 def cmd_path(args):
+    """The observable path on the production discretisation unless ``--mesh`` / ``--degree``
+    / ``--discretisation`` name another, with its bar member's bars (``--bar``)."""
     from wrinkle import io
-    from wrinkle.path.explore import explore
-    from wrinkle.path.formats import exploration_dataset, exploration_summary, log_exploration
+    from wrinkle.path.bars import bar_attrs, bar_member, explore_with_bars
+    from wrinkle.path.convergence import Point
+    from wrinkle.path.formats import exploration_dataset, log_exploration
 
+    if args.discretisation is None and args.mesh is None and args.degree is None:
+        args.discretisation = PRODUCTION
     loc, Lcrw, model, prob = _exploration_problem(args)
+    bar = bar_member(model.identity["discretisation"], args.bar)
     log.info("model: L = %.4f h_f, depth %.1f h_f, %d dofs", model.length, model.depth, model.ndof)
-    ex = explore(
-        prob,
-        *growth_span(loc.g_f, args.growth_max_factor, args.growth_max),
-        max_depth=args.max_depth,
-        max_steps=args.max_steps,
-        crease_pathway=not args.no_crease_pathway,
-    )
+    point = Point(*_point_args(args), args.max_depth, args.growth_max_factor, args.growth_max)
+    span = growth_span(loc.g_f, args.growth_max_factor, args.growth_max)
+    crease = not args.no_crease_pathway
+    ex, out = explore_with_bars(prob, point, span, bar, args.max_steps, crease, Lcrw)
     ds = exploration_dataset(ex, prob)
     ds.attrs.update(**identity_attrs(model.level, model.degree), L_crw=Lcrw, g_f_cr_exact=loc.g_f)
+    ds.attrs.update(bar_attrs(out))
     io.write_dataset(ds, args.out, config=_config_arg(args), runtime_s=ex.runtime_s)
     log_exploration(ex)
-    return exploration_summary(ex, model, Lcrw)
+    return out

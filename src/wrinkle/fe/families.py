@@ -100,6 +100,15 @@ FAMILIES = {
 }
 
 
+#: the production discretisation of the post-critical stage (``wrinkle path`` without
+#: ``--mesh`` / ``--degree``, the scene's explorations): the discretisation study's choice, the
+#: cheapest member whose error after B1 is within 1e-3 at its points
+#: (``docs/results/studies/discretisation``), and its bar member, p - 1 on the same mesh
+#: (:mod:`wrinkle.path.bars`; the study's ``bar_check`` tests that bar against p = 6)
+PRODUCTION = "wave6p5"
+PRODUCTION_BAR = "wave6p4"
+
+
 def family(name):
     """``(description, members)`` of a family name (a one-line refusal for an unknown one)."""
     try:
