@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.datasets import variable
+from wrinkle.path.bars import BAR_TARGET
 from wrinkle.path.patterns import TIED_PATTERN
 
 PHASES = [
@@ -65,6 +66,16 @@ def read_run(json_path):
     return float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"]), d
 
 
+def _disagree(p):
+    """Whether a bar-carrying point (:func:`wrinkle.path.bars.pair_bars`) leaves the branch
+    born there undecided: the members name other modes, or their stability verdicts differ
+    (one of them tied, or one with a verdict and the other without)."""
+    if not p["mode_agrees"]:
+        return True
+    flags = p["stable"]
+    return p["verdict"] == "unresolved" and any(f is not None for f in flags)
+
+
 def intervals(summary, g_top):
     """``[(g_from, g_to, phase)]`` of one run, the last interval extended to ``g_top`` and a
     first flat interval down to ``g_f = 0``.
@@ -72,10 +83,21 @@ def intervals(summary, g_top):
     An exploration starts on the flat state at a fraction of the exact critical growth
     (:func:`wrinkle.path.span.growth_span`); below that growth the flat state is stable by the
     linear analysis (no wave number of the infinite bilayer is critical, so none of the finite
-    model's is), so the flat phase starts at 0, as the analytic points' does."""
+    model's is), so the flat phase starts at 0, as the analytic points' does.
+
+    A ``summary`` with bars (``wrinkle path --bar``, :func:`wrinkle.path.bars.pair_bars`):
+    its observable path with the near-ties re-decided against the bars, and from the first
+    observable point whose branch the two members do not decide alike (other modes, other
+    verdicts) the phases ``unresolved``."""
+    bars = summary.get("bars")
     out = []
-    for o in summary["observable_path"]:
+    for o in (bars or summary)["observable_path"]:
         out.append([float(o["g_f_from"]), float(o["g_f_to"]), phase_of(o["pattern"])])
+    undecided = [p["g_f"] for p in (bars or {}).get("points", []) if _disagree(p)]
+    if undecided:  # the phases after the first point the bar member does not confirm
+        for x in out:
+            if x[0] >= undecided[0] * (1 - 1e-12):
+                x[2] = "unresolved"
     if out:
         out[-1][1] = max(out[-1][1], g_top)
         if out[0][2] == "flat":
@@ -118,10 +140,12 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
     cases = []
     for m, rg, w, src, d in rows:
         pts = [p for p in d["bifurcation_points"] if p.get("on_observable_path", True)]
-        cases.append((m, rg, w, src, intervals(d, g_max), pts, d.get("runtime_s", np.nan)))
+        rt = d.get("runtime_s", np.nan) + (d.get("bars") or {}).get("bar_member_runtime_s", 0.0)
+        cases.append((m, rg, w, src, intervals(d, g_max), pts, rt, d))
     for m, rg in analytic:
         cases.append((m, rg, np.nan, "analytic", analytic_intervals(rg, g_max, nu), [], 0.0))
     cases.sort(key=lambda c: (c[0], c[1]))
+    summaries = [c[7] if len(c) > 7 else None for c in cases]
     ni = max(len(c[4]) for c in cases)
     nb = max([len(c[5]) for c in cases] + [1])
     n = len(cases)
@@ -129,13 +153,25 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
     ph = np.full((n, ni), "", dtype=object)
     bg, bm = np.full((n, nb), np.nan), np.full((n, nb), "", dtype=object)
     bfold, bre = np.full((n, nb), np.nan), np.full((n, nb), np.nan)
-    for i, (_, _, _, _, iv, pts, _) in enumerate(cases):
+    bbar, bver = np.full((n, nb), np.nan), np.full((n, nb), "", dtype=object)
+    has_bars = np.zeros(n, dtype=bool)
+    for i, (_, _, _, _, iv, pts, *_) in enumerate(cases):
         for j, (a, b, p) in enumerate(iv):
             g0[i, j], g1[i, j], ph[i, j] = a, b, p
         for j, p in enumerate(pts):
             bg[i, j], bm[i, j] = p["g_f"], p["mode"]
             if p.get("restabilises_g_f") is not None:
                 bfold[i, j], bre[i, j] = p["fold_g_f"], p["restabilises_g_f"]
+        bars = {q["name"]: q for q in (summaries[i] or {}).get("bars", {}).get("points", [])}
+        has_bars[i] = bool(bars)
+        for j, p in enumerate(pts):
+            q = bars.get(p["label"])
+            if q is None:
+                if bars:
+                    bver[i, j] = "unresolved"  # the bar member did not reach it
+                continue
+            bbar[i, j] = np.nan if q["error_bar"] is None else q["error_bar"]
+            bver[i, j] = "unresolved" if _disagree(q) else q["verdict"]
 
     return xr.Dataset(
         {
@@ -148,7 +184,9 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
                 "1",
                 "FE exploration | analytic (above the Biot threshold)",
             ),
-            "runtime": variable(("case",), [c[6] for c in cases], "s", "exploration run time"),
+            "runtime": variable(
+                ("case",), [c[6] for c in cases], "s", "exploration run time (and its bar member's)"
+            ),
             "g_from": variable(("case", "interval"), g0, "1", "g_f at the start of the phase"),
             "g_to": variable(("case", "interval"), g1, "1", "g_f at the end of the phase"),
             "phase": variable(("case", "interval"), ph, "1", "observed phase"),
@@ -166,6 +204,23 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
                 "1",
                 "subcritical point: g_f where its followed branch turns stable (nan: never)",
             ),
+            "bif_error_bar": variable(
+                ("case", "point"),
+                bbar,
+                "1",
+                "relative error bar of bif_g_f, |g_p - g_(p-1)| / |g_p| (nan: none, the "
+                "members' modes differ, or no bar member)",
+            ),
+            "bif_verdict": variable(
+                ("case", "point"),
+                bver,
+                "1",
+                "stability of the branch born there as the two members decide it "
+                "(stable | unstable | unresolved; empty: no bar member)",
+            ),
+            "has_bars": variable(
+                ("case",), has_bars, "1", "the case carries its bar member's bars"
+            ),
             "kink_mu_ratio": variable(("kink",), list(kinks), "1", "mu_f/mu_s of the Biot kink"),
             "kink_growth_ratio": variable(
                 ("kink",),
@@ -174,7 +229,11 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
                 "Biot threshold growth ratio (exact)",
             ),
         },
-        attrs={"title": "phase diagram (observable pattern vs g_f)", "phases": ", ".join(PHASES)},
+        attrs={
+            "title": "phase diagram (observable pattern vs g_f)",
+            "phases": ", ".join(PHASES),
+            "bar_target": BAR_TARGET,
+        },
     )
 
 

@@ -79,13 +79,24 @@ def benchmark_table(bench_dir):
 
 
 def stage_rows(
-    critical=None, c1=None, fe=None, path=None, fe_level=3, c1_degree=7, mesh=2, bloch=()
+    critical=None,
+    c1=None,
+    fe=None,
+    path=None,
+    fe_level=3,
+    c1_degree=7,
+    mesh=2,
+    bloch=(),
+    phases=(),
 ):
     """``[(stage, setting, error, error measure, run time per evaluation [s], curve)]`` with
     ``curve = (runtimes, errors)`` of the stage's sweep. ``bloch``: Bloch points; where one
     is at the path study's point, B2's error is against the infinite bilayer's converged
     period doubling (:func:`wrinkle.verify.bloch.converged_b2`), not the sweep's finest
-    member (which understates it)."""
+    member (which understates it). ``mesh``: the 16-node level of the explorations (None: they
+    run another discretisation, no path study row); ``phases``: phase datasets whose cases
+    carry their bars (:mod:`wrinkle.path.bars`): one row of the explorations' worst bar beyond
+    B1, against their run time per exploration."""
     out = []
     if critical is not None:
         ex = critical.eps_exact.values
@@ -190,7 +201,41 @@ def stage_rows(
                         (t, np.abs(e2)),
                     )
                 )
+    bars = _exploration_bars(phases)
+    if bars is not None:
+        out.append(bars)
     return out
+
+
+def _exploration_bars(phases):
+    """The explorations' row: per case with bars its largest relative bar beyond B1 (a point
+    without one counts as infinite) against its run time; None without such cases."""
+    t, e = [], []
+    for ds in phases:
+        if "has_bars" not in ds:
+            continue
+        for i in np.flatnonzero(ds.has_bars.values.astype(bool)):
+            b = ds.bif_error_bar.values[i, 1:]
+            g = ds.bif_g_f.values[i, 1:]
+            b = b[np.isfinite(g)]
+            if not b.size:
+                continue  # no point beyond B1 (flat until the Biot mode)
+            t.append(float(ds.runtime.values[i]))
+            e.append(float(np.max(np.where(np.isfinite(b), b, np.inf))))
+    if not t:
+        return None
+    t, e = np.array(t), np.array(e)
+    finite = e[np.isfinite(e)]
+    return (
+        "explorations (Figs 6-8): post-critical growths",
+        "the production discretisation, its bar p - 1 on the same mesh",
+        float(np.median(finite)) if finite.size else np.inf,
+        f"own bar, median over the explorations of each one's worst beyond B1 (largest "
+        f"{float(finite.max()) if finite.size else np.inf:.1e}; {int((~np.isfinite(e)).sum())} "
+        "with a point without a bar)",
+        float(np.median(t)),
+        (t, np.where(np.isfinite(e), e, np.nan)),
+    )
 
 
 def write(stages, bench, out_md, scene):

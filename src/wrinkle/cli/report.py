@@ -104,7 +104,14 @@ def cmd_phase(args):
     option("--fe"),
     option("--path"),
     option("--fe-level", "mesh_level", default=3),
-    MESH.but(default=2, help="mesh level of the explorations"),
+    MESH.but(help="16-node mesh level of the explorations (none: another discretisation)"),
+    option(
+        "--phases",
+        nargs="*",
+        default=[],
+        help="phase datasets (wrinkle phase) whose explorations carry bars: their worst bar "
+        "against run time",
+    ),
     option(
         "--bloch",
         nargs="*",
@@ -121,7 +128,10 @@ def cmd_summary(args):
     from wrinkle.io import open_dataset
 
     studies = [open_dataset(f) if f else None for f in (args.critical, args.c1, args.fe, args.path)]
-    stages = summary.stage_rows(*studies, fe_level=args.fe_level, mesh=args.mesh, bloch=args.bloch)
+    phases = [open_dataset(f) for f in args.phases]
+    stages = summary.stage_rows(
+        *studies, fe_level=args.fe_level, mesh=args.mesh, bloch=args.bloch, phases=phases
+    )
     bench = summary.benchmark_table(args.benchmarks)
     total = summary.write(stages, bench, args.out_md, args.scene)
     figs = summary.plot(stages, args.stem)

@@ -59,9 +59,7 @@ def phase_panel(ax, ds, sel, xvar, log, g_max):
                 hatch=hatch,
             )
             used.add(ph)
-        g = ds.bif_g_f.values[i]
-        g = g[np.isfinite(g)]
-        ax.plot(np.full(g.size, x[k]), g, "ko", mfc="w", ms=3)
+        _points(ax, ds, i, x[k])
     if log:
         ax.set_xscale("log")
     ax.set_xlim(e[0] if log else max(e[0], 0.0), e[-1])
@@ -71,13 +69,58 @@ def phase_panel(ax, ds, sel, xvar, log, g_max):
     return used, analytic
 
 
-def phase_legend(fig, used, analytic, ncol=5, loc="outside lower center"):
+#: the colour of a bifurcation point whose bar exceeds the target or whose branch the
+#: exploration's two members do not decide alike (an uncertain end of its phases)
+UNCERTAIN = "tab:red"
+
+
+def uncertain(ds, i):
+    """Per observable point of case ``i``: its bar exceeds the target (``bar_target``) or is
+    missing, or the two members' verdict on its branch is ``unresolved`` (all False for a case
+    without bars)."""
+    if "bif_error_bar" not in ds or not bool(ds.has_bars.values[i]):
+        return np.zeros(ds.sizes["point"], dtype=bool)
+    bar, verdict = ds.bif_error_bar.values[i], ds.bif_verdict.values[i]
+    target = float(ds.attrs.get("bar_target", 1e-3))
+    return ~(bar <= target) | (verdict == "unresolved")
+
+
+def _points(ax, ds, i, x):
+    """Case ``i``'s observable bifurcation points at abscissa ``x``: open circles with their
+    error bars (``bif_error_bar``), the uncertain ones (:func:`uncertain`) filled red."""
+    g = ds.bif_g_f.values[i]
+    ok = np.isfinite(g)
+    if "bif_error_bar" in ds:
+        e = np.nan_to_num(ds.bif_error_bar.values[i] * g)
+        ax.errorbar(
+            np.full(ok.sum(), x), g[ok], yerr=e[ok], fmt="none", ecolor="k", lw=0.6, capsize=1.5
+        )
+    bad = uncertain(ds, i) & ok
+    ax.plot(np.full((ok & ~bad).sum(), x), g[ok & ~bad], "ko", mfc="w", ms=3)
+    ax.plot(np.full(bad.sum(), x), g[bad], "o", color=UNCERTAIN, mec="k", mew=0.5, ms=3.5)
+
+
+def phase_legend(fig, used, analytic, ncol=5, loc="outside lower center", target=None):
     """One legend of the phases ``used`` (in the order of :data:`wrinkle.phase.PHASES`), the
-    bifurcation points and, where drawn, the analytic cases' hatching."""
+    bifurcation points (with ``target``, the bar target: those within it and the uncertain
+    ones, :func:`uncertain`) and, where drawn, the analytic cases' hatching."""
     handles = [Patch(color=style.phase_colour(p), label=p) for p in PHASES if p in used]
-    handles += [
-        Line2D([], [], ls="", marker="o", color="k", mfc="w", ms=3, label="bifurcation point")
-    ]
+    within = "bifurcation point" if target is None else f"bifurcation point, bar <= {target:g}"
+    handles += [Line2D([], [], ls="", marker="o", color="k", mfc="w", ms=3, label=within)]
+    if target is not None:
+        handles.append(
+            Line2D(
+                [],
+                [],
+                ls="",
+                marker="o",
+                color=UNCERTAIN,
+                mec="k",
+                mew=0.5,
+                ms=3.5,
+                label=f"uncertain: bar > {target:g} or the two members differ",
+            )
+        )
     if analytic:
         handles.append(
             Patch(
@@ -180,7 +223,7 @@ def plot_fig7(phase_nc, stem, path_ncs, mode_nc=None):
     ax["a"].set_title(
         r"(a) uniform growth, $L = 4L_\mathrm{crw}$, depth $30L_\mathrm{crw}$", loc="left"
     )
-    phase_legend(top, used, analytic, ncol=5)
+    phase_legend(top, used, analytic, ncol=4, target=_target(ds))
     if mode_nc is not None:
         eigenmodes(ax["c"], mode_nc)
         mu = float(open_dataset(mode_nc).attrs["mu_ratio"])
@@ -225,8 +268,15 @@ def plot_fig8(phase_nc, stem):
         )
         a.set_xlabel(r"$r_\mathrm{g} = g_\mathrm{s}/g_\mathrm{f}$")
         a.set_title(f"({chr(ord('a') + k)}) {MU} = {mu:g}$", loc="left")
-    phase_legend(fig, used, analytic, ncol=4)
+    phase_legend(fig, used, analytic, ncol=3, target=_target(ds))
     return save(fig, stem)
+
+
+def _target(ds):
+    """The bar target of a phase dataset whose cases carry bars, else None."""
+    if "has_bars" not in ds or not bool(ds.has_bars.values.any()):
+        return None
+    return float(ds.attrs.get("bar_target", 1e-3))
 
 
 def grid_of(ds):
