@@ -2,7 +2,7 @@
 
 A copy of the workflow (workflow/, config/, reference/) runs in a temporary
 directory with a scene `resume` whose single target is one `path` run on a coarse mesh
-(mu_f/mu_s = 2, L = 2 L_crw, mesh 1: ~15 s). The whole process group (snakemake and the
+(mu_f/mu_s = 2, L = 2 L_crw, mesh 1 at p = 4 without a bar member: ~15 s). The whole process group (snakemake and the
 `wrinkle path` job it started) is killed once the job's log shows the first bifurcation point
 (or after 5 s of continuation), i.e. mid-way through the job. The target must then be absent:
 outputs are written to a temporary file and renamed into place, so a killed job leaves no
@@ -28,7 +28,7 @@ TARGET = f"results/resume/{STEM}.nc"
 JSON = f"results/resume/{STEM}.json"
 LOG = f"results/resume/logs/{STEM}.log"
 # merged over config/config.yaml (snakemake merges nested mappings key by key)
-SCENE = "scene: resume\npath:\n  mesh: 1\n"
+SCENE = "scene: resume\npath:\n  discretisation: 1p4\n  bar: none\n"
 
 pytestmark = pytest.mark.skipif(
     shutil.which("wrinkle") is None, reason="the workflow's shell commands need `wrinkle`"

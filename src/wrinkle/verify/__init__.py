@@ -90,13 +90,13 @@ def _open(files, key):
 
 def build(paper_values_path, inputs, cfg):
     """All rows of the scene's report (a list of :class:`Row`)."""
-    from wrinkle.verify import bloch, critical, fe, multistability, path, phase
+    from wrinkle.verify import bloch, critical, fe, multistability, pair, path, phase
     from wrinkle.verify import c1 as c1_rows
 
     pv = load_paper_values(paper_values_path)
     nu = float(cfg.get("nu", 0.49))
     files = parse_inputs(inputs)
-    scene_level = int(cfg.get("path", {}).get("mesh", 2))
+    scene_key = pair.scene_key(cfg)
     rows = critical.critical_state_rows(pv, nu) + critical.limit_rows(nu)
     acc = _open(files, "accuracy_critical")
     if acc is not None:
@@ -116,9 +116,11 @@ def build(paper_values_path, inputs, cfg):
     checks = files.get("level_check", [])
     evidence = path.level_evidence(checks, paths, cfg) if checks and paths else []
     rows += path.level_check_rows(evidence, cfg)
-    # the p family at decisive points: its two finest members decide the verdicts there
+    # every exploration and its bar member, and the p family at decisive points where it
+    # ran: their two finest members decide the verdicts there
+    evidence += pair.evidence(paths, path.observable_verdicts)
     evidence += path.convergence_evidence(files.get("convergence", []))
-    rows += path.convergence_rows(evidence, paths, scene_level)
+    rows += path.convergence_rows(evidence, paths, scene_key)
     on_demand = files.get("convergence_on_demand", [])  # convergence.on_demand_in_report
     if on_demand:
         families = files.get("convergence", []) + on_demand
@@ -129,7 +131,7 @@ def build(paper_values_path, inputs, cfg):
         c1 = (mu_c1, bar, path.c1_resolution(boundary, verdicts, mu_c1))
     if paths:
         rows += path.path_rows(
-            pv, paths, scene_level, evidence, *(c1[0], c1[2]) if c1 else (None, None)
+            pv, paths, scene_key, evidence, *(c1[0], c1[2]) if c1 else (None, None)
         )
     acc_path = _open(files, "accuracy_path")
     if acc_path is not None:
@@ -140,17 +142,17 @@ def build(paper_values_path, inputs, cfg):
     known = {r.id: r for r in rows}
     uniform = _open(files, "phase_uniform")
     if uniform is not None:
-        rows += phase.phase_uniform_rows(pv, uniform, scene_level, evidence, known, c1)
+        rows += phase.phase_uniform_rows(pv, uniform, scene_key, evidence, known, c1)
     diff = _open(files, "phase_differential")
     if diff is not None:
-        rows += phase.phase_differential_rows(pv, diff, scene_level, evidence, known)
+        rows += phase.phase_differential_rows(pv, diff, scene_key, evidence, known)
     if files.get("multistability"):
         ms_cfg = cfg.get("multistability") or {}
         rows += multistability.multistability_rows(
             pv,
             files["multistability"],
             files.get("multistability_check", []),
-            int(ms_cfg.get("mesh", scene_level)),
+            int(ms_cfg.get("mesh", 4)),
             files.get("multistability_search_check", []),
             files.get("multistability_convergence", []),
             files.get("multistability_states", []),

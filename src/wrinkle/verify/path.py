@@ -14,9 +14,11 @@ from wrinkle.continuation.engine import PARAMETER_LIMIT
 from wrinkle.io import load_summary  # noqa: F401 (read by the other verify modules from here)
 from wrinkle.path.patterns import TIED, TIED_PATTERN, first_decided, tied_labels, ties_of
 from wrinkle.phase import phase_of
+from wrinkle.verify import pair
 from wrinkle.verify.report import (
     DIFFERS,
     NOT_REPRODUCED,
+    PAIR_MEMBERS,
     REPRODUCED,
     UNRESOLVED,
     Row,
@@ -181,7 +183,10 @@ def level_evidence(check_jsons, paths, cfg):
     (``check_jsons``, ``.../mu_ratio~M/growth_ratio~G/width~W/mesh~K.json``): the point, the
     scene's level and, per level, the summary, its observable patterns, its three verdicts
     (:func:`observable_verdicts`) and the bifurcation structure (:func:`by_structure`)."""
-    level = int(cfg.get("path", {}).get("mesh", 2))
+    key = pair.scene_key(cfg)
+    if key[0] != 3 or not float(key[1]).is_integer():
+        return []  # the scene's explorations are not on the 16-node ladder the check climbs
+    level = int(key[1])
     w = _check_width(cfg)
     out = []
     for mu, rg, _ in level_check_points(cfg):
@@ -282,79 +287,108 @@ def verdict_status(claim, levels, family):
     """The status of a verdict row: :func:`~wrinkle.verify.report.by_family_verdict` over the
     converged family ``family`` for a post-critical verdict, :func:`by_verdict` over the
     levels where ``family`` is None (a verdict decided at B1)."""
-    return by_verdict(claim, levels) if family is None else by_family_verdict(claim, levels, family)
+    if family is None:
+        return by_verdict(claim, levels)
+    return by_family_verdict(claim, levels, family, min_members=PAIR_MEMBERS)
 
 
 def verdict_of(levels, family):
     """Our verdict as :func:`verdict_status` decides it (None: unresolved): over the
     converged family for a post-critical verdict (none without one), over the levels for the
     sinusoid (``family`` None)."""
-    return decided(levels) if family is None else family_decided(levels, family)
+    return decided(levels) if family is None else family_decided(levels, family, PAIR_MEMBERS)
 
 
 def family_converged(c, n_points):
     """Whether the p family entry ``c`` (:func:`convergence_evidence`) shows convergence up
-    to its ``n_points``-th observable point, with a bar that excludes the other outcome:
-    there, its two finest members find the same instability at growths within
-    :data:`CONVERGENCE_TOL` of each other (their difference is the bar of the finest), and
-    the bars of neighbouring points (up to the next one, whose place ends the stretch the
-    verdict is about) are smaller than the gap between them: the order of the events, which
-    decides a branch's stability between them, is resolved; every member finds each point
-    with the same mode (so that the point is extrapolated: a family of three). Where no
-    member reaches the ``n_points``-th point and every member ran to the growth limit (the
-    family agrees that the path has no such point in its span, e.g. no period doubling at
-    ``r_g = 0``), the points it has decide."""
+    to its ``n_points``-th observable point, with a bar that excludes the other outcome
+    (:func:`points_converged` over its two finest members); every member finds each point
+    with the same mode (so that the point is extrapolated: a family of three)."""
     points = c["summary"].get("points", [])
     if len(c["members"]) < 3 or not points:
         return False
-    if len(points) < n_points and not all(
-        m.get("stop", PARAMETER_LIMIT) == PARAMETER_LIMIT for m in c["summary"].get("members", [])
-    ):
-        return False  # a member stopped short (step budget, depth): no point is not "none"
+    if any(len(set(q["mode"])) != 1 for q in points[:n_points]):
+        return False
+    stops = [m.get("stop", PARAMETER_LIMIT) for m in c["summary"].get("members", [])]
+    return points_converged([(q["g_f"][-2:], q["mode"][-2:]) for q in points], stops, n_points)
+
+
+def pair_converged(e, n_points):
+    """:func:`points_converged` for a pair entry (:func:`wrinkle.verify.pair.evidence`): the
+    exploration and its bar member."""
+    pts = [
+        ((q["g_f_bar_member"], q["g_f"]), (q["mode_bar_member"], q["mode"]))
+        for q in e["bars"]["points"]
+    ]
+    return bool(pts) and points_converged(pts, e["stops"], n_points)
+
+
+def points_converged(points, stops, n_points):
+    """Whether two discretisations' observable points ``[((g_coarse, g_fine), (mode, mode))]``
+    show convergence up to the ``n_points``-th, with a bar that excludes the other outcome:
+    there, both find the same instability at growths within :data:`CONVERGENCE_TOL` of each
+    other (their difference is the bar of the finer), and the bars of neighbouring points
+    (up to the next one, whose place ends the stretch the verdict is about) are smaller than
+    the gap between them: the order of the events, which decides a branch's stability between
+    them, is resolved. Where neither reaches the ``n_points``-th point and every run (``stops``)
+    ran to the growth limit (they agree that the path has no such point in its span, e.g. no
+    period doubling at ``r_g = 0``), the points they have decide."""
+    if len(points) < n_points and not all(s == PARAMETER_LIMIT for s in stops):
+        return False  # a run stopped short (step budget, depth): no point is not "none"
     bars = []
-    for q in points[:n_points]:
-        (a, b) = q["g_f"][-2:]
-        if a is None or b is None or len(set(q["mode"])) != 1:
-            return False  # every member the same mode: an extrapolation exists
+    for (a, b), (ma, mb) in points[:n_points]:
+        if a is None or b is None or ma != mb:
+            return False
         if not abs(b - a) <= CONVERGENCE_TOL * abs(b):  # (a NaN growth: not converged)
             return False
         bars.append((b, abs(b - a)))
-    nxt = points[n_points]["g_f"][-2:] if len(points) > n_points else None
-    if nxt is not None and None not in nxt:
-        bars.append((nxt[1], abs(nxt[1] - nxt[0])))
+    if len(points) > n_points and None not in points[n_points][0]:
+        a, b = points[n_points][0]
+        bars.append((b, abs(b - a)))
     return all(
         abs(g2 - g1) > e1 + e2 for (g1, e1), (g2, e2) in zip(bars[:-1], bars[1:], strict=True)
     )
 
 
-def verdict_levels(evidence, mu, rg, kind, scene_level, scene_value):
-    """``({(degree, level): verdict}, evidence ids, family)`` of verdict ``kind`` at
-    ``(mu, rg)``: the level check's levels (16-node elements, degree 3) where it ran there,
-    else the scene's run alone, and the p family's members where it ran there
-    (:func:`convergence_evidence`; its p = 3 member on the scene's level is the scene's run,
-    which explores deeper). The keys sort coarse to fine. ``family``: the p family's member
-    keys where it shows convergence up to the verdict's points (:func:`family_converged`),
-    else empty: :func:`wrinkle.verify.report.by_family_verdict` decides over them only; None
-    for the sinusoid (not post-critical, :data:`POST_CRITICAL`): :func:`verdict_status`."""
+def verdict_levels(evidence, mu, rg, kind, scene_key, scene_value):
+    """``({(degree, mesh rank): verdict}, evidence ids, family)`` of verdict ``kind`` at
+    ``(mu, rg)``: the scene's run (key ``scene_key``), the level check's 16-node levels where
+    it ran there, the exploration's bar member where it has one (:mod:`wrinkle.verify.pair`;
+    the scene's verdict is then its bar-decided one), and the p family's members where it ran
+    there (:func:`convergence_evidence`; its member on the scene's mesh is the scene's run,
+    which explores deeper). The keys sort coarse to fine. ``family``: the keys of the pair
+    and of the p family where each shows convergence up to the verdict's points
+    (:func:`pair_converged`, :func:`family_converged`), else empty: the verdict is decided over
+    them only (:func:`verdict_status`); None for the sinusoid (not post-critical,
+    :data:`POST_CRITICAL`)."""
+    scene_key = pair.as_key(scene_key)
     e = evidence_at(evidence, mu, rg)
-    if e is None:
-        levels, ids = {(3, scene_level): scene_value}, []
-    else:
+    levels, ids = {scene_key: scene_value}, []
+    if e is not None:
         by = e["by_level"]
-        levels = {(3, k): by[k][kind] for k in by}
-        ids = ["#" + check_id(mu, rg, k) for k in sorted(by) if k != e["level"]]
-    c = convergence_at(evidence, mu, rg)
+        levels.update({(3, k): by[k][kind] for k in by})
+        ids = ["#" + check_id(mu, rg, k) for k in sorted(by) if (3, k) != scene_key]
     family = () if kind in POST_CRITICAL else None
+    two = pair.at(evidence, mu, rg)
+    if two is not None:
+        levels.update({k: v[kind] for k, v in two["pair"].items()})
+        if family is not None and pair_converged(two, POINTS_OF[kind]):
+            family = tuple(two["keys"])
+    c = convergence_at(evidence, mu, rg)
     if c is not None:
         for k, v in c["members"].items():  # the scene's own run where it is the same mesh
             levels.setdefault(k, v[kind])
         ids.append("#" + convergence_id(mu, rg, c["width"]))
         if family is not None and family_converged(c, POINTS_OF[kind]):
-            family = tuple(sorted(c["members"]))
+            family = tuple(sorted(set(family) | set(c["members"])))
     return levels, ids, family
 
 
 def describe_discretisation(key):
+    key = pair.as_key(key)
+    name = pair.key_name(key)
+    if name is not None:
+        return name
     degree, level = key
     return f"level {level}" + ("" if degree == 3 else f" p = {degree}")
 
@@ -391,7 +425,7 @@ def _level_name(key):
     return describe_discretisation(key) if isinstance(key, tuple) else f"level {key}"
 
 
-def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False, family=()):
+def sequence_status(by_level, paper, scene_key, stop=None, end_undecided=False, family=()):
     """``(status, why)`` of the B1, B2, ... structure ``[(mode, stable branch)]`` per
     discretisation against the paper's. The first point where the branch's stability differs
     (on the scene's run, or on a converged family's two finest members) decides, over the
@@ -401,10 +435,10 @@ def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False
     end leave the claim ``not reproduced``, ``unresolved`` where that end lies beyond a tie
     (``end_undecided``, :func:`agreed_beyond`: the other child may end elsewhere)."""
     word = {True: "stable", False: "unstable", TIED: TIED_WORDS}
-    ours = by_level[scene_level]
+    ours = by_level[scene_key]
     n = min(len(ours), len(paper))
     fam = [k for k in family if k in by_level]
-    deciders = [scene_level] + sorted(fam)[-2:]
+    deciders = [scene_key] + sorted(fam)[-2:]
     overturned = []
     for k in range(n):
         here = [by_level[d][k][1] for d in deciders if len(by_level[d]) > k]
@@ -419,7 +453,7 @@ def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False
                 f"structure differs: the branch at B{k + 1} is {word[ours[k][1]]} on the "
                 f"scene's run (paper: {word[paper[k][1]]}); {found}"
             )
-            return status, (why if len(fam) >= 3 else f"{why}; {NO_FAMILY}")
+            return status, (why if len(fam) >= PAIR_MEMBERS else f"{why}; {NO_FAMILY}")
     why = (
         ["the converged family overturns the scene's run at " + "; ".join(overturned)]
         if overturned
@@ -442,7 +476,7 @@ def sequence_status(by_level, paper, scene_level, stop=None, end_undecided=False
             )
             return UNRESOLVED, "; ".join(why)
         return NOT_REPRODUCED, "; ".join(why)
-    if len(fam) < 3:
+    if len(fam) < PAIR_MEMBERS:
         return UNRESOLVED, "; ".join(why + [NO_FAMILY])
     return REPRODUCED, "; ".join(why)
 
@@ -457,24 +491,25 @@ def _sequence_text(pts, tied=()):
     )
 
 
-def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
+def path_rows(pv, paths, scene_key, evidence=(), mu_c1=None, c1_res=None):
     """Uniform growth, L = 4 L_crw: per stiffness ratio, the three observable verdicts against
     the paper's thresholds (decided over the levels the level check has there), the
     bifurcation sequence and the crease pathway. ``mu_c1``: the c1 sign change at the scene's
     nu; ``c1_res``: :func:`c1_resolution`; a sinusoidal verdict within it is unresolved."""
+    scene_key = pair.as_key(scene_key)
     pu = pv["phase_uniform_growth"]
     rows = []
     for path in paths:
         m, rg, w = run_point(path)
         if rg != 1.0 or w != 4.0:
             continue
-        d = load_summary(path)
+        d = pair.decided(load_summary(path))
         pts = d["bifurcation_points"]
         mine = observable_verdicts(d)
         base = f"path.mu{m:g}"
         for kind, key in VERDICTS.items():
             claim = m > float(pu[key])
-            levels, ev, family = verdict_levels(evidence, m, 1.0, kind, scene_level, mine[kind])
+            levels, ev, family = verdict_levels(evidence, m, 1.0, kind, scene_key, mine[kind])
             status = verdict_status(claim, levels, family)
             note = f"paper: above {pu[key]}; {describe_levels(levels, kind)}; stop: {d['stop']}"
             if family == ():
@@ -510,7 +545,6 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
             e = evidence_at(evidence, m, 1.0)
             beyond, agreed = agreed_beyond(d)
             tied = tied_points(d) | beyond
-            scene_key = (3, scene_level)
             by = {scene_key: by_structure(pts, tied)}
             if e is not None:
                 by.update({(3, k): v["structure"] for k, v in e["by_level"].items()})
@@ -520,14 +554,21 @@ def path_rows(pv, paths, scene_level, evidence=(), mu_c1=None, c1_res=None):
             # compared points are all observable too (else point k is not the same point)
             n = min(len(pts), len(paper))
             aligned = all(q.get("on_observable_path", True) for q in pts[:n])
+            two = pair.at(evidence, m, 1.0)
+            if two is not None and aligned and pair_converged(two, n):
+                bar = two["bars"]["bar_member"]
+                bar_pts = [{"label": q["name"], **q} for q in bar["points"]]
+                bar_tied = tied_labels([q["label"] for q in bar_pts], ties_of(bar))
+                by.setdefault(two["keys"][0], by_structure(bar_pts, bar_tied))
+                family = tuple(two["keys"])
             if c is not None and aligned and family_converged(c, n):
                 structures = family_structures(c)
                 for k, v in structures.items():
                     by.setdefault(k, v)
-                family = tuple(sorted(structures))
+                family = tuple(sorted(set(family) | set(structures)))
             status, why = sequence_status(by, paper, scene_key, d.get("stop"), agreed, family)
             ev = [] if e is None else [f"#{check_id(m, 1.0, k)}" for k in sorted(e["by_level"])]
-            ev = [i for i in ev if i != f"#{check_id(m, 1.0, scene_level)}"]
+            ev = [i for i in ev if (3, int(i.rsplit("mesh", 1)[1])) != scene_key]
             if c is not None:
                 ev.append(f"#{convergence_id(m, 1.0, c['width'])}")
             key = "mu_" + f"{m:g}".replace(".", "p")
@@ -623,13 +664,14 @@ def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not, ref_resolu
     )
 
 
-def convergence_rows(evidence, paths, scene_level):
+def convergence_rows(evidence, paths, scene_key):
     """Per p-family point (:func:`convergence_evidence`) and observable bifurcation point: the
-    scene's ``g_f`` (its own exploration, level ``scene_level`` at p = 3, else the family's
+    scene's ``g_f`` (its own exploration, discretisation ``scene_key``, else the family's
     p = 3 member) against the family's extrapolated value +- error bar (tolerance
     :data:`CONVERGENCE_TOL`; unresolved where the members found different instabilities),
     and the stability of the branch born there: the scene's verdict against the two finest
     members' (:func:`wrinkle.verify.report.by_verdict`). Against ``mesh``."""
+    scene_key = pair.as_key(scene_key)
     word = {True: "stable", False: "unstable", None: "not reached", TIED: TIED_WORDS}
     rows = []
     for c in (e for e in evidence if "members" in e):
@@ -639,18 +681,18 @@ def convergence_rows(evidence, paths, scene_level):
         scene = next((p for p in paths if run_point(p) == (float(mu), float(rg), float(w))), None)
         own, own_tied = {}, set()
         if scene is not None:
-            s = load_summary(scene)
+            s = pair.decided(load_summary(scene))
             own = {q["label"]: q for q in s["bifurcation_points"]}
             own_tied = tied_points(s)
         labels = [m["label"] for m in d["members"]]
         where = f"mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {w:g} L_crw"
         rt = sum(m["runtime_s"] for m in d["members"])
-        rows.append(_family_verdicts_row(base, where, c, scene, scene_level, rt))
+        rows.append(_family_verdicts_row(base, where, c, scene, scene_key, rt))
         for q in d["points"]:
             name = q["name"]
             mine = own.get(name)
             if mine is not None and mine["mode"] == q["mode"][0]:
-                ref, ref_src = mine["g_f"], f"the scene's level {scene_level}"
+                ref, ref_src = mine["g_f"], f"the scene's {describe_discretisation(scene_key)}"
             else:
                 ref, ref_src = q["g_f"][0], "the family's p = 3 member"
             rows.append(
@@ -680,7 +722,7 @@ def convergence_rows(evidence, paths, scene_level):
                 Row(
                     f"{base}.{name}.branch",
                     f"FE p family (p = 3, 4, 5 on level 3), {where}: stability of the branch "
-                    f"born at {name}, against the scene's level {scene_level}",
+                    f"born at {name}, against the scene's {describe_discretisation(scene_key)}",
                     shown,
                     verdict,
                     status,
@@ -845,7 +887,7 @@ def budget_rows(files):
     return rows
 
 
-def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
+def _family_verdicts_row(base, where, c, scene, scene_key, runtime_s):
     """The three observable verdicts (stable sinusoid, stable doubling, a stable pattern after
     doubling) of the scene's run against the p family's two finest members: reproduced where
     they agree with the scene on all three, differs where they agree with each other against
@@ -866,7 +908,7 @@ def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
             for k in kinds
         )
 
-    mine = observable_verdicts(load_summary(scene)) if scene is not None else None
+    mine = observable_verdicts(pair.decided(load_summary(scene))) if scene is not None else None
     tied = any(v[k] == TIED for v in fine + ([mine] if mine else []) for k in kinds)
     if len(fine) < 2 or tied or any(fine[0][k] != fine[1][k] for k in kinds):
         status = UNRESOLVED
@@ -877,7 +919,7 @@ def _family_verdicts_row(base, where, c, scene, scene_level, runtime_s):
     return Row(
         base,
         f"FE p family (p = 3, 4, 5 on level 3), {where}: the observable verdicts of the "
-        f"scene's level {scene_level} against the two finest members",
+        f"scene's {describe_discretisation(scene_key)} against the two finest members",
         "-" if mine is None else words(mine),
         words(fine[-1]),
         status,
@@ -905,12 +947,19 @@ def _stable(q, d):
     return b["stable"]
 
 
+#: the 16-node level the path accuracy rows report where the scene's explorations are off the
+#: 16-node ladder (the production's): the level the explorations used before
+SIXTEEN_NODE_LEVEL = 3
+
+
 def path_accuracy_rows(ds, cfg, converged=None):
     """The path stage against the exact finite-model eigenvalue (B1) and, for B2, against its
     converged value ``converged`` = ``(g_f, bar, source)`` where one exists at the point (the
     infinite bilayer's period doubling, :func:`wrinkle.verify.bloch.converged_b2`), else
     against its finest mesh / smallest step, at the mesh level the scene's explorations use."""
-    level = int(cfg.get("path", {}).get("mesh", 2))
+    key = pair.scene_key(cfg)
+    on_ladder = key[0] == 3 and float(key[1]).is_integer()
+    level = int(key[1]) if on_ladder else SIXTEEN_NODE_LEVEL
     rows = []
     lev, fac = ds.level.values, ds.ds_factor.values
     sel = np.flatnonzero((lev == level) & np.isclose(fac, 1.0))
@@ -921,6 +970,7 @@ def path_accuracy_rows(ds, cfg, converged=None):
     where = (
         f"mu_f/mu_s = {ds.attrs['mu_ratio']:g}, L = {ds.attrs['width_over_lcrw']:g} L_crw, "
         f"mesh level {level}"
+        + ("" if on_ladder else f" (16-node; the explorations: {describe_discretisation(key)})")
     )
     e1 = float(ds.rel_err_b1_exact.values[i])
     rows.append(

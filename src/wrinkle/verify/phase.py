@@ -68,12 +68,12 @@ def onset_bracket(cases):
     return (lo, cases[first][0]), all(has[first:])
 
 
-def _points(cases, claim_of, kind, evidence, scene_level, sin_unresolved=None):
+def _points(cases, claim_of, kind, evidence, scene_key, sin_unresolved=None):
     """Per FE case: ``(mu, rg, status, levels, family)`` of the claim ``claim_of(mu, rg)``
     (:func:`~wrinkle.verify.path.verdict_levels`)."""
     out = []
     for m, r, has in cases:
-        levels, _, family = verdict_levels(evidence, m, r, kind, scene_level, has)
+        levels, _, family = verdict_levels(evidence, m, r, kind, scene_key, has)
         status = verdict_status(claim_of(m, r), levels, family)
         if sin_unresolved is not None and sin_unresolved(m):
             status = UNRESOLVED
@@ -126,7 +126,7 @@ def _point_evidence(points, kind, known, key):
     return ev
 
 
-def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=None, c1=None):
+def phase_uniform_rows(pv, ds, scene_key, evidence=(), known=None, c1=None):
     """Fig 7(a): the stiffness ratios above which each stable pattern is observed at r_g = 1.
     The claim "stable X above T" is decided at every computed ratio (above T: X stable; below:
     not), over the levels the level check has there (:func:`by_verdict`); the row takes the
@@ -143,7 +143,7 @@ def phase_uniform_rows(pv, ds, scene_level, evidence=(), known=None, c1=None):
         near = None
         if kind == "sinusoidal" and c1 is not None and c1[2] is not None:
             near = lambda m, c1=c1: abs(m / c1[0] - 1) <= c1[2]  # noqa: E731
-        points = _points(cases, lambda m, r, p=paper: m > p, kind, evidence, scene_level, near)
+        points = _points(cases, lambda m, r, p=paper: m > p, kind, evidence, scene_key, near)
         status = worst(p[2] for p in points)
         # the onset on the verdicts that decide each point (the finest discretisations');
         # the points nothing decides are listed as unresolved
@@ -211,7 +211,7 @@ def _sinusoidal_by_c1(row, c1, cases, known):
     return row
 
 
-def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
+def phase_differential_rows(pv, ds, scene_key, evidence=(), known=None):
     """Fig 8: Biot kinks, the r_g range of a stable pattern after doubling at mu_f/mu_s = 10
     and its absence at 2.5, and no stable period doubling at r_g = 0. A kink equal to the
     critical-state row's Biot threshold (``known``) is that row's finding: a note there, no
@@ -263,7 +263,7 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
         cases = fe_cases(ds, "after doubling", mu=mu)
         if not cases:
             continue
-        points = _points(cases, claim_of, "after", evidence, scene_level)
+        points = _points(cases, claim_of, "after", evidence, scene_key)
         decided = _decided_cases(cases, points)
         got = [r for _, r, has in decided if has]
         rows.append(
@@ -285,7 +285,7 @@ def phase_differential_rows(pv, ds, scene_level, evidence=(), known=None):
         if not cases:
             continue
         ((m, r, has),) = cases
-        levels, ev, family = verdict_levels(evidence, m, r, "doubling", scene_level, has)
+        levels, ev, family = verdict_levels(evidence, m, r, "doubling", scene_key, has)
         rows.append(
             Row(
                 f"phase.differential.no_doubling_rg0.mu{mu:g}",

@@ -190,24 +190,29 @@ def by_verdict(claim, levels, can_differ=True):
 #: members (a ladder's observed convergence needs three)
 FAMILY_MEMBERS = 3
 
+#: ... or by the production pair, an exploration and its bar member (p - 1 on its mesh),
+#: whose bar the discretisation study checks out of sample against p + 1
+#: (:mod:`wrinkle.path.bars`, :func:`wrinkle.verify.path.pair_converged`)
+PAIR_MEMBERS = 2
 
-def by_family_verdict(claim, levels, family, can_differ=True):
+
+def by_family_verdict(claim, levels, family, can_differ=True, min_members=FAMILY_MEMBERS):
     """Status of a yes/no ``claim`` on the post-critical path: decided (:func:`by_verdict`)
     over the members ``family`` (keys of ``levels``) of a refinement family that shows its
-    convergence, of at least :data:`FAMILY_MEMBERS` members; the two finest decide. Without
+    convergence, of at least ``min_members`` members; the two finest decide. Without
     such a family, unresolved: one discretisation, or the agreement of two members of a
     ladder that does not show convergence, is not a finding (beyond B1 the 16-node
     element's levels are percents off the converged growths)."""
     members = {k: levels[k] for k in family or () if k in levels}
-    if len(members) < FAMILY_MEMBERS:
+    if len(members) < min_members:
         return UNRESOLVED
     return by_verdict(claim, members, can_differ)
 
 
-def family_decided(levels, family):
+def family_decided(levels, family, min_members=FAMILY_MEMBERS):
     """Our verdict as :func:`by_family_verdict` decides it (None: unresolved)."""
     members = {k: levels[k] for k in family or () if k in levels}
-    return decided(members) if len(members) >= FAMILY_MEMBERS else None
+    return decided(members) if len(members) >= min_members else None
 
 
 def decided(levels):

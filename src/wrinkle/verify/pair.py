@@ -1,0 +1,111 @@
+"""The explorations' own bars as report evidence: each exploration of the production
+discretisation and its bar member (``wrinkle path --bar``, :mod:`wrinkle.path.bars`) is a pair
+of discretisations whose two verdicts decide the post-critical claims at its point, as a
+refinement family's two finest members do where one ran (:mod:`wrinkle.verify.path`).
+
+A discretisation is keyed ``(element degree, mesh rank)``, sorting coarse to fine within a
+degree: the rank of a ladder mesh is its level ``k`` (:data:`wrinkle.fe.mesh.LEVELS`), that of a
+mesh off the ladder ``k + 1/2`` for the finest ladder level ``k`` it refines (in elements per
+wavelength, then film rows): the production's 6 per wavelength with 2 film rows is 2.5, between
+level 2 (6, one row) and level 3 (8, two)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wrinkle.fe.families import MEMBERS, PRODUCTION
+from wrinkle.fe.mesh import LEVELS
+
+
+def _density(level):
+    return (level.per_wave, level.n_film)
+
+
+def key_of(member) -> tuple:
+    """``(degree, mesh rank)`` of a catalogue member (see the module docstring)."""
+    for k, lv in LEVELS.items():
+        if lv == member.level:
+            return (int(member.degree), k)
+    below = [k for k, lv in LEVELS.items() if _density(lv) <= _density(member.level)]
+    return (int(member.degree), (max(below) if below else -1) + 0.5)
+
+
+def key_name(key) -> str | None:
+    """The catalogue label of an off-ladder key (e.g. ``wave6p5``), None for a ladder key."""
+    if float(key[1]).is_integer():
+        return None
+    return next((x for x, m in MEMBERS.items() if key_of(m) == tuple(key)), f"{key}")
+
+
+def scene_key(cfg) -> tuple:
+    """The key of the scene's explorations (``path.discretisation``; an older config's
+    ``path.mesh``: that 16-node level)."""
+    p = cfg.get("path", {}) or {}
+    if "discretisation" in p:
+        return key_of(MEMBERS[p["discretisation"]])
+    if "mesh" in p:
+        return (3, int(p["mesh"]))
+    return key_of(MEMBERS[PRODUCTION])
+
+
+def evidence(paths, verdicts_of, width=4.0):
+    """The explorations with bars at ``L = width L_crw`` as evidence entries: the point and,
+    per member key, its three observable verdicts (``verdicts_of`` an observable path, as
+    :func:`wrinkle.verify.path.observable_verdicts`), its points ``[(g_f, mode)]`` and its stop
+    reason; the production's path is its bar-decided one (ties re-decided against the bars)."""
+    from wrinkle.io import load_summary
+    from wrinkle.verify.path import run_point
+
+    out = []
+    for f in paths:
+        m, rg, w = run_point(f)
+        d = load_summary(f)
+        b = d.get("bars")
+        if not b or not np.isclose(w, width):
+            continue
+        keys = [key_of(MEMBERS[x]) for x in b["members"]]
+        paths_of = (b["bar_member"]["observable_path"], b["observable_path"])
+        out.append(
+            {
+                "point": {"mu_ratio": m, "growth_ratio": rg},
+                "width": w,
+                "pair": {
+                    k: verdicts_of({"observable_path": p})
+                    for k, p in zip(keys, paths_of, strict=True)
+                },
+                "keys": keys,
+                "bars": b,
+                "stops": [b["bar_member"]["stop"], d["stop"]],
+                "summary": d,
+            }
+        )
+    return out
+
+
+def at(evidence, mu, rg):
+    """The pair entry at ``(mu, rg)``, or None."""
+    return next(
+        (
+            e
+            for e in evidence or []
+            if "pair" in e
+            and np.isclose(e["point"]["mu_ratio"], mu)
+            and np.isclose(e["point"]["growth_ratio"], rg)
+        ),
+        None,
+    )
+
+
+def decided(summary) -> dict:
+    """An exploration's summary with its observable path and near-ties as its bars decide
+    them (:func:`wrinkle.path.bars.pair_bars`: the ties re-decided against the bars); a
+    summary without bars as it is."""
+    b = summary.get("bars")
+    if not b:
+        return summary
+    return {**summary, "observable_path": b["observable_path"], "ties": b["ties"]}
+
+
+def as_key(scene) -> tuple:
+    """A discretisation key; a bare mesh level ``k`` is the 16-node element's, ``(3, k)``."""
+    return (3, int(scene)) if isinstance(scene, int | np.integer) else tuple(scene)
