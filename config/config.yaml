@@ -28,9 +28,9 @@ fe:                           # 16-node FE model (Table 2, FE points of Figs 3 a
     - {mu_ratio: 10.0, growth_ratios: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
     - {mu_ratio: 50.0, growth_ratios: [0.0, 5.0, 10.0, 15.0, 20.0]}
 path:                         # explorations, L = 4 L_crw, depth 30 L_crw (Figs 7, 8)
-  mesh: 3                     # FE mesh level: 2 film elements through the thickness (level 2 has one
-                              # and gets the branch born where doubling loses stability wrong;
-                              # path_level_check, docs/methods/phase-diagrams.md)
+  discretisation: wave6p5     # p = 5, 6 elements per wavelength, 2 film rows: the discretisation
+                              # study's choice (docs/results/studies/discretisation)
+  bar: auto                   # every exploration once more on p = 4 (same mesh): its error bars
   max_steps: 150              # per branch
   max_depth: 6                # bifurcation points switched at (observable path + to the crease)
   width_over_lcrw: 4
@@ -54,14 +54,9 @@ accuracy_path:                # path-following error vs mesh level and step size
   max_depth: 2
   levels: [1, 2, 3, 4]
   ds_factors: [0.5, 1.0, 2.0]
-  level_check:                # phase-diagram points explored again on other meshes than path.mesh
-    width_over_lcrw: 4
-    max_depth: 4
-    points:                   # where we differ from the paper after period doubling
-      - {mu_ratio: 10.0, growth_ratio: 1.0, meshes: [2, 4]}
-      - {mu_ratio: 10.0, growth_ratio: 0.5, meshes: [4]}
-      - {mu_ratio: 10.0, growth_ratio: 2.5, meshes: [4]}
-      - {mu_ratio: 2.75, growth_ratio: 1.0, meshes: [4]}
+  level_check: null           # (16-node levels again at phase-diagram points: each exploration
+                              # carries its own bar now, path.bar; the 16-node ladder's verdicts
+                              # are the p family's members, `snakemake -c2 convergence`)
 bloch:                        # infinite bilayer: Bloch-Floquet stability of the periodic wrinkle
   points:                     # (mu_f/mu_s, r_g): B2 with its refinement study + the map g_f(q)
     - {mu_ratio: 2.5, growth_ratio: 1.0}
@@ -87,8 +82,9 @@ convergence:                  # FE refinement families (`snakemake -c2 convergen
   on_demand_families: [p6, film, wave, depth]  # `snakemake -c2 convergence` only: p = 4-6,
                               # film rows, elements per wavelength, substrate rows at p = 4
   max_depth: 4                # observable bifurcation points switched at (B3: after doubling)
-  in_report: true             # the p families (in the default target) decide the report's
-                              # verdicts there
+  in_report: false            # the p families (`snakemake -c2 convergence`) decided the report's
+                              # verdicts there before every exploration had its own bar; now on
+                              # demand (paper-on-demand.yaml: in the report)
   on_demand_in_report: false  # true: the on-demand families as report rows (p6's check of
                               # the p bar, the error budget); the default target then builds
                               # them (about an hour more)

@@ -8,6 +8,7 @@
 #   snakemake -c2 --configfile config/scenes/paper-on-demand.yaml   (about an hour more)
 scene: paper
 convergence:
+  in_report: true             # the p families at the decisive points too
   on_demand_in_report: true
 multistability:
   check_deflation: [3]

@@ -145,11 +145,15 @@ def option(flag, quantity=None, **kw) -> Option:
 def schema_defs() -> dict:
     """The ``$defs`` of the config schema generated from the declarations (and the names of
     the FE refinement families, :data:`wrinkle.fe.families.FAMILIES`)."""
-    from wrinkle.fe.families import FAMILIES
+    from wrinkle.fe.families import FAMILIES, MEMBERS
 
     defs = {name: q.schema() for name, q in QUANTITIES.items()}
     defs["refinement_family"] = {
         "enum": list(FAMILIES),
         "description": "FE refinement family (wrinkle convergence --family)",
+    }
+    defs["discretisation"] = {
+        "enum": list(MEMBERS),
+        "description": "a named FE discretisation (mesh and element degree; --discretisation)",
     }
     return defs

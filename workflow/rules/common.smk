@@ -3,7 +3,7 @@
 import json
 import os
 
-from wrinkle.fe.families import CANONICAL, FAMILIES
+from wrinkle.fe.families import CANONICAL, FAMILIES, MEMBERS
 from wrinkle.verify.figures import FIGURES, slug
 
 R = f"results/{config['scene']}"
@@ -80,6 +80,10 @@ def fe_width_file(mu, rg):
 
 # --- from path.smk
 PATH_CFG = config["path"]
+# the explorations' discretisation, and its 16-node mesh level where it is one (the path
+# accuracy study's ladder; None for the production's p = 5 mesh off the ladder)
+PATH_MEMBER = MEMBERS[PATH_CFG["discretisation"]]
+PATH_LEVEL = PATH_MEMBER.to_dict()["mesh_level"] if PATH_MEMBER.degree == 3 else None
 W4 = num(PATH_CFG["width_over_lcrw"])
 UNIFORM_RG = num(PATH_CFG["uniform"]["growth_ratio"])
 UNIFORM = [num(m) for m in PATH_CFG["uniform"]["mu_ratios"]]

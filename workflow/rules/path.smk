@@ -13,11 +13,12 @@ rule path:
     benchmark:
         f"{R}/benchmarks/path/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}.tsv"
     resources:
-        mem_mb=2500,
+        mem_mb=4000,
         runtime=30,
     params:
         nu=config["nu"],
-        mesh=PATH_CFG["mesh"],
+        disc=PATH_CFG["discretisation"],
+        bar=PATH_CFG["bar"],
         steps=PATH_CFG["max_steps"],
         depth=PATH_CFG["max_depth"],
         # provenance: only what this run depends on (adding a parameter point elsewhere in
@@ -26,15 +27,18 @@ rule path:
             {
                 "scene": config["scene"],
                 "nu": config["nu"],
-                "path": {k: PATH_CFG[k] for k in ("mesh", "max_steps", "max_depth")},
+                "path": {
+                    k: PATH_CFG[k]
+                    for k in ("discretisation", "bar", "max_steps", "max_depth")
+                },
                 "point": dict(wc),
             },
             sort_keys=True,
         ),
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
-        "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {params.mesh} "
-        "--max-steps {params.steps} --max-depth {params.depth} "
+        "--width-over-lcrw {wildcards.w} --nu {params.nu} --discretisation {params.disc} "
+        "--bar {params.bar} --max-steps {params.steps} --max-depth {params.depth} "
         "--out {output.nc} --config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
         "&& mv {output.json}.tmp {output.json}"
 

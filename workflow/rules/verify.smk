@@ -134,6 +134,8 @@ rule summary:
         fe=rules.accuracy_fe_data.output[0],
         path=rules.accuracy_path_data.output[0],
         bloch=BLOCH_FILES,
+        phases=(rules.phase_uniform.output if UNIFORM else [])
+        + (rules.phase_differential.output if DIFF_RUNS else []),
         # after everything else, so that every benchmark file exists
         done=[rules.verify.output.md]
         + (rules.fig7.output if UNIFORM else [])
@@ -154,10 +156,10 @@ rule summary:
         stem=lambda wc, output: stem(wc, output.fig),
         bench=f"{R}/benchmarks",
         level=config["fe"]["level"],
-        mesh=config["path"]["mesh"],
+        mesh="" if PATH_LEVEL is None else f"--mesh {PATH_LEVEL}",
         scene=config["scene"],
     shell:
         "wrinkle summary --critical {input.critical} --c1 {input.c1} --fe {input.fe} "
-        "--path {input.path} --bloch {input.bloch} --fe-level {params.level} --mesh {params.mesh} "
+        "--path {input.path} --bloch {input.bloch} --fe-level {params.level} {params.mesh} --phases {input.phases} "
         "--benchmarks {params.bench} --scene {params.scene} --out-md {output.md} "
         "--stem {params.stem} --json > {log} 2>&1"

@@ -24,6 +24,7 @@ $defs:
   stretch_fraction: {type: number}
   soft_modes: {type: integer}
   refinement_family: {type: string}
+  discretisation: {type: string}
   logrange:
     type: object
     additionalProperties: false
@@ -132,11 +133,19 @@ properties:
   path:
     type: object
     additionalProperties: false
-    required: [mesh, max_steps, max_depth, width_over_lcrw, uniform, fig7_paths, fig7_modes,
-               differential]
+    required: [discretisation, bar, max_steps, max_depth, width_over_lcrw, uniform, fig7_paths,
+               fig7_modes, differential]
     description: explorations (continuation + branch switching) for Figs 7 and 8
     properties:
-      mesh: {$ref: "#/$defs/mesh_level"}
+      discretisation:
+        $ref: "#/$defs/discretisation"
+        description: the explorations' discretisation (the production's, wave6p5, by the
+          discretisation study)
+      bar:
+        description: the bar member (wrinkle path --bar; auto = the production's p - 1, none)
+        anyOf:
+          - {$ref: "#/$defs/discretisation"}
+          - {enum: [auto, none]}
       max_steps: {$ref: "#/$defs/max_steps"}
       max_depth: {$ref: "#/$defs/max_depth"}
       width_over_lcrw: {$ref: "#/$defs/width_over_lcrw"}
