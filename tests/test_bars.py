@@ -227,3 +227,20 @@ def test_discretisation_keys_sort_coarse_to_fine():
     assert describe_discretisation((5, 2.5)) == PRODUCTION
     assert describe_discretisation((4, 3)) == "level 3 p = 4"
     assert np.isclose(keys[1][1], 2.5)
+
+
+def test_each_exploration_has_a_bar_row_that_fails_beyond_the_target(tmp_path):
+    """The report's bar row of an exploration: reproduced where every point beyond B1 has a
+    bar within 1e-3 and both members agree; unresolved, naming the point, where one does not."""
+    from wrinkle.verify import pair
+    from wrinkle.verify.path import observable_verdicts
+
+    f = _pair_run(tmp_path, 10.0, (True, True))
+    (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts))
+    assert row.id == "phase.uniform.bars.mu10" and row.status == "reproduced"
+    assert row.error_bar == pytest.approx(1e-5)
+    d = json.loads(Path(f).read_text())
+    d["bars"]["points"][2]["error_bar"] = 2e-3
+    Path(f).write_text(json.dumps(d))
+    (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts))
+    assert row.status == "unresolved" and "B3: bar 2.0e-03" in row.note

@@ -119,6 +119,7 @@ def build(paper_values_path, inputs, cfg):
     # every exploration and its bar member, and the p family at decisive points where it
     # ran: their two finest members decide the verdicts there
     evidence += pair.evidence(paths, path.observable_verdicts)
+    rows += pair.bar_rows(evidence)
     evidence += path.convergence_evidence(files.get("convergence", []))
     rows += path.convergence_rows(evidence, paths, scene_key)
     on_demand = files.get("convergence_on_demand", [])  # convergence.on_demand_in_report

@@ -109,3 +109,55 @@ def decided(summary) -> dict:
 def as_key(scene) -> tuple:
     """A discretisation key; a bare mesh level ``k`` is the 16-node element's, ``(3, k)``."""
     return (3, int(scene)) if isinstance(scene, int | np.integer) else tuple(scene)
+
+
+def bar_rows(evidence):
+    """One row per exploration with bars (Figs 7-8): every observable point beyond B1 with its
+    own relative bar at most the target (``bars.target``, 1e-3), both members naming the same
+    mode and deciding its branch alike: ``reproduced``; else ``unresolved``, the points that
+    miss named. Against ``mesh`` (the bar member, p - 1 on the production's mesh)."""
+    from wrinkle.verify.report import REPRODUCED, UNRESOLVED, Row
+
+    rows = []
+    for e in (x for x in evidence or [] if "pair" in x):
+        b, pt = e["bars"], e["point"]
+        mu, rg = pt["mu_ratio"], pt["growth_ratio"]
+        beyond = b["points"][1:]
+        if not beyond:
+            continue  # flat until the Biot mode: no post-critical growth
+        target = float(b.get("target", 1e-3))
+        miss = []
+        for p in beyond:
+            if not p["mode_agrees"]:
+                miss.append(f"{p['name']}: modes differ ({p['mode_bar_member']} / {p['mode']})")
+            elif p["error_bar"] is None or not p["error_bar"] <= target:
+                miss.append(f"{p['name']}: bar {p['error_bar']:.1e}")
+            elif p["verdict"] == "unresolved" and any(s is not None for s in p["stable"]):
+                miss.append(f"{p['name']}: branch verdicts differ ({p['stable']})")
+        bars = [p["error_bar"] for p in beyond if p["error_bar"] is not None]
+        fig = "uniform" if np.isclose(rg, 1.0) else "differential"
+        rid = f"phase.{fig}.bars.mu{mu:g}" + ("" if fig == "uniform" else f".rg{rg:g}")
+        rows.append(
+            Row(
+                rid,
+                f"exploration mu_f/mu_s = {mu:g}, r_g = {rg:g}, L = {e['width']:g} L_crw: the "
+                f"observable points beyond B1 with their own bars ({b['members'][1]} against "
+                f"{b['members'][0]})",
+                f"<= {target:g}",
+                ", ".join(
+                    f"{p['name']} {p['g_f']:.6f}"
+                    + ("" if p["error_bar"] is None else f" +- {p['error_bar']:.1e}")
+                    for p in beyond
+                ),
+                UNRESOLVED if miss else REPRODUCED,
+                against="mesh",
+                tol=target,
+                error_bar=max(bars) if bars else None,
+                runtime_s=float(e["summary"].get("runtime_s", 0.0))
+                + float(b.get("bar_member_runtime_s", 0.0)),
+                note=("; ".join(miss) + "; " if miss else "")
+                + "relative bar |g_p - g_(p-1)| / |g_p| (conservative: the discretisation "
+                "study's out-of-sample check against p + 1)",
+            )
+        )
+    return rows
