@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from wrinkle.cli import main
-from wrinkle.fe.families import MEMBERS, PRODUCTION, PRODUCTION_BAR
-from wrinkle.path.bars import bar_member, unresolved_from
+from wrinkle.fe.families import CANONICAL, MEMBERS, PRODUCTION, PRODUCTION_BAR
+from wrinkle.path.bars import bar_member, unresolved_from, verdict_of
 from wrinkle.phase import intervals
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,6 +37,8 @@ def test_a_bar_member_is_named_or_refused_in_one_line():
     assert bar_member("3p3", "3p4") == "3p4"
     with pytest.raises(ValueError, match="--bar: wave6p5 is the run's own"):
         bar_member(PRODUCTION, PRODUCTION)
+    with pytest.raises(ValueError, match="not a catalogue member"):
+        bar_member("1p3", PRODUCTION_BAR)
 
 
 @pytest.fixture(scope="module")
@@ -139,6 +141,18 @@ def test_the_phases_after_the_first_point_the_members_decide_apart_are_unresolve
     other = _point("B2", 0.2, [True, True], other_mode="anti-symmetric")
     s = _summary(agree[:1] + [other])
     assert [p for *_, p in intervals(s, 0.5)][2:] == ["unresolved", "unresolved"]
+    # a point only the bar member found, inside the production's last interval: from there
+    only = dict(_point("B3", 0.35, [None, None], "anti-symmetric"), g_f=None, mode=None)
+    only.update(mode_agrees=False, error_bar=None, g_f_bar_member=0.35)
+    s = _summary(agree + [only])
+    assert [p for *_, p in intervals(s, 0.5)][-1] == "unresolved" and unresolved_from(
+        s["bars"]
+    ) == pytest.approx(0.35)
+    # the last point neither member probed beyond: not probed, not a disagreement
+    last = _point("B3", 0.3, [None, None], "anti-symmetric")
+    s = _summary(agree + [last])
+    assert unresolved_from(s["bars"]) is None and verdict_of(last) == "not probed"
+    assert [p for *_, p in intervals(s, 0.5)][-1] == "anti-symmetric"
 
 
 def _pair_run(tmp_path, mu, b3_stable):
@@ -222,11 +236,24 @@ def test_discretisation_keys_sort_coarse_to_fine():
     from wrinkle.verify.path import describe_discretisation
 
     keys = [key_of(MEMBERS[x]) for x in ("3p3", "wave6p4", "3p4", "wave6p5", "3p5")]
-    assert keys == sorted(keys) and keys[3] == (5, 2.5)
+    assert keys == sorted(keys) and keys[3] == (5, 2.5, PRODUCTION)
     assert key_name(keys[3]) == PRODUCTION and key_name((3, 3)) is None
-    assert describe_discretisation((5, 2.5)) == PRODUCTION
+    assert describe_discretisation(keys[1]) == PRODUCTION_BAR
     assert describe_discretisation((4, 3)) == "level 3 p = 4"
     assert np.isclose(keys[1][1], 2.5)
+    # two off-ladder meshes between the same levels are two keys (film1: 8 per wave, 1 row)
+    assert len({key_of(m) for m in MEMBERS.values()}) == len(set(CANONICAL.values()))
+
+
+def test_the_scene_s_key_is_its_explorations_production_key():
+    import yaml
+
+    from wrinkle.verify.pair import key_of, scene_key
+
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    assert scene_key(cfg) == key_of(MEMBERS[cfg["path"]["discretisation"]])
+    assert cfg["path"]["discretisation"] == PRODUCTION
+    assert scene_key({"path": {"mesh": 3}}) == (3, 3)
 
 
 def test_each_exploration_has_a_bar_row_that_fails_beyond_the_target(tmp_path):

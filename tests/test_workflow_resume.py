@@ -1,13 +1,14 @@
 """Kill a running workflow with SIGKILL mid-job, then resume it with --rerun-incomplete.
 
-A copy of the workflow (workflow/, config/, reference/) runs in a temporary
-directory with a scene `resume` whose single target is one `path` run on a coarse mesh
-(mu_f/mu_s = 2, L = 2 L_crw, mesh 1 at p = 4 without a bar member: ~15 s). The whole process group (snakemake and the
-`wrinkle path` job it started) is killed once the job's log shows the first bifurcation point
-(or after 5 s of continuation), i.e. mid-way through the job. The target must then be absent:
-outputs are written to a temporary file and renamed into place, so a killed job leaves no
-truncated netCDF/JSON under the target name. `snakemake --unlock` (a SIGKILLed snakemake leaves
-its lock) followed by `--rerun-incomplete` must finish the job and give a readable result.
+A copy of the workflow (workflow/, config/, reference/) runs in a temporary directory with a
+scene `resume` whose single target is one `path` run on a coarse mesh (mu_f/mu_s = 2,
+L = 2 L_crw, mesh 1 at p = 4 without a bar member: ~15 s). The whole process group (snakemake
+and the `wrinkle path` job it started) is killed once the job's log shows the first
+bifurcation point (or after 5 s of continuation), i.e. mid-way through the job. The target must
+then be absent: outputs are written to a temporary file and renamed into place, so a killed job
+leaves no truncated netCDF/JSON under the target name. `snakemake --unlock` (a SIGKILLed
+snakemake leaves its lock) followed by `--rerun-incomplete` must finish the job and give a
+readable result.
 """
 
 import json

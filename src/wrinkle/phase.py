@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from wrinkle.datasets import variable
-from wrinkle.path.bars import BAR_TARGET
+from wrinkle.path.bars import BAR_TARGET, unresolved_from, verdict_of
 from wrinkle.path.patterns import TIED_PATTERN
 
 PHASES = [
@@ -66,16 +66,6 @@ def read_run(json_path):
     return float(parts["mu_ratio"]), float(parts["growth_ratio"]), float(parts["width"]), d
 
 
-def _disagree(p):
-    """Whether a bar-carrying point (:func:`wrinkle.path.bars.pair_bars`) leaves the branch
-    born there undecided: the members name other modes, or their stability verdicts differ
-    (one of them tied, or one with a verdict and the other without)."""
-    if not p["mode_agrees"]:
-        return True
-    flags = p["stable"]
-    return p["verdict"] == "unresolved" and any(f is not None for f in flags)
-
-
 def intervals(summary, g_top):
     """``[(g_from, g_to, phase)]`` of one run, the last interval extended to ``g_top`` and a
     first flat interval down to ``g_f = 0``.
@@ -93,10 +83,10 @@ def intervals(summary, g_top):
     out = []
     for o in (bars or summary)["observable_path"]:
         out.append([float(o["g_f_from"]), float(o["g_f_to"]), phase_of(o["pattern"])])
-    undecided = [p["g_f"] for p in (bars or {}).get("points", []) if _disagree(p)]
-    if undecided:  # the phases after the first point the bar member does not confirm
+    g = unresolved_from(bars) if bars else None
+    if g is not None:  # the phases from the first point the bar member does not confirm
         for x in out:
-            if x[0] >= undecided[0] * (1 - 1e-12):
+            if x[1] > g * (1 + 1e-12):
                 x[2] = "unresolved"
     if out:
         out[-1][1] = max(out[-1][1], g_top)
@@ -171,7 +161,7 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
                     bver[i, j] = "unresolved"  # the bar member did not reach it
                 continue
             bbar[i, j] = np.nan if q["error_bar"] is None else q["error_bar"]
-            bver[i, j] = "unresolved" if _disagree(q) else q["verdict"]
+            bver[i, j] = verdict_of(q)
 
     return xr.Dataset(
         {
@@ -216,7 +206,7 @@ def phase_dataset(runs, analytic=(), g_top=None, nu=0.49, kink_mu_ratios=()):
                 bver,
                 "1",
                 "stability of the branch born there as the two members decide it "
-                "(stable | unstable | unresolved; empty: no bar member)",
+                "(stable | unstable | unresolved | not probed; empty: no bar member)",
             ),
             "has_bars": variable(
                 ("case",), has_bars, "1", "the case carries its bar member's bars"

@@ -224,14 +224,15 @@ def _exploration_bars(phases):
             e.append(float(np.max(np.where(np.isfinite(b), b, np.inf))))
     if not t:
         return None
-    t, e = np.array(t), np.array(e)
+    order = np.argsort(t)
+    t, e = np.array(t)[order], np.array(e)[order]
     finite = e[np.isfinite(e)]
     return (
         "explorations (Figs 6-8): post-critical growths",
         "the production discretisation, its bar p - 1 on the same mesh",
-        float(np.median(finite)) if finite.size else np.inf,
+        float(np.median(finite)) if finite.size else np.nan,
         f"own bar, median over the explorations of each one's worst beyond B1 (largest "
-        f"{float(finite.max()) if finite.size else np.inf:.1e}; {int((~np.isfinite(e)).sum())} "
+        f"{float(finite.max()) if finite.size else np.nan:.1e}; {int((~np.isfinite(e)).sum())} "
         "with a point without a bar)",
         float(np.median(t)),
         (t, np.where(np.isfinite(e), e, np.nan)),

@@ -43,6 +43,10 @@ def bar_member(label, bar="auto"):
         return PRODUCTION_BAR if label == PRODUCTION else None
     if bar not in MEMBERS:
         raise ValueError(f"--bar: unknown discretisation {bar!r} (known: {', '.join(MEMBERS)})")
+    if label not in MEMBERS:
+        raise ValueError(
+            "--bar: the run's discretisation is not a catalogue member (give --discretisation)"
+        )
     if CANONICAL[bar] == label:
         raise ValueError(f"--bar: {bar} is the run's own discretisation")
     return CANONICAL[bar]
@@ -75,16 +79,40 @@ def explore_with_bars(prob, point, span, bar, max_steps, crease_pathway, L_crw):
     if bar is None:
         return ex, out
     logger.info("bar member %s: the observable path once more", bar)
-    other = run_member(point, MEMBERS[bar])
+    other = run_member(point, MEMBERS[bar], max_steps=max_steps)
     mine = member_summary(ex, model, ex.runtime_s)
     out["bars"] = pair_bars(point, [other, mine], [bar, model.identity["discretisation"]])
     out["bars"]["bar_member_dofs"] = other["dofs"]
     for p in out["bars"]["points"]:
-        b = p["error_bar"]
+        b, g = p["error_bar"], at(p)
         logger.info(
-            f"{p['name']:4s} {p['g_f']:.6f} bar {'-' if b is None else f'{b:.1e}'} {p['verdict']}"
+            f"{p['name']:4s} {g:.6f} bar {'-' if b is None else f'{b:.1e}'} {verdict_of(p)}"
         )
     return ex, out
+
+
+def at(p) -> float:
+    """Where a bar-carrying point lies: the production's ``g_f``, the bar member's where only
+    it found the point."""
+    return p["g_f"] if p["g_f"] is not None else p["g_f_bar_member"]
+
+
+def disagree(p) -> bool:
+    """Whether a bar-carrying point (:func:`pair_bars`) leaves the branch born there
+    undecided: one member lacks it, the members name other modes (or waves), or their
+    stability verdicts differ (one of them tied, or one with a verdict, the other without)."""
+    if not p["mode_agrees"]:
+        return True
+    return p["verdict"] == "unresolved" and any(f is not None for f in p["stable"])
+
+
+def verdict_of(p) -> str:
+    """The branch verdict of a bar-carrying point: ``unresolved`` where the members
+    :func:`disagree`, ``not probed`` where neither has one (the exploration's last point),
+    else both members' ``stable`` / ``unstable``."""
+    if disagree(p):
+        return "unresolved"
+    return "not probed" if all(f is None for f in p["stable"]) else p["verdict"]
 
 
 def _relative(a, b):
@@ -165,9 +193,6 @@ def _with_point(run, point):
 
 def unresolved_from(bars) -> float | None:
     """The growth from which the production's observable path is not decided by its bar:
-    the first observable point whose modes differ between the members or whose branch
-    verdict is ``unresolved``; None where every point is decided."""
-    for p in bars["points"]:
-        if not p["mode_agrees"] or p["verdict"] == "unresolved":
-            return p["g_f"]
-    return None
+    where the first point lies that the members :func:`disagree` on (:func:`at`); None where
+    they agree on every point."""
+    return next((at(p) for p in bars["points"] if disagree(p)), None)

@@ -60,8 +60,9 @@ class Point:
         return Bilayer(self.mu_ratio, self.growth_ratio, self.nu)
 
 
-def run_member(point: Point, member: Member) -> dict:
-    """One member's observable path: its points and their branches' verdicts, dofs, time."""
+def run_member(point: Point, member: Member, max_steps=150) -> dict:
+    """One member's observable path: its points and their branches' verdicts, dofs, time
+    (``max_steps`` per branch, :func:`~wrinkle.path.explore.explore`'s)."""
     from wrinkle.path.bilayer import exploration_problem
     from wrinkle.path.explore import explore
     from wrinkle.path.formats import member_summary
@@ -78,6 +79,7 @@ def run_member(point: Point, member: Member) -> dict:
         prob,
         *growth_span(loc.g_f, point.growth_max_factor, point.growth_max),
         max_depth=point.max_depth,
+        max_steps=max_steps,
         crease_pathway=False,
         log=None,
         tie_states=point.tie_states,

@@ -91,9 +91,10 @@ def _points(ax, ds, i, x):
     g = ds.bif_g_f.values[i]
     ok = np.isfinite(g)
     if "bif_error_bar" in ds:
-        e = np.nan_to_num(ds.bif_error_bar.values[i] * g)
+        e = ds.bif_error_bar.values[i] * g
+        has = ok & np.isfinite(e)
         ax.errorbar(
-            np.full(ok.sum(), x), g[ok], yerr=e[ok], fmt="none", ecolor="k", lw=0.6, capsize=1.5
+            np.full(has.sum(), x), g[has], yerr=e[has], fmt="none", ecolor="k", lw=0.6, capsize=1.5
         )
     bad = uncertain(ds, i) & ok
     ax.plot(np.full((ok & ~bad).sum(), x), g[ok & ~bad], "ko", mfc="w", ms=3)

@@ -3,17 +3,18 @@ discretisation and its bar member (``wrinkle path --bar``, :mod:`wrinkle.path.ba
 of discretisations whose two verdicts decide the post-critical claims at its point, as a
 refinement family's two finest members do where one ran (:mod:`wrinkle.verify.path`).
 
-A discretisation is keyed ``(element degree, mesh rank)``, sorting coarse to fine within a
-degree: the rank of a ladder mesh is its level ``k`` (:data:`wrinkle.fe.mesh.LEVELS`), that of a
-mesh off the ladder ``k + 1/2`` for the finest ladder level ``k`` it refines (in elements per
-wavelength, then film rows): the production's 6 per wavelength with 2 film rows is 2.5, between
-level 2 (6, one row) and level 3 (8, two)."""
+A discretisation is keyed ``(element degree, mesh rank)`` for a ladder mesh, its rank the level
+``k`` (:data:`wrinkle.fe.mesh.LEVELS`), and ``(element degree, k + 1/2, label)`` for a mesh off
+the ladder, ``k`` the finest ladder level it refines (in elements per wavelength, then film
+rows), ``label`` its catalogue name (two off-ladder meshes between the same levels are two
+keys). Keys sort coarse to fine within a degree: the production's 6 per wavelength with 2 film
+rows is ``(5, 2.5, "wave6p5")``, between level 2 (6, one row) and level 3 (8, two)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from wrinkle.fe.families import MEMBERS, PRODUCTION
+from wrinkle.fe.families import CANONICAL, MEMBERS, PRODUCTION
 from wrinkle.fe.mesh import LEVELS
 
 
@@ -22,19 +23,18 @@ def _density(level):
 
 
 def key_of(member) -> tuple:
-    """``(degree, mesh rank)`` of a catalogue member (see the module docstring)."""
+    """The key of a catalogue member (see the module docstring)."""
     for k, lv in LEVELS.items():
         if lv == member.level:
             return (int(member.degree), k)
     below = [k for k, lv in LEVELS.items() if _density(lv) <= _density(member.level)]
-    return (int(member.degree), (max(below) if below else -1) + 0.5)
+    label = CANONICAL.get(member.label, member.label)
+    return (int(member.degree), (max(below) if below else -1) + 0.5, label)
 
 
 def key_name(key) -> str | None:
     """The catalogue label of an off-ladder key (e.g. ``wave6p5``), None for a ladder key."""
-    if float(key[1]).is_integer():
-        return None
-    return next((x for x, m in MEMBERS.items() if key_of(m) == tuple(key)), f"{key}")
+    return key[2] if len(key) > 2 else None
 
 
 def scene_key(cfg) -> tuple:
@@ -116,6 +116,7 @@ def bar_rows(evidence):
     own relative bar at most the target (``bars.target``, 1e-3), both members naming the same
     mode and deciding its branch alike: ``reproduced``; else ``unresolved``, the points that
     miss named. Against ``mesh`` (the bar member, p - 1 on the production's mesh)."""
+    from wrinkle.path.bars import disagree
     from wrinkle.verify.report import REPRODUCED, UNRESOLVED, Row
 
     rows = []
@@ -128,11 +129,17 @@ def bar_rows(evidence):
         target = float(b.get("target", 1e-3))
         miss = []
         for p in beyond:
-            if not p["mode_agrees"]:
-                miss.append(f"{p['name']}: modes differ ({p['mode_bar_member']} / {p['mode']})")
+            if p["g_f"] is None or p["g_f_bar_member"] is None:
+                miss.append(f"{p['name']}: found by one member only")
+            elif not p["mode_agrees"]:
+                miss.append(
+                    f"{p['name']}: modes differ ({p['mode_bar_member']} / {p['mode']}, or their "
+                    "waves)"
+                )
             elif p["error_bar"] is None or not p["error_bar"] <= target:
-                miss.append(f"{p['name']}: bar {p['error_bar']:.1e}")
-            elif p["verdict"] == "unresolved" and any(s is not None for s in p["stable"]):
+                bar = "none" if p["error_bar"] is None else f"{p['error_bar']:.1e}"
+                miss.append(f"{p['name']}: bar {bar}")
+            elif disagree(p):
                 miss.append(f"{p['name']}: branch verdicts differ ({p['stable']})")
         bars = [p["error_bar"] for p in beyond if p["error_bar"] is not None]
         fig = "uniform" if np.isclose(rg, 1.0) else "differential"
@@ -145,7 +152,8 @@ def bar_rows(evidence):
                 f"{b['members'][0]})",
                 f"<= {target:g}",
                 ", ".join(
-                    f"{p['name']} {p['g_f']:.6f}"
+                    f"{p['name']} "
+                    + ("-" if p["g_f"] is None else f"{p['g_f']:.6f}")
                     + ("" if p["error_bar"] is None else f" +- {p['error_bar']:.1e}")
                     for p in beyond
                 ),

@@ -356,11 +356,11 @@ def verdict_levels(evidence, mu, rg, kind, scene_key, scene_value):
     it ran there, the exploration's bar member where it has one (:mod:`wrinkle.verify.pair`;
     the scene's verdict is then its bar-decided one), and the p family's members where it ran
     there (:func:`convergence_evidence`; its member on the scene's mesh is the scene's run,
-    which explores deeper). The keys sort coarse to fine. ``family``: the keys of the pair
-    and of the p family where each shows convergence up to the verdict's points
-    (:func:`pair_converged`, :func:`family_converged`), else empty: the verdict is decided over
-    them only (:func:`verdict_status`); None for the sinusoid (not post-critical,
-    :data:`POST_CRITICAL`)."""
+    which explores deeper). The keys sort coarse to fine. ``family``: the keys that decide
+    a post-critical verdict, over them only (:func:`verdict_status`): the p family's where it
+    shows convergence up to the verdict's points (:func:`family_converged`: three members, the
+    finer discretisations), else the pair's where it does (:func:`pair_converged`), else
+    empty; None for the sinusoid (not post-critical, :data:`POST_CRITICAL`)."""
     scene_key = pair.as_key(scene_key)
     e = evidence_at(evidence, mu, rg)
     levels, ids = {scene_key: scene_value}, []
@@ -380,7 +380,7 @@ def verdict_levels(evidence, mu, rg, kind, scene_key, scene_value):
             levels.setdefault(k, v[kind])
         ids.append("#" + convergence_id(mu, rg, c["width"]))
         if family is not None and family_converged(c, POINTS_OF[kind]):
-            family = tuple(sorted(set(family) | set(c["members"])))
+            family = tuple(sorted(c["members"]))  # a family of three, finer: it decides
     return levels, ids, family
 
 
@@ -565,7 +565,7 @@ def path_rows(pv, paths, scene_key, evidence=(), mu_c1=None, c1_res=None):
                 structures = family_structures(c)
                 for k, v in structures.items():
                     by.setdefault(k, v)
-                family = tuple(sorted(set(family) | set(structures)))
+                family = tuple(sorted(structures))  # a family of three, finer: it decides
             status, why = sequence_status(by, paper, scene_key, d.get("stop"), agreed, family)
             ev = [] if e is None else [f"#{check_id(m, 1.0, k)}" for k in sorted(e["by_level"])]
             ev = [i for i in ev if (3, int(i.rsplit("mesh", 1)[1])) != scene_key]
@@ -691,7 +691,7 @@ def convergence_rows(evidence, paths, scene_key):
         for q in d["points"]:
             name = q["name"]
             mine = own.get(name)
-            if mine is not None and mine["mode"] == q["mode"][0]:
+            if mine is not None and mine["mode"] == q["mode"][-1]:
                 ref, ref_src = mine["g_f"], f"the scene's {describe_discretisation(scene_key)}"
             else:
                 ref, ref_src = q["g_f"][0], "the family's p = 3 member"
