@@ -153,7 +153,9 @@ def phase_uniform_rows(pv, ds, scene_key, evidence=(), known=None, c1=None):
             ours = _none_at(decided, points, lambda m, r: f"{m:g}", "never")
         else:
             (lo, hi), monotone = br
-            ours = f"in ({lo}, {hi}]" + ("" if monotone else ", not at every larger ratio")
+            ours = (f"in ({lo}, {hi}]" if lo is not None else f"at or below {hi}") + (
+                "" if monotone else ", not at every larger ratio"
+            )
         ours += _unresolved_at(points, lambda m, r: f"{m:g}")
         ev = _point_evidence(points, kind, known, lambda m, r, k=kind: f"path.mu{m:g}.{k}")
         note = "decided at every computed ratio: " + ", ".join(
