@@ -271,3 +271,19 @@ def test_each_exploration_has_a_bar_row_that_fails_beyond_the_target(tmp_path):
     Path(f).write_text(json.dumps(d))
     (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts))
     assert row.status == "unresolved" and "B3: bar 2.0e-03" in row.note
+
+
+def test_a_path_that_jumps_or_creases_is_complete_a_budget_is_not():
+    """A verdict needing more points than the path has is decided only where the path is
+    complete (growth limit, a jump at its last point, self-contact); not after a step budget,
+    a depth or a limit point, where later points may exist."""
+    from wrinkle.verify.path import path_complete, points_converged
+
+    pts = [((0.1, 0.1 * (1 + 1e-6)), (0, 0)), ((0.2, 0.2 * (1 + 1e-6)), (0, 0))]
+    assert path_complete("no stable branch at B2: the observable path jumps")
+    assert path_complete("parameter limit") and path_complete("self-contact of the free surface")
+    assert not path_complete("step budget") and not path_complete("limit point")
+    jumps = ["no stable branch at B2: the observable path jumps"] * 2
+    assert points_converged(pts, jumps, 3)
+    assert not points_converged(pts, ["step budget", jumps[0]], 3)
+    assert not points_converged([pts[0], ((0.2, 0.25), (0, 0))], jumps, 3)  # 20 % apart

@@ -75,11 +75,25 @@ def evidence(paths, verdicts_of, width=4.0):
                 },
                 "keys": keys,
                 "bars": b,
-                "stops": [b["bar_member"]["stop"], d["stop"]],
+                "stops": [b["bar_member"]["stop"], _observable_stop(b, d)],
                 "summary": d,
             }
         )
     return out
+
+
+def _observable_stop(bars, summary):
+    """Why the production's observable path ended: its own stop reason is the crease
+    pathway's, beyond it; where that path ends at a point with no stable branch (its last
+    interval a jump or the crease pathway), the bar member's wording of that end, else the
+    exploration's stop."""
+    last = (bars["observable_path"] or [{}])[-1].get("pattern")
+    labels = [p["name"] for p in bars["points"] if p["g_f"] is not None]
+    if last == "unstable: jump" and labels:
+        return f"no stable branch at {labels[-1]}: the observable path jumps"
+    if last == "crease":  # the pathway beyond the last point (or the path) reached it
+        return "self-contact of the free surface (crease)"
+    return summary["stop"]
 
 
 def at(evidence, mu, rg):

@@ -323,6 +323,19 @@ def pair_converged(e, n_points):
     return bool(pts) and points_converged(pts, e["stops"], n_points)
 
 
+#: how an observable path ends where it is complete: a stop reason starting with one of these
+#: (the growth limit, no stable branch at its last point where the system jumps, or the
+#: surface's self-contact)
+COMPLETE_STOPS = (PARAMETER_LIMIT, "no stable branch at ", "self-contact of the free surface")
+
+
+def path_complete(stop) -> bool:
+    """Whether an observable path that ended for ``stop`` has every point it will have: it
+    reached the growth limit, or its last point has no stable branch (the jump), not a step
+    budget, a depth or a limit point; or the surface's self-contact)."""
+    return isinstance(stop, str) and stop.startswith(COMPLETE_STOPS)
+
+
 def points_converged(points, stops, n_points):
     """Whether two discretisations' observable points ``[((g_coarse, g_fine), (mode, mode))]``
     show convergence up to the ``n_points``-th, with a bar that excludes the other outcome:
@@ -330,10 +343,11 @@ def points_converged(points, stops, n_points):
     other (their difference is the bar of the finer), and the bars of neighbouring points
     (up to the next one, whose place ends the stretch the verdict is about) are smaller than
     the gap between them: the order of the events, which decides a branch's stability between
-    them, is resolved. Where neither reaches the ``n_points``-th point and every run (``stops``)
-    ran to the growth limit (they agree that the path has no such point in its span, e.g. no
-    period doubling at ``r_g = 0``), the points they have decide."""
-    if len(points) < n_points and not all(s == PARAMETER_LIMIT for s in stops):
+    them, is resolved. Where neither reaches the ``n_points``-th point and every run's observable
+    path is complete (``stops``, :func:`path_complete`: they agree that the path has no such
+    point, e.g. no period doubling at ``r_g = 0``, or it jumps before it), the points they have
+    decide."""
+    if len(points) < n_points and not all(path_complete(s) for s in stops):
         return False  # a run stopped short (step budget, depth): no point is not "none"
     bars = []
     for (a, b), (ma, mb) in points[:n_points]:
