@@ -217,10 +217,10 @@ def test_an_exploration_s_pair_decides_a_post_critical_verdict(tmp_path, b3, sta
     resolving the order), the pair decides the verdict after doubling; where they disagree it
     is unresolved. Without bars the same run is unresolved (no converged family)."""
     from wrinkle.verify import pair
-    from wrinkle.verify.path import observable_verdicts, verdict_levels, verdict_status
+    from wrinkle.verify.path import observable_verdicts, run_point, verdict_levels, verdict_status
 
     f = _pair_run(tmp_path, 10.0, b3)
-    ev = pair.evidence([f], observable_verdicts)
+    ev = pair.evidence([f], observable_verdicts, run_point)
     key = pair.key_of(MEMBERS[PRODUCTION])
     levels, _, family = verdict_levels(ev, 10.0, 1.0, "after", key, True)
     assert family == (pair.key_of(MEMBERS[PRODUCTION_BAR]), key)
@@ -260,16 +260,16 @@ def test_each_exploration_has_a_bar_row_that_fails_beyond_the_target(tmp_path):
     """The report's bar row of an exploration: reproduced where every point beyond B1 has a
     bar within 1e-3 and both members agree; unresolved, naming the point, where one does not."""
     from wrinkle.verify import pair
-    from wrinkle.verify.path import observable_verdicts
+    from wrinkle.verify.path import observable_verdicts, run_point
 
     f = _pair_run(tmp_path, 10.0, (True, True))
-    (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts))
+    (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts, run_point))
     assert row.id == "phase.uniform.bars.mu10" and row.status == "reproduced"
     assert row.error_bar == pytest.approx(1e-5)
     d = json.loads(Path(f).read_text())
     d["bars"]["points"][2]["error_bar"] = 2e-3
     Path(f).write_text(json.dumps(d))
-    (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts))
+    (row,) = pair.bar_rows(pair.evidence([f], observable_verdicts, run_point))
     assert row.status == "unresolved" and "B3: bar 2.0e-03" in row.note
 
 

@@ -118,7 +118,7 @@ def build(paper_values_path, inputs, cfg):
     rows += path.level_check_rows(evidence, cfg)
     # every exploration and its bar member, and the p family at decisive points where it
     # ran: their two finest members decide the verdicts there
-    evidence += pair.evidence(paths, path.observable_verdicts)
+    evidence += pair.evidence(paths, path.observable_verdicts, path.run_point)
     rows += pair.bar_rows(evidence)
     evidence += path.convergence_evidence(files.get("convergence", []))
     rows += path.convergence_rows(evidence, paths, scene_key)

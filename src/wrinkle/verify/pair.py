@@ -48,17 +48,17 @@ def scene_key(cfg) -> tuple:
     return key_of(MEMBERS[PRODUCTION])
 
 
-def evidence(paths, verdicts_of, width=4.0):
-    """The explorations with bars at ``L = width L_crw`` as evidence entries: the point and,
-    per member key, its three observable verdicts (``verdicts_of`` an observable path, as
+def evidence(paths, verdicts_of, point_of, width=4.0):
+    """The explorations with bars at ``L = width L_crw`` as evidence entries: the point
+    (``point_of`` a file name, as :func:`wrinkle.verify.path.run_point`) and, per member key,
+    its three observable verdicts (``verdicts_of`` an observable path, as
     :func:`wrinkle.verify.path.observable_verdicts`), its points ``[(g_f, mode)]`` and its stop
     reason; the production's path is its bar-decided one (ties re-decided against the bars)."""
     from wrinkle.io import load_summary
-    from wrinkle.verify.path import run_point
 
     out = []
     for f in paths:
-        m, rg, w = run_point(f)
+        m, rg, w = point_of(f)
         d = load_summary(f)
         b = d.get("bars")
         if not b or not np.isclose(w, width):
