@@ -130,13 +130,6 @@ def pair_bars(point, runs, labels) -> dict:
     bar member's, both modes, ``error_bar`` (relative; None where the modes differ) and the
     branch ``verdict``; ``observable_path``: the production's with its ties re-decided
     against the bars (``bar_member``: the bar member's path, ties, points and stop, alike);
-    ``worst``: the largest bar (None where a point has none)."""The production run's bars from its bar member: ``runs`` the two member runs
-    (:func:`wrinkle.path.formats.member_summary`), the bar member first, ``labels`` their
-    catalogue labels. Returns ``{members, points, folds, ties, observable_path, bar_member,
-    worst, target, bar_member_runtime_s}``: per observable point its production ``g_f``, the
-    bar member's, both modes, ``error_bar`` (relative; None where the modes differ) and the
-    branch ``verdict``; ``observable_path``: the production's with its ties re-decided against the bars
-    (``bar_member``: the bar member's path, ties, points and stop, alike);
     ``worst``: the largest bar (None where a point has none)."""
     from wrinkle.path.convergence import study
 
