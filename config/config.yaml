@@ -18,8 +18,9 @@ fig6:                         # c1 = 0 curve and Biot threshold over mu_f/mu_s (
   mu_ratio: {min: 1.5, max: 50.0, num: 40}
 accuracy:                     # asymptotic vs exact over mu_f/mu_s
   mu_ratio: {min: 1.5, max: 1000.0, num: 24}
-fe:                           # 16-node FE model (Table 2, FE points of Figs 3 and 4)
-  level: 3                    # mesh level (convergence study: results/<scene>/accuracy)
+fe:                           # FE model (Table 2, FE points of Figs 3 and 4)
+  discretisation: wave6p5     # the production's; the 16-node ladder is the accuracy study's
+  level: 3                    # the accuracy study's 16-node level the summary compares
   accuracy_levels: [0, 1, 2, 3, 4]
   fig6_mu_ratios: [1.5, 2.0, 2.5, 3.5, 5.0, 6.31, 8.0, 10.0]  # FE verdicts (L = 0.5 L_crw)
   fig3_mu_ratios: [1.5, 2.0, 2.5, 3.0, 5.0, 10.0, 20.0, 50.0]
@@ -60,16 +61,16 @@ accuracy_path:                # path-following error vs mesh level and step size
 bloch:                        # infinite bilayer: Bloch-Floquet stability of the periodic wrinkle
   points:                     # (mu_f/mu_s, r_g): B2 with its refinement study + the map g_f(q)
     - {mu_ratio: 2.5, growth_ratio: 1.0}
-    - {mu_ratio: 10.0, growth_ratio: 1.0,     # p = 3-5 at L = 4 do not decide here (bar
-       fe_degrees_elsewhere: [4, 5, 6]}       # 3.6e-4): 4-6, as at L = 2 (3 min, 4.5 GB)
+    - {mu_ratio: 10.0, growth_ratio: 1.0}
     - {mu_ratio: 50.0, growth_ratio: 1.0}
     - {mu_ratio: 10.0, growth_ratio: 2.5}
   q_points: 16                # q/k = j/32, j = 1..16 (32: benchmarks/bench_bloch.py)
   fe_widths: [2, 4]           # the FE model's first loss of stability at L = 2, 4 L_crw
-  fe_meshes: [3]              # on mesh level 3 (rule bloch_fe), against the Bloch map
-  fe_degrees: [4, 5, 6]       # and level 3 with elements of degree 4-6 (p-family 4, 5, 6; 3-5 its check)
+  fe_meshes: [wave6p5]        # on the production discretisation with its bar (rule bloch_fe; at
+                              # the explorations' width their own runs), against the Bloch map
+  fe_degrees: []              # (16-node level K with degrees: a p family on level K, on demand)
   fe_degree_widths: [2]       # at L = 2 L_crw (admits q = k/2 and k/4)
-  fe_degrees_elsewhere: [4, 5]  # at L = 4 L_crw: p-family 3, 4, 5
+  fe_degrees_elsewhere: []
 convergence:                  # FE refinement families (`snakemake -c2 convergence`: all of them)
   points:                     # at Fig 7's decisive points (wrinkle convergence)
     - {mu_ratio: 2.75, growth_ratio: 1.0, width: 4}   # stable period doubling: (2.75, 3.5]
@@ -105,8 +106,9 @@ multistability:               # Fig 9: stable states off the loading path + moda
   mu_ratio: 10.0
   growth_ratio: 2.5
   widths: [5, 6, 7]           # L / L_crw
-  mesh: 4                     # the finest level: off-path stability changes from level 3 to 4
-                              # (docs/methods/multistability.md); level 2 gets the verdict after doubling wrong
+  discretisation: wave6p5     # the searches' (the production's: wrinkle.fe.families.PRODUCTION)
+  bar: auto                   # every state they keep followed on the bar family (p = 4, 5 on the
+                              # production's mesh): both ends of its stable range with a bar
   method: both                # search: homotopy (dent layouts), deflation (none), both side by side
   deflation_at: [0.5]         # deflated searches at g* (fractions of the last stable stretch)
   deflation_modes: 4          # seeds: the observable state +- along its 4 softest eigenvectors
@@ -120,8 +122,9 @@ multistability:               # Fig 9: stable states off the loading path + moda
                               # shifted copy, B2's other child) from their onset to their loss of
                               # stability, p = 3, 4, 5 on level 3 (`snakemake -c2 convergence`; in
                               # the report with convergence.on_demand_in_report)
-  check_meshes: [3]           # each width's loading path again on level 3 (rule path_level_check;
-                              # a coarser level is a comparison, "info"; a finer one must agree)
+  check_meshes: [wave6p4]     # each width's loading path again on the bar member (rule
+                              # path_level_check; a mesh level K or a discretisation): with the
+                              # production's, the pair that decides the loading path's patterns
   # the searches again on level 3 (coarser than `mesh`: a note "level 3: also found" on the
   # search rows, no status) are on demand, config/scenes/paper-on-demand.yaml: the states'
   # p chain there (families, `search-states`) is the finer evidence; 775 s of job time

@@ -354,7 +354,45 @@ def test_a_search_states_rows_can_come_out_against_the_search():
     rows = {r.id: r for r in vm.state_rows(5.0, st, 4)}
     assert rows[f"{rid}.to"].status == "unresolved" and rows[f"{rid}.stable"].status == "reproduced"
     find = {"shape": "dents every 5 at 2.5", "stable_pattern": "period-quintupling"}
-    assert vm._family_range(st, find) == "; p family: 0.154900 +- 2e-04 to not extrapolated"
+    assert vm._family_range([st], find) == "; p family: 0.154900 +- 2e-04 to no value"
+
+
+def test_the_bar_pair_gives_each_end_the_productions_value_and_their_difference():
+    """The production and its bar member (family ``bar``): each end is the production's own
+    value with ``|g_5 - g_4| / |g_5|`` as its bar (no extrapolation from two members); a bar
+    member that does not find the state leaves it unresolved; a bar above 1e-3 makes an end
+    that agrees with the search unresolved, and the pattern row of the report is decided by
+    the pair (the two members' flags, not one discretisation)."""
+    from wrinkle.path.convergence import Point
+    from wrinkle.verify import multistability as vm
+
+    lo, hi = 0.15510, 0.18890
+    runs = [_run("wave6p4", (lo + 2e-5, hi - 2.8e-4)), _run("wave6p5", (lo, hi))]
+    st = study(Point(10.0, 2.5, 5.0), "bar", runs)
+    s = st["states"][0]
+    assert s["verdict"] == "stable"
+    assert s["from"]["g_f_value"] == lo and s["from"]["g_f_extrapolated"] is None
+    assert s["from"]["error_bar"] == pytest.approx(2e-5 / lo)
+    assert s["to"]["error_bar"] == pytest.approx(2.8e-4 / hi)
+    s["search_g_f_from"], s["search_g_f_to"] = lo, hi
+    rows = {r.id: r for r in vm.state_rows(5.0, st, (5, 2.5, "wave6p5"))}
+    rid = "multistability.L5.bar.period-quintupling.find2"
+    assert rows[f"{rid}.stable"].status == "reproduced"
+    assert rows[f"{rid}.from"].status == "reproduced"  # bar 1.3e-4
+    to = rows[f"{rid}.to"]  # bar 1.5e-3: within the row's 1 %, not within the target
+    assert to.status == "unresolved" and "exceeds the target" in to.note
+    assert vm.state_flags([st], "period-quintupling") == {
+        (4, 2.5, "wave6p4"): True,
+        (5, 2.5, "wave6p5"): True,
+    }
+    levels, members = vm.with_family({(5, 2.5, "wave6p5"): True}, None, "period-quintupling", [st])
+    assert sorted(members) == [(4, 2.5, "wave6p4"), (5, 2.5, "wave6p5")]
+    assert vm._family_status(None, "period-quintupling", [st]) == "reproduced"
+    runs[0]["states"][0]["member"].update(found=False, pattern=None)
+    st = study(Point(10.0, 2.5, 5.0), "bar", runs)
+    assert st["states"][0]["verdict"] == "unresolved"
+    assert st["states"][0]["from"]["g_f_value"] is None
+    assert vm._family_status(None, "period-quintupling", [st]) == "unresolved"
 
 
 def test_the_search_takes_the_sheet_past_a_turn_as_another_state(shifted_copy):

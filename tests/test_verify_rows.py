@@ -716,11 +716,11 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
     off = [{**s2, "stable_at_g_star": True}]
     rows = {
         r.id: r
-        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
+        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], scene=4)
     }
     sept = rows["multistability.L7.period-septupling"]
     # the 16-node level alone decides nothing: a refinement family would
-    assert sept.status == UNRESOLVED and sept.ours == "no (16-node levels only)"
+    assert sept.status == UNRESOLVED and sept.ours == "no (level 4 only)"
     assert "decided only by a converged refinement family" in sept.note
     assert "B3 0.1567 2-wave (2 waves, branch unstable)" in sept.note
     assert "dents every 7 at 3.5 (neg 1 at g*)" in sept.note
@@ -730,7 +730,7 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
     # the paper's "adjacent quadrupling + tripling blocks": one dent at 4 / 3 wavelengths
     s2.update(pattern="blocks 4+3", stable_pattern="blocks 4+3", shape="dents every 7 at 3.5")
     off = [{**s2, "stable_at_g_star": True}]
-    rows = multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s2], off)], mesh=4)
+    rows = multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s2], off)], scene=4)
     assert _status(rows, "multistability.L7.blocks_4+3") == UNRESOLVED
     # a state past the turn of a layout's stretch is a state of the search, aimed at nothing
     past = _state("past the turn at g_f = 0.154955 of dents every 7 at 3.5", "blocks 3+2", 0)
@@ -738,7 +738,7 @@ def test_fig9_pattern_found_or_not_on_the_scene_level(tmp_path):
     off = [{**past, "stable_at_g_star": False}]
     rows = {
         r.id: r
-        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, past], off)], mesh=4)
+        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, past], off)], scene=4)
     }
     assert "(1 dent patterns, 1 past a turn of their stretches)" in (
         rows["multistability.L7.search"].quantity
@@ -759,7 +759,7 @@ def test_fig9_a_search_repeated_on_another_level(tmp_path):
         return str(d / "blocks~3.json")
 
     def tripling(checks, mesh=3):
-        rows = multistability_rows(PV9, [run], mesh=mesh, search_checks=checks)
+        rows = multistability_rows(PV9, [run], scene=mesh, search_checks=checks)
         return next(r for r in rows if r.id == "multistability.L6.period-tripling")
 
     # the 16-node levels are not a refinement family: whatever they find is unresolved, and
@@ -774,7 +774,7 @@ def test_fig9_a_search_repeated_on_another_level(tmp_path):
     # found on both levels 3 and 4: their agreement is still not a finding
     run = _fig9_run(tmp_path, 6, PTS[:1], [found], [{**found, "stable_at_g_star": True}])
     r = tripling([check("d", 3, found)], mesh=4)
-    assert r.status == UNRESOLVED and r.ours == "yes (16-node levels only)"
+    assert r.status == UNRESOLVED and r.ours == "yes (level 4 only)"
 
 
 def test_fig9_loading_path_on_other_levels(tmp_path):
@@ -792,7 +792,7 @@ def test_fig9_loading_path_on_other_levels(tmp_path):
         return str(d / f"mesh~{level}.json")
 
     def rows(checks, mesh=4):
-        return {r.id: r for r in multistability_rows(PV9, [run], checks, mesh=mesh)}
+        return {r.id: r for r in multistability_rows(PV9, [run], checks, scene=mesh)}
 
     assert rows([check("a", 3, False)])["multistability.L5.loading_path.mesh3"].status == REPRODUCED
     r = rows([check("b", 3, True)])
@@ -823,7 +823,7 @@ def test_fig9_nudging_can_fail(tmp_path):
 
     def status(nudging, families=(fam,)):
         run = _fig9_run(tmp_path, 5, PTS, nudging=nudging)
-        rows = multistability_rows(PV9, [run], mesh=4, families=list(families))
+        rows = multistability_rows(PV9, [run], scene=4, families=list(families))
         return next(r for r in rows if ".nudging." in r.id).status
 
     assert status([nud(0.002, False), nud(0.005, True)]) == REPRODUCED
@@ -866,10 +866,10 @@ def test_fig9_patterns_are_decided_by_the_p_family_only(tmp_path):
 
     def quint(stable):
         fam = _fig9_family(tmp_path, stable)
-        rows = multistability_rows(PV9, [run], mesh=4, families=[fam])
+        rows = multistability_rows(PV9, [run], scene=4, families=[fam])
         return next(r for r in rows if r.id == "multistability.L5.period-quintupling")
 
-    alone = {r.id: r for r in multistability_rows(PV9, [run], mesh=4)}
+    alone = {r.id: r for r in multistability_rows(PV9, [run], scene=4)}
     assert alone["multistability.L5.period-quintupling"].status == UNRESOLVED
     r = quint([False, True, True])
     assert r.status == REPRODUCED and r.ours == "yes"
@@ -888,17 +888,23 @@ def test_fig9_search_rows_reach_every_status(tmp_path):
     deflated = {**homotopy, "shape": "deflation, ...", "method": "deflation"}
     d = {"search": [homotopy, deflated], "deflation_searches": 3}
 
-    def st(verdict, shape="dents every 5 at 2.5"):
-        return {"states": [{"shape": shape, "pattern": "period-quintupling", "verdict": verdict}]}
+    def st(verdict, shape="dents every 5 at 2.5", members=3):
+        return {
+            "family": "p" if members == 3 else "bar",
+            "members": [{"label": "3p3"}] * members,
+            "states": [{"shape": shape, "pattern": "period-quintupling", "verdict": verdict}],
+        }
 
-    assert search_status(d, [homotopy], st("stable"), 4)[0] == REPRODUCED
-    assert search_status(d, [homotopy], None, 4)[0] == UNRESOLVED
-    assert search_status(d, [homotopy], st(UNRESOLVED), 4)[0] == UNRESOLVED
+    assert search_status(d, [homotopy], [st("stable")], 4)[0] == REPRODUCED
+    status, why = search_status(d, [homotopy], [st("stable", members=2)], 4)
+    assert status == REPRODUCED and "the FE bar pair find" in why
+    assert search_status(d, [homotopy], [], 4)[0] == UNRESOLVED
+    assert search_status(d, [homotopy], [st(UNRESOLVED)], 4)[0] == UNRESOLVED
     # a followed state of another find does not confirm this one
-    assert search_status(d, [homotopy], st("stable", "other"), 4)[0] == UNRESOLVED
-    status, why = search_status(d, [], None, 4)
+    assert search_status(d, [homotopy], [st("stable", "other")], 4)[0] == UNRESOLVED
+    status, why = search_status(d, [], [], 4)
     assert status == NOT_REPRODUCED and "none found by homotopy and deflation" in why
-    status, why = search_status({"search": [homotopy]}, [], None, 4)
+    status, why = search_status({"search": [homotopy]}, [], [], 4)
     assert status == UNRESOLVED and "only homotopy search ran" in why
 
 
@@ -1024,9 +1030,9 @@ def test_fig9_rows_take_the_union_of_both_searches_with_each_states_method(tmp_p
     off = [{**s2, "stable_at_g_star": True}]
     rows = {
         r.id: r
-        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], mesh=4)
+        for r in multistability_rows(PV9, [_fig9_run(tmp_path, 7, PTS, [s1, s2], off)], scene=4)
     }
-    assert rows["multistability.L7.blocks_4+3"].ours == "yes (16-node levels only)"
+    assert rows["multistability.L7.blocks_4+3"].ours == "yes (level 4 only)"
     search = rows["multistability.L7.search"]
     assert "blocks 4+3 (deflation, stable 0.1540-0.1700)" in search.ours
     assert "1 dent patterns, 1 states found by deflation" in search.quantity
@@ -1061,7 +1067,7 @@ def test_fig9_search_row_names_both_methods_and_the_coarser_deflated_search(tmp_
     (chk / "deflation.json").write_text(
         json.dumps({**d, "search": [d14], "stable_off_observable_path": [off[1]]})
     )
-    rows = multistability_rows(PV9, [run], mesh=4, search_checks=[str(chk / "deflation.json")])
+    rows = multistability_rows(PV9, [run], scene=4, search_checks=[str(chk / "deflation.json")])
     search = {r.id: r for r in rows}["multistability.L7.search"]
     assert "blocks 4+3 (homotopy + deflation, stable 0.1540-0.1700)" in search.ours
     assert "period-14-tupling (deflation, stable 0.1537-0.1554; level 3: also found)" in search.ours

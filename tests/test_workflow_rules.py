@@ -132,4 +132,24 @@ def test_fig9s_search_states_are_followed_on_the_p_family_on_demand(tmp_path):
     assert len(fig9) == 1 and fig9[0].count("states~p.nc") == 3 and "family~p.nc" in fig9[0]
     verify = _search_commands(on, tmp_path, "verify")
     assert len(verify) == 1 and "multistability_states=" in verify[0]
-    assert "multistability_states=" not in _search_commands("scene: paper\n", tmp_path, "verify")[0]
+    scene = _search_commands("scene: paper\n", tmp_path, "verify")[0]
+    assert "states~p" not in scene  # the default report: the bar pair's states only
+
+
+def test_fig9s_search_states_are_followed_on_the_bar_pair_by_default(tmp_path):
+    # the default target: each width's kept states on the bar member, then on the production
+    # (seeded from the bar member's), one study each, into the report and Fig 9
+    runs = _search_commands("scene: paper\n", tmp_path, "search-states")
+    members = [c for c in runs if "--member " in c]
+    assert len(members) == 6 and len(runs) == 9
+    assert {re.search(r"--member (\S+)", c).group(1) for c in members} == {"wave6p4", "wave6p5"}
+    seeds = [c for c in members if "--seed " in c]
+    assert len(seeds) == 3 and all("--member wave6p5" in c for c in seeds)
+    assert all("states~bar/member~wave6p4.nc" in c for c in seeds)
+    assert all("--family bar" in c for c in runs if "--members " in c)
+    verify = _search_commands("scene: paper\n", tmp_path, "verify")[0]
+    assert verify.count("states~bar.json") == 3
+    fig9 = _search_commands("scene: paper\n", tmp_path, "plot fig9")[0]
+    assert fig9.count("states~bar.nc") == 3
+    off = "scene: paper\nmultistability:\n  bar: none\n"
+    assert not _search_commands(off, tmp_path, "search-states")

@@ -156,7 +156,7 @@ def stage_rows(
         out.append(
             (
                 "FE flat-path eigenvalues",
-                f"mesh level {fe_level}",
+                f"16-node level {fe_level}",
                 float(e[fe_level]),
                 "vs exact finite-model (Stroh)",
                 float(t[fe_level]),

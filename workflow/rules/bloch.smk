@@ -40,24 +40,22 @@ rule bloch_fe:
     benchmark:
         f"{R}/benchmarks/bloch_fe/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.tsv"
     wildcard_constraints:
-        mesh=r"\d+(p\d+)?",
+        mesh=r"[A-Za-z0-9]+",
     resources:
         # peak 2.4 GB at p = 6 and L = 2 L_crw, 3.2 GB at p = 5 and 4.5 GB at p = 6 for 4 L_crw
-        mem_mb=lambda wc: 6000 if int(wc.mesh.partition("p")[2] or 3) >= 5 else 2500,
+        mem_mb=lambda wc: 6000 if bloch_fe_degree(wc.mesh) >= 5 else 2500,
         runtime=20,
     params:
         nu=config["nu"],
-        # mesh "L" (level L, the 16-node element) or "LpN" (level L, degree N)
-        level=lambda wc: wc.mesh.partition("p")[0],
-        degree=lambda wc: wc.mesh.partition("p")[2] or 3,
+        # mesh "L" (level L, the 16-node element), "LpN" (level L, degree N) or a label
+        disc=lambda wc: bloch_fe_option(wc.mesh),
         cfg=lambda wc: json.dumps(
             {"scene": config["scene"], "nu": config["nu"], "point": dict(wc)},
             sort_keys=True,
         ),
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
-        "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {params.level} "
-        "--degree {params.degree} "
+        "--width-over-lcrw {wildcards.w} --nu {params.nu} {params.disc} "
         "--max-depth 2 --no-crease-pathway --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 

@@ -134,22 +134,46 @@ BLOCH_FILES = [f"{R}/bloch/mu_ratio~{m}/growth_ratio~{r}.nc" for m, r in BLOCH_P
 
 
 def bloch_fe_meshes(point, w):
-    levels = BLOCH.get("fe_meshes", [])
-    if not levels:
-        return []
+    """The discretisations of the FE first loss at width ``w``: ``fe_meshes`` (16-node levels
+    ``K`` or catalogue labels) and the degrees on the coarsest level ``K`` (``KpN``)."""
+    meshes = [str(k) for k in BLOCH.get("fe_meshes", [])]
+    levels = [int(k) for k in meshes if k.isdigit()]
     if w in [num(x) for x in BLOCH.get("fe_degree_widths", [])]:
         degrees = BLOCH.get("fe_degrees", [])
     else:
         degrees = point.get(
             "fe_degrees_elsewhere", BLOCH.get("fe_degrees_elsewhere", [])
         )
-    return [str(k) for k in levels] + [f"{min(levels)}p{p}" for p in degrees]
+    return meshes + ([f"{min(levels)}p{p}" for p in degrees] if levels else [])
+
+
+def bloch_fe_file(mu, rg, w, k):
+    """The run of the FE first loss at a Bloch point: the scene's own exploration where it
+    ran this point, width and discretisation (its bars included), else rule bloch_fe's."""
+    explored = (mu, rg, w) in PATH_RUNS or (w == W4 and (mu, rg) in DIFF_RUNS)
+    if explored and k == PATH_CFG["discretisation"]:
+        return path_file(mu, rg, w, "json")
+    return f"{R}/bloch/fe/mu_ratio~{mu}/growth_ratio~{rg}/width~{w}/mesh~{k}.json"
+
+
+def bloch_fe_option(token):
+    """``wrinkle path``'s discretisation options of a bloch_fe run: ``K`` (16-node level),
+    ``KpN`` (level K, degree N) or a catalogue label (with its bar member where it has one)."""
+    level, _, degree = token.partition("p")
+    if level.isdigit() and (degree.isdigit() or not degree):
+        return f"--mesh {level} --degree {degree or 3}"
+    return f"--discretisation {token}"
+
+
+def bloch_fe_degree(token):
+    """The element degree of a bloch_fe run's discretisation (``K``, ``KpN`` or a label)."""
+    if token in MEMBERS:
+        return MEMBERS[token].degree
+    return int(token.partition("p")[2] or 3)
 
 
 BLOCH_FE_FILES = [
-    "{}/bloch/fe/mu_ratio~{}/growth_ratio~{}/width~{}/mesh~{}.json".format(
-        R, num(pt["mu_ratio"]), num(pt["growth_ratio"]), num(w), k
-    )
+    bloch_fe_file(num(pt["mu_ratio"]), num(pt["growth_ratio"]), num(w), k)
     for pt in BLOCH["points"]
     for w in BLOCH.get("fe_widths", [])
     for k in bloch_fe_meshes(pt, num(w))
@@ -224,6 +248,21 @@ MS_STATE_REPORT = (
     if CONV.get("on_demand_in_report")
     else []
 )
+# Fig 9's search states followed on the production and its bar member (family "bar"): every
+# state's stable range with its own bar, in the default target (multistability.bar)
+MS_BAR_FILES = [
+    f"{R}/convergence/multistability/width~{w}/states~bar.nc"
+    for w in (MULTI_W if MULTI.get("bar", "none") != "none" else [])
+]
+MS_BAR_FILES_JSON = [f[: -len(".nc")] + ".json" for f in MS_BAR_FILES]
+
+
+def discretisation_option(token):
+    """The ``wrinkle path`` option naming a check's discretisation: a 16-node mesh level
+    ``K`` (``--mesh K``) or a catalogue label (``--discretisation LABEL``, without bars)."""
+    if str(token).isdigit():
+        return f"--mesh {token}"
+    return f"--discretisation {token} --bar none"
 
 
 def previous_member_states(wc):
@@ -261,7 +300,7 @@ def search_options(wc):
     return " ".join(
         [
             f"--mu-ratio {num(m['mu_ratio'])} --growth-ratio {num(m['growth_ratio'])}",
-            f"--nu {config['nu']} --mesh {m['mesh']}",
+            f"--nu {config['nu']} --discretisation {m['discretisation']}",
             "--blocks " + " ".join(num(b) for b in m["blocks"]),
             *(
                 "--layout " + ",".join(num(x) for x in lay)

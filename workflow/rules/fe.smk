@@ -1,5 +1,5 @@
-# Stage 3: the 16-node FE model: flat-path bifurcations (Table 2), width minimisation (FE
-# points of Figs 3 and 4) and the FE accuracy study.
+# Stage 3: the FE model: flat-path bifurcations (Table 2), width minimisation (FE points of
+# Figs 3 and 4) on fe.discretisation, and the FE accuracy study (the 16-node ladder).
 
 
 rule fe_width:
@@ -11,11 +11,11 @@ rule fe_width:
         f"{R}/benchmarks/fe_width/mu_ratio~{{mu}}/growth_ratio~{{rg}}.tsv"
     params:
         nu=config["nu"],
-        level=config["fe"]["level"],
+        disc=config["fe"]["discretisation"],
         cfg=cfg_json("fe"),
     shell:
         "wrinkle fe-width --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
-        "--nu {params.nu} --mesh {params.level} --out {output} --config {params.cfg:q} "
+        "--nu {params.nu} --discretisation {params.disc} --out {output} --config {params.cfg:q} "
         "--json > {log} 2>&1"
 
 
@@ -35,11 +35,11 @@ rule table2:
         f"{R}/benchmarks/table2.tsv"
     params:
         nu=config["nu"],
-        level=config["fe"]["level"],
+        disc=config["fe"]["discretisation"],
         cfg=cfg_json("fe"),
     shell:
         "wrinkle table2 --paper-values {input.paper_values} --nu {params.nu} "
-        "--mesh {params.level} --out-md {output.md} --out-nc {output.nc} "
+        "--discretisation {params.disc} --out-md {output.md} --out-nc {output.nc} "
         "--config {params.cfg:q} --json > {log} 2>&1"
 
 

@@ -182,8 +182,9 @@ rule accuracy_path_data:
         "--config {params.cfg:q} --json > {log} 2>&1"
 
 
-# One exploration of a phase-diagram point repeated on other meshes: is the observable phase
-# sequence (which the phase intervals rest on) the same as at the scene's mesh?
+# One exploration of a phase-diagram point (or a Fig 9 width) repeated on another
+# discretisation (a 16-node level K or a catalogue label): is the observable phase sequence
+# (which the phase intervals rest on) the same as on the scene's?
 rule path_level_check:
     output:
         nc=f"{R}/accuracy/level_check/mu_ratio~{{mu}}/growth_ratio~{{rg}}/width~{{w}}/mesh~{{mesh}}.nc",
@@ -198,6 +199,7 @@ rule path_level_check:
     params:
         depth=(LEVEL_CHECK or {}).get("max_depth", 4),
         nu=config["nu"],
+        disc=lambda wc: discretisation_option(wc.mesh),
         # provenance: this point only (adding a point must not rerun the others)
         cfg=lambda wc: json.dumps(
             {
@@ -212,7 +214,7 @@ rule path_level_check:
         ),
     shell:
         "wrinkle path --mu-ratio {wildcards.mu} --growth-ratio {wildcards.rg} "
-        "--width-over-lcrw {wildcards.w} --nu {params.nu} --mesh {wildcards.mesh} "
+        "--width-over-lcrw {wildcards.w} --nu {params.nu} {params.disc} "
         "--max-depth {params.depth} --no-crease-pathway --out {output.nc} "
         "--config {params.cfg:q} --json > {output.json}.tmp 2> {log} "
         "&& mv {output.json}.tmp {output.json}"
@@ -395,7 +397,8 @@ rule multistability_deflation_check:
 rule fig9:
     input:
         ncs=[f"{R}/multistability/width~{w}.nc" for w in MULTI_W],
-        states=MS_STATE_FILES if CONV.get("on_demand_in_report") else [],
+        states=MS_BAR_FILES
+        + (MS_STATE_FILES if CONV.get("on_demand_in_report") else []),
         ties=MS_CONV_FILES if CONV.get("on_demand_in_report") else [],
     output:
         f"{R}/figures/fig9.pdf",

@@ -32,7 +32,7 @@ rule verify:
         convergence=CONV_REPORT,
         convergence_on_demand=CONV_ON_DEMAND,
         multistability_convergence=MS_CONV_REPORT,
-        multistability_states=MS_STATE_REPORT,
+        multistability_states=MS_BAR_FILES_JSON + MS_STATE_REPORT,
         paper_values=config["paper_values"],
     output:
         md=f"{R}/verification.md",

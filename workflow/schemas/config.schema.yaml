@@ -102,11 +102,17 @@ properties:
       mu_ratio: {$ref: "#/$defs/logrange"}
   fe:
     type: object
-    description: "the 16-node FE model: Table 2, the FE points of Figs 3, 4 and 6, its accuracy study"
+    description: "the FE model: Table 2, the FE points of Figs 3, 4 and 6, its accuracy study"
     additionalProperties: false
-    required: [level, accuracy_levels, fig3_mu_ratios, fig4, fig6_mu_ratios]
+    required: [discretisation, level, accuracy_levels, fig3_mu_ratios, fig4, fig6_mu_ratios]
     properties:
-      level: {$ref: "#/$defs/mesh_level"}
+      discretisation:
+        $ref: "#/$defs/discretisation"
+        description: Table 2's and the FE points' discretisation (the production's, wave6p5)
+      level:
+        $ref: "#/$defs/mesh_level"
+        description: the 16-node level of the accuracy study (accuracy_levels) that the
+          summary's FE row shows, the comparison with the earlier discretisation
       accuracy_levels:
         type: array
         minItems: 2
@@ -256,9 +262,13 @@ properties:
         items: {$ref: "#/$defs/width_over_lcrw"}
       fe_meshes:
         type: array
-        description: 16-node FE mesh levels of that comparison (the coarsest carries the
-          p-family; without one, the two finest give the FE error bar)
-        items: {$ref: "#/$defs/mesh_level"}
+        description: discretisations of that comparison, 16-node mesh levels (the coarsest
+          carries the p family of fe_degrees; without one, the two finest give the FE error
+          bar) or catalogue labels (the production's with its bar member's bar)
+        items:
+          oneOf:
+            - {$ref: "#/$defs/mesh_level"}
+            - {$ref: "#/$defs/discretisation"}
       fe_degrees:
         type: array
         description: element degrees beside p = 3 on the coarsest of fe_meshes (the three
@@ -348,13 +358,22 @@ properties:
   multistability:
     type: object
     additionalProperties: false
-    required: [mu_ratio, growth_ratio, widths, mesh, method, blocks, delta, nudge]
+    required: [mu_ratio, growth_ratio, widths, discretisation, method, blocks, delta, nudge]
     description: Fig 9, stable states off the natural loading path and modal nudging
     properties:
       mu_ratio: {$ref: "#/$defs/mu_ratio"}
       growth_ratio: {$ref: "#/$defs/growth_ratio"}
       widths: {type: array, items: {$ref: "#/$defs/width_over_lcrw"}}
-      mesh: {$ref: "#/$defs/mesh_level"}
+      discretisation:
+        $ref: "#/$defs/discretisation"
+        description: the searches' discretisation (the production's, wave6p5; 4p3 is the 16-node
+          level 4 of earlier scenes)
+      bar:
+        type: string
+        enum: [auto, none]
+        description: "auto: every state the searches keep followed on the bar family (the
+          production and its bar member, p - 1 on its mesh), both ends of its stable range with
+          a relative bar; none: no bars"
       blocks: {type: array, minItems: 1, items: {$ref: "#/$defs/block"}}
       layouts:
         type: array
@@ -389,10 +408,14 @@ properties:
           convergence.on_demand_in_report
       check_meshes:
         type: array
-        items: {$ref: "#/$defs/mesh_level"}
-        description: other mesh levels on which each width's loading path is explored again
-          (rule path_level_check); a finer level must reproduce whether a stable pattern follows
-          doubling, a coarser one is a comparison (info)
+        items:
+          oneOf:
+            - {$ref: "#/$defs/mesh_level"}
+            - {$ref: "#/$defs/discretisation"}
+        description: other discretisations (a 16-node mesh level or a catalogue label) on which
+          each width's loading path is explored again (rule path_level_check); the bar member's
+          pairs with the scene's, a finer one must reproduce whether a stable pattern follows
+          doubling, a coarser one without a finer one leaves it unresolved
       check_deflation:
         type: array
         items: {$ref: "#/$defs/mesh_level"}

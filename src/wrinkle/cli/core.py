@@ -365,6 +365,18 @@ def inconsistent(args) -> str | None:
     return None
 
 
+def production_unless_named(args):
+    """Name the production discretisation (:data:`wrinkle.fe.families.PRODUCTION`) on
+    ``args`` where none of ``--mesh`` / ``--degree`` / ``--discretisation`` is given: the
+    post-critical verbs' default, converged after B1 without knowing the mesh levels.
+    Returns ``args``."""
+    from wrinkle.fe.families import PRODUCTION
+
+    if args.discretisation is None and args.mesh is None and args.degree is None:
+        args.discretisation = PRODUCTION
+    return args
+
+
 def fe_discretisation(args, default_level=None):
     """``(mesh level, element degree)`` of an FE verb: ``--discretisation``'s catalogue member
     (its :class:`~wrinkle.fe.mesh.MeshLevel` and degree), else ``--mesh`` (``default_level``

@@ -23,6 +23,7 @@ from wrinkle.cli.core import (
     _config_arg,
     _save,
     fe_discretisation,
+    production_unless_named,
     verb,
 )
 from wrinkle.options import option
@@ -30,7 +31,7 @@ from wrinkle.options import option
 
 @verb(
     "fe-eigen",
-    "FE flat-path bifurcation points of a finite model",
+    "FE flat-path bifurcation points of a finite model (default: the production discretisation)",
     BILAYER,
     option("--length", "length", required=True, help="L/h_f"),
     option("--depth", "depth", required=True, help="h_s/h_f"),
@@ -40,13 +41,13 @@ from wrinkle.options import option
 def cmd_fe_eigen(args):
     from wrinkle.fe.eigen import fe_eigen
 
-    level, degree = fe_discretisation(args)
+    level, degree = fe_discretisation(production_unless_named(args))
     return fe_eigen(args.bilayer, args.length, args.depth, args.modes, level, degree=degree)
 
 
 @verb(
     "fe-width",
-    "FE width minimisation: L_crw and the critical state",
+    "FE width minimisation: L_crw and the critical state (default: the production discretisation)",
     BILAYER,
     *FE_DISCRETISATION,
     OUT_OPTIONAL,
@@ -55,7 +56,7 @@ def cmd_fe_eigen(args):
 def cmd_fe_width(args):
     from wrinkle.fe import studies
 
-    ds = studies.fe_width_point(args.bilayer, *fe_discretisation(args))
+    ds = studies.fe_width_point(args.bilayer, *fe_discretisation(production_unless_named(args)))
     if args.out:
         _save(ds, args)
     out = {"mu_ratio": args.mu_ratio, "growth_ratio": args.growth_ratio, "nu": args.nu}
@@ -85,7 +86,7 @@ def cmd_table2(args):
     pv = load_paper_values(args.paper_values)
     paper = pv["table2"]
     t = time.perf_counter()
-    level, degree = fe_discretisation(args)
+    level, degree = fe_discretisation(production_unless_named(args))
     ds = studies.table2(
         2.5,
         [r["growth_ratio"] for r in paper],

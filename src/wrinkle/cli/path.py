@@ -25,6 +25,7 @@ from wrinkle.cli.core import (
     _save,
     fe_discretisation,
     log,
+    production_unless_named,
     verb,
 )
 from wrinkle.fe.families import FAMILIES, MEMBERS, PRODUCTION, identity_attrs
@@ -286,8 +287,7 @@ def cmd_path(args):
     from wrinkle.path.convergence import Point
     from wrinkle.path.formats import exploration_dataset, log_exploration
 
-    if args.discretisation is None and args.mesh is None and args.degree is None:
-        args.discretisation = PRODUCTION
+    production_unless_named(args)
     loc, Lcrw, model, prob = _exploration_problem(args)
     bar = bar_member(model.identity["discretisation"], args.bar)
     log.info("model: L = %.4f h_f, depth %.1f h_f, %d dofs", model.length, model.depth, model.ndof)

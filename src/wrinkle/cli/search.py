@@ -19,21 +19,20 @@ from wrinkle.cli.core import (
     WIDTH,
     _save,
     dent_layout,
+    production_unless_named,
     verb,
 )
 from wrinkle.cli.path import _exploration_problem
-from wrinkle.fe.families import identity_attrs
+from wrinkle.fe.families import PRODUCTION, identity_attrs
 from wrinkle.options import option
 from wrinkle.path.span import growth_span
 
-#: the search's mesh level where neither --mesh nor --discretisation is given
-SEARCH_LEVEL = 2
 #: the problem of a width's search (its parts and their merge must name the same one)
 PROBLEM = (
     *BILAYER,
     WIDTH,
     DEPTH,
-    MESH.but(help=f"mesh level 0-4 (default {SEARCH_LEVEL})"),
+    MESH.but(help=f"mesh level 0-4 (without one: the production discretisation, {PRODUCTION})"),
     DEGREE,
     DISCRETISATION,
 )
@@ -142,7 +141,8 @@ def cmd_multistability(args):
     from wrinkle.path.multistability import multistability
 
     _parts(args)
-    loc, Lcrw, model, prob = _exploration_problem(args, SEARCH_LEVEL)
+    production_unless_named(args)
+    loc, Lcrw, model, prob = _exploration_problem(args)
     res = multistability(prob, *growth_span(loc.g_f), _settings(args), args.method)
     return _write(res, prob, model, Lcrw, args)
 
@@ -166,7 +166,8 @@ def cmd_multistability_part(args):
         raise ValueError(f"--part: {args.part!r} is not one of explore, {', '.join(parts)}")
     if (args.part == "explore") != (args.exploration is None):
         raise ValueError("--exploration: the explore part's file, for every other part")
-    loc, Lcrw, model, prob = _exploration_problem(args, SEARCH_LEVEL)
+    production_unless_named(args)
+    loc, Lcrw, model, prob = _exploration_problem(args)
     key, t = _key(args, model), time.perf_counter()
     if args.part == "explore":
         out, kind = ms.setting(prob, *growth_span(loc.g_f)), "multistability setting"
@@ -194,7 +195,8 @@ def cmd_multistability_merge(args):
     from wrinkle import io
     from wrinkle.path.multistability import merge
 
-    loc, Lcrw, model, prob = _exploration_problem(args, SEARCH_LEVEL)
+    production_unless_named(args)
+    loc, Lcrw, model, prob = _exploration_problem(args)
     key = _key(args, model)
     s = io.load_pickle(args.exploration, "multistability setting", key, "--exploration")
     got = {}

@@ -107,6 +107,17 @@ FAMILIES = {
 #: (:mod:`wrinkle.path.bars`; the study's ``bar_check`` tests that bar against p = 6)
 PRODUCTION = "wave6p5"
 PRODUCTION_BAR = "wave6p4"
+#: the production and its bar member as a two-member family (``wrinkle search-states --family
+#: bar``: Fig 9's states on both, each end of a stable range with the production's value and
+#: their difference as its bar; two members show no convergence and extrapolate nothing)
+FAMILIES["bar"] = (
+    "the production discretisation and its bar member (p - 1 on its mesh): "
+    f"{PRODUCTION_BAR}, {PRODUCTION}",
+    tuple(
+        next(m for _, ms in FAMILIES.values() for m in ms if m.label == x)
+        for x in (PRODUCTION_BAR, PRODUCTION)
+    ),
+)
 
 
 def family(name):

@@ -145,6 +145,9 @@ class Exploration:
     # the kept children's path before :func:`mark_tied` (a refinement family re-decides ties)
     observable_kept: list = field(default_factory=list)
     stop: str = ""
+    # why the observable path ended (``stop``: why the exploration did, the crease pathway
+    # beyond it where one ran)
+    observable_stop: str = ""
     crease: bool = False
     runtime_s: float = 0.0
     # per point with two stable children: the two children's losses of stability, their
@@ -350,9 +353,10 @@ def explore(
         if observable and not stable:
             out.observable.append((ev.p, g_end, "unstable: jump"))
             observable = False
+            out.observable_stop = f"no stable branch at {rec.label}: the observable path jumps"
             if not crease_pathway:
                 _add_probes(out, kids, cur, rec, t_probe)
-                out.stop = f"no stable branch at {rec.label}: the observable path jumps"
+                out.stop = out.observable_stop
                 break
         chosen = (
             stable[0]
@@ -389,6 +393,8 @@ def explore(
     if out.crease and out.observable and out.observable[-1][2] == "unstable: jump":
         g0 = out.observable[-1][0]
         out.observable[-1] = (g0, g_end, "crease")
+        out.observable_stop = out.stop  # the jump lands on the crease the pathway reached
+    out.observable_stop = out.observable_stop or out.stop
     out.observable_kept = list(out.observable)
     out.observable = mark_tied(out.observable, out.ties, g_end)
     out.runtime_s = time.perf_counter() - t_all

@@ -298,11 +298,16 @@ def states_dataset(res: dict):
         )
         for key, long in (
             ("g_f_extrapolated", f"extrapolated g_f at the stretch's {word}"),
+            (
+                "g_f_value",
+                f"g_f at the stretch's {word} with the error bar: the extrapolated one, or "
+                "a pair's finer member's",
+            ),
             ("error_bar", f"relative error bar of the stretch's {word}"),
             ("observed_order", f"observed order of the stretch's {word}"),
             ("contraction", f"contraction d2/d1 of the {word}'s differences"),
         ):
-            data[f"{end}_{key}"] = variable(("state",), [number(e[key]) for e in q], "1", long)
+            data[f"{end}_{key}"] = variable(("state",), [number(e.get(key)) for e in q], "1", long)
         data[f"search_g_f_{end}"] = variable(
             ("state",),
             [number(s[f"search_g_f_{end}"]) for s in st],

@@ -44,6 +44,7 @@ def exploration_summary(ex: Exploration, model, L_crw) -> dict:
         "ties": [t.to_dict() for t in ex.ties],
         "observable_path": _intervals(ex.observable),
         "stop": ex.stop,
+        "observable_stop": ex.observable_stop,
         "crease": ex.crease,
         "branches": [
             {
@@ -94,6 +95,7 @@ def member_summary(ex: Exploration, model, runtime_s) -> dict:
         "dofs": model.ndof,
         "runtime_s": runtime_s,
         "stop": ex.stop,
+        "observable_stop": ex.observable_stop,
         "ties": [t.to_dict() for t in ex.ties],
         "observable_path": _intervals(ex.observable),
         "observable_path_kept": _intervals(ex.observable_kept),

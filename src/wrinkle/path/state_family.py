@@ -18,7 +18,10 @@ so the two states differ by the discretisation only; the search's state where th
 
 Per state, :func:`study` extrapolates both ends over the members (Aitken, as the path's
 points: :func:`wrinkle.refinement.study_family`) where the members found it stable with the
-search's pattern and the two finest end it the same way. The state's verdict (stable
+search's pattern and the two finest end it the same way; ``g_f_value`` is the value a row
+checks: the extrapolated one, or for a two-member family (the production and its bar member,
+``--family bar``) the production's own with ``error_bar = |g_p - g_(p-1)| / |g_p|``, as an
+exploration's bars (:mod:`wrinkle.path.bars`). The state's verdict (stable
 somewhere or not) counts where the two finest members agree, else ``unresolved``.
 """
 
@@ -342,9 +345,10 @@ def _stable_verdict(found):
 
 def study(point: Point, family_name, runs) -> dict:
     """Per kept state (matched over the members by its find), both ends of its stable
-    stretch per member, extrapolated (:func:`wrinkle.path.convergence.family_quantity`) where every
-    member found it stable with the search's pattern and the two finest end it the same way
-    (``kinds_agree``), with the verdict of :func:`_stable_verdict`. JSON-ready."""
+    stretch per member, extrapolated (:func:`wrinkle.path.convergence.family_quantity`) where
+    every member found it stable with the search's pattern and the two finest end it the same
+    way (``kinds_agree``; ``g_f_value`` +- ``error_bar``, see the module docstring), with the
+    verdict of :func:`_stable_verdict`. JSON-ready."""
     what, fam = family(family_name)
     labels = [r["member"]["label"] for r in runs]
     want = [CANONICAL.get(m.label, m.label) for m in fam]
@@ -388,6 +392,10 @@ def study(point: Point, family_name, runs) -> dict:
             if not agree:
                 q.update(g_f_extrapolated=None, error_bar=None, observed_order=None)
                 q.update(contraction=None, asymptotic=False)
+            q["g_f_value"] = q["g_f_extrapolated"]
+            if agree and len(fam) == 2:  # a pair: the finer's value, their difference its bar
+                a, b = q["g_f"]
+                q.update(g_f_value=b, error_bar=abs(b - a) / abs(b) if b else None)
             row[end] = {"kind": kinds, "kinds_agree": agree, **q}
         out.append(row)
     return {

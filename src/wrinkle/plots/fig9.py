@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from wrinkle.io import open_dataset
+from wrinkle.path.bars import BAR_TARGET
 from wrinkle.plots import label_points, save, style
 
 
@@ -90,10 +91,19 @@ def _range(a, y, lo, hi, lo_bar, hi_bar, colour, label, finest=(np.nan, np.nan))
     a.text(1.0, y, f" {label}", transform=a.get_yaxis_transform(), fontsize=6, va="center")
 
 
+def _value(states, end):
+    """The checked value of a stable stretch's end: ``g_f_value`` (extrapolated, or for the
+    production and its bar member the production's), the extrapolated one in older studies."""
+    v = f"{end}_g_f_value"
+    return states[v].values if v in states else states[f"{end}_g_f_extrapolated"].values
+
+
 def _ranges_panel(a, ds, states, ties):
-    """Per state: the search mesh's stable range (grey) and the p family's extrapolated one
-    (green where the two finest members find it stable, else red; both ends +- bar; dashed:
-    not extrapolated, the finest member's); the ties' states (black) onset to range end."""
+    """Per state: the search's stable range (grey) and the study's (``states``: the p
+    family's extrapolated one, or the production's with its bar member's difference as the
+    bar; blue where the two finest members find it stable and both bars are within
+    :data:`~wrinkle.path.bars.BAR_TARGET`, else red; both ends +- bar; dashed: no value, the
+    finest member's range); the ties' states (black) onset to range end."""
     y = 0
     if ties is not None:
         for i in range(ties.sizes.get("other_child", 0)):
@@ -107,7 +117,7 @@ def _ranges_panel(a, ds, states, ties):
             y -= 1
     if states is not None:
         for j in range(states.sizes.get("state", 0)):
-            lo, hi = float(states.from_g_f_extrapolated[j]), float(states.to_g_f_extrapolated[j])
+            lo, hi = (float(_value(states, end)[j]) for end in ("from", "to"))
             bars = (
                 float(states.from_error_bar[j]) * abs(lo),
                 float(states.to_error_bar[j]) * abs(hi),
@@ -115,16 +125,26 @@ def _ranges_panel(a, ds, states, ties):
             s_lo, s_hi = float(states.search_g_f_from[j]), float(states.search_g_f_to[j])
             a.plot([s_lo, s_hi], [y + 0.25] * 2, "-", color="0.65", lw=1.0)
             verdict = str(states.verdict.values[j])
-            colour = style.BLUE if verdict == "stable" else style.PHASE_COLOURS["crease"]
+            worst = max(float(states.from_error_bar[j]), float(states.to_error_bar[j]))
+            sure = verdict == "stable" and worst <= BAR_TARGET  # NaN: not sure
+            colour = style.BLUE if sure else style.PHASE_COLOURS["crease"]
             finest = (float(states.g_f_from[j, -1]), float(states.g_f_to[j, -1]))
-            _range(a, y, lo, hi, *bars, colour, f"{states.pattern.values[j]} [{verdict}]", finest)
+            bar = f", bar {worst:.0e}" if np.isfinite(worst) else ""
+            label = f"{states.pattern.values[j]} [{verdict}{bar}]"
+            _range(a, y, lo, hi, *bars, colour, label, finest)
             y -= 1
     a.axvline(float(ds.attrs["g_star"]), color="k", ls=":", lw=0.8)
     a.set_yticks([])
     a.set_xlabel(r"$g_\mathrm{f}$")
+    pair = states is not None and states.sizes.get("member", 0) == 2
     a.set_title(
-        "stable ranges, $p = 3, 4, 5$ extrapolated ($\\pm$ bar);\n"
-        "grey: the search mesh's; black: the ties' states",
+        (
+            f"stable ranges on {states.member.values[-1]}, $\\pm$ its difference from "
+            f"{states.member.values[0]};\n"
+            if pair
+            else "stable ranges, $p = 3, 4, 5$ extrapolated ($\\pm$ bar);\n"
+        )
+        + "grey: the search's; black: the ties' states",
         fontsize=7,
     )
 

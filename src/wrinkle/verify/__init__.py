@@ -148,12 +148,11 @@ def build(paper_values_path, inputs, cfg):
     if diff is not None:
         rows += phase.phase_differential_rows(pv, diff, scene_key, evidence, known)
     if files.get("multistability"):
-        ms_cfg = cfg.get("multistability") or {}
         rows += multistability.multistability_rows(
             pv,
             files["multistability"],
             files.get("multistability_check", []),
-            int(ms_cfg.get("mesh", 4)),
+            pair.scene_key(cfg, "multistability"),
             files.get("multistability_search_check", []),
             files.get("multistability_convergence", []),
             files.get("multistability_states", []),

@@ -190,6 +190,31 @@ def _fe_first_loss(path):
     return b["g_f"], b["mode"], b["waves"], d["mesh_level"], d.get("element_degree", 3)
 
 
+def _pair_estimate(path):
+    """``(value, error bar, None, evidence)`` of the FE first loss from an exploration with
+    bars (:mod:`wrinkle.path.bars`): the production's first observable point after B1, its
+    bar its distance from the bar member's (None where the members name other modes: no
+    bar); None for a run without bars or without such a point."""
+    d = json.loads(Path(path).read_text())
+    b = d.get("bars")
+    if not b:
+        return None
+    pts = [p for p in b["points"] if p["name"] != "B1" and p["g_f"] is not None]
+    if not pts:
+        return None
+    p = min(pts, key=lambda p: p["g_f"])
+    bar_member, production = b["members"]
+    g, other = p["g_f"], p["g_f_bar_member"]
+    bar = None if p["error_bar"] is None else abs(g - other)
+    evidence = [
+        f"FE {production} (production): {p['name']} {g:.7g} ({p['mode']}, {p['waves']:g} w); "
+        f"bar member {bar_member}: "
+        + ("not found" if other is None else f"{other:.7g} ({p['mode_bar_member']})")
+        + ("; no bar (the members differ)" if bar is None else f"; bar {p['error_bar']:.1e}")
+    ]
+    return g, bar, None, evidence
+
+
 def _ladder(fe):
     """The 16-node (p = 3) members, coarse to fine."""
     return sorted((x for x in fe if x[4] == 3), key=lambda x: x[3])
@@ -346,8 +371,10 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                 ref_bar = max(info["error_estimate"], abs(refined_err or 0.0)) * ref
             else:
                 ref_bar = abs(info.get("map_error_at_half") or MAP_TOL) * ref
-            fe = [x for x in (_fe_first_loss(p) for p in paths) if x is not None]
-            est = _fe_estimate(fe)
+            pairs = [x for x in (_pair_estimate(p) for p in paths) if x is not None]
+            plain = [p for p in paths if "bars" not in json.loads(Path(p).read_text())]
+            fe = [x for x in (_fe_first_loss(p) for p in plain) if x is not None]
+            est = pairs[0] if pairs else _fe_estimate(fe)
             if est is None:
                 continue
             g_fe, bar, _, fe_evidence = est
@@ -368,8 +395,10 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                 + [
                     f"Bloch: min over q/k = m/{2 * w:g} at q/k = {q_ref:.4g} (+- {ref_bar:.2g})",
                 ],
-                note="FE value and error bar: the p-family's extrapolation where it exists, "
-                "else the finest level and its change from the next coarser one (no bar "
+                note="FE value and error bar: the production's with its distance from the bar "
+                "member (p - 1 on its mesh) where it ran, else the p-family's extrapolation "
+                "where it exists, else the finest level and its change from the next coarser "
+                "one (no bar "
                 "with one level: unresolved); the bar is the sum of both methods' bars: "
                 "differs where the two lie farther apart (one bar is too small), "
                 f"reproduced where they overlap and the sum is within {FE_TOL:g} "

@@ -8,13 +8,16 @@ from pathlib import Path
 
 import numpy as np
 
+from wrinkle.path.bars import BAR_TARGET
 from wrinkle.path.follow import KINDS
 from wrinkle.path.patterns import PAST_TURN, PERIOD_NAMES, TIED, ties_of
-from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, mesh_level, num_str, tied_points
+from wrinkle.verify import pair
+from wrinkle.verify.path import CONVERGENCE_TOL, load_summary, num_str, tied_points
 from wrinkle.verify.report import (
     DIFFERS,
     FAMILY_MEMBERS,
     NOT_REPRODUCED,
+    PAIR_MEMBERS,
     REPRODUCED,
     UNRESOLVED,
     Row,
@@ -197,7 +200,7 @@ def _on_other_levels(f, search_checks):
         if not mine:
             continue
         hit = any(g["new"] and g.get("stable_pattern") == f["stable_pattern"] for g in mine)
-        out.append(f"level {mesh_level(q)}: {'also found' if hit else 'not found'}")
+        out.append(f"{pair.name_of(pair.file_key(q))}: {'also found' if hit else 'not found'}")
     return "".join(f"; {x}" for x in out)
 
 
@@ -216,14 +219,15 @@ def _w_id(w):
     return f"multistability.L{w:g}"
 
 
-def _loading_path_rows(d, w, checks, mesh):
-    """The loading path at the scene's mesh vs the same width on other meshes (against
-    ``mesh``): whether a stable pattern follows doubling. A finer level that disagrees leaves
-    it unresolved; so does a coarser one without a finer one (the two finest disagree)."""
+def _loading_path_rows(d, w, checks, scene):
+    """The loading path on the scene's discretisation (key ``scene``,
+    :mod:`wrinkle.verify.pair`) vs the same width on others (against ``mesh``): whether a
+    stable pattern follows doubling. A finer one that disagrees leaves it unresolved; so does
+    a coarser one without a finer one (the two finest disagree)."""
     pats, after = loading_path(d)
-    rows, by_level = [], {mesh: d}
-    other = [(mesh_level(q), load_summary(q)) for q in checks]
-    finer_agree = any(loading_path(c)[1] == after for k, c in other if k > mesh)
+    rows, by_level = [], {scene: d}
+    other = [(pair.file_key(q), load_summary(q)) for q in checks]
+    finer_agree = any(loading_path(c)[1] == after for k, c in other if k > scene)
     for k, c in other:
         by_level[k] = c
         pats_k, after_k = loading_path(c)
@@ -231,79 +235,109 @@ def _loading_path_rows(d, w, checks, mesh):
             status = UNRESOLVED
         elif after_k == after:
             status = REPRODUCED
-        elif k < mesh and finer_agree:
+        elif k < scene and finer_agree:
             status = DIFFERS
         else:
             status = UNRESOLVED
         rows.append(
             Row(
-                f"{_w_id(w)}.loading_path.mesh{k}",
+                f"{_w_id(w)}.loading_path.{pair.id_of(k)}",
                 f"multistability, L = {w:g} L_crw: a stable pattern after doubling on the "
-                f"loading path, mesh level {k} vs the scene's {mesh}",
+                f"loading path, {pair.name_of(k)} vs the scene's {pair.name_of(scene)}",
                 yes_no(None if after == TIED else after),
                 yes_no(None if after_k == TIED else after_k),
                 status,
                 against="mesh",
                 runtime_s=c.get("runtime_s", 0.0),
-                note=f"level {mesh}: {' -> '.join(pats)}; level {k}: {' -> '.join(pats_k)}",
+                note=f"{pair.name_of(scene)}: {' -> '.join(pats)}; "
+                f"{pair.name_of(k)}: {' -> '.join(pats_k)}",
             )
         )
     return rows, by_level
 
 
-def pattern_levels(name, d, w, mesh, path_levels, search_checks):
-    """``({level: found stable}, notes)`` of the paper's pattern ``name`` at width ``w``: the
-    scene's run (its loading path, its search); the searches repeated on other meshes where
-    they repeat the dent layouts aimed at it; for the one-hump n-tupling also the loading
-    path on other meshes. A level with none of these has no verdict."""
+def pattern_levels(name, d, w, scene, path_levels, search_checks):
+    """``({key: found stable}, notes)`` of the paper's pattern ``name`` at width ``w``, keyed
+    by discretisation (:mod:`wrinkle.verify.pair`): the scene's run (key ``scene``: its
+    loading path, its search); the searches repeated on other meshes where they repeat the
+    dent layouts aimed at it; for the one-hump n-tupling also the loading path on other
+    meshes. A discretisation with none of these has no verdict."""
     n = int(round(w))
     one = name == PERIOD_NAMES.get(n)
     found = {p["pattern"] for p in d["observable_stable_patterns"]} | {
         p["pattern"] for p in d["stable_off_observable_path"]
     }
-    levels = {mesh: name in found or (one and one_hump(d, n))}
+    levels = {scene: name in found or (one and one_hump(d, n))}
     notes = []
     if one:
         for k, c in path_levels.items():
-            if k != mesh and one_hump(c, n):
+            if k != scene and one_hump(c, n):
                 levels[k] = True
-                notes.append(f"level {k}: stable one-hump branch on the loading path")
+                notes.append(f"{pair.name_of(k)}: stable one-hump branch on the loading path")
     for k, c in path_levels.items():  # the other child of a tie, as the loading path's points
         tied = tie_states(c, name)
         if tied:
             levels[k] = True
-            notes += [f"level {k}: {x}" for x in tied]
+            notes += [f"{pair.name_of(k)}: {x}" for x in tied]
     aims = {
         f["shape"] for f in d.get("search", []) if by_layout(f) and aimed_at(f["shape"], w) == name
     }
     for q in search_checks:
-        k, c = mesh_level(q), load_summary(q)
+        k, c = pair.file_key(q), load_summary(q)
         verdict, v_notes = search_verdict(name, c)
         repeated = bool(aims) and aims <= {f["shape"] for f in c.get("search", [])}
         if verdict is None and not repeated:
             continue
         levels[k] = bool(levels.get(k)) or bool(verdict)
-        notes += [f"level {k} search: {x}" for x in v_notes] or [
-            f"level {k} search: {', '.join(aimed_outcomes(c, name, w))}"
+        notes += [f"{pair.name_of(k)} search: {x}" for x in v_notes] or [
+            f"{pair.name_of(k)} search: {', '.join(aimed_outcomes(c, name, w))}"
         ]
     return levels, notes
-
-
-def _key_name(k):
-    """``4`` or ``(3, 4)`` -> ``level 4``; ``(5, 3)`` -> ``3p5`` (level 3 at p = 5)."""
-    if isinstance(k, tuple):
-        return f"level {k[1]}" if k[0] == 3 else f"{k[1]}p{k[0]}"
-    return f"level {k}"
 
 
 def _family_at(families, w):
     """The p family's summary at width ``w`` among ``families`` (None if absent): a
     ``wrinkle convergence`` or a ``wrinkle search-states`` study."""
-    for f in families:
+    return next((c for c in _studies_at(families, w) if c.get("family") == "p"), None)
+
+
+def _studies_at(files, w):
+    """Every study summary at width ``w`` among ``files`` (``wrinkle search-states``: the p
+    family's, the production and its bar member's, ``--family bar``)."""
+    out = []
+    for f in files:
         c = load_summary(f)
-        if c.get("family") == "p" and np.isclose(float(c["width_over_lcrw"]), w):
-            return c
-    return None
+        if np.isclose(float(c["width_over_lcrw"]), w):
+            out.append(c)
+    return out
+
+
+def is_pair(study) -> bool:
+    """A two-member study (the production and its bar member): its values are the
+    production's, its bars their difference, and its two members decide."""
+    return len(study["members"]) == 2
+
+
+def study_name(study) -> str:
+    """How a row names a state study: ``FE p family`` or ``FE bar pair``."""
+    return f"FE {'bar pair' if is_pair(study) else study['family'] + ' family'}"
+
+
+def state_flags(studies, name):
+    """``{key: found stable}`` of the search's states named ``name`` over the members of the
+    state studies (``wrinkle search-states``), keyed by discretisation: True where a member
+    found one of them stable with that pattern, False where it followed them and found none
+    (shown neither absent nor unstable: with the other member's True the two disagree);
+    empty where no study followed a state of that name."""
+    out = {}
+    for c in studies:
+        keys = [pair.member_key(m) for m in c["members"]]
+        for s in c["states"]:
+            if s["pattern"] != name:
+                continue
+            for k, f, pat in zip(keys, s["found"], s["member_pattern"], strict=True):
+                out[k] = bool(out.get(k)) or (bool(f) and pat == name)
+    return out
 
 
 def _child_converged(o):
@@ -320,7 +354,7 @@ def _child_converged(o):
 
 
 def family_flags(c, name):
-    """``{(degree, mesh level): a stable state named name}`` of a p family (``c``): per
+    """``{key: a stable state named name}`` of a p family (``c``), keyed by discretisation: per
     member, True where a tie's other child meets a stable branch of that pattern, False where
     it meets that pattern without one, None where no other child meets that pattern (this
     route does not look for it there).
@@ -329,23 +363,28 @@ def family_flags(c, name):
     oc = [o for o in c.get("other_children", []) if _child_converged(o)]
     for i, m in enumerate(c["members"]):
         flags = [o["stable"][i] for o in oc if o["mode"][i] == name]
-        key = (int(m["degree"]), int(m["mesh_level"]))
-        out[key] = True if True in flags else (False if False in flags else None)
+        out[pair.member_key(m)] = True if True in flags else (False if False in flags else None)
     return out
 
 
-def with_family(levels, mesh, fam, name):
-    """``(levels, the scene's key)``: the scene's ``{level: found stable}`` of pattern
-    ``name`` joined by a p family's members' verdicts (:func:`family_flags`; ``fam`` None:
-    unchanged), keyed ``(p, level)`` so that the two finest discretisations decide
-    (:func:`wrinkle.verify.report.by_verdict`); a member found it where either route did."""
-    if fam is None:
-        return dict(levels), mesh
-    out = {(3, k): v for k, v in levels.items()}
-    for key, v in family_flags(fam, name).items():
+def with_family(levels, fam, name, studies=()):
+    """``(levels, members)``: the scene's ``{key: found stable}`` of pattern ``name`` joined
+    by a p family's members' verdicts (:func:`family_flags`; ``fam`` None: none) and the state
+    studies' (:func:`state_flags`), keyed by discretisation so that the two finest decide
+    (:func:`wrinkle.verify.report.by_verdict`); a member found it where either route did.
+    ``members``: the keys those verdicts come from (:func:`family_members`), with a pair
+    study's both members where its bar member has a verdict of its own."""
+    out = dict(levels)
+    fam_flags = {} if fam is None else family_flags(fam, name)
+    for key, v in [*fam_flags.items(), *state_flags(studies, name).items()]:
         if v is not None:
             out[key] = bool(out.get(key)) or v
-    return out, (3, mesh)
+    members = family_members(fam, name)
+    for c in (c for c in studies if is_pair(c)):
+        keys = [pair.member_key(m) for m in c["members"]]
+        if all(k in out for k in keys):
+            members += [k for k in keys if k not in members]
+    return out, members
 
 
 #: why a Fig 9 state's row is unresolved without a p family at its width
@@ -355,17 +394,21 @@ UNDECIDED_WITHOUT_FAMILY = (
 )
 
 
-def _family_status(fam, name):
-    """The p family's own status of a stable ``name`` state (:func:`by_family_verdict` over
-    its converged members' flags; None without a family)."""
-    if fam is None:
+def _family_status(fam, name, studies=()):
+    """The families' own status of a stable ``name`` state: the p family's
+    (:func:`by_family_verdict` over its converged members' flags), else a pair study's (its
+    two members' :func:`state_flags`); None without either."""
+    if fam is not None:
+        flags = family_flags(fam, name)
+        return by_family_verdict(True, flags, [k for k, v in flags.items() if v is not None])
+    flags = state_flags([c for c in studies if is_pair(c)], name)
+    if not flags:
         return None
-    flags = family_flags(fam, name)
-    return by_family_verdict(True, flags, [k for k, v in flags.items() if v is not None])
+    return by_family_verdict(True, flags, list(flags), min_members=PAIR_MEMBERS)
 
 
 def family_members(fam, name):
-    """The keys ``(p, level)`` of the p family's members (``fam``; None: none) that give a
+    """The keys of the p family's members (``fam``; None: none) that give a
     verdict on the states of pattern ``name`` (:func:`family_flags`): the discretisations
     :func:`wrinkle.verify.report.by_family_verdict` decides over."""
     if fam is None:
@@ -399,7 +442,7 @@ def _search_state(d, name, onset, rel=1e-3):
     )
 
 
-def family_rows(d, w, c, mesh):
+def family_rows(d, w, c, scene):
     """Per other child of a tie in the p family ``c`` at width ``w`` (Fig 9's states off the
     loading path, :func:`wrinkle.path.convergence.other_children`): the onset ``g_f`` of the
     state it meets, extrapolated with its bar, against the scene's level ``mesh`` (``d``; else
@@ -430,7 +473,7 @@ def family_rows(d, w, c, mesh):
         base = f"{_w_id(w)}.p.{o['origin']}_other_child"
         tie = _scene_tie(d, o["origin"], name)
         if tie is not None and o["mode_agrees"]:
-            ref, src = tie.other["g_f"], f"the scene's level {mesh}"
+            ref, src = tie.other["g_f"], f"the scene's {pair.name_of(scene)}"
         else:
             ref, src = o["g_f"][0], "the family's p = 3 member"
         rows.append(
@@ -446,10 +489,7 @@ def family_rows(d, w, c, mesh):
         )
         word = {True: "stable", False: "unstable", None: "no verdict"}
         mine = None if tie is None else tie.other["outcome"] == "stable branch"
-        flags = {
-            (int(m["degree"]), int(m["mesh_level"])): f
-            for m, f in zip(c["members"], o["stable"], strict=True)
-        }
+        flags = {pair.member_key(m): f for m, f in zip(c["members"], o["stable"], strict=True)}
         status = (
             UNRESOLVED if o["verdict"] == UNRESOLVED or mine is None else by_verdict(mine, flags)
         )
@@ -457,7 +497,8 @@ def family_rows(d, w, c, mesh):
             Row(
                 f"{base}.branch",
                 f"FE p family, {where}: a stable {name} branch born where "
-                f"{o['origin']}'s other child loses stability, against the scene's level {mesh}",
+                f"{o['origin']}'s other child loses stability, against the scene's "
+                f"{pair.name_of(scene)}",
                 word[mine],
                 o["verdict"],
                 status,
@@ -474,7 +515,8 @@ def family_rows(d, w, c, mesh):
             continue
         state = _search_state(d, name, None if tie is None else tie.other["g_f"])
         if state is not None:
-            ref, src = state["g_f_to"], f"the scene's level {mesh} search ({state['shape']})"
+            ref = state["g_f_to"]
+            src = f"the scene's {pair.name_of(scene)} search ({state['shape']})"
         else:
             ref, src = last["g_f"][0], "the family's p = 3 member"
         ends = "; ".join(
@@ -506,32 +548,39 @@ def family_rows(d, w, c, mesh):
     return rows
 
 
-def state_id(w, s):
-    return f"{_w_id(w)}.states.{s['pattern'].replace(' ', '_')}.find{s['find']}"
+def state_id(w, s, st=None):
+    """A state row's id: ``multistability.L5.states.<pattern>.find<k>`` for the p family,
+    ``multistability.L5.bar.<pattern>.find<k>`` for the bar pair."""
+    what = "bar" if st is not None and is_pair(st) else "states"
+    return f"{_w_id(w)}.{what}.{s['pattern'].replace(' ', '_')}.find{s['find']}"
 
 
-def state_rows(w, st, mesh):
-    """Per state the scene's search kept at width ``w`` (level ``mesh``), followed on the p
-    family (``st``: :func:`wrinkle.path.state_family.study`): whether it is stable somewhere
-    on the two finest members with the search's pattern, and both ends of its stable
-    stretch, extrapolated +- bar, against the search's ends (tolerance: 1 % or the search's
-    continuation step there, the larger). Against ``mesh``."""
+def state_rows(w, st, scene):
+    """Per state the scene's search kept at width ``w`` (discretisation key ``scene``),
+    followed on a study's members (``st``: :func:`wrinkle.path.state_family.study`, the p
+    family or the bar pair): whether it is stable somewhere on the two finest members with the
+    search's pattern, and both ends of its stable stretch, ``g_f_value`` +- bar (extrapolated;
+    for the pair the production's, its bar their difference), against the search's ends
+    (tolerance: 1 % or the search's continuation step there, the larger); a pair's end whose
+    bar exceeds :data:`~wrinkle.path.bars.BAR_TARGET` is at best ``unresolved``. Against
+    ``mesh``."""
     from wrinkle.verify.path import family_value_row, member_values
 
     labels = [m["label"] for m in st["members"]]
     rt = sum(m["runtime_s"] for m in st["members"])
-    where = f"L = {w:g} L_crw (p = 3, 4, 5 on level 3)"
+    where = f"L = {w:g} L_crw ({st['refines']})"
+    name = study_name(st)
     word = {"stable": "yes", UNRESOLVED: UNRESOLVED}
     rows = []
     for s in st["states"]:
-        rid = state_id(w, s)
+        rid = state_id(w, s, st)
         what = f"the {s['pattern']} state of the search ({s['shape']})"
         status = _state_status(s)
         rows.append(
             Row(
                 f"{rid}.stable",
-                f"FE p family, {where}: {what} is stable somewhere, with its pattern, against "
-                f"the scene's level {mesh} search",
+                f"{name}, {where}: {what} is stable somewhere, with its pattern, against "
+                f"the scene's {pair.name_of(scene)} search",
                 "yes",
                 word[s["verdict"]],
                 status,
@@ -561,8 +610,8 @@ def state_rows(w, st, mesh):
             step = None if reason in KINDS else s.get(f"search_step_{end}")
             row = family_value_row(
                 f"{rid}.{end}",
-                f"FE p family, {where}: the {word_end} of {what}'s stable stretch, against "
-                f"the scene's level {mesh} search (continuation steps"
+                f"{name}, {where}: the {word_end} of {what}'s stable stretch, against "
+                f"the scene's {pair.name_of(scene)} search (continuation steps"
                 + (f" of {step:.1e} there)" if step else ")"),
                 s[f"search_g_f_{end}"],
                 q,
@@ -572,8 +621,12 @@ def state_rows(w, st, mesh):
                 "end it differently (" + "/".join(str(k) for k in q["kind"]) + ")",
                 ref_resolution=step or 0.0,
             )
-            if reason not in SEARCH_ENDS and q["g_f_extrapolated"] is not None:
+            if reason not in SEARCH_ENDS and _value(q) is not None:
                 _past_the_stop(row, end, s[f"search_g_f_{end}"], q, reason, step or 0.0)
+            bar = q.get("error_bar")
+            if is_pair(st) and bar is not None and bar > BAR_TARGET and row.status == REPRODUCED:
+                row.status = UNRESOLVED
+                row.note += f"; its bar {bar:.1e} exceeds the target {BAR_TARGET:g}"
             rows.append(row)
     return rows
 
@@ -602,7 +655,8 @@ def _past_the_stop(row, end, stop, q, reason, step=0.0):
     search still found it stable), else unresolved. Tolerance as
     :func:`wrinkle.verify.path.family_value_row`'s: the relative one or the search's
     continuation ``step`` there, the larger."""
-    ext, bar = q["g_f_extrapolated"], q["error_bar"] * abs(q["g_f_extrapolated"])
+    ext = _value(q)
+    bar = q["error_bar"] * abs(ext)
     tol = max(row.tol * abs(ext), step)
     short = (stop - ext) if end == "to" else (ext - stop)  # > 0: on the wrong side
     if short + bar <= tol:
@@ -630,11 +684,12 @@ def search_methods(d):
     return out
 
 
-def search_status(d, new, st, mesh):
+def search_status(d, new, studies, scene):
     """``(status, why)`` of a search row against the paper's claim that stable states exist
-    off the natural path. States found (``new``): reproduced where the p family's followed
-    states (``st``, ``wrinkle search-states``; None: not run) find one of them stable with
-    its pattern (:func:`_state_status`, matched by shape and pattern), else unresolved (one
+    off the natural path. States found (``new``): reproduced where a state study's followed
+    states (``studies``, ``wrinkle search-states``: the p family, the bar pair; empty: none
+    ran) find one of them stable with its pattern on both finest members
+    (:func:`_state_status`, matched by shape and pattern), else unresolved (one
     discretisation, or the 16-node levels' agreement, is not a finding). None found: not
     reproduced after both methods (a search cannot prove absence: never ``differs``),
     unresolved after one."""
@@ -642,23 +697,27 @@ def search_status(d, new, st, mesh):
     if not new:
         if len(ran) == 2:
             return NOT_REPRODUCED, (
-                f"none found by {' and '.join(ran)} on level {mesh} (a search cannot prove "
-                "absence); "
+                f"none found by {' and '.join(ran)} on {pair.name_of(scene)} (a search cannot "
+                "prove absence); "
             )
         return UNRESOLVED, f"none found, but only {' and '.join(ran) or 'no'} search ran; "
     keys = {(f["shape"], f.get("stable_pattern")) for f in new}
-    verdicts = [
-        _state_status(x) for x in (st or {}).get("states", []) if (x["shape"], x["pattern"]) in keys
-    ]
-    if REPRODUCED in verdicts:
-        return REPRODUCED, "the p family finds a state of the search stable (rows cited); "
+    by = {}
+    for st in studies:
+        for x in st.get("states", []):
+            if (x["shape"], x["pattern"]) in keys:
+                by.setdefault(study_name(st), []).append(_state_status(x))
+    sure = [n for n, v in by.items() if REPRODUCED in v]
+    if sure:
+        return REPRODUCED, f"the {' and the '.join(sure)} find a state of the search stable "
+        "(rows cited); "
     return UNRESOLVED, (
-        f"found by {' and '.join(ran)} on level {mesh}; "
-        + ("the p family does not decide them; " if verdicts else UNDECIDED_WITHOUT_FAMILY)
+        f"found by {' and '.join(ran)} on {pair.name_of(scene)}; "
+        + (f"the {' and the '.join(by)} do not decide them; " if by else UNDECIDED_WITHOUT_FAMILY)
     )
 
 
-def nudging_row(w, shape, d, mesh, target_stable=None):
+def nudging_row(w, shape, d, scene, target_stable=None):
     """Modal nudging of one dent layout (``shape``) at width ``w``, decided per traction:
     at each, the imperfect loading lands on the target state (removing the imperfection at
     ``g*`` returns it), does not land, or is undecided (the imperfect loading did not reach
@@ -689,7 +748,7 @@ def nudging_row(w, shape, d, mesh, target_stable=None):
         why = (
             f"the target {nud[0]['target']} is not shown stable by a refinement family "
             f"({target_stable or 'none ran at this width'}): its state, and landing on it, are "
-            f"level {mesh}'s only; "
+            f"{pair.name_of(scene)}'s only; "
         )
     return Row(
         f"{_w_id(w)}.nudging.{shape.replace(' ', '_')}",
@@ -700,7 +759,7 @@ def nudging_row(w, shape, d, mesh, target_stable=None):
         status,
         runtime_s=d["runtime_s"],
         note=why
-        + f"level {mesh}; per traction (ascending, up to the first that lands): "
+        + f"{pair.name_of(scene)}; per traction (ascending, up to the first that lands): "
         + "; ".join(
             f"{n['delta']:g} mu_s: {got[n['delta']]} (corr target {n['corr_target']:.3f} / "
             f"natural {n['corr_natural']:.3f})"
@@ -709,42 +768,59 @@ def nudging_row(w, shape, d, mesh, target_stable=None):
     )
 
 
-def _family_range(st, f):
-    """`` p family: a +- e to b +- e`` of the search find ``f`` in the state study ``st``."""
-    s = next(
-        (
-            s
-            for s in (st or {}).get("states", [])
-            if s["shape"] == f["shape"] and s["pattern"] == f.get("stable_pattern")
-        ),
-        None,
-    )
-    if s is None:
-        return ""
-    if s["verdict"] != "stable":
-        return f"; p family: {s['verdict']}"
-
-    def val(q):
-        x = q["g_f_extrapolated"]
-        return "not extrapolated" if x is None else f"{x:.6f} +- {q['error_bar']:.0e}"
-
-    return f"; p family: {val(s['from'])} to {val(s['to'])}"
+def _value(q):
+    """The value a state row checks (``g_f_value``: extrapolated, or a pair's production's;
+    the extrapolated one in studies written before it)."""
+    return q.get("g_f_value", q.get("g_f_extrapolated"))
 
 
-def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), families=(), states=()):
-    """Fig 9 rows. ``paths``: the runs ``.../width~W.json`` on mesh level ``mesh``;
-    ``checks``: the loading path of the same widths on other levels
-    (``.../width~W/mesh~K.json``); ``search_checks``: searches repeated on other levels
-    (``.../width~W/mesh~K/blocks~B.json``). A paper pattern is decided by a refinement
-    family only (:func:`wrinkle.verify.report.by_family_verdict`): ``families``, the p
-    families at the widths (``wrinkle convergence --tie-states``), whose members' verdicts on
-    the states the ties' other children meet (:func:`family_flags`) join the levels that
-    looked for it (:func:`pattern_levels`); the two finest decide. A search that does not
-    find a state cannot prove it absent: a pattern neither of them finds is ``not
-    reproduced``; without a family (the 16-node levels alone) ``unresolved``. The families'
-    own rows: :func:`family_rows`. ``states``: the search's states followed on the p family
-    (``wrinkle search-states``), their rows (:func:`state_rows`) and their ranges in the
-    search's row."""
+def _family_range(studies, f):
+    """``; p family: a +- e to b +- e`` (and ``; bar pair: ...``) of the search find ``f`` in
+    the state studies."""
+    out = ""
+    for st in studies:
+        s = next(
+            (
+                s
+                for s in st.get("states", [])
+                if s["shape"] == f["shape"] and s["pattern"] == f.get("stable_pattern")
+            ),
+            None,
+        )
+        if s is None:
+            continue
+        name = study_name(st)[len("FE ") :]
+        if s["verdict"] != "stable":
+            out += f"; {name}: {s['verdict']}"
+            continue
+
+        def val(q):
+            x = _value(q)
+            return "no value" if x is None else f"{x:.6f} +- {q['error_bar']:.0e}"
+
+        out += f"; {name}: {val(s['from'])} to {val(s['to'])}"
+    return out
+
+
+def multistability_rows(pv, paths, checks=(), scene=None, search_checks=(), families=(), states=()):
+    """Fig 9 rows. ``paths``: the runs ``.../width~W.json`` on the discretisation ``scene`` (a
+    key of :mod:`wrinkle.verify.pair`, a bare level ``k`` the 16-node level; None: the
+    production's); ``checks``: the loading path of the same widths on other discretisations
+    (``.../width~W/mesh~K.json``, ``K`` a level or a catalogue label); ``search_checks``:
+    searches repeated on other levels (``.../width~W/mesh~K/blocks~B.json``). A paper pattern
+    is decided by a refinement family or the bar pair only
+    (:func:`wrinkle.verify.report.by_family_verdict`): ``families``, the p families at the
+    widths (``wrinkle convergence --tie-states``), whose members' verdicts on the states the
+    ties' other children meet (:func:`family_flags`), and ``states``, the search's states
+    followed on the p family or on the production and its bar member (``wrinkle
+    search-states``, :func:`state_flags`), join the discretisations that looked for it
+    (:func:`pattern_levels`); the two finest decide. A search that does not find a state
+    cannot prove it absent: a pattern neither of them finds is ``not reproduced``; without a
+    family or pair ``unresolved``. The families' own rows: :func:`family_rows`; the states'
+    rows: :func:`state_rows` (their ranges also in the search's row)."""
+    from wrinkle.fe.families import MEMBERS, PRODUCTION
+
+    scene = pair.key_of(MEMBERS[PRODUCTION]) if scene is None else pair.as_key(scene)
     ms = pv["multistability"]
     want = {
         5.0: (["period-quintupling"], ms["L_5_Lcrw"]),
@@ -762,7 +838,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
             raise ValueError(f"{path}: not a .../width~W.json name") from None
         d["stable_off_observable_path"] = off_path_only(d)
         mine = [q for q in checks if f"/width~{num_str(w)}/mesh~" in q]
-        check_rows, path_levels = _loading_path_rows(d, w, mine, mesh)
+        check_rows, path_levels = _loading_path_rows(d, w, mine, scene)
         rows += check_rows
         srch_checks = [q for q in search_checks if f"/width~{num_str(w)}/" in q]
         found = sorted(
@@ -770,18 +846,18 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
             | {f"{p['pattern']} ({methods(p)})" for p in d["stable_off_observable_path"]}
         )
         fam = _family_at(families, w)
-        fam_rows = [] if fam is None else family_rows(d, w, fam, mesh)
-        st = _family_at(states, w)  # the same lookup: a p study at width w
-        st_rows = [] if st is None else state_rows(w, st, mesh)
+        fam_rows = [] if fam is None else family_rows(d, w, fam, scene)
+        studies = _studies_at(states, w)
+        st_rows = [r for st in studies for r in state_rows(w, st, scene)]
+        n_min = PAIR_MEMBERS if any(is_pair(c) for c in studies) else FAMILY_MEMBERS
         for name in want.get(w, ([], ""))[0]:
-            levels, notes = pattern_levels(name, d, w, mesh, path_levels, srch_checks)
-            levels, scene_key = with_family(levels, mesh, fam, name)
+            levels, notes = pattern_levels(name, d, w, scene, path_levels, srch_checks)
+            levels, family = with_family(levels, fam, name, studies)
             label = f"{name} (adjacent quadrupling + tripling)" if "+" in name else name
-            family = family_members(fam, name)
-            status = by_family_verdict(True, levels, family, can_differ=False)
-            found_here = bool(levels.get(scene_key))
+            status = by_family_verdict(True, levels, family, can_differ=False, min_members=n_min)
+            found_here = bool(levels.get(scene))
             why = "" if found_here else f"not found stable: {why_not_stable(d, name, w)}; "
-            if status == UNRESOLVED and len(family) < FAMILY_MEMBERS:
+            if status == UNRESOLVED and len(family) < n_min:
                 why += UNDECIDED_WITHOUT_FAMILY
             rows.append(
                 Row(
@@ -789,16 +865,21 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                     f"multistability, L = {w:g} L_crw: stable {label}",
                     "yes",
                     # with the family: the two finest members' verdict
-                    f"{'yes' if found_here else 'no'} (16-node levels only)"
-                    if len(family) < FAMILY_MEMBERS
-                    else yes_no(family_decided(levels, family)),
+                    f"{'yes' if found_here else 'no'} ({pair.name_of(scene)} only)"
+                    if len(family) < n_min
+                    else yes_no(family_decided(levels, family, n_min)),
                     status,
                     runtime_s=d["runtime_s"],
-                    evidence=["#" + r.id for r in check_rows + fam_rows],
+                    evidence=["#" + r.id for r in check_rows + fam_rows]
+                    + [
+                        "#" + r.id
+                        for r in st_rows
+                        if r.id.endswith(".stable") and f".{name.replace(' ', '_')}.find" in r.id
+                    ],
                     note=why
                     + "; ".join(
                         [
-                            f"{_key_name(k)}: {'found stable' if v else 'not found'}"
+                            f"{pair.name_of(k)}: {'found stable' if v else 'not found'}"
                             for k, v in sorted(levels.items())
                         ]
                         + notes
@@ -809,7 +890,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
         rows += fam_rows + st_rows
         for shape in sorted({n["shape"] for n in d.get("nudging", [])}):
             target = next(n["target"] for n in d["nudging"] if n["shape"] == shape)
-            rows.append(nudging_row(w, shape, d, mesh, _family_status(fam, target)))
+            rows.append(nudging_row(w, shape, d, scene, _family_status(fam, target, studies)))
         srch = d.get("search", [])
         if srch:
             keep = {(s["shape"], s["g_f_from"]) for s in d["stable_off_observable_path"]}
@@ -818,7 +899,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                 for f in srch
                 if f["new"] and f.get("stable_pattern") and (f["shape"], f["g_f_from"]) in keep
             ]
-            status, why = search_status(d, new, st, mesh)
+            status, why = search_status(d, new, studies, scene)
             rows.append(
                 Row(
                     f"{_w_id(w)}.search",
@@ -829,7 +910,7 @@ def multistability_rows(pv, paths, checks=(), mesh=None, search_checks=(), famil
                         f"{f['stable_pattern']} ({methods(f)}, stable "
                         f"{f['g_f_from']:.4f}-{f['g_f_to']:.4f}"
                         + _on_other_levels(f, srch_checks)
-                        + _family_range(st, f)
+                        + _family_range(studies, f)
                         + ")"
                         for f in new
                     )

@@ -12,6 +12,8 @@ rows is ``(5, 2.5, "wave6p5")``, between level 2 (6, one row) and level 3 (8, tw
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from wrinkle.fe.families import CANONICAL, MEMBERS, PRODUCTION
@@ -37,15 +39,52 @@ def key_name(key) -> str | None:
     return key[2] if len(key) > 2 else None
 
 
-def scene_key(cfg) -> tuple:
-    """The key of the scene's explorations (``path.discretisation``; an older config's
-    ``path.mesh``: that 16-node level)."""
-    p = cfg.get("path", {}) or {}
+def scene_key(cfg, section="path") -> tuple:
+    """The key of the scene's runs of config ``section`` (its ``discretisation``; an older
+    config's ``mesh``: that 16-node level): the explorations' (``path``), Fig 9's searches'
+    (``multistability``)."""
+    p = cfg.get(section, {}) or {}
     if "discretisation" in p:
         return key_of(MEMBERS[p["discretisation"]])
     if "mesh" in p:
         return (3, int(p["mesh"]))
     return key_of(MEMBERS[PRODUCTION])
+
+
+def file_key(path) -> tuple:
+    """The key of a check file named ``.../mesh~K...`` (16-node level ``K``) or
+    ``.../mesh~LABEL...`` (a catalogue member, e.g. ``wave6p4``, ``3p5``)."""
+    m = re.search(r"mesh~([A-Za-z0-9]+)", str(path))
+    if m is None:
+        raise ValueError(f"{path}: no mesh~K in the file name")
+    tok = m.group(1)
+    if tok.isdigit():
+        return (3, int(tok))
+    if tok not in MEMBERS:
+        raise ValueError(f"{path}: mesh~{tok} is neither a mesh level nor a discretisation")
+    return key_of(MEMBERS[tok])
+
+
+def member_key(member) -> tuple:
+    """The key of a study's member (its summary entry, ``{"label", ...}``)."""
+    return key_of(MEMBERS[member["label"]])
+
+
+def name_of(key) -> str:
+    """A key for a row's text: ``(3, 4)`` -> ``level 4``, ``(5, 3)`` -> ``3p5`` (level 3 at
+    p = 5), ``(5, 2.5, "wave6p5")`` -> ``wave6p5``."""
+    key = as_key(key)
+    if key_name(key):
+        return key_name(key)
+    return f"level {key[1]}" if key[0] == 3 else f"{key[1]}p{key[0]}"
+
+
+def id_of(key) -> str:
+    """A key in a row id: ``mesh3`` for 16-node level 3, else ``mesh_<label>``."""
+    key = as_key(key)
+    if key[0] == 3 and not key_name(key):
+        return f"mesh{key[1]}"
+    return "mesh_" + (key_name(key) or f"{key[1]}p{key[0]}")
 
 
 def evidence(paths, verdicts_of, point_of, width=4.0):
@@ -83,10 +122,12 @@ def evidence(paths, verdicts_of, point_of, width=4.0):
 
 
 def _observable_stop(bars, summary):
-    """Why the production's observable path ended: its own stop reason is the crease
-    pathway's, beyond it; where that path ends at a point with no stable branch (its last
-    interval a jump or the crease pathway), the bar member's wording of that end, else the
-    exploration's stop."""
+    """Why the production's observable path ended (``observable_stop``; its ``stop`` is the
+    crease pathway's, beyond it). A summary written before that field: where the path ends
+    at a point with no stable branch (its last interval a jump or the crease pathway), the
+    bar member's wording of that end, else the exploration's stop."""
+    if summary.get("observable_stop"):
+        return summary["observable_stop"]
     last = (bars["observable_path"] or [{}])[-1].get("pattern")
     labels = [p["name"] for p in bars["points"] if p["g_f"] is not None]
     if last == "unstable: jump" and labels:

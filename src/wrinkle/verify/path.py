@@ -643,12 +643,13 @@ def member_values(labels, values, modes):
 
 
 def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not, ref_resolution=0.0):
-    """A family's extrapolated ``g_f`` (``q``: :func:`wrinkle.path.convergence.family_quantity`)
-    against ``ref``, +- its bar, tolerance :data:`CONVERGENCE_TOL` or ``ref``'s own resolution
+    """A family's extrapolated ``g_f`` (``q``: :func:`wrinkle.path.convergence.family_quantity`;
+    a pair's production value, ``g_f_value``) against ``ref``, +- its bar, tolerance
+    :data:`CONVERGENCE_TOL` or ``ref``'s own resolution
     ``ref_resolution`` (absolute; e.g. a continuation step), the larger (against the mesh);
     ``unresolved`` where it is not extrapolated (``why_not``, with how far apart the two
     finest members are where both have a value)."""
-    ext, bar = q["g_f_extrapolated"], q["error_bar"]
+    ext, bar = q.get("g_f_value", q["g_f_extrapolated"]), q["error_bar"]
     if ext is None or ref is None:
         status, ours, err, ebar, why = UNRESOLVED, "not extrapolated", None, None, why_not
         a, b = q["g_f"][-2:]
@@ -658,11 +659,14 @@ def family_value_row(rid, quantity, ref, q, runtime_s, note, why_not, ref_resolu
         ebar = bar * abs(ext)
         status = by_value(ref, ext, max(CONVERGENCE_TOL * abs(ext), ref_resolution or 0.0), ebar)
         ours, err = f"{ext:.6f} +- {bar:.1e}", (ref - ext) / ext
-        why = (
-            f"contraction {q['contraction']:.3g}, observed order in p {q['observed_order']:.3g}"
-            if q["contraction"] is not None and q["observed_order"] is not None
-            else "outside the asymptotic range: bar = the larger member difference"
-        )
+        if q["contraction"] is not None and q["observed_order"] is not None:
+            why = (
+                f"contraction {q['contraction']:.3g}, observed order in p {q['observed_order']:.3g}"
+            )
+        elif q["g_f_extrapolated"] is None:  # a pair (wrinkle.path.state_family.study)
+            why = "the production's value, its bar the distance from the bar member (p - 1)"
+        else:
+            why = "outside the asymptotic range: bar = the larger member difference"
     return Row(
         rid,
         quantity,
