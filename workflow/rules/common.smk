@@ -149,7 +149,8 @@ def bloch_fe_meshes(point, w):
 
 def bloch_fe_file(mu, rg, w, k):
     """The run of the FE first loss at a Bloch point: the scene's own exploration where it
-    ran this point, width and discretisation (its bars included), else rule bloch_fe's."""
+    ran this point, width and discretisation (its bars included), else rule bloch_fe's.
+    """
     explored = (mu, rg, w) in PATH_RUNS or (w == W4 and (mu, rg) in DIFF_RUNS)
     if explored and k == PATH_CFG["discretisation"]:
         return path_file(mu, rg, w, "json")
@@ -158,7 +159,8 @@ def bloch_fe_file(mu, rg, w, k):
 
 def bloch_fe_option(token):
     """``wrinkle path``'s discretisation options of a bloch_fe run: ``K`` (16-node level),
-    ``KpN`` (level K, degree N) or a catalogue label (with its bar member where it has one)."""
+    ``KpN`` (level K, degree N) or a catalogue label (with its bar member where it has one).
+    """
     level, _, degree = token.partition("p")
     if level.isdigit() and (degree.isdigit() or not degree):
         return f"--mesh {level} --degree {degree or 3}"
@@ -259,7 +261,8 @@ MS_BAR_FILES_JSON = [f[: -len(".nc")] + ".json" for f in MS_BAR_FILES]
 
 def discretisation_option(token):
     """The ``wrinkle path`` option naming a check's discretisation: a 16-node mesh level
-    ``K`` (``--mesh K``) or a catalogue label (``--discretisation LABEL``, without bars)."""
+    ``K`` (``--mesh K``) or a catalogue label (``--discretisation LABEL``, without bars).
+    """
     if str(token).isdigit():
         return f"--mesh {token}"
     return f"--discretisation {token} --bar none"
