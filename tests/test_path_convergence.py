@@ -164,6 +164,9 @@ def test_families_refine_one_resolution_each(wavelength):
     expect.update(w6p=set())  # p = 4, 5, 6 on one mesh (6 elements per wavelength)
     candidates = {"p4h": 4, "p5h": 5, "p5wave": 5}
     for name, (what, members) in families.FAMILIES.items():
+        if name == "bar":  # not a refinement family: the production and its bar member
+            assert [m.label for m in members] == [families.PRODUCTION_BAR, families.PRODUCTION]
+            continue
         assert len(members) == 3 and what
         vals = [m.value for m in members]
         assert vals == sorted(vals) and len(set(vals)) == 3, name
@@ -936,13 +939,14 @@ def test_the_p_familys_finest_members_decide_a_fig9_state(tmp_path):
     fam["other_children"][0]["range_end"]["g_f_extrapolated"] = 0.15508
     assert vm.family_flags(fam, "period-quintupling") == {(3, 3): True, (4, 3): True, (5, 3): True}
     assert vm.family_flags(fam, "period-septupling") == {(3, 3): None, (4, 3): None, (5, 3): None}
-    levels, key = vm.with_family({4: True, 3: False}, 4, fam, "period-quintupling")
-    assert key == (3, 4) and levels == {(3, 3): True, (3, 4): True, (4, 3): True, (5, 3): True}
+    levels, members = vm.with_family({(3, 4): True, (3, 3): False}, fam, "period-quintupling")
+    assert levels == {(3, 3): True, (3, 4): True, (4, 3): True, (5, 3): True}
+    assert members == [(3, 3), (4, 3), (5, 3)]
     oc["stable"] = [True, True, False]
-    levels, _ = vm.with_family({4: True}, 4, fam, "period-quintupling")
+    levels, _ = vm.with_family({(3, 4): True}, fam, "period-quintupling")
     from wrinkle.verify.report import by_verdict
 
     assert by_verdict(True, levels, can_differ=False) == "unresolved"
     oc["stable"] = [True, False, False]
-    levels, _ = vm.with_family({4: True}, 4, fam, "period-quintupling")
+    levels, _ = vm.with_family({(3, 4): True}, fam, "period-quintupling")
     assert by_verdict(True, levels, can_differ=False) == "not reproduced"
