@@ -897,7 +897,7 @@ def test_fig9_search_rows_reach_every_status(tmp_path):
 
     assert search_status(d, [homotopy], [st("stable")], 4)[0] == REPRODUCED
     status, why = search_status(d, [homotopy], [st("stable", members=2)], 4)
-    assert status == REPRODUCED and "the FE bar pair find" in why
+    assert status == REPRODUCED and "the FE bar pair find a state of the search stable (rows" in why
     assert search_status(d, [homotopy], [], 4)[0] == UNRESOLVED
     assert search_status(d, [homotopy], [st(UNRESOLVED)], 4)[0] == UNRESOLVED
     # a followed state of another find does not confirm this one

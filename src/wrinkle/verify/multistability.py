@@ -709,8 +709,9 @@ def search_status(d, new, studies, scene):
                 by.setdefault(study_name(st), []).append(_state_status(x))
     sure = [n for n, v in by.items() if REPRODUCED in v]
     if sure:
-        return REPRODUCED, f"the {' and the '.join(sure)} find a state of the search stable "
-        "(rows cited); "
+        return REPRODUCED, (
+            f"the {' and the '.join(sure)} find a state of the search stable (rows cited); "
+        )
     return UNRESOLVED, (
         f"found by {' and '.join(ran)} on {pair.name_of(scene)}; "
         + (f"the {' and the '.join(by)} do not decide them; " if by else UNDECIDED_WITHOUT_FAMILY)
