@@ -139,12 +139,12 @@ def _ranges_panel(a, ds, states, ties):
     pair = states is not None and states.sizes.get("member", 0) == 2
     a.set_title(
         (
-            f"stable ranges on {states.member.values[-1]}, $\\pm$ its difference from "
-            f"{states.member.values[0]};\n"
+            f"{states.member.values[-1]} $\\pm$ |{states.member.values[-1]} - "
+            f"{states.member.values[0]}|;\n"
             if pair
             else "stable ranges, $p = 3, 4, 5$ extrapolated ($\\pm$ bar);\n"
         )
-        + "grey: the search's; black: the ties' states",
+        + "grey: search; black: ties' states",
         fontsize=7,
     )
 
