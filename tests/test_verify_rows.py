@@ -1169,3 +1169,22 @@ def test_the_summary_gives_b2_against_the_converged_value_where_one_exists(tmp_p
         if s[0].startswith("path: B2")
     ]
     assert "converged" in b2[3] and b2[2] == pytest.approx(0.23305 / 0.2288 - 1)
+
+
+def test_the_from_above_row_reads_the_accuracy_ladder():
+    """FE buckling loads from above is checked on the 16-node accuracy ladder (errors far above
+    the roots' resolution), not on Table 2's production values, which sit at it: a ladder
+    point below the exact value fails the row."""
+    import xarray as xr
+
+    from wrinkle.verify.fe import from_above_row
+
+    acc = xr.Dataset(
+        {"rel_err": (("level", "point"), [[7e-3, 2e-3], [3e-6, 1e-6]])},
+        coords={"level": [0, 3]},
+    )
+    row = from_above_row(acc)
+    assert row.id == "fe.accuracy.from_above" and row.status == "reproduced"
+    assert "levels 0, 3" in row.quantity and row.ours == "min 1.00e-06"
+    acc["rel_err"][1, 1] = -1e-7
+    assert from_above_row(acc).status == "not reproduced"

@@ -226,25 +226,33 @@ def table2_rows(pv, ds):
             note=f"{rel.size} points on both widths",
         )
     )
-    above = bool(rel.min() > 0)
-    rows.append(
-        Row(
-            "fe.table2.from_above",
-            f"FE eigenvalues converge from above (all {rel.size} Table-2 points)",
-            "> 0",
-            f"min {rel.min():.2e}",
-            by_verdict(True, {0: above}),
-            against="reference",
-            note="a conforming displacement model overestimates a buckling load",
-        )
-    )
     return rows
+
+
+def from_above_row(acc):
+    """Whether the FE eigenvalues lie above the exact finite-model values, as a conforming
+    displacement model's buckling loads must: on the accuracy study's 16-node ladder, whose
+    errors (1e-6 and more) lie far above the roots' resolution. Table 2's production errors
+    (3e-12 to 6e-9 on ``wave6p5``) are at that resolution, where a sign says nothing."""
+    rel = np.asarray(acc.rel_err.values)
+    levels = ", ".join(str(int(k)) for k in acc.level.values)
+    return Row(
+        "fe.accuracy.from_above",
+        f"FE eigenvalues converge from above (16-node levels {levels}: all {rel.size} points "
+        "of the FE accuracy study)",
+        "> 0",
+        f"min {rel.min():.2e}",
+        by_verdict(True, {0: bool(rel.min() > 0)}),
+        against="reference",
+        note="a conforming displacement model overestimates a buckling load",
+    )
 
 
 def fe_rows(pv, table2=None, acc=None, width_files=()):
     """Rows of the FE stage."""
     rows = table2_rows(pv, table2) if table2 is not None else []
     if acc is not None:
+        rows.append(from_above_row(acc))
         rate = float(acc.attrs["rate_vs_dofs"])
         rows.append(
             error_row(
