@@ -115,7 +115,7 @@ def verdict_of(p) -> str:
     return "not probed" if all(f is None for f in p["stable"]) else p["verdict"]
 
 
-def _relative(a, b):
+def relative(a, b):
     """``|b - a| / |b|``, None where either is missing."""
     if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)) or b == 0:
         return None
@@ -149,7 +149,7 @@ def pair_bars(point, runs, labels) -> dict:
                 "mode_bar_member": q["mode"][0],
                 "waves": q["waves"][1],
                 "mode_agrees": bool(q["mode_agrees"]),
-                "error_bar": _relative(other, mine) if q["mode_agrees"] else None,
+                "error_bar": relative(other, mine) if q["mode_agrees"] else None,
                 "stable": verdicts[q["name"]]["stable"],
                 "verdict": verdicts[q["name"]]["verdict"],
             }
@@ -160,7 +160,7 @@ def pair_bars(point, runs, labels) -> dict:
             "quantity": f["quantity"],
             "g_f": f["g_f"][1],
             "g_f_bar_member": f["g_f"][0],
-            "error_bar": _relative(*f["g_f"]),
+            "error_bar": relative(*f["g_f"]),
         }
         for f in res["folds"]
     ]

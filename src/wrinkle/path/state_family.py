@@ -36,6 +36,7 @@ import numpy as np
 from wrinkle.continuation.engine import solve_at
 from wrinkle.fe.families import CANONICAL, MEMBERS, family
 from wrinkle.fe.transfer import transfer
+from wrinkle.path.bars import relative
 from wrinkle.path.convergence import Point, family_quantity
 from wrinkle.path.family_dataset import member_dataset
 from wrinkle.path.follow import KINDS, SEEK_STEPS, Steps, nearest_stable, stable_stretch
@@ -394,8 +395,7 @@ def study(point: Point, family_name, runs) -> dict:
                 q.update(contraction=None, asymptotic=False)
             q["g_f_value"] = q["g_f_extrapolated"]
             if agree and len(fam) == 2:  # a pair: the finer's value, their difference its bar
-                a, b = q["g_f"]
-                q.update(g_f_value=b, error_bar=abs(b - a) / abs(b) if b else None)
+                q.update(g_f_value=q["g_f"][1], error_bar=relative(*q["g_f"]))
             row[end] = {"kind": kinds, "kinds_agree": agree, **q}
         out.append(row)
     return {

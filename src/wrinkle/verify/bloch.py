@@ -179,10 +179,9 @@ def _admitted(qk, n):
     return out
 
 
-def _fe_first_loss(path):
-    """The FE observable path's first loss of stability after B1: ``(g_f, mode, waves, mesh
-    level, element degree)``."""
-    d = json.loads(Path(path).read_text())
+def _fe_first_loss(d):
+    """The FE observable path's first loss of stability after B1 (``d`` an exploration's
+    summary): ``(g_f, mode, waves, mesh level, element degree)``."""
     pts = [b for b in d["bifurcation_points"] if b["label"] != "B1" and b["on_observable_path"]]
     if not pts:
         return None
@@ -190,12 +189,11 @@ def _fe_first_loss(path):
     return b["g_f"], b["mode"], b["waves"], d["mesh_level"], d.get("element_degree", 3)
 
 
-def _pair_estimate(path):
-    """``(value, error bar, None, evidence)`` of the FE first loss from an exploration with
-    bars (:mod:`wrinkle.path.bars`): the production's first observable point after B1, its
-    bar its distance from the bar member's (None where the members name other modes: no
-    bar); None for a run without bars or without such a point."""
-    d = json.loads(Path(path).read_text())
+def _pair_estimate(d):
+    """``(value, error bar, None, evidence)`` of the FE first loss from an exploration's
+    summary ``d`` with bars (:mod:`wrinkle.path.bars`): the production's first observable
+    point after B1, its bar its distance from the bar member's (None where the members name
+    other modes: no bar); None for a run without bars or without such a point."""
     b = d.get("bars")
     if not b:
         return None
@@ -371,9 +369,9 @@ def fe_rows(bloch_paths, fe_paths) -> list[Row]:
                 ref_bar = max(info["error_estimate"], abs(refined_err or 0.0)) * ref
             else:
                 ref_bar = abs(info.get("map_error_at_half") or MAP_TOL) * ref
-            pairs = [x for x in (_pair_estimate(p) for p in paths) if x is not None]
-            plain = [p for p in paths if "bars" not in json.loads(Path(p).read_text())]
-            fe = [x for x in (_fe_first_loss(p) for p in plain) if x is not None]
+            runs = [json.loads(Path(p).read_text()) for p in paths]
+            pairs = [x for x in (_pair_estimate(d) for d in runs) if x is not None]
+            fe = [x for x in (_fe_first_loss(d) for d in runs if "bars" not in d) if x]
             est = pairs[0] if pairs else _fe_estimate(fe)
             if est is None:
                 continue
