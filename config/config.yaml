@@ -112,6 +112,7 @@ multistability:               # Fig 9: stable states off the loading path + moda
   method: both                # search: homotopy (dent layouts), deflation (none), both side by side
   deflation_at: [0.5]         # deflated searches at g* (fractions of the last stable stretch)
   deflation_modes: 4          # seeds: the observable state +- along its 4 softest eigenvectors
+  deflation_parts: 1          # jobs its 32 seeds are dealt over (each deflates its own finds)
   blocks: [3, 4, 5]           # search: dents every n wavelengths (+ one per model, n = L/L_crw)
   layouts:                    # search: further dent layouts (positions in wavelengths) per width
     - {width: 7, dents: [0, 4, 7]}   # the paper's adjacent quadrupling + tripling blocks

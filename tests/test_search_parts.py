@@ -122,3 +122,81 @@ def test_one_job_writes_what_the_merged_parts_write(parts, capsys):
         )
 
     assert repr(kept(runs[0])) == repr(kept(runs[1]))  # (repr: NaN equal to NaN)
+
+
+#: the deflated searches of the same model, one soft mode (8 seeds), dealt over two parts
+DEFLATION = ["--method", "deflation", "--deflation-at", "0.5", "--deflation-modes", "1"]
+DEFLATION += ["--deflation-parts", "2", "--nudge", "0.005"]
+
+
+@pytest.fixture(scope="module")
+def deflation_parts(tmp_path_factory):
+    d = tmp_path_factory.mktemp("deflation")
+    part = ["multistability-part", *PROBLEM, *DEFLATION]
+    assert main([*part, "--part", "explore", "--out", str(d / "e.pkl")]) == 0
+    for k in (0, 1):
+        args = ["--part", f"deflation-{k}", "--exploration", str(d / "e.pkl")]
+        assert main([*part, *args, "--out", str(d / f"d{k}.pkl")]) == 0
+    return d
+
+
+def _load(path):
+    with open(path, "rb") as fh:
+        return pickle.load(fh)
+
+
+def test_the_deflated_searches_seeds_are_dealt_over_the_parts(deflation_parts, capsys):
+    """Seeds (shift, amplitude, mode, sign) in order, 8 with one mode, dealt round robin:
+    part 0 the even ones (signs +), part 1 the odd ones (signs -), so each part runs 4
+    seeds (a seed is tried again after each state it finds); merged, the cost is the parts'
+    sum, and a part not in 0..n-1 is refused in one line."""
+    got = [_load(deflation_parts / f"d{k}.pkl")["value"] for k in (0, 1)]
+    for k, p in enumerate(got):
+        assert p.name == f"deflation-{k}"
+        assert p.deflation_cost["searches"] == 4 + len(p.finds)
+        sign = "+" if k == 0 else "-"
+        assert all(f"observable state {sign} " in f.shape for f in p.finds)
+    merge = ["multistability-merge", *PROBLEM, *DEFLATION]
+    merge += ["--exploration", str(deflation_parts / "e.pkl")]
+    merge += ["--parts", *(str(deflation_parts / f"d{k}.pkl") for k in (1, 0))]
+    capsys.readouterr()
+    assert main([*merge, "--out", str(deflation_parts / "m.nc"), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["deflation_searches"] == sum(p.deflation_cost["searches"] for p in got)
+    part = ["multistability-part", *PROBLEM, *DEFLATION, "--part", "deflation-2"]
+    part += ["--exploration", str(deflation_parts / "e.pkl"), "--out", "x.pkl"]
+    assert main(part) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--part" in err[0] and "deflation-2" in err[0]
+
+
+def test_a_state_two_seed_groups_find_is_one_state(parts):
+    """Each part deflates its own finds only, so two parts can find one state; merged, the
+    later part's copy is "same as" the earlier's, without a stretch (one job deflates it
+    and never finds it twice), and the parts' costs add. The state here is the homotopy's
+    period-tripling, taken as found by deflation in two seed groups."""
+    import copy
+
+    from wrinkle.bilayer import Bilayer
+    from wrinkle.path.bilayer import exploration_problem
+    from wrinkle.path.multistability import Part, merge
+
+    s = io.load_pickle(parts / "e.pkl", "multistability setting", {}, "--exploration")
+    (found,) = [f for f in _load(parts / "p0.pkl")["value"].finds if f.new]
+    cost = {"searches": 3, "factorisations": 40, "ends": {"iteration budget": 2}}
+    groups = []
+    for k, sign in enumerate("+-"):
+        f = copy.deepcopy(found)
+        f.method, f.shape = "deflation", f"deflation, from the observable state {sign} mode 0"
+        groups.append(Part(f"deflation-{k}", [f], [], 1.0, dict(cost)))
+    *_, prob = exploration_problem(Bilayer(10.0, 2.5), 3.0, 10.0, 0, 3)
+    res = merge(prob, s, groups)
+    shapes = [g.finds[0].shape for g in groups]
+    first, second = (next(f for f in res.finds if f.shape == x) for x in shapes)
+    assert first.new and first.g_to > first.g_from
+    assert not second.new and second.same_as == first.shape and math.isnan(second.g_from)
+    assert res.deflation_cost == {
+        "searches": 6,
+        "factorisations": 80,
+        "ends": {"iteration budget": 4},
+    }

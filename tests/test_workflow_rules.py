@@ -101,9 +101,16 @@ def test_fig9s_families_do_not_enter_its_searches(tmp_path):
     assert sum("--part explore " in c for c in base) == 3
     assert sum("multistability-merge " in c for c in base) == 3
     assert sum("--part homotopy-" in c for c in base) == 12
-    assert sum("--part deflation " in c for c in base) == 3 and len(base) == 21
+    assert sum("--part deflation-0 " in c for c in base) == 3 and len(base) == 21
     other = "scene: paper\nmultistability:\n  families: []\n  check_meshes: []\n"
     assert _search_commands(other, tmp_path, verbs) == base
+    # the deflated searches' seeds dealt over 4 jobs per width, merged by the same rule
+    split = _search_commands(
+        "scene: paper\nmultistability:\n  deflation_parts: 4\n", tmp_path, verbs
+    )
+    assert len(split) == 30 and sum("--part deflation-3 " in c for c in split) == 3
+    merges = [c for c in split if c.startswith("wrinkle multistability-merge ")]
+    assert all(c.count("/part~deflation-") == 4 for c in merges)
     on_demand = (ROOT / "config/scenes/paper-on-demand.yaml").read_text()
     more = _search_commands(on_demand, tmp_path, verbs)
     # + 3 deflated and 2 aimed repeats, one job each

@@ -91,6 +91,9 @@ QUANTITIES = {
         "number", 0.0, 3.0, help="growth along a stable stretch, from its start (0.5: g*)"
     ),
     "soft_modes": Quantity("integer", 1, 20, help="softest eigenvectors seeding a search"),
+    "seed_groups": Quantity(
+        "integer", 1, 64, help="jobs the deflated searches' seeds are dealt over"
+    ),
 }
 
 

@@ -290,10 +290,17 @@ def search_layouts(w):
 
 
 def search_part_names(w):
-    """The parts of the search at width ``w``: one per dent layout, one for deflation."""
+    """The parts of the search at width ``w``: one per dent layout, one per group of the
+    deflated searches' seeds."""
     from wrinkle.path.multistability import search_parts
 
-    return search_parts(float(w), MULTI["blocks"], search_layouts(w), MULTI["method"])
+    return search_parts(
+        float(w),
+        MULTI["blocks"],
+        search_layouts(w),
+        MULTI["method"],
+        MULTI["deflation_parts"],
+    )
 
 
 def search_options(wc):
@@ -311,7 +318,8 @@ def search_options(wc):
             ),
             f"--method {m['method']}",
             "--deflation-at " + " ".join(num(t) for t in m["deflation_at"]),
-            f"--deflation-modes {m['deflation_modes']} --delta {num(m['delta'])}",
+            f"--deflation-modes {m['deflation_modes']}",
+            f"--deflation-parts {m['deflation_parts']} --delta {num(m['delta'])}",
             "--nudge " + " ".join(num(d) for d in m["nudge"]),
         ]
     )

@@ -241,7 +241,8 @@ rule accuracy_path:
 
 
 # Fig 9's search at one width, in parts spread over jobs: the exploration (the observable
-# path and g*), one job per dent layout of the homotopy and one for the deflated searches,
+# path and g*), one job per dent layout of the homotopy and one per group of the deflated
+# searches' seeds (multistability.deflation_parts),
 # merged into what one `wrinkle multistability` job writes (wrinkle.path.multistability).
 # Every part's file is an intermediate of this run (temp).
 rule multistability_explore:
@@ -272,7 +273,7 @@ rule multistability_part:
     benchmark:
         f"{R}/benchmarks/multistability/width~{{w}}/part~{{part}}.tsv"
     wildcard_constraints:
-        part=r"homotopy-\d+|deflation",
+        part=r"(homotopy|deflation)-\d+",
     # the longest jobs of the scene: start them first so that the explorations fill the other
     # core instead of leaving a tail
     priority: 10
@@ -389,7 +390,7 @@ rule multistability_deflation_check:
         "--growth-ratio {params.m[growth_ratio]} --width-over-lcrw {wildcards.w} "
         "--nu {params.nu} --mesh {wildcards.mesh} --method deflation "
         "--deflation-at {params.deflation_at} --deflation-modes {params.m[deflation_modes]} "
-        "--nudge --out {output.nc} --config {params.cfg:q} "
+        "--deflation-parts {params.m[deflation_parts]} --nudge --out {output.nc} --config {params.cfg:q} "
         "--json > {output.json}.tmp 2> {log} && mv {output.json}.tmp {output.json}"
 
 

@@ -23,6 +23,7 @@ $defs:
   block: {type: number}
   stretch_fraction: {type: number}
   soft_modes: {type: integer}
+  seed_groups: {type: integer}
   refinement_family: {type: string}
   discretisation: {type: string}
   logrange:
@@ -397,6 +398,10 @@ properties:
         description: growths of the deflated searches, as fractions of the observable path's
           last stable stretch from its start (0.5 is g*; above 1, beyond its end)
       deflation_modes: {$ref: "#/$defs/soft_modes"}
+      deflation_parts:
+        $ref: "#/$defs/seed_groups"
+        description: jobs the deflated searches' seeds are dealt over (round robin, each part
+          deflating its own finds; the merge marks a state equal to an earlier part's)
       delta: {$ref: "#/$defs/delta"}
       nudge: {type: array, items: {$ref: "#/$defs/delta"}}
       families:

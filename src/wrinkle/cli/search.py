@@ -1,7 +1,7 @@
 """Verbs of Fig 9's multistability search at one width: the search in one process
 (``multistability``), or in parts that a workflow spreads over jobs (``multistability-part``:
-the exploration, one dent layout, the deflated searches) merged into the same outputs
-(``multistability-merge``; :mod:`wrinkle.path.multistability`)."""
+the exploration, one dent layout, one group of the deflated searches' seeds) merged into the
+same outputs (``multistability-merge``; :mod:`wrinkle.path.multistability`)."""
 
 from __future__ import annotations
 
@@ -71,6 +71,12 @@ SEARCH = (
     ),
     option("--deflation-modes", "soft_modes", default=4),
     option(
+        "--deflation-parts",
+        "seed_groups",
+        default=1,
+        help="jobs the deflated searches' seeds are dealt over (parts deflation-0 ...)",
+    ),
+    option(
         "--nudge",
         "delta",
         nargs="*",
@@ -91,6 +97,7 @@ def _settings(args):
         tuple(tuple(x) for x in args.layout),
         tuple(args.deflation_at),
         args.deflation_modes,
+        args.deflation_parts,
     )
 
 
@@ -99,7 +106,9 @@ def _parts(args):
     from wrinkle.path.multistability import search_parts
 
     try:
-        return search_parts(args.width_over_lcrw, args.blocks, args.layout, args.method)
+        return search_parts(
+            args.width_over_lcrw, args.blocks, args.layout, args.method, args.deflation_parts
+        )
     except ValueError as exc:
         raise ValueError(f"--layout: {exc}") from None
 
@@ -150,10 +159,11 @@ def cmd_multistability(args):
 @verb(
     "multistability-part",
     "one part of a width's search (explore: the observable path and g*; homotopy-K: the K-th "
-    "dent layout; deflation: the deflated searches) -> a file for multistability-merge",
+    "dent layout; deflation-K: the K-th group of the deflated searches' seeds) -> a file for "
+    "multistability-merge",
     *PROBLEM,
     *SEARCH,
-    option("--part", required=True, help="explore, homotopy-K (K from 0) or deflation"),
+    option("--part", required=True, help="explore, homotopy-K or deflation-K (K from 0)"),
     option("--exploration", default=None, help="the explore part's file (every other part)"),
     OUT,
 )

@@ -39,6 +39,7 @@ from wrinkle.path.search import (
     load_imperfect,
     past_turns,
     remove_imperfection,
+    state_at,
 )
 
 logger = logging.getLogger(__name__)
@@ -159,17 +160,18 @@ def setting(prob: BilayerProblem, g_start, g_end, log=sys.stderr, ex=None) -> Se
     return Setting(ex, g_start, g_end, g_a, g_b, g_star, x_star)
 
 
-def search_parts(n_waves, blocks=(3, 4, 5, 6, 7), layouts=(), method="homotopy"):
+def search_parts(n_waves, blocks=(3, 4, 5, 6, 7), layouts=(), method="homotopy", deflation_parts=1):
     """The parts of one width's search (``n_waves`` wavelengths): ``homotopy-K`` for the
-    ``K``-th dent layout of :func:`~wrinkle.path.patterns.dent_patterns`, ``deflation`` for
-    the deflated searches, in the order one job runs them."""
+    ``K``-th dent layout of :func:`~wrinkle.path.patterns.dent_patterns`, ``deflation-K``
+    for the ``K``-th of the ``deflation_parts`` groups of the deflated searches' seeds, in
+    the order one job runs them."""
     out = []
     if method in ("homotopy", "both"):
         out += [
             f"homotopy-{k}" for k in range(len(dent_patterns(n_waves, blocks, layouts=layouts)))
         ]
     if method in ("deflation", "both"):
-        out.append("deflation")
+        out += [f"deflation-{k}" for k in range(deflation_parts)]
     return out
 
 
@@ -193,7 +195,8 @@ class SearchSettings:
     (/ ``mu_s``), the nudging check's smaller tractions ``nudge_deltas``, and the growths of
     the deflated searches ``deflation_at`` (fractions of the observable path's last stable
     stretch from its start: 0.5 is ``g*``, above 1 beyond its end) seeded along the
-    ``deflation_modes`` softest eigenvectors."""
+    ``deflation_modes`` softest eigenvectors, their seeds dealt over ``deflation_parts``
+    jobs."""
 
     blocks: tuple = (3, 4, 5, 6, 7)
     delta: float = 0.01
@@ -201,6 +204,7 @@ class SearchSettings:
     layouts: tuple = ()
     deflation_at: tuple = (0.5, 1.25)
     deflation_modes: int = 4
+    deflation_parts: int = 1
 
 
 def run_part(
@@ -208,8 +212,9 @@ def run_part(
 ) -> Part:
     """The part ``part`` of :func:`search_parts` with the settings ``opts``: ``homotopy-K``,
     the imperfection homotopy of the ``K``-th dent layout (:func:`imperfection_search`) and
-    the nudging check of its state if that is new and stable (:func:`nudge`); ``deflation``,
-    the deflated searches (along the observable branch)."""
+    the nudging check of its state if that is new and stable (:func:`nudge`); ``deflation-K``,
+    the deflated searches (along the observable branch) from the ``K``-th group of their
+    seeds."""
     t0 = time.perf_counter()
     span = (s.g_start, s.g_end)
 
@@ -219,7 +224,16 @@ def run_part(
     def on_path(x, g):
         return s.on_path(prob, x, g)
 
-    if part == "deflation":
+    kind, _, k = part.partition("-")
+    if not (kind in ("homotopy", "deflation") and k.isdigit()):
+        raise ValueError(f"--part: {part!r} is not homotopy-K or deflation-K")
+    if kind == "deflation":
+        if int(k) >= opts.deflation_parts:
+            raise ValueError(
+                f"--part: {part!r}, but the seeds are dealt over "
+                f"{opts.deflation_parts} parts (deflation-0 to "
+                f"deflation-{opts.deflation_parts - 1})"
+            )
         cost = {}
         finds = deflation_search(
             prob,
@@ -230,11 +244,9 @@ def run_part(
             modes=opts.deflation_modes,
             log=log,
             stats=cost,
+            group=(int(k), opts.deflation_parts),
         )
         return Part(part, finds, [], time.perf_counter() - t0, cost)
-    kind, _, k = part.partition("-")
-    if kind != "homotopy" or not k.isdigit():
-        raise ValueError(f"--part: {part!r} is not homotopy-K or deflation")
     finds = imperfection_search(
         prob,
         s.g_star,
@@ -295,17 +307,35 @@ def nudge(prob: BilayerProblem, s: Setting, f: Found, nudge_deltas, log=sys.stde
 def merge(prob: BilayerProblem, s: Setting, parts, runtime_s=0.0) -> Multistability:
     """One width's search from its parts, in :func:`search_parts` order: a new homotopy
     state equal to an earlier layout's (or its mirror image) at ``g*`` becomes "same as" it,
-    its stretch and nudging dropped, as one job's classification makes it; then the sheets
+    its stretch and nudging dropped, as one job's classification makes it; a new deflation
+    state equal to an earlier seed group's at its growth (or on its stable stretch) likewise
+    (one job deflates it instead, so never finds it twice); then the sheets
     past the turns of the new states' stretches (:func:`past_turns`) and the cross-check of
     the two methods (:func:`cross_check`). ``runtime_s``: the exploration's and the
     merge's share is added to it."""
     t0 = time.perf_counter()
     out = Multistability(exploration=s.exploration, g_star=s.g_star, natural=s.natural)
     keyed = []  # the homotopy states one job would have compared later layouts with
+    deflated = []  # the earlier seed groups' new deflation states
     dropped = set()
     for part in parts:
+        mine = []
         for f in part.finds:
-            if f.method == "homotopy" and (f.new or f.same_as == ELSEWHERE):
+            if f.method == "deflation" and f.new:
+                label = next(
+                    (
+                        h.shape
+                        for h in deflated
+                        if (y := state_at(prob, h, f.g)) is not None
+                        and same_pattern(prob, f.x, y, f.g, 1e-3) is not None
+                    ),
+                    None,
+                )
+                if label is None:
+                    mine.append(f)
+                else:
+                    _same_as(f, label)
+            elif f.method == "homotopy" and (f.new or f.same_as == ELSEWHERE):
                 rel, label = next(
                     (
                         (r, h.shape)
@@ -320,13 +350,13 @@ def merge(prob: BilayerProblem, s: Setting, parts, runtime_s=0.0) -> Multistabil
                     _same_as(f, label if rel == "identical" else f"mirror of {label}")
                     dropped.add(f.shape)
             out.finds.append(f)
+        deflated += mine
         out.nudging += [r for r in part.nudging if r["shape"] not in dropped]
-    hom = [p for p in parts if p.name != "deflation"]
-    defl = [p for p in parts if p.name == "deflation"]
+    hom = [p for p in parts if p.name.startswith("homotopy")]
+    defl = [p for p in parts if p.name.startswith("deflation")]
     out.homotopy_runtime_s = sum(p.runtime_s - p.nudging_s for p in hom) if hom else math.nan
     out.deflation_runtime_s = sum(p.runtime_s for p in defl) if defl else math.nan
-    for p in defl:
-        out.deflation_cost = p.deflation_cost
+    out.deflation_cost = _summed_cost([p.deflation_cost for p in defl])
     out.finds += past_turns(
         prob,
         out.finds,
@@ -337,6 +367,19 @@ def merge(prob: BilayerProblem, s: Setting, parts, runtime_s=0.0) -> Multistabil
     cross_check(prob, out.finds)  # (a no-op unless both methods ran)
     out.runtime_s = runtime_s + sum(p.runtime_s for p in parts) + time.perf_counter() - t0
     s.exploration.runtime_s = out.runtime_s
+    return out
+
+
+def _summed_cost(costs):
+    """The deflated searches' cost over their parts: searches and factorisations added,
+    the ends counted per reason ({} without a deflation part)."""
+    out = {}
+    for c in costs:
+        for key in ("searches", "factorisations"):
+            out[key] = out.get(key, 0) + c.get(key, 0)
+        ends = out.setdefault("ends", {})
+        for reason, n in c.get("ends", {}).items():
+            ends[reason] = ends.get(reason, 0) + n
     return out
 
 
@@ -365,6 +408,6 @@ def multistability(
     t0 = time.perf_counter()
     s = setting(prob, g_start, g_end, log)
     n_waves = prob.model.length / prob.model.wavelength
-    names = search_parts(n_waves, opts.blocks, opts.layouts, method)
+    names = search_parts(n_waves, opts.blocks, opts.layouts, method, opts.deflation_parts)
     parts = [run_part(prob, s, p, opts, log) for p in names]
     return merge(prob, s, parts, time.perf_counter() - t0 - sum(p.runtime_s for p in parts))

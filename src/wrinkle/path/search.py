@@ -319,7 +319,7 @@ def past_turns(prob: BilayerProblem, finds, known_at, g_range, on_path=None):
             g = float(q.p)
             known = list(known_at(g))
             for h in [h for h in [*finds, *out] if h.method == f.method]:
-                y = _state_at(prob, h, g)
+                y = state_at(prob, h, g)
                 # the find itself only as its mirror image: near its turn, Newton at fixed g
                 # from its own stretch can land on the sheet past it
                 if y is not None and (h is not f or same_pattern(prob, q.u, y, g) == "mirror"):
@@ -410,6 +410,7 @@ def deflation_search(
     max_new=3,
     log=True,
     stats=None,
+    group=(0, 1),
 ):
     """Stable states off the observable path by deflated Newton
     (:func:`~wrinkle.continuation.deflation.deflated_newton`), with no imperfection and no
@@ -424,7 +425,11 @@ def deflation_search(
     states per seed). Which seed converges where is erratic (deflated Newton wanders; the
     seeds that fail are the most), so the union over the seeds is the result, and its cost
     is the number of searches. A Newton step is at most ``a``, a search abandoned once it is
-    ``3 w`` from its seed (it has left the wrinkled states). Every state found is classified
+    ``3 w`` from its seed (it has left the wrinkled states). ``group = (k, n)`` runs the
+    ``k``-th of ``n`` groups of the seeds only (dealt round robin, in the order above), so
+    that ``n`` jobs share one search: each deflates its own finds only, and a state two
+    groups find is one state found twice (:func:`wrinkle.path.multistability.merge` marks
+    the later "same as" the earlier). Every state found is classified
     like a homotopy's (:func:`classify`: inertia, dents, pattern, its stable stretch in
     ``g_f`` within ``g_range`` by arclength continuation both ways). Returns ``[Found]``
     with ``method = "deflation"`` and the seed in ``shape``; ``stats`` (a dict), if given,
@@ -432,6 +437,9 @@ def deflation_search(
     (how many searches stopped for each reason)."""
     from wrinkle.continuation.deflation import Deflation, deflated_newton
 
+    k_group, n_groups = group
+    if not (isinstance(n_groups, int) and n_groups >= 1 and 0 <= k_group < n_groups):
+        raise ValueError(f"group: {group!r} is not (k, n) with 0 <= k < n")
     m = prob.model
     finds: list[Found] = []
     searches: list[int] = []  # factorisations per deflated Newton
@@ -454,7 +462,7 @@ def deflation_search(
         for _, xk in known:
             defl.add(xk)
         for f in finds:  # earlier finds, continued to g along their stable stretch
-            y = _state_at(prob, f, g)
+            y = state_at(prob, f, g)
             if y is not None:
                 known.append((f.shape, y))
                 defl.add(y)
@@ -467,7 +475,7 @@ def deflation_search(
             for s_ in amplitudes
             for j in range(V.shape[1])
             for sign in (1, -1)
-        ]
+        ][k_group::n_groups]
         for c, s_, j, sign in seeds:
             defl.shift = c * w**-2
             v = V[:, j] / math.sqrt(max(prob.inner(V[:, j], V[:, j]), 1e-300))
@@ -516,7 +524,7 @@ def deflation_search(
     return finds
 
 
-def _state_at(prob: BilayerProblem, f: Found, g, tol=1e-9):
+def state_at(prob: BilayerProblem, f: Found, g, tol=1e-9):
     """``f``'s state at growth ``g``: itself at its own growth, else its stable stretch's
     nearest state corrected to ``g`` (None outside the stretch, or if Newton fails)."""
     if abs(f.g - g) <= tol * max(1.0, abs(g)):
@@ -551,7 +559,7 @@ def cross_check(prob: BilayerProblem, finds):
             probes.append(f.stretch_states[len(f.stretch_states) // 2])
         for h in hom:
             if any(
-                (y := _state_at(prob, h, g)) is not None
+                (y := state_at(prob, h, g)) is not None
                 and same_pattern(prob, x, y, g, 1e-3) is not None
                 for g, x in probes
             ):
